@@ -1,0 +1,88 @@
+# pta-robot configuration: every parameter, with the paper's values as defaults.
+# Validated at start-up (robot/config.py): an unknown key, a wrong type or an
+# out-of-range value stops every command with one line naming this file and the key.
+# Regenerate after adding a key: python -m tools.write_config
+robot:  # the P2OS link
+  port: "sim://"  # pyserial URL: /dev/ttyUSB0, socket://host:8101, or sim:// (in-process simulator)
+  baud: 9600  # serial speed of the HOST port (ignored for sockets)
+  sync_tries: 3  # SYNC0/1/2 attempts per step before giving up
+  sync_timeout_s: 1.0  # wait for each SYNC echo
+  send_config: true  # request the CONFIG packet after OPEN (optional on a real robot)
+  keepalive_s: 0.5  # send a command at least this often while connected
+  link_timeout_s: 2.0  # no SIP for this long means the link is lost
+  reconnect_initial_s: 0.5  # first back-off before reconnecting after link loss
+  reconnect_max_s: 8.0  # longest back-off between reconnection attempts
+  trans_speed_mm_s: 300  # SETV: top speed of MOVE
+  rot_speed_deg_s: 60  # SETRV: top turn rate of DHEAD
+  move_tolerance_mm: 10.0  # a MOVE is done within this distance of its target
+  turn_tolerance_deg: 2.0  # a DHEAD is done within this angle of its target
+  stopped_cycles: 3  # SIP cycles the robot must be stopped for a motion to count as done
+  motion_timeout_s: 10.0  # a motion not done after this long is stopped and raises
+  step_mm: 100  # one forward movement (paper Sect. 2.1: ca. 10 cm)
+  turn_deg: 15  # one rotation (paper Sect. 2.1: ca. 15 degrees)
+sim:  # the simulated Pioneer
+  name: pta-sim  # robot name sent in the SYNC2 reply
+  subtype: p3dx-sh  # robot subtype sent in the SYNC2 reply
+  sip_cycle_s: 0.1  # SIP period once OPEN
+  watchdog_s: 2.0  # motion stops after this long without a command (real ARCOS)
+  battery_v: 13.0  # battery voltage reported in SIPs
+  trans_vel_max_mm_s: 400  # top translational speed until SETV says otherwise
+  trans_accel_mm_s2: 300  # translational acceleration and deceleration
+  rot_vel_max_deg_s: 100  # top rotational speed until SETRV says otherwise
+  rot_accel_deg_s2: 100  # rotational acceleration and deceleration
+  e_stop_decel_mm_s2: 2000  # deceleration of E_STOP
+  forward_fraction: 0.77  # true forward distance / odometry distance (sim-camera.md Sect. 8)
+  turn_fraction: 0.9133  # true turn / odometry turn (paper Sect. 3.2.1: 13.7 of 15 degrees)
+  forward_noise: 0.03  # relative s.d. of the true forward distance per step
+  turn_noise: 0.03  # relative s.d. of the true turn per step
+  faults: ""  # fault injection spec, e.g. 'garbage=0.01,checksum=0.01,drop=0.05' (see robot/sim/faults.py)
+  seed: 0  # seed of the simulator's noise and faults
+world:  # the simulated world
+  arrangement: data/arrangements/experiment/corridor-01.yaml  # arrangement the simulated robot starts in (relative to the project root)
+  obstacle_diameter_m: 0.4  # obstacle cylinder diameter (paper Sect. 2.1)
+  obstacle_height_m: 0.3  # obstacle cylinder height (paper Sect. 2.1)
+  robot_radius_m: 0.25  # Pioneer body radius for collisions
+  passage_disc_m: 0.7  # disc that must fit through a gap for 'corridor' (DESIGN.md)
+camera:  # the camera
+  source: sim  # sim, a capture device (0, /dev/video0), an image, a folder of images or a video file
+  width: 720  # frame width (PAL)
+  height: 576  # frame height (PAL)
+  read_timeout_s: 2.0  # a source that gives no new frame for this long is an error
+  calibration:  # mirror position in the raw frame
+    cx: 360.0  # raw image centre, x (px, continuous coordinates)
+    cy: 288.0  # raw image centre, y (px)
+    r_in: 36.0  # inner radius of the mirror annulus (px)
+    r_out: 250.0  # outer radius of the mirror annulus (px)
+    forward_deg: 0.0  # direction of the robot's forward in the raw image, clockwise from up
+    left_on_right: true  # mirror orientation: the robot's left appears on the raw image's right
+  sim:  # the rendered camera
+    xi: 0.86  # unified projection mirror parameter
+    f_px: 142.0  # unified projection focal parameter (px)
+    viewpoint_m: 0.465  # height of the single viewpoint above the floor
+    chassis_r_m: 0.18  # radius of the chassis disc that hides the floor
+    chassis_z_m: 0.237  # height of the chassis disc
+    noise_sd: 3.0  # sensor noise, grey levels (s.d.)
+    blur_sigma: 0.6  # optical blur (Gaussian sigma, px)
+    light_jitter: 0.04  # relative brightness change between frames (s.d.)
+    seed: 0  # seed of the camera's noise
+perception:  # unfolding and segmentation
+  pan_w: 1571  # panorama width iw (paper Sect. 2.2.1)
+  pan_h: 214  # panorama height ih (paper Sect. 2.2.1)
+  denoise_ksize: 3  # median filter size for slight denoising (1 = off)
+  saturation_min: 110  # minimum HSV saturation of an obstacle pixel (0-255)
+  value_min: 50  # minimum HSV value of an obstacle pixel (0-255)
+  colors: {red: [[0, 8], [172, 180]], yellow: [[20, 35]], green: [[45, 85]]}  # obstacle colours: name -> list of OpenCV hue ranges [lo, hi] (0-180)
+  morph_ksize: 3  # light morphological clean-up kernel (1 = off)
+  horizon_row: 85  # a segment's top row must be at or below this row (below the horizon)
+  min_fill: 0.4  # minimum fill ratio, coloured pixels / bounding box (paper: 0.4)
+  min_area: 150  # minimum segment area in px (paper: 150)
+correction:  # correction of sensory states
+  split_y: 135.0  # far model for y <= split_y, near model above
+  far: [2.12, 1.35, -197.6]  # w-hat = a y + b h + c for y <= split_y
+  near: [3.53, -0.039, -291.4]  # w-hat = a y + b h + c for y > split_y
+  y_from_w: [0.265, 87.0]  # y-tilde = a w-tilde + b (paper Eq. 1)
+forward:  # forward models
+  model: models/fm-paper.yaml  # visual FM model file (relative to the project root)
+  correction_step: true  # apply the correction step in long-term simulation (paper Sect. 3.2)
+  w_from_y: [3.68, -318.2]  # w-hat' = a y-hat + b in the correction step
+  tactile_w: 215.0  # tactile FM: a collision when any predicted w exceeds this (px)

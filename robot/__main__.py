@@ -1,0 +1,78 @@
+"""`python -m robot <command>` (also the `pta-robot` script).
+
+Each command lives in ``robot/commands/<name>.py`` with two functions:
+``add_arguments(parser)`` and ``run(args, cfg) -> int``.  This file only dispatches and
+turns errors into exit codes (DESIGN.md): 0 success, 2 bad input (one line on stderr
+naming the file, key or value), 1 run-time failure.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from robot.errors import BadInputError, PtaError
+
+# command name -> (module under robot.commands, one-line help)
+COMMANDS: dict[str, tuple[str, str]] = {
+    "run": ("run", "the supervisor: capture -> unfold -> segment -> correct -> simulate -> act"),
+    "sim-robot": ("sim_robot", "a simulated Pioneer speaking P2OS on a pty or TCP"),
+    "drive": ("drive", "connect to a robot, move and turn, print the final state"),
+    "render": ("render", "one raw camera frame from the simulated world"),
+    "perceive": ("perceive", "unfold, segment, correct; print the obstacles"),
+    "calibrate": ("calibrate", "find the mirror's centre and radii in a raw frame"),
+    "classify": ("classify", "one simulation run: corridor or dead end"),
+    "collect-fm": ("collect_fm", "forward-model training collection (random walks)"),
+    "collect-im": ("collect_im", "inverse-model training collection (short-term search)"),
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with exit code 2 and one line on bad usage (argparse's own convention too)."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        self.exit(2, f"{self.prog}: {message}\n")
+
+
+def build_parser() -> tuple[argparse.ArgumentParser, dict]:
+    parser = _Parser(prog="pta-robot", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    modules = {}
+    for name, (modname, help_) in COMMANDS.items():
+        try:
+            mod = importlib.import_module(f"robot.commands.{modname}")
+        except ModuleNotFoundError as err:
+            if err.name != f"robot.commands.{modname}":
+                raise
+            continue  # not built yet
+        p = sub.add_parser(name, help=help_, description=help_)
+        p.add_argument("--config", default=None, help="config file (default: config.yaml at the project root)")
+        mod.add_arguments(p)
+        modules[name] = mod
+    return parser, modules
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser, modules = build_parser()
+    args = parser.parse_args(argv)
+    if not args.command:
+        parser.print_help(sys.stderr)
+        return 2
+    from robot.config import load_config
+
+    try:
+        cfg = load_config(args.config)
+        return int(modules[args.command].run(args, cfg) or 0)
+    except BadInputError as err:
+        print(f"pta-robot {args.command}: {err}", file=sys.stderr)
+        return 2
+    except PtaError as err:
+        print(f"pta-robot {args.command}: {type(err).__name__}: {err}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"pta-robot {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,376 @@
+"""config.yaml -> frozen, validated dataclasses.
+
+Every parameter lives in one section dataclass below, with the paper's value as its
+default.  :func:`load_config` reads a YAML file with ``yaml.safe_load`` and refuses, with
+one line naming the file, the key path and the bad value, any unknown key, any value of
+the wrong type and any value out of range.
+
+A field's range and its one-line description are kept in ``field(metadata=...)``:
+``_f(default, "what it is", lo=..., hi=..., choices=...)``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Union
+
+import yaml
+
+from robot.errors import ConfigError
+
+DEFAULT_CONFIG = Path(__file__).resolve().parent.parent / "config.yaml"
+
+
+def _f(default: Any, doc: str, lo: float | None = None, hi: float | None = None,
+       choices: tuple | None = None):
+    """A config field with its default, a one-line description and its allowed range."""
+    meta = {"doc": doc, "lo": lo, "hi": hi, "choices": choices}
+    if isinstance(default, (list, dict)):
+        raise TypeError("use tuples for sequence defaults")
+    return field(default=default, metadata=meta)
+
+
+def _fd(factory, doc: str):
+    """A config field whose default is built by ``factory`` (nested sections, mappings)."""
+    return field(default_factory=factory, metadata={"doc": doc, "lo": None, "hi": None, "choices": None})
+
+
+# --------------------------------------------------------------------------- sections
+@dataclass(frozen=True)
+class RobotConfig:
+    """The P2OS link to the Pioneer (robot/p2os)."""
+
+    port: str = _f("sim://", "pyserial URL: /dev/ttyUSB0, socket://host:8101, or sim:// (in-process simulator)")
+    baud: int = _f(9600, "serial speed of the HOST port (ignored for sockets)",
+                   choices=(9600, 19200, 38400, 57600, 115200))
+    sync_tries: int = _f(3, "SYNC0/1/2 attempts per step before giving up", lo=1, hi=50)
+    sync_timeout_s: float = _f(1.0, "wait for each SYNC echo", lo=0.05, hi=10.0)
+    send_config: bool = _f(True, "request the CONFIG packet after OPEN (optional on a real robot)")
+    keepalive_s: float = _f(0.5, "send a command at least this often while connected", lo=0.05, hi=1.9)
+    link_timeout_s: float = _f(2.0, "no SIP for this long means the link is lost", lo=0.3, hi=30.0)
+    reconnect_initial_s: float = _f(0.5, "first back-off before reconnecting after link loss", lo=0.01, hi=60.0)
+    reconnect_max_s: float = _f(8.0, "longest back-off between reconnection attempts", lo=0.01, hi=600.0)
+    trans_speed_mm_s: int = _f(300, "SETV: top speed of MOVE", lo=10, hi=2200)
+    rot_speed_deg_s: int = _f(60, "SETRV: top turn rate of DHEAD", lo=5, hi=500)
+    move_tolerance_mm: float = _f(10.0, "a MOVE is done within this distance of its target", lo=0.5, hi=100.0)
+    turn_tolerance_deg: float = _f(2.0, "a DHEAD is done within this angle of its target", lo=0.1, hi=20.0)
+    stopped_cycles: int = _f(3, "SIP cycles the robot must be stopped for a motion to count as done", lo=1, hi=50)
+    motion_timeout_s: float = _f(10.0, "a motion not done after this long is stopped and raises", lo=0.5, hi=120.0)
+    step_mm: int = _f(100, "one forward movement (paper Sect. 2.1: ca. 10 cm)", lo=10, hi=1000)
+    turn_deg: int = _f(15, "one rotation (paper Sect. 2.1: ca. 15 degrees)", lo=1, hi=90)
+
+
+@dataclass(frozen=True)
+class SimRobotConfig:
+    """The simulated Pioneer (robot/sim): the robot side of P2OS and its kinematics."""
+
+    name: str = _f("pta-sim", "robot name sent in the SYNC2 reply")
+    subtype: str = _f("p3dx-sh", "robot subtype sent in the SYNC2 reply", choices=("p3dx-sh", "p3dx"))
+    sip_cycle_s: float = _f(0.1, "SIP period once OPEN", lo=0.01, hi=1.0)
+    watchdog_s: float = _f(2.0, "motion stops after this long without a command (real ARCOS)", lo=0.2, hi=60.0)
+    battery_v: float = _f(13.0, "battery voltage reported in SIPs", lo=0.0, hi=25.5)
+    trans_vel_max_mm_s: int = _f(400, "top translational speed until SETV says otherwise", lo=10, hi=2200)
+    trans_accel_mm_s2: int = _f(300, "translational acceleration and deceleration", lo=10, hi=5000)
+    rot_vel_max_deg_s: int = _f(100, "top rotational speed until SETRV says otherwise", lo=5, hi=500)
+    rot_accel_deg_s2: int = _f(100, "rotational acceleration and deceleration", lo=5, hi=2000)
+    e_stop_decel_mm_s2: int = _f(2000, "deceleration of E_STOP", lo=100, hi=20000)
+    forward_fraction: float = _f(0.77, "true forward distance / odometry distance (sim-camera.md Sect. 8)",
+                                 lo=0.1, hi=1.5)
+    turn_fraction: float = _f(0.9133, "true turn / odometry turn (paper Sect. 3.2.1: 13.7 of 15 degrees)",
+                              lo=0.1, hi=1.5)
+    forward_noise: float = _f(0.03, "relative s.d. of the true forward distance per step", lo=0.0, hi=0.5)
+    turn_noise: float = _f(0.03, "relative s.d. of the true turn per step", lo=0.0, hi=0.5)
+    faults: str = _f("", "fault injection spec, e.g. 'garbage=0.01,checksum=0.01,drop=0.05' (see robot/sim/faults.py)")
+    seed: int = _f(0, "seed of the simulator's noise and faults", lo=0)
+
+
+@dataclass(frozen=True)
+class WorldConfig:
+    """The simulated world (robot/sim/world.py) and the passability referee."""
+
+    arrangement: str = _f("data/arrangements/experiment/corridor-01.yaml",
+                          "arrangement the simulated robot starts in (relative to the project root)")
+    obstacle_diameter_m: float = _f(0.40, "obstacle cylinder diameter (paper Sect. 2.1)", lo=0.05, hi=2.0)
+    obstacle_height_m: float = _f(0.30, "obstacle cylinder height (paper Sect. 2.1)", lo=0.05, hi=2.0)
+    robot_radius_m: float = _f(0.25, "Pioneer body radius for collisions", lo=0.05, hi=1.0)
+    passage_disc_m: float = _f(0.70, "disc that must fit through a gap for 'corridor' (DESIGN.md)", lo=0.1, hi=3.0)
+
+
+@dataclass(frozen=True)
+class CalibrationConfig:
+    """Where the mirror sits in the raw frame (robot calibrate prints these)."""
+
+    cx: float = _f(360.0, "raw image centre, x (px, continuous coordinates)", lo=0.0, hi=4096.0)
+    cy: float = _f(288.0, "raw image centre, y (px)", lo=0.0, hi=4096.0)
+    r_in: float = _f(36.0, "inner radius of the mirror annulus (px)", lo=0.0, hi=2048.0)
+    r_out: float = _f(250.0, "outer radius of the mirror annulus (px)", lo=1.0, hi=2048.0)
+    forward_deg: float = _f(0.0, "direction of the robot's forward in the raw image, clockwise from up", lo=-360.0,
+                            hi=360.0)
+    left_on_right: bool = _f(True, "mirror orientation: the robot's left appears on the raw image's right")
+
+
+@dataclass(frozen=True)
+class SimCameraConfig:
+    """The rendered omnidirectional camera (sim-camera.md, set A)."""
+
+    xi: float = _f(0.86, "unified projection mirror parameter", lo=0.0, hi=1.0)
+    f_px: float = _f(142.0, "unified projection focal parameter (px)", lo=10.0, hi=2000.0)
+    viewpoint_m: float = _f(0.465, "height of the single viewpoint above the floor", lo=0.31, hi=3.0)
+    chassis_r_m: float = _f(0.18, "radius of the chassis disc that hides the floor", lo=0.0, hi=1.0)
+    chassis_z_m: float = _f(0.237, "height of the chassis disc", lo=0.0, hi=1.0)
+    noise_sd: float = _f(3.0, "sensor noise, grey levels (s.d.)", lo=0.0, hi=50.0)
+    blur_sigma: float = _f(0.6, "optical blur (Gaussian sigma, px)", lo=0.0, hi=5.0)
+    light_jitter: float = _f(0.04, "relative brightness change between frames (s.d.)", lo=0.0, hi=0.5)
+    seed: int = _f(0, "seed of the camera's noise", lo=0)
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """The frame source (robot/camera.py)."""
+
+    source: str = _f("sim", "sim, a capture device (0, /dev/video0), an image, a folder of images or a video file")
+    width: int = _f(720, "frame width (PAL)", lo=16, hi=4096)
+    height: int = _f(576, "frame height (PAL)", lo=16, hi=4096)
+    read_timeout_s: float = _f(2.0, "a source that gives no new frame for this long is an error", lo=0.05, hi=60.0)
+    calibration: CalibrationConfig = _fd(CalibrationConfig, "mirror position in the raw frame")
+    sim: SimCameraConfig = _fd(SimCameraConfig, "the rendered camera")
+
+
+def _default_colors():
+    return {"red": ((0, 8), (172, 180)), "yellow": ((20, 35),), "green": ((45, 85),)}
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    """Unfolding and segmentation (paper Sect. 2.2.1)."""
+
+    pan_w: int = _f(1571, "panorama width iw (paper Sect. 2.2.1)", lo=16, hi=8192)
+    pan_h: int = _f(214, "panorama height ih (paper Sect. 2.2.1)", lo=8, hi=2048)
+    denoise_ksize: int = _f(3, "median filter size for slight denoising (1 = off)", lo=1, hi=9)
+    saturation_min: int = _f(110, "minimum HSV saturation of an obstacle pixel (0-255)", lo=0, hi=255)
+    value_min: int = _f(50, "minimum HSV value of an obstacle pixel (0-255)", lo=0, hi=255)
+    colors: dict = _fd(_default_colors, "obstacle colours: name -> list of OpenCV hue ranges [lo, hi] (0-180)")
+    morph_ksize: int = _f(3, "light morphological clean-up kernel (1 = off)", lo=1, hi=15)
+    horizon_row: int = _f(85, "a segment's top row must be at or below this row (below the horizon)", lo=0,
+                          hi=2048)
+    min_fill: float = _f(0.4, "minimum fill ratio, coloured pixels / bounding box (paper: 0.4)", lo=0.0, hi=1.0)
+    min_area: int = _f(150, "minimum segment area in px (paper: 150)", lo=1, hi=100000)
+
+
+@dataclass(frozen=True)
+class CorrectionConfig:
+    """Correction of the initial sensory state (paper Sect. 2.2.2)."""
+
+    split_y: float = _f(135.0, "far model for y <= split_y, near model above", lo=0.0, hi=2048.0)
+    far: tuple[float, float, float] = _f((2.12, 1.35, -197.6), "w-hat = a y + b h + c for y <= split_y")
+    near: tuple[float, float, float] = _f((3.53, -0.039, -291.4), "w-hat = a y + b h + c for y > split_y")
+    y_from_w: tuple[float, float] = _f((0.265, 87.0), "y-tilde = a w-tilde + b (paper Eq. 1)")
+
+
+@dataclass(frozen=True)
+class ForwardConfig:
+    """Visual and tactile forward models (paper Sect. 3.2)."""
+
+    model: str = _f("models/fm-paper.yaml", "visual FM model file (relative to the project root)")
+    correction_step: bool = _f(True, "apply the correction step in long-term simulation (paper Sect. 3.2)")
+    w_from_y: tuple[float, float] = _f((3.68, -318.2), "w-hat' = a y-hat + b in the correction step")
+    tactile_w: float = _f(215.0, "tactile FM: a collision when any predicted w exceeds this (px)", lo=1.0,
+                          hi=2000.0)
+
+
+@dataclass(frozen=True)
+class Config:
+    """The whole of config.yaml."""
+
+    robot: RobotConfig = _fd(RobotConfig, "the P2OS link")
+    sim: SimRobotConfig = _fd(SimRobotConfig, "the simulated Pioneer")
+    world: WorldConfig = _fd(WorldConfig, "the simulated world")
+    camera: CameraConfig = _fd(CameraConfig, "the camera")
+    perception: PerceptionConfig = _fd(PerceptionConfig, "unfolding and segmentation")
+    correction: CorrectionConfig = _fd(CorrectionConfig, "correction of sensory states")
+    forward: ForwardConfig = _fd(ForwardConfig, "forward models")
+
+
+# --------------------------------------------------------------------------- loading
+def _type_name(tp) -> str:
+    return getattr(tp, "__name__", str(tp))
+
+
+def _convert(value: Any, tp: Any, where: str, meta: dict) -> Any:
+    """Check ``value`` against the annotation ``tp`` and the field's range; return the typed value."""
+    origin = typing.get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where}: expected a mapping (section), got {value!r}")
+        return _build(tp, value, where)
+    if origin in (Union, types.UnionType):
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        inner = [a for a in args if a is not type(None)]
+        return _convert(value, inner[0], where, meta)
+    if tp is dict or origin is dict:
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where}: expected a mapping, got {value!r}")
+        return {str(k): _freeze(v) for k, v in value.items()}
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"{where}: expected a list, got {value!r}")
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_convert(v, args[0], f"{where}[{i}]", {}) for i, v in enumerate(value))
+        if len(value) != len(args):
+            raise ConfigError(f"{where}: expected {len(args)} numbers, got {value!r}")
+        return tuple(_convert(v, a, f"{where}[{i}]", {}) for i, (v, a) in enumerate(zip(value, args)))
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where}: expected true or false, got {value!r}")
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{where}: expected an integer, got {value!r}")
+    elif tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where}: expected a number, got {value!r}")
+        value = float(value)
+        if value != value or value in (float("inf"), float("-inf")):
+            raise ConfigError(f"{where}: expected a finite number, got {value!r}")
+    elif tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{where}: expected a string, got {value!r}")
+    else:  # pragma: no cover - a programming error in this file
+        raise TypeError(f"unsupported config type {_type_name(tp)} at {where}")
+    lo, hi, choices = meta.get("lo"), meta.get("hi"), meta.get("choices")
+    if choices is not None and value not in choices:
+        raise ConfigError(f"{where}: {value!r} is not one of {', '.join(map(str, choices))}")
+    if lo is not None and value < lo:
+        raise ConfigError(f"{where}: {value!r} is below the minimum {lo}")
+    if hi is not None and value > hi:
+        raise ConfigError(f"{where}: {value!r} is above the maximum {hi}")
+    return value
+
+
+def _freeze(v: Any) -> Any:
+    if isinstance(v, list):
+        return tuple(_freeze(x) for x in v)
+    if isinstance(v, dict):
+        return {k: _freeze(x) for k, x in v.items()}
+    return v
+
+
+def _build(cls, data: dict, where: str):
+    hints = typing.get_type_hints(cls)
+    known = {f.name: f for f in dataclasses.fields(cls)}
+    kwargs = {}
+    for key, value in data.items():
+        path = f"{where}.{key}" if where else str(key)
+        if key not in known:
+            raise ConfigError(f"{path}: unknown key (known: {', '.join(known)})")
+        kwargs[key] = _convert(value, hints[key], path, dict(known[key].metadata))
+    return cls(**kwargs)
+
+
+def from_dict(data: dict | None, source: str = "<config>") -> Config:
+    """Validate a plain mapping (as ``yaml.safe_load`` gives it) into a :class:`Config`."""
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: the top level must be a mapping of sections, got {type(data).__name__}")
+    try:
+        cfg = _build(Config, data, "")
+    except ConfigError as err:
+        raise ConfigError(f"{source}: {err}") from None
+    _cross_check(cfg, source)
+    return cfg
+
+
+def _cross_check(cfg: Config, source: str) -> None:
+    cal = cfg.camera.calibration
+    if cal.r_in >= cal.r_out:
+        raise ConfigError(f"{source}: camera.calibration.r_in: {cal.r_in} must be below r_out {cal.r_out}")
+    if cfg.robot.reconnect_initial_s > cfg.robot.reconnect_max_s:
+        raise ConfigError(f"{source}: robot.reconnect_initial_s: {cfg.robot.reconnect_initial_s} "
+                          f"is above reconnect_max_s {cfg.robot.reconnect_max_s}")
+    for name, ranges in cfg.perception.colors.items():
+        ok = isinstance(ranges, tuple) and len(ranges) > 0 and all(
+            isinstance(r, tuple) and len(r) == 2 and all(isinstance(v, int) and not isinstance(v, bool)
+                                                         and 0 <= v <= 180 for v in r) and r[0] <= r[1]
+            for r in ranges)
+        if not ok:
+            raise ConfigError(f"{source}: perception.colors.{name}: {ranges!r} is not a list of "
+                              f"[lo, hi] hue ranges within 0-180")
+
+
+def load_config(path: str | Path | None = None, overrides: dict | None = None) -> Config:
+    """Read, validate and freeze a config file (``config.yaml`` at the project root by default).
+
+    ``overrides`` is a nested mapping merged over the file's content before validation
+    (used by commands whose flags replace config values).
+    """
+    path = Path(path) if path is not None else DEFAULT_CONFIG
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: config file not found") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise ConfigError(f"{path}: cannot read config file ({err})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise ConfigError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+    if overrides:
+        data = _merge(data if isinstance(data, dict) else {}, overrides)
+    return from_dict(data, str(path))
+
+
+def _merge(base: dict, over: dict) -> dict:
+    out = dict(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
+def project_path(p: str | Path) -> Path:
+    """A path from the config, relative to the project root unless absolute."""
+    p = Path(p)
+    return p if p.is_absolute() else DEFAULT_CONFIG.parent / p
+
+
+def dump_defaults() -> str:
+    """The default config as commented YAML (used to write and to check config.yaml)."""
+    lines: list[str] = []
+
+    def emit(cls, indent: int):
+        for f in dataclasses.fields(cls):
+            hint = typing.get_type_hints(cls)[f.name]
+            pad = "  " * indent
+            doc = f.metadata.get("doc", "")
+            if dataclasses.is_dataclass(hint):
+                lines.append(f"{pad}{f.name}:{'' if indent else ''}  # {doc}")
+                emit(hint, indent + 1)
+                continue
+            default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+            lines.append(f"{pad}{f.name}: {_yaml_scalar(default)}  # {doc}")
+
+    emit(Config, 0)
+    return "\n".join(lines) + "\n"
+
+
+def _yaml_scalar(v: Any) -> str:
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k}: {_yaml_scalar(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, tuple):
+        return "[" + ", ".join(_yaml_scalar(x) for x in v) + "]"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return yaml.safe_dump(v, default_style='"').strip() if v == "" or ":" in v or v != v.strip() else v
+    return repr(v)

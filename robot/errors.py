@@ -1,0 +1,46 @@
+"""The exception tree of pta-robot.
+
+Two families, because the command line treats them differently (DESIGN.md):
+
+* :class:`BadInputError` -- something the user handed us is wrong (a config key, a YAML
+  file, a model file, an image).  Exit code 2, one line naming the file, key and value.
+* :class:`RobotError` -- something went wrong at run time on the link to the robot.
+  Exit code 1.  Each message says what to check.
+"""
+from __future__ import annotations
+
+
+class PtaError(Exception):
+    """Base of every error pta-robot raises on purpose."""
+
+
+class BadInputError(PtaError):
+    """Bad user input: a config value, a data file, a model file, an image (exit 2)."""
+
+    exit_code = 2
+
+
+class ConfigError(BadInputError):
+    """A config file that cannot be used: unknown key, wrong type, value out of range."""
+
+
+class RobotError(PtaError):
+    """A run-time failure on the robot link (exit 1)."""
+
+    exit_code = 1
+
+
+class RobotConnectionError(RobotError):
+    """The robot could not be reached, or the link was lost."""
+
+
+class ProtocolError(RobotError):
+    """The robot answered, but not as P2OS says it should."""
+
+
+class RobotTimeoutError(RobotError):
+    """A motion or a reply did not complete in time (the robot has been stopped)."""
+
+
+class CameraError(RobotError):
+    """A frame source stopped delivering frames or cannot be opened."""
