@@ -65,6 +65,10 @@ camera:  # the camera
     blur_sigma: 0.6  # optical blur (Gaussian sigma, px)
     light_jitter: 0.04  # relative brightness change between frames (s.d.)
     seed: 0  # seed of the camera's noise
+    room_size_m: [10.0, 10.0]  # rendered lab, width (x) and depth (y)
+    room_center_m: [0.0, 1.5]  # centre of the rendered lab in the world frame (x, y)
+    wall_height_m: 2.5  # height of the lab's walls (the ceiling above is plain)
+    texture_seed: 1  # seed of the floor and wall textures (the lab's look, not per-frame noise)
 perception:  # unfolding and segmentation
   pan_w: 1571  # panorama width iw (paper Sect. 2.2.1)
   pan_h: 214  # panorama height ih (paper Sect. 2.2.1)

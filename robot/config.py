@@ -125,6 +125,10 @@ class SimCameraConfig:
     blur_sigma: float = _f(0.6, "optical blur (Gaussian sigma, px)", lo=0.0, hi=5.0)
     light_jitter: float = _f(0.04, "relative brightness change between frames (s.d.)", lo=0.0, hi=0.5)
     seed: int = _f(0, "seed of the camera's noise", lo=0)
+    room_size_m: tuple[float, float] = _f((10.0, 10.0), "rendered lab, width (x) and depth (y)")
+    room_center_m: tuple[float, float] = _f((0.0, 1.5), "centre of the rendered lab in the world frame (x, y)")
+    wall_height_m: float = _f(2.5, "height of the lab's walls (the ceiling above is plain)", lo=0.5, hi=10.0)
+    texture_seed: int = _f(1, "seed of the floor and wall textures (the lab's look, not per-frame noise)", lo=0)
 
 
 @dataclass(frozen=True)
