@@ -1,0 +1,178 @@
+"""Colour segmentation of the panorama into obstacle segments (paper Sect. 2.2.1).
+
+Steps: HSV conversion; a pixel belongs to colour k when its hue lies in one of k's hue
+ranges and its saturation and value reach the minimums; a light morphological opening per
+colour; connected components of each colour with the panorama closed horizontally (the
+left and right borders are neighbours, so a segment straddling the seam behind the robot
+is ONE segment); the paper's filters: below the horizon (top row >= horizon_row), fill
+ratio > min_fill, area >= min_area.
+
+A segment (one row of the structured array :data:`SEGMENT_DTYPE`), in DESIGN.md's
+conventions, all in panorama px:
+
+* ``w`` bounding-box width in columns (seam-aware), ``h`` height in rows,
+* ``x`` = bbox centre column - pan_w // 2, wrapped to [-pan_w/2, pan_w/2), positive to
+  the robot's right,
+* ``y`` = top row of the segment (row 0 = upper border),
+* ``area`` coloured pixels, ``color`` the colour's name, ``left`` the bbox's first column
+  (0..pan_w-1; the box may continue across the seam), for drawing.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+SEGMENT_DTYPE = np.dtype([("w", "f8"), ("h", "f8"), ("x", "f8"), ("y", "f8"), ("area", "i8"),
+                          ("color", "U16"), ("left", "i8")])
+
+
+@dataclass(frozen=True)
+class SegmentParams:
+    """What :func:`segment` needs (built from config's ``perception`` section by the caller).
+
+    colors : name -> tuple of (lo, hi) OpenCV hue ranges, inclusive, 0..180.
+    saturation_min, value_min : HSV minimums, 0..255.
+    morph_ksize : opening kernel size (1 = no clean-up).
+    horizon_row : a segment's top row must be >= this row.
+    min_fill : fill ratio (area / bbox) must exceed this.
+    min_area : area must reach this, px.
+    """
+
+    colors: dict
+    saturation_min: int = 110
+    value_min: int = 50
+    morph_ksize: int = 3
+    horizon_row: int = 85
+    min_fill: float = 0.4
+    min_area: int = 150
+
+
+def hue_lut(colors: dict) -> tuple[np.ndarray, list[str]]:
+    """A 256-entry table hue -> colour index (1..n, 0 = no obstacle colour), and the names.
+
+    Colours listed later win where ranges overlap.
+    """
+    names = list(colors)
+    lut = np.zeros(256, np.uint8)
+    for k, name in enumerate(names, start=1):
+        for lo, hi in colors[name]:
+            lut[int(lo):int(hi) + 1] = k
+    return lut, names
+
+
+def color_labels(pan: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int) -> np.ndarray:
+    """(rows, pan_w) uint8 colour index per pixel (0 = background) of a BGR panorama.
+
+    A pixel has colour k when lut[hue] == k, saturation >= saturation_min and value >= value_min.
+    """
+    hsv = cv2.cvtColor(pan, cv2.COLOR_BGR2HSV)
+    sv = cv2.inRange(hsv, (0, int(saturation_min), int(value_min)), (255, 255, 255))
+    return cv2.bitwise_and(cv2.LUT(cv2.extractChannel(hsv, 0), lut), sv)
+
+
+def _open_wrapped(mask: np.ndarray, ksize: int) -> np.ndarray:
+    """Morphological opening (ksize x ksize square) with the panorama closed horizontally."""
+    if ksize <= 1:
+        return mask
+    p = ksize
+    ext = cv2.copyMakeBorder(mask, 0, 0, p, p, cv2.BORDER_WRAP)
+    kernel = cv2.getStructuringElement(cv2.MORPH_RECT, (ksize, ksize))
+    return cv2.morphologyEx(ext, cv2.MORPH_OPEN, kernel)[:, p:-p]
+
+
+def column_runs(occupied: np.ndarray) -> list[tuple[int, int]]:
+    """Maximal runs of occupied columns on the closed panorama.
+
+    occupied : (pan_w,) bool.  Returns [(start, length), ...]; a run crossing the seam
+    starts near the right border and start + length exceeds pan_w.  A fully occupied
+    panorama is one run (0, pan_w).
+    """
+    n = len(occupied)
+    if not occupied.any():
+        return []
+    if occupied.all():
+        return [(0, n)]
+    d = np.diff(occupied.astype(np.int8), prepend=np.int8(occupied[-1]))  # +1 at starts, -1 after ends
+    starts = np.flatnonzero(d == 1)
+    ends = np.flatnonzero(d == -1)                                    # first empty column after a run
+    if ends[0] < starts[0]:                                           # the first run crosses the seam
+        ends = np.roll(ends, -1)
+    return [(int(a), int((b - a) % n)) for a, b in zip(starts, ends)]
+
+
+def components(mask: np.ndarray) -> np.ndarray:
+    """Connected components (8-connected) of a binary mask closed horizontally.
+
+    Runs of occupied columns are independent (an empty column separates them), so each
+    run is labelled on its own; a run across the seam is labelled on the stitched strip
+    (right part, then left part), which joins the borders.
+
+    mask : (rows, pan_w) uint8, nonzero = set.
+    Returns (n, 5) int64 array of (left, top, width, height, area); ``left`` is in
+    0..pan_w-1 and left + width may exceed pan_w for a component crossing the seam.
+    """
+    pan_w = mask.shape[1]
+    out = []
+    for start, length in column_runs(mask.max(axis=0) > 0):
+        if start + length <= pan_w:
+            strip = mask[:, start:start + length]
+        else:
+            strip = np.hstack([mask[:, start:], mask[:, :start + length - pan_w]])
+        n, _, stats, _ = cv2.connectedComponentsWithStats(strip, connectivity=8, ltype=cv2.CV_32S)
+        st = stats[1:n].astype(np.int64)
+        st[:, 0] = (st[:, 0] + start) % pan_w
+        out.append(st)
+    return np.concatenate(out) if out else np.zeros((0, 5), np.int64)
+
+
+def segment(pan: np.ndarray, params: SegmentParams, row0: int = 0) -> np.ndarray:
+    """Obstacle segments of a BGR panorama (or of its rows row0.. only).
+
+    Parameters
+    ----------
+    pan : (rows, pan_w, 3) uint8 BGR panorama (:func:`pta.unfold.unfold`); its first row is
+        panorama row ``row0`` (a caller may unfold only the rows a segment can start in
+        plus a margin for the filters, see :func:`crop_row`).
+    params : colours, thresholds and the paper's filters.
+
+    Returns
+    -------
+    (n,) structured array of :data:`SEGMENT_DTYPE`, sorted by x; y in full-panorama rows.
+    """
+    lut, names = hue_lut(params.colors)
+    lab = color_labels(pan, lut, params.saturation_min, params.value_min)
+    return segment_labels(lab, names, params, row0)
+
+
+def crop_row(horizon_row: int, denoise_ksize: int, morph_ksize: int) -> int:
+    """First panorama row the pipeline needs: segments must start at or below horizon_row;
+    a component reaching above is rejected whatever happens there, so rows down to a
+    margin of the filter sizes above the horizon suffice."""
+    return max(0, int(horizon_row) - int(denoise_ksize) - int(morph_ksize) - 2)
+
+
+def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row0: int = 0) -> np.ndarray:
+    """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`."""
+    pan_w = lab.shape[1]
+    fwd = pan_w // 2
+    rows = []
+    for k, name in enumerate(names, start=1):
+        mask = cv2.compare(lab, k, cv2.CMP_EQ)
+        mask = _open_wrapped(mask, params.morph_ksize)
+        comps = components(mask)
+        if len(comps) == 0:
+            continue
+        comps[:, 1] += row0
+        left, top, wid, hei, area = comps.T.astype(np.float64)
+        keep = ((top >= params.horizon_row)                           # below the horizon
+                & (area / (wid * hei) > params.min_fill)              # fill ratio
+                & (area >= params.min_area))                          # minimum area
+        for c in comps[keep]:
+            lft, tp, wd, ht, ar = (int(v) for v in c)
+            centre = lft + (wd - 1) / 2.0                             # bbox centre column
+            x = (centre - fwd + pan_w / 2.0) % pan_w - pan_w / 2.0    # wrap to [-pan_w/2, pan_w/2)
+            rows.append((wd, ht, x, tp, ar, name, lft))
+    out = np.array(rows, SEGMENT_DTYPE) if rows else np.zeros(0, SEGMENT_DTYPE)
+    return np.sort(out, order="x")
