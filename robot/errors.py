@@ -42,5 +42,9 @@ class RobotTimeoutError(RobotError):
     """A motion or a reply did not complete in time (the robot has been stopped)."""
 
 
+class RobotMotionError(RobotError):
+    """The robot refused or broke off a motion: a stalled wheel (collision), the e-stop, motors off."""
+
+
 class CameraError(RobotError):
     """A frame source stopped delivering frames or cannot be opened."""
