@@ -17,7 +17,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from robot.errors import BadInputError
+from robot.imagefile import write_image
 
 # BGR colours
 BLACK = (0, 0, 0)
@@ -201,12 +201,4 @@ def hstack(images: list[np.ndarray]) -> np.ndarray:
 
 def save_png(path: str | Path, img: np.ndarray) -> Path:
     """Write an image; a path that cannot be written raises BadInputError naming it."""
-    path = Path(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        ok = cv2.imwrite(str(path), img)
-    except (OSError, cv2.error):
-        ok = False
-    if not ok:
-        raise BadInputError(f"{path}: cannot write the image (is the extension .png and the folder writable?)")
-    return path
+    return write_image(path, img)

@@ -1,0 +1,116 @@
+"""Finding the mirror in a raw omnidirectional frame (camera calibration help).
+
+The mirror shows as a bright annulus on a dark background: black outside the mirror's
+rim and a dark hole in the middle (the camera's own reflection, or nothing).  We
+
+1. threshold the frame just above its dark level (estimated from the darkest pixels),
+2. fit a circle to the outer boundary of the largest bright region (algebraic least
+   squares, refit without outliers): centre (cx, cy) and r_out,
+3. read the inner radius r_in off the radial profile of the bright fraction around
+   that centre: the first radius, from the centre outwards, where most of a ring is bright.
+
+Coordinates are continuous (pixel k spans [k, k+1)), as in camera.calibration.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Mirror:
+    """Mirror annulus in a raw frame, px (continuous coordinates)."""
+
+    cx: float
+    cy: float
+    r_in: float
+    r_out: float
+    fit_rms: float      # rms distance of the rim points from the fitted circle, px
+    n_points: int       # rim points used in the fit
+
+
+def bright_mask(raw: np.ndarray, min_step: float = 12.0) -> tuple[np.ndarray, float]:
+    """Pixels clearly above the frame's dark level.
+
+    raw : (H, W, 3) or (H, W) uint8.  The brightness of a pixel is its largest channel
+    (saturated colours count as bright).  The dark level and its noise come from the
+    darkest 20 % of the pixels; the threshold is dark + max(min_step, 6 noise sd).
+    Returns ((H, W) uint8 mask 0/255, threshold).
+    """
+    grey = raw.max(axis=2) if raw.ndim == 3 else raw
+    flat = grey.ravel()
+    darkest = np.partition(flat, len(flat) // 5)[:len(flat) // 5].astype(np.float64)
+    dark = float(np.median(darkest))
+    sd = 1.4826 * float(np.median(np.abs(darkest - dark)))
+    thr = dark + max(min_step, 6.0 * sd)
+    return np.where(grey > thr, 255, 0).astype(np.uint8), thr
+
+
+def fit_circle(px: np.ndarray, py: np.ndarray) -> tuple[float, float, float]:
+    """Algebraic (Kasa) least-squares circle through points: (cx, cy, r)."""
+    A = np.column_stack([px, py, np.ones_like(px)])
+    b = px * px + py * py
+    (a0, a1, a2), *_ = np.linalg.lstsq(A, b, rcond=None)
+    cx, cy = a0 / 2.0, a1 / 2.0
+    return float(cx), float(cy), float(np.sqrt(max(a2 + cx * cx + cy * cy, 0.0)))
+
+
+def find_mirror(raw: np.ndarray, outlier_px: float = 2.0) -> Mirror | None:
+    """Centre and radii of the mirror annulus in a raw frame, or None if there is none.
+
+    raw : (H, W, 3) uint8 BGR (or (H, W) grey) raw camera frame.
+    outlier_px : rim points farther than this from a first fit are dropped before the refit.
+    """
+    mask, _ = bright_mask(raw)
+    mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (7, 7)))
+    contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    if not contours:
+        return None
+    rim = max(contours, key=cv2.contourArea).reshape(-1, 2).astype(np.float64)
+    if len(rim) < 20:
+        return None
+    # the contour runs through the outermost bright pixels; their outer edge is half a
+    # pixel further out, which the radius absorbs (+0.5 below) and the centre does not feel
+    px, py = rim[:, 0] + 0.5, rim[:, 1] + 0.5
+    h, w = mask.shape
+    inside = (rim[:, 0] > 0) & (rim[:, 0] < w - 1) & (rim[:, 1] > 0) & (rim[:, 1] < h - 1)
+    px, py = px[inside], py[inside]                                   # the frame border is not the rim
+    if len(px) < 20:
+        return None
+    cx, cy, r = fit_circle(px, py)
+    for _ in range(3):
+        res = np.hypot(px - cx, py - cy) - r
+        keep = np.abs(res) <= outlier_px
+        if keep.sum() < 20 or keep.all():
+            break
+        px, py = px[keep], py[keep]
+        cx, cy, r = fit_circle(px, py)
+    rms = float(np.sqrt(np.mean((np.hypot(px - cx, py - cy) - r) ** 2)))
+    r_out = r + 0.5
+    r_in = inner_radius(mask, cx, cy, r_out)
+    return Mirror(cx, cy, r_in, r_out, rms, int(len(px)))
+
+
+def inner_radius(mask: np.ndarray, cx: float, cy: float, r_out: float, n_angles: int = 720) -> float:
+    """First radius (px) from the centre outwards at which most of the ring is bright.
+
+    The ring at radius r is sampled at n_angles points; the crossing of a 50 % bright
+    fraction is interpolated between integer radii.
+    """
+    radii = np.arange(0.0, r_out, 0.5)
+    ang = np.linspace(0.0, 2 * np.pi, n_angles, endpoint=False)
+    u = cx + radii[:, None] * np.cos(ang)[None, :] - 0.5
+    v = cy + radii[:, None] * np.sin(ang)[None, :] - 0.5
+    ring = cv2.remap(mask, u.astype(np.float32), v.astype(np.float32), cv2.INTER_NEAREST,
+                     borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    frac = (ring > 0).mean(axis=1)
+    above = np.flatnonzero(frac >= 0.5)
+    if len(above) == 0:
+        return 0.0
+    k = int(above[0])
+    if k == 0:
+        return 0.0
+    f0, f1 = frac[k - 1], frac[k]
+    return float(radii[k - 1] + (0.5 - f0) / (f1 - f0) * (radii[k] - radii[k - 1]))
