@@ -72,3 +72,53 @@ class Perception:
         """
         segs = self.segments(raw, source)
         return segs, self.correct(segs)
+
+
+def annotate(pan: np.ndarray, segs: np.ndarray, corrected: np.ndarray | None = None) -> np.ndarray:
+    """A copy of a panorama with each segment's bounding box and its (w, x, y) written above it
+    (like the lower image of the paper's Fig. 1); the corrected (w~, y~) below when given.
+
+    pan : (pan_h, pan_w, 3) uint8 BGR; segs : (n,) SEGMENT_DTYPE; corrected : (n, 3) or None.
+    A box crossing the seam is drawn in two parts.  Returns (pan_h + 2 * 14, pan_w, 3) uint8:
+    a text strip above and below the panorama keeps labels readable.
+    """
+    import cv2
+
+    strip = 14
+    out = cv2.copyMakeBorder(pan, strip, strip, 0, 0, cv2.BORDER_CONSTANT, value=(0, 0, 0))
+    pan_w = pan.shape[1]
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    placed: list[tuple[int, int, int, int]] = []      # text boxes already drawn (x0, y0, x1, y1)
+
+    def free_y(x0, x1, y, th):
+        """Lowest baseline at or above y whose text box overlaps no placed one."""
+        while y - th > 0:
+            box = (x0, y - th - 1, x1, y + 2)
+            if all(box[2] < p[0] or box[0] > p[2] or box[3] < p[1] or box[1] > p[3] for p in placed):
+                break
+            y -= th + 2
+        y = max(y, th + 1)
+        placed.append((x0, y - th - 1, x1, y + 2))
+        return y
+
+    for k, s in enumerate(segs):
+        left, w, top, h = int(s["left"]), int(s["w"]), int(s["y"]) + strip, int(s["h"])
+        parts = [(left, min(left + w, pan_w))]
+        if left + w > pan_w:
+            parts.append((0, left + w - pan_w))
+        for a, b in parts:
+            cv2.rectangle(out, (a, top), (b - 1, top + h - 1), (255, 255, 255), 1)
+        text = f"({w}, {s['x']:g}, {int(s['y'])})"
+        (tw, th), _ = cv2.getTextSize(text, font, 0.36, 1)
+        tx = int(np.clip(left + w / 2 - tw / 2 if left + w <= pan_w else left, 0, pan_w - tw))
+        ty = free_y(tx, tx + tw, top - 3, th)
+        cv2.putText(out, text, (tx, ty), font, 0.36, (255, 255, 255), 1, cv2.LINE_AA)
+        if corrected is not None:
+            ctext = f"~({corrected[k, 0]:.0f}, {corrected[k, 2]:.0f})"
+            (cw, _), _ = cv2.getTextSize(ctext, font, 0.36, 1)
+            cx = int(np.clip(tx + tw / 2 - cw / 2, 0, pan_w - cw))
+            if any(not (cx + cw < p[0] or cx > p[2]) for p in placed if p[1] > pan.shape[0]):
+                continue                                   # no room: the printed table has it
+            placed.append((cx, out.shape[0] - 13, cx + cw, out.shape[0]))
+            cv2.putText(out, ctext, (cx, out.shape[0] - 3), font, 0.36, (200, 255, 255), 1, cv2.LINE_AA)
+    return out

@@ -1,0 +1,65 @@
+"""`python -m robot perceive (--image F | --world F) [--json] [--png OUT] [--seed N]`.
+
+Unfold, segment and correct one raw frame (paper Sect. 2.2) and print the obstacles.  With
+``--world`` the frame is rendered by the simulated camera at the arrangement's start pose
+(noise drawn from ``--seed``).  ``--json`` prints DESIGN.md's object
+``{"obstacles": [{"w", "h", "x", "y", "color"}, ...], "corrected": [[w, x, y], ...]}``;
+``--png`` writes the panorama with each segment's box and (w, x, y).
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from robot.imagefile import read_image, write_image
+from robot.perception import Perception, annotate
+
+
+def add_arguments(parser) -> None:
+    src = parser.add_mutually_exclusive_group(required=True)
+    src.add_argument("--image", help="a raw camera frame (PNG, JPEG, ...)")
+    src.add_argument("--world", help="an arrangement YAML: render its start frame with the simulated camera")
+    parser.add_argument("--json", action="store_true", help="print one JSON object (DESIGN.md)")
+    parser.add_argument("--png", metavar="OUT", help="write the annotated panorama to this PNG")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the rendered frame's noise (--world)")
+
+
+def render_world(path: str, cfg, rng: np.random.Generator) -> np.ndarray:
+    """The start frame of an arrangement, rendered with the world's true geometry."""
+    from robot.sim.omnicam import OmniCamera
+    from robot.sim.world import load_arrangement
+
+    arr = load_arrangement(path, cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
+    cam = OmniCamera(cfg.camera.sim, cfg.camera.calibration, cfg.camera.width, cfg.camera.height,
+                     cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
+    return cam.render(arr.obstacles, arr.robot, rng)
+
+
+def as_json(segs: np.ndarray, corrected: np.ndarray) -> dict:
+    """DESIGN.md's perceive object."""
+    return {
+        "obstacles": [{"w": int(s["w"]), "h": int(s["h"]), "x": float(s["x"]), "y": int(s["y"]),
+                       "color": str(s["color"])} for s in segs],
+        "corrected": [[round(float(w), 3), float(x), round(float(y), 3)] for w, x, y in corrected],
+    }
+
+
+def run(args, cfg) -> int:
+    if args.image is not None:
+        raw, source = read_image(args.image), args.image
+    else:
+        raw, source = render_world(args.world, cfg, np.random.default_rng(args.seed)), args.world
+    perception = Perception(cfg)
+    segs, corrected = perception.perceive(raw, source)
+    if args.png:
+        write_image(args.png, annotate(perception.panorama(raw, source), segs, corrected))
+    if args.json:
+        print(json.dumps(as_json(segs, corrected)))
+        return 0
+    print(f"{source}: {len(segs)} obstacle(s)")
+    print(f"{'color':8s} {'w':>5s} {'h':>4s} {'x':>7s} {'y':>4s} {'area':>6s} | {'w~':>7s} {'y~':>7s}")
+    for s, c in zip(segs, corrected):
+        print(f"{s['color']:8s} {int(s['w']):5d} {int(s['h']):4d} {s['x']:7.1f} {int(s['y']):4d} "
+              f"{int(s['area']):6d} | {c[0]:7.1f} {c[2]:7.1f}")
+    return 0
