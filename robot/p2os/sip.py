@@ -110,7 +110,7 @@ def encode_sip(moving: bool, xpos: int, ypos: int, thpos: int, lvel: int, rvel: 
                          max(0, min(255, battery)), stall_bumpers & 0xFFFF, _s16(control), flags & 0xFFFF,
                          0, len(sonar))
     data += b"".join(SONAR_READING.pack(d, r) for d, r in sonar)
-    data += SIP_TAIL.pack(0, 0, 0, 0xFF, 0xFF, max(0, min(65535, battery * 10)), 0, _s16(rotvel_x10), 0)
+    data += SIP_TAIL.pack(0, 0, 0, 0xFF, 0xFF, max(0, min(65535, battery)), 0, _s16(rotvel_x10), 0)
     return (PacketType.SIP_MOVING if moving else PacketType.SIP_STOPPED), data
 
 
