@@ -1,0 +1,326 @@
+"""The rendered omnidirectional camera: raw 720 x 576 BGR frames of the simulated lab.
+
+Geometry: ../shared/reference/sim-camera.md, set A.  Unified (sphere) projection, Sect. 3:
+a raw pixel at radius r from the mirror centre sees depression delta with
+``r(delta) = f cos(delta) / (xi + sin(delta))``; its ray, from the single viewpoint (0, 0, H)
+of the robot frame (X forward, Y left, Z up), is ``(lam m cos a, lam m sin a, xi - lam)``
+with ``m = r / f`` and ``lam = (xi + sqrt(1 + (1 - xi^2) m^2)) / (1 + m^2)``.  Forward is at
+the top of the raw image and the robot's left on its right (``camera.calibration``:
+forward_deg, left_on_right), the mirror annulus is r_in..r_out (black outside), and the
+chassis, a disc of radius R_c at height z_c, hides every ray steeper than
+atan((H - z_c) / R_c) (Sect. 5).
+
+Speed: the camera is fixed in the robot frame, so every pixel's ray is computed once and the
+annulus pixels are kept sorted by azimuth.  Per frame, the floor and walls are found by a
+few vector operations and one ``cv2.remap`` into the room's texture atlas, and each
+obstacle is intersected only with the contiguous slice of pixels whose azimuth falls within
+its silhouette, +-asin(R / d).  Depth is the horizontal distance along the ray; the nearest
+surface wins.  Then lighting, blur and sensor noise.
+"""
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+from robot.sim.room import (LABEL_CAP, LABEL_CHASSIS, LABEL_OUTSIDE, LABEL_SIDE, FLOOR_PPM, WALL_PPM,
+                            build_room)
+
+# side walls (saturated) and top caps (neutral) of the obstacles, BGR
+SIDE_BGR = {"red": (35.0, 30.0, 205.0), "green": (50.0, 165.0, 45.0), "yellow": (35.0, 200.0, 225.0)}
+CAP_BGR = (200.0, 201.0, 204.0)
+CHASSIS_BGR = (52.0, 52.0, 56.0)
+LIGHT_AZ_DEG = 40.0          # direction the room light comes from (world frame, CCW from +x)
+SIDE_AMBIENT, SIDE_DIFFUSE = 0.72, 0.28
+FAR = np.float32(1e6)        # "no hit" distance [m]
+MAP_COLS = 512               # cv2.remap maps must stay below 32767 in each dimension
+AZ_BINS = 8192               # azimuth bins of the wall table (0.044 deg; a pixel spans >= 0.23 deg)
+
+
+def _inverse_normal_cdf(p: float) -> float:
+    """Phi^-1(p) by bisection on math.erf (no scipy)."""
+    lo, hi = -10.0, 10.0
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if 0.5 * (1.0 + math.erf(mid / math.sqrt(2.0))) < p:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _noise_luts(sd: float) -> tuple[np.ndarray, np.ndarray]:
+    """Two uint8 LUTs turning a uniform random byte into Gaussian noise N(0, sd), rounded.
+
+    Byte k maps to the normal quantile at (k + 0.5) / 256 (equiprobable levels, tails cut at
+    +-2.9 sd).  Split into the positive and the negative part, so that a saturating add then a
+    saturating subtract gives clip(pixel + noise) exactly (each byte has one sign only).
+    """
+    q = np.array([_inverse_normal_cdf((k + 0.5) / 256.0) for k in range(256)])
+    n = np.round(sd * q)
+    return (np.clip(n, 0, 255).astype(np.uint8).reshape(256, 1),
+            np.clip(-n, 0, 255).astype(np.uint8).reshape(256, 1))
+
+
+class OmniCamera:
+    """Renders raw omnidirectional frames for a robot pose in the lab.
+
+    Parameters
+    ----------
+    sim_cam_cfg : robot.config.SimCameraConfig (xi, f_px, viewpoint_m, chassis, noise, room).
+    calib_cfg : robot.config.CalibrationConfig (cx, cy, r_in, r_out, forward_deg, left_on_right).
+    width, height : raw frame size [px].
+    obstacle_d, obstacle_h : obstacle cylinder diameter and height [m].
+    """
+
+    def __init__(self, sim_cam_cfg, calib_cfg, width: int = 720, height: int = 576,
+                 obstacle_d: float = 0.40, obstacle_h: float = 0.30):
+        c, cal = sim_cam_cfg, calib_cfg
+        self.width, self.height = int(width), int(height)
+        self.H = float(c.viewpoint_m)
+        self.R, self.h = float(obstacle_d) / 2, float(obstacle_h)
+        self.blur_sigma, self.light_jitter = float(c.blur_sigma), float(c.light_jitter)
+        self.noise_sd = float(c.noise_sd)
+        self._lut_pos, self._lut_neg = _noise_luts(self.noise_sd)
+        self.room = build_room(c.room_size_m, c.room_center_m, c.wall_height_m, c.texture_seed)
+
+        # --- every pixel's ray (Sect. 3, "raw pixel -> ray"), pixel centres at k + 0.5
+        v, u = np.mgrid[0:self.height, 0:self.width].astype(np.float64) + 0.5
+        du, dv = u - cal.cx, v - cal.cy
+        r = np.hypot(du, dv)
+        phi = np.arctan2(du, -dv)                  # image direction, clockwise from up
+        fwd = math.radians(cal.forward_deg)
+        az = phi - fwd if cal.left_on_right else fwd - phi   # azimuth, + = robot's left
+        az = (az + np.pi) % (2 * np.pi) - np.pi
+        m = r / c.f_px
+        lam = (c.xi + np.sqrt(1 + (1 - c.xi ** 2) * m ** 2)) / (1 + m ** 2)
+        hz, dz = lam * m, c.xi - lam              # horizontal and vertical ray components
+        annulus = (r >= cal.r_in) & (r <= cal.r_out) & (hz > 0)
+        tan_dep = np.where(hz > 0, -dz / np.maximum(hz, 1e-12), 0.0)   # tan(depression), + = down
+        if c.chassis_r_m > 0 and c.chassis_z_m < self.H:   # Sect. 5: blocked when steeper than the edge
+            chassis = annulus & (tan_dep > (self.H - c.chassis_z_m) / c.chassis_r_m)
+        else:
+            chassis = np.zeros_like(annulus)
+        self.chassis_dep_deg = (math.degrees(math.atan2(self.H - c.chassis_z_m, c.chassis_r_m))
+                                if chassis.any() else 90.0)
+
+        # --- the chassis: static colour (lit like the rest), a faint radial texture
+        ch_flat = np.flatnonzero(chassis)
+        rc = r.ravel()[ch_flat]
+        ring = 1.0 + 0.06 * np.cos(rc * 0.9)
+        self._chassis_bgr = (np.array(CHASSIS_BGR, np.float32)[None, :] * ring[:, None]).astype(np.float32)
+
+        # --- the scene pixels: annulus minus chassis, sorted by azimuth, padded for cv2.remap
+        flat = np.flatnonzero(annulus & ~chassis)
+        flat = flat[np.argsort(az.ravel()[flat], kind="stable")]
+        self.n = flat.size
+        n_pad = -(-self.n // MAP_COLS) * MAP_COLS
+        self._n_pad = n_pad
+        pad = np.concatenate([np.arange(self.n), np.full(n_pad - self.n, self.n - 1)])
+        sflat = flat[pad]
+        self._az = az.ravel()[sflat]                               # float64, ascending
+        self._cos = np.cos(self._az).astype(np.float32)
+        self._sin = np.sin(self._az).astype(np.float32)
+        tn = tan_dep.ravel()[sflat]
+        self._tan = tn.astype(np.float32)
+        self._tan_wall = (tn * WALL_PPM).astype(np.float32)
+        self._down = tn > 0
+        rho_f = np.where(tn > 1e-9, self.H / np.maximum(tn, 1e-9), FAR)   # horizontal range to the floor
+        self._rho_floor = np.minimum(rho_f, FAR).astype(np.float32)
+        self._fxp = (self._rho_floor * self._cos * FLOOR_PPM).astype(np.float32)   # floor hit, robot
+        self._fyp = (self._rho_floor * self._sin * FLOOR_PPM).astype(np.float32)   # frame, in texels
+        self._map_shape = (n_pad // MAP_COLS, MAP_COLS)
+        # wall range and perimeter position are tabulated per azimuth bin (finer than a pixel)
+        self._bin_az = (-np.pi + (np.arange(AZ_BINS) + 0.5) * 2 * np.pi / AZ_BINS)
+        self._bin = np.clip(((self._az + np.pi) * AZ_BINS / (2 * np.pi)).astype(np.int64), 0, AZ_BINS - 1)
+
+        # --- output: one strip holds scene then chassis pixels; a nearest remap places them
+        n_out = n_pad + ch_flat.size
+        out_rows = -(-n_out // MAP_COLS)
+        self._strip_shape = (out_rows, MAP_COLS, 3)
+        where = np.full(self.height * self.width, -1, np.int64)
+        where[flat] = np.arange(self.n)
+        where[ch_flat] = n_pad + np.arange(ch_flat.size)
+        mx = np.where(where >= 0, where % MAP_COLS, -1).astype(np.float32).reshape(self.height, self.width)
+        my = np.where(where >= 0, where // MAP_COLS, -1).astype(np.float32).reshape(self.height, self.width)
+        self._out_maps = cv2.convertMaps(mx, my, cv2.CV_16SC2)
+        self._n_chassis = ch_flat.size
+
+    # ------------------------------------------------------------------ geometry per frame
+    def _wall_table(self, pose):
+        """Per azimuth bin: horizontal range to the wall [m] and atlas column of the hit."""
+        room = self.room
+        a = self._bin_az + math.radians(pose.theta_deg)      # world azimuth of each bin
+        wx, wy = np.cos(a), np.sin(a)
+        with np.errstate(divide="ignore"):
+            dist_x = np.where(wx > 0, room.x1 - pose.x, room.x0 - pose.x) / wx
+            dist_y = np.where(wy > 0, room.y1 - pose.y, room.y0 - pose.y) / wy
+        rho = np.minimum(dist_x, dist_y)
+        hx, hy = pose.x + rho * wx, pose.y + rho * wy
+        W, D = room.width, room.depth
+        p = np.where(dist_x < dist_y,                        # perimeter coordinate (room.py)
+                     np.where(wx > 0, W + hy - room.y0, 2 * W + D + room.y1 - hy),
+                     np.where(wy > 0, W + D + room.x1 - hx, hx - room.x0))
+        return rho.astype(np.float32), (p * WALL_PPM).astype(np.float32)
+
+    def _background(self, pose):
+        """Floor, walls and ceiling for every scene pixel.
+
+        Returns (mapx, mapy, depth): atlas coordinates (n_pad,) float32 and the horizontal
+        distance [m] to the surface hit, (n_pad,) float32.
+        """
+        room = self.room
+        th = math.radians(pose.theta_deg)
+        c, s = math.cos(th), math.sin(th)
+        # floor hit in the world frame, in floor texels (atlas column, atlas row)
+        fu = cv2.addWeighted(self._fxp, c, self._fyp, -s, (pose.x - room.x0) * FLOOR_PPM).ravel()
+        fv = cv2.addWeighted(self._fxp, -s, self._fyp, -c, (room.y1 - pose.y) * FLOOR_PPM).ravel()
+        if room.contains(pose.x, pose.y):
+            tab_rho, tab_u = self._wall_table(pose)
+            rho_w = np.take(tab_rho, self._bin)
+            wu = np.take(tab_u, self._bin)
+            # atlas row of the wall hit at height z = H - rho tan(dep); above the wall: ceiling strip
+            wv = rho_w * self._tan_wall
+            wv += np.float32(room.wall_row0 + (room.wall_h - self.H) * WALL_PPM)
+            np.maximum(wv, np.float32(2.0), out=wv)
+            floor = self._rho_floor < rho_w
+            fv += np.float32(room.floor_row0)
+            mapx, mapy = np.where(floor, fu, wu), np.where(floor, fv, wv)
+            depth = np.minimum(self._rho_floor, rho_w)
+        else:
+            # outside the lab (a long drive): no walls, the floor pattern repeats, the sky is ceiling
+            fu = np.mod(fu, np.float32(room.width * FLOOR_PPM - 1))
+            fv = np.mod(fv, np.float32(room.depth * FLOOR_PPM - 1)) + np.float32(room.floor_row0)
+            mapx = np.where(self._down, fu, np.float32(2.0))
+            mapy = np.where(self._down, fv, np.float32(2.0))
+            depth = self._rho_floor.copy()
+        return mapx.astype(np.float32, copy=False), mapy.astype(np.float32, copy=False), depth
+
+    def _slices(self, lo: float, hi: float) -> list[tuple[int, int]]:
+        """Index ranges of the sorted scene pixels with azimuth in [lo, hi] (radians, may wrap)."""
+        if hi - lo >= 2 * np.pi:
+            return [(0, self._az.size)]
+        lo_w = (lo + np.pi) % (2 * np.pi) - np.pi
+        hi_w = lo_w + (hi - lo)
+        ss = np.searchsorted
+        if hi_w <= np.pi:
+            return [(int(ss(self._az, lo_w, "left")), int(ss(self._az, hi_w, "right")))]
+        return [(int(ss(self._az, lo_w, "left")), self._az.size),
+                (0, int(ss(self._az, hi_w - 2 * np.pi, "right")))]
+
+    def _obstacles(self, obstacles, pose, depth, col=None, kind=None):
+        """Ray-cast every obstacle cylinder into the scene pixels, nearest surface wins.
+
+        depth : (n_pad,) float32, updated in place.  col : (n_pad, 3) float32 BGR or None;
+        kind : (n_pad,) uint8 labels or None -- written in place where an obstacle is nearest.
+        """
+        H, R, h = np.float32(self.H), np.float32(self.R), np.float32(self.h)
+        th = math.radians(pose.theta_deg)
+        c, s = math.cos(th), math.sin(th)
+        la = math.radians(LIGHT_AZ_DEG) - th                 # light direction, robot frame
+        lx, ly = np.float32(math.cos(la)), np.float32(math.sin(la))
+        for ob in obstacles:
+            ex, ey = ob.x - pose.x, ob.y - pose.y
+            X, Y = ex * c + ey * s, -ex * s + ey * c         # centre in the robot frame (X fwd, Y left)
+            d = math.hypot(X, Y)
+            if d <= self.R * 1.0001:
+                continue                                      # the camera is inside it: not drawable
+            beta, half = math.atan2(Y, X), math.asin(self.R / d)
+            # every surface point lies between these tan(depression): the top far rim (or, for a
+            # camera below the top, the near rim) and the floor contact of the near generator line
+            tan_lo = (self.H - self.h) / (d + self.R if self.H >= self.h else d - self.R)
+            tan_hi = self.H / (d - self.R)
+            X32, Y32, cc = np.float32(X), np.float32(Y), np.float32(d * d - self.R * self.R)
+            side_bgr = np.array(SIDE_BGR[ob.color], np.float32)
+            for i0, i1 in self._slices(beta - half, beta + half):
+                if i1 <= i0:
+                    continue
+                tn = self._tan[i0:i1]
+                idx = np.flatnonzero((tn >= tan_lo) & (tn <= tan_hi))
+                if idx.size == 0:
+                    continue
+                idx += i0
+                cu, su, tn, dep = self._cos[idx], self._sin[idx], self._tan[idx], depth[idx]
+                b = cu * X32 + su * Y32                       # ray-circle: rho^2 - 2 b rho + cc = 0
+                disc = b * b - cc
+                hit = disc >= 0
+                sq = np.sqrt(np.maximum(disc, 0))
+                rn = b - sq                                   # near intersection with the side wall
+                z = H - rn * tn
+                side = hit & (rn > 0) & (z >= 0) & (z <= h) & (rn < dep)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    rc = (H - h) / tn                         # where the ray crosses the cap plane
+                cap = hit & (tn > 0) & (z > h) & (rc > 0) & (rc <= b + sq) & (rc < dep)
+                if side.any():
+                    k, rs = idx[side], rn[side]
+                    nx = (rs * cu[side] - X32) / R            # outward normal of the side wall
+                    ny = (rs * su[side] - Y32) / R
+                    shade = SIDE_AMBIENT + SIDE_DIFFUSE * np.maximum(nx * lx + ny * ly, 0)
+                    depth[k] = rs
+                    if col is not None:
+                        col[k] = shade[:, None] * side_bgr[None, :]
+                    if kind is not None:
+                        kind[k] = LABEL_SIDE
+                if cap.any():
+                    k = idx[cap]
+                    depth[k] = rc[cap]
+                    if col is not None:
+                        col[k] = CAP_BGR
+                    if kind is not None:
+                        kind[k] = LABEL_CAP
+
+    # ------------------------------------------------------------------ public
+    def render(self, obstacles, pose, rng: np.random.Generator) -> np.ndarray:
+        """One raw frame.
+
+        obstacles : iterable of objects with .x, .y [m, world frame] and .color
+                    ('red' | 'green' | 'yellow').
+        pose : object with .x, .y [m] and .theta_deg [deg CCW from +x] (the TRUE pose).
+        rng : draws this frame's lighting and sensor noise (same state -> same frame).
+        Returns (height, width, 3) uint8 BGR.
+        """
+        mapx, mapy, depth = self._background(pose)
+        bg = cv2.remap(self.room.atlas, mapx.reshape(self._map_shape), mapy.reshape(self._map_shape),
+                       cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        col = bg.reshape(-1, 3).astype(np.float32)
+        self._obstacles(obstacles, pose, depth, col=col)
+
+        # lighting: global gain, a slight tint and a gentle brightness gradient, new every frame
+        j = self.light_jitter
+        gain = (1.0 + j * rng.standard_normal()) * (1.0 + 0.25 * j * rng.standard_normal(3))
+        gain = np.clip(gain, 0.5, 1.5).astype(np.float32)
+        g_amp, g_dir = j * abs(rng.standard_normal()), rng.uniform(-np.pi, np.pi)
+        grad = cv2.addWeighted(self._cos, g_amp * math.cos(g_dir), self._sin, g_amp * math.sin(g_dir), 1.0)
+        grad = grad.reshape(self._map_shape)
+        col3 = col.reshape(self._map_shape + (3,))
+        cv2.multiply(col3, cv2.merge([grad * gain[0], grad * gain[1], grad * gain[2]]), dst=col3)
+        strip = np.empty(self._strip_shape, np.uint8)
+        sflat = strip.reshape(-1, 3)
+        np.clip(col, 0, 255, out=col)
+        sflat[:self._n_pad] = col
+        sflat[self._n_pad:self._n_pad + self._n_chassis] = np.clip(self._chassis_bgr * gain[None, :], 0, 255)
+        img = cv2.remap(strip, *self._out_maps, cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT,
+                        borderValue=(0, 0, 0))
+
+        if self.blur_sigma > 0:                               # optics, then the sensor
+            img = cv2.GaussianBlur(img, (0, 0), self.blur_sigma)
+        if self.noise_sd > 0:
+            u = np.frombuffer(rng.bytes(img.size), np.uint8).reshape(img.shape)
+            img = cv2.subtract(cv2.add(img, cv2.LUT(u, self._lut_pos)), cv2.LUT(u, self._lut_neg))
+        return img
+
+    def labels(self, obstacles, pose) -> np.ndarray:
+        """What each raw pixel shows, without lighting or noise: (height, width) uint8 of
+        robot.sim.room.LABEL_* (outside, obstacle side, cap, chassis, floor, wall, ceiling,
+        door, cupboard)."""
+        mapx, mapy, depth = self._background(pose)
+        lab = cv2.remap(self.room.labels, mapx.reshape(self._map_shape), mapy.reshape(self._map_shape),
+                        cv2.INTER_NEAREST, borderMode=cv2.BORDER_REPLICATE).ravel().copy()
+        self._obstacles(obstacles, pose, depth, kind=lab)
+        strip = np.full(self._strip_shape[:2], LABEL_OUTSIDE, np.uint8)
+        sflat = strip.ravel()
+        sflat[:self._n_pad] = lab
+        sflat[self._n_pad:self._n_pad + self._n_chassis] = LABEL_CHASSIS
+        return cv2.remap(strip, *self._out_maps, cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT,
+                         borderValue=LABEL_OUTSIDE)
