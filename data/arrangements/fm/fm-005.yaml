@@ -1,0 +1,5 @@
+# FM set-up: 1 obstacle(s), distance 2.5 m, orientation 0 deg
+name: fm-005
+robot: {x: 0.000, y: 0.000, theta_deg: 90.000}
+obstacles:
+  - {x: 0.000, y: 2.500, color: green}

@@ -1,0 +1,5 @@
+# FM set-up: 1 obstacle(s), distance 2.0 m, orientation 24 deg
+name: fm-012
+robot: {x: 0.000, y: 0.000, theta_deg: 114.000}
+obstacles:
+  - {x: 0.000, y: 2.000, color: yellow}

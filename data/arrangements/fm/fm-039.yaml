@@ -1,0 +1,5 @@
+# FM set-up: 1 obstacle(s), distance 3.5 m, orientation 96 deg
+name: fm-039
+robot: {x: 0.000, y: 0.000, theta_deg: -174.000}
+obstacles:
+  - {x: 0.000, y: 3.500, color: yellow}

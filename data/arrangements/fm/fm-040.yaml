@@ -1,0 +1,6 @@
+# FM set-up: 2 obstacle(s), distance 4.0 m, orientation 96 deg
+name: fm-040
+robot: {x: 0.000, y: 0.000, theta_deg: -174.000}
+obstacles:
+  - {x: 0.000, y: 4.000, color: red}
+  - {x: 1.932, y: 0.518, color: green}

@@ -1,0 +1,5 @@
+# FM set-up: 1 obstacle(s), distance 1.0 m, orientation 120 deg
+name: fm-042
+robot: {x: 0.000, y: 0.000, theta_deg: -150.000}
+obstacles:
+  - {x: 0.000, y: 1.000, color: yellow}

@@ -1,0 +1,6 @@
+# FM set-up: 2 obstacle(s), distance 2.5 m, orientation 120 deg
+name: fm-045
+robot: {x: 0.000, y: 0.000, theta_deg: -150.000}
+obstacles:
+  - {x: 0.000, y: 2.500, color: yellow}
+  - {x: -0.483, y: 0.129, color: red}

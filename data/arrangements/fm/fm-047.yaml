@@ -1,0 +1,6 @@
+# FM set-up: 2 obstacle(s), distance 3.5 m, orientation 120 deg
+name: fm-047
+robot: {x: 0.000, y: 0.000, theta_deg: -150.000}
+obstacles:
+  - {x: 0.000, y: 3.500, color: green}
+  - {x: 1.449, y: 0.388, color: yellow}

@@ -1,0 +1,6 @@
+# FM set-up: 2 obstacle(s), distance 0.5 m, orientation 168 deg
+name: fm-057
+robot: {x: 0.000, y: 0.000, theta_deg: -102.000}
+obstacles:
+  - {x: 0.000, y: 0.500, color: yellow}
+  - {x: -2.415, y: 0.647, color: red}

@@ -1,0 +1,5 @@
+# FM set-up: 1 obstacle(s), distance 1.0 m, orientation 168 deg
+name: fm-058
+robot: {x: 0.000, y: 0.000, theta_deg: -102.000}
+obstacles:
+  - {x: 0.000, y: 1.000, color: red}

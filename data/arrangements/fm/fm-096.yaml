@@ -1,0 +1,5 @@
+# FM set-up: 1 obstacle(s), distance 4.0 m, orientation 264 deg
+name: fm-096
+robot: {x: 0.000, y: 0.000, theta_deg: -6.000}
+obstacles:
+  - {x: 0.000, y: 4.000, color: yellow}

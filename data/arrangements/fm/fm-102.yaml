@@ -1,0 +1,6 @@
+# FM set-up: 2 obstacle(s), distance 3.0 m, orientation 288 deg
+name: fm-102
+robot: {x: 0.000, y: 0.000, theta_deg: 18.000}
+obstacles:
+  - {x: 0.000, y: 3.000, color: yellow}
+  - {x: -0.966, y: 0.259, color: red}
