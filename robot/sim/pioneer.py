@@ -1,0 +1,463 @@
+"""The simulated Pioneer: the robot side of P2OS, byte in, byte out (p2os-protocol.md sect. 5-13).
+
+:class:`SimPioneer` is transport-free.  A transport feeds the bytes it reads to
+:meth:`SimPioneer.receive`, calls :meth:`SimPioneer.tick` regularly, and writes what
+:meth:`SimPioneer.pop_output` returns.  Time comes from ``clock`` (``time.monotonic`` by
+default; tests inject a stepped clock and never sleep).
+
+What it does, point by point of the reference's section 13:
+
+* handshake: SYNC0 -> ``FA FB 03 00 00 00``, SYNC1 -> ``FA FB 03 01 00 01``, SYNC2 -> type 2 with
+  ``name\\0 Pioneer\\0 subtype\\0``; any out-of-order SYNC restarts it (a SYNC0 is echoed at any
+  step, SYNC1/SYNC2 out of turn go back to waiting for SYNC0, unanswered); OPEN and CLOSE are
+  accepted with or without an int argument (a command 2 WITH an argument is always a CLOSE);
+* no SIP before OPEN; after OPEN a standard SIP every ``sip_cycle_s`` (type 0x33 while moving,
+  0x32 when stopped); a robot never CLOSEd keeps sending SIPs whoever is (not) listening,
+  so the next client sees SIPs in answer to its SYNC0 (the stale-robot case of sect. 5);
+* CLOSE ends the session: braking stop, motors off, back to waiting for SYNC0;
+* commands while OPEN: PULSE, ENABLE, SETA +-, SETV, SETO, MOVE, SETRV, VEL, HEAD, DHEAD, CONFIG,
+  RVEL (and ROTATE, its alias on ARIA/AMRISim), SETRA +-, SONAR, STOP, VEL2, E_STOP; the rest
+  (BATTERYINFO, IOREQUEST, ENCODER, unknown numbers) silently ignored;
+* motion needs the motors enabled (they start disabled, as on a real robot: FLAGS bit 0);
+* bad checksums are dropped and counted by the :class:`robot.p2os.packet.Parser`;
+* the watchdog of real ARCOS: ``watchdog_s`` without any command stops the motion (braking
+  at the e-stop deceleration); any command, PULSE included, resets it.
+
+The world seam (robot/sim/body.py): every kinematics step hands its odometry increments to
+``body.apply``; ``body.begin_motion`` is called when a motion command starts a new motion
+(a MOVE, a DHEAD, or a HEAD/VEL/RVEL/VEL2 that changes the set-point -- ARIA re-sends VEL and
+HEAD every 500 ms, which is not a new motion).  A blocked ``apply`` is contact: both stall
+bits are raised and the motion stops dead, as a bumper would stop it; the bits stay set
+until the next motion command.
+"""
+from __future__ import annotations
+
+import math
+import struct
+import time
+from dataclasses import dataclass
+from enum import Enum
+from typing import Callable
+
+import numpy as np
+
+from robot.p2os.commands import Cmd, PacketType
+from robot.p2os.packet import Parser, frame
+from robot.p2os.sip import FLAG_ESTOP, FLAG_MOTORS, STALL_LEFT, STALL_RIGHT, encode_sip, factors_for
+from robot.sim.body import Body, FreeBody
+from robot.sim.kinematics import Drive, Limits, wrap180
+from robot.sim.faults import FaultInjector, parse_faults
+
+SUBSTEP_S = 0.01          # kinematics integration step
+FLAG_SONARS = 0b11110     # FLAGS bits 1-4: sonar arrays 1-4 enabled
+MAX_LATE_SIPS = 5         # fell further behind than this many cycles: skip ahead, no burst
+
+
+@dataclass(frozen=True)
+class DriveModel:
+    """Per-subtype drive constants not in the SIP factors (protocol sect. 9)."""
+
+    diff_conv: float      # 1/mm: rot vel (rad/s) = (R - L) / 2 * diff_conv
+    vel2_divisor: float   # mm/s per VEL2 step
+    trans_vel_top: int    # absolute maxima reported in CONFIG
+    rot_vel_top: int
+    trans_accel_top: int
+    rot_accel_top: int
+
+
+DRIVE_MODELS: dict[str, DriveModel] = {
+    "p3dx-sh": DriveModel(0.0056, 20.0, 2200, 500, 5000, 2000),
+    "p3dx": DriveModel(0.0056, 20.0, 2200, 500, 5000, 2000),
+}
+
+
+class Session(Enum):
+    """Where the robot is in the connection sequence (protocol sect. 5)."""
+
+    WAIT_SYNC0 = 0
+    GOT_SYNC0 = 1
+    GOT_SYNC1 = 2
+    SYNCED = 3    # SYNC2 answered, waiting for OPEN
+    OPEN = 4
+
+
+# handshake as a table: (state, SYNC number) -> next state; the reply is the echo of the SYNC
+# for 0 and 1 and the identification for 2 whenever the next state is the one it answers
+_HANDSHAKE: dict[tuple[Session, int], Session] = {
+    (Session.WAIT_SYNC0, 0): Session.GOT_SYNC0,
+    (Session.GOT_SYNC0, 0): Session.GOT_SYNC0,
+    (Session.GOT_SYNC0, 1): Session.GOT_SYNC1,
+    (Session.GOT_SYNC1, 0): Session.GOT_SYNC0,
+    (Session.GOT_SYNC1, 2): Session.SYNCED,
+    (Session.SYNCED, 0): Session.GOT_SYNC0,
+    (Session.SYNCED, 1): Session.OPEN,
+}   # anything else with 0/1/2 before OPEN: back to WAIT_SYNC0, no reply
+
+
+@dataclass
+class SimStats:
+    """Counters of what the robot received and sent."""
+
+    commands: int = 0       # good packets received
+    ignored: int = 0        # good packets ignored (unknown, not handled, or not open)
+    sips: int = 0           # SIPs generated (before faults may drop them)
+    configs: int = 0
+    sessions: int = 0       # OPENs
+
+
+class SimPioneer:
+    """A byte-level simulated Pioneer 3-DX running ARCOS-like firmware.
+
+    Parameters
+    ----------
+    sim_cfg : robot.config.SimRobotConfig
+        name, subtype, sip_cycle_s, watchdog_s, battery_v, speed and acceleration limits,
+        e-stop deceleration, faults spec, seed.
+    body : Body, optional
+        What the kinematics moves (robot/sim/world.World); default a FreeBody.
+    clock : callable -> float, optional
+        Seconds, monotonic; default ``time.monotonic``.
+    faults : FaultInjector, optional
+        Default: parsed from ``sim_cfg.faults`` with a Generator seeded by ``sim_cfg.seed``.
+    """
+
+    def __init__(self, sim_cfg, body: Body | None = None, clock: Callable[[], float] = time.monotonic,
+                 faults: FaultInjector | None = None):
+        self.cfg = sim_cfg
+        self.body: Body = body if body is not None else FreeBody()
+        self.clock = clock
+        self.conv = factors_for(sim_cfg.subtype)
+        self.model = DRIVE_MODELS[sim_cfg.subtype.lower()]
+        if faults is None:
+            faults = FaultInjector(parse_faults(sim_cfg.faults), np.random.default_rng(sim_cfg.seed))
+        self.faults = faults
+        # the e-stop brakes each wheel at e_stop_decel; as a rotation that is decel * diff_conv rad/s^2
+        self.drive = Drive(Limits(
+            trans_vmax=float(sim_cfg.trans_vel_max_mm_s), trans_accel=float(sim_cfg.trans_accel_mm_s2),
+            trans_decel=float(sim_cfg.trans_accel_mm_s2), rot_vmax=float(sim_cfg.rot_vel_max_deg_s),
+            rot_accel=float(sim_cfg.rot_accel_deg_s2), rot_decel=float(sim_cfg.rot_accel_deg_s2),
+            estop_decel=float(sim_cfg.e_stop_decel_mm_s2),
+            estop_rot_decel=math.degrees(sim_cfg.e_stop_decel_mm_s2 * self.model.diff_conv)))
+        self.parser = Parser()
+        self.stats = SimStats()
+        self.session = Session.WAIT_SYNC0
+        self.motors = False
+        self.sonar = True
+        self.estop_pressed = False
+        self.contact_bits = 0            # stall bits from contact, until the next motion command
+        self._out = bytearray()
+        now = clock()
+        self._t = now                    # kinematics integrated up to here
+        self._last_cmd = now
+        self._watchdog_tripped = False
+        self._next_sip: float | None = None
+        self._first_open: float | None = None
+        self._handlers: dict[int, Callable[[int | None], None]] = {
+            Cmd.PULSE: lambda a: None,
+            Cmd.ENABLE: self._enable,
+            Cmd.SETA: lambda a: self._set_accel("trans", a),
+            Cmd.SETV: self._setv,
+            Cmd.SETO: lambda a: self.drive.reset_odometry(),
+            Cmd.MOVE: self._move,
+            Cmd.ROTATE: self._rvel,
+            Cmd.SETRV: self._setrv,
+            Cmd.VEL: self._vel,
+            Cmd.HEAD: self._head,
+            Cmd.DHEAD: self._dhead,
+            Cmd.CONFIG: lambda a: self._send(self.config_packet()),
+            Cmd.RVEL: self._rvel,
+            Cmd.SETRA: lambda a: self._set_accel("rot", a),
+            Cmd.SONAR: self._sonar,
+            Cmd.STOP: lambda a: self.drive.stop(),
+            Cmd.VEL2: self._vel2,
+            Cmd.E_STOP: lambda a: self.drive.stop(fast=True),
+        }
+
+    # ================================================================== transport side
+    def receive(self, data: bytes) -> None:
+        """Bytes from the client: parsed, bad frames dropped (and counted), commands executed."""
+        now = self.clock()
+        self.tick(now)
+        if self.faults.link_cut(self._since_open(now)):
+            self.faults.stats.cut_bytes_in += len(data)
+            return
+        for pkt in self.parser.feed(data):
+            self.stats.commands += 1
+            self._command(pkt.ptype, pkt.int_arg(), bool(pkt.data), now)
+
+    def tick(self, now: float | None = None) -> None:
+        """Advance kinematics, faults and the watchdog to ``now``; emit the SIPs that are due."""
+        now = self.clock() if now is None else now
+        while self._next_sip is not None and self._next_sip <= now:
+            self._advance(self._next_sip)
+            if self.session is Session.OPEN:
+                self._send(self.sip_packet(), is_sip=True)
+            self._next_sip += self.cfg.sip_cycle_s
+            if now - self._next_sip > MAX_LATE_SIPS * self.cfg.sip_cycle_s:
+                self._next_sip = now + self.cfg.sip_cycle_s
+        self._advance(now)
+
+    def pop_output(self) -> bytes:
+        """All bytes the robot has sent since the last call."""
+        out = bytes(self._out)
+        self._out.clear()
+        return out
+
+    def next_deadline(self) -> float | None:
+        """When the next SIP is due (for a transport's wait), or None before OPEN."""
+        return self._next_sip
+
+    @property
+    def is_open(self) -> bool:
+        return self.session is Session.OPEN
+
+    # ================================================================== packets out
+    def _send(self, packet: bytes, is_sip: bool = False) -> None:
+        now = self._t
+        if self.faults.link_cut(self._since_open(now)):
+            self.faults.stats.cut_bytes_out += len(packet)
+            return
+        self._out += self.faults.outgoing(packet, is_sip)
+
+    def sync2_packet(self) -> bytes:
+        """Identification: name, type ``Pioneer`` and subtype, each NUL-terminated (sect. 5)."""
+        return frame(PacketType.SYNC2, b"%s\0Pioneer\0%s\0" % (self.cfg.name.encode("ascii"),
+                                                                self.cfg.subtype.encode("ascii")))
+
+    def flags(self) -> int:
+        return (FLAG_MOTORS if self.motors else 0) | (FLAG_SONARS if self.sonar else 0) | \
+            (FLAG_ESTOP if self.estop_pressed else 0)
+
+    def stall_bits(self) -> int:
+        return self.contact_bits | self.faults.stall_bits(self._since_open(self._t))
+
+    def sip_packet(self) -> bytes:
+        """The standard SIP of the current state (sect. 10), in the subtype's units."""
+        d, c = self.drive, self.conv
+        w_rad = math.radians(d.w)
+        lvel = (d.v - w_rad / self.model.diff_conv) / c.vel_mm_s
+        rvel = (d.v + w_rad / self.model.diff_conv) / c.vel_mm_s
+        control = d.head_goal if d.head_goal is not None else d.th_deg
+        self.stats.sips += 1
+        ptype, data = encode_sip(
+            moving=d.moving, xpos=round(d.x_mm / c.dist_mm), ypos=round(d.y_mm / c.dist_mm),
+            thpos=self._angle_units(d.th_deg), lvel=round(lvel), rvel=round(rvel),
+            battery=round(self.cfg.battery_v * 10), stall_bumpers=self.stall_bits(),
+            control=self._angle_units(control), flags=self.flags(), rotvel_x10=round(d.w * 10))
+        return frame(ptype, data)
+
+    def _angle_units(self, deg: float) -> int:
+        u = round(math.radians(wrap180(deg)) / self.conv.angle_rad)
+        return max(-32768, min(32767, u))
+
+    def config_packet(self) -> bytes:
+        """CONFIG (type 0x20), fields in the order of sect. 11, ending at ChargeThreshold like AMRISim."""
+        m, lim, cfg = self.model, self.drive.lim, self.cfg
+        self.stats.configs += 1
+
+        def s(text: str) -> bytes:
+            return text.encode("ascii") + b"\0"
+
+        def pack(fmt: str, *vals) -> bytes:
+            return struct.pack("<" + fmt, *(int(round(v)) for v in vals))
+
+        low_batt_dv = 110
+        data = b"".join((
+            s("Pioneer"), s(cfg.subtype), s("SIM"),
+            pack("B", 0),                                                       # 4-motor flag
+            pack("HHHHH", m.rot_vel_top, m.trans_vel_top, m.rot_accel_top, m.trans_accel_top, 1000),
+            s(cfg.name),
+            pack("BBB", min(255, round(cfg.sip_cycle_s * 1000)), 0, 0),         # SipCycle ms, HostBaud, Aux1
+            pack("HHB", 0, 1, 1),                                               # gripper, front/rear sonar
+            pack("HHH", low_batt_dv, 16570, min(65535, round(cfg.watchdog_s * 1000))),
+            pack("BHH", 0, 255, 100),                                           # NormalMPacs, StallVal, StallCount
+            pack("HH", 600, 100),                                               # JoyVel, JoyRotVel
+            pack("HH", lim.rot_vmax, lim.trans_vmax),                           # current maxima
+            pack("HH", lim.rot_accel, lim.rot_decel), pack("HHH", 40, 20, 0),   # RotAccel/Decel, KP KV KI
+            pack("HH", lim.trans_accel, lim.trans_decel), pack("HHH", 40, 30, 0),
+            pack("BBBBBB", 0, 0, 0, 40, 0, 0),    # front/rear bumps, charger, SonarCycle, autobaud 0, gyro
+            pack("h", 0), pack("BB", 0, 0),       # DriftFactor, Aux2/Aux3 baud
+            pack("HH", 128, 105),                 # TicksMM, ShutdownVoltage dV
+            s("SIM-1.0"),                         # firmware version
+            pack("HHB", 0, 0, 0),                 # GyroCW, GyroCCW, KinematicsDelay
+            pack("HHHHHH", 0, 0, 0, 0, 0, 0),     # lateral tops/max/accel/decel (none), ChargeThreshold
+        ))
+        return frame(PacketType.CONFIG, data)
+
+    # ================================================================== commands in
+    def _command(self, cmd: int, arg: int | None, has_data: bool, now: float) -> None:
+        if self.session is not Session.OPEN:
+            self._handshake(cmd, has_data, now)
+            return
+        self._last_cmd = now
+        self._watchdog_tripped = False
+        if cmd == Cmd.CLOSE:
+            self._close()
+            return
+        if cmd == Cmd.OPEN:
+            return  # already open (ARIA's "dislodge"): nothing to do
+        handler = self._handlers.get(cmd)
+        if handler is None:
+            self.stats.ignored += 1
+            return
+        handler(arg)
+
+    def _handshake(self, cmd: int, has_data: bool, now: float) -> None:
+        if cmd not in (Cmd.PULSE, Cmd.OPEN, Cmd.CLOSE):
+            self.stats.ignored += 1
+            return
+        if cmd == Cmd.CLOSE and has_data:      # CLOSE(1): never SYNC2
+            self.session = Session.WAIT_SYNC0
+            return
+        nxt = _HANDSHAKE.get((self.session, int(cmd)), Session.WAIT_SYNC0)
+        self.session = nxt
+        if nxt is Session.GOT_SYNC0:
+            self._send(frame(PacketType.SYNC0))
+        elif nxt is Session.GOT_SYNC1:
+            self._send(frame(PacketType.SYNC1))
+        elif nxt is Session.SYNCED:
+            self._send(self.sync2_packet())
+        elif nxt is Session.OPEN:
+            self._open(now)
+
+    def _open(self, now: float) -> None:
+        self.stats.sessions += 1
+        if self._first_open is None:
+            self._first_open = now
+        self._last_cmd = now
+        self._watchdog_tripped = False
+        self._next_sip = now + self.cfg.sip_cycle_s
+
+    def _close(self) -> None:
+        self.drive.stop(fast=True)
+        self.motors = False
+        self.session = Session.WAIT_SYNC0
+        self._next_sip = None
+
+    # ------------------------------------------------------------------ handlers
+    def _enable(self, arg: int | None) -> None:
+        if arg is None:
+            return
+        if arg and not self.estop_pressed:
+            self.motors = True
+        elif not arg:
+            self.motors = False
+            self.drive.stop(fast=True)
+
+    def _setv(self, arg: int | None) -> None:
+        if arg is not None:
+            self.drive.lim.trans_vmax = float(min(abs(arg), self.model.trans_vel_top))
+            self.drive.v_target = max(-self.drive.lim.trans_vmax, min(self.drive.lim.trans_vmax,
+                                                                      self.drive.v_target))
+
+    def _setrv(self, arg: int | None) -> None:
+        if arg is not None:
+            self.drive.lim.rot_vmax = float(min(abs(arg), self.model.rot_vel_top))
+            self.drive.w_target = max(-self.drive.lim.rot_vmax, min(self.drive.lim.rot_vmax,
+                                                                    self.drive.w_target))
+
+    def _set_accel(self, axis: str, arg: int | None) -> None:
+        """SETA / SETRA: + sets the acceleration, - the deceleration; 0 is ignored."""
+        if not arg:
+            return
+        top = self.model.trans_accel_top if axis == "trans" else self.model.rot_accel_top
+        val = float(min(abs(arg), top))
+        setattr(self.drive.lim, f"{axis}_{'accel' if arg > 0 else 'decel'}", val)
+
+    def _sonar(self, arg: int | None) -> None:
+        if arg is not None:
+            self.sonar = bool(arg)
+
+    def _may_move(self) -> bool:
+        return self.motors and not self.estop_pressed
+
+    def _new_motion(self) -> None:
+        self.contact_bits = 0
+        self.body.begin_motion()
+
+    def _move(self, arg: int | None) -> None:
+        if arg is None or not self._may_move():
+            return
+        self._new_motion()
+        self.drive.move(arg)   # mm, as ARIA sends it (no DistConvFactor on command arguments)
+
+    def _vel(self, arg: int | None) -> None:
+        if arg is None or not self._may_move():
+            return
+        d = self.drive
+        if d.move_left is not None or abs(float(arg) - d.v_target) > 1e-9:
+            self._new_motion()
+        d.set_vel(arg)
+
+    def _rvel(self, arg: int | None) -> None:
+        if arg is None or not self._may_move():
+            return
+        d = self.drive
+        if d.head_goal is not None or abs(float(arg) - d.w_target) > 1e-9:
+            self._new_motion()
+        d.set_rvel(arg)
+
+    def _head(self, arg: int | None) -> None:
+        if arg is None or not self._may_move():
+            return
+        d = self.drive
+        if d.head_goal is None or abs(wrap180(arg - d.head_goal)) > 1e-9:
+            self._new_motion()
+        d.head(arg)
+
+    def _dhead(self, arg: int | None) -> None:
+        if arg is None or not self._may_move():
+            return
+        self._new_motion()
+        self.drive.dhead(arg)
+
+    def _vel2(self, arg: int | None) -> None:
+        """VEL2: the sign is applied to the whole value BEFORE the split (sect. 7)."""
+        if arg is None or not self._may_move():
+            return
+        raw = arg & 0xFFFF
+        right = _s8(raw & 0xFF) * self.model.vel2_divisor
+        left = _s8(raw >> 8) * self.model.vel2_divisor
+        v = 0.5 * (left + right)
+        w = math.degrees(0.5 * (right - left) * self.model.diff_conv)
+        d = self.drive
+        if d.has_goal or abs(v - d.v_target) > 1e-9 or abs(w - d.w_target) > 1e-9:
+            self._new_motion()
+        d.set_vel(v)
+        d.set_rvel(w)
+
+    # ================================================================== kinematics
+    def _since_open(self, t: float) -> float | None:
+        return None if self._first_open is None else t - self._first_open
+
+    def _advance(self, now: float) -> None:
+        """Integrate from the last time to ``now`` in steps of at most SUBSTEP_S."""
+        while self._t < now:
+            dt = min(SUBSTEP_S, now - self._t)
+            self._t += dt
+            self._check_state(self._t)
+            ds, dth = self.drive.step(dt)
+            if ds or dth:
+                if self.body.apply(ds / 1000.0, dth):
+                    self.contact_bits = STALL_LEFT | STALL_RIGHT
+                    self.drive.halt_now()
+
+    def _check_state(self, t: float) -> None:
+        """Watchdog, e-stop button and stalled wheels at time ``t``."""
+        if (self.session is Session.OPEN and not self._watchdog_tripped
+                and t - self._last_cmd > self.cfg.watchdog_s):
+            self._watchdog_tripped = True
+            if self.drive.moving:
+                self.drive.stop(fast=True)
+        rel = self._since_open(t)
+        pressed = self.faults.estop(rel)
+        if pressed and not self.estop_pressed:
+            self.motors = False
+            self.drive.stop(fast=True)
+        self.estop_pressed = pressed
+        if self.faults.stall_bits(rel) and self.drive.moving:
+            self.drive.halt_now()
+
+
+def _s8(b: int) -> int:
+    return b - 256 if b >= 128 else b
