@@ -112,3 +112,11 @@ def test_gap_widths():
     i, j = 5, 6   # the two back-row obstacles come after the five left-wall ones
     assert g[i, j] == pytest.approx(0.90)
     assert np.isinf(g[0, 0])
+
+
+@pytest.mark.parametrize("gap", [0.62, 0.66, 0.68, 0.72, 0.74, 0.78])
+def test_far_gap_threshold_is_the_disc_diameter(gap):
+    # back row at +-(gap + 0.40)/2: the far gap is `gap` wide; corner gaps stay 0.11-0.19 m
+    half = (gap + 0.40) / 2
+    assert passable(u_shape(back=(-half, half))) is (gap > 0.70)
+    assert passable(u_shape(back=(-half, half), robot=BEFORE)) is (gap > 0.70)
