@@ -1,0 +1,228 @@
+"""Frame sources: one interface for a capture card, recorded frames and the simulated camera.
+
+Every source has ``read() -> (frame, timestamp)`` -- ``frame`` a (height, width, 3) uint8 BGR
+array, ``timestamp`` the ``time.monotonic()`` second at which it was delivered -- plus
+``close()``, and works as a context manager.  A source that stops delivering frames raises
+:class:`robot.errors.CameraError` instead of handing back a stale frame; a file that cannot be
+read raises :class:`robot.errors.BadInputError` naming it.
+
+=====================  =========================================================
+``camera.source``      source
+=====================  =========================================================
+``sim``                :class:`SimCameraSource`: the rendered camera at the world's true pose
+``0``, ``1``, ...      :class:`CaptureSource`: capture device by index (PAL 720 x 576)
+``/dev/video0``, URL   :class:`CaptureSource`: capture device by path or stream URL
+an image file          :class:`ImageSource`: the same still frame on every read
+a folder               :class:`FolderSource`: its images in sorted order, then an error
+a video file           :class:`VideoSource`: its frames in order, then an error
+=====================  =========================================================
+"""
+from __future__ import annotations
+
+import time
+import zlib
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from robot.errors import BadInputError, CameraError
+from robot.imagefile import read_image
+
+IMAGE_EXTENSIONS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".ppm", ".pgm", ".webp")
+
+
+class FrameSource:
+    """Base of every frame source: ``read()`` checks the state, ``_read()`` delivers a frame."""
+
+    name = "camera"
+
+    def __init__(self):
+        self._closed = False
+
+    def read(self) -> tuple[np.ndarray, float]:
+        """The next frame (height, width, 3) uint8 BGR and its delivery time [s, time.monotonic()]."""
+        if self._closed:
+            raise CameraError(f"{self.name}: read from a closed camera")
+        frame = self._read()
+        return frame, time.monotonic()
+
+    def _read(self) -> np.ndarray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def close(self) -> None:
+        self._closed = True
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+
+class ImageSource(FrameSource):
+    """A still image: the same frame (a fresh copy) on every read."""
+
+    def __init__(self, path: str | Path):
+        super().__init__()
+        self.name = str(path)
+        self._frame = read_image(path)
+
+    def _read(self) -> np.ndarray:
+        return self._frame.copy()
+
+
+class FolderSource(FrameSource):
+    """Replay of recorded frames: the folder's images in sorted file-name order, once.
+
+    A folder without images is bad input; reading past the last image raises CameraError.
+    """
+
+    def __init__(self, path: str | Path):
+        super().__init__()
+        path = Path(path)
+        self.name = str(path)
+        if not path.is_dir():
+            raise BadInputError(f"{path}: not a folder")
+        self.files = sorted(p for p in path.iterdir() if p.is_file() and p.suffix.lower() in IMAGE_EXTENSIONS)
+        if not self.files:
+            raise BadInputError(f"{path}: no images ({', '.join(IMAGE_EXTENSIONS)}) in this folder")
+        self._next = 0
+
+    def _read(self) -> np.ndarray:
+        if self._next >= len(self.files):
+            raise CameraError(f"{self.name}: replay exhausted after {len(self.files)} frames")
+        path = self.files[self._next]
+        self._next += 1
+        return read_image(path)
+
+
+class VideoSource(FrameSource):
+    """A video file, frame by frame; its end raises CameraError."""
+
+    def __init__(self, path: str | Path):
+        super().__init__()
+        path = Path(path)
+        self.name = str(path)
+        if not path.is_file():
+            raise BadInputError(f"{path}: video file not found")
+        self._cap = cv2.VideoCapture(str(path))
+        if not self._cap.isOpened():
+            raise BadInputError(f"{path}: not a readable video file")
+        self._count = 0
+
+    def _read(self) -> np.ndarray:
+        ok, frame = self._cap.read()
+        if not ok or frame is None:
+            if self._count == 0:
+                raise BadInputError(f"{self.name}: no decodable frame in this video file")
+            raise CameraError(f"{self.name}: video ended after {self._count} frames")
+        self._count += 1
+        return frame
+
+    def close(self) -> None:
+        self._cap.release()
+        super().close()
+
+
+class CaptureSource(FrameSource):
+    """A capture card or camera through cv2.VideoCapture (device index, /dev/videoN or URL).
+
+    Requests ``width`` x ``height`` (PAL 720 x 576).  ``read()`` waits at most
+    ``read_timeout_s`` for a NEW frame: a capture that keeps failing, or keeps delivering the
+    same frame (same device timestamp, or -- when the device gives none -- the same pixels),
+    raises CameraError.  ``capture_factory`` is for tests (a fake with the VideoCapture API).
+    """
+
+    RETRY_S = 0.005
+
+    def __init__(self, device: int | str, width: int = 720, height: int = 576, read_timeout_s: float = 2.0,
+                 capture_factory=cv2.VideoCapture):
+        super().__init__()
+        self.name = f"capture device {device!r}"
+        self.read_timeout_s = float(read_timeout_s)
+        self._cap = capture_factory(device)
+        if not self._cap.isOpened():
+            raise CameraError(f"{self.name}: cannot open (is the capture card connected? is the user "
+                              f"in the 'video' group?)")
+        self._cap.set(cv2.CAP_PROP_FRAME_WIDTH, width)
+        self._cap.set(cv2.CAP_PROP_FRAME_HEIGHT, height)
+        self._last_key = None
+        self._last_new = time.monotonic()
+
+    def _key(self, frame: np.ndarray):
+        """What identifies a frame: the device timestamp if it has one, else a pixel checksum."""
+        pos = self._cap.get(cv2.CAP_PROP_POS_MSEC)
+        if pos and pos > 0:
+            return ("t", pos)
+        return ("c", zlib.crc32(np.ascontiguousarray(frame[::4, ::4]).data))
+
+    def _read(self) -> np.ndarray:
+        start = time.monotonic()
+        while True:
+            ok, frame = self._cap.read()
+            now = time.monotonic()
+            if ok and frame is not None and frame.size:
+                key = self._key(frame)
+                if key != self._last_key:
+                    self._last_key, self._last_new = key, now
+                    return frame
+                if now - self._last_new > self.read_timeout_s:
+                    raise CameraError(f"{self.name}: the same frame for {now - self._last_new:.1f} s "
+                                      f"(frozen capture? check the video signal)")
+            elif now - start > self.read_timeout_s:
+                raise CameraError(f"{self.name}: no frame for {now - start:.1f} s (cable? video signal?)")
+            time.sleep(self.RETRY_S)
+
+    def close(self) -> None:
+        self._cap.release()
+        super().close()
+
+
+class SimCameraSource(FrameSource):
+    """The rendered camera bound to a simulated world: each read renders the TRUE pose now.
+
+    world : has ``.obstacles`` and ``.true_pose`` (robot.sim.world.World).
+    omnicam : robot.sim.omnicam.OmniCamera.  rng : draws each frame's lighting and noise.
+    """
+
+    def __init__(self, world, omnicam, rng: np.random.Generator):
+        super().__init__()
+        self.name = "simulated camera"
+        self.world, self.omnicam, self.rng = world, omnicam, rng
+
+    def _read(self) -> np.ndarray:
+        return self.omnicam.render(self.world.obstacles, self.world.true_pose, self.rng)
+
+
+def open_camera(cfg_camera, world=None, rng: np.random.Generator | None = None,
+                obstacle_d: float = 0.40, obstacle_h: float = 0.30) -> FrameSource:
+    """The frame source ``cfg_camera.source`` names (robot.config.CameraConfig; table above).
+
+    world, rng : for ``sim`` only (rng defaults to one seeded with ``camera.sim.seed``);
+    obstacle_d, obstacle_h : obstacle size [m] for the rendered camera (config ``world``).
+    """
+    source = str(cfg_camera.source).strip()
+    if source == "sim":
+        if world is None:
+            raise BadInputError("camera.source: 'sim' needs the simulated world (run with the simulated robot, "
+                                "or set camera.source to a device, image, folder or video)")
+        from robot.sim.omnicam import OmniCamera
+
+        cam = OmniCamera(cfg_camera.sim, cfg_camera.calibration, cfg_camera.width, cfg_camera.height,
+                         obstacle_d, obstacle_h)
+        return SimCameraSource(world, cam, rng if rng is not None else np.random.default_rng(cfg_camera.sim.seed))
+    if source.isdigit():
+        return CaptureSource(int(source), cfg_camera.width, cfg_camera.height, cfg_camera.read_timeout_s)
+    if source.startswith("/dev/") or "://" in source:
+        return CaptureSource(source, cfg_camera.width, cfg_camera.height, cfg_camera.read_timeout_s)
+    path = Path(source)
+    if path.is_dir():
+        return FolderSource(path)
+    if path.is_file():
+        if path.suffix.lower() in IMAGE_EXTENSIONS:
+            return ImageSource(path)
+        return VideoSource(path)
+    raise BadInputError(f"camera.source: {source!r} is not 'sim', a device index, /dev/... or a URL, "
+                        f"nor an existing image, folder or video file")

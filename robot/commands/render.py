@@ -1,0 +1,50 @@
+"""`python -m robot render --world F [--pose X,Y,THETA] [--seed N] -o PNG`.
+
+One raw 720 x 576 frame of the simulated camera (robot/sim/omnicam.py) in an arrangement,
+at the arrangement's start pose unless ``--pose`` gives another (x, y in m, theta in degrees
+CCW from +x, world frame).  ``--seed`` draws the frame's lighting and sensor noise.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from robot.errors import BadInputError
+from robot.imagefile import write_image
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--world", required=True, help="an arrangement YAML (data/arrangements/...)")
+    parser.add_argument("--pose", default=None, metavar="X,Y,THETA",
+                        help="robot pose: x, y [m], theta [deg CCW from +x] (default: the arrangement's start)")
+    parser.add_argument("--seed", type=int, default=None, help="seed of the frame's noise (default: camera.sim.seed)")
+    parser.add_argument("-o", "--out", required=True, metavar="PNG", help="where to write the raw frame")
+
+
+def parse_pose(text: str):
+    """'X,Y,THETA' -> Pose; BadInputError naming the option and the value."""
+    from robot.sim.world import Pose
+
+    parts = text.split(",")
+    try:
+        x, y, th = (float(p) for p in parts)
+    except ValueError:
+        raise BadInputError(f"--pose: {text!r} is not X,Y,THETA (three numbers, e.g. 0,0.5,90)") from None
+    if not all(np.isfinite((x, y, th))):
+        raise BadInputError(f"--pose: {text!r} has a value that is not finite")
+    return Pose(x, y, th)
+
+
+def run(args, cfg) -> int:
+    from robot.sim.omnicam import OmniCamera
+    from robot.sim.world import load_arrangement
+
+    arr = load_arrangement(args.world, cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
+    pose = parse_pose(args.pose) if args.pose is not None else arr.robot
+    cam = OmniCamera(cfg.camera.sim, cfg.camera.calibration, cfg.camera.width, cfg.camera.height,
+                     cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
+    seed = cfg.camera.sim.seed if args.seed is None else args.seed
+    frame = cam.render(arr.obstacles, pose, np.random.default_rng(seed))
+    out = write_image(args.out, frame)
+    print(f"{out}: {frame.shape[1]}x{frame.shape[0]} raw frame of {args.world} at "
+          f"x={pose.x:.3f} y={pose.y:.3f} theta={pose.theta_deg:.1f}")
+    return 0
