@@ -73,7 +73,7 @@ perception:  # unfolding and segmentation
   pan_w: 1571  # panorama width iw (paper Sect. 2.2.1)
   pan_h: 214  # panorama height ih (paper Sect. 2.2.1)
   denoise_ksize: 3  # median filter size for slight denoising (1 = off)
-  interpolation: linear  # unfolding sampler: linear (bilinear) or nearest raw pixel
+  interpolation: nearest  # unfolding sampler: nearest raw pixel or linear (bilinear)
   saturation_min: 110  # minimum HSV saturation of an obstacle pixel (0-255)
   value_min: 50  # minimum HSV value of an obstacle pixel (0-255)
   colors: {red: [[0, 8], [172, 180]], yellow: [[20, 35]], green: [[45, 85]]}  # obstacle colours: name -> list of OpenCV hue ranges [lo, hi] (0-180)

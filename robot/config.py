@@ -154,7 +154,7 @@ class PerceptionConfig:
     pan_w: int = _f(1571, "panorama width iw (paper Sect. 2.2.1)", lo=16, hi=8192)
     pan_h: int = _f(214, "panorama height ih (paper Sect. 2.2.1)", lo=8, hi=2048)
     denoise_ksize: int = _f(3, "median filter size for slight denoising (1 = off)", lo=1, hi=9)
-    interpolation: str = _f("linear", "unfolding sampler: linear (bilinear) or nearest raw pixel",
+    interpolation: str = _f("nearest", "unfolding sampler: nearest raw pixel or linear (bilinear)",
                             choices=("linear", "nearest"))
     saturation_min: int = _f(110, "minimum HSV saturation of an obstacle pixel (0-255)", lo=0, hi=255)
     value_min: int = _f(50, "minimum HSV value of an obstacle pixel (0-255)", lo=0, hi=255)
