@@ -50,8 +50,8 @@ CASES = [
     ("side gap 0.90 near the entrance, inside", u_shape(left=(0.0, 1.3, 1.85, 2.4), robot=INSIDE), True),
     # a 0.90 m far gap that only leads into a pocket: a second closed row at y = 3.0 (0.6 behind
     # the back row, so the disc needing 0.55 m from both rows cannot even sit between them)
-    ("far gap into a closed pocket", u_shape(back=(-0.65, 0.65), extra=[(x, 3.0) for x in (-1.1, -0.55, 0.0, 0.55, 1.1)]),
-     False),
+    ("far gap into a closed pocket",
+     u_shape(back=(-0.65, 0.65), extra=[(x, 3.0) for x in (-1.1, -0.55, 0.0, 0.55, 1.1)]), False),
 ]
 
 
