@@ -1,0 +1,20 @@
+# The paper's visual forward model (Schenck, Hasenbein, Moeller, Sect. 3.2.1).
+# Written by hand from the paper, not by make models; format: robot/models.py.
+kind: paper
+pan_w: 1571
+forward:
+  dw: [0.00501, -0.482]
+  dx: [0.00555, -0.473]
+  dy: [0.00123, -0.118]
+rotation:
+  left: [0.0, 60.0, 0.0]
+  right: [0.0, -60.0, 0.0]
+fit:
+  n_examples: 13000
+  n_forward: 6300
+  n_left: 3100
+  n_right: 3600
+  fifty_step_mae_px:
+    without_correction: {x: 35.5, y: 4.75, w: 17.0}
+    with_correction: {x: 40.6, y: 4.16, w: 16.3}
+provenance: {source: 'paper Sect. 3.2.1, coefficients as printed', dataset: null, date: null}

@@ -1,0 +1,193 @@
+"""Visual forward-model files (YAML): load with strict validation, save with provenance.
+
+Format (DESIGN.md "Models")::
+
+    kind: paper                      # paper | geometric  (pta.forward.KINDS)
+    pan_w: 1571                      # panorama width the coefficients belong to, px
+    forward:                         # kind paper: (a, b) of trig(2 pi x / iw)(a y^2 + b y)
+      dw: [0.00501, -0.482]
+      dx: [0.00555, -0.473]
+      dy: [0.00123, -0.118]
+    # forward:                       # kind geometric
+    #   radius_m: 0.2
+    #   step_m: 0.077
+    #   w_offset: 0.0
+    #   y_of_w: [87.0, 0.265, 0.0]
+    rotation:
+      left: [0.0, 60.0, 0.0]         # constant (dw, dx, dy) of a left turn, px
+      right: [0.0, -60.0, 0.0]
+    fit: {...}                       # optional: fit statistics (numbers, strings, lists of numbers)
+    provenance: {...}                # optional: source, dataset, date, n_examples, ...
+
+Every error is a :class:`robot.errors.BadInputError` whose one line names the file,
+the key and the bad value.
+"""
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pta.forward import KINDS, CorrectionStep, FMParams, ForwardModel, GeometricFM, PaperFM
+from robot.errors import BadInputError
+
+_FORWARD_KEYS = {
+    "paper": {"dw": 2, "dx": 2, "dy": 2},
+    "geometric": {"radius_m": None, "step_m": None, "w_offset": None, "y_of_w": 3},
+}
+_TOP_KEYS = {"kind", "pan_w", "forward", "rotation", "fit", "provenance"}
+
+
+class ModelFileError(BadInputError):
+    """A forward-model file that cannot be used."""
+
+
+def _num(v: Any, where: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
+        raise ModelFileError(f"{where}: expected a finite number, got {v!r}")
+    return float(v)
+
+
+def _nums(v: Any, n: int, where: str) -> tuple[float, ...]:
+    if not isinstance(v, (list, tuple)) or len(v) != n:
+        raise ModelFileError(f"{where}: expected a list of {n} numbers, got {v!r}")
+    return tuple(_num(a, f"{where}[{i}]") for i, a in enumerate(v))
+
+
+def _mapping(v: Any, where: str) -> dict:
+    if not isinstance(v, dict):
+        raise ModelFileError(f"{where}: expected a mapping, got {v!r}")
+    return v
+
+
+def _plain(v: Any, where: str) -> Any:
+    """Fit statistics and provenance: scalars, lists and mappings of them (no tags, no objects)."""
+    if v is None or isinstance(v, (bool, int, float, str)):
+        return v
+    if isinstance(v, (list, tuple)):
+        return [_plain(a, f"{where}[{i}]") for i, a in enumerate(v)]
+    if isinstance(v, dict):
+        return {str(k): _plain(a, f"{where}.{k}") for k, a in v.items()}
+    raise ModelFileError(f"{where}: expected a number, string, list or mapping, got {v!r}")
+
+
+def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]:
+    """Validate a mapping (as yaml.safe_load gives it) into FM parameters and its metadata.
+
+    Returns (params, meta) with meta = {"fit": {...}, "provenance": {...}}.
+    """
+    if not isinstance(data, dict):
+        raise ModelFileError(f"{source}: the top level must be a mapping, got {type(data).__name__}")
+    unknown = sorted(set(map(str, data)) - _TOP_KEYS)
+    if unknown:
+        raise ModelFileError(f"{source}: {unknown[0]}: unknown key (known: {', '.join(sorted(_TOP_KEYS))})")
+    for key in ("kind", "forward", "rotation"):
+        if key not in data:
+            raise ModelFileError(f"{source}: {key}: missing")
+    kind = data["kind"]
+    if kind not in KINDS:
+        raise ModelFileError(f"{source}: kind: {kind!r} is not one of {', '.join(KINDS)}")
+    pan_w = data.get("pan_w", 1571)
+    if isinstance(pan_w, bool) or not isinstance(pan_w, int) or pan_w < 2:
+        raise ModelFileError(f"{source}: pan_w: expected an integer >= 2, got {pan_w!r}")
+    fwd = _mapping(data["forward"], f"{source}: forward")
+    spec = _FORWARD_KEYS[kind]
+    for key in fwd:
+        if key not in spec:
+            raise ModelFileError(f"{source}: forward.{key}: unknown key for kind {kind} "
+                                 f"(known: {', '.join(spec)})")
+    kwargs: dict[str, Any] = {}
+    for key, n in spec.items():
+        if key not in fwd:
+            raise ModelFileError(f"{source}: forward.{key}: missing (kind {kind})")
+        where = f"{source}: forward.{key}"
+        kwargs[key] = _num(fwd[key], where) if n is None else _nums(fwd[key], n, where)
+    rot = _mapping(data["rotation"], f"{source}: rotation")
+    for key in rot:
+        if key not in ("left", "right"):
+            raise ModelFileError(f"{source}: rotation.{key}: unknown key (known: left, right)")
+    for key in ("left", "right"):
+        if key not in rot:
+            raise ModelFileError(f"{source}: rotation.{key}: missing")
+        kwargs[key] = _nums(rot[key], 3, f"{source}: rotation.{key}")
+    try:
+        params = KINDS[kind](pan_w=pan_w, **kwargs)
+    except ValueError as err:  # the dataclass's own range checks (e.g. radius_m > 0)
+        raise ModelFileError(f"{source}: forward.{err}") from None
+    meta = {"fit": _plain(_mapping(data.get("fit") or {}, f"{source}: fit"), f"{source}: fit"),
+            "provenance": _plain(_mapping(data.get("provenance") or {}, f"{source}: provenance"),
+                                 f"{source}: provenance")}
+    return params, meta
+
+
+def model_to_dict(params: FMParams, fit: dict | None = None, provenance: dict | None = None) -> dict:
+    """The YAML mapping of ``params`` (inverse of :func:`model_from_dict`)."""
+    if isinstance(params, PaperFM):
+        forward = {"dw": list(params.dw), "dx": list(params.dx), "dy": list(params.dy)}
+    elif isinstance(params, GeometricFM):
+        forward = {"radius_m": params.radius_m, "step_m": params.step_m, "w_offset": params.w_offset,
+                   "y_of_w": list(params.y_of_w)}
+    else:  # pragma: no cover - a programming error
+        raise TypeError(f"not a forward-model parameter set: {params!r}")
+    out = {"kind": params.kind, "pan_w": params.pan_w, "forward": forward,
+           "rotation": {"left": list(params.left), "right": list(params.right)}}
+    if fit:
+        out["fit"] = _plain(fit, "fit")
+    if provenance:
+        out["provenance"] = _plain(provenance, "provenance")
+    return out
+
+
+def load_model(path: str | Path) -> tuple[FMParams, dict]:
+    """Read a forward-model YAML file.  Returns (params, {"fit": ..., "provenance": ...})."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ModelFileError(f"{path}: model file not found") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise ModelFileError(f"{path}: cannot read model file ({err})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise ModelFileError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+    return model_from_dict(data, str(path))
+
+
+def save_model(path: str | Path, params: FMParams, fit: dict | None = None,
+               provenance: dict | None = None, header: str = "") -> Path:
+    """Write a forward-model YAML file atomically (temporary name, fsync, rename)."""
+    path = Path(path)
+    text = yaml.safe_dump(model_to_dict(params, fit, provenance), sort_keys=False,
+                          default_flow_style=None, width=100)
+    if header:
+        text = "".join(f"# {line}\n" for line in header.splitlines()) + text
+    tmp = path.with_name(path.name + ".tmp")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+    return path
+
+
+def forward_model_from_config(cfg, path: str | Path | None = None,
+                              correction: bool | None = None) -> ForwardModel:
+    """The visual FM the config names (``forward.model``), with the correction step as
+    ``forward.correction_step`` says unless ``correction`` overrides it."""
+    from robot.config import project_path
+
+    params, _ = load_model(project_path(path if path is not None else cfg.forward.model))
+    on = cfg.forward.correction_step if correction is None else correction
+    step = CorrectionStep(w_from_y=tuple(cfg.forward.w_from_y), y_from_w=tuple(cfg.correction.y_from_w))
+    return ForwardModel(params, step if on else None)
+
+
+__all__ = ["ModelFileError", "load_model", "save_model", "model_from_dict", "model_to_dict",
+           "forward_model_from_config"]
