@@ -29,6 +29,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
 from pta.forward import KINDS, CorrectionStep, FMParams, ForwardModel, GeometricFM, PaperFM
@@ -64,9 +65,16 @@ def _mapping(v: Any, where: str) -> dict:
 
 
 def _plain(v: Any, where: str) -> Any:
-    """Fit statistics and provenance: scalars, lists and mappings of them (no tags, no objects)."""
-    if v is None or isinstance(v, (bool, int, float, str)):
+    """Fit statistics and provenance: scalars, lists and mappings of them (no tags, no objects);
+    numpy scalars become Python numbers."""
+    if v is None or isinstance(v, (bool, str)):
         return v
+    if isinstance(v, (np.bool_,)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v)
     if isinstance(v, (list, tuple)):
         return [_plain(a, f"{where}[{i}]") for i, a in enumerate(v)]
     if isinstance(v, dict):

@@ -251,3 +251,10 @@ def test_fifty_step_error_is_zero_for_the_model_that_made_the_data(rng):
     assert fifty_step_error(true, s0, mv, se) == {"x": 0.0, "y": 0.0, "w": 0.0, "n": 4}
     other = fifty_step_error(ForwardModel(PaperFM()), s0, mv, se)
     assert other["w"] > 1.0 and math.isfinite(other["x"])
+
+
+def test_numpy_scalars_in_statistics_and_meta_are_stored_as_numbers(tmp_path):
+    path = save_model(tmp_path / "m.yaml", PaperFM(), {"n_forward": np.int64(12), "r2_dx": np.float64(0.5)})
+    assert load_model(path)[1]["fit"] == {"n_forward": 12, "r2_dx": 0.5}
+    DatasetWriter(tmp_path / "ds", COLORS, {"seed": np.int64(3), "step": (0.1, 0.2)})
+    DatasetWriter(tmp_path / "ds", COLORS, {"seed": 3, "step": [0.1, 0.2]})   # the same parameters: resumes
