@@ -150,7 +150,8 @@ class SimPioneer:
         self._t = now                    # kinematics integrated up to here
         self._last_cmd = now
         self._watchdog_tripped = False
-        self._next_sip: float | None = None
+        self._next_sip: float | None = None     # SIP k of the session is due at _sip_t0 + k * cycle
+        self._sip_t0, self._sip_k = now, 1
         self._first_open: float | None = None
         self._handlers: dict[int, Callable[[int | None], None]] = {
             Cmd.PULSE: lambda a: None,
@@ -188,13 +189,15 @@ class SimPioneer:
     def tick(self, now: float | None = None) -> None:
         """Advance kinematics, faults and the watchdog to ``now``; emit the SIPs that are due."""
         now = self.clock() if now is None else now
+        cycle = self.cfg.sip_cycle_s
         while self._next_sip is not None and self._next_sip <= now:
             self._advance(self._next_sip)
             if self.session is Session.OPEN:
                 self._send(self.sip_packet(), is_sip=True)
-            self._next_sip += self.cfg.sip_cycle_s
-            if now - self._next_sip > MAX_LATE_SIPS * self.cfg.sip_cycle_s:
-                self._next_sip = now + self.cfg.sip_cycle_s
+            self._sip_k += 1
+            if now - self._next_sip > MAX_LATE_SIPS * cycle:   # far behind: skip ahead, no burst
+                self._sip_t0, self._sip_k = now, 1
+            self._next_sip = self._sip_t0 + self._sip_k * cycle  # no drift over long sessions
         self._advance(now)
 
     def pop_output(self) -> bytes:
@@ -326,6 +329,7 @@ class SimPioneer:
             self._first_open = now
         self._last_cmd = now
         self._watchdog_tripped = False
+        self._sip_t0, self._sip_k = now, 1
         self._next_sip = now + self.cfg.sip_cycle_s
 
     def _close(self) -> None:
