@@ -279,3 +279,26 @@ def test_pinned_values_are_the_reference_models():
     for d, az, w, h, x, y in MEASURED:
         mw, mh, mx, my, _ = ref.measure(d, np.radians(az), ref.SETS["A"])
         assert (mw[0], mh[0], mx[0], my[0]) == (w, h, x, y)
+
+
+# ----------------------------------------------------------------------------- edges and the command
+def test_pose_outside_the_lab_still_renders(cam):
+    pose = NS(x=30.0, y=-20.0, theta_deg=10.0)
+    img = cam.render([ob(pose, 1.0, 0.0)], pose, np.random.default_rng(0))
+    radii = run_along(colour_mask(img, "red"), 0.0)
+    assert radii.min() == pytest.approx(r_of_dep(math.atan(H / 0.8)), abs=2.0)
+
+
+def test_render_command_writes_the_frame_of_the_pose_and_seed(tmp_path, capsys):
+    from robot.__main__ import main
+
+    world = tmp_path / "w.yaml"
+    world.write_text("name: t\nrobot: {x: 0.0, y: 0.0, theta_deg: 90.0}\n"
+                     "obstacles:\n  - {x: 0.3, y: 1.2, color: green}\n  - {x: -0.6, y: 0.9, color: red}\n")
+    out = tmp_path / "f.png"
+    assert main(["render", "--world", str(world), "--pose", "0.1,0.2,80", "--seed", "3", "-o", str(out)]) == 0
+    want = OmniCamera(SIM, CAL).render([NS(x=0.3, y=1.2, color="green"), NS(x=-0.6, y=0.9, color="red")],
+                                       NS(x=0.1, y=0.2, theta_deg=80.0), np.random.default_rng(3))
+    assert np.array_equal(cv2.imread(str(out)), want)
+    assert main(["render", "--world", str(world), "--pose", "0.1,oops", "-o", str(out)]) == 2
+    assert "--pose" in capsys.readouterr().err

@@ -232,6 +232,8 @@ class OmniCamera:
             tan_lo = (self.H - self.h) / (d + self.R if self.H >= self.h else d - self.R)
             tan_hi = self.H / (d - self.R)
             X32, Y32, cc = np.float32(X), np.float32(Y), np.float32(d * d - self.R * self.R)
+            if ob.color not in SIDE_BGR:
+                raise ValueError(f"obstacle colour {ob.color!r} is not one of {', '.join(SIDE_BGR)}")
             side_bgr = np.array(SIDE_BGR[ob.color], np.float32)
             for i0, i1 in self._slices(beta - half, beta + half):
                 if i1 <= i0:
