@@ -15,7 +15,6 @@ import socket
 import struct
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
@@ -87,6 +86,13 @@ def sip(data: bytes) -> dict:
                 stall=stall, control=control, flags=flags, sonar_n=n)
 
 
+def tail(data: bytes) -> dict:
+    """Sect. 10: the optional fields after the sonar readings, up to FAULTFLAGS."""
+    off = 19 + 3 * data[18]
+    keys = ("gripper", "anport", "analog", "digin", "digout", "battery_x10", "charge", "rotvel_x10", "faults")
+    return dict(zip(keys, struct.unpack_from("<BBBBBHBhH", data, off)))
+
+
 # ============================================================ a stepped-clock rig
 class Clock:
     def __init__(self, t: float = 1000.0):
@@ -135,6 +141,9 @@ class Rig:
 
     def last_sip(self):
         return self.sips()[-1]
+
+    def last_sip_data(self) -> bytes:
+        return [d for _, t, d in self.log if t in (0x32, 0x33)][-1]
 
     def connect(self, enable=True, check=True):
         replies = [self.send(PULSE), self.send(OPEN), self.send(CLOSE)]
@@ -252,6 +261,7 @@ def test_first_sip_fields():
     assert ty == 0x32
     assert (s["x"], s["y"], s["th"], s["l"], s["r"], s["stall"]) == (0, 0, 0, 0, 0, 0)
     assert s["battery"] == 126
+    assert tail(r.last_sip_data())["battery_x10"] == 126       # decivolts, like the byte (sect. 14)
     assert s["flags"] & 1 == 0 and s["flags"] & (1 << 5) == 0
     r.send(ENABLE, 1)
     r.run(0.1)
@@ -318,6 +328,11 @@ def test_dhead_15_ends_on_odometry():
     # while turning CCW the right wheel runs forward, the left backward, equal and opposite
     mid = [v for _, ty, v in r.sips() if ty == 0x33 and abs(v["r"]) > 20]
     assert mid and all(v["r"] > 0 and v["l"] == -v["r"] for v in mid)
+    # the optional ROTVEL field (x 0.1 deg/s) agrees with the wheels: (R - L) / 2 * DiffConvFactor
+    for (_, ty, d) in [e for e in r.log if e[1] == 0x33]:
+        s = sip(d)
+        rotvel = tail(d)["rotvel_x10"] / 10
+        assert abs(rotvel - math.degrees((s["r"] - s["l"]) / 2 * DIFF_CONV)) < 0.4
 
 
 def test_dhead_negative_and_head_negative():
@@ -923,3 +938,11 @@ def test_sim_robot_command_bad_input_exits_2(capsys):
     assert "drop=7" in capsys.readouterr().err
     assert main(["sim-robot", "--tcp", "nonsense"]) == 2
     assert main(["sim-robot", "--pty", "--world", "/nonexistent/arrangement.yaml"]) == 2
+
+
+def test_on_output_callback_gets_the_bytes_instead_of_the_queue():
+    sent = []
+    robot = SimPioneer(SimRobotConfig(), clock=Clock(), on_output=sent.append)
+    robot.receive(pkt(PULSE) + pkt(OPEN))
+    assert sent == [bytes.fromhex("FAFB03000000"), bytes.fromhex("FAFB03010001")]
+    assert robot.pop_output() == b""

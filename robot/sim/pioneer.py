@@ -119,11 +119,15 @@ class SimPioneer:
         Seconds, monotonic; default ``time.monotonic``.
     faults : FaultInjector, optional
         Default: parsed from ``sim_cfg.faults`` with a Generator seeded by ``sim_cfg.seed``.
+    on_output : callable(bytes), optional
+        Called with the bytes of each packet as it is sent; without it they queue for
+        :meth:`pop_output`.
     """
 
     def __init__(self, sim_cfg, body: Body | None = None, clock: Callable[[], float] = time.monotonic,
-                 faults: FaultInjector | None = None):
+                 faults: FaultInjector | None = None, on_output: Callable[[bytes], None] | None = None):
         self.cfg = sim_cfg
+        self.on_output = on_output
         self.body: Body = body if body is not None else FreeBody()
         self.clock = clock
         self.conv = factors_for(sim_cfg.subtype)
@@ -220,7 +224,13 @@ class SimPioneer:
         if self.faults.link_cut(self._since_open(now)):
             self.faults.stats.cut_bytes_out += len(packet)
             return
-        self._out += self.faults.outgoing(packet, is_sip)
+        data = self.faults.outgoing(packet, is_sip)
+        if not data:
+            return
+        if self.on_output is not None:
+            self.on_output(data)
+        else:
+            self._out += data
 
     def sync2_packet(self) -> bytes:
         """Identification: name, type ``Pioneer`` and subtype, each NUL-terminated (sect. 5)."""
