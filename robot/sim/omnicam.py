@@ -212,7 +212,7 @@ class OmniCamera:
     def _obstacles(self, obstacles, pose, depth, col=None, kind=None):
         """Ray-cast every obstacle cylinder into the scene pixels, nearest surface wins.
 
-        depth : (n_pad,) float32, updated in place.  col : (n_pad, 3) float32 BGR or None;
+        depth : (n_pad,) float32, updated in place.  col : (n_pad, 3) uint8 BGR or None;
         kind : (n_pad,) uint8 labels or None -- written in place where an obstacle is nearest.
         """
         H, R, h = np.float32(self.H), np.float32(self.R), np.float32(self.h)
@@ -261,7 +261,7 @@ class OmniCamera:
                     shade = SIDE_AMBIENT + SIDE_DIFFUSE * np.maximum(nx * lx + ny * ly, 0)
                     depth[k] = rs
                     if col is not None:
-                        col[k] = shade[:, None] * side_bgr[None, :]
+                        col[k] = shade[:, None] * side_bgr[None, :] + 0.5   # rounded on the cast
                     if kind is not None:
                         kind[k] = LABEL_SIDE
                 if cap.any():
@@ -285,23 +285,23 @@ class OmniCamera:
         mapx, mapy, depth = self._background(pose)
         bg = cv2.remap(self.room.atlas, mapx.reshape(self._map_shape), mapy.reshape(self._map_shape),
                        cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-        col = bg.reshape(-1, 3).astype(np.float32)
+        col = bg.reshape(-1, 3)                               # uint8 BGR, obstacles written in
         self._obstacles(obstacles, pose, depth, col=col)
 
-        # lighting: global gain, a slight tint and a gentle brightness gradient, new every frame
+        # lighting: global gain, a slight tint and a gentle brightness gradient, new every frame;
+        # applied as a saturating uint8 multiply by (gain x 128) / 128
         j = self.light_jitter
         gain = (1.0 + j * rng.standard_normal()) * (1.0 + 0.25 * j * rng.standard_normal(3))
-        gain = np.clip(gain, 0.5, 1.5).astype(np.float32)
+        gain = np.clip(gain, 0.5, 1.5)
         g_amp, g_dir = j * abs(rng.standard_normal()), rng.uniform(-np.pi, np.pi)
-        grad = cv2.addWeighted(self._cos, g_amp * math.cos(g_dir), self._sin, g_amp * math.sin(g_dir), 1.0)
-        grad = grad.reshape(self._map_shape)
-        col3 = col.reshape(self._map_shape + (3,))
-        cv2.multiply(col3, cv2.merge([grad * gain[0], grad * gain[1], grad * gain[2]]), dst=col3)
+        grad = cv2.addWeighted(self._cos, 128.0 * g_amp * math.cos(g_dir), self._sin,
+                               128.0 * g_amp * math.sin(g_dir), 128.0).reshape(self._map_shape)
+        light = cv2.merge([cv2.convertScaleAbs(grad, alpha=float(g)) for g in gain])
         strip = np.empty(self._strip_shape, np.uint8)
-        sflat = strip.reshape(-1, 3)
-        np.clip(col, 0, 255, out=col)
-        sflat[:self._n_pad] = col
-        sflat[self._n_pad:self._n_pad + self._n_chassis] = np.clip(self._chassis_bgr * gain[None, :], 0, 255)
+        rows = self._map_shape[0]
+        cv2.multiply(bg, light, dst=strip[:rows], scale=1.0 / 128.0)
+        ch = np.clip(self._chassis_bgr * gain[None, :].astype(np.float32), 0, 255)
+        strip.reshape(-1, 3)[self._n_pad:self._n_pad + self._n_chassis] = ch
         img = cv2.remap(strip, *self._out_maps, cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT,
                         borderValue=(0, 0, 0))
 
