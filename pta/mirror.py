@@ -7,7 +7,9 @@ rim and a dark hole in the middle (the camera's own reflection, or nothing).  We
 2. fit a circle to the outer boundary of the largest bright region (algebraic least
    squares, refit without outliers): centre (cx, cy) and r_out,
 3. read the inner radius r_in off the radial profile of the bright fraction around
-   that centre: the first radius, from the centre outwards, where most of a ring is bright.
+   that centre: the first radius, from the centre outwards, where most of a ring is bright;
+4. refine both radii to the half-level crossing of the mean brightness profile (a blurred
+   rim lies where its brightness is halfway between the two sides).
 
 Coordinates are continuous (pixel k spans [k, k+1)), as in camera.calibration.
 """
@@ -88,9 +90,38 @@ def find_mirror(raw: np.ndarray, outlier_px: float = 2.0) -> Mirror | None:
         px, py = px[keep], py[keep]
         cx, cy, r = fit_circle(px, py)
     rms = float(np.sqrt(np.mean((np.hypot(px - cx, py - cy) - r) ** 2)))
-    r_out = r + 0.5
-    r_in = inner_radius(mask, cx, cy, r_out)
+    grey = raw.max(axis=2) if raw.ndim == 3 else raw
+    r_out = edge_radius(grey, cx, cy, r + 0.5)
+    r_in0 = inner_radius(mask, cx, cy, r_out)
+    r_in = edge_radius(grey, cx, cy, r_in0) if r_in0 > 6 else r_in0
     return Mirror(cx, cy, r_in, r_out, rms, int(len(px)))
+
+
+def edge_radius(grey: np.ndarray, cx: float, cy: float, r0: float, half_width: float = 5.0,
+                n_angles: int = 720) -> float:
+    """Refine a circular edge near radius r0 to the half-level crossing of the mean radial profile.
+
+    The profile (mean brightness over n_angles directions, every 0.25 px) runs from
+    r0 - half_width to r0 + half_width; the levels on either side are the means of its
+    outer fifths.  A blurred edge is located at its middle, where a low threshold would
+    place it a pixel or so into the dark side.
+    """
+    radii = np.arange(r0 - half_width, r0 + half_width + 1e-9, 0.25)
+    radii = radii[radii > 0]
+    ang = np.linspace(0.0, 2 * np.pi, n_angles, endpoint=False)
+    u = (cx + radii[:, None] * np.cos(ang)[None, :] - 0.5).astype(np.float32)
+    v = (cy + radii[:, None] * np.sin(ang)[None, :] - 0.5).astype(np.float32)
+    prof = cv2.remap(grey.astype(np.float32), u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE).mean(axis=1)
+    k = max(1, len(prof) // 5)
+    lo_side, hi_side = float(prof[:k].mean()), float(prof[-k:].mean())
+    mid = 0.5 * (lo_side + hi_side)
+    s = np.sign(prof - mid)
+    cross = np.flatnonzero(s[:-1] != s[1:])
+    if abs(hi_side - lo_side) < 4.0 or len(cross) == 0:
+        return float(r0)
+    i = int(cross[np.argmin(np.abs(radii[cross] - r0))])         # the crossing nearest the first guess
+    f0, f1 = prof[i] - mid, prof[i + 1] - mid
+    return float(radii[i] + f0 / (f0 - f1) * (radii[i + 1] - radii[i]))
 
 
 def inner_radius(mask: np.ndarray, cx: float, cy: float, r_out: float, n_angles: int = 720) -> float:

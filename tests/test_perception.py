@@ -224,7 +224,7 @@ def test_calibration_recovers_a_shifted_centre(cfg):
     m = find_mirror(raw)
     assert m is not None
     assert abs(m.cx - 352.0) <= 2.0 and abs(m.cy - 295.0) <= 2.0
-    assert abs(m.r_out - 250.0) <= 2.0 and abs(m.r_in - 36.0) <= 2.0
+    assert abs(m.r_out - 250.0) <= 1.0 and abs(m.r_in - 36.0) <= 1.0
 
 
 def test_rendered_obstacle_on_the_right_has_positive_x(cfg):
