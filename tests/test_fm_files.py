@@ -258,3 +258,22 @@ def test_numpy_scalars_in_statistics_and_meta_are_stored_as_numbers(tmp_path):
     assert load_model(path)[1]["fit"] == {"n_forward": 12, "r2_dx": 0.5}
     DatasetWriter(tmp_path / "ds", COLORS, {"seed": np.int64(3), "step": (0.1, 0.2)})
     DatasetWriter(tmp_path / "ds", COLORS, {"seed": 3, "step": [0.1, 0.2]})   # the same parameters: resumes
+
+
+def test_fit_and_eval_commands_on_a_small_synthetic_dataset(tmp_path, capsys):
+    from tools import fit_fm, fm_eval
+    from tools.synth_fm import write_dataset
+
+    write_dataset(tmp_path / "ds", 8, seed=1, mean_len=55)
+    out, geo = tmp_path / "fm.yaml", tmp_path / "fm-geo.yaml"
+    assert fit_fm.main(["--dataset", str(tmp_path / "ds"), "--out", str(out), "--out-geometric", str(geo),
+                        "--plots", str(tmp_path / "png")]) == 0
+    assert load_model(out)[0].kind == "paper" and load_model(geo)[0].kind == "geometric"
+    assert load_model(geo)[1]["provenance"]["dataset"] == str(tmp_path / "ds")
+    assert (tmp_path / "png" / "fig5-surfaces.png").stat().st_size > 0
+    capsys.readouterr()
+    assert fm_eval.main(["--dataset", str(tmp_path / "ds"), "--model", str(out), "--model", str(geo)]) == 0
+    text = capsys.readouterr().out
+    assert "50-step test" in text and "range test" in text and "35.50" in text   # the paper's figures beside
+    assert fit_fm.main(["--dataset", str(tmp_path / "nothing")]) == 2
+    assert fm_eval.main(["--model", str(tmp_path / "none.yaml")]) == 2

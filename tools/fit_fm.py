@@ -29,7 +29,8 @@ def _provenance(dataset, n: int, what: str) -> dict:
             "n_examples": n}
 
 
-def print_table(paper: PaperFM, geo, paper_stats: dict, geo_stats: dict, wy_lin: tuple, out=sys.stdout) -> None:
+def print_table(paper: PaperFM, geo, paper_stats: dict, geo_stats: dict, wy_lin: tuple, out=None) -> None:
+    out = out if out is not None else sys.stdout
     print(f"examples: {paper_stats['n_forward']} forward, {paper_stats['n_left']} left, "
           f"{paper_stats['n_right']} right (paper: ca. 6300, 3100, 3600)", file=out)
     print("paper's forms, forward moves: trig(2 pi x / iw) (a y^2 + b y)", file=out)

@@ -115,8 +115,9 @@ def default_models(root: Path) -> list[Path]:
 
 def report(models: list[tuple[str, ForwardModel]], cam: Camera, correction: CorrectionStep, dataset=None,
            distances=(2.0, 3.0, 4.0), step_m: float = 0.077, w_max: float = 215.0,
-           horizon: int = HORIZON, out=sys.stdout) -> dict:
+           horizon: int = HORIZON, out=None) -> dict:
     """Print both tests for every model, with and without the correction step; return the figures."""
+    out = out if out is not None else sys.stdout
     figures: dict = {"fifty_step": {}, "range": {}}
     if dataset is not None:
         s0, mv, se = fifty_step_pairs(dataset, horizon)
