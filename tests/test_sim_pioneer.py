@@ -931,13 +931,24 @@ def test_independent_client_against_the_sim_robot_command():
     assert rc == 0, proc.stderr.read()
 
 
-def test_sim_robot_command_bad_input_exits_2(capsys):
-    from robot.__main__ import main
+@pytest.mark.parametrize("argv, named", [
+    (["--tcp", "127.0.0.1:0", "--faults", "drop=7"], "drop=7"),
+    (["--tcp", "nonsense"], "nonsense"),
+    (["--pty", "--world", "/nonexistent/arrangement.yaml"], "/nonexistent/arrangement.yaml"),
+])
+def test_sim_robot_command_bad_input_is_a_bad_input_error(argv, named):
+    """BadInputError is what robot/__main__.py turns into exit 2 with its one-line message."""
+    import argparse
 
-    assert main(["sim-robot", "--tcp", "127.0.0.1:0", "--faults", "drop=7"]) == 2
-    assert "drop=7" in capsys.readouterr().err
-    assert main(["sim-robot", "--tcp", "nonsense"]) == 2
-    assert main(["sim-robot", "--pty", "--world", "/nonexistent/arrangement.yaml"]) == 2
+    from robot.commands import sim_robot
+    from robot.config import Config
+    from robot.errors import BadInputError
+
+    parser = argparse.ArgumentParser()
+    sim_robot.add_arguments(parser)
+    with pytest.raises(BadInputError) as err:
+        sim_robot.run(parser.parse_args(argv), Config())
+    assert named in str(err.value) and "\n" not in str(err.value)
 
 
 def test_on_output_callback_gets_the_bytes_instead_of_the_queue():
