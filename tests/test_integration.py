@@ -1,0 +1,58 @@
+"""End to end: the driver, the simulated Pioneer and the world together, as `make run` uses them."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from robot.config import Config
+from robot.errors import RobotMotionError
+from robot.p2os.driver import Pioneer
+from robot.sim import register_url_handler, transports
+from robot.sim.world import Arrangement, Obstacle, Pose, World
+
+
+@pytest.fixture
+def world_robot():
+    cfg = Config()
+    # one obstacle 0.80 m straight ahead of the robot (facing +y): contact when the centres are
+    # 0.25 + 0.20 = 0.45 m apart, i.e. after 0.35 m of true travel = 0.35 / 0.77 = 455 mm of odometry
+    arr = Arrangement("wall-ahead", None, Pose(0.0, 0.0, 90.0), (Obstacle(0.0, 0.80, "red"),))
+    world = World(arr, cfg.world, cfg.sim, np.random.default_rng(1))
+    register_url_handler(cfg.sim)
+    transports.attach("itest", cfg.sim, body=world)
+    try:
+        yield cfg, world
+    finally:
+        transports.detach("itest")
+
+
+def test_collision_in_the_world_shows_up_as_stall_bits_at_the_driver(world_robot):
+    cfg, world = world_robot
+    with Pioneer(cfg.robot, port="sim://itest") as robot:
+        robot.move(200)  # free: 0.154 m true, still 0.20 m short of contact
+        assert not robot.state.stalled
+        with pytest.raises(RobotMotionError, match="stalled"):
+            robot.move(600)
+        st = robot.state
+        assert st.stall_left and st.stall_right
+        # the robot stopped at contact: true centre distance 0.45 m (no penetration)
+        tp = world.true_pose
+        assert np.hypot(tp.x - 0.0, tp.y - 0.80) == pytest.approx(0.45, abs=0.01)
+        # odometry believes more than the true travel: 0.35 m true / 0.77 = ~455 mm (noise 3 %)
+        assert 400 < st.x_mm < 520
+
+
+def test_make_run_drives_the_simulated_pioneer_and_prints_odometry():
+    r = subprocess.run([sys.executable, "-m", "robot", "run", "--cycles", "3"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    rows = [ln.split() for ln in r.stdout.splitlines() if ln[:4].strip().isdigit()]
+    assert [row[1] for row in rows] == ["F", "F", "L"]
+    # odometry after two 100 mm steps and a 15 deg left turn (robot frame starts at 0, 0, 0)
+    x, y, th = (float(v) for v in rows[2][3:6])
+    assert x == pytest.approx(200, abs=12) and abs(y) < 12 and th == pytest.approx(15, abs=2.5)
+    # the true pose moved 0.77 of that, facing 90 + 13.7 deg
+    tx, ty, tth = (float(v) for v in rows[2][7:10])
+    assert ty == pytest.approx(0.154, abs=0.02) and tth == pytest.approx(103.7, abs=1.5)
+    assert "final odometry" in r.stdout
