@@ -37,6 +37,7 @@ sim:  # the simulated Pioneer
   turn_noise: 0.03  # relative s.d. of the true turn per step
   faults: ""  # fault injection spec, e.g. 'garbage=0.01,checksum=0.01,drop=0.05' (see robot/sim/faults.py)
   seed: 0  # seed of the simulator's noise and faults
+  time_scale: 1.0  # simulated seconds per wall-clock second; > 1 runs the in-process simulated robot faster than real time (robot/sim/clock.py)
 world:  # the simulated world
   arrangement: data/arrangements/experiment/corridor-01.yaml  # arrangement the simulated robot starts in (relative to the project root)
   obstacle_diameter_m: 0.4  # obstacle cylinder diameter (paper Sect. 2.1)
@@ -91,3 +92,13 @@ forward:  # forward models
   correction_step: true  # apply the correction step in long-term simulation (paper Sect. 3.2)
   w_from_y: [3.68, -318.2]  # w-hat' = a y-hat + b in the correction step
   tactile_w: 215.0  # tactile FM: a collision when any predicted w exceeds this (px)
+collect_fm:  # forward-model training collection
+  set_ups: data/arrangements/fm  # folder of set-up YAML files, used in sorted order and cycled (relative to the project root)
+  sequences: 120  # random motor sequences to record (paper: 120)
+  steps_min: 45  # shortest sequence, moves (drawn uniformly; paper: 55 on average)
+  steps_max: 65  # longest sequence, moves
+  p_forward: 0.5  # probability of drawing F; L and R share the rest (paper: ca. 6300 F, 3100 L, 3600 R)
+  near_margin_px: 30.0  # F is replaced by a turn when an obstacle ahead has w above forward.tactile_w minus this (a step near contact adds ~30 px)
+  ahead_deg: 60.0  # 'ahead' for that check: within this angle of straight ahead
+  empty_steps: 3  # end a sequence after this many perceptions in a row without an obstacle
+  time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-fm --time-scale)

@@ -85,6 +85,8 @@ class SimRobotConfig:
     turn_noise: float = _f(0.03, "relative s.d. of the true turn per step", lo=0.0, hi=0.5)
     faults: str = _f("", "fault injection spec, e.g. 'garbage=0.01,checksum=0.01,drop=0.05' (see robot/sim/faults.py)")
     seed: int = _f(0, "seed of the simulator's noise and faults", lo=0)
+    time_scale: float = _f(1.0, "simulated seconds per wall-clock second; > 1 runs the in-process simulated robot "
+                                "faster than real time (robot/sim/clock.py)", lo=0.1, hi=100.0)
 
 
 @dataclass(frozen=True)
@@ -188,6 +190,26 @@ class ForwardConfig:
 
 
 @dataclass(frozen=True)
+class CollectFmConfig:
+    """The forward-model training collection, ``collect-fm`` (paper Sect. 3.2.1; robot/collect.py)."""
+
+    set_ups: str = _f("data/arrangements/fm", "folder of set-up YAML files, used in sorted order and cycled "
+                                              "(relative to the project root)")
+    sequences: int = _f(120, "random motor sequences to record (paper: 120)", lo=1, hi=99999)
+    steps_min: int = _f(45, "shortest sequence, moves (drawn uniformly; paper: 55 on average)", lo=1, hi=10000)
+    steps_max: int = _f(65, "longest sequence, moves", lo=1, hi=10000)
+    p_forward: float = _f(0.5, "probability of drawing F; L and R share the rest (paper: ca. 6300 F, 3100 L, "
+                               "3600 R)", lo=0.0, hi=1.0)
+    near_margin_px: float = _f(30.0, "F is replaced by a turn when an obstacle ahead has w above forward.tactile_w "
+                                     "minus this (a step near contact adds ~30 px)", lo=0.0, hi=1000.0)
+    ahead_deg: float = _f(60.0, "'ahead' for that check: within this angle of straight ahead", lo=0.0, hi=180.0)
+    empty_steps: int = _f(3, "end a sequence after this many perceptions in a row without an obstacle", lo=1,
+                          hi=10000)
+    time_scale: float = _f(20.0, "sim.time_scale of a collection in the simulated world (collect-fm --time-scale)",
+                           lo=0.1, hi=100.0)
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole of config.yaml."""
 
@@ -198,6 +220,7 @@ class Config:
     perception: PerceptionConfig = _fd(PerceptionConfig, "unfolding and segmentation")
     correction: CorrectionConfig = _fd(CorrectionConfig, "correction of sensory states")
     forward: ForwardConfig = _fd(ForwardConfig, "forward models")
+    collect_fm: CollectFmConfig = _fd(CollectFmConfig, "forward-model training collection")
 
 
 # --------------------------------------------------------------------------- loading

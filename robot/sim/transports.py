@@ -32,6 +32,7 @@ import time
 import tty
 
 from robot.sim.body import Body
+from robot.sim.clock import ScaledClock
 from robot.sim.pioneer import SimPioneer
 
 MAX_WAIT_S = 0.02     # longest sleep of a server loop (also how fast stop() is noticed)
@@ -76,7 +77,8 @@ class _Server:
         nxt = self.robot.next_deadline()
         if nxt is None:
             return MAX_WAIT_S
-        return max(0.0, min(MAX_WAIT_S, nxt - time.monotonic()))
+        scale = getattr(self.robot.clock, "time_scale", 1.0)    # simulated s per wall s (robot/sim/clock.py)
+        return max(0.0, min(MAX_WAIT_S, (nxt - self.robot.clock()) / scale))
 
     def _run(self) -> None:
         try:
@@ -232,11 +234,18 @@ def serve_tcp(cfg, host: str = "127.0.0.1", port: int = 8101, body: Body | None 
 
 # ====================================================================== in-process (sim://)
 class InProcessRobot(_Server):
-    """A simulated robot for the ``sim://`` pyserial URL: at most one open port at a time."""
+    """A simulated robot for the ``sim://`` pyserial URL: at most one open port at a time.
+
+    Its clock runs ``sim.time_scale`` times faster than the wall (robot/sim/clock.py); a
+    client must then scale its timeouts (robot.sim.clock.client_robot_config).
+    """
 
     name = "inproc"
 
     def __init__(self, cfg, body: Body | None = None, robot: SimPioneer | None = None):
+        sim_cfg = _sim_cfg(cfg)
+        if robot is None and sim_cfg.time_scale != 1.0:
+            robot = SimPioneer(sim_cfg, body=body, clock=ScaledClock(sim_cfg.time_scale))
         super().__init__(cfg, body, robot)
         self._inbox = bytearray()                 # client -> robot
         self._wake = threading.Event()
