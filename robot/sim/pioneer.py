@@ -28,7 +28,8 @@ The world seam (robot/sim/body.py): every kinematics step hands its odometry inc
 (a MOVE, a DHEAD, or a HEAD/VEL/RVEL/VEL2 that changes the set-point -- ARIA re-sends VEL and
 HEAD every 500 ms, which is not a new motion).  A blocked ``apply`` is contact: both stall
 bits are raised and the motion stops dead, as a bumper would stop it; the bits stay set
-until the next motion command.
+until the next motion command.  The odometry keeps that step's increment (the wheels turned
+even though the body did not get through), so odometry and true pose part at contact.
 """
 from __future__ import annotations
 
