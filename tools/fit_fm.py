@@ -1,26 +1,55 @@
 """Fit the visual forward models to a dataset, print them beside the paper's, draw Fig. 5.
 
-    python -m tools.fit_fm --dataset DIR [--out models/fm.yaml]
-                           [--out-geometric models/fm-geometric.yaml] [--plots DIR]
+    python -m tools.fit_fm --dataset DIR [--out models/fm-paperfit.yaml]
+                           [--out-geometric models/fm-geometric.yaml] [--plots docs]
 
 Writes the paper's forms (all nine coefficients: three pairs for forward moves, the two
 rotation deltas) to ``--out`` and the range-correct geometric model to
 ``--out-geometric``, each with its fit statistics and provenance (dataset, date, examples),
-and, with ``--plots``, fig5-surfaces.png and fig5-slices.png.
+and, with ``--plots``, fig5-surfaces.png and fig5-slices.png (the committed ones are
+docs/fig5-*.png, from the full simulated collection).  ``models/fm.yaml``, the default
+model, is written by tools/make_models.py, which chooses between the two by their tests.
 """
 from __future__ import annotations
 
 import argparse
 import datetime as _dt
 import sys
+from dataclasses import dataclass
 
 import numpy as np
 
-from pta.forward import ForwardModel, PaperFM
+from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.forward_fit import fit_geometric, fit_paper
 from robot.dataset import learning_examples, load_dataset, observed_segments
 
 PAPER = PaperFM()
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """Both fits of one dataset (see :func:`fit_dataset`)."""
+
+    paper: PaperFM
+    paper_stats: dict
+    geometric: GeometricFM
+    geometric_stats: dict
+    wy_lin: tuple[float, float, float, float]   # y = a1 w + b1 and w = a2 y + b2 of the data
+    n_examples: int
+    examples: tuple                             # (s, m, ds) as robot.dataset.learning_examples
+
+
+def fit_dataset(dataset, radius_m: float) -> FitResult:
+    """Fit the paper's forms and the geometric model to a loaded dataset (ValueError if it cannot)."""
+    s, m, ds = learning_examples(dataset)
+    seg = observed_segments(dataset)
+    paper, pstats = fit_paper(s, m, ds, pan_w=dataset.pan_w)
+    geo, gstats = fit_geometric(s, m, ds, seg[:, [0, 3]], radius_m=radius_m, pan_w=dataset.pan_w)
+    w, y = seg[:, 0], seg[:, 3]
+    a1, b1 = np.polyfit(w, y, 1)
+    a2, b2 = np.polyfit(y, w, 1)
+    pstats |= {"y_from_w": [float(a1), float(b1)], "w_from_y": [float(a2), float(b2)]}
+    return FitResult(paper, pstats, geo, gstats, (float(a1), float(b1), float(a2), float(b2)), len(s), (s, m, ds))
 
 
 def _provenance(dataset, n: int, what: str) -> dict:
@@ -72,31 +101,26 @@ def main(argv: list[str] | None = None) -> int:
 
     ap = argparse.ArgumentParser(prog="python -m tools.fit_fm", description=__doc__.splitlines()[0])
     ap.add_argument("--dataset", required=True, help="dataset folder (collect-fm output)")
-    ap.add_argument("--out", default="models/fm.yaml", help="fitted paper forms (relative to the project root)")
+    ap.add_argument("--out", default="models/fm-paperfit.yaml",
+                    help="fitted paper forms (relative to the project root)")
     ap.add_argument("--out-geometric", default="models/fm-geometric.yaml", help="fitted geometric model")
-    ap.add_argument("--plots", default=None, help="folder for the Fig. 5 PNGs")
+    ap.add_argument("--plots", default=None, help="folder for the Fig. 5 PNGs (the committed ones: docs)")
     ap.add_argument("--config", default=None)
     args = ap.parse_args(argv)
     try:
         cfg = load_config(args.config)
         ds_ = load_dataset(args.dataset)
-        s, m, ds = learning_examples(ds_)
-        seg = observed_segments(ds_)
-        paper, pstats = fit_paper(s, m, ds, pan_w=ds_.pan_w)
-        geo, gstats = fit_geometric(s, m, ds, seg[:, [0, 3]], radius_m=cfg.world.obstacle_diameter_m / 2,
-                                    pan_w=ds_.pan_w)
+        fit = fit_dataset(ds_, radius_m=cfg.world.obstacle_diameter_m / 2)
     except BadInputError as err:
         print(f"fit_fm: {err}", file=sys.stderr)
         return 2
     except ValueError as err:
         print(f"fit_fm: {args.dataset}: {err}", file=sys.stderr)
         return 2
-    w, y = seg[:, 0], seg[:, 3]
-    a1, b1 = np.polyfit(w, y, 1)
-    a2, b2 = np.polyfit(y, w, 1)
-    print_table(paper, geo, pstats, gstats, (a1, b1, a2, b2))
-    pstats |= {"y_from_w": [float(a1), float(b1)], "w_from_y": [float(a2), float(b2)]}
-    n = len(s)
+    paper, pstats, geo, gstats = fit.paper, fit.paper_stats, fit.geometric, fit.geometric_stats
+    print_table(paper, geo, pstats, gstats, fit.wy_lin)
+    s, m, ds = fit.examples
+    n = fit.n_examples
     try:
         p1 = save_model(project_path(args.out), paper, pstats, _provenance(ds_, n, "tools.fit_fm (paper forms)"),
                         header="Visual FM, the paper's forms (Sect. 3.2.1), fitted by tools/fit_fm.py.")
@@ -108,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
             from tools.plot_fm import fig5
 
             models = [("paper form (fit)", ForwardModel(paper)), ("geometric (fit)", ForwardModel(geo))]
-            for p in fig5(s, m, ds, models, args.plots, pan_w=ds_.pan_w):
+            for p in fig5(s, m, ds, models, project_path(args.plots), pan_w=ds_.pan_w):
                 print(f"wrote {p}")
     except BadInputError as err:
         print(f"fit_fm: {err}", file=sys.stderr)

@@ -109,7 +109,7 @@ def _label(path: Path | None, model: ForwardModel) -> str:
 
 def default_models(root: Path) -> list[Path]:
     """models/fm-paper.yaml and whichever fitted models exist."""
-    names = ("fm-paper.yaml", "fm.yaml", "fm-geometric.yaml")
+    names = ("fm-paper.yaml", "fm.yaml", "fm-paperfit.yaml", "fm-geometric.yaml")
     return [root / "models" / n for n in names if (root / "models" / n).exists()]
 
 

@@ -1,0 +1,133 @@
+"""make models (tools/make_models.py): the rule that chooses the default visual FM, and the
+files it writes, on synthetic data from the camera geometry (tools/synth_fm.py)."""
+import math
+import re
+
+import pytest
+
+from pta.forward import ForwardModel
+from robot.dataset import load_dataset
+from robot.models import load_model
+from tools import make_models
+from tools.fm_eval import RangeResult, fifty_step_error, fifty_step_pairs
+from tools.make_models import Candidate, choose, range_ok, relative_error
+from tools.synth_fm import Camera, write_dataset
+
+
+def _r(d, steps, real, monotone=True):
+    return RangeResult(d, steps, real, monotone, None if monotone else 1, ())
+
+
+APPROACH = (_r(2.0, 20, 20), _r(3.0, 33, 33), _r(4.0, 46, 46))
+RECEDES = (_r(2.0, 20, 20), _r(3.0, 36, 33), _r(4.0, None, 46, monotone=False))
+
+
+# --------------------------------------------------------------------------- the rule
+def test_range_ok_needs_monotone_contact_within_the_tolerance():
+    assert range_ok(APPROACH) and not range_ok(RECEDES)
+    # 15 % of 46 real steps = 6.9: 40 and 52 pass, 39 and 53 do not; 15 % of 20 = 3 steps
+    assert range_ok([_r(4.0, 40, 46)]) and range_ok([_r(4.0, 52, 46)])
+    assert not range_ok([_r(4.0, 39, 46)]) and not range_ok([_r(4.0, 53, 46)])
+    assert range_ok([_r(2.0, 23, 20)]) and not range_ok([_r(2.0, 24, 20)])
+    # 15 % of 4 real steps = 0.6, below the floor of 2 steps: 6 passes, 7 does not
+    assert range_ok([_r(0.8, 6, 4)]) and not range_ok([_r(0.8, 7, 4)])
+    assert not range_ok([_r(4.0, 46, 46, monotone=False)])
+    assert not range_ok([])
+
+
+def test_range_correct_model_is_chosen_when_the_paper_forms_recede_even_with_lower_50_step_errors():
+    paper = Candidate("paperfit", False, {"x": 5.0, "y": 1.0, "w": 3.0, "n": 9}, RECEDES)
+    paper_c = Candidate("paperfit", True, {"x": 6.0, "y": 1.1, "w": 3.5, "n": 9}, RECEDES)
+    geo = Candidate("geometric", False, {"x": 9.0, "y": 2.0, "w": 6.0, "n": 9}, APPROACH)
+    geo_c = Candidate("geometric", True, {"x": 8.0, "y": 2.5, "w": 7.0, "n": 9}, RECEDES)
+    chosen, why = choose([paper, paper_c, geo, geo_c])
+    assert chosen is geo and "only candidate" in why
+
+
+def test_among_passing_models_the_one_lowest_in_x_y_and_w_wins_else_the_paper_relative_sum():
+    a = Candidate("paperfit", True, {"x": 30.0, "y": 4.0, "w": 15.0, "n": 9}, APPROACH)
+    b = Candidate("geometric", False, {"x": 20.0, "y": 3.0, "w": 10.0, "n": 9}, APPROACH)
+    assert choose([a, b])[0] is b
+    # b lower in x only: 30/35.5 + 4/4.75 + 15/17 = 2.5679 vs 20/35.5 + 5/4.75 + 16/17 = 2.5584
+    b2 = Candidate("geometric", False, {"x": 20.0, "y": 5.0, "w": 16.0, "n": 9}, APPROACH)
+    assert relative_error(a) == pytest.approx(30 / 35.5 + 4 / 4.75 + 15 / 17)
+    chosen, why = choose([a, b2])
+    assert chosen is b2 and "x/35.5" in why
+    b3 = Candidate("geometric", False, {"x": 20.0, "y": 5.0, "w": 17.0, "n": 9}, APPROACH)  # 2.6172
+    assert choose([a, b3])[0] is a
+    # nobody passes: the 50-step rule alone, with a warning; a NaN error never wins
+    c = Candidate("geometric", False, {"x": math.nan, "y": 0.1, "w": 0.1, "n": 0}, RECEDES)
+    d = Candidate("paperfit", False, {"x": 40.0, "y": 5.0, "w": 20.0, "n": 9}, RECEDES)
+    chosen, why = choose([c, d])
+    assert chosen is d and "WARNING" in why
+
+
+# --------------------------------------------------------------------------- end to end
+def _fifty_rows(text):
+    """{(label, correction): (x, y, w)} from the printed 50-step table."""
+    rows = {}
+    table = text[text.index("50-step test"):text.index("range test:")]
+    for m in re.finditer(r"^  (.+?)\s+(on|off)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)$", table, re.M):
+        rows[(m.group(1).strip(), m.group(2) == "on")] = tuple(float(v) for v in m.group(3, 4, 5))
+    return rows
+
+
+@pytest.fixture(scope="module")
+def synth(tmp_path_factory):
+    root = tmp_path_factory.mktemp("mm")
+    write_dataset(root / "ds", 24, seed=5, mean_len=60)
+    return root
+
+
+def test_make_models_picks_the_geometric_model_on_data_where_the_paper_forms_recede(synth, capsys):
+    out = synth / "models"
+    assert make_models.main(["--dataset", str(synth / "ds"), "--out-models", str(out)]) == 0
+    text = capsys.readouterr().out
+    paper, _ = load_model(out / "fm-paperfit.yaml")
+    # the constructed case: an obstacle 4 m straight ahead sits above the horizon row at which the
+    # fitted dy = a y^2 + b y changes sign (y = -b / a), so the paper's forms move it away
+    y4 = Camera().segment(4.0, 0.0)[3]
+    assert y4 < -paper.dy[1] / paper.dy[0]
+    params, meta = load_model(out / "fm.yaml")
+    assert params.kind == "geometric" and params == load_model(out / "fm-geometric.yaml")[0]
+    choice = meta["provenance"]["choice"]
+    assert choice["model"] == "geometric" and choice["correction_step"] is False
+    assert "default: geometric, correction off" in text
+    assert "35.50" in text and "40.60" in text                       # the paper's figures beside
+
+    # the file reproduces the printed 50-step figures
+    printed = _fifty_rows(text)
+    pairs = fifty_step_pairs(load_dataset(synth / "ds"))
+    assert len(pairs[0]) > 0
+    e = fifty_step_error(ForwardModel(params), *pairs)
+    assert printed[("geometric, fitted", False)] == tuple(round(e[k], 2) for k in ("x", "y", "w"))
+    stored = meta["fit"]["fifty_step_mae_px"]["without_correction"]
+    assert stored["n"] == e["n"] and all(stored[k] == pytest.approx(e[k], abs=1e-4) for k in ("x", "y", "w"))
+    e_paper = fifty_step_error(ForwardModel(paper), *pairs)
+    assert printed[("paper's forms, fitted", False)] == tuple(round(e_paper[k], 2) for k in ("x", "y", "w"))
+    assert meta["fit"]["range_test"]["without_correction"]["4 m"]["monotone"] is True
+    assert meta["provenance"]["n_examples"] > 0 and meta["provenance"]["dataset"].endswith("ds")
+
+
+def test_without_dataset_it_collects_into_the_seeded_run_folder(synth, tmp_path, monkeypatch, capsys):
+    calls = []
+
+    class Summary:
+        interrupted = False
+
+    def fake_collect(cfg, path, sequences, seed, time_scale):
+        calls.append((path, sequences, seed))
+        write_dataset(path, 12, seed=seed, mean_len=60)
+        return Summary()
+
+    monkeypatch.setattr(make_models, "collect", fake_collect)
+    rc = make_models.main(["--seed", "7", "--sequences", "12", "--out", str(tmp_path / "fm"),
+                           "--out-models", str(tmp_path / "models")])
+    assert rc == 0 and calls == [(tmp_path / "fm", 12, 7)]
+    assert load_model(tmp_path / "models" / "fm.yaml")[1]["provenance"]["seed"] == 7
+    Summary.interrupted = True
+    assert make_models.main(["--out", str(tmp_path / "fm2"), "--out-models", str(tmp_path / "m2")]) == 1
+    assert not (tmp_path / "m2").exists()
+    capsys.readouterr()
+    assert make_models.main(["--dataset", str(tmp_path / "none")]) == 2
+    assert make_models.main(["--dataset", str(synth / "ds"), "--sequences", "3"]) == 2
