@@ -99,6 +99,6 @@ collect_fm:  # forward-model training collection
   steps_max: 65  # longest sequence, moves
   p_forward: 0.5  # probability of drawing F; L and R share the rest (paper: ca. 6300 F, 3100 L, 3600 R)
   near_margin_px: 30.0  # F is replaced by a turn when an obstacle ahead has w above forward.tactile_w minus this (a step near contact adds ~30 px)
-  ahead_deg: 60.0  # 'ahead' for that check: within this angle of straight ahead
+  ahead_deg: 90.0  # 'ahead' for that check: within this angle of straight ahead (the body, 0.25 m radius, can graze a close obstacle up to ~75 deg aside)
   empty_steps: 3  # end a sequence after this many perceptions in a row without an obstacle
   time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-fm --time-scale)

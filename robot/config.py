@@ -202,7 +202,8 @@ class CollectFmConfig:
                                "3600 R)", lo=0.0, hi=1.0)
     near_margin_px: float = _f(30.0, "F is replaced by a turn when an obstacle ahead has w above forward.tactile_w "
                                      "minus this (a step near contact adds ~30 px)", lo=0.0, hi=1000.0)
-    ahead_deg: float = _f(60.0, "'ahead' for that check: within this angle of straight ahead", lo=0.0, hi=180.0)
+    ahead_deg: float = _f(90.0, "'ahead' for that check: within this angle of straight ahead (the body, 0.25 m "
+                                "radius, can graze a close obstacle up to ~75 deg aside)", lo=0.0, hi=180.0)
     empty_steps: int = _f(3, "end a sequence after this many perceptions in a row without an obstacle", lo=1,
                           hi=10000)
     time_scale: float = _f(20.0, "sim.time_scale of a collection in the simulated world (collect-fm --time-scale)",

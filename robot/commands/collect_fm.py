@@ -1,0 +1,76 @@
+"""`python -m robot collect-fm [--out DIR] [--sequences N] [--seed N] [--world-set DIR] [--time-scale K]`.
+
+The forward-model training collection (paper Sect. 3.2.1, robot/collect.py): random motor
+sequences in front of the FM set-ups, perceived after every step, written as a dataset
+(robot/dataset.py) into ``--out`` (default runs/fm).  With the default config (robot.port
+``sim://``) the in-process simulated Pioneer drives in the simulated world, ``--time-scale``
+times faster than real time; with a real port the operator is told where to put the
+obstacles before each sequence and presses Enter.
+
+Progress (tqdm) goes to stderr, the summary to stdout.  Ctrl-C or SIGTERM: the sequence in
+progress is abandoned, every complete one stays; the same command resumes (exit 130 when
+interrupted).
+"""
+from __future__ import annotations
+
+import dataclasses
+import signal
+import threading
+from pathlib import Path
+
+from robot.config import project_path
+from robot.errors import ConfigError
+
+DEFAULT_OUT = "runs/fm"     # under the project root (ignored by git: /runs/)
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help=f"dataset folder, created or resumed (default {DEFAULT_OUT} under the project root)")
+    parser.add_argument("--sequences", type=int, default=None, metavar="N",
+                        help="sequences the dataset must hold (default collect_fm.sequences, 120)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of every sequence's draws (default 0)")
+    parser.add_argument("--world-set", default=None, metavar="DIR",
+                        help="folder of set-up YAML files (default collect_fm.set_ups, data/arrangements/fm)")
+    parser.add_argument("--time-scale", type=float, default=None, metavar="K",
+                        help="simulated world: simulated seconds per wall-clock second "
+                             "(default collect_fm.time_scale, 20)")
+    parser.add_argument("--steps-min", type=int, default=None, metavar="N",
+                        help="shortest sequence (default collect_fm.steps_min, 45)")
+    parser.add_argument("--steps-max", type=int, default=None, metavar="N",
+                        help="longest sequence (default collect_fm.steps_max, 65)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _with_overrides(cfg, args):
+    changes = {}
+    for flag, key in (("--steps-min", "steps_min"), ("--steps-max", "steps_max")):
+        v = getattr(args, key)
+        if v is not None:
+            if v < 1:
+                raise ConfigError(f"{flag}: {v} is below the minimum 1")
+            changes[key] = v
+    return dataclasses.replace(cfg, collect_fm=dataclasses.replace(cfg.collect_fm, **changes)) if changes else cfg
+
+
+def run(args, cfg) -> int:
+    from robot.collect import collect_fm
+
+    if args.seed < 0:
+        raise ConfigError(f"--seed: {args.seed} is below the minimum 0")
+    cfg = _with_overrides(cfg, args)
+    stop = threading.Event()
+
+    def on_term(signum, frame):     # only sets the flag; collect_fm stops between steps
+        stop.set()
+
+    old = signal.signal(signal.SIGTERM, on_term)
+    try:
+        out = project_path(DEFAULT_OUT) if args.out is None else Path(args.out).resolve()
+        set_ups = None if args.world_set is None else Path(args.world_set).resolve()
+        summary = collect_fm(cfg, out, args.sequences, args.seed, progress=not args.no_progress, set_ups=set_ups,
+                             time_scale=args.time_scale, stop=stop)
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    print("\n".join(summary.lines()), flush=True)
+    return 130 if summary.interrupted else 0
