@@ -120,9 +120,18 @@ def components(mask: np.ndarray) -> np.ndarray:
             strip = mask[:, start:start + length]
         else:
             strip = np.hstack([mask[:, start:], mask[:, :start + length - pan_w]])
-        n, _, stats, _ = cv2.connectedComponentsWithStats(strip, connectivity=8, ltype=cv2.CV_32S)
-        st = stats[1:n].astype(np.int64)
-        st[:, 0] = (st[:, 0] + start) % pan_w
+        # label only the strip's tight box; a box holding one component needs no stats pass
+        # (connectedComponentsWithStats costs three times the labelling alone)
+        bx, by, bw, bh = cv2.boundingRect(strip)
+        box = strip[by:by + bh, bx:bx + bw]
+        n, _ = cv2.connectedComponents(box, connectivity=8, ltype=cv2.CV_32S)
+        if n == 2:
+            st = np.array([[0, 0, bw, bh, cv2.countNonZero(box)]], np.int64)
+        else:
+            n, _, stats, _ = cv2.connectedComponentsWithStats(box, connectivity=8, ltype=cv2.CV_32S)
+            st = stats[1:n].astype(np.int64)
+        st[:, 0] = (st[:, 0] + bx + start) % pan_w
+        st[:, 1] += by
         out.append(st)
     return np.concatenate(out) if out else np.zeros((0, 5), np.int64)
 

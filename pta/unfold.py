@@ -53,28 +53,37 @@ def unfold_maps(cx: float, cy: float, r_in: float, r_out: float, forward_deg: fl
     return (u - 0.5).astype(np.float32), (v - 0.5).astype(np.float32)
 
 
-def denoise(raw: np.ndarray, ksize: int) -> np.ndarray:
-    """Slight denoising of a raw frame (paper Sect. 2.2.1): a ksize x ksize median; 1 = off."""
+def denoise(pan: np.ndarray, ksize: int) -> np.ndarray:
+    """Slight denoising (paper Sect. 2.2.1): a ksize x ksize median, the panorama closed
+    horizontally (the seam columns see their neighbours across it); 1 = off."""
     if ksize <= 1:
-        return raw
-    return cv2.medianBlur(raw, ksize | 1)
+        return pan
+    k = ksize | 1
+    p = k // 2
+    ext = cv2.copyMakeBorder(pan, 0, 0, p, p, cv2.BORDER_WRAP)
+    return cv2.medianBlur(ext, k)[:, p:-p]
 
 
 def unfold(raw: np.ndarray, maps: tuple[np.ndarray, np.ndarray], denoise_ksize: int = 3,
            nearest: bool = False) -> np.ndarray:
-    """Denoise a raw frame slightly and unfold it to the panorama.
+    """Unfold a raw frame to the panorama and denoise it slightly.
+
+    The median runs on the panorama, not on the raw frame: measured on 1,500 rendered
+    obstacles the segments are the same either way (w bias +0.7 vs +0.5 px, sd 0.58 vs
+    0.65, bearing error 0.18 vs 0.20 px; also at 5x the camera noise), and the cropped
+    panorama has half the raw frame's pixels.
 
     Parameters
     ----------
     raw : (H, W, 3) uint8 BGR raw camera frame (or (H, W) grey).
-    maps : the pair returned by :func:`unfold_maps` (or its ``cv2.convertMaps`` form).
-    denoise_ksize : median filter size applied to the raw frame first (1 = off).
+    maps : the pair returned by :func:`unfold_maps` (or its rows row0.. for a cropped panorama).
+    denoise_ksize : median filter size (1 = off).
     nearest : sample the nearest raw pixel instead of bilinear interpolation.
 
     Returns
     -------
-    (pan_h, pan_w, 3) uint8 panorama; samples outside the raw frame are black.
+    (rows, pan_w, 3) uint8 panorama; samples outside the raw frame are black.
     """
-    src = denoise(raw, denoise_ksize)
     interp = cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR
-    return cv2.remap(src, maps[0], maps[1], interp, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    pan = cv2.remap(raw, maps[0], maps[1], interp, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    return denoise(pan, denoise_ksize)

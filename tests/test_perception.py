@@ -117,6 +117,32 @@ def test_fill_ratio_filter():
     assert len(segs) == 1 and segs[0]["area"] == 816
 
 
+def test_same_colour_stacked_in_the_same_columns_are_two_segments():
+    pan = fill(blank(), (90, 100), [(300, 340)], RED)             # 11 x 41, far
+    pan = fill(pan, (130, 150), [(310, 330)], RED)                # 21 x 21, below it
+    segs = np.sort(segment(pan, PARAMS), order="y")
+    assert len(segs) == 2
+    assert (segs[0]["y"], segs[0]["w"], segs[0]["h"], segs[0]["area"]) == (90, 41, 11, 451)
+    assert (segs[1]["y"], segs[1]["w"], segs[1]["h"], segs[1]["area"]) == (130, 21, 21, 441)
+    # both centred on column 320: x = 320 - 785 = -465
+    assert segs[0]["x"] == segs[1]["x"] == -465.0
+
+
+def test_denoising_removes_isolated_noise_pixels_across_the_seam():
+    from pta.unfold import denoise
+    pan = blank()
+    pan[100, 0] = RED                                             # lone pixels at both borders
+    pan[150, 1570] = RED
+    out = denoise(pan, 3)
+    assert tuple(out[100, 0]) == (128, 128, 128) and tuple(out[150, 1570]) == (128, 128, 128)
+    # columns 1570 and 1 red, column 0 grey (rows 120..122): closed across the seam, the
+    # 3x3 neighbourhood of (121, 0) is columns 1570, 0, 1 -> 6 of 9 red -> red; a border
+    # that replicated column 0 instead would see columns 0, 0, 1 -> 3 of 9 -> grey
+    pan = fill(blank(), (120, 122), [(1570, 1570), (1, 1)], RED)
+    out = denoise(pan, 3)
+    assert tuple(out[121, 0]) == RED
+
+
 def test_two_colours_side_by_side_are_two_segments():
     pan = fill(blank(), (120, 160), [(300, 339)], RED)
     pan = fill(pan, (120, 160), [(340, 379)], GREEN)
