@@ -40,6 +40,7 @@ SIP_CYCLE_S = 0.1            # nominal; ARIA sleeps one cycle between the SYNC2 
 CONFIG_WAIT_S = 1.0          # ARIA waits up to 1 s for the CONFIG packet
 DISABLE_WAIT_S = 0.5         # close(): longest wait for a SIP showing the motors disabled
 CLOSE_PAUSE_S = 0.1          # close(): ARIA waits 100 ms between ENABLE 0 and CLOSE
+CLOSE_DRAIN_S = 0.5          # close(): longest wait for the SIPs to stop after CLOSE
 ENABLE_WAIT_CYCLES = 5       # motion calls: SIP cycles to wait for ENABLE 1 to show
 SKIP_SIPS = 1                # SIPs after a motion command that may predate it
 HISTORY = 256                # SIP snapshots kept for the motion waiters
@@ -73,6 +74,7 @@ class Pioneer:
         self._stopping = threading.Event()
         self._supervisor: threading.Thread | None = None
         self._closed = False
+        self._listeners: list[Callable[[RobotState], None]] = []
         if connect:
             self.connect()
 
@@ -97,6 +99,10 @@ class Pioneer:
             if self._tracker is None:
                 return RobotState(packets_ok=self._ok(), packets_bad=self._bad())
             return self._tracker.counters(self._ok(), self._bad())
+
+    def subscribe(self, fn: Callable[[RobotState], None]) -> None:
+        """Call ``fn(state)`` with every new SIP snapshot, in the reader thread (keep it short)."""
+        self._listeners.append(fn)
 
     @property
     def link_up(self) -> bool:
@@ -171,6 +177,7 @@ class Pioneer:
                 self._wait_sip(lambda s, q: q > seq0 + SKIP_SIPS and not s.motors_enabled, DISABLE_WAIT_S)
                 time.sleep(max(0.0, CLOSE_PAUSE_S - (time.monotonic() - t0)))
                 self._link.send(Cmd.CLOSE)
+                self._await_sip_silence()
             except RobotConnectionError as err:
                 log.warning("closing %s: %s", self.url, err)
         with self._cond:
@@ -178,6 +185,16 @@ class Pioneer:
             self._mode = "idle"
             self._cond.notify_all()
         self._link.close()
+
+    def _await_sip_silence(self) -> None:
+        """After CLOSE: keep reading until the SIPs stop (the robot took the CLOSE), at most
+        CLOSE_DRAIN_S, so the port is not closed with the CLOSE still unread on the way (ARIA
+        waits 1 s here; a TCP socket closed with unread input may reset the connection)."""
+        end = time.monotonic() + CLOSE_DRAIN_S
+        while time.monotonic() < end:
+            if time.monotonic() - self._last_sip >= 1.5 * SIP_CYCLE_S:
+                return
+            time.sleep(0.02)
 
     def __enter__(self) -> "Pioneer":
         self.connect()
@@ -193,7 +210,8 @@ class Pioneer:
         with self._cond:
             self._mode = "sync"
             self._sync_q.clear()
-        self._link.reset_input()
+        # (no reset_input_buffer here: flushing under the reader's select makes pyserial's read see
+        # "readiness but no data" and call the port dead; the handshake's 200 ms drain does the flush)
         ident = synchronise(self._send_bare, self._recv_sync, url=self.url, baud=self.cfg.baud,
                             tries=self.cfg.sync_tries, timeout_s=self.cfg.sync_timeout_s)
         try:
@@ -220,7 +238,13 @@ class Pioneer:
         self._link.send(Cmd.SETV, self._capped(self.cfg.trans_speed_mm_s, "trans_vel_top"))
         self._link.send(Cmd.SETRV, self._capped(self.cfg.rot_speed_deg_s, "rot_vel_top"))
         self._link.send(Cmd.ENABLE, 1)
-        if self._wait_sip(lambda s, q: q > seq0, self.cfg.link_timeout_s) is None:
+        t0 = time.monotonic()
+        # a SIP that shows the motors on (a robot whose motor power is off never does: then any SIP)
+        self._wait_sip(lambda s, q: s.motors_enabled, ENABLE_WAIT_CYCLES * SIP_CYCLE_S)
+        with self._cond:
+            got_sip = self._seq > seq0
+        if not got_sip and self._wait_sip(lambda s, q: True,
+                                          self.cfg.link_timeout_s - (time.monotonic() - t0)) is None:
             with self._cond:
                 self._mode = "idle"
             raise RobotConnectionError(f"robot {ident.name!r} on {self.url} finished the handshake but sent no SIP "
@@ -334,6 +358,8 @@ class Pioneer:
                 self._history.append((self._seq, st))
                 self._last_sip = now
                 self._cond.notify_all()
+            for fn in self._listeners:
+                fn(st)
         elif t == PacketType.CONFIG:
             self.robot_config = decode_config(pkt.data)
             self._config_seen.set()

@@ -86,14 +86,6 @@ class Link:
     def broken(self) -> bool:
         return self._broken or self._ser is None
 
-    def reset_input(self) -> None:
-        ser = self._ser
-        if ser is not None and not self._broken:
-            try:
-                ser.reset_input_buffer()
-            except Exception as err:  # noqa: BLE001 - any backend failure means the port is gone
-                self._mark_broken(ser, err)
-
     def close(self) -> None:
         self._closing.set()
         with self._wlock:
