@@ -53,37 +53,66 @@ def unfold_maps(cx: float, cy: float, r_in: float, r_out: float, forward_deg: fl
     return (u - 0.5).astype(np.float32), (v - 0.5).astype(np.float32)
 
 
-def denoise(pan: np.ndarray, ksize: int) -> np.ndarray:
-    """Slight denoising (paper Sect. 2.2.1): a ksize x ksize median, the panorama closed
-    horizontally (the seam columns see their neighbours across it); 1 = off."""
+def denoise(raw: np.ndarray, ksize: int) -> np.ndarray:
+    """Slight denoising of a raw frame (paper Sect. 2.2.1): a ksize x ksize median; 1 = off."""
     if ksize <= 1:
-        return pan
-    k = ksize | 1
-    p = k // 2
-    ext = cv2.copyMakeBorder(pan, 0, 0, p, p, cv2.BORDER_WRAP)
-    return cv2.medianBlur(ext, k)[:, p:-p]
+        return raw
+    return cv2.medianBlur(raw, ksize | 1)
 
 
 def unfold(raw: np.ndarray, maps: tuple[np.ndarray, np.ndarray], denoise_ksize: int = 3,
            nearest: bool = False) -> np.ndarray:
-    """Unfold a raw frame to the panorama and denoise it slightly.
-
-    The median runs on the panorama, not on the raw frame: measured on 1,500 rendered
-    obstacles the segments are the same either way (w bias +0.7 vs +0.5 px, sd 0.58 vs
-    0.65, bearing error 0.18 vs 0.20 px; also at 5x the camera noise), and the cropped
-    panorama has half the raw frame's pixels.
+    """Denoise a raw frame slightly and unfold it to the panorama (paper Sect. 2.2.1).
 
     Parameters
     ----------
-    raw : (H, W, 3) uint8 BGR raw camera frame (or (H, W) grey).
-    maps : the pair returned by :func:`unfold_maps` (or its rows row0.. for a cropped panorama).
-    denoise_ksize : median filter size (1 = off).
+    raw : (H, W, 3) uint8 BGR raw camera frame (or (H, W) grey, or a crop of the frame
+        with maps from :func:`crop_maps`).
+    maps : the pair returned by :func:`unfold_maps` (or by :func:`crop_maps`).
+    denoise_ksize : median filter size applied to the raw frame first (1 = off).
     nearest : sample the nearest raw pixel instead of bilinear interpolation.
 
     Returns
     -------
     (rows, pan_w, 3) uint8 panorama; samples outside the raw frame are black.
     """
+    src = denoise(raw, denoise_ksize)
     interp = cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR
-    pan = cv2.remap(raw, maps[0], maps[1], interp, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-    return denoise(pan, denoise_ksize)
+    return cv2.remap(src, maps[0], maps[1], interp, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+
+
+def crop_maps(maps: tuple[np.ndarray, np.ndarray], row0: int, frame_shape: tuple[int, int],
+              margin: int = 3) -> tuple[tuple[np.ndarray, np.ndarray], tuple[int, int, int, int]]:
+    """Maps of panorama rows row0.. re-based onto the raw frame's box that they sample.
+
+    Only that box of the raw frame (plus ``margin`` px for the denoising filter) needs
+    denoising and colour conversion: for the default camera and horizon it is 350 x 350 px,
+    a third of the frame.  frame_shape = (H, W) of the raw frame; the box is clipped to it.
+
+    Returns ((map_x, map_y) float32 in box coordinates, (x0, y0, x1, y1)): use
+    ``raw[y0:y1, x0:x1]`` with these maps.
+    """
+    mx, my = maps[0][row0:], maps[1][row0:]
+    h, w = frame_shape
+    x0 = int(np.clip(np.floor(mx.min()) - margin, 0, w))
+    y0 = int(np.clip(np.floor(my.min()) - margin, 0, h))
+    x1 = int(np.clip(np.ceil(mx.max()) + margin + 1, x0, w))
+    y1 = int(np.clip(np.ceil(my.max()) + margin + 1, y0, h))
+    return (mx - np.float32(x0), my - np.float32(y0)), (x0, y0, x1, y1)
+
+
+def unfold_labels(raw: np.ndarray, maps: tuple[np.ndarray, np.ndarray], denoise_ksize: int, lut: np.ndarray,
+                  saturation_min: int, value_min: int) -> np.ndarray:
+    """Colour-index panorama: denoise and classify the raw pixels, then unfold the labels.
+
+    With nearest-pixel maps (``unfold_maps(..., nearest=True)``) this equals
+    ``pta.segment.color_labels(unfold(raw, maps, denoise_ksize, nearest=True), ...)`` exactly
+    (nearest sampling commutes with a per-pixel classification) and costs a third: the raw
+    box has fewer pixels than the panorama and the remap moves one channel instead of three.
+
+    Returns (rows, pan_w) uint8: 0 background, k = k-th colour of the LUT.
+    """
+    from pta.segment import color_labels
+
+    lab = color_labels(denoise(raw, denoise_ksize), lut, saturation_min, value_min)
+    return cv2.remap(lab, maps[0], maps[1], cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT, borderValue=0)

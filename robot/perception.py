@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 from pta.correct import corrected_state
-from pta.segment import SegmentParams, crop_row, segment
-from pta.unfold import unfold, unfold_maps
+from pta.segment import SegmentParams, crop_row, hue_lut, segment, segment_labels
+from pta.unfold import crop_maps, unfold, unfold_labels, unfold_maps
 from robot.config import Config
 from robot.errors import BadInputError
 
@@ -23,6 +23,12 @@ class Perception:
     maps : the full (pan_h, pan_w) unfolding maps (:func:`pta.unfold.unfold_maps`).
     row0 : first panorama row the segmentation needs (rows above cannot hold a segment
         that passes the horizon filter); :meth:`perceive` unfolds only rows row0.. .
+    box : (x0, y0, x1, y1), the part of the raw frame those rows sample; only it is
+        denoised and classified.
+
+    With nearest-pixel unfolding the raw box is classified first and the colour labels are
+    unfolded (:func:`pta.unfold.unfold_labels`, identical segments at a third of the cost);
+    with linear unfolding the colour panorama is unfolded and then classified.
     """
 
     def __init__(self, cfg: Config):
@@ -32,13 +38,14 @@ class Perception:
         self.denoise_ksize = p.denoise_ksize
         self.maps = unfold_maps(cal.cx, cal.cy, cal.r_in, cal.r_out, cal.forward_deg, cal.left_on_right,
                                 p.pan_w, p.pan_h, nearest=self.nearest)
+        self.frame_shape = (cfg.camera.height, cfg.camera.width)
         self.row0 = crop_row(p.horizon_row, p.denoise_ksize, p.morph_ksize)
-        self._crop_maps = (self.maps[0][self.row0:], self.maps[1][self.row0:])
+        self._box_maps, self.box = crop_maps(self.maps, self.row0, self.frame_shape, margin=p.denoise_ksize)
         self.params = SegmentParams(colors=dict(p.colors), saturation_min=p.saturation_min,
                                     value_min=p.value_min, morph_ksize=p.morph_ksize,
                                     horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area)
+        self._lut, self._names = hue_lut(self.params.colors)
         self.correction = (c.far, c.near, c.y_from_w, c.split_y)
-        self.frame_shape = (cfg.camera.height, cfg.camera.width)
 
     def _check(self, raw: np.ndarray, source: str) -> np.ndarray:
         if not isinstance(raw, np.ndarray) or raw.dtype != np.uint8 or raw.ndim != 3 or raw.shape[2] != 3:
@@ -55,7 +62,13 @@ class Perception:
 
     def segments(self, raw: np.ndarray, source: str = "frame") -> np.ndarray:
         """Obstacle segments of a raw frame: (n,) :data:`pta.segment.SEGMENT_DTYPE`."""
-        pan = unfold(self._check(raw, source), self._crop_maps, self.denoise_ksize, self.nearest)
+        x0, y0, x1, y1 = self.box
+        crop = self._check(raw, source)[y0:y1, x0:x1]
+        if self.nearest:
+            lab = unfold_labels(crop, self._box_maps, self.denoise_ksize, self._lut,
+                                self.params.saturation_min, self.params.value_min)
+            return segment_labels(lab, self._names, self.params, self.row0)
+        pan = unfold(crop, self._box_maps, self.denoise_ksize, nearest=False)
         return segment(pan, self.params, self.row0)
 
     def correct(self, segs: np.ndarray) -> np.ndarray:

@@ -128,21 +128,6 @@ def test_same_colour_stacked_in_the_same_columns_are_two_segments():
     assert segs[0]["x"] == segs[1]["x"] == -465.0
 
 
-def test_denoising_removes_isolated_noise_pixels_across_the_seam():
-    from pta.unfold import denoise
-    pan = blank()
-    pan[100, 0] = RED                                             # lone pixels at both borders
-    pan[150, 1570] = RED
-    out = denoise(pan, 3)
-    assert tuple(out[100, 0]) == (128, 128, 128) and tuple(out[150, 1570]) == (128, 128, 128)
-    # columns 1570 and 1 red, column 0 grey (rows 120..122): closed across the seam, the
-    # 3x3 neighbourhood of (121, 0) is columns 1570, 0, 1 -> 6 of 9 red -> red; a border
-    # that replicated column 0 instead would see columns 0, 0, 1 -> 3 of 9 -> grey
-    pan = fill(blank(), (120, 122), [(1570, 1570), (1, 1)], RED)
-    out = denoise(pan, 3)
-    assert tuple(out[121, 0]) == RED
-
-
 def test_two_colours_side_by_side_are_two_segments():
     pan = fill(blank(), (120, 160), [(300, 339)], RED)
     pan = fill(pan, (120, 160), [(340, 379)], GREEN)
@@ -290,3 +275,16 @@ def test_perceive_bad_image_is_exit_2_naming_the_file(tmp_path, capsys):
     bad.write_bytes(b"not an image")
     assert main(["perceive", "--image", str(bad)]) == 2
     assert "broken.png" in capsys.readouterr().err
+
+
+def test_fast_label_path_equals_unfold_then_segment(cfg):
+    """Perception's nearest path (classify the raw box, unfold labels) against the plain
+    pipeline (denoise the whole frame, unfold to colour, segment), on a rendered frame."""
+    from robot.perception import Perception
+
+    raw = _render(cfg, [(0.6, 2.2, "red"), (-0.9, 2.6, "yellow"), (0.1, 0.9, "green"), (0.0, -0.2, "red")])
+    p = Perception(cfg)
+    assert p.nearest
+    plain = segment(unfold(raw, p.maps, cfg.perception.denoise_ksize, nearest=True), p.params)
+    fast = p.segments(raw)
+    assert len(plain) == 4 and np.array_equal(plain, fast)
