@@ -27,6 +27,8 @@ from robot.p2os.driver import Pioneer
 from robot.p2os.packet import Parser, command
 from robot.sim.transports import serve_pty, serve_tcp
 
+from amrisim_like import AmrisimLike
+
 ROOT = Path(__file__).resolve().parent.parent
 ANGLE_UNIT_DEG = math.degrees(0.001534)   # SIP heading resolution (sect. 9)
 # a brisk robot (the simulator's default accelerations are a real P3-DX's): motions take ~0.5 s
@@ -370,22 +372,48 @@ def test_e_stop_and_stop_commands_halt_a_velocity():
 
 
 # ---------------------------------------------------------------------------- the drive command
-def test_drive_command_json_against_the_simulator():
-    srv, url = start("tcp")
+def test_drive_command_json_against_an_amrisim_like_emulator():
+    """Another emulator (tests/amrisim_like.py): SIPs always 0x32, motors on from the start, no CONFIG
+    reply, DHEAD stopping 1 deg short, unknown packet types after every SIP."""
+    emu = AmrisimLike()
     try:
-        out = subprocess.run([sys.executable, "-m", "robot", "drive", "--port", url, "--move", "100", "--turn", "15",
+        out = subprocess.run([sys.executable, "-m", "robot", "drive", "--port", emu.url, "--move", "100", "--turn", "15",
                               "--json"], cwd=ROOT, capture_output=True, text=True, timeout=30)
         assert out.returncode == 0, out.stderr
         lines = out.stdout.strip().splitlines()
         assert len(lines) == 1
         obj = json.loads(lines[0])
         assert set(obj) == {"x_mm", "y_mm", "theta_deg", "battery_v", "motors_enabled", "packets_ok", "packets_bad"}
-        x, y, th, *_ = sim_state(srv)
+        with emu.lock:
+            x, th, asked = emu.x, emu.th, emu.configs_asked
+        assert asked == 1
         assert obj["x_mm"] == pytest.approx(x, abs=1.0) and obj["theta_deg"] == pytest.approx(th, abs=0.1)
-        assert obj["battery_v"] == pytest.approx(SIM.battery_v, abs=0.1)
-        assert obj["motors_enabled"] is True and obj["packets_bad"] == 0 and obj["packets_ok"] > 10
+        assert th == pytest.approx(14.0, abs=0.01)          # the emulator settled 1 deg short: accepted
+        assert obj["battery_v"] == 13.0 and obj["motors_enabled"] is True
+        assert obj["packets_bad"] == 0 and obj["packets_ok"] > 4 * 10   # SIP + 3 other packets per cycle
     finally:
-        srv.stop()
+        emu.stop()
+
+
+def test_controller_reset_is_link_loss_and_the_pose_stays_continuous():
+    """A 0xFE packet (controller reset): link loss, reconnection, and the robot's odometry restarting
+    at 0 does not move the driver's pose; truncated SIPs are counted bad and change nothing."""
+    emu = AmrisimLike(short_sips=True)
+    try:
+        with Pioneer(dataclasses.replace(FAST, send_config=False), port=emu.url) as robot:   # it never answers
+            assert robot.move(100).x_mm == pytest.approx(100, abs=1)
+            emu.reset()
+            wait_until(lambda: not robot.link_up, 2.0, "link loss on 0xFE")
+            wait_until(lambda: robot.link_up, 5.0, "reconnected")
+            assert robot.state.x_mm == pytest.approx(100, abs=1)     # the robot says 0 now: no jump
+            s = robot.move(50)
+            with emu.lock:
+                assert emu.x == pytest.approx(50, abs=1)
+            assert s.x_mm == pytest.approx(150, abs=1)
+            bad, short = robot.state.packets_bad, emu.short_sent
+        assert short >= 3 and short - 1 <= bad <= short
+    finally:
+        emu.stop()
 
 
 def test_drive_command_connection_error_is_one_line_and_exit_1():

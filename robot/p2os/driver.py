@@ -325,6 +325,8 @@ class Pioneer:
         log.warning("link to %s lost: %s; reconnecting in the background", self.url, reason)
 
     def _on_port_broken(self, reason: str) -> None:
+        if self._closed:
+            return  # a robot that hangs up after our CLOSE (AMRISim ends the session) is no loss
         self._lose_link(reason)
         with self._cond:
             self._cond.notify_all()

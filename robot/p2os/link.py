@@ -41,8 +41,9 @@ def open_port(url: str, baud: int) -> serial.SerialBase:
     except ValueError as err:
         raise BadInputError(f"robot.port: cannot use {url!r}: {err}") from err
     except (serial.SerialException, OSError) as err:
-        raise RobotConnectionError(f"cannot open {url}: {err} (right port name? permission: dialout group? "
-                                   "for socket:// is the robot bridge or simulator listening?)") from err
+        hint = ("is the robot's bridge or the simulator listening there?" if url.startswith("socket://")
+                else "right port name? permission: are you in the dialout group?")
+        raise RobotConnectionError(f"cannot open {url}: {err} ({hint})") from err
 
 
 class Link:
