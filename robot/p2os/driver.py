@@ -127,7 +127,9 @@ class Pioneer:
     def turn(self, deg: float) -> RobotState:
         """DHEAD ``deg`` (+ = CCW) and wait until done: heading within turn_tolerance_deg of
         start + deg and stopped for stopped_cycles SIPs (a robot that settles a little short,
-        as AMRISim does, is accepted within the tolerance).  Errors as :meth:`move`."""
+        as AMRISim does, is accepted within the tolerance).  The target is an odometry heading,
+        so |deg| > 180 means the short way round, as the firmware's heading control takes it.
+        Errors as :meth:`move`."""
         d = _int_arg(deg, "turn angle (deg)")
         self._ready(f"turn({d} deg)")
         start = self.state.theta_deg
