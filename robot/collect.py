@@ -18,8 +18,11 @@ within ahead_deg of straight ahead is wider than forward.tactile_w - near_margin
 more step could touch it; measured on the rendered camera, w is 187 px at 0.55 m, 205 at
 0.50, 229 at contact, 0.45 m centre to centre, whatever the bearing).  "Ahead" is the whole
 front half by default: the robot's body (0.25 m radius) grazes an obstacle passing 0.45 m
-or closer, so a close obstacle 70 deg aside is still in the way.  A sequence ends early on a stall (contact) or when nothing has
-been seen for empty_steps perceptions in a row.
+or closer, so a close obstacle 70 deg aside is still in the way.  A sequence ends early on
+a stall (contact) or when nothing has been seen for empty_steps perceptions in a row.
+Resumed or not, at any time scale, a seed gives the same moves and segments (measured:
+191 steps at time scale 1 and 20 identical; poses agree to 1e-12, the summation order of
+the kinematics ticks).
 
 Where the obstacles come from:
 
