@@ -16,10 +16,28 @@ import numpy as np
 
 from pta.forward import ForwardModel, GeometricFM
 from pta.moves import Move
-from tools.plot import BLACK, BLUE, GREEN, GREY, RED, Figure, hstack, save_png
+from tools.plot import BLACK, BLUE, GREEN, GREY, RED, Figure, hstack
 
 _FONT = cv2.FONT_HERSHEY_SIMPLEX
+
 COMPONENTS = ("dw", "dx", "dy")
+
+
+def save_png(path: str | Path, img: np.ndarray) -> Path:
+    """Write a PNG at the strongest zlib level (the committed docs/fig5-*.png stay about half
+    the size of cv2's default); BadInputError naming the path when it cannot be written."""
+    from robot.errors import BadInputError
+
+    path = Path(path)
+    ok, buf = cv2.imencode(".png", img, [cv2.IMWRITE_PNG_COMPRESSION, 9])
+    try:
+        if not ok:
+            raise OSError("encoding failed")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(buf.tobytes())
+    except OSError as err:
+        raise BadInputError(f"{path}: cannot write the image ({err})") from None
+    return path
 
 
 def diverging(v: np.ndarray, vmax: float) -> np.ndarray:
