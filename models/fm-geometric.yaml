@@ -1,4 +1,5 @@
-# Visual FM, range-correct geometric model (pta/forward.py), fitted by tools/make_models.py (make models).
+# Visual FM, range-correct geometric model (pta/forward.py), fitted by tools/make_models.py (make models);
+# correction step off by the same tests.
 kind: geometric
 pan_w: 1571
 forward:
@@ -9,6 +10,7 @@ forward:
 rotation:
   left: [-0.002797761790567546, 59.78876898481215, -0.002797761790567546]
   right: [-0.0011741682974559687, -59.80254403131116, 0.010567514677103719]
+correction_step: false
 fit:
   n_forward: 4723
   n_left: 2502
@@ -45,6 +47,6 @@ provenance:
     steps_min: 45, steps_max: 65, p_forward: 0.5, near_w: 185.0, ahead_px: 392.75, empty_steps: 3, step_mm: 100,
     turn_deg: 15, segments: 'raw (w, h, x, y), no correction (paper Sect. 2.2.2)'}
   sequences: 120
-  date: '2026-12-13T09:17:03+00:00'
+  date: '2026-12-13T09:18:37+00:00'
   n_examples: 9780
   model: geometric

@@ -9,6 +9,10 @@ forward:
 rotation:
   left: [0.0, 60.0, 0.0]
   right: [0.0, -60.0, 0.0]
+# The paper uses its correction step in long-term simulation (Sect. 3.2.2). On the simulated
+# collection (make models, seed 0) it also helps these coefficients: 50-step errors x 21.8 -> 17.8,
+# w 21.9 -> 18.6 px, y 5.0 -> 5.4 px (x/35.5 + y/4.75 + w/17.0: 2.95 -> 2.73).
+correction_step: true
 fit:
   n_examples: 13000
   n_forward: 6300

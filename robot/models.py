@@ -16,6 +16,8 @@ Format (DESIGN.md "Models")::
     rotation:
       left: [0.0, 60.0, 0.0]         # constant (dw, dx, dy) of a left turn, px
       right: [0.0, -60.0, 0.0]
+    correction_step: false           # optional: use the correction step with this model (make models
+                                     # sets it by the tests; absent: on, as the paper)
     fit: {...}                       # optional: fit statistics (numbers, strings, lists of numbers)
     provenance: {...}                # optional: source, dataset, date, n_examples, ...
 
@@ -39,7 +41,7 @@ _FORWARD_KEYS = {
     "paper": {"dw": 2, "dx": 2, "dy": 2},
     "geometric": {"radius_m": None, "step_m": None, "w_offset": None, "y_of_w": 3},
 }
-_TOP_KEYS = {"kind", "pan_w", "forward", "rotation", "fit", "provenance"}
+_TOP_KEYS = {"kind", "pan_w", "forward", "rotation", "correction_step", "fit", "provenance"}
 
 
 class ModelFileError(BadInputError):
@@ -85,7 +87,8 @@ def _plain(v: Any, where: str) -> Any:
 def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]:
     """Validate a mapping (as yaml.safe_load gives it) into FM parameters and its metadata.
 
-    Returns (params, meta) with meta = {"fit": {...}, "provenance": {...}}.
+    Returns (params, meta) with meta = {"correction_step": bool or None (absent), "fit": {...},
+    "provenance": {...}}.
     """
     if not isinstance(data, dict):
         raise ModelFileError(f"{source}: the top level must be a mapping, got {type(data).__name__}")
@@ -125,13 +128,18 @@ def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]
         params = KINDS[kind](pan_w=pan_w, **kwargs)
     except ValueError as err:  # the dataclass's own range checks (e.g. radius_m > 0)
         raise ModelFileError(f"{source}: forward.{err}") from None
-    meta = {"fit": _plain(_mapping(data.get("fit") or {}, f"{source}: fit"), f"{source}: fit"),
+    corr = data.get("correction_step")
+    if corr is not None and not isinstance(corr, bool):
+        raise ModelFileError(f"{source}: correction_step: expected true or false, got {corr!r}")
+    meta = {"correction_step": corr,
+            "fit": _plain(_mapping(data.get("fit") or {}, f"{source}: fit"), f"{source}: fit"),
             "provenance": _plain(_mapping(data.get("provenance") or {}, f"{source}: provenance"),
                                  f"{source}: provenance")}
     return params, meta
 
 
-def model_to_dict(params: FMParams, fit: dict | None = None, provenance: dict | None = None) -> dict:
+def model_to_dict(params: FMParams, fit: dict | None = None, provenance: dict | None = None,
+                  correction_step: bool | None = None) -> dict:
     """The YAML mapping of ``params`` (inverse of :func:`model_from_dict`)."""
     if isinstance(params, PaperFM):
         forward = {"dw": list(params.dw), "dx": list(params.dx), "dy": list(params.dy)}
@@ -142,6 +150,8 @@ def model_to_dict(params: FMParams, fit: dict | None = None, provenance: dict | 
         raise TypeError(f"not a forward-model parameter set: {params!r}")
     out = {"kind": params.kind, "pan_w": params.pan_w, "forward": forward,
            "rotation": {"left": list(params.left), "right": list(params.right)}}
+    if correction_step is not None:
+        out["correction_step"] = bool(correction_step)
     if fit:
         out["fit"] = _plain(fit, "fit")
     if provenance:
@@ -150,7 +160,7 @@ def model_to_dict(params: FMParams, fit: dict | None = None, provenance: dict | 
 
 
 def load_model(path: str | Path) -> tuple[FMParams, dict]:
-    """Read a forward-model YAML file.  Returns (params, {"fit": ..., "provenance": ...})."""
+    """Read a forward-model YAML file.  Returns (params, meta) as :func:`model_from_dict`."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -168,10 +178,10 @@ def load_model(path: str | Path) -> tuple[FMParams, dict]:
 
 
 def save_model(path: str | Path, params: FMParams, fit: dict | None = None,
-               provenance: dict | None = None, header: str = "") -> Path:
+               provenance: dict | None = None, header: str = "", correction_step: bool | None = None) -> Path:
     """Write a forward-model YAML file atomically (temporary name, fsync, rename)."""
     path = Path(path)
-    text = yaml.safe_dump(model_to_dict(params, fit, provenance), sort_keys=False,
+    text = yaml.safe_dump(model_to_dict(params, fit, provenance, correction_step), sort_keys=False,
                           default_flow_style=None, width=100)
     if header:
         text = "".join(f"# {line}\n" for line in header.splitlines()) + text
@@ -187,12 +197,15 @@ def save_model(path: str | Path, params: FMParams, fit: dict | None = None,
 
 def forward_model_from_config(cfg, path: str | Path | None = None,
                               correction: bool | None = None) -> ForwardModel:
-    """The visual FM the config names (``forward.model``), with the correction step as
-    ``forward.correction_step`` says unless ``correction`` overrides it."""
+    """The visual FM the config names (``forward.model``) with the correction step on or off:
+    ``correction`` if given, else ``forward.correction_step`` if set (true/false), else what the
+    model file says (its ``correction_step``; a file without it: on, as the paper)."""
     from robot.config import project_path
 
-    params, _ = load_model(project_path(path if path is not None else cfg.forward.model))
-    on = cfg.forward.correction_step if correction is None else correction
+    params, meta = load_model(project_path(path if path is not None else cfg.forward.model))
+    on = correction if correction is not None else cfg.forward.correction_step
+    if on is None:
+        on = True if meta["correction_step"] is None else meta["correction_step"]
     step = CorrectionStep(w_from_y=tuple(cfg.forward.w_from_y), y_from_w=tuple(cfg.correction.y_from_w))
     return ForwardModel(params, step if on else None)
 

@@ -106,6 +106,15 @@ def test_make_models_picks_the_geometric_model_on_data_where_the_paper_forms_rec
     e_paper = fifty_step_error(ForwardModel(paper), *pairs)
     assert printed[("paper's forms, fitted", False)] == tuple(round(e_paper[k], 2) for k in ("x", "y", "w"))
     assert meta["fit"]["range_test"]["without_correction"]["4 m"]["monotone"] is True
+    assert meta["correction_step"] is False
+    # the paper forms' own correction setting: both settings fail the range test here, so the
+    # lower x/35.5 + y/4.75 + w/17.0 of the printed rows decides
+    rel = {c: sum(v / p for v, p in zip(printed[("paper's forms, fitted", c)], (35.5, 4.75, 17.0)))
+           for c in (False, True)}
+    pmeta = load_model(out / "fm-paperfit.yaml")[1]
+    assert [pmeta["fit"]["range_test"][k]["4 m"]["monotone"] for k in ("without_correction", "with_correction")] \
+        == [False, False]
+    assert pmeta["correction_step"] is min(rel, key=rel.get)
     assert meta["provenance"]["n_examples"] > 0 and meta["provenance"]["dataset"].endswith("ds")
 
 

@@ -25,7 +25,10 @@
 5. Files, in ``--out-models`` (default models/): fm-paperfit.yaml (the fitted paper
    forms), fm-geometric.yaml (the geometric model) and fm.yaml (the chosen one), each with
    its fit statistics, its 50-step and range results and provenance (dataset, seed, date,
-   examples); fm.yaml also records the choice, its rule and the chosen correction setting.
+   examples), and ``correction_step``: the chosen setting in fm.yaml, and for a sibling
+   the better of its own two by the same rule (robot.models.forward_model_from_config uses
+   it unless the config's forward.correction_step overrides it); fm.yaml also records the
+   choice and its rule.
 
 It prints one report: the coefficients beside the paper's, the 50-step errors beside the
 paper's (x 35.5, y 4.75, w 17.0 px without the correction step; 40.6, 4.16, 16.3 with it),
@@ -110,6 +113,11 @@ def choose(candidates: list[Candidate], tolerance: float = 0.15, min_steps: int 
     c = min(pool, key=relative_error)
     return c, (f"{why}; no candidate lowest in all of x, y and w, lowest x/35.5 + y/4.75 + w/17.0 "
                f"({relative_error(c):.3f})")
+
+
+def model_correction(cands: dict, name: str, tolerance: float = 0.15, min_steps: int = 2) -> bool:
+    """The correction setting of model ``name`` by the same rule between its two candidates."""
+    return choose([cands[(name, False)], cands[(name, True)]], tolerance, min_steps)[0].correction
 
 
 # --------------------------------------------------------------------------- records for the files
@@ -202,8 +210,11 @@ def write_models(out_dir: Path, fit, dataset, cands: dict, chosen: Candidate, re
     written = []
     for name, (p, stats, what) in params.items():
         fitrec = dict(stats) | results_record(cands, name)
+        corr = chosen.correction if name == chosen.name else model_correction(cands, name, tolerance, min_steps)
         written.append(save_model(out_dir / f"fm-{name}.yaml", p, fitrec, base | {"model": name},
-                                  header=f"Visual FM, {what}, fitted by tools/make_models.py (make models)."))
+                                  header=f"Visual FM, {what}, fitted by tools/make_models.py (make models);\n"
+                                         f"correction step {'on' if corr else 'off'} by the same tests.",
+                                  correction_step=corr))
     p, stats, what = params[chosen.name]
     choice = {"model": chosen.name, "file": f"fm-{chosen.name}.yaml", "correction_step": chosen.correction,
               "reason": reason, "rule": RULE, "range_tolerance": tolerance, "range_min_steps": min_steps,
@@ -212,7 +223,8 @@ def write_models(out_dir: Path, fit, dataset, cands: dict, chosen: Candidate, re
     header = (f"The default visual FM, chosen by tools/make_models.py (make models): {what},\n"
               f"correction step {'on' if chosen.correction else 'off'} ({reason}).")
     written.append(save_model(out_dir / "fm.yaml", p, dict(stats) | results_record(cands, chosen.name),
-                              base | {"model": chosen.name, "choice": choice}, header=header))
+                              base | {"model": chosen.name, "choice": choice}, header=header,
+                              correction_step=chosen.correction))
     return written
 
 
@@ -295,11 +307,11 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     print(f"make_models: collection {t_collect:.0f} s, fit {t_fit - t0 - t_collect:.1f} s, tests "
           f"{t_eval - t_fit:.1f} s, total {time.monotonic() - t0:.0f} s")
-    want = (str(Path(args.out_models) / "fm.yaml"), chosen.correction)
-    if (cfg.forward.model, cfg.forward.correction_step) != want:
-        print(f"make_models: the config uses forward.model {cfg.forward.model}, forward.correction_step "
-              f"{str(cfg.forward.correction_step).lower()}; the tests chose {want[0]} with correction_step "
-              f"{str(want[1]).lower()}")
+    if cfg.forward.model != str(Path(args.out_models) / "fm.yaml"):
+        print(f"make_models: note: the config uses forward.model {cfg.forward.model}")
+    if cfg.forward.correction_step not in (None, chosen.correction):
+        print(f"make_models: note: the config's forward.correction_step {str(cfg.forward.correction_step).lower()} "
+              f"overrides the chosen {str(chosen.correction).lower()}")
     return 0
 
 
