@@ -88,8 +88,8 @@ correction:  # correction of sensory states
   near: [3.53, -0.039, -291.4]  # w-hat = a y + b h + c for y > split_y
   y_from_w: [0.265, 87.0]  # y-tilde = a w-tilde + b (paper Eq. 1)
 forward:  # forward models
-  model: models/fm-paper.yaml  # visual FM model file (relative to the project root)
-  correction_step: true  # apply the correction step in long-term simulation (paper Sect. 3.2)
+  model: models/fm.yaml  # visual FM model file (relative to the project root): fm.yaml is what make models chose by the 50-step and range tests, fm-paper.yaml the paper's
+  correction_step: null  # correction step in long-term simulation (paper Sect. 3.2): null = as the model file says (make models measured it: off for fm.yaml, where it raised the 50-step errors; on in fm-paper.yaml), true/false overrides
   w_from_y: [3.68, -318.2]  # w-hat' = a y-hat + b in the correction step
   tactile_w: 215.0  # tactile FM: a collision when any predicted w exceeds this (px)
 collect_fm:  # forward-model training collection

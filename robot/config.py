@@ -182,8 +182,11 @@ class CorrectionConfig:
 class ForwardConfig:
     """Visual and tactile forward models (paper Sect. 3.2)."""
 
-    model: str = _f("models/fm-paper.yaml", "visual FM model file (relative to the project root)")
-    correction_step: bool = _f(True, "apply the correction step in long-term simulation (paper Sect. 3.2)")
+    model: str = _f("models/fm.yaml", "visual FM model file (relative to the project root): fm.yaml is what "
+                                      "make models chose by the 50-step and range tests, fm-paper.yaml the paper's")
+    correction_step: bool | None = _f(None, "correction step in long-term simulation (paper Sect. 3.2): null = as "
+                                            "the model file says (make models measured it: off for fm.yaml, where it "
+                                            "raised the 50-step errors; on in fm-paper.yaml), true/false overrides")
     w_from_y: tuple[float, float] = _f((3.68, -318.2), "w-hat' = a y-hat + b in the correction step")
     tactile_w: float = _f(215.0, "tactile FM: a collision when any predicted w exceeds this (px)", lo=1.0,
                           hi=2000.0)
@@ -395,6 +398,8 @@ def dump_defaults() -> str:
 
 
 def _yaml_scalar(v: Any) -> str:
+    if v is None:
+        return "null"
     if isinstance(v, dict):
         return "{" + ", ".join(f"{k}: {_yaml_scalar(x)}" for k, x in v.items()) + "}"
     if isinstance(v, tuple):

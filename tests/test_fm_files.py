@@ -9,7 +9,7 @@ import yaml
 
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.moves import Move
-from robot.config import DEFAULT_CONFIG, Config
+from robot.config import DEFAULT_CONFIG, Config, ForwardConfig
 from robot.dataset import (DatasetError, DatasetWriter, Sequence, SequenceBuilder, learning_examples,
                            load_dataset, load_sequence, observed_segments)
 from robot.errors import BadInputError
@@ -28,11 +28,25 @@ def test_shipped_paper_model_has_the_papers_coefficients():
     assert params.pan_w == 1571
 
 
-def test_config_builds_the_paper_model_with_the_correction_step():
+def test_config_default_is_the_chosen_model_and_the_correction_step_follows_the_model_file(tmp_path):
+    # models/fm.yaml is what make models chose (the geometric model, its file says correction off)
     fm = forward_model_from_config(Config())
-    assert fm.kind == "paper" and fm.correction is not None
-    assert fm.correction.w_from_y == (3.68, -318.2) and fm.correction.y_from_w == (0.265, 87.0)
-    assert forward_model_from_config(Config(), correction=False).correction is None
+    assert fm.kind == "geometric" and fm.correction is None
+    assert load_model(MODELS / "fm.yaml")[1]["correction_step"] is False
+    # the paper's file asks for the correction step, with the paper's constants from the config
+    paper = forward_model_from_config(Config(), path=MODELS / "fm-paper.yaml")
+    assert paper.kind == "paper" and paper.correction is not None
+    assert paper.correction.w_from_y == (3.68, -318.2) and paper.correction.y_from_w == (0.265, 87.0)
+    # forward.correction_step true/false overrides the file; the argument overrides both
+    on = Config(forward=ForwardConfig(correction_step=True))
+    off = Config(forward=ForwardConfig(correction_step=False))
+    assert forward_model_from_config(on).correction is not None
+    assert forward_model_from_config(off, path=MODELS / "fm-paper.yaml").correction is None
+    assert forward_model_from_config(on, correction=False).correction is None
+    # a file that does not say: on, as the paper
+    save_model(tmp_path / "m.yaml", PaperFM())
+    assert load_model(tmp_path / "m.yaml")[1]["correction_step"] is None
+    assert forward_model_from_config(Config(), path=tmp_path / "m.yaml").correction is not None
 
 
 @pytest.mark.parametrize("params", [
@@ -42,10 +56,10 @@ def test_config_builds_the_paper_model_with_the_correction_step():
 def test_model_yaml_round_trip(tmp_path, params):
     fit = {"n_forward": 4536, "r2_dx": 0.98, "left_sd": [2.0, 2.0, 1.5]}
     prov = {"dataset": "/data/fm-01", "date": "2024-05-01T10:00:00+00:00", "n_examples": 9923}
-    path = save_model(tmp_path / "m.yaml", params, fit, prov, header="a test model")
+    path = save_model(tmp_path / "m.yaml", params, fit, prov, header="a test model", correction_step=False)
     back, meta = load_model(path)
     assert back == params
-    assert meta == {"fit": fit, "provenance": prov}
+    assert meta == {"correction_step": False, "fit": fit, "provenance": prov}
     assert not (tmp_path / "m.yaml.tmp").exists()
 
 
@@ -72,6 +86,7 @@ def _edit(path, fn):
     (lambda d: d.update(comment="x"), "comment: unknown key"),
     (lambda d: d["rotation"].pop("right"), "rotation.right: missing"),
     (lambda d: d.update(pan_w=0), "pan_w: expected an integer >= 2, got 0"),
+    (lambda d: d.update(correction_step="yes"), "correction_step: expected true or false, got 'yes'"),
     (lambda d: d.update(kind="geometric", forward={"radius_m": -0.2, "step_m": 0.077, "w_offset": 0,
                                                    "y_of_w": [87, 0.265, 0]}), "radius_m: must be positive"),
 ])
