@@ -20,6 +20,7 @@ from typing import Any, Union
 import yaml
 
 from robot.errors import ConfigError
+from robot.yamlfile import read_yaml
 
 DEFAULT_CONFIG = Path(__file__).resolve().parent.parent / "config.yaml"
 
@@ -344,18 +345,7 @@ def load_config(path: str | Path | None = None, overrides: dict | None = None) -
     (used by commands whose flags replace config values).
     """
     path = Path(path) if path is not None else DEFAULT_CONFIG
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: config file not found") from None
-    except (OSError, UnicodeDecodeError) as err:
-        raise ConfigError(f"{path}: cannot read config file ({err})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ConfigError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+    data = read_yaml(path, "config file", ConfigError)
     if overrides:
         data = _merge(data if isinstance(data, dict) else {}, overrides)
     return from_dict(data, str(path))

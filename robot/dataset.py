@@ -52,6 +52,7 @@ import yaml
 
 from pta.forward import PAN_W, wrap_x
 from robot.errors import BadInputError
+from robot.yamlfile import read_yaml
 
 FORMAT = "pta-fm-dataset/1"
 VERSION = 1
@@ -281,14 +282,7 @@ def load_sequence(path: str | Path) -> Sequence:
 
 def _read_manifest(path: Path) -> dict:
     mpath = path / MANIFEST
-    try:
-        data = yaml.safe_load(mpath.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise DatasetError(f"{mpath}: no manifest (is {path} a dataset folder?)") from None
-    except (OSError, UnicodeDecodeError) as err:
-        raise DatasetError(f"{mpath}: cannot read ({err})") from None
-    except yaml.YAMLError as err:
-        raise DatasetError(f"{mpath}: not valid YAML: {getattr(err, 'problem', err)}") from None
+    data = read_yaml(mpath, f"dataset manifest (is {path} a dataset folder?)", DatasetError)
     if not isinstance(data, dict):
         raise DatasetError(f"{mpath}: the top level must be a mapping, got {type(data).__name__}")
     if data.get("format") != FORMAT:

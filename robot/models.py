@@ -36,6 +36,7 @@ import yaml
 
 from pta.forward import KINDS, CorrectionStep, FMParams, ForwardModel, GeometricFM, PaperFM
 from robot.errors import BadInputError
+from robot.yamlfile import read_yaml
 
 _FORWARD_KEYS = {
     "paper": {"dw": 2, "dx": 2, "dy": 2},
@@ -161,19 +162,7 @@ def model_to_dict(params: FMParams, fit: dict | None = None, provenance: dict | 
 
 def load_model(path: str | Path) -> tuple[FMParams, dict]:
     """Read a forward-model YAML file.  Returns (params, meta) as :func:`model_from_dict`."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ModelFileError(f"{path}: model file not found") from None
-    except (OSError, UnicodeDecodeError) as err:
-        raise ModelFileError(f"{path}: cannot read model file ({err})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ModelFileError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+    data = read_yaml(path, "model file", ModelFileError)
     return model_from_dict(data, str(path))
 
 

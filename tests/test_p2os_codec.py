@@ -6,7 +6,7 @@ from hypothesis import given, settings, strategies as st
 
 from robot.p2os.commands import Cmd
 from robot.p2os.packet import Packet, Parser, checksum, command, frame, parse_int_arg
-from robot.p2os.sip import ConvFactors, Odometry, RawSip, decode_sip, encode_sip
+from robot.p2os.sip import ConvFactors, Odometry, decode_sip, encode_sip
 
 # (packet, hex bytes) from the protocol reference, section 2 (observed on the wire against ARIA)
 VECTORS = [

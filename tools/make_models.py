@@ -46,7 +46,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pta.forward import CorrectionStep, ForwardModel
-from tools.fm_eval import PAPER_50, RangeResult
+from tools.fm_eval import PAPER_50
 
 COMPONENTS = ("x", "y", "w")
 NAMES = {"paper": "paperfit", "geometric": "geometric"}   # kind -> file stem suffix (fm-<suffix>.yaml)

@@ -27,9 +27,9 @@ from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-import yaml
 
 from robot.errors import BadInputError
+from robot.yamlfile import read_yaml
 
 COLORS = ("red", "green", "yellow")
 LABELS = ("corridor", "dead_end")
@@ -141,19 +141,7 @@ def arrangement_from_dict(data, source: str, obstacle_d: float = OBSTACLE_D,
 
 def load_arrangement(path: str | Path, obstacle_d: float = OBSTACLE_D, robot_r: float = ROBOT_R) -> Arrangement:
     """Read an arrangement YAML file; any bad field raises BadInputError naming file, key and value."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise BadInputError(f"{path}: arrangement file not found") from None
-    except (OSError, UnicodeDecodeError) as err:
-        raise BadInputError(f"{path}: cannot read arrangement ({err})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise BadInputError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+    data = read_yaml(path, "arrangement file")
     return arrangement_from_dict(data, str(path), obstacle_d, robot_r)
 
 
