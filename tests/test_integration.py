@@ -56,3 +56,15 @@ def test_make_run_drives_the_simulated_pioneer_and_prints_odometry():
     tx, ty, tth = (float(v) for v in rows[2][7:10])
     assert ty == pytest.approx(0.154, abs=0.02) and tth == pytest.approx(103.7, abs=1.5)
     assert "final odometry" in r.stdout
+
+
+def test_drive_on_sim_url_uses_the_config_sim_section(tmp_path):
+    # a config whose simulated Pioneer reports 12.2 V: the in-process robot must take it
+    conf = tmp_path / "c.yaml"
+    conf.write_text("sim:\n  battery_v: 12.2\n")
+    r = subprocess.run([sys.executable, "-m", "robot", "drive", "--config", str(conf), "--port", "sim://",
+                        "--move", "50", "--json"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    import json
+    out = json.loads(r.stdout)
+    assert out["battery_v"] == 12.2 and out["x_mm"] == pytest.approx(50, abs=10)

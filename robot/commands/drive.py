@@ -37,6 +37,10 @@ def run(args, cfg) -> int:
     for flag, v in (("--move", args.move), ("--turn", args.turn)):
         if not abs(v) <= 32767:
             raise BadInputError(f"drive {flag} {v}: outside -32767..32767")
+    if (args.port or cfg.robot.port).startswith("sim://"):
+        # the in-process simulated Pioneer takes the config's sim section (not the built-in defaults)
+        from robot.sim import register_url_handler
+        register_url_handler(cfg.sim)
     with Pioneer(cfg.robot, port=args.port) as robot:
         if args.move:
             robot.move(args.move)
