@@ -88,6 +88,14 @@ class _Server:
             self.error = err
             raise
 
+    def _exchange(self, data: bytes) -> bytes:
+        """Hand the bytes received to the robot, advance it, return what it sends now."""
+        with self.lock:
+            if data:
+                self.robot.receive(data)
+            self.robot.tick()
+            return self.robot.pop_output()
+
     def _step(self, wait_s: float) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
 
@@ -124,11 +132,7 @@ class PtyServer(_Server):
                 if err.errno != errno.EIO:   # EIO: no slave side open, nothing to read
                     raise
                 time.sleep(wait_s)
-        with self.lock:
-            if data:
-                self.robot.receive(data)
-            self.robot.tick()
-            out = self.robot.pop_output()
+        out = self._exchange(data)
         if out:
             self._write(out)
 
@@ -199,11 +203,7 @@ class TcpServer(_Server):
                     data = b""
                 if not data:                      # the client left (with or without CLOSE)
                     self._drop_client()
-        with self.lock:
-            if data:
-                self.robot.receive(data)
-            self.robot.tick()
-            out = self.robot.pop_output()
+        out = self._exchange(data)
         if out and self.client is not None:
             try:
                 self.client.sendall(out)
@@ -280,11 +280,7 @@ class InProcessRobot(_Server):
         with self.rx:
             data = bytes(self._inbox)
             self._inbox.clear()
-        with self.lock:
-            if data:
-                self.robot.receive(data)
-            self.robot.tick()
-            out = self.robot.pop_output()
+        out = self._exchange(data)
         if out:
             with self.rx:
                 if self.port is not None:
