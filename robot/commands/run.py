@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from robot.config import project_path
-from robot.errors import RobotMotionError
+from robot.errors import BadInputError, RobotMotionError
 from robot.sdnotify import notify
 
 SCRIPT = "FFLFFRRFFL"  # forward 100 mm, left/right 15 deg (paper Sect. 2.1)
@@ -46,7 +46,7 @@ def run(args, cfg) -> int:
 
     port = args.port or cfg.robot.port
     if args.cycles < 0:
-        raise SystemExit("pta-robot run: --cycles must be >= 0")
+        raise BadInputError(f"--cycles {args.cycles}: must be >= 0")
     world = None
     if port.startswith("sim://"):
         world, arr = _simulated_world(cfg, args.world or cfg.world.arrangement, args.seed)
