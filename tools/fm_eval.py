@@ -171,7 +171,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         cfg = load_config(args.config)
         paths = [Path(p) for p in args.model] if args.model else default_models(DEFAULT_CONFIG.parent)
-        models = [(_label(p, ForwardModel(load_model(p)[0])), ForwardModel(load_model(p)[0])) for p in paths]
+        models = []
+        for p in paths:
+            model = ForwardModel(load_model(p)[0])
+            models.append((_label(p, model), model))
         if not any(m.kind == "geometric" for _, m in models):
             models.append(("built-in geometric (assumed)", ForwardModel(GeometricFM(
                 radius_m=cfg.world.obstacle_diameter_m / 2,
