@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-PAN_W = 1571
+from pta.forward import PAN_W, wrap_x
 
 
 @dataclass(frozen=True)
@@ -24,11 +24,7 @@ class AssociationParams:
     gate_x: float = 40.0       # largest |x - predicted x| accepted
     gate_y: float = 12.0       # largest |y - y_t|
     gate_w_rel: float = 0.5    # largest |w - w_t| / w_t
-    ambiguity: float = 1.5     # second-best cost must exceed ambiguity * best cost (+ 2 px)
-
-
-def _wrap(dx: np.ndarray, pan_w: int) -> np.ndarray:
-    return (dx + pan_w / 2) % pan_w - pan_w / 2
+    ambiguity: float = 1.5     # second-best cost must exceed ambiguity * best cost + 0.05
 
 
 def associate(prev: np.ndarray, prev_color: np.ndarray, curr: np.ndarray, curr_color: np.ndarray,
@@ -54,7 +50,7 @@ def associate(prev: np.ndarray, prev_color: np.ndarray, curr: np.ndarray, curr_c
     if n == 0 or k == 0:
         return match, 0
     shift = {0: 0.0, 1: params.turn_dx, 2: -params.turn_dx}[int(move)]
-    dx = np.abs(_wrap(curr[None, :, 1] - (prev[:, None, 1] + shift), pan_w))
+    dx = np.abs(wrap_x(curr[None, :, 1] - (prev[:, None, 1] + shift), pan_w))
     dy = np.abs(curr[None, :, 2] - prev[:, None, 2])
     dw = np.abs(curr[None, :, 0] - prev[:, None, 0]) / np.maximum(prev[:, None, 0], 1.0)
     same = np.asarray(prev_color)[:, None] == np.asarray(curr_color)[None, :]
