@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from pta.correct import corrected_state
-from pta.segment import SegmentParams, crop_row, hue_lut, segment, segment_labels
+from pta.segment import SegmentParams, color_labels, crop_row, hue_lut, segment_labels
 from pta.unfold import crop_maps, unfold, unfold_labels, unfold_maps
 from robot.config import Config
 from robot.errors import BadInputError
@@ -64,12 +64,12 @@ class Perception:
         """Obstacle segments of a raw frame: (n,) :data:`pta.segment.SEGMENT_DTYPE`."""
         x0, y0, x1, y1 = self.box
         crop = self._check(raw, source)[y0:y1, x0:x1]
+        sat, val = self.params.saturation_min, self.params.value_min
         if self.nearest:
-            lab = unfold_labels(crop, self._box_maps, self.denoise_ksize, self._lut,
-                                self.params.saturation_min, self.params.value_min)
-            return segment_labels(lab, self._names, self.params, self.row0)
-        pan = unfold(crop, self._box_maps, self.denoise_ksize, nearest=False)
-        return segment(pan, self.params, self.row0)
+            lab = unfold_labels(crop, self._box_maps, self.denoise_ksize, self._lut, sat, val)
+        else:
+            lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val)
+        return segment_labels(lab, self._names, self.params, self.row0)
 
     def correct(self, segs: np.ndarray) -> np.ndarray:
         """Corrected initial state (w~, x, y~) of segments, (n, 3) px (paper Sect. 2.2.2)."""

@@ -288,3 +288,16 @@ def test_fast_label_path_equals_unfold_then_segment(cfg):
     plain = segment(unfold(raw, p.maps, cfg.perception.denoise_ksize, nearest=True), p.params)
     fast = p.segments(raw)
     assert len(plain) == 4 and np.array_equal(plain, fast)
+
+
+def test_linear_path_on_the_cropped_box_equals_unfold_then_segment(cfg):
+    """Perception's linear path (unfold only the raw box it needs, classify, segment) against
+    the plain pipeline on the whole frame."""
+    from robot.perception import Perception
+
+    lin = dataclasses.replace(cfg, perception=dataclasses.replace(cfg.perception, interpolation="linear"))
+    raw = _render(lin, [(0.6, 2.2, "red"), (-0.9, 2.6, "yellow"), (0.1, 0.9, "green")])
+    p = Perception(lin)
+    assert not p.nearest
+    plain = segment(unfold(raw, p.maps, lin.perception.denoise_ksize, nearest=False), p.params)
+    assert len(plain) == 3 and np.array_equal(plain, p.segments(raw))
