@@ -265,6 +265,11 @@ def test_perceive_json_contract(cfg, tmp_path, capsys):
     ob = out["obstacles"][0]
     assert ob["color"] == "yellow" and abs(ob["x"]) <= 1.0
     assert len(out["corrected"]) == 1 and len(out["corrected"][0]) == 3
+    # the corrected state is the paper's Sect. 2.2.2 correction of the printed measurement
+    w, h, y = ob["w"], ob["h"], ob["y"]
+    w_hat = 2.12 * y + 1.35 * h - 197.6 if y <= 135 else 3.53 * y - 0.039 * h - 291.4
+    w_t = (w + w_hat) / 2
+    assert out["corrected"][0] == pytest.approx([w_t, ob["x"], 0.265 * w_t + 87.0], abs=1e-3)
     assert cv2.imread(str(png)) is not None
 
 
