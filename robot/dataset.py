@@ -96,7 +96,10 @@ class Sequence:
     info: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        moves = np.asarray(self.moves, np.uint8).reshape(-1)
+        raw_moves = np.asarray(self.moves)
+        if np.any(raw_moves > 2) or np.any(raw_moves < 0):   # before the cast: uint8 would wrap or overflow
+            raise ValueError(f"moves: values must be 0, 1 or 2, got {np.unique(raw_moves).tolist()}")
+        moves = raw_moves.astype(np.uint8).reshape(-1)
         t = len(moves)
         tracks = np.asarray(self.tracks, np.float64)
         if tracks.ndim == 2 and tracks.shape[0] == t + 1 and tracks.shape[1] == 0:
@@ -107,8 +110,6 @@ class Sequence:
         colors = np.asarray(self.colors).reshape(-1)
         if colors.shape != (k,):
             raise ValueError(f"colors: expected shape ({k},), got {colors.shape}")
-        if np.any(np.asarray(self.moves) > 2) or np.any(np.asarray(self.moves) < 0):
-            raise ValueError(f"moves: values must be 0, 1 or 2, got {np.unique(self.moves).tolist()}")
         nan3 = np.full((t + 1, 3), np.nan)
         odom = nan3 if self.odom is None else np.asarray(self.odom, np.float64)
         pose = nan3.copy() if self.true_pose is None else np.asarray(self.true_pose, np.float64)

@@ -292,3 +292,9 @@ def test_fit_and_eval_commands_on_a_small_synthetic_dataset(tmp_path, capsys):
     assert "50-step test" in text and "range test" in text and "35.50" in text   # the paper's figures beside
     assert fit_fm.main(["--dataset", str(tmp_path / "nothing")]) == 2
     assert fm_eval.main(["--model", str(tmp_path / "none.yaml")]) == 2
+
+
+def test_sequence_rejects_a_negative_move_as_a_value_error():
+    # -1 does not fit uint8: it must be reported as a bad move, not wrapped to 255 or overflow
+    with pytest.raises(ValueError, match=r"moves: values must be 0, 1 or 2, got \[-1, 0\]"):
+        Sequence(moves=[0, -1], tracks=np.zeros((3, 0, 4)), colors=[])
