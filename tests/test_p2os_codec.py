@@ -153,3 +153,34 @@ def test_sip_round_trip_fields():
 def test_short_sip_is_rejected():
     with pytest.raises(ValueError):
         decode_sip(0x32, b"\x00" * 10)
+
+
+def _amrisim_first_sip(rotvel_x10=0, cut=None):
+    """AMRISim's first SIP (reference sect. 14), built field by field from the sect. 10 table."""
+    d = struct.pack("<HHhhhBHhHBB", 0, 0, 0, 0, 0, 0x82, 0, 0, 0x001F, 0, 16)   # x..compass, sonar count
+    d += b"".join(struct.pack("<BH", k, 5000) for k in range(16))
+    d += bytes([0, 0, 0, 0xFF, 0xFF]) + struct.pack("<H", 130) + b"\x00"         # gripper..digout, batt x10, charge
+    d += struct.pack("<h", rotvel_x10) + struct.pack("<H", 0) + struct.pack("<h", 0) + struct.pack("<b", -127) + b"\x00"
+    return d if cut is None else d[:cut]
+
+
+def test_decode_sip_of_bytes_built_from_the_reference_table():
+    data = _amrisim_first_sip(rotvel_x10=-35)
+    assert len(data) == 0x56 - 3               # sect. 14: byte count 0x56 = type + data + checksum
+    s = decode_sip(0x32, data)
+    assert not s.moving and (s.xpos, s.ypos, s.thpos, s.lvel, s.rvel) == (0, 0, 0, 0, 0)
+    assert (s.battery, s.stall_bumpers, s.control, s.flags, s.compass) == (0x82, 0, 0, 0x001F, 0)
+    assert s.sonar == tuple((k, 5000) for k in range(16))
+    assert (s.battery_x10, s.rotvel_x10) == (130, -35)
+
+
+def test_decode_sip_reads_each_optional_field_that_is_there():
+    # ARIA checks the remaining length before each optional field (sect. 10): a SIP ending
+    # right after ROTVEL still has ROTVEL; one ending inside it has BATTERYX10 only
+    after_sonar = 19 + 16 * 3
+    s = decode_sip(0x32, _amrisim_first_sip(rotvel_x10=72, cut=after_sonar + 10))
+    assert (s.battery_x10, s.rotvel_x10) == (130, 72)
+    s = decode_sip(0x32, _amrisim_first_sip(rotvel_x10=72, cut=after_sonar + 9))
+    assert (s.battery_x10, s.rotvel_x10) == (130, None)
+    s = decode_sip(0x32, _amrisim_first_sip(cut=after_sonar))
+    assert (s.battery_x10, s.rotvel_x10) == (None, None)

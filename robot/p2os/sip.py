@@ -31,6 +31,10 @@ SONAR_READING = struct.Struct("<BH")
 # optional tail that we send and read: gripper, anport, analog, digin, digout, battery x10,
 # charge state, rotvel x10 (deg/s), fault flags
 SIP_TAIL = struct.Struct("<BBBBBHBhH")
+# where the two tail fields the driver reads sit in it (a shorter SIP may end after either)
+_U16, _S16 = struct.Struct("<H"), struct.Struct("<h")
+TAIL_BATTERY_X10 = struct.calcsize("<BBBBB")
+TAIL_ROTVEL_X10 = struct.calcsize("<BBBBBHB")
 
 FLAG_MOTORS = 1 << 0
 FLAG_ESTOP = 1 << 5
@@ -95,11 +99,14 @@ def decode_sip(ptype: int, data: bytes) -> RawSip:
         raise ValueError(f"SIP announces {n} sonar readings but has {len(data) - off} bytes left")
     sonar = tuple(SONAR_READING.unpack_from(data, off + k * SONAR_READING.size) for k in range(n))
     off += n * SONAR_READING.size
-    bx10 = rv10 = None
-    if len(data) >= off + SIP_TAIL.size:
-        tail = SIP_TAIL.unpack_from(data, off)
-        bx10, rv10 = tail[5], tail[7]
+    # like ARIA, check the remaining length before each optional field: a SIP may end anywhere
+    bx10 = _optional(_U16, data, off + TAIL_BATTERY_X10)
+    rv10 = _optional(_S16, data, off + TAIL_ROTVEL_X10)
     return RawSip(moving=ptype == PacketType.SIP_MOVING, sonar=sonar, battery_x10=bx10, rotvel_x10=rv10, **head)
+
+
+def _optional(st: struct.Struct, data: bytes, off: int) -> int | None:
+    return st.unpack_from(data, off)[0] if len(data) >= off + st.size else None
 
 
 def encode_sip(moving: bool, xpos: int, ypos: int, thpos: int, lvel: int, rvel: int, battery: int,
