@@ -31,7 +31,7 @@ from robot.p2os.config_packet import decode_config
 from robot.p2os.handshake import RESET_TYPES, Identity, synchronise
 from robot.p2os.link import Link
 from robot.p2os.packet import Packet
-from robot.p2os.sip import decode_sip, factors_for
+from robot.p2os.sip import decode_sip, factors_for, norm_deg
 from robot.p2os.state import RobotState, StateTracker
 
 log = logging.getLogger(__name__)
@@ -133,13 +133,13 @@ class Pioneer:
         d = _int_arg(deg, "turn angle (deg)")
         self._ready(f"turn({d} deg)")
         start = self.state.theta_deg
-        target = _norm_deg(start + d)
+        target = norm_deg(start + d)
 
         def turned(s: RobotState) -> float:
-            return _norm_deg(s.theta_deg - start)
+            return norm_deg(s.theta_deg - start)
 
         return self._run_motion(f"turn({d} deg)", Cmd.DHEAD, d,
-                                within=lambda s: abs(_norm_deg(s.theta_deg - target)) <= self.cfg.turn_tolerance_deg,
+                                within=lambda s: abs(norm_deg(s.theta_deg - target)) <= self.cfg.turn_tolerance_deg,
                                 where=lambda s: f"turned {turned(s):.1f} of {d} deg")
 
     def set_velocity(self, vel_mm_s: float, rotvel_deg_s: float | None = None) -> None:
@@ -486,6 +486,3 @@ def _int_arg(v: float, what: str) -> int:
         raise ValueError(f"{what} {v} outside -32767..32767")
     return int(round(v))
 
-
-def _norm_deg(a: float) -> float:
-    return (a + 180.0) % 360.0 - 180.0

@@ -152,7 +152,7 @@ class Odometry:
             self._last = raw
             self.x_mm = _signed15(raw[0]) * self.conv.dist_mm
             self.y_mm = _signed15(raw[1]) * self.conv.dist_mm
-            self.theta_deg = _norm_deg(math.degrees(raw[2] * self.conv.angle_rad))
+            self.theta_deg = norm_deg(math.degrees(raw[2] * self.conv.angle_rad))
             return
         dx = _unwrap(raw[0] - self._last[0])
         dy = _unwrap(raw[1] - self._last[1])
@@ -160,10 +160,11 @@ class Odometry:
         self._last = raw
         self.x_mm += dx * self.conv.dist_mm
         self.y_mm += dy * self.conv.dist_mm
-        self.theta_deg = _norm_deg(self.theta_deg + dth)
+        self.theta_deg = norm_deg(self.theta_deg + dth)
 
 
-def _norm_deg(a: float) -> float:
+def norm_deg(a: float) -> float:
+    """Angle in degrees wrapped to [-180, 180)."""
     return (a + 180.0) % 360.0 - 180.0
 
 

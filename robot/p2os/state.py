@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from robot.p2os.sip import FLAG_ESTOP, FLAG_MOTORS, STALL_LEFT, STALL_RIGHT, ConvFactors, Odometry, RawSip
+from robot.p2os.sip import FLAG_ESTOP, FLAG_MOTORS, STALL_LEFT, STALL_RIGHT, ConvFactors, Odometry, RawSip, norm_deg
 
 # DiffConvFactor (1/mm) by subtype: omega = (R - L) / 2 * factor, rad/s (sect. 9); used only
 # when a SIP lacks the optional ROTVEL field.
@@ -123,7 +123,7 @@ class StateTracker:
         self.state = RobotState(
             x_mm=self._odo.x_mm + self._offset[0],
             y_mm=self._odo.y_mm + self._offset[1],
-            theta_deg=_norm_deg(self._odo.theta_deg + self._offset[2]),
+            theta_deg=norm_deg(self._odo.theta_deg + self._offset[2]),
             vel_mm_s=(left + right) / 2.0, left_mm_s=left, right_mm_s=right, rotvel_deg_s=rotvel,
             battery_v=battery,
             stall_left=bool(sb & STALL_LEFT), stall_right=bool(sb & STALL_RIGHT),
@@ -143,6 +143,3 @@ class StateTracker:
                              right_mm_s=0.0, rotvel_deg_s=0.0)
         return self.state
 
-
-def _norm_deg(a: float) -> float:
-    return (a + 180.0) % 360.0 - 180.0
