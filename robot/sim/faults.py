@@ -37,9 +37,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robot.errors import ConfigError
+from robot.p2os.sip import STALL_LEFT, STALL_RIGHT   # SIP stall field bits 0 and 8 (protocol sect. 10)
 
-STALL_LEFT = 1 << 0   # SIP stall field bit 0 (protocol sect. 10)
-STALL_RIGHT = 1 << 8  # SIP stall field bit 8
 WHEELS = {"left": STALL_LEFT, "right": STALL_RIGHT, "both": STALL_LEFT | STALL_RIGHT}
 GARBAGE_MAX = 16      # longest burst of garbage bytes before one packet
 
