@@ -68,3 +68,15 @@ def test_drive_on_sim_url_uses_the_config_sim_section(tmp_path):
     import json
     out = json.loads(r.stdout)
     assert out["battery_v"] == 12.2 and out["x_mm"] == pytest.approx(50, abs=10)
+
+
+def test_drive_on_a_faster_than_real_time_sim_url_keeps_the_watchdog_quiet(tmp_path):
+    # sim.time_scale 20: the robot's 2 s watchdog is 0.1 wall-clock s; a 1000 mm move lasts
+    # several simulated seconds, so it only ends at 1000 mm if the driver's keep-alive is scaled too
+    conf = tmp_path / "c.yaml"
+    conf.write_text("sim:\n  time_scale: 20\n")
+    r = subprocess.run([sys.executable, "-m", "robot", "drive", "--config", str(conf), "--port", "sim://",
+                        "--move", "1000", "--json"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    import json
+    assert json.loads(r.stdout)["x_mm"] == pytest.approx(1000, abs=10)

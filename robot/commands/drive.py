@@ -37,11 +37,15 @@ def run(args, cfg) -> int:
     for flag, v in (("--move", args.move), ("--turn", args.turn)):
         if not abs(v) <= 32767:
             raise BadInputError(f"drive {flag} {v}: outside -32767..32767")
+    robot_cfg = cfg.robot
     if (args.port or cfg.robot.port).startswith("sim://"):
-        # the in-process simulated Pioneer takes the config's sim section (not the built-in defaults)
+        # the in-process simulated Pioneer takes the config's sim section (not the built-in defaults);
+        # its clock runs sim.time_scale x faster, so the driver's keep-alive and timeouts scale too
         from robot.sim import register_url_handler
+        from robot.sim.clock import client_robot_config
         register_url_handler(cfg.sim)
-    with Pioneer(cfg.robot, port=args.port) as robot:
+        robot_cfg = client_robot_config(cfg.robot, cfg.sim.time_scale)
+    with Pioneer(robot_cfg, port=args.port) as robot:
         if args.move:
             robot.move(args.move)
         if args.turn:

@@ -48,8 +48,12 @@ def run(args, cfg) -> int:
     if args.cycles < 0:
         raise BadInputError(f"--cycles {args.cycles}: must be >= 0")
     world = None
+    robot_cfg = cfg.robot
     if port.startswith("sim://"):
+        from robot.sim.clock import client_robot_config
+
         world, arr = _simulated_world(cfg, args.world or cfg.world.arrangement, args.seed)
+        robot_cfg = client_robot_config(cfg.robot, cfg.sim.time_scale)   # its clock runs sim.time_scale x faster
         print(f"simulated Pioneer in {arr.name} ({len(arr.obstacles)} obstacles, label {arr.label})")
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
@@ -59,7 +63,7 @@ def run(args, cfg) -> int:
         Path(args.out).mkdir(parents=True, exist_ok=True)
         log = open(Path(args.out) / "run.jsonl", "a", encoding="utf-8")
     try:
-        with Pioneer(cfg.robot, port=port) as robot:
+        with Pioneer(robot_cfg, port=port) as robot:
             ident = robot.identity
             print(f"connected to {port}: {ident.name if ident else '?'} ({ident.subtype if ident else '?'})")
             notify("READY=1")
