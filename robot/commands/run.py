@@ -34,7 +34,7 @@ def _simulated_world(cfg, world_path, seed):
     from robot.sim import register_url_handler, transports
     from robot.sim.world import World, load_arrangement
 
-    arr = load_arrangement(project_path(world_path))
+    arr = load_arrangement(project_path(world_path), cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
     world = World(arr, cfg.world, cfg.sim, np.random.default_rng(seed))
     register_url_handler(cfg.sim)
     transports.attach("default", cfg.sim, body=world)
