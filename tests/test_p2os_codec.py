@@ -184,3 +184,17 @@ def test_decode_sip_reads_each_optional_field_that_is_there():
     assert (s.battery_x10, s.rotvel_x10) == (130, None)
     s = decode_sip(0x32, _amrisim_first_sip(cut=after_sonar))
     assert (s.battery_x10, s.rotvel_x10) == (None, None)
+
+
+def test_parser_accepts_the_manuals_largest_byte_count_and_rejects_one_more():
+    # byte count 249 (the AROS manual's maximum): type + 246 data bytes + checksum
+    body = bytes([0x20]) + bytes(range(246))
+    c = checksum(body)
+    good = b"\xfa\xfb" + bytes([249]) + body + bytes([c >> 8, c & 0xFF])
+    parser = Parser()
+    (p,) = parser.feed(good)
+    assert p.ptype == 0x20 and len(p.data) == 246
+    body = bytes([0x20]) + bytes(247)
+    c = checksum(body)
+    too_long = b"\xfa\xfb" + bytes([250]) + body + bytes([c >> 8, c & 0xFF])
+    assert parser.feed(too_long) == [] and parser.stats.bad_length >= 1

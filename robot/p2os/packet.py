@@ -17,7 +17,8 @@ SYNC = b"\xfa\xfb"
 ARG_INT = 0x3B   # positive integer, 2 bytes little-endian
 ARG_NINT = 0x1B  # negative integer: absolute value, 2 bytes little-endian
 ARG_STR = 0x2B   # string: length byte + characters
-MAX_PACKET = 200  # whole packet, header included (section 1)
+MAX_PACKET = 200  # whole packet we send, header included (section 1: ARIA and AMRISim keep to it)
+MAX_COUNT = 249   # largest byte count we accept (AROS manual, section 1; ARIA's buffer holds 265)
 MIN_COUNT = 3     # type + checksum
 
 _U16LE = struct.Struct("<H")
@@ -124,7 +125,7 @@ class Parser:
             if len(buf) < 3:
                 break
             n = buf[2]
-            if n < MIN_COUNT or n + 3 > MAX_PACKET:
+            if n < MIN_COUNT or n > MAX_COUNT:
                 self.stats.bad_length += 1
                 del buf[:1]  # restart the search at the byte after the rejected FA
                 continue
