@@ -1,4 +1,5 @@
 """End to end: the driver, the simulated Pioneer and the world together, as `make run` uses them."""
+import json
 import subprocess
 import sys
 
@@ -58,25 +59,24 @@ def test_make_run_drives_the_simulated_pioneer_and_prints_odometry():
     assert "final odometry" in r.stdout
 
 
+def drive_sim_json(tmp_path, config_text: str, move_mm: int) -> dict:
+    """`drive --port sim:// --move MM --json` under a config with ``config_text``; its JSON object."""
+    conf = tmp_path / "c.yaml"
+    conf.write_text(config_text)
+    r = subprocess.run([sys.executable, "-m", "robot", "drive", "--config", str(conf), "--port", "sim://",
+                        "--move", str(move_mm), "--json"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout)
+
+
 def test_drive_on_sim_url_uses_the_config_sim_section(tmp_path):
     # a config whose simulated Pioneer reports 12.2 V: the in-process robot must take it
-    conf = tmp_path / "c.yaml"
-    conf.write_text("sim:\n  battery_v: 12.2\n")
-    r = subprocess.run([sys.executable, "-m", "robot", "drive", "--config", str(conf), "--port", "sim://",
-                        "--move", "50", "--json"], capture_output=True, text=True, timeout=60)
-    assert r.returncode == 0, r.stderr
-    import json
-    out = json.loads(r.stdout)
+    out = drive_sim_json(tmp_path, "sim:\n  battery_v: 12.2\n", 50)
     assert out["battery_v"] == 12.2 and out["x_mm"] == pytest.approx(50, abs=10)
 
 
 def test_drive_on_a_faster_than_real_time_sim_url_keeps_the_watchdog_quiet(tmp_path):
     # sim.time_scale 20: the robot's 2 s watchdog is 0.1 wall-clock s; a 1000 mm move lasts
     # several simulated seconds, so it only ends at 1000 mm if the driver's keep-alive is scaled too
-    conf = tmp_path / "c.yaml"
-    conf.write_text("sim:\n  time_scale: 20\n")
-    r = subprocess.run([sys.executable, "-m", "robot", "drive", "--config", str(conf), "--port", "sim://",
-                        "--move", "1000", "--json"], capture_output=True, text=True, timeout=60)
-    assert r.returncode == 0, r.stderr
-    import json
-    assert json.loads(r.stdout)["x_mm"] == pytest.approx(1000, abs=10)
+    out = drive_sim_json(tmp_path, "sim:\n  time_scale: 20\n", 1000)
+    assert out["x_mm"] == pytest.approx(1000, abs=10)
