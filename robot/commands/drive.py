@@ -37,14 +37,9 @@ def run(args, cfg) -> int:
     for flag, v in (("--move", args.move), ("--turn", args.turn)):
         if not abs(v) <= 32767:
             raise BadInputError(f"drive {flag} {v}: outside -32767..32767")
-    robot_cfg = cfg.robot
-    if (args.port or cfg.robot.port).startswith("sim://"):
-        # the in-process simulated Pioneer takes the config's sim section (not the built-in defaults);
-        # its clock runs sim.time_scale x faster, so the driver's keep-alive and timeouts scale too
-        from robot.sim import register_url_handler
-        from robot.sim.clock import client_robot_config
-        register_url_handler(cfg.sim)
-        robot_cfg = client_robot_config(cfg.robot, cfg.sim.time_scale)
+    from robot.sim import driver_config
+
+    robot_cfg = driver_config(cfg, args.port or cfg.robot.port)
     with Pioneer(robot_cfg, port=args.port) as robot:
         if args.move:
             robot.move(args.move)

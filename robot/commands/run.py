@@ -31,12 +31,11 @@ def add_arguments(p) -> None:
 
 
 def _simulated_world(cfg, world_path, seed):
-    from robot.sim import register_url_handler, transports
+    from robot.sim import transports
     from robot.sim.world import World, load_arrangement
 
     arr = load_arrangement(project_path(world_path), cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
     world = World(arr, cfg.world, cfg.sim, np.random.default_rng(seed))
-    register_url_handler(cfg.sim)
     transports.attach("default", cfg.sim, body=world)
     return world, arr
 
@@ -47,13 +46,12 @@ def run(args, cfg) -> int:
     port = args.port or cfg.robot.port
     if args.cycles < 0:
         raise BadInputError(f"--cycles {args.cycles}: must be >= 0")
-    world = None
-    robot_cfg = cfg.robot
-    if port.startswith("sim://"):
-        from robot.sim.clock import client_robot_config
+    from robot.sim import driver_config
 
+    world = None
+    robot_cfg = driver_config(cfg, port)
+    if port.startswith("sim://"):
         world, arr = _simulated_world(cfg, args.world or cfg.world.arrangement, args.seed)
-        robot_cfg = client_robot_config(cfg.robot, cfg.sim.time_scale)   # its clock runs sim.time_scale x faster
         print(f"simulated Pioneer in {arr.name} ({len(arr.obstacles)} obstacles, label {arr.label})")
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):

@@ -19,3 +19,16 @@ def register_url_handler(sim_cfg=None) -> None:
         from robot.sim import transports
 
         transports.set_default_config(sim_cfg)
+
+
+def driver_config(cfg, port: str):
+    """The driver's RobotConfig for ``port``: for ``sim://`` the in-process simulated Pioneer is
+    registered with the config's sim section (not the built-in defaults), and since its clock runs
+    ``sim.time_scale`` times faster, the driver's keep-alive and timeouts are scaled to match.
+    A real port gets ``cfg.robot`` unchanged."""
+    if not port.lower().startswith("sim://"):
+        return cfg.robot
+    from robot.sim.clock import client_robot_config
+
+    register_url_handler(cfg.sim)
+    return client_robot_config(cfg.robot, cfg.sim.time_scale)
