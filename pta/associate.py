@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pta.forward import PAN_W, wrap_x
+from pta.geometry import PAN_W, wrap_x
 
 
 @dataclass(frozen=True)

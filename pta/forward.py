@@ -37,26 +37,14 @@ from typing import Union
 
 import numpy as np
 
+from pta.geometry import PAN_W, distance_at, px_per_rad, wrap_x, wrap_x_one
 from pta.moves import Move
 
-PAN_W = 1571  # panorama width iw (paper Sect. 2.2.1)
+__all__ = ["PAN_W", "wrap_x", "wrap_x_one", "PaperFM", "GeometricFM", "CorrectionStep",
+           "ForwardModel", "tactile", "tactile_one", "KINDS"]
 
 
 # --------------------------------------------------------------------------- helpers
-def wrap_x(x, pan_w: int = PAN_W):
-    """Horizontal offset wrapped into [-pan_w/2, pan_w/2) ([-785.5, 785.5) for 1571 px)."""
-    half = pan_w / 2.0
-    r = np.mod(np.asarray(x, np.float64) + half, pan_w) - half
-    return np.where(r >= half, r - pan_w, r)  # np.mod may round a tiny negative up to pan_w
-
-
-def wrap_x_one(x: float, pan_w: int = PAN_W) -> float:
-    """Scalar twin of :func:`wrap_x`."""
-    half = pan_w / 2.0
-    r = math.fmod(math.fmod(x + half, pan_w) + pan_w, pan_w) - half
-    return r - pan_w if r >= half else r
-
-
 def _pair(v, name: str) -> tuple[float, ...]:
     t = tuple(float(a) for a in v)
     if not all(math.isfinite(a) for a in t):
@@ -162,7 +150,7 @@ class GeometricFM:
     @property
     def px_per_rad(self) -> float:
         """K = iw / (2 pi): 250.03 px/rad for 1571 px."""
-        return self.pan_w / (2.0 * math.pi)
+        return px_per_rad(self.pan_w)
 
     def _w_vertex(self) -> float | None:
         c0, c1, c2 = self.y_of_w
@@ -186,8 +174,7 @@ class GeometricFM:
 
     def distance(self, w):
         """Back-projection d = R / sin((w - w0) / (2K)), m; w past a half turn means touching (d = R)."""
-        u = np.clip((np.asarray(w, np.float64) - self.w_offset) / (2.0 * self.px_per_rad), 1e-6, np.pi / 2)
-        return self.radius_m / np.sin(u)
+        return distance_at(w, self.radius_m, self.pan_w, self.w_offset)
 
     def forward_delta(self, w: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """ds of a forward move.  w, x, y: (...) px -> (..., 3) px."""

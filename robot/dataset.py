@@ -50,7 +50,7 @@ from typing import Iterable
 import numpy as np
 import yaml
 
-from pta.forward import PAN_W, wrap_x
+from pta.geometry import PAN_W, wrap_x
 from robot.errors import BadInputError
 from robot.yamlfile import read_yaml
 
