@@ -1,0 +1,200 @@
+"""Short-term search: the inverse model's training labels (paper Sect. 3.3.2, "Training").
+
+From a perceived state s0, internal simulation with the trained visual and tactile FMs
+(Sect. 3.2) looks for the sequence of ``depth`` moves (paper: 7) of least motor cost that
+the FMs predict to be collision-free; its first move is the IM's label for s0 ("prediction
+before control").  Motor cost of a sequence m_1 .. m_D (paper Sect. 3.3.2):
+
+    sum_t c(m_t) + sum_{t>1} c(m_{t-1} -> m_t)
+    c(F) = 0, c(L) = c(R) = 20;  c(F -> L|R) = c(L|R -> F) = 10, c(L -> R) = c(R -> L) = 1000,
+    c(m -> m) = 0.
+
+Nothing is charged relative to moves made before the sequence.  A sequence is ruled out
+when the tactile FM signals a collision in any *predicted* state s_1 .. s_D (after each
+move).  Decisions this module makes, and why:
+
+* **s0 itself is not tested.**  It is a perception, not a prediction; the search ranks the
+  consequences of moves, and a contact that already exists is the consequence of none of
+  them.  From a perceived contact the search therefore still names the sequence the FMs
+  predict to leave it (e.g. forward, away from an obstacle behind); with FMs whose turns
+  keep w (the paper's, ours) a contact ahead stays a contact after turning, so such states
+  usually come out infeasible anyway.  :attr:`SearchResult.start_contact` says whether s0
+  was in contact, so the caller (the collection) can keep or drop such examples.
+* **Ties** (equal cost, which integer costs make common) go to the lexicographically
+  smallest sequence with F < L < R.  That prefers the sequence whose first turn comes
+  latest (the longest straight run from now: the paper's "stay at a straight track as long
+  as possible"), so the label is F whenever an optimal sequence starts with F; between
+  mirror-image detours of equal cost it prefers L.  The L-before-R part is arbitrary and
+  biases labels to the left in symmetric scenes (the paper's own counts, ca. 2,400 L
+  against 1,100 R, are consistent with a rule like it, but it does not say).
+* **Every sequence collides:** the result has ``feasible=False``, ``first_move=None``,
+  ``sequence=()`` and ``cost=inf``; what to do then is the caller's decision.
+
+The search is A* over the tree of move prefixes, ordered by (g + h, prefix): g is the
+cost so far, h the exact cost-to-go of the collision-free relaxation (a small dynamic
+programme over (moves left, last move)), so h is consistent and the first complete
+sequence taken off the queue is optimal and, with the prefix as the tie key, the
+lexicographically smallest optimal one.  A prefix's state is predicted only when it is
+taken off the queue, and a colliding prefix cuts its whole subtree: a free run costs
+``depth`` predictions, against 3 + 9 + ... + 3^7 = 3279 for enumerating the prefix tree
+(2187 * 7 = 15309 sequence by sequence).  The result equals enumeration of all 3^D
+sequences (tests/test_search.py holds it to one).
+"""
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pta.forward import ForwardModel, tactile
+from pta.moves import Move
+
+__all__ = ["SearchCosts", "SearchResult", "short_term_search", "label_many"]
+
+_F, _L, _R = int(Move.FORWARD), int(Move.LEFT), int(Move.RIGHT)
+_START = 3  # "no previous move" row of the transition table
+_MOVES = (_F, _L, _R)  # expansion order; the heap key decides the order of search
+
+
+@dataclass(frozen=True)
+class SearchCosts:
+    """Motor costs of the short-term search (paper Sect. 3.3.2); defaults are the paper's.
+
+    forward, rotation : cost of one F move, of one L or R move.
+    switch : cost when F follows a turn or a turn follows F.
+    reversal : cost when L follows R or R follows L.
+    depth : moves per simulated sequence (paper: 7).
+    All costs finite and >= 0 (the search's bound needs non-negative costs).
+    """
+
+    forward: float = 0.0
+    rotation: float = 20.0
+    switch: float = 10.0
+    reversal: float = 1000.0
+    depth: int = 7
+
+    def __post_init__(self):
+        for name in ("forward", "rotation", "switch", "reversal"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) \
+                    or not math.isfinite(float(v)) or float(v) < 0:
+                raise ValueError(f"SearchCosts.{name}: expected a finite number >= 0, got {v!r}")
+            object.__setattr__(self, name, float(v))
+        d = self.depth
+        if isinstance(d, bool) or not isinstance(d, (int, np.integer)) or not 1 <= int(d) <= 12:
+            raise ValueError(f"SearchCosts.depth: expected an integer in [1, 12], got {d!r}")
+        object.__setattr__(self, "depth", int(d))
+
+    def move_costs(self) -> np.ndarray:
+        """(3,) cost of each move, indexed by Move value."""
+        return np.array([self.forward, self.rotation, self.rotation])
+
+    def transition_costs(self) -> np.ndarray:
+        """(4, 3) cost of move ``next`` (column) after ``prev`` (row; row 3 = no previous move)."""
+        s, r = self.switch, self.reversal
+        return np.array([[0.0, s, s],      # after F
+                         [s, 0.0, r],      # after L
+                         [s, r, 0.0],      # after R
+                         [0.0, 0.0, 0.0]])  # first move: nothing before the sequence is charged
+
+    def cost_to_go(self) -> np.ndarray:
+        """(depth + 1, 4) least cost of k more moves after ``prev`` when nothing collides.
+
+        h[k, prev] = min_m (trans[prev, m] + move[m] + h[k - 1, m]), h[0, :] = 0: the exact
+        cost-to-go of the relaxed problem, hence a consistent lower bound for the search.
+        """
+        move, trans = self.move_costs(), self.transition_costs()
+        h = np.zeros((self.depth + 1, 4))
+        for k in range(1, self.depth + 1):
+            h[k] = np.min(trans + move + h[k - 1, :3], axis=1)
+        return h
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """Outcome of one short-term search.
+
+    first_move : the label (first move of the best sequence), or None when every sequence
+        collides.
+    sequence : the best sequence, ``depth`` moves, or () when none is collision-free.
+    cost : its motor cost, or inf.
+    feasible : whether any sequence is predicted to be collision-free.
+    n_predictions : states the visual FM predicted (one ``ForwardModel.predict`` of all
+        obstacles after one move = 1).
+    start_contact : whether the tactile FM signals contact in s0 itself (s0 is not tested
+        for the search; see the module docstring).
+    """
+
+    first_move: Move | None
+    sequence: tuple[Move, ...]
+    cost: float
+    feasible: bool
+    n_predictions: int
+    start_contact: bool
+
+    @property
+    def letters(self) -> str:
+        """The sequence as letters, 'FFLFFFF' ('' when infeasible)."""
+        return "".join(m.letter for m in self.sequence)
+
+
+def _check_state(s0) -> np.ndarray:
+    s = np.asarray(s0, np.float64)
+    if s.ndim != 2 or s.shape[1] != 3:
+        raise ValueError(f"s0: expected an (n_obstacles, 3) array of (w, x, y) px, got shape {s.shape}")
+    return s
+
+
+def short_term_search(s0, fm: ForwardModel, tactile_w: float,
+                      costs: SearchCosts = SearchCosts()) -> SearchResult:
+    """The least-cost collision-free move sequence from s0 (paper Sect. 3.3.2).
+
+    s0 : (n_obstacles, 3) float, perceived (w, x, y) px; NaN rows = absent obstacles.
+    fm : the visual FM as long-term simulation uses it (its correction step as configured);
+        every step is ``fm.predict`` of the previous predicted state.
+    tactile_w : px; a predicted state with any w above it is a collision (tactile FM,
+        Sect. 3.2.3; the paper's camera: 215 px).
+    costs : motor costs and depth.
+    Returns a :class:`SearchResult`; ties and the every-sequence-collides case as the module
+    docstring says.
+    """
+    s0 = _check_state(s0)
+    tactile_w = float(tactile_w)
+    if not math.isfinite(tactile_w):
+        raise ValueError(f"tactile_w: expected a finite width in px, got {tactile_w}")
+    depth = costs.depth
+    move, trans, h = costs.move_costs().tolist(), costs.transition_costs().tolist(), costs.cost_to_go().tolist()
+
+    # Queue entries (f, prefix, g, parent state): the prefix's own state is predicted when it
+    # is popped.  Prefixes are unique, so comparisons never reach g or the arrays.
+    heap: list = []
+
+    def push_children(prefix: tuple, g: float, state: np.ndarray) -> None:
+        last = prefix[-1] if prefix else _START
+        left = depth - len(prefix) - 1  # moves after the child
+        for m in _MOVES:
+            g2 = g + trans[last][m] + move[m]
+            heapq.heappush(heap, (g2 + h[left][m], prefix + (m,), g2, state))
+
+    push_children((), 0.0, s0)
+    n_pred = 0
+    while heap:
+        _, prefix, g, parent = heapq.heappop(heap)
+        state = fm.predict(parent, prefix[-1])
+        n_pred += 1
+        if tactile(state, tactile_w):
+            continue                      # a collision rules out every sequence through it
+        if len(prefix) == depth:
+            seq = tuple(Move(m) for m in prefix)
+            return SearchResult(seq[0], seq, g, True, n_pred, bool(tactile(s0, tactile_w)))
+        push_children(prefix, g, state)
+    return SearchResult(None, (), math.inf, False, n_pred, bool(tactile(s0, tactile_w)))
+
+
+def label_many(states, fm: ForwardModel, tactile_w: float,
+               costs: SearchCosts = SearchCosts()) -> list[SearchResult]:
+    """:func:`short_term_search` of each state in ``states`` (an iterable of (n_i, 3) arrays;
+    obstacle counts may differ)."""
+    return [short_term_search(s, fm, tactile_w, costs) for s in states]
