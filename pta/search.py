@@ -65,7 +65,7 @@ class SearchCosts:
     forward, rotation : cost of one F move, of one L or R move.
     switch : cost when F follows a turn or a turn follows F.
     reversal : cost when L follows R or R follows L.
-    depth : moves per simulated sequence (paper: 7).
+    depth : moves per simulated sequence (paper: 7), 1 .. 12 (3^12 sequences is already far past use).
     All costs finite and >= 0 (the search's bound needs non-negative costs).
     """
 
