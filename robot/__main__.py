@@ -1,9 +1,12 @@
 """`python -m robot <command>` (also the `pta-robot` script).
 
 Each command lives in ``robot/commands/<name>.py`` with two functions:
-``add_arguments(parser)`` and ``run(args, cfg) -> int``.  This file only dispatches and
-turns errors into exit codes (DESIGN.md): 0 success, 2 bad input (one line on stderr
-naming the file, key or value), 1 run-time failure.
+``add_arguments(parser)`` and ``run(args, cfg) -> int``, and optionally a table
+``CONFIG_FLAGS = {"--flag": "section.key"}`` of flags that replace config values: this file
+hands those given to :func:`robot.config.load_config` as overrides, so a bad value gets the
+config's own checks and one-line error naming the flag.  It dispatches and turns errors into
+exit codes (DESIGN.md): 0 success, 2 bad input (one line on stderr naming the file, key or
+value), 1 run-time failure.
 """
 from __future__ import annotations
 
@@ -52,6 +55,24 @@ def build_parser() -> tuple[argparse.ArgumentParser, dict]:
     return parser, modules
 
 
+def config_overrides(module, args) -> tuple[dict, dict[str, str]]:
+    """The nested config overrides of the flags in ``module.CONFIG_FLAGS`` that were given, and
+    their names for messages (dotted key -> flag)."""
+    overrides: dict = {}
+    names: dict[str, str] = {}
+    for flag, key in getattr(module, "CONFIG_FLAGS", {}).items():
+        value = getattr(args, flag.lstrip("-").replace("-", "_"))
+        if value is None:
+            continue
+        *sections, leaf = key.split(".")
+        node = overrides
+        for sec in sections:
+            node = node.setdefault(sec, {})
+        node[leaf] = value
+        names[key] = flag
+    return overrides, names
+
+
 def main(argv: list[str] | None = None) -> int:
     parser, modules = build_parser()
     args = parser.parse_args(argv)
@@ -61,7 +82,8 @@ def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config
 
     try:
-        cfg = load_config(args.config)
+        overrides, names = config_overrides(modules[args.command], args)
+        cfg = load_config(args.config, overrides, names)
         return int(modules[args.command].run(args, cfg) or 0)
     except BadInputError as err:
         print(f"pta-robot {args.command}: {err}", file=sys.stderr)

@@ -196,13 +196,13 @@ class SimCameraSource(FrameSource):
         return self.omnicam.render(self.world.obstacles, self.world.true_pose, self.rng)
 
 
-def open_camera(cfg_camera, world=None, rng: np.random.Generator | None = None,
-                obstacle_d: float = 0.40, obstacle_h: float = 0.30) -> FrameSource:
-    """The frame source ``cfg_camera.source`` names (robot.config.CameraConfig; table above).
+def open_camera(cfg, world=None, rng: np.random.Generator | None = None) -> FrameSource:
+    """The frame source ``cfg.camera.source`` names (cfg: the whole robot.config.Config; table above).
 
-    world, rng : for ``sim`` only (rng defaults to one seeded with ``camera.sim.seed``);
-    obstacle_d, obstacle_h : obstacle size [m] for the rendered camera (config ``world``).
+    world, rng : for ``sim`` only (rng defaults to one seeded with ``camera.sim.seed``); the rendered
+    camera is :meth:`robot.sim.omnicam.OmniCamera.from_config` (obstacle size from ``world``).
     """
+    cfg_camera = cfg.camera
     source = str(cfg_camera.source).strip()
     if source == "sim":
         if world is None:
@@ -210,8 +210,7 @@ def open_camera(cfg_camera, world=None, rng: np.random.Generator | None = None,
                                 "or set camera.source to a device, image, folder or video)")
         from robot.sim.omnicam import OmniCamera
 
-        cam = OmniCamera(cfg_camera.sim, cfg_camera.calibration, cfg_camera.width, cfg_camera.height,
-                         obstacle_d, obstacle_h)
+        cam = OmniCamera.from_config(cfg)
         return SimCameraSource(world, cam, rng if rng is not None else np.random.default_rng(cfg_camera.sim.seed))
     if source.isdigit():
         return CaptureSource(int(source), cfg_camera.width, cfg_camera.height, cfg_camera.read_timeout_s)

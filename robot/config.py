@@ -195,7 +195,7 @@ class ForwardConfig:
 
 @dataclass(frozen=True)
 class CollectFmConfig:
-    """The forward-model training collection, ``collect-fm`` (paper Sect. 3.2.1; robot/collect.py)."""
+    """The forward-model training collection, ``collect-fm`` (paper Sect. 3.2.1; robot/collect/fm.py)."""
 
     set_ups: str = _f("data/arrangements/fm", "folder of set-up YAML files, used in sorted order and cycled "
                                               "(relative to the project root)")
@@ -338,17 +338,52 @@ def _cross_check(cfg: Config, source: str) -> None:
                               f"[lo, hi] hue ranges within 0-180")
 
 
-def load_config(path: str | Path | None = None, overrides: dict | None = None) -> Config:
+def load_config(path: str | Path | None = None, overrides: dict | None = None,
+                names: dict[str, str] | None = None) -> Config:
     """Read, validate and freeze a config file (``config.yaml`` at the project root by default).
 
-    ``overrides`` is a nested mapping merged over the file's content before validation
-    (used by commands whose flags replace config values).
+    ``overrides`` is a nested mapping merged over the file's content (used by commands whose
+    flags replace config values, e.g. ``{"collect_fm": {"steps_min": 3}}``); each value is
+    checked as a file's value would be (type, range, choices), and a bad one raises the same
+    one-line ConfigError, naming what ``names`` maps its dotted key to (e.g.
+    ``{"collect_fm.steps_min": "--steps-min"}``), else ``override collect_fm.steps_min``.
     """
     path = Path(path) if path is not None else DEFAULT_CONFIG
     data = read_yaml(path, "config file", ConfigError)
     if overrides:
+        _check_overrides(Config, overrides, "", names or {})
         data = _merge(data if isinstance(data, dict) else {}, overrides)
     return from_dict(data, str(path))
+
+
+def with_overrides(cfg: Config, overrides: dict, names: dict[str, str] | None = None) -> Config:
+    """``cfg`` with the nested mapping ``overrides`` applied, checked as :func:`load_config` checks them."""
+    _check_overrides(Config, overrides, "", names or {})
+
+    def apply(obj, over: dict):
+        changes = {k: apply(getattr(obj, k), v) if dataclasses.is_dataclass(getattr(obj, k)) else
+                   _convert(v, typing.get_type_hints(type(obj))[k], k, {}) for k, v in over.items()}
+        return dataclasses.replace(obj, **changes)
+
+    out = apply(cfg, overrides)
+    _cross_check(out, "overrides")
+    return out
+
+
+def _check_overrides(cls, over: dict, where: str, names: dict[str, str]) -> None:
+    """Check each value of the nested mapping ``over`` against the field of section ``cls`` it replaces."""
+    if not isinstance(over, dict):
+        raise ConfigError(f"override {where}: expected a mapping (section), got {over!r}")
+    hints = typing.get_type_hints(cls)
+    known = {f.name: f for f in dataclasses.fields(cls)}
+    for key, value in over.items():
+        path = f"{where}.{key}" if where else str(key)
+        if key not in known:
+            raise ConfigError(f"override {path}: unknown key (known: {', '.join(known)})")
+        if dataclasses.is_dataclass(hints[key]):
+            _check_overrides(hints[key], value, path, names)
+        else:
+            _convert(value, hints[key], names.get(path, f"override {path}"), dict(known[key].metadata))
 
 
 def _merge(base: dict, over: dict) -> dict:

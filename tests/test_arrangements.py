@@ -10,8 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from robot.config import Config
+from robot.sim.arrangement import Pose, load_arrangement
 from robot.sim.groundtruth import passable
-from robot.sim.world import Pose, load_arrangement
 from tools.gen_arrangements import generate_all, write_files
 
 ROOT = Path(__file__).resolve().parent.parent / "data" / "arrangements"
@@ -20,7 +21,7 @@ D = 0.40          # obstacle diameter, m
 
 
 def load_set(folder):
-    return [load_arrangement(p) for p in sorted((ROOT / folder).glob("*.yaml"))]
+    return [load_arrangement(p, Config().world) for p in sorted((ROOT / folder).glob("*.yaml"))]
 
 
 EXPERIMENT = load_set("experiment")

@@ -1,4 +1,5 @@
 """Frame sources: one read() for stills, replays, videos, capture devices and the simulated camera."""
+import dataclasses
 from types import SimpleNamespace as NS
 
 import cv2
@@ -24,7 +25,8 @@ def frames(n, h=48, w=64):
 
 
 def camera_cfg(source, **kw):
-    return NS(**{**CFG.camera.__dict__, "source": str(source), **kw})
+    """The whole config with camera.source (and ``kw``) replaced, as open_camera takes it."""
+    return dataclasses.replace(CFG, camera=dataclasses.replace(CFG.camera, source=str(source), **kw))
 
 
 def test_still_image_gives_the_same_frame_each_read(tmp_path):

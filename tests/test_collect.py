@@ -1,4 +1,4 @@
-"""collect-fm: the FM training collection in the simulated world (robot/collect.py).
+"""collect-fm: the FM training collection in the simulated world (robot/collect/).
 
 Expected values come from the world's geometry, not from the collector: the true pose the
 world recorded and the set-up's obstacle positions give each obstacle's bearing, hence its
@@ -24,7 +24,8 @@ from robot.collect import (WalkParams, collect_fm, draw_plan, operator_instructi
                            sequence_rngs)
 from robot.config import load_config
 from robot.dataset import load_dataset
-from robot.sim.world import World, load_arrangement
+from robot.sim.arrangement import load_arrangement
+from robot.sim.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 FM = ROOT / "data" / "arrangements" / "fm"
@@ -32,6 +33,7 @@ PAN_W = 1571
 SET_UPS = ("fm-002.yaml", "fm-040.yaml", "fm-077.yaml", "fm-100.yaml")   # sorted, as collect_fm cycles them
 N_SEQ, STEPS = 4, (6, 8)
 SEED = 5
+CFG = load_config()
 
 
 def _wrap(x):
@@ -60,7 +62,7 @@ def collection(set_up_dir, tmp_path_factory):
 
 
 def _arrangement(seq):
-    return load_arrangement(FM / seq.info["set_up_file"])
+    return load_arrangement(FM / seq.info["set_up_file"], CFG.world)
 
 
 def _expected_x(arr, pose):
@@ -261,7 +263,7 @@ def test_a_stall_ends_the_sequence_and_the_next_one_starts_clean(tmp_path):
     d.mkdir()
     shutil.copy(FM / "fm-001.yaml", d / "fm-001.yaml")
     cfg = _cfg(p_forward=1.0, near_margin_px=0.0)
-    arr = load_arrangement(d / "fm-001.yaml")
+    arr = load_arrangement(d / "fm-001.yaml", cfg.world)
     world = World(arr, cfg.world, cfg.sim, np.random.default_rng(0))
     summary = collect_fm(cfg, tmp_path / "ds", 2, seed=0, world=world, progress=False, set_ups=d)
     assert summary.ends["stall"] == 2 and summary.steps == 0
@@ -272,7 +274,7 @@ def test_a_stall_ends_the_sequence_and_the_next_one_starts_clean(tmp_path):
 
 # ---------------------------------------------------------------------------- the operator
 def test_operator_is_told_distance_and_bearing_of_each_obstacle():
-    arr = load_arrangement(FM / "fm-077.yaml")   # robot heading -54 deg; green (0, 2.5), yellow (-0.483, 0.129)
+    arr = load_arrangement(FM / "fm-077.yaml", CFG.world)   # robot heading -54 deg; green (0, 2.5), yellow (-0.483, 0.129)
     text = operator_instructions(arr, 7)
     lines = text.splitlines()
     assert "sequence 7" in lines[0] and "fm-077" in lines[0]
@@ -288,8 +290,8 @@ def test_real_robot_path_asks_the_operator_before_each_sequence(tmp_path, set_up
     from robot.sim.transports import serve_tcp
 
     cfg0 = load_config()
-    arr = load_arrangement(FM / "fm-002.yaml")
-    cam = OmniCamera(cfg0.camera.sim, cfg0.camera.calibration, cfg0.camera.width, cfg0.camera.height, 0.4, 0.3)
+    arr = load_arrangement(FM / "fm-002.yaml", cfg0.world)
+    cam = OmniCamera.from_config(cfg0)
     image = tmp_path / "frame.png"
     write_image(image, cam.render(arr.obstacles, arr.robot, np.random.default_rng(0)))
     world = World(arr, cfg0.world, cfg0.sim, np.random.default_rng(0))

@@ -76,12 +76,10 @@ def test_relations_match_the_rendered_camera():
     from robot.config import load_config
     from robot.perception import Perception
     from robot.sim.omnicam import OmniCamera
-    from robot.sim.world import Obstacle, Pose
+    from robot.sim.arrangement import Obstacle, Pose
 
     cfg = load_config()
-    c = cfg.camera
-    cam = OmniCamera(c.sim, c.calibration, c.width, c.height, cfg.world.obstacle_diameter_m,
-                     cfg.world.obstacle_height_m)
+    cam = OmniCamera.from_config(cfg)
     pose = Pose(0.0, 1.5, 90.0)
     spots = [(1.0, 0.3), (2.0, -1.2), (1.5, 2.5)]   # (distance m, bearing rad, + = left)
     obs = [Obstacle(pose.x + d * math.cos(math.pi / 2 + a), pose.y + d * math.sin(math.pi / 2 + a), col)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from robot.sim.groundtruth import convex_hull, gap_widths, hull_and_entrance, passable, reachable_exit
-from robot.sim.world import Arrangement, Obstacle, Pose
+from robot.sim.arrangement import Arrangement, Obstacle, Pose
 
 W, H = 1.1, 2.4
 WALL = (0.0, 0.6, 1.2, 1.8, 2.4)          # gaps 0.2

@@ -8,9 +8,9 @@ import pytest
 
 from robot.config import Config
 from robot.errors import RobotMotionError
-from robot.p2os.driver import Pioneer
-from robot.sim import register_url_handler, transports
-from robot.sim.world import Arrangement, Obstacle, Pose, World
+from robot.connect import open_robot
+from robot.sim.arrangement import Arrangement, Obstacle, Pose
+from robot.sim.world import World
 
 
 @pytest.fixture
@@ -19,18 +19,13 @@ def world_robot():
     # one obstacle 0.80 m straight ahead of the robot (facing +y): contact when the centres are
     # 0.25 + 0.20 = 0.45 m apart, i.e. after 0.35 m of true travel = 0.35 / 0.77 = 455 mm of odometry
     arr = Arrangement("wall-ahead", None, Pose(0.0, 0.0, 90.0), (Obstacle(0.0, 0.80, "red"),))
-    world = World(arr, cfg.world, cfg.sim, np.random.default_rng(1))
-    register_url_handler(cfg.sim)
-    transports.attach("itest", cfg.sim, body=world)
-    try:
-        yield cfg, world
-    finally:
-        transports.detach("itest")
+    return cfg, World(arr, cfg.world, cfg.sim, np.random.default_rng(1))
 
 
 def test_collision_in_the_world_shows_up_as_stall_bits_at_the_driver(world_robot):
     cfg, world = world_robot
-    with Pioneer(cfg.robot, port="sim://itest") as robot:
+    with open_robot(cfg, "sim://itest", world=world) as conn:
+        robot = conn.robot
         robot.move(200)  # free: 0.154 m true, still 0.20 m short of contact
         assert not robot.state.stalled
         with pytest.raises(RobotMotionError, match="stalled"):

@@ -191,7 +191,8 @@ def test_noise_and_blur_are_there_and_small(noisy_cam, cam):
 
 
 def test_driving_forward_makes_the_obstacle_ahead_grow(noisy_cam):
-    from robot.sim.world import Arrangement, Obstacle, Pose, World
+    from robot.sim.arrangement import Arrangement, Obstacle, Pose
+    from robot.sim.world import World
 
     arr = Arrangement("ahead", None, Pose(0.0, 0.0, 90.0), (Obstacle(0.05, 1.3, "red"),))
     world = World(arr, CFG.world, CFG.sim, np.random.default_rng(0))

@@ -223,7 +223,7 @@ def cfg():
 
 def _render(cfg, obstacles, pose=(0.0, 1.5, 90.0), calibration=None, seed=3):
     from robot.sim.omnicam import OmniCamera
-    from robot.sim.world import Obstacle, Pose
+    from robot.sim.arrangement import Obstacle, Pose
 
     cam = OmniCamera(cfg.camera.sim, calibration or cfg.camera.calibration)
     return cam.render([Obstacle(*o) for o in obstacles], Pose(*pose), np.random.default_rng(seed))

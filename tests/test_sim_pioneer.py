@@ -791,9 +791,9 @@ def test_tcp_port_in_use_raises():
 
 
 def test_sim_url_keeps_the_pyserial_contract():
-    import robot.sim
+    from robot.connect import register_sim_scheme
 
-    robot.sim.register_url_handler()
+    register_sim_scheme()
     body = RecordingBody()
     attach("t-contract", SimRobotConfig(), body=body)
     try:
@@ -935,19 +935,23 @@ def test_independent_client_against_the_sim_robot_command():
     (["--tcp", "127.0.0.1:0", "--faults", "drop=7"], "drop=7"),
     (["--tcp", "nonsense"], "nonsense"),
     (["--pty", "--world", "/nonexistent/arrangement.yaml"], "/nonexistent/arrangement.yaml"),
+    (["--pty", "--seed", "-1"], "--seed: -1 is below the minimum 0"),
 ])
 def test_sim_robot_command_bad_input_is_a_bad_input_error(argv, named):
-    """BadInputError is what robot/__main__.py turns into exit 2 with its one-line message."""
+    """BadInputError is what robot/__main__.py turns into exit 2 with its one-line message;
+    --faults and --seed reach the config as overrides (robot/__main__.py), checked there."""
     import argparse
 
+    from robot.__main__ import config_overrides
     from robot.commands import sim_robot
-    from robot.config import Config
+    from robot.config import load_config
     from robot.errors import BadInputError
 
     parser = argparse.ArgumentParser()
     sim_robot.add_arguments(parser)
+    args = parser.parse_args(argv)
     with pytest.raises(BadInputError) as err:
-        sim_robot.run(parser.parse_args(argv), Config())
+        sim_robot.run(args, load_config(None, *config_overrides(sim_robot, args)))
     assert named in str(err.value) and "\n" not in str(err.value)
 
 

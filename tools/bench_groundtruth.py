@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from robot.config import project_path
 from robot.sim.groundtruth import passable
-from robot.sim.world import load_arrangement
+from robot.sim.arrangement import load_arrangement
 from tools.bench import Bench
 from tools.gen_arrangements import generate_all
 
@@ -15,8 +15,8 @@ from tools.gen_arrangements import generate_all
 def benchmarks(cfg) -> list[Bench]:
     w = cfg.world
     root = project_path("data/arrangements/experiment")
-    corridor = load_arrangement(root / "corridor-01.yaml")
-    dead_end = load_arrangement(root / "dead_end-01.yaml")
+    corridor = load_arrangement(root / "corridor-01.yaml", w)
+    dead_end = load_arrangement(root / "dead_end-01.yaml", w)
     return [
         Bench("ground truth, corridor (1 cm grid)", lambda: passable(corridor, w.passage_disc_m,
                                                                        w.obstacle_diameter_m),

@@ -17,15 +17,14 @@ from tools.bench import Bench
 def _frames(cfg, k: int = 20) -> list[np.ndarray]:
     from robot.config import project_path
     from robot.sim.omnicam import OmniCamera
-    from robot.sim.world import Obstacle, Pose, load_arrangement
+    from robot.sim.arrangement import Obstacle, Pose, load_arrangement
 
-    cam = OmniCamera(cfg.camera.sim, cfg.camera.calibration, cfg.camera.width, cfg.camera.height,
-                     cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
+    cam = OmniCamera.from_config(cfg)
     rng = np.random.default_rng(0)
     paths = sorted(glob.glob(str(project_path("data/arrangements/experiment") / "*.yaml")))[:k]
     frames = []
     for p in paths:
-        arr = load_arrangement(p)
+        arr = load_arrangement(p, cfg.world)
         frames.append(cam.render(arr.obstacles, arr.robot, rng))
     while len(frames) < k:                      # random arrangements of 6 obstacles
         obs = []

@@ -20,8 +20,7 @@ ARRANGEMENT = ((-0.62, 0.00, "red"), (0.62, 0.00, "green"), (-0.70, 0.75, "yello
 
 
 def benchmarks(cfg) -> list[Bench]:
-    cam = OmniCamera(cfg.camera.sim, cfg.camera.calibration, cfg.camera.width, cfg.camera.height,
-                     cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
+    cam = OmniCamera.from_config(cfg)
     obstacles = [SimpleNamespace(x=x, y=y, color=c) for x, y, c in ARRANGEMENT]
     rng = np.random.default_rng(cfg.camera.sim.seed)
     poses = [SimpleNamespace(x=0.01 * k, y=0.077 * k, theta_deg=90.0 + 3.0 * k) for k in range(8)]

@@ -104,10 +104,9 @@ def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(
     """Render n fully visible obstacles (per_frame at a time) and measure their segments."""
     from robot.perception import Perception
     from robot.sim.omnicam import OmniCamera
-    from robot.sim.world import Obstacle, Pose
+    from robot.sim.arrangement import Obstacle, Pose
 
-    cam = OmniCamera(cfg.camera.sim, cfg.camera.calibration, cfg.camera.width, cfg.camera.height,
-                     cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
+    cam = OmniCamera.from_config(cfg)
     perception = Perception(cfg)
     radius = cfg.world.obstacle_diameter_m / 2
     pan_w = cfg.perception.pan_w

@@ -36,7 +36,7 @@ import numpy as np
 
 from robot.config import WorldConfig
 from robot.sim.groundtruth import passable
-from robot.sim.world import COLORS, Arrangement, Obstacle, Pose, dump_arrangement, rounded
+from robot.sim.arrangement import COLORS, Arrangement, Obstacle, Pose, dump_arrangement, rounded
 
 N_OBSTACLES = 10
 FAMILIES = ("straight", "funnel", "bent", "offset")

@@ -123,14 +123,13 @@ def main(argv: list[str] | None = None) -> int:
 
     from robot.perception import Perception
     from robot.sim.omnicam import OmniCamera
-    from robot.sim.world import load_arrangement
+    from robot.sim.arrangement import load_arrangement
 
     cfg = load_config(args.config)
     rng = np.random.default_rng(args.seed)
     radius = cfg.world.obstacle_diameter_m / 2
     pan_w = cfg.perception.pan_w
-    cam = OmniCamera(cfg.camera.sim, cfg.camera.calibration, cfg.camera.width, cfg.camera.height,
-                     cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
+    cam = OmniCamera.from_config(cfg)
     perception = Perception(cfg)
     paths = sorted(glob.glob(str(project_path(args.dir) / "*.yaml")))
     if not paths:
@@ -138,7 +137,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     tally = Tally()
     for p in paths:
-        arr = load_arrangement(p, cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
+        arr = load_arrangement(p, cfg.world)
         measure_arrangement(arr.name, arr, cam, perception, rng, tally, radius, pan_w)
 
     d, vis, det, ex, w, wt, y, h = np.array(tally.rows, float).T

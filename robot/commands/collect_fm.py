@@ -1,6 +1,6 @@
 """`python -m robot collect-fm [--out DIR] [--sequences N] [--seed N] [--world-set DIR] [--time-scale K]`.
 
-The forward-model training collection (paper Sect. 3.2.1, robot/collect.py): random motor
+The forward-model training collection (paper Sect. 3.2.1, robot/collect/fm.py): random motor
 sequences in front of the FM set-ups, perceived after every step, written as a dataset
 (robot/dataset.py) into ``--out`` (default runs/fm).  With the default config (robot.port
 ``sim://``) the in-process simulated Pioneer drives in the simulated world, ``--time-scale``
@@ -13,7 +13,6 @@ interrupted).
 """
 from __future__ import annotations
 
-import dataclasses
 import signal
 import threading
 from pathlib import Path
@@ -22,6 +21,9 @@ from robot.config import project_path
 from robot.errors import ConfigError
 
 DEFAULT_OUT = "runs/fm"     # under the project root (ignored by git: /runs/)
+# flag -> the config key it overrides (robot/__main__.py hands them to load_config, which checks them)
+CONFIG_FLAGS = {"--steps-min": "collect_fm.steps_min", "--steps-max": "collect_fm.steps_max",
+                "--time-scale": "collect_fm.time_scale"}
 
 
 def add_arguments(parser) -> None:
@@ -42,23 +44,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
-def _with_overrides(cfg, args):
-    changes = {}
-    for flag, key in (("--steps-min", "steps_min"), ("--steps-max", "steps_max")):
-        v = getattr(args, key)
-        if v is not None:
-            if v < 1:
-                raise ConfigError(f"{flag}: {v} is below the minimum 1")
-            changes[key] = v
-    return dataclasses.replace(cfg, collect_fm=dataclasses.replace(cfg.collect_fm, **changes)) if changes else cfg
-
-
 def run(args, cfg) -> int:
     from robot.collect import collect_fm
 
     if args.seed < 0:
         raise ConfigError(f"--seed: {args.seed} is below the minimum 0")
-    cfg = _with_overrides(cfg, args)
     stop = threading.Event()
 
     def on_term(signum, frame):     # only sets the flag; collect_fm stops between steps
@@ -69,7 +59,7 @@ def run(args, cfg) -> int:
         out = project_path(DEFAULT_OUT) if args.out is None else Path(args.out).resolve()
         set_ups = None if args.world_set is None else Path(args.world_set).resolve()
         summary = collect_fm(cfg, out, args.sequences, args.seed, progress=not args.no_progress, set_ups=set_ups,
-                             time_scale=args.time_scale, stop=stop)
+                             stop=stop)
     finally:
         signal.signal(signal.SIGTERM, old)
     print("\n".join(summary.lines()), flush=True)

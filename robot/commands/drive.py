@@ -10,10 +10,11 @@ from __future__ import annotations
 import argparse
 import json
 
+from robot.connect import open_robot
 from robot.errors import BadInputError
-from robot.p2os.driver import Pioneer
 from robot.p2os.state import RobotState
 
+CONFIG_FLAGS = {"--port": "robot.port"}    # flag -> config key it overrides (robot/__main__.py)
 JSON_KEYS = ("x_mm", "y_mm", "theta_deg", "battery_v", "motors_enabled", "packets_ok", "packets_bad")
 
 
@@ -37,10 +38,8 @@ def run(args, cfg) -> int:
     for flag, v in (("--move", args.move), ("--turn", args.turn)):
         if not abs(v) <= 32767:
             raise BadInputError(f"drive {flag} {v}: outside -32767..32767")
-    from robot.sim import driver_config
-
-    robot_cfg = driver_config(cfg, args.port or cfg.robot.port)
-    with Pioneer(robot_cfg, port=args.port) as robot:
+    with open_robot(cfg) as conn:           # --port is robot.port (CONFIG_FLAGS)
+        robot = conn.robot
         if args.move:
             robot.move(args.move)
         if args.turn:

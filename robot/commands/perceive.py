@@ -27,13 +27,11 @@ def add_arguments(parser) -> None:
 
 def render_world(path: str, cfg, rng: np.random.Generator) -> np.ndarray:
     """The start frame of an arrangement, rendered with the world's true geometry."""
+    from robot.sim.arrangement import load_arrangement
     from robot.sim.omnicam import OmniCamera
-    from robot.sim.world import load_arrangement
 
-    arr = load_arrangement(path, cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
-    cam = OmniCamera(cfg.camera.sim, cfg.camera.calibration, cfg.camera.width, cfg.camera.height,
-                     cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
-    return cam.render(arr.obstacles, arr.robot, rng)
+    arr = load_arrangement(path, cfg.world)
+    return OmniCamera.from_config(cfg).render(arr.obstacles, arr.robot, rng)
 
 
 def as_json(segs: np.ndarray, corrected: np.ndarray) -> dict:

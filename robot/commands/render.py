@@ -11,6 +11,8 @@ import numpy as np
 from robot.errors import BadInputError
 from robot.imagefile import write_image
 
+CONFIG_FLAGS = {"--seed": "camera.sim.seed"}   # flag -> config key it overrides (robot/__main__.py)
+
 
 def add_arguments(parser) -> None:
     parser.add_argument("--world", required=True, help="an arrangement YAML (data/arrangements/...)")
@@ -22,7 +24,7 @@ def add_arguments(parser) -> None:
 
 def parse_pose(text: str):
     """'X,Y,THETA' -> Pose; BadInputError naming the option and the value."""
-    from robot.sim.world import Pose
+    from robot.sim.arrangement import Pose
 
     parts = text.split(",")
     try:
@@ -35,15 +37,13 @@ def parse_pose(text: str):
 
 
 def run(args, cfg) -> int:
+    from robot.sim.arrangement import load_arrangement
     from robot.sim.omnicam import OmniCamera
-    from robot.sim.world import load_arrangement
 
-    arr = load_arrangement(args.world, cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
+    arr = load_arrangement(args.world, cfg.world)
     pose = parse_pose(args.pose) if args.pose is not None else arr.robot
-    cam = OmniCamera(cfg.camera.sim, cfg.camera.calibration, cfg.camera.width, cfg.camera.height,
-                     cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
-    seed = cfg.camera.sim.seed if args.seed is None else args.seed
-    frame = cam.render(arr.obstacles, pose, np.random.default_rng(seed))
+    cam = OmniCamera.from_config(cfg)
+    frame = cam.render(arr.obstacles, pose, np.random.default_rng(cfg.camera.sim.seed))   # --seed is in it
     out = write_image(args.out, frame)
     print(f"{out}: {frame.shape[1]}x{frame.shape[0]} raw frame of {args.world} at "
           f"x={pose.x:.3f} y={pose.y:.3f} theta={pose.theta_deg:.1f}")

@@ -19,6 +19,7 @@ from robot.config import project_path
 from robot.errors import BadInputError, RobotMotionError
 from robot.sdnotify import notify
 
+CONFIG_FLAGS = {"--port": "robot.port"}    # flag -> config key it overrides (robot/__main__.py)
 SCRIPT = "FFLFFRRFFL"  # forward 100 mm, left/right 15 deg (paper Sect. 2.1)
 
 
@@ -31,26 +32,22 @@ def add_arguments(p) -> None:
 
 
 def _simulated_world(cfg, world_path, seed):
-    from robot.sim import transports
-    from robot.sim.world import World, load_arrangement
+    """The World of the arrangement ``world_path`` (checked with the config's world sizes), noise from ``seed``."""
+    from robot.sim.arrangement import load_arrangement
+    from robot.sim.world import World
 
-    arr = load_arrangement(project_path(world_path), cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
-    world = World(arr, cfg.world, cfg.sim, np.random.default_rng(seed))
-    transports.attach("default", cfg.sim, body=world)
-    return world, arr
+    arr = load_arrangement(project_path(world_path), cfg.world)
+    return World(arr, cfg.world, cfg.sim, np.random.default_rng(seed)), arr
 
 
 def run(args, cfg) -> int:
-    from robot.p2os.driver import Pioneer
+    from robot.connect import open_robot, sim_robot_name
 
-    port = args.port or cfg.robot.port
     if args.cycles < 0:
         raise BadInputError(f"--cycles {args.cycles}: must be >= 0")
-    from robot.sim import driver_config
-
+    port = cfg.robot.port                       # --port is robot.port (CONFIG_FLAGS)
     world = None
-    robot_cfg = driver_config(cfg, port)
-    if port.startswith("sim://"):
+    if sim_robot_name(port) is not None:
         world, arr = _simulated_world(cfg, args.world or cfg.world.arrangement, args.seed)
         print(f"simulated Pioneer in {arr.name} ({len(arr.obstacles)} obstacles, label {arr.label})")
     stop = threading.Event()
@@ -61,7 +58,8 @@ def run(args, cfg) -> int:
         Path(args.out).mkdir(parents=True, exist_ok=True)
         log = open(Path(args.out) / "run.jsonl", "a", encoding="utf-8")
     try:
-        with Pioneer(robot_cfg, port=port) as robot:
+        with open_robot(cfg, world=world) as conn:
+            robot = conn.robot
             ident = robot.identity
             print(f"connected to {port}: {ident.name if ident else '?'} ({ident.subtype if ident else '?'})")
             notify("READY=1")
@@ -97,7 +95,4 @@ def run(args, cfg) -> int:
     finally:
         if log:
             log.close()
-        if world is not None:
-            from robot.sim import transports
-            transports.detach("default")
     return 0

@@ -11,14 +11,15 @@ and ``--seed`` replace ``sim.faults`` and ``sim.seed`` of the config.
 """
 from __future__ import annotations
 
-import dataclasses
 import signal
 import sys
 import threading
 
 import numpy as np
 
-from robot.errors import BadInputError, ConfigError
+from robot.errors import BadInputError
+
+CONFIG_FLAGS = {"--faults": "sim.faults", "--seed": "sim.seed"}   # flag -> config key (robot/__main__.py)
 
 
 def add_arguments(parser) -> None:
@@ -45,10 +46,11 @@ def build_body(world_file: str | None, cfg, sim_cfg):
     if world_file is None:
         return None
     try:
-        from robot.sim.world import World, load_arrangement
+        from robot.sim.arrangement import load_arrangement
+        from robot.sim.world import World
     except ImportError as err:  # pragma: no cover - the world module is part of the package
         raise BadInputError(f"--world: the simulated world is not available ({err})") from None
-    arr = load_arrangement(world_file, cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
+    arr = load_arrangement(world_file, cfg.world)
     world_rng = np.random.default_rng(np.random.SeedSequence(sim_cfg.seed).spawn(1)[0])
     return World(arr, cfg.world, sim_cfg, world_rng)
 
@@ -57,13 +59,7 @@ def run(args, cfg) -> int:
     from robot.sim.faults import parse_faults
     from robot.sim.transports import serve_pty, serve_tcp
 
-    sim_cfg = cfg.sim
-    if args.faults is not None:
-        sim_cfg = dataclasses.replace(sim_cfg, faults=args.faults)
-    if args.seed is not None:
-        if args.seed < 0:
-            raise ConfigError(f"--seed: {args.seed} is below the minimum 0")
-        sim_cfg = dataclasses.replace(sim_cfg, seed=args.seed)
+    sim_cfg = cfg.sim                       # --faults and --seed are in it (CONFIG_FLAGS)
     spec = parse_faults(sim_cfg.faults, "--faults" if args.faults is not None else "sim.faults")
     body = build_body(args.world, cfg, sim_cfg)
 

@@ -1,9 +1,10 @@
 """The byte link to the robot: one pyserial port, a reader thread with the packet parser, locked writes.
 
 Any pyserial URL works: ``/dev/ttyUSB0``, ``/dev/pts/N``, ``socket://127.0.0.1:8101``, and
-``sim://`` (the in-process simulated Pioneer, whose URL handler is registered lazily, only
-when that scheme is asked for).  Only checksummed packets ever leave the parser; a partial
-packet with no byte for :data:`MIDPACKET_TIMEOUT_S` is dropped (ARIA: 100 ms).
+any scheme registered with pyserial (the in-process simulated Pioneer's is registered by
+robot/connect.py, the edge that opens robots; the link knows nothing of it).  Only
+checksummed packets ever leave the parser; a partial packet with no byte for
+:data:`MIDPACKET_TIMEOUT_S` is dropped (ARIA: 100 ms).
 
 The reader thread hands each good packet to ``on_packet(packet, t_monotonic)`` and reports a
 port that fails (socket closed, device gone) once through ``on_broken(reason)``; writes after
@@ -30,12 +31,6 @@ MIDPACKET_TIMEOUT_S = 0.1
 
 def open_port(url: str, baud: int) -> serial.SerialBase:
     """Open a pyserial URL; errors say what to check."""
-    if url.startswith("sim://"):
-        try:
-            from robot.sim import register_url_handler
-        except ImportError as err:
-            raise RobotConnectionError(f"cannot open {url}: the in-process simulator is not available ({err})") from err
-        register_url_handler()
     try:
         return serial.serial_for_url(url, baudrate=baud, timeout=READ_TIMEOUT_S, write_timeout=WRITE_TIMEOUT_S)
     except ValueError as err:

@@ -20,7 +20,7 @@ import math
 import cv2
 import numpy as np
 
-from robot.sim.world import Arrangement
+from robot.sim.arrangement import Arrangement
 
 _TOL = 1e-6  # m: the start counts as a hull corner only when it sticks out by more than this
 

@@ -74,6 +74,14 @@ class OmniCamera:
     obstacle_d, obstacle_h : obstacle cylinder diameter and height [m].
     """
 
+    @classmethod
+    def from_config(cls, cfg) -> "OmniCamera":
+        """The camera a whole robot.config.Config describes: ``camera.sim``, ``camera.calibration``,
+        ``camera.width`` x ``camera.height``, obstacles of ``world.obstacle_diameter_m`` x ``obstacle_height_m``."""
+        c = cfg.camera
+        return cls(c.sim, c.calibration, c.width, c.height, cfg.world.obstacle_diameter_m,
+                   cfg.world.obstacle_height_m)
+
     def __init__(self, sim_cam_cfg, calib_cfg, width: int = 720, height: int = 576,
                  obstacle_d: float = 0.40, obstacle_h: float = 0.30):
         c, cal = sim_cam_cfg, calib_cfg

@@ -386,6 +386,10 @@ class SimPioneer:
     def _may_move(self) -> bool:
         return self.motors and not self.estop_pressed
 
+    def clear_contact(self) -> None:
+        """Forget the stall bits of the last contact (the robot was lifted off it), until the next contact."""
+        self.contact_bits = 0
+
     def _new_motion(self) -> None:
         self.contact_bits = 0
         self.body.begin_motion()

@@ -73,6 +73,11 @@ class _Server:
     def __exit__(self, *exc):
         self.stop()
 
+    def clear_contact(self) -> None:
+        """Forget the robot's last contact (its stall bits), as when it is lifted off the obstacle."""
+        with self.lock:
+            self.robot.clear_contact()
+
     def _wait_s(self) -> float:
         nxt = self.robot.next_deadline()
         if nxt is None:

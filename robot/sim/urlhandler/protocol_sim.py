@@ -19,6 +19,24 @@ import urllib.parse
 
 from serial.serialutil import PortNotOpenError, SerialBase, SerialException, to_bytes
 
+SCHEME = "sim"
+
+
+def robot_name(url: str) -> str | None:
+    """The robot NAME of a ``sim://[NAME]`` URL (``default`` when empty), None for any other port.
+
+    The scheme is matched in any case, as pyserial does when it picks a URL handler; a
+    ``sim://`` URL with a path, a query or a fragment raises ValueError.
+    """
+    if "://" not in url:
+        return None                             # a device path: pyserial opens it as a serial port
+    parts = urllib.parse.urlsplit(url)
+    if parts.scheme.lower() != SCHEME:
+        return None
+    if parts.query or parts.fragment or parts.path not in ("", "/"):
+        raise ValueError(f"{SCHEME}:// takes no path or options: {url!r} (use {SCHEME}://NAME)")
+    return parts.netloc or "default"
+
 
 class Serial(SerialBase):
     """A pyserial port whose other end is an in-process SimPioneer."""
@@ -59,13 +77,14 @@ class Serial(SerialBase):
         super().close()
 
     def from_url(self, url: str) -> str:
-        """The robot name of a ``sim://[NAME]`` URL."""
-        parts = urllib.parse.urlsplit(url)
-        if parts.scheme.lower() != "sim":
+        """The robot name of a ``sim://[NAME]`` URL (:func:`robot_name`)."""
+        try:
+            name = robot_name(url)
+        except ValueError as err:
+            raise SerialException(str(err)) from None
+        if name is None:
             raise SerialException(f"expected a string in the form 'sim://[NAME]', not {url!r}")
-        if parts.query or parts.fragment or parts.path not in ("", "/"):
-            raise SerialException(f"sim:// takes no path or options: {url!r} (use sim://NAME)")
-        return parts.netloc or "default"
+        return name
 
     def _reconfigure_port(self, *args, **kwargs):
         """Line settings mean nothing to an in-process robot."""
