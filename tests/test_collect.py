@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pta.moves import Move
+from pta.moves import Move, parse_moves
 from robot.collect import (WalkParams, collect_fm, draw_plan, operator_instructions, safe_move,
                            sequence_rngs)
 from robot.config import load_config
@@ -254,6 +254,63 @@ def test_forward_is_replaced_by_a_turn_away_from_a_close_obstacle_ahead():
     # the wider of two close obstacles decides the direction
     both = np.array([[190.0, 100.0, 140.0], [210.0, -100.0, 145.0]])
     assert safe_move(Move.FORWARD, both, p) == Move.RIGHT
+
+
+def test_ahead_is_the_configured_angle_at_its_edge():
+    """ahead_deg of the panorama's 360 deg = 1571 px: 90 deg is |x| <= 392.75 px, 45 deg 196.4 px.
+    An obstacle wider than near_w (215 - 30 = 185 px) just inside blocks F, just outside not."""
+    for ahead_deg, inside, outside in ((90.0, 390.0, 395.0), (45.0, 195.0, 198.0), (180.0, 784.0, None)):
+        cfg = _cfg(ahead_deg=ahead_deg)
+        p = WalkParams.from_config(cfg)
+        assert p.ahead_px == pytest.approx(ahead_deg / 360.0 * PAN_W)
+        for sign, away in ((1, Move.LEFT), (-1, Move.RIGHT)):     # x > 0 is the robot's right: turn left
+            assert safe_move(Move.FORWARD, np.array([[200.0, sign * inside, 140.0]]), p) == away
+            if outside is not None:
+                assert safe_move(Move.FORWARD, np.array([[200.0, sign * outside, 140.0]]), p) == Move.FORWARD
+
+
+def test_near_width_is_tactile_w_minus_the_margin_from_the_config():
+    p = WalkParams.from_config(_cfg(near_margin_px=40.0))          # 215 - 40 = 175 px
+    assert safe_move(Move.FORWARD, np.array([[176.0, 0.0, 140.0]]), p) == Move.LEFT
+    assert safe_move(Move.FORWARD, np.array([[174.0, 0.0, 140.0]]), p) == Move.FORWARD
+
+
+def _replay_avoidance(seq, params):
+    """Each executed move must be what the avoidance makes of the planned one, given the segments
+    perceived just before it (the states recorded at t)."""
+    planned = parse_moves(seq.info["planned"])
+    st = seq.states()
+    for t, m in enumerate(seq.moves):
+        seen = st[t][~np.isnan(st[t][:, 0])]
+        assert m == safe_move(int(planned[t]), seen, params), (seq.info["set_up"], t)
+    return int(np.sum(seq.moves != planned[:len(seq.moves)]))
+
+
+def test_the_walk_executes_what_the_avoidance_decides_at_every_step(collection):
+    _, _, ds = collection
+    params = WalkParams.from_config(_cfg())
+    overridden = [_replay_avoidance(seq, params) for seq in ds]
+    assert overridden == [int(seq.info["overridden"]) for seq in ds]
+
+
+def test_the_walk_turns_away_instead_of_running_into_an_obstacle_ahead(tmp_path):
+    """fm-001: one obstacle 0.50 m straight ahead (contact at 0.45 m; one 77 mm step gets there);
+    a plan of F only.  The avoidance must turn the robot away, step after step, until nothing is
+    ahead: no stall, the body never touches the obstacle."""
+    d = tmp_path / "setups"
+    d.mkdir()
+    shutil.copy(FM / "fm-001.yaml", d / "fm-001.yaml")
+    cfg = _cfg(p_forward=1.0)
+    summary = collect_fm(cfg, tmp_path / "ds", 1, seed=3, progress=False, set_ups=d)
+    (seq,) = load_dataset(tmp_path / "ds")
+    arr = load_arrangement(d / "fm-001.yaml", cfg.world)
+    assert set(seq.info["planned"]) == {"F"}
+    assert summary.ends["stall"] == 0 and seq.info["end"] == "length"
+    assert _replay_avoidance(seq, WalkParams.from_config(cfg)) > 0
+    assert seq.moves[0] != Move.FORWARD
+    o = arr.obstacles[0]
+    gaps = np.hypot(seq.true_pose[:, 0] - o.x, seq.true_pose[:, 1] - o.y)
+    assert gaps.min() > cfg.world.robot_radius_m + cfg.world.obstacle_diameter_m / 2 + 0.01
 
 
 def test_a_stall_ends_the_sequence_and_the_next_one_starts_clean(tmp_path):
