@@ -61,3 +61,48 @@ def test_broken_yaml_names_line(tmp_path):
     with pytest.raises(ConfigError) as e:
         load_config(bad)
     assert "broken.yaml" in str(e.value) and "line" in str(e.value)
+
+
+# --------------------------------------------------------------------------- overrides (command-line flags)
+def test_overrides_replace_file_values_and_are_checked_like_them():
+    from robot.config import with_overrides
+
+    cfg = load_config(None, {"collect_fm": {"steps_min": 3, "time_scale": 5}})
+    assert cfg.collect_fm.steps_min == 3 and cfg.collect_fm.time_scale == 5.0
+    assert cfg.collect_fm.steps_max == Config().collect_fm.steps_max and cfg.robot == Config().robot
+    assert with_overrides(Config(), {"sim": {"seed": 4}}).sim == Config().sim.__class__(seed=4)
+    for over, needle in (({"collect_fm": {"steps_min": 0}}, "override collect_fm.steps_min: 0 is below the minimum 1"),
+                         ({"collect_fm": {"steps_mn": 3}}, "override collect_fm.steps_mn: unknown key"),
+                         ({"sim": {"seed": "x"}}, "override sim.seed: expected an integer, got 'x'"),
+                         ({"robot": {"baud": 1}}, "override robot.baud: 1 is not one of")):
+        for load in (lambda o: load_config(None, o), lambda o: with_overrides(Config(), o)):
+            with pytest.raises(ConfigError) as e:
+                load(over)
+            assert str(e.value) == needle or str(e.value).startswith(needle), str(e.value)
+
+
+def test_a_bad_file_is_named_even_with_good_overrides(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"robot": {"link_timeout_s": -1}}))
+    with pytest.raises(ConfigError, match="bad.yaml: robot.link_timeout_s"):
+        load_config(bad, {"collect_fm": {"steps_min": 3}})
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["collect-fm", "--steps-min", "0"], "--steps-min: 0 is below the minimum 1"),
+    (["collect-fm", "--steps-max", "20000"], "--steps-max: 20000 is above the maximum 10000"),
+    (["collect-fm", "--time-scale", "500"], "--time-scale: 500.0 is above the maximum 100.0"),
+    (["collect-fm", "--time-scale", "0.01"], "--time-scale: 0.01 is below the minimum 0.1"),
+    (["sim-robot", "--pty", "--seed", "-1"], "--seed: -1 is below the minimum 0"),
+    (["render", "--world", "x.yaml", "-o", "x.png", "--seed", "-2"], "--seed: -2 is below the minimum 0"),
+    # a good override reaches the command: the collection refuses steps_min above the file's steps_max
+    (["collect-fm", "--steps-min", "70"], "collect_fm.steps_min: 70 is above steps_max 65"),
+])
+def test_a_bad_flag_gets_the_configs_one_line_error_and_exit_2(argv, needle, capsys, tmp_path):
+    from robot.__main__ import main
+
+    extra = ["--out", str(tmp_path / "ds")] if argv[0] == "collect-fm" else []
+    assert main(argv + extra) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and needle in err, err
+    assert not (tmp_path / "ds").exists()            # nothing started

@@ -40,3 +40,16 @@ def test_nothing_loads_pickle():
         text = path.read_text(encoding="utf-8")
         assert "allow_pickle=True" not in text.replace(" ", ""), path
         assert "pickle.load" not in text and "yaml.load(" not in text and "unsafe_load" not in text, path
+
+
+def test_the_p2os_driver_knows_nothing_of_the_simulator():
+    """robot/p2os speaks P2OS to any pyserial port; the sim:// scheme is the edge's (robot/connect.py)."""
+    bad = []
+    for path in sorted((ROOT / "robot" / "p2os").rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
+        for node in ast.walk(tree):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+            bad += [f"{path.relative_to(ROOT)} imports {n}" for n in names if n == "robot.sim" or
+                    n.startswith("robot.sim.") or n == "robot.connect"]
+    assert not bad, "; ".join(bad)
