@@ -303,3 +303,21 @@ def test_render_command_writes_the_frame_of_the_pose_and_seed(tmp_path, capsys):
     assert np.array_equal(cv2.imread(str(out)), want)
     assert main(["render", "--world", str(world), "--pose", "0.1,oops", "-o", str(out)]) == 2
     assert "--pose" in capsys.readouterr().err
+
+
+def test_from_config_takes_each_of_the_six_fields_from_its_section():
+    """Every field differs from its default, so a swapped or defaulted one changes the frame."""
+    cfg = dataclasses.replace(
+        CFG, world=dataclasses.replace(CFG.world, obstacle_diameter_m=0.5, obstacle_height_m=0.25),
+        camera=dataclasses.replace(CFG.camera, width=640, height=480,
+                                   sim=dataclasses.replace(SIM, f_px=130.0, noise_sd=0.0),
+                                   calibration=dataclasses.replace(CAL, cx=320.0, cy=240.0, r_out=220.0)))
+    got = OmniCamera.from_config(cfg)
+    c = cfg.camera
+    want = OmniCamera(c.sim, c.calibration, 640, 480, 0.5, 0.25)
+    assert (got.width, got.height, got.R, got.h) == (640, 480, 0.25, 0.25)
+    obstacles = [NS(x=0.3, y=1.0, color="green")]
+    pose = NS(x=0.0, y=0.0, theta_deg=90.0)
+    a = got.render(obstacles, pose, np.random.default_rng(0))
+    assert a.shape == (480, 640, 3)
+    np.testing.assert_array_equal(a, want.render(obstacles, pose, np.random.default_rng(0)))

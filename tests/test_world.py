@@ -147,3 +147,21 @@ def test_same_seed_same_motion():
             turn(w, 15)
         poses.append(w.true_pose)
     assert poses[0] == poses[1]
+
+
+def test_reseed_makes_the_execution_noise_that_of_the_new_generator():
+    """After reseed(Generator(7)) a world executes as one built with Generator(7), whatever it drew before."""
+    arr = empty()
+    a = world(arr, np.random.default_rng(1))
+    drive(a, 0.1)                                  # draws from the first generator
+    a.reset()
+    a.reseed(np.random.default_rng(7))
+    b = world(arr, np.random.default_rng(7))
+    for w in (a, b):
+        drive(w, 0.1)
+        drive(w, 0.1)
+    assert a.true_pose == b.true_pose
+    c = world(arr, np.random.default_rng(8))
+    drive(c, 0.1)
+    drive(c, 0.1)
+    assert c.true_pose != b.true_pose
