@@ -329,6 +329,27 @@ def test_a_stall_ends_the_sequence_and_the_next_one_starts_clean(tmp_path):
     assert abs(math.hypot(arr.obstacles[0].x - pose.x, arr.obstacles[0].y - pose.y) - 0.45) < 1e-3
 
 
+def test_placing_a_set_up_lifts_the_robot_off_its_last_contact(tmp_path):
+    """After a stall, SimStage.place puts the robot back at the start and the driver's next SIPs
+    report no stalled wheel, before any new motion (the simulated Pioneer would otherwise keep
+    the contact's stall bits until the next motion command)."""
+    from robot.collect.stage import open_stage
+    from robot.errors import RobotMotionError
+
+    cfg = _cfg(port="sim://stage-test")
+    arr = load_arrangement(FM / "fm-001.yaml", cfg.world)        # obstacle 0.50 m ahead, contact at 0.45 m
+    with open_stage(cfg, arr) as stage:
+        with pytest.raises(RobotMotionError, match="stalled"):
+            stage.robot.move(300)
+        assert stage.robot.state.stalled
+        stage.place(arr, 1, np.random.default_rng(1), np.random.default_rng(2))
+        assert stage.true_pose() == (arr.robot.x, arr.robot.y, arr.robot.theta_deg)
+        deadline = time.monotonic() + 2.0
+        while stage.robot.state.stalled and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert not stage.robot.state.stalled
+
+
 # ---------------------------------------------------------------------------- the operator
 def test_operator_is_told_distance_and_bearing_of_each_obstacle():
     arr = load_arrangement(FM / "fm-077.yaml", CFG.world)   # robot heading -54 deg; green (0, 2.5), yellow (-0.483, 0.129)
