@@ -220,6 +220,55 @@ def test_killed_halfway_and_rerun_it_resumes_and_loses_at_most_one_sequence(coll
         np.testing.assert_allclose(a.true_pose, b.true_pose, rtol=0, atol=1e-9)
 
 
+def test_a_stop_request_abandons_the_sequence_in_progress_and_keeps_the_complete_ones(set_up_dir, tmp_path,
+                                                                                    monkeypatch):
+    """stop is set (as the SIGTERM handler does) while sequence 1 is being placed: sequence 0 stays,
+    sequence 1 is not written, the summary says interrupted."""
+    import threading
+
+    from robot.collect import stage as stage_mod
+
+    stop = threading.Event()
+    place = stage_mod.SimStage.place
+
+    def place_then_stop(self, arr, index, world_rng, camera_rng):
+        place(self, arr, index, world_rng, camera_rng)
+        if index == 1:
+            stop.set()
+
+    out = tmp_path / "ds"
+    monkeypatch.setattr(stage_mod.SimStage, "place", place_then_stop)
+    summary = collect_fm(_cfg(), out, 3, seed=SEED, progress=False, set_ups=set_up_dir, stop=stop)
+    assert summary.interrupted and summary.collected == 1 and summary.sequences == 1
+    assert sorted(p.name for p in out.glob("seq-*.npz")) == ["seq-00000.npz"]
+    assert "interrupted: rerun the same command to resume" in summary.lines()[-1]
+
+
+def test_sigterm_stops_the_command_with_exit_130_and_complete_files(set_up_dir, tmp_path):
+    out = tmp_path / "ds"
+    cmd = [sys.executable, "-m", "robot", "collect-fm", "--out", str(out), "--sequences", "50",
+           "--seed", str(SEED), "--world-set", str(set_up_dir), "--steps-min", str(STEPS[0]),
+           "--steps-max", str(STEPS[1]), "--no-progress"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, env=dict(os.environ, PYTHONPATH=str(ROOT)), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "seq-00000.npz").exists():
+            assert proc.poll() is None, proc.stderr.read()
+            assert time.monotonic() < deadline, "no first sequence file"
+            time.sleep(0.005)
+        proc.send_signal(signal.SIGTERM)
+        stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(10)
+    assert proc.returncode == 130, stderr
+    assert "interrupted" in stdout
+    ds = load_dataset(out)
+    assert 1 <= len(ds) < 50 and [i for i, _ in ds.sequences] == list(range(len(ds)))
+
+
 def test_seed_decides_the_drawn_sequence():
     p = WalkParams()
     a = draw_plan(sequence_rngs(1, 3)[0], p)

@@ -75,3 +75,12 @@ def test_drive_on_a_faster_than_real_time_sim_url_keeps_the_watchdog_quiet(tmp_p
     # several simulated seconds, so it only ends at 1000 mm if the driver's keep-alive is scaled too
     out = drive_sim_json(tmp_path, "sim:\n  time_scale: 20\n", 1000)
     assert out["x_mm"] == pytest.approx(1000, abs=10)
+
+
+@pytest.mark.parametrize("command", [["drive", "--move", "10"], ["run", "--cycles", "1"]])
+def test_the_port_flag_is_the_port_the_command_opens(command):
+    """--port replaces robot.port: nothing listens on 127.0.0.1:1, so the command fails there (exit 1)."""
+    r = subprocess.run([sys.executable, "-m", "robot", *command, "--port", "socket://127.0.0.1:1"],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1, (r.stdout, r.stderr)
+    assert "socket://127.0.0.1:1" in r.stderr and len(r.stderr.strip().splitlines()) == 1
