@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 from typing import Callable
 
-from pta.moves import Move, format_moves
+from pta.moves import format_moves
 from robot.collect.recorder import odometry, perceive, record_all, sequence_rngs
 from robot.collect.stage import load_set_ups, open_stage
 from robot.collect.summary import FmSummary, summarize
