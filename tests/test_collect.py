@@ -1,4 +1,4 @@
-"""collect-fm: the FM training collection in the simulated world (robot/collect.py).
+"""collect-fm: the FM training collection in the simulated world (robot/collect/).
 
 Expected values come from the world's geometry, not from the collector: the true pose the
 world recorded and the set-up's obstacle positions give each obstacle's bearing, hence its
@@ -19,12 +19,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pta.moves import Move
+from pta.moves import Move, parse_moves
 from robot.collect import (WalkParams, collect_fm, draw_plan, operator_instructions, safe_move,
                            sequence_rngs)
 from robot.config import load_config
 from robot.dataset import load_dataset
-from robot.sim.world import World, load_arrangement
+from robot.sim.arrangement import load_arrangement
+from robot.sim.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 FM = ROOT / "data" / "arrangements" / "fm"
@@ -32,6 +33,7 @@ PAN_W = 1571
 SET_UPS = ("fm-002.yaml", "fm-040.yaml", "fm-077.yaml", "fm-100.yaml")   # sorted, as collect_fm cycles them
 N_SEQ, STEPS = 4, (6, 8)
 SEED = 5
+CFG = load_config()
 
 
 def _wrap(x):
@@ -60,7 +62,7 @@ def collection(set_up_dir, tmp_path_factory):
 
 
 def _arrangement(seq):
-    return load_arrangement(FM / seq.info["set_up_file"])
+    return load_arrangement(FM / seq.info["set_up_file"], CFG.world)
 
 
 def _expected_x(arr, pose):
@@ -218,6 +220,55 @@ def test_killed_halfway_and_rerun_it_resumes_and_loses_at_most_one_sequence(coll
         np.testing.assert_allclose(a.true_pose, b.true_pose, rtol=0, atol=1e-9)
 
 
+def test_a_stop_request_abandons_the_sequence_in_progress_and_keeps_the_complete_ones(set_up_dir, tmp_path,
+                                                                                    monkeypatch):
+    """stop is set (as the SIGTERM handler does) while sequence 1 is being placed: sequence 0 stays,
+    sequence 1 is not written, the summary says interrupted."""
+    import threading
+
+    from robot.collect import stage as stage_mod
+
+    stop = threading.Event()
+    place = stage_mod.SimStage.place
+
+    def place_then_stop(self, arr, index, world_rng, camera_rng):
+        place(self, arr, index, world_rng, camera_rng)
+        if index == 1:
+            stop.set()
+
+    out = tmp_path / "ds"
+    monkeypatch.setattr(stage_mod.SimStage, "place", place_then_stop)
+    summary = collect_fm(_cfg(), out, 3, seed=SEED, progress=False, set_ups=set_up_dir, stop=stop)
+    assert summary.interrupted and summary.collected == 1 and summary.sequences == 1
+    assert sorted(p.name for p in out.glob("seq-*.npz")) == ["seq-00000.npz"]
+    assert "interrupted: rerun the same command to resume" in summary.lines()[-1]
+
+
+def test_sigterm_stops_the_command_with_exit_130_and_complete_files(set_up_dir, tmp_path):
+    out = tmp_path / "ds"
+    cmd = [sys.executable, "-m", "robot", "collect-fm", "--out", str(out), "--sequences", "50",
+           "--seed", str(SEED), "--world-set", str(set_up_dir), "--steps-min", str(STEPS[0]),
+           "--steps-max", str(STEPS[1]), "--no-progress"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, env=dict(os.environ, PYTHONPATH=str(ROOT)), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "seq-00000.npz").exists():
+            assert proc.poll() is None, proc.stderr.read()
+            assert time.monotonic() < deadline, "no first sequence file"
+            time.sleep(0.005)
+        proc.send_signal(signal.SIGTERM)
+        stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(10)
+    assert proc.returncode == 130, stderr
+    assert "interrupted" in stdout
+    ds = load_dataset(out)
+    assert 1 <= len(ds) < 50 and [i for i, _ in ds.sequences] == list(range(len(ds)))
+
+
 def test_seed_decides_the_drawn_sequence():
     p = WalkParams()
     a = draw_plan(sequence_rngs(1, 3)[0], p)
@@ -254,6 +305,63 @@ def test_forward_is_replaced_by_a_turn_away_from_a_close_obstacle_ahead():
     assert safe_move(Move.FORWARD, both, p) == Move.RIGHT
 
 
+def test_ahead_is_the_configured_angle_at_its_edge():
+    """ahead_deg of the panorama's 360 deg = 1571 px: 90 deg is |x| <= 392.75 px, 45 deg 196.4 px.
+    An obstacle wider than near_w (215 - 30 = 185 px) just inside blocks F, just outside not."""
+    for ahead_deg, inside, outside in ((90.0, 390.0, 395.0), (45.0, 195.0, 198.0), (180.0, 784.0, None)):
+        cfg = _cfg(ahead_deg=ahead_deg)
+        p = WalkParams.from_config(cfg)
+        assert p.ahead_px == pytest.approx(ahead_deg / 360.0 * PAN_W)
+        for sign, away in ((1, Move.LEFT), (-1, Move.RIGHT)):     # x > 0 is the robot's right: turn left
+            assert safe_move(Move.FORWARD, np.array([[200.0, sign * inside, 140.0]]), p) == away
+            if outside is not None:
+                assert safe_move(Move.FORWARD, np.array([[200.0, sign * outside, 140.0]]), p) == Move.FORWARD
+
+
+def test_near_width_is_tactile_w_minus_the_margin_from_the_config():
+    p = WalkParams.from_config(_cfg(near_margin_px=40.0))          # 215 - 40 = 175 px
+    assert safe_move(Move.FORWARD, np.array([[176.0, 0.0, 140.0]]), p) == Move.LEFT
+    assert safe_move(Move.FORWARD, np.array([[174.0, 0.0, 140.0]]), p) == Move.FORWARD
+
+
+def _replay_avoidance(seq, params):
+    """Each executed move must be what the avoidance makes of the planned one, given the segments
+    perceived just before it (the states recorded at t)."""
+    planned = parse_moves(seq.info["planned"])
+    st = seq.states()
+    for t, m in enumerate(seq.moves):
+        seen = st[t][~np.isnan(st[t][:, 0])]
+        assert m == safe_move(int(planned[t]), seen, params), (seq.info["set_up"], t)
+    return int(np.sum(seq.moves != planned[:len(seq.moves)]))
+
+
+def test_the_walk_executes_what_the_avoidance_decides_at_every_step(collection):
+    _, _, ds = collection
+    params = WalkParams.from_config(_cfg())
+    overridden = [_replay_avoidance(seq, params) for seq in ds]
+    assert overridden == [int(seq.info["overridden"]) for seq in ds]
+
+
+def test_the_walk_turns_away_instead_of_running_into_an_obstacle_ahead(tmp_path):
+    """fm-001: one obstacle 0.50 m straight ahead (contact at 0.45 m; one 77 mm step gets there);
+    a plan of F only.  The avoidance must turn the robot away, step after step, until nothing is
+    ahead: no stall, the body never touches the obstacle."""
+    d = tmp_path / "setups"
+    d.mkdir()
+    shutil.copy(FM / "fm-001.yaml", d / "fm-001.yaml")
+    cfg = _cfg(p_forward=1.0)
+    summary = collect_fm(cfg, tmp_path / "ds", 1, seed=3, progress=False, set_ups=d)
+    (seq,) = load_dataset(tmp_path / "ds")
+    arr = load_arrangement(d / "fm-001.yaml", cfg.world)
+    assert set(seq.info["planned"]) == {"F"}
+    assert summary.ends["stall"] == 0 and seq.info["end"] == "length"
+    assert _replay_avoidance(seq, WalkParams.from_config(cfg)) > 0
+    assert seq.moves[0] != Move.FORWARD
+    o = arr.obstacles[0]
+    gaps = np.hypot(seq.true_pose[:, 0] - o.x, seq.true_pose[:, 1] - o.y)
+    assert gaps.min() > cfg.world.robot_radius_m + cfg.world.obstacle_diameter_m / 2 + 0.01
+
+
 def test_a_stall_ends_the_sequence_and_the_next_one_starts_clean(tmp_path):
     # fm-001: one obstacle 0.50 m ahead (0.45 m is contact); always F and no avoidance margin:
     # the first step (77 mm executed) runs into it
@@ -261,7 +369,7 @@ def test_a_stall_ends_the_sequence_and_the_next_one_starts_clean(tmp_path):
     d.mkdir()
     shutil.copy(FM / "fm-001.yaml", d / "fm-001.yaml")
     cfg = _cfg(p_forward=1.0, near_margin_px=0.0)
-    arr = load_arrangement(d / "fm-001.yaml")
+    arr = load_arrangement(d / "fm-001.yaml", cfg.world)
     world = World(arr, cfg.world, cfg.sim, np.random.default_rng(0))
     summary = collect_fm(cfg, tmp_path / "ds", 2, seed=0, world=world, progress=False, set_ups=d)
     assert summary.ends["stall"] == 2 and summary.steps == 0
@@ -270,9 +378,30 @@ def test_a_stall_ends_the_sequence_and_the_next_one_starts_clean(tmp_path):
     assert abs(math.hypot(arr.obstacles[0].x - pose.x, arr.obstacles[0].y - pose.y) - 0.45) < 1e-3
 
 
+def test_placing_a_set_up_lifts_the_robot_off_its_last_contact(tmp_path):
+    """After a stall, SimStage.place puts the robot back at the start and the driver's next SIPs
+    report no stalled wheel, before any new motion (the simulated Pioneer would otherwise keep
+    the contact's stall bits until the next motion command)."""
+    from robot.collect.stage import open_stage
+    from robot.errors import RobotMotionError
+
+    cfg = _cfg(port="sim://stage-test")
+    arr = load_arrangement(FM / "fm-001.yaml", cfg.world)        # obstacle 0.50 m ahead, contact at 0.45 m
+    with open_stage(cfg, arr) as stage:
+        with pytest.raises(RobotMotionError, match="stalled"):
+            stage.robot.move(300)
+        assert stage.robot.state.stalled
+        stage.place(arr, 1, np.random.default_rng(1), np.random.default_rng(2))
+        assert stage.true_pose() == (arr.robot.x, arr.robot.y, arr.robot.theta_deg)
+        deadline = time.monotonic() + 2.0
+        while stage.robot.state.stalled and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert not stage.robot.state.stalled
+
+
 # ---------------------------------------------------------------------------- the operator
 def test_operator_is_told_distance_and_bearing_of_each_obstacle():
-    arr = load_arrangement(FM / "fm-077.yaml")   # robot heading -54 deg; green (0, 2.5), yellow (-0.483, 0.129)
+    arr = load_arrangement(FM / "fm-077.yaml", CFG.world)   # robot heading -54 deg; green (0, 2.5), yellow (-0.483, 0.129)
     text = operator_instructions(arr, 7)
     lines = text.splitlines()
     assert "sequence 7" in lines[0] and "fm-077" in lines[0]
@@ -288,8 +417,8 @@ def test_real_robot_path_asks_the_operator_before_each_sequence(tmp_path, set_up
     from robot.sim.transports import serve_tcp
 
     cfg0 = load_config()
-    arr = load_arrangement(FM / "fm-002.yaml")
-    cam = OmniCamera(cfg0.camera.sim, cfg0.camera.calibration, cfg0.camera.width, cfg0.camera.height, 0.4, 0.3)
+    arr = load_arrangement(FM / "fm-002.yaml", cfg0.world)
+    cam = OmniCamera.from_config(cfg0)
     image = tmp_path / "frame.png"
     write_image(image, cam.render(arr.obstacles, arr.robot, np.random.default_rng(0)))
     world = World(arr, cfg0.world, cfg0.sim, np.random.default_rng(0))

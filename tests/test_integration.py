@@ -8,9 +8,9 @@ import pytest
 
 from robot.config import Config
 from robot.errors import RobotMotionError
-from robot.p2os.driver import Pioneer
-from robot.sim import register_url_handler, transports
-from robot.sim.world import Arrangement, Obstacle, Pose, World
+from robot.connect import open_robot
+from robot.sim.arrangement import Arrangement, Obstacle, Pose
+from robot.sim.world import World
 
 
 @pytest.fixture
@@ -19,18 +19,13 @@ def world_robot():
     # one obstacle 0.80 m straight ahead of the robot (facing +y): contact when the centres are
     # 0.25 + 0.20 = 0.45 m apart, i.e. after 0.35 m of true travel = 0.35 / 0.77 = 455 mm of odometry
     arr = Arrangement("wall-ahead", None, Pose(0.0, 0.0, 90.0), (Obstacle(0.0, 0.80, "red"),))
-    world = World(arr, cfg.world, cfg.sim, np.random.default_rng(1))
-    register_url_handler(cfg.sim)
-    transports.attach("itest", cfg.sim, body=world)
-    try:
-        yield cfg, world
-    finally:
-        transports.detach("itest")
+    return cfg, World(arr, cfg.world, cfg.sim, np.random.default_rng(1))
 
 
 def test_collision_in_the_world_shows_up_as_stall_bits_at_the_driver(world_robot):
     cfg, world = world_robot
-    with Pioneer(cfg.robot, port="sim://itest") as robot:
+    with open_robot(cfg, "sim://itest", world=world) as conn:
+        robot = conn.robot
         robot.move(200)  # free: 0.154 m true, still 0.20 m short of contact
         assert not robot.state.stalled
         with pytest.raises(RobotMotionError, match="stalled"):
@@ -80,3 +75,12 @@ def test_drive_on_a_faster_than_real_time_sim_url_keeps_the_watchdog_quiet(tmp_p
     # several simulated seconds, so it only ends at 1000 mm if the driver's keep-alive is scaled too
     out = drive_sim_json(tmp_path, "sim:\n  time_scale: 20\n", 1000)
     assert out["x_mm"] == pytest.approx(1000, abs=10)
+
+
+@pytest.mark.parametrize("command", [["drive", "--move", "10"], ["run", "--cycles", "1"]])
+def test_the_port_flag_is_the_port_the_command_opens(command):
+    """--port replaces robot.port: nothing listens on 127.0.0.1:1, so the command fails there (exit 1)."""
+    r = subprocess.run([sys.executable, "-m", "robot", *command, "--port", "socket://127.0.0.1:1"],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1, (r.stdout, r.stderr)
+    assert "socket://127.0.0.1:1" in r.stderr and len(r.stderr.strip().splitlines()) == 1
