@@ -99,3 +99,32 @@ def robot_frame_xy(w, x, radius_m: float, pan_w: int = PAN_W, w_offset: float = 
     d = distance_at(w, radius_m, pan_w, w_offset)
     a = bearing_of_x(x, pan_w)
     return np.stack([d * np.cos(a), d * np.sin(a)], axis=-1)
+
+
+# --------------------------------------------------------------------------- angles and occlusion
+def wrap_angle(a):
+    """Angle a, rad, wrapped into [-pi, pi)."""
+    return np.mod(np.asarray(a, np.float64) + np.pi, 2.0 * np.pi) - np.pi
+
+
+def unoccluded_fraction(d, bearing, radius_m: float, samples: int = 400):
+    """Fraction of each cylinder's angular extent, bearing +- asin(R / d), that no nearer one covers.
+
+    d : (n,) centre distances, m; bearing : (n,) directions, rad (any common origin).
+    Returns (n,) in [0, 1].  Occlusion is counted over the full height (a rear obstacle's top
+    may still show above a nearer one's: this is conservative).  The extent is sampled at
+    ``samples`` evenly spaced directions, so the fraction is exact to about 1 / samples.
+    """
+    d = np.asarray(d, np.float64)
+    bearing = np.asarray(bearing, np.float64)
+    half = half_width_rad(d, radius_m)
+    out = np.ones(len(d))
+    for i in range(len(d)):
+        t = bearing[i] + np.linspace(-half[i], half[i], samples)
+        hidden = np.zeros(samples, bool)
+        for j in range(len(d)):
+            if j == i or d[j] >= d[i]:
+                continue
+            hidden |= np.abs(wrap_angle(t - bearing[j])) <= half[j]
+        out[i] = 1.0 - hidden.mean()
+    return out

@@ -250,7 +250,7 @@ def test_corrupt_sequence_file_is_named(tmp_path):
 
 
 def test_fifty_step_error_is_zero_for_the_model_that_made_the_data(rng):
-    from tools.fm_eval import fifty_step_error, fifty_step_pairs
+    from tools.fm.evaluation import fifty_step_error, fifty_step_pairs
 
     true = ForwardModel(PaperFM(dw=(0.0045, -0.42)))
     seqs = []
@@ -276,8 +276,8 @@ def test_numpy_scalars_in_statistics_and_meta_are_stored_as_numbers(tmp_path):
 
 
 def test_fit_and_eval_commands_on_a_small_synthetic_dataset(tmp_path, capsys):
-    from tools import fit_fm, fm_eval
-    from tools.synth_fm import write_dataset
+    from tools.fm import fit_fm, fm_eval
+    from tools.fm.synth import write_dataset
 
     write_dataset(tmp_path / "ds", 8, seed=1, mean_len=55)
     out, geo = tmp_path / "fm.yaml", tmp_path / "fm-geo.yaml"

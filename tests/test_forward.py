@@ -196,7 +196,7 @@ def test_fit_on_the_camera_geometry_finds_the_executed_step(tmp_path):
     """End to end: a noise-free synthetic dataset from the sim-camera geometry (executed step
     0.077 m) -> learning examples -> fit: the step comes back."""
     from robot.dataset import learning_examples, load_dataset, observed_segments
-    from tools.synth_fm import write_dataset
+    from tools.fm.synth import write_dataset
 
     write_dataset(tmp_path / "ds", 16, seed=3, noise_sd=0.0, motion_noise=0.0, step_m=0.077)
     d = load_dataset(tmp_path / "ds")
@@ -209,10 +209,10 @@ def test_fit_on_the_camera_geometry_finds_the_executed_step(tmp_path):
 
 # --------------------------------------------------------------------------- range test
 def test_range_test_geometric_approaches_and_paper_recedes_at_4m():
-    from tools.fm_eval import range_test
-    from tools.synth_fm import Camera
+    from tools.fm.evaluation import range_test
+    from tools.fm.camera import Camera
 
-    cam = Camera()
+    cam = Camera.from_config()
     geo = range_test(ForwardModel(GeometricFM(step_m=0.077)), cam, (2.0, 3.0, 4.0), step_m=0.077)
     # real robot: contact at w > 215, d = 0.2 / sin(215 / (2 K)) = 0.480 m; floor((d - 0.480) / 0.077) + 1
     assert [r.steps_real for r in geo] == [20, 33, 46]

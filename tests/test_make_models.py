@@ -8,10 +8,11 @@ import pytest
 from pta.forward import ForwardModel
 from robot.dataset import load_dataset
 from robot.models import load_model
-from tools import make_models
-from tools.fm_eval import RangeResult, fifty_step_error, fifty_step_pairs
-from tools.make_models import Candidate, choose, range_ok, relative_error
-from tools.synth_fm import Camera, write_dataset
+from tools.fm import make_models
+from tools.fm.evaluation import RangeResult, fifty_step_error, fifty_step_pairs
+from tools.fm.make_models import Candidate, choose, range_ok, relative_error
+from tools.fm.camera import Camera
+from tools.fm.synth import write_dataset
 
 
 def _r(d, steps, real, monotone=True):
@@ -86,7 +87,7 @@ def test_make_models_picks_the_geometric_model_on_data_where_the_paper_forms_rec
     paper, _ = load_model(out / "fm-paperfit.yaml")
     # the constructed case: an obstacle 4 m straight ahead sits above the horizon row at which the
     # fitted dy = a y^2 + b y changes sign (y = -b / a), so the paper's forms move it away
-    y4 = Camera().segment(4.0, 0.0)[3]
+    y4 = Camera.from_config().segment(4.0, 0.0)[3]
     assert y4 < -paper.dy[1] / paper.dy[0]
     params, meta = load_model(out / "fm.yaml")
     assert params.kind == "geometric" and params == load_model(out / "fm-geometric.yaml")[0]

@@ -6,9 +6,9 @@
 1. Data: a fresh simulated FM collection (robot.collect.collect_fm, the ``collect-fm``
    mode) with ``--seed`` into ``--out`` (default runs/models-<seed>/fm), resumed if that
    folder already holds part of it; or, with ``--dataset``, an existing dataset.
-2. Fits (tools.fit_fm.fit_dataset): the paper's forms (nine coefficients) and the
+2. Fits (tools.fm.fitting.fit_dataset): the paper's forms (nine coefficients) and the
    range-correct geometric model.
-3. Tests (tools.fm_eval), each model with and without the correction step (the step's
+3. Tests (tools.fm.evaluation), each model with and without the correction step (the step's
    constants from the config: forward.w_from_y, correction.y_from_w): the paper's 50-step
    test on the dataset, and the range test (an obstacle straight ahead at 2, 3 and 4 m).
 4. Choice of the default (:func:`choose`), among the four candidates
@@ -46,7 +46,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pta.forward import CorrectionStep, ForwardModel
-from tools.fm_eval import PAPER_50
+from tools.fm.evaluation import PAPER_50
 
 COMPONENTS = ("x", "y", "w")
 NAMES = {"paper": "paperfit", "geometric": "geometric"}   # kind -> file stem suffix (fm-<suffix>.yaml)
@@ -61,7 +61,7 @@ class Candidate:
     """One model with one correction setting and its test results.
 
     name : "paperfit" or "geometric".  fifty : {"x", "y", "w", "n"} mean absolute 50-step
-    errors, px.  range : the range test, one :class:`tools.fm_eval.RangeResult` per distance.
+    errors, px.  range : the range test, one :class:`tools.fm.evaluation.RangeResult` per distance.
     """
 
     name: str
@@ -156,8 +156,8 @@ def evaluate(fit, cfg, dataset, distances, tolerance: float, min_steps: int, out
     """Both tests for the two fitted models and the paper's; returns {(name, corr): Candidate}."""
     from robot.models import load_model
     from robot.config import project_path
-    from tools.fm_eval import report
-    from tools.synth_fm import Camera
+    from tools.fm.evaluation import report
+    from tools.fm.camera import Camera
 
     paper_ref = ForwardModel(load_model(project_path("models/fm-paper.yaml"))[0])
     models = [("paper's forms, fitted", ForwardModel(fit.paper)),
@@ -228,12 +228,7 @@ def write_models(out_dir: Path, fit, dataset, cands: dict, chosen: Candidate, re
     return written
 
 
-def main(argv: list[str] | None = None) -> int:
-    from robot.config import load_config, project_path
-    from robot.dataset import load_dataset
-    from robot.errors import BadInputError
-    from tools.fit_fm import fit_dataset, print_table
-
+def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m tools.make_models", description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=None)
     ap.add_argument("--seed", type=int, default=0, help="seed of the collection (default 0)")
@@ -246,19 +241,45 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--distances", default="2,3,4", help="range test distances, m (comma-separated)")
     ap.add_argument("--range-tolerance", type=float, default=0.15,
                     help="range test: allowed |steps - real steps| / real steps (at least 2 steps)")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def checked_distances(args) -> tuple[float, ...]:
+    """The range test distances, m, after checking the options; BadInputError naming the option."""
+    from robot.errors import BadInputError
+
+    try:
+        distances = tuple(float(v) for v in args.distances.split(","))
+    except ValueError:
+        raise BadInputError(f"--distances: {args.distances!r} is not a comma-separated list of metres") from None
+    if not 0.0 <= args.range_tolerance <= 1.0:
+        raise BadInputError(f"--range-tolerance: {args.range_tolerance} is outside 0..1")
+    if args.dataset is not None and (args.out is not None or args.sequences is not None):
+        raise BadInputError("--dataset: given with --out/--sequences (use an existing dataset or collect one)")
+    return distances
+
+
+def print_notes(cfg, out_models: str, chosen: Candidate) -> None:
+    """Where the config does not use what was just written."""
+    if cfg.forward.model != str(Path(out_models) / "fm.yaml"):
+        print(f"make_models: note: the config uses forward.model {cfg.forward.model}")
+    if cfg.forward.correction_step not in (None, chosen.correction):
+        print(f"make_models: note: the config's forward.correction_step {str(cfg.forward.correction_step).lower()} "
+              f"overrides the chosen {str(chosen.correction).lower()}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    from robot.config import load_config, project_path
+    from robot.dataset import load_dataset
+    from robot.errors import BadInputError
+    from tools.fm.fitting import fit_dataset, print_table
+
+    args = build_parser().parse_args(argv)
     t0 = time.monotonic()
     try:
         cfg = load_config(args.config)
-        try:
-            distances = tuple(float(v) for v in args.distances.split(","))
-        except ValueError:
-            raise BadInputError(f"--distances: {args.distances!r} is not a comma-separated list of metres") from None
-        if not 0.0 <= args.range_tolerance <= 1.0:
-            raise BadInputError(f"--range-tolerance: {args.range_tolerance} is outside 0..1")
+        distances = checked_distances(args)
         if args.dataset is not None:
-            if args.out is not None or args.sequences is not None:
-                raise BadInputError("--dataset: given with --out/--sequences (use an existing dataset or collect one)")
             path = project_path(args.dataset)
         else:
             path = project_path(args.out or f"runs/models-{args.seed}/fm")
@@ -296,7 +317,7 @@ def main(argv: list[str] | None = None) -> int:
                               args.range_tolerance, 2):
             print(f"wrote {p}")
         if args.plots:
-            from tools.plot_fm import fig5
+            from tools.fm.plot_fm import fig5
 
             s, m, ds = fit.examples
             models = [("paper form (fit)", ForwardModel(fit.paper)), ("geometric (fit)", ForwardModel(fit.geometric))]
@@ -307,11 +328,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     print(f"make_models: collection {t_collect:.0f} s, fit {t_fit - t0 - t_collect:.1f} s, tests "
           f"{t_eval - t_fit:.1f} s, total {time.monotonic() - t0:.0f} s")
-    if cfg.forward.model != str(Path(args.out_models) / "fm.yaml"):
-        print(f"make_models: note: the config uses forward.model {cfg.forward.model}")
-    if cfg.forward.correction_step not in (None, chosen.correction):
-        print(f"make_models: note: the config's forward.correction_step {str(cfg.forward.correction_step).lower()} "
-              f"overrides the chosen {str(chosen.correction).lower()}")
+    print_notes(cfg, args.out_models, chosen)
     return 0
 
 

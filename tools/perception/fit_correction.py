@@ -1,6 +1,6 @@
 """Refit the correction models of paper Sect. 2.2.2 on segments of the simulated camera.
 
-    python -m tools.fit_correction [--n 13000] [--seed 0] [--out out/fig4] [--config F]
+    python -m tools.perception.fit_correction [--n 13000] [--seed 0] [--out out/fig4] [--config F]
 
 Collects segments of fully visible obstacles as the paper did (13,000 obstacles, distance
 d uniform in [0.42, 4.0] m, bearing uniform), rendered by the simulated camera and put
@@ -19,145 +19,16 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from robot.config import load_config
+from tools.perception.matching import Collected, collect, fit_all
 from tools.plot import GREEN, RED, BLACK, BLUE, Figure, hstack, save_png
 
-PX_PER_RAD = 1571 / (2 * math.pi)
 PAPER = {"far": (2.12, 1.35, -197.6, 0.97), "near": (3.53, -0.039, -291.4, 0.80),
          "y_from_w": (0.265, 87.0, 0.98), "w_from_y": (3.68, -316.2, float("nan"))}
-COLORS = ("red", "green", "yellow")
-
-
-@dataclass
-class Collected:
-    """Segments matched to the obstacles they came from; arrays of shape (n,)."""
-
-    d: np.ndarray          # true centre distance [m]
-    x_true: np.ndarray     # true bearing as panorama x [px], + = robot's right
-    w: np.ndarray
-    h: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    n_placed: int          # obstacles rendered
-    n_missed: int          # obstacles without a matching segment
-    n_extra: int           # segments matching no obstacle
-
-
-def bearing_px(dx: float, dy: float, theta_deg: float, pan_w: int = 1571) -> float:
-    """Panorama x [px] of a world direction (dx, dy) seen from heading theta_deg (+ = right)."""
-    alpha = math.atan2(dy, dx) - math.radians(theta_deg)          # CCW from forward, + = left
-    x = -alpha * pan_w / (2 * math.pi)
-    return (x + pan_w / 2) % pan_w - pan_w / 2
-
-
-def place(rng: np.random.Generator, k: int, d_range=(0.42, 4.0), radius=0.2, gap_deg=4.0, tries=200):
-    """Up to k (distance m, bearing rad CCW) pairs whose angular extents, +-asin(R/d), keep
-    gap_deg apart: no obstacle hides another."""
-    out = []
-    for _ in range(tries):
-        if len(out) == k:
-            break
-        d, b = rng.uniform(*d_range), rng.uniform(-math.pi, math.pi)
-        half = math.asin(radius / d)
-        ok = all(abs((b - b2 + math.pi) % (2 * math.pi) - math.pi) > half + math.asin(radius / d2)
-                 + math.radians(gap_deg) for d2, b2 in out)
-        if ok:
-            out.append((d, b))
-    return out
-
-
-def match(segs: np.ndarray, truth: list[tuple[str, float, float]], pan_w: int = 1571):
-    """Pair segments with true obstacles by colour and nearest bearing.
-
-    truth : [(colour, x_true px, half-width px), ...].  A segment matches the obstacle of
-    its colour with the nearest bearing if it lies within the obstacle's half-width (+4 px).
-    Returns (pairs [(truth index, segment index)], unmatched truth indices, unmatched segment
-    indices).  Each obstacle takes at most one segment (the nearest in bearing).
-    """
-    pairs, used = [], set()
-    cand = []
-    for t, (col, xt, half) in enumerate(truth):
-        for s, seg in enumerate(segs):
-            if seg["color"] != col:
-                continue
-            dx = abs((seg["x"] - xt + pan_w / 2) % pan_w - pan_w / 2)
-            if dx <= half + 4.0:
-                cand.append((dx, t, s))
-    taken_t = set()
-    for dx, t, s in sorted(cand):
-        if t in taken_t or s in used:
-            continue
-        pairs.append((t, s))
-        taken_t.add(t)
-        used.add(s)
-    miss = [t for t in range(len(truth)) if t not in taken_t]
-    extra = [s for s in range(len(segs)) if s not in used]
-    return pairs, miss, extra
-
-
-def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(0.42, 4.0)) -> Collected:
-    """Render n fully visible obstacles (per_frame at a time) and measure their segments."""
-    from robot.perception import Perception
-    from robot.sim.omnicam import OmniCamera
-    from robot.sim.world import Obstacle, Pose
-
-    cam = OmniCamera(cfg.camera.sim, cfg.camera.calibration, cfg.camera.width, cfg.camera.height,
-                     cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
-    perception = Perception(cfg)
-    radius = cfg.world.obstacle_diameter_m / 2
-    pan_w = cfg.perception.pan_w
-    cxr, cyr = cfg.camera.sim.room_center_m
-    rows = []
-    placed = missed = extra = 0
-    while placed < n:
-        # robot near the room's centre, random heading: every obstacle stays inside the lab
-        pose = Pose(cxr + rng.uniform(-0.5, 0.5), cyr + rng.uniform(-0.5, 0.5), rng.uniform(0, 360))
-        spots = place(rng, min(per_frame, n - placed), d_range, radius)
-        obs, truth, dist = [], [], []
-        for d, b in spots:
-            a = math.radians(pose.theta_deg) + b
-            ox, oy = pose.x + d * math.cos(a), pose.y + d * math.sin(a)
-            col = COLORS[int(rng.integers(len(COLORS)))]
-            obs.append(Obstacle(ox, oy, col))
-            truth.append((col, bearing_px(ox - pose.x, oy - pose.y, pose.theta_deg, pan_w),
-                          math.asin(radius / d) * PX_PER_RAD))
-            dist.append(d)
-        segs = perception.segments(cam.render(obs, pose, rng))
-        pairs, miss, ext = match(segs, truth, pan_w)
-        placed += len(obs)
-        missed += len(miss)
-        extra += len(ext)
-        for t, s in pairs:
-            sg = segs[s]
-            rows.append((dist[t], truth[t][1], sg["w"], sg["h"], sg["x"], sg["y"]))
-    a = np.array(rows, float).reshape(-1, 6)
-    return Collected(*a.T, n_placed=placed, n_missed=missed, n_extra=extra)
-
-
-def linfit(cols: list[np.ndarray], target: np.ndarray) -> tuple[np.ndarray, float]:
-    """Least squares target = sum(coef_i col_i) + const; returns (coef with const last, R^2)."""
-    A = np.column_stack(list(cols) + [np.ones(len(target))])
-    coef, *_ = np.linalg.lstsq(A, target, rcond=None)
-    ss_res = float(np.sum((target - A @ coef) ** 2))
-    ss_tot = float(np.sum((target - target.mean()) ** 2))
-    return coef, (1.0 - ss_res / ss_tot) if ss_tot > 0 else float("nan")
-
-
-def fit_all(c: Collected, split_y: float = 135.0) -> dict:
-    """The paper's four relations on collected segments: name -> (coef, R^2, n)."""
-    far = c.y <= split_y
-    out = {}
-    for name, m in (("far", far), ("near", ~far)):
-        out[name] = (*linfit([c.y[m], c.h[m]], c.w[m]), int(m.sum())) if m.sum() >= 4 else \
-            (np.full(3, np.nan), float("nan"), int(m.sum()))
-    out["y_from_w"] = (*linfit([c.w], c.y), len(c.y))
-    out["w_from_y"] = (*linfit([c.y], c.w), len(c.y))
-    return out
 
 
 def paper_rms(c: Collected, split_y: float = 135.0) -> dict:
@@ -193,7 +64,7 @@ def figures(c: Collected, fits: dict, split_y: float = 135.0) -> list[np.ndarray
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m tools.fit_correction", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.perception.fit_correction", description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=None)
     ap.add_argument("--n", type=int, default=13000, help="obstacles to collect (paper: 13,000)")
     ap.add_argument("--per-frame", type=int, default=4, help="obstacles per rendered frame")

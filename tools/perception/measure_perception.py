@@ -1,6 +1,6 @@
 """Perception measured against the simulated world's truth (issue: perception, Measure).
 
-    python -m tools.measure_perception [--seed 0] [--n-fit 2000] [--dir data/arrangements/experiment]
+    python -m tools.perception.measure_perception [--seed 0] [--n-fit 2000] [--dir data/arrangements/experiment]
 
 On the start frame of each arrangement (rendered with the world's true geometry, noise from
 --seed), segments are matched to the true obstacles by colour and nearest bearing.  Reports
@@ -9,7 +9,7 @@ On the start frame of each arrangement (rendered with the world's true geometry,
   by nearer obstacles must be detected; segments that match no obstacle are false detections
   (a piece of an obstacle cut in two by a nearer one is counted apart, as "split");
 * bearing: median |x - x_true| (x_true from the true bearing), fully visible and all;
-* distance: d(w) = R / sin(w / (2 * 250.03)) from the measured w and the corrected w~,
+* distance: d(w) = R / sin(w / 2K) (pta.geometry.distance_at) from the measured w and the corrected w~,
   median relative error for obstacles up to 3 m, fully visible and partly hidden apart;
 * y = a w + b on collected single fully visible obstacles (target a in [0.24, 0.29],
   R^2 >= 0.95) and on the fully visible obstacles of the arrangements.
@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import glob
-import math
 import sys
 from dataclasses import dataclass, field
 
@@ -26,38 +25,12 @@ import numpy as np
 
 from robot.config import load_config, project_path
 from pta.correct import correct
-from tools.fit_correction import bearing_px, collect, fit_all, linfit, match
+from pta import geometry
+from tools.perception.matching import collect, fit_all, linfit, match, truth_of
 
-PX_PER_RAD = 1571 / (2 * math.pi)
 DETECT_RANGE_M = 4.0
 DIST_RANGE_M = 3.0
 VISIBLE_FULL = 0.98        # unoccluded fraction counted as "fully visible"
-
-
-def unoccluded_fraction(d: np.ndarray, b: np.ndarray, radius: float, samples: int = 400) -> np.ndarray:
-    """Fraction of each obstacle's angular extent, b +- asin(R/d), that no nearer obstacle covers.
-
-    d : (n,) centre distances [m]; b : (n,) bearings [rad].  Occlusion is counted over the
-    full height (a rear obstacle's top may still show above a nearer one: this is conservative).
-    """
-    half = np.arcsin(np.clip(radius / d, 0, 1))
-    out = np.ones(len(d))
-    for i in range(len(d)):
-        t = b[i] + np.linspace(-half[i], half[i], samples)
-        hidden = np.zeros(samples, bool)
-        for j in range(len(d)):
-            if j == i or d[j] >= d[i]:
-                continue
-            dt = np.abs((t - b[j] + np.pi) % (2 * np.pi) - np.pi)
-            hidden |= dt <= half[j]
-        out[i] = 1.0 - hidden.mean()
-    return out
-
-
-def d_from_w(w: np.ndarray, radius: float) -> np.ndarray:
-    """Centre distance [m] implied by a segment width [px]: d = R / sin(w / (2 * 250.03))."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return radius / np.sin(np.clip(np.asarray(w, float), 1e-6, None) / (2 * PX_PER_RAD))
 
 
 @dataclass
@@ -80,9 +53,9 @@ def measure_arrangement(name, arr, cam, perception, rng, tally: Tally, radius: f
     dy = np.array([o.y - pose.y for o in arr.obstacles])
     d = np.hypot(dx, dy)
     b = np.arctan2(dy, dx)
-    vis = unoccluded_fraction(d, b, radius)
-    truth = [(o.color, bearing_px(float(a), float(c), pose.theta_deg, pan_w), math.asin(radius / dd) * PX_PER_RAD)
-             for o, a, c, dd in zip(arr.obstacles, dx, dy, d)]
+    vis = geometry.unoccluded_fraction(d, b, radius)
+    truth = [truth_of(float(a), float(c), pose.theta_deg, o.color, radius, pan_w)
+             for o, a, c in zip(arr.obstacles, dx, dy)]
     pairs, miss, extra = match(segs, truth, pan_w)
     seg_of = dict(pairs)
     for t, o in enumerate(arr.obstacles):
@@ -90,7 +63,7 @@ def measure_arrangement(name, arr, cam, perception, rng, tally: Tally, radius: f
         tally.required += int(need)
         if t in seg_of:
             s = segs[seg_of[t]]
-            ex = (s["x"] - truth[t][1] + pan_w / 2) % pan_w - pan_w / 2
+            ex = geometry.wrap_x_one(s["x"] - truth[t][1], pan_w)
             tally.rows.append((d[t], vis[t], 1, abs(ex), s["w"], corr[seg_of[t], 0], s["y"], s["h"]))
         else:
             tally.rows.append((d[t], vis[t], 0, np.nan, np.nan, np.nan, np.nan, np.nan))
@@ -99,7 +72,7 @@ def measure_arrangement(name, arr, cam, perception, rng, tally: Tally, radius: f
     for s_idx in extra:
         s = segs[s_idx]
         # inside the angular extent of an obstacle of its colour: a piece of a split obstacle
-        inside = any(col == s["color"] and abs((s["x"] - xt + pan_w / 2) % pan_w - pan_w / 2) <= half + 4
+        inside = any(col == s["color"] and abs(geometry.wrap_x_one(s["x"] - xt, pan_w)) <= half + 4
                      for col, xt, half in truth)
         if inside:
             tally.split += 1
@@ -113,8 +86,124 @@ def _median(v) -> float:
     return float(np.median(v)) if v.size else float("nan")
 
 
+@dataclass
+class Measured:
+    """The tally's rows as arrays (n,) with the masks and distance errors the report uses."""
+
+    d: np.ndarray       # true centre distance [m]
+    vis: np.ndarray     # unoccluded fraction of the angular extent
+    det: np.ndarray     # detected (bool)
+    ex: np.ndarray      # |x - x_true| [px] (NaN if not detected)
+    w: np.ndarray       # measured segment width [px]
+    wt: np.ndarray      # corrected width w~ [px]
+    y: np.ndarray       # top row [px]
+    h: np.ndarray       # segment height [px]
+    radius: float
+    pan_w: int
+
+    @classmethod
+    def of(cls, tally: Tally, radius: float, pan_w: int) -> "Measured":
+        d, vis, det, ex, w, wt, y, h = np.array(tally.rows, float).reshape(-1, 8).T
+        return cls(d, vis, det > 0, ex, w, wt, y, h, radius, pan_w)
+
+    def dist(self, w: np.ndarray) -> np.ndarray:
+        """d(w) = R / sin(w / 2K), m (pta.geometry.distance_at)."""
+        return geometry.distance_at(w, self.radius, self.pan_w)
+
+    def rel(self, w: np.ndarray) -> np.ndarray:
+        """|d(w) - d| / d."""
+        return np.abs(self.dist(w) - self.d) / self.d
+
+    @property
+    def full(self) -> np.ndarray:
+        return self.vis >= VISIBLE_FULL
+
+    @property
+    def part(self) -> np.ndarray:
+        return (self.vis < VISIBLE_FULL) & (self.vis >= 0.5)
+
+    @property
+    def near3(self) -> np.ndarray:
+        return self.d <= DIST_RANGE_M
+
+
+def arrangement_rows(m: Measured, tally: Tally) -> list[tuple[str, str, str]]:
+    """(measure, value, target) rows of the arrangements' start frames."""
+    d, vis, det, ex, w, wt, y = m.d, m.vis, m.det, m.ex, m.w, m.wt, m.y
+    full, part, near3 = m.full, m.part, m.near3
+    rel_w, rel_t = m.rel(w), m.rel(wt)
+    n_det_req = tally.required - len(tally.missed)
+    required = (d <= DETECT_RANGE_M) & (vis >= 0.5)
+    rows = [
+        ("detection: obstacles <= 4 m, >= 50 % unoccluded, detected",
+         f"{n_det_req}/{tally.required}", "all"),
+        ("  detected among the more hidden / farther ones",
+         f"{int(det[~required].sum())}/{int((~required).sum())}", "-"),
+        ("false detections (segments matching no obstacle)", f"{len(tally.extra)}", "0"),
+        ("split pieces (second segment inside an obstacle)", f"{tally.split}", "-"),
+        ("bearing: median |x - x_true|, fully visible [px]", f"{_median(ex[det & full]):.2f}", "<= 3"),
+        ("bearing: median |x - x_true|, all detected [px]", f"{_median(ex[det]):.2f}", "<= 3"),
+        ("  95th percentile, fully visible [px]",
+         f"{np.nanpercentile(ex[det & full], 95):.2f}" if (det & full).any() else "nan", "-"),
+        ("distance d(w) <= 3 m, fully visible: median rel. error, w",
+         f"{100 * _median(rel_w[det & full & near3]):.1f} % (n={int((det & full & near3).sum())})", "<= 10 %"),
+        ("distance d(w) <= 3 m, fully visible: median rel. error, w~",
+         f"{100 * _median(rel_t[det & full & near3]):.1f} %", "<= 10 %"),
+        ("distance d(w) <= 3 m, partly hidden: median rel. error, w",
+         f"{100 * _median(rel_w[det & part & near3]):.1f} % (n={int((det & part & near3).sum())})", "-"),
+        ("distance d(w) <= 3 m, partly hidden: median rel. error, w~",
+         f"{100 * _median(rel_t[det & part & near3]):.1f} %", "<= 10 %"),
+        ("distance d(w) <= 3 m, all detected: median rel. error, w~",
+         f"{100 * _median(rel_t[det & near3]):.1f} % (n={int((det & near3).sum())})", "<= 10 %"),
+        ("  partly hidden placed > 10 % too far, w / w~",
+         f"{int((det & part & near3 & (m.dist(w) > 1.1 * d)).sum())} / "
+         f"{int((det & part & near3 & (m.dist(wt) > 1.1 * d)).sum())}", "-"),
+    ]
+    sel = det & full
+    if sel.sum() >= 3:
+        (a, b), r2 = linfit([w[sel]], y[sel])
+        rows.append(("y = a w + b, fully visible obstacles of the arrangements", f"{a:.3f}, {b:.1f}, R2 {r2:.3f}",
+                     "a .24-.29"))
+    return rows
+
+
+def collected_rows(m: Measured, c, split_y: float) -> list[tuple[str, str, str]]:
+    """Rows of the y = a w + b fit on collected single obstacles ``c`` (tools.perception.matching
+    .Collected), and of the arrangements' distances with the correction models refit on them."""
+    det, full, part, near3 = m.det, m.full, m.part, m.near3
+    (a, b), r2 = linfit([c.w], c.y)
+    ok = 0.24 <= a <= 0.29 and r2 >= 0.95
+    rows = [(f"y = a w + b, {len(c.w)} collected single obstacles", f"{a:.3f}, {b:.1f}, R2 {r2:.3f}",
+             "a .24-.29 R2.95"),
+            ("  within target", "yes" if ok else "NO", "")]
+    # the same correction with its models refitted on the collected segments (fit_correction)
+    fits = fit_all(c, split_y)
+    if all(np.all(np.isfinite(fits[k][0])) for k in ("far", "near")):
+        wr, _ = correct(m.w, m.h, m.y, tuple(fits["far"][0]), tuple(fits["near"][0]), tuple(fits["y_from_w"][0]),
+                        split_y)
+        rel_r = m.rel(wr)
+        rows.append(("with correction models refit on those segments:", "", ""))
+        rows.append(("  distance <= 3 m, fully visible: median rel. error, w~",
+                     f"{100 * _median(rel_r[det & full & near3]):.1f} %", "<= 10 %"))
+        rows.append(("  distance <= 3 m, partly hidden: median rel. error, w~",
+                     f"{100 * _median(rel_r[det & part & near3]):.1f} %", "<= 10 %"))
+        rows.append(("  partly hidden placed > 10 % too far, w~",
+                     f"{int((det & part & near3 & (m.dist(wr) > 1.1 * m.d)).sum())}", "-"))
+    return rows
+
+
+def print_report(rows: list[tuple[str, str, str]], tally: Tally) -> None:
+    print(f"{'measure':58s} {'value':>14s} {'target':>12s}")
+    for name, val, tgt in rows:
+        print(f"{name:58s} {val:>14s} {tgt:>12s}")
+    for name, col, dd, vv in tally.missed:
+        print(f"missed: {name} {col} at {dd:.2f} m, {100 * vv:.0f} % unoccluded")
+    for name, col, xx in tally.extra:
+        print(f"false detection: {name} {col} segment at x = {xx:.1f}")
+
+
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m tools.measure_perception", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.perception.measure_perception", description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=None)
     ap.add_argument("--dir", default="data/arrangements/experiment", help="folder of arrangement YAML files")
     ap.add_argument("--seed", type=int, default=0)
@@ -141,75 +230,13 @@ def main(argv: list[str] | None = None) -> int:
         arr = load_arrangement(p, cfg.world.obstacle_diameter_m, cfg.world.robot_radius_m)
         measure_arrangement(arr.name, arr, cam, perception, rng, tally, radius, pan_w)
 
-    d, vis, det, ex, w, wt, y, h = np.array(tally.rows, float).T
-    det = det > 0
-    full = vis >= VISIBLE_FULL
-    part = (vis < VISIBLE_FULL) & (vis >= 0.5)
-    near3 = d <= DIST_RANGE_M
-    rel_w = np.abs(d_from_w(w, radius) - d) / d
-    rel_t = np.abs(d_from_w(wt, radius) - d) / d
-
-    n_det_req = tally.required - len(tally.missed)
-    print(f"{len(paths)} arrangements, {len(d)} obstacles, seed {args.seed}")
-    print(f"{'measure':58s} {'value':>14s} {'target':>12s}")
-    rows = [
-        ("detection: obstacles <= 4 m, >= 50 % unoccluded, detected",
-         f"{n_det_req}/{tally.required}", "all"),
-        ("  detected among the more hidden / farther ones",
-         f"{int(det[~((d <= DETECT_RANGE_M) & (vis >= 0.5))].sum())}/{int((~((d <= DETECT_RANGE_M) & (vis >= 0.5))).sum())}", "-"),
-        ("false detections (segments matching no obstacle)", f"{len(tally.extra)}", "0"),
-        ("split pieces (second segment inside an obstacle)", f"{tally.split}", "-"),
-        ("bearing: median |x - x_true|, fully visible [px]", f"{_median(ex[det & full]):.2f}", "<= 3"),
-        ("bearing: median |x - x_true|, all detected [px]", f"{_median(ex[det]):.2f}", "<= 3"),
-        ("  95th percentile, fully visible [px]",
-         f"{np.nanpercentile(ex[det & full], 95):.2f}" if (det & full).any() else "nan", "-"),
-        ("distance d(w) <= 3 m, fully visible: median rel. error, w",
-         f"{100 * _median(rel_w[det & full & near3]):.1f} % (n={int((det & full & near3).sum())})", "<= 10 %"),
-        ("distance d(w) <= 3 m, fully visible: median rel. error, w~",
-         f"{100 * _median(rel_t[det & full & near3]):.1f} %", "<= 10 %"),
-        ("distance d(w) <= 3 m, partly hidden: median rel. error, w",
-         f"{100 * _median(rel_w[det & part & near3]):.1f} % (n={int((det & part & near3).sum())})", "-"),
-        ("distance d(w) <= 3 m, partly hidden: median rel. error, w~",
-         f"{100 * _median(rel_t[det & part & near3]):.1f} %", "<= 10 %"),
-        ("distance d(w) <= 3 m, all detected: median rel. error, w~",
-         f"{100 * _median(rel_t[det & near3]):.1f} % (n={int((det & near3).sum())})", "<= 10 %"),
-        ("  partly hidden placed > 10 % too far, w / w~",
-         f"{int((det & part & near3 & (d_from_w(w, radius) > 1.1 * d)).sum())} / "
-         f"{int((det & part & near3 & (d_from_w(wt, radius) > 1.1 * d)).sum())}", "-"),
-    ]
-    m = det & full
-    if m.sum() >= 3:
-        (a, b), r2 = linfit([w[m]], y[m])
-        rows.append(("y = a w + b, fully visible obstacles of the arrangements", f"{a:.3f}, {b:.1f}, R2 {r2:.3f}",
-                     "a .24-.29"))
+    m = Measured.of(tally, radius, pan_w)
+    print(f"{len(paths)} arrangements, {len(m.d)} obstacles, seed {args.seed}")
+    rows = arrangement_rows(m, tally)
     if args.n_fit > 0:
-        c = collect(cfg, args.n_fit, rng)
-        (a, b), r2 = linfit([c.w], c.y)
-        ok = 0.24 <= a <= 0.29 and r2 >= 0.95
-        rows.append((f"y = a w + b, {len(c.w)} collected single obstacles", f"{a:.3f}, {b:.1f}, R2 {r2:.3f}",
-                     "a .24-.29 R2.95"))
-        rows.append(("  within target", "yes" if ok else "NO", ""))
-        # the same correction with its models refitted on the collected segments (fit_correction)
-        fits = fit_all(c, cfg.correction.split_y)
-        if all(np.all(np.isfinite(fits[k][0])) for k in ("far", "near")):
-            wr, _ = correct(w, h, y, tuple(fits["far"][0]), tuple(fits["near"][0]), tuple(fits["y_from_w"][0]),
-                            cfg.correction.split_y)
-            rel_r = np.abs(d_from_w(wr, radius) - d) / d
-            rows.append(("with correction models refit on those segments:", "", ""))
-            rows.append(("  distance <= 3 m, fully visible: median rel. error, w~",
-                         f"{100 * _median(rel_r[det & full & near3]):.1f} %", "<= 10 %"))
-            rows.append(("  distance <= 3 m, partly hidden: median rel. error, w~",
-                         f"{100 * _median(rel_r[det & part & near3]):.1f} %", "<= 10 %"))
-            rows.append(("  partly hidden placed > 10 % too far, w~",
-                         f"{int((det & part & near3 & (d_from_w(wr, radius) > 1.1 * d)).sum())}", "-"))
-    for name, val, tgt in rows:
-        print(f"{name:58s} {val:>14s} {tgt:>12s}")
-    for name, col, dd, vv in tally.missed:
-        print(f"missed: {name} {col} at {dd:.2f} m, {100 * vv:.0f} % unoccluded")
-    for name, col, xx in tally.extra:
-        print(f"false detection: {name} {col} segment at x = {xx:.1f}")
+        rows += collected_rows(m, collect(cfg, args.n_fit, rng), cfg.correction.split_y)
+    print_report(rows, tally)
     return 0
-
 
 if __name__ == "__main__":
     sys.exit(main())

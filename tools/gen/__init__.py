@@ -1,0 +1,1 @@
+"""Generators of committed data (the arrangements under data/arrangements/)."""

@@ -1,0 +1,1 @@
+"""Perception lab tools: refitting the correction models, measuring perception against the truth."""
