@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 CONFIG ?= config.yaml
 ARGS   ?=
 
-.PHONY: venv run test bench sim-robot collect-fm collect-im models experiment clean
+.PHONY: venv run test bench sim-robot collect-fm models clean
 
 venv: $(STAMP)
 
@@ -31,14 +31,8 @@ sim-robot: $(STAMP)
 collect-fm: $(STAMP)
 	$(PY) -m robot collect-fm --config $(CONFIG) $(ARGS)
 
-collect-im: $(STAMP)
-	$(PY) -m robot collect-im --config $(CONFIG) $(ARGS)
-
 models: $(STAMP)
 	$(PY) -m tools.make_models --config $(CONFIG) $(ARGS)
-
-experiment: $(STAMP)
-	$(PY) -m tools.experiment --config $(CONFIG) $(ARGS)
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis

@@ -3,7 +3,9 @@
 Each command lives in ``robot/commands/<name>.py`` with two functions:
 ``add_arguments(parser)`` and ``run(args, cfg) -> int``.  This file only dispatches and
 turns errors into exit codes (DESIGN.md): 0 success, 2 bad input (one line on stderr
-naming the file, key or value), 1 run-time failure.
+naming the file, key or value), 1 run-time failure.  Only commands that exist are listed
+in COMMANDS (add the line with the module); a listed command whose module does not import
+is a run-time failure (exit 1, one line naming the module), never silently left out.
 """
 from __future__ import annotations
 
@@ -21,10 +23,15 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "render": ("render", "one raw camera frame from the simulated world"),
     "perceive": ("perceive", "unfold, segment, correct; print the obstacles"),
     "calibrate": ("calibrate", "find the mirror's centre and radii in a raw frame"),
-    "classify": ("classify", "one simulation run: corridor or dead end"),
     "collect-fm": ("collect_fm", "forward-model training collection (random walks)"),
-    "collect-im": ("collect_im", "inverse-model training collection (short-term search)"),
 }
+
+
+class CommandImportError(Exception):
+    """A listed command whose module cannot be imported."""
+
+    def __init__(self, name: str, module: str, err: BaseException):
+        super().__init__(f"command {name!r}: cannot import {module} ({type(err).__name__}: {err})")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -41,10 +48,8 @@ def build_parser() -> tuple[argparse.ArgumentParser, dict]:
     for name, (modname, help_) in COMMANDS.items():
         try:
             mod = importlib.import_module(f"robot.commands.{modname}")
-        except ModuleNotFoundError as err:
-            if err.name != f"robot.commands.{modname}":
-                raise
-            continue  # not built yet
+        except ImportError as err:
+            raise CommandImportError(name, f"robot.commands.{modname}", err) from err
         p = sub.add_parser(name, help=help_, description=help_)
         p.add_argument("--config", default=None, help="config file (default: config.yaml at the project root)")
         mod.add_arguments(p)
@@ -53,7 +58,11 @@ def build_parser() -> tuple[argparse.ArgumentParser, dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser, modules = build_parser()
+    try:
+        parser, modules = build_parser()
+    except CommandImportError as err:
+        print(f"pta-robot: {err}", file=sys.stderr)
+        return 1
     args = parser.parse_args(argv)
     if not args.command:
         parser.print_help(sys.stderr)
