@@ -31,7 +31,7 @@ sim:  # the simulated Pioneer
   rot_vel_max_deg_s: 100  # top rotational speed until SETRV says otherwise
   rot_accel_deg_s2: 100  # rotational acceleration and deceleration
   e_stop_decel_mm_s2: 2000  # deceleration of E_STOP
-  forward_fraction: 0.77  # true forward distance / odometry distance (sim-camera.md Sect. 8)
+  forward_fraction: 0.77  # true forward distance / odometry distance (docs/simulated-world.md Sect. 8)
   turn_fraction: 0.9133  # true turn / odometry turn (paper Sect. 3.2.1: 13.7 of 15 degrees)
   forward_noise: 0.03  # relative s.d. of the true forward distance per step
   turn_noise: 0.03  # relative s.d. of the true turn per step

@@ -111,7 +111,7 @@ class GeometricFM:
     """Back-project by width, step, re-project: a visual FM that is right at any range.
 
     radius_m : obstacle radius R, m (only step_m / radius_m enters the maths).
-    step_m : executed forward step s, m (sim-camera.md Sect. 8: ~0.077 for a 0.10 m command).
+    step_m : executed forward step s, m (docs/simulated-world.md Sect. 8: ~0.077 for a 0.10 m command).
     w_offset : w0, px; the width of a segment is w0 + 2K asin(R / d) (pixel sampling, blur).
     y_of_w : (c0, c1, c2) of Y(w) = c0 + c1 w + c2 w^2, px, held constant beyond its vertex
         so that Y never decreases with w (requires c1 >= 0).

@@ -2,7 +2,7 @@
 
 The raw frame shows the mirror as an annulus around (cx, cy); the panorama is its polar
 mapping, ``pan_w`` x ``pan_h`` px (paper: 1571 x 214).  The map is computed once from the
-calibration (sim-camera.md Sect. 4) and applied per frame with ``cv2.remap``.
+calibration (docs/simulated-world.md Sect. 4) and applied per frame with ``cv2.remap``.
 
 Coordinates: raw pixels are continuous coordinates, pixel k spanning [k, k+1).  Panorama
 row i samples the raw radius ``r = r_out - (i + 0.5) (r_out - r_in) / pan_h`` (outer rim at
@@ -31,7 +31,7 @@ def unfold_maps(cx: float, cy: float, r_in: float, r_out: float, forward_deg: fl
         upward-looking camera under the mirror gives a mirror-reversed top view).
     pan_w, pan_h : panorama size, px.
     nearest : True gives integer-valued maps that pick the raw pixel containing the
-        sampling point (``raw[floor(v), floor(u)]``, sim-camera.md Sect. 4); False gives
+        sampling point (``raw[floor(v), floor(u)]``, docs/simulated-world.md Sect. 4); False gives
         the continuous point for bilinear sampling (``(u - 0.5, v - 0.5)`` in remap's
         pixel-centre convention).
 

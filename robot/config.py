@@ -78,7 +78,7 @@ class SimRobotConfig:
     rot_vel_max_deg_s: int = _f(100, "top rotational speed until SETRV says otherwise", lo=5, hi=500)
     rot_accel_deg_s2: int = _f(100, "rotational acceleration and deceleration", lo=5, hi=2000)
     e_stop_decel_mm_s2: int = _f(2000, "deceleration of E_STOP", lo=100, hi=20000)
-    forward_fraction: float = _f(0.77, "true forward distance / odometry distance (sim-camera.md Sect. 8)",
+    forward_fraction: float = _f(0.77, "true forward distance / odometry distance (docs/simulated-world.md Sect. 8)",
                                  lo=0.1, hi=1.5)
     turn_fraction: float = _f(0.9133, "true turn / odometry turn (paper Sect. 3.2.1: 13.7 of 15 degrees)",
                               lo=0.1, hi=1.5)
@@ -117,7 +117,7 @@ class CalibrationConfig:
 
 @dataclass(frozen=True)
 class SimCameraConfig:
-    """The rendered omnidirectional camera (sim-camera.md, set A)."""
+    """The rendered omnidirectional camera (docs/simulated-world.md, set A)."""
 
     xi: float = _f(0.86, "unified projection mirror parameter", lo=0.0, hi=1.0)
     f_px: float = _f(142.0, "unified projection focal parameter (px)", lo=10.0, hi=2000.0)

@@ -47,7 +47,7 @@ def test_paper_forward_against_hand_computation():
                   [50.0, -IW / 4, 120.0],     # abeam left: sin = -1
                   [50.0, -IW / 2, 120.0]])    # straight behind: cos = -1
     d = m.delta(s, F)
-    dw = 0.00501 * 120 ** 2 - 0.482 * 120     # 14.304 (sim-camera.md Sect. 7: 14.3)
+    dw = 0.00501 * 120 ** 2 - 0.482 * 120     # 14.304 (docs/simulated-world.md Sect. 7: 14.3)
     dx = 0.00555 * 120 ** 2 - 0.473 * 120     # 23.16 (23.2)
     dy = 0.00123 * 120 ** 2 - 0.118 * 120     # 3.552 (3.6)
     assert d[0] == pytest.approx([dw, 0.0, dy], abs=1e-9)

@@ -1,11 +1,14 @@
-"""The rendered omnidirectional camera against the equations of sim-camera.md (set A).
+"""The rendered omnidirectional camera against the equations of docs/simulated-world.md (set A).
 
 Expected radii come from Sect. 3, r(delta) = f cos(delta) / (xi + sin(delta)), evaluated
-here, and expected angles from the bearing; the segment boxes are pinned to the pixel-exact
-model ``measure()`` of ../shared/reference/sim_camera_check.py.
+here, and expected angles from the bearing; the segment boxes are pinned to a pixel-exact
+model (Sect. 6), checked here by a ray cast of every panorama pixel centre written from the
+document; where the external reference script ../shared/reference/sim_camera_check.py is
+present the pins are also checked against it (an extra: it is not part of the project).
 """
 import dataclasses
 import math
+import warnings
 from pathlib import Path
 from types import SimpleNamespace as NS
 
@@ -26,7 +29,7 @@ START = NS(x=0.0, y=0.0, theta_deg=90.0)
 
 
 def r_of_dep(dep):
-    """sim-camera.md Sect. 3: depression [rad] -> raw radius [px]."""
+    """docs/simulated-world.md Sect. 3: depression [rad] -> raw radius [px]."""
     return F * math.cos(dep) / (XI + math.sin(dep))
 
 
@@ -225,7 +228,8 @@ def test_room_has_no_obstacle_colours(noisy_cam, pose):
 
 
 # ----------------------------------------------------------------------------- vs the reference model
-# (d [m], azimuth [deg, + = left]) -> w, h, x, y from sim_camera_check.measure(d, radians(az), SETS['A'])
+# (d [m], azimuth [deg, + = left]) -> w, h, x, y of the pixel-exact model, set A (docs/simulated-world.md
+# Sect. 6; checked below by a ray cast and, where present, by the external reference script)
 MEASURED = [
     (0.45, 0, 231, 52, 0.0, 145),
     (0.6, 30, 170, 62, -130.5, 131),
@@ -239,7 +243,7 @@ PAN_W, PAN_H, COL_FWD = 1571, 214, 785
 
 
 def unfold_nearest(raw):
-    """sim-camera.md Sect. 4, nearest neighbour: panorama (214, 1571) from the raw frame."""
+    """docs/simulated-world.md Sect. 4, nearest neighbour: panorama (214, 1571) from the raw frame."""
     i, j = np.mgrid[0:PAN_H, 0:PAN_W]
     r = CAL.r_out - (i + 0.5)
     a = -2 * np.pi * (j - COL_FWD) / PAN_W
@@ -261,16 +265,75 @@ def bbox(mask):
 def test_segment_box_matches_the_pixel_exact_model(cam, d, az, w, h, x, y):
     pan = unfold_nearest(cam.render([ob(START, d, az, "yellow")], START, np.random.default_rng(0)))
     bw, bh, bx, by = bbox(colour_mask(pan, "yellow"))
-    # nearest-neighbour sampling widens w by 1-4 px (sim-camera.md Sect. 4)
+    # nearest-neighbour sampling widens w by 1-4 px (docs/simulated-world.md Sect. 4)
     assert 0 <= bw - w <= 4 and abs(bh - h) <= 2 and abs(by - y) <= 2
     assert abs(((bx - x) + 785.5) % PAN_W - 785.5) <= 1.0
+
+
+def pixel_exact_segment(d, az_deg):
+    """(w, h, x, y) of a set-A obstacle at centre distance d [m], azimuth az_deg [+ = left], by
+    ray-casting the centre of every panorama pixel (docs/simulated-world.md Sect. 3, 4, 5, 6).
+
+    Each pixel centre (row i, column j) looks along depression delta(r = 250 - (i + 0.5)) (the
+    exact inverse of Sect. 3) and azimuth -2 pi (j - 785) / 1571; it sees the side wall when its
+    ray meets the cylinder, first, between floor and rim height, and the chassis does not hide
+    it.  w and x count the columns whose centre lies within +-asin(R / d) of the axis (Sect. 6).
+    """
+    xi, f, h_view, r_ch, z_ch = 0.86, 142.0, 0.465, 0.18, 0.237        # set A
+    i = np.arange(PAN_H, dtype=float)[:, None]
+    j = np.arange(PAN_W, dtype=float)[None, :]
+    m = (250.0 - (i + 0.5)) / f
+    lam = (xi + np.sqrt(1 + (1 - xi ** 2) * m ** 2)) / (1 + m ** 2)
+    dep = np.arctan2(lam - xi, lam * m)                                  # (214, 1), + = down
+    alpha = -2 * np.pi * (j - COL_FWD) / PAN_W                           # (1, 1571), + = left
+    a = math.radians(az_deg)
+    along = d * math.cos(a) * np.cos(alpha) + d * math.sin(a) * np.sin(alpha)
+    disc = R_OB ** 2 - (d * d - along ** 2)
+    t = np.where((disc >= 0) & (along > 0), along - np.sqrt(np.maximum(disc, 0.0)), np.inf)
+    z = h_view - t * np.tan(dep)                                         # height where it meets the wall
+    hit = np.isfinite(t) & (dep > 0) & (dep <= math.atan((h_view - z_ch) / r_ch)) & (z >= 0) & (z <= H_OB)
+    rows = np.flatnonzero(hit.any(axis=1))
+    k = PAN_W / (2 * math.pi)
+    axis, half = COL_FWD + 0.5 - a * k, math.asin(R_OB / d) * k          # continuous column of the axis
+    jmin, jmax = math.ceil(axis - 0.5 - half), math.floor(axis - 0.5 + half)
+    x = ((jmin + jmax) / 2 - COL_FWD + 785.5) % PAN_W - 785.5
+    return jmax - jmin + 1, int(rows.max() - rows.min() + 1), x, int(rows.min())
+
+
+@pytest.mark.parametrize("d, az, w, h, x, y", MEASURED)
+def test_pinned_values_are_the_pixel_exact_model(d, az, w, h, x, y):
+    assert pixel_exact_segment(d, az) == (w, h, x, y)
+
+
+def test_pixel_exact_model_by_hand():
+    # 1 m ahead: asin(0.2) K = 50.35 columns either side of the axis, which is column 785's centre:
+    # 1 + 2 x 50 = 101 column centres; behind (the axis on the seam between two columns) 2 x 50 = 100
+    w, h, x, y = pixel_exact_segment(1.0, 0.0)
+    assert (w, x) == (101, 0.0)
+    assert pixel_exact_segment(1.0, 180.0)[0] == 100
+    # top: the rim's horn at range ~sqrt(1 - 0.04) = 0.98 m, depression atan(0.165 / 0.98) = 9.56 deg
+    # -> r = 142 cos / (0.86 + sin) = 136.5, row coordinate 250 - 136.5 = 113.5: the first row
+    # centre below it is row 114's (114.5)
+    assert y == 114
+    # bottom: the floor contact at 0.8 m, atan(0.465 / 0.8) = 30.2 deg -> r = 90.1, row coordinate
+    # 159.9: the last row centre above it is row 159's (159.5)
+    assert y + h - 1 == 159
 
 
 REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference" / "sim_camera_check.py"
 
 
-@pytest.mark.skipif(not REFERENCE.is_file(), reason="reference script not in this checkout")
-def test_pinned_values_are_the_reference_models():
+def test_pinned_values_against_the_external_reference_script_when_present():
+    """An extra cross-check; without ../shared the project's own pixel-exact model above still
+    checks every pin, and this test says loudly that the external one did not run."""
+    if not REFERENCE.is_file():
+        msg = (f"external cross-check NOT run: {REFERENCE} is absent; the pins were checked by the "
+               "project's own pixel-exact model (test_pinned_values_are_the_pixel_exact_model) only")
+        print(msg)
+        warnings.warn(msg, UserWarning)
+        for d, az, w, h, x, y in MEASURED:
+            assert pixel_exact_segment(d, az) == (w, h, x, y)
+        return
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("sim_camera_check", REFERENCE)

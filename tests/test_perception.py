@@ -1,7 +1,7 @@
 """Perception (paper Sect. 2.2): unfolding, segmentation, correction, mirror calibration.
 
 Expected values are computed by hand from the geometry (panorama conventions in DESIGN.md,
-sim-camera.md Sect. 4) and the paper's equations, never taken from the code's output.
+docs/simulated-world.md Sect. 4) and the paper's equations, never taken from the code's output.
 """
 from __future__ import annotations
 

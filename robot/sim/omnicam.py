@@ -1,6 +1,6 @@
 """The rendered omnidirectional camera: raw 720 x 576 BGR frames of the simulated lab.
 
-Geometry: ../shared/reference/sim-camera.md, set A.  Unified (sphere) projection, Sect. 3:
+Geometry: docs/simulated-world.md, set A.  Unified (sphere) projection, Sect. 3:
 a raw pixel at radius r from the mirror centre sees depression delta with
 ``r(delta) = f cos(delta) / (xi + sin(delta))``; its ray, from the single viewpoint (0, 0, H)
 of the robot frame (X forward, Y left, Z up), is ``(lam m cos a, lam m sin a, xi - lam)``

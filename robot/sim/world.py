@@ -8,7 +8,7 @@ disc of radius ``world.robot_radius_m`` (0.25 m) that turns about its centre.
 Odometry (what the simulated Pioneer reports in its SIPs) is what the robot believes; the
 world moves the true pose by the EXECUTED motion, which differs as on the paper's robot:
 true turn = ``sim.turn_fraction`` x odometry turn (15 deg -> 13.7 deg, paper Sect. 3.2.1),
-true forward = ``sim.forward_fraction`` x odometry forward (0.77, sim-camera.md Sect. 8), each
+true forward = ``sim.forward_fraction`` x odometry forward (0.77, docs/simulated-world.md Sect. 8), each
 scaled by (1 + relative noise) drawn once per motion command.
 
 Arrangement YAML (DESIGN.md, Files)::

@@ -32,4 +32,4 @@ def benchmarks(cfg) -> list[Bench]:
         return cam.render(obstacles, poses[state["k"]], rng)
 
     return [Bench("render raw frame (10 obstacles, 720x576)", render_one, n=100, warmup=5, budget_ms=30.0,
-                  note="sim-camera.md set A, noise + blur + lighting")]
+                  note="docs/simulated-world.md set A, noise + blur + lighting")]

@@ -69,7 +69,8 @@ def print_table(paper: PaperFM, geo, paper_stats: dict, geo_stats: dict, wy_lin:
             print(f"  {name}: a y^2 + b y changes sign at y = {-b / a:.1f} (paper {-getattr(PAPER, name)[1] / getattr(PAPER, name)[0]:.1f})",
                   file=out)
     print("geometric model: back-project by w, step, re-project", file=out)
-    print(f"  step_m {geo.step_m:.4f} (sim-camera.md: 0.077 for the paper's FM), w_offset {geo.w_offset:+.2f} px, "
+    print(f"  step_m {geo.step_m:.4f} (docs/simulated-world.md: 0.077 for the paper's FM), "
+          f"w_offset {geo.w_offset:+.2f} px, "
           f"radius_m {geo.radius_m:.3f}", file=out)
     c0, c1, c2 = geo.y_of_w
     print(f"  Y(w) = {c0:.2f} + {c1:.4f} w {c2:+.3g} w^2 (R^2 {geo_stats['r2_y_of_w']:.3f}, RMS "

@@ -7,7 +7,7 @@ absolute errors of x (wrapped), y and w, with and without the correction step.  
 paper: x 35.5, y 4.75, w 17.0 px without; 40.6, 4.16, 16.3 px with.
 
 Range test: an obstacle straight ahead at 2, 3 and 4 m (initial state from the camera
-geometry, sim-camera.md set A) must approach monotonically (w grows, y does not fall,
+geometry, docs/simulated-world.md set A) must approach monotonically (w grows, y does not fall,
 step after step) until the tactile FM fires, in about the number of steps the real robot
 needs: (distance - contact distance) / executed step (0.10 m commanded x 0.77 = 0.077 m).
 

@@ -1,8 +1,8 @@
 """A synthetic forward-model dataset from the camera geometry alone (no rendering).
 
 For trying the fit and the 50-step test before ``collect-fm`` runs, and for tests:
-obstacles are cylinders seen by the sim-camera.md set-A camera, measured with the
-closed-form segment model of sim-camera.md Sect. 6 (w = 2K asin(R/d), the top row at the
+obstacles are cylinders seen by the docs/simulated-world.md set-A camera, measured with the
+closed-form segment model of docs/simulated-world.md Sect. 6 (w = 2K asin(R/d), the top row at the
 silhouette "horn", the bottom at the floor contact or the chassis edge), with Gaussian
 jitter on every bounding-box edge; the robot moves by the executed step and turn with
 relative noise.  It is a stand-in for the simulated world, not a replacement: segmentation
