@@ -94,3 +94,29 @@ def test_relations_match_the_rendered_camera():
         assert abs(float(g.wrap_x(s["x"] - g.x_of_bearing(a)))) < 2.0
         assert s["w"] == pytest.approx(float(g.width_at(d, 0.2)), abs=4.0)
         assert float(g.distance_at(s["w"], 0.2)) == pytest.approx(d, rel=0.05)
+
+
+def test_wrap_angle_by_hand():
+    assert float(g.wrap_angle(3 * math.pi / 2)) == pytest.approx(-math.pi / 2)
+    assert float(g.wrap_angle(-3 * math.pi / 2)) == pytest.approx(math.pi / 2)
+    assert float(g.wrap_angle(math.pi)) == pytest.approx(-math.pi)          # [-pi, pi): pi goes to -pi
+    assert float(g.wrap_angle(0.25 + 4 * math.pi)) == pytest.approx(0.25)
+
+
+def test_unoccluded_fraction_by_hand():
+    # near: d = 1 m, half extent asin(0.2) = 0.2014 rad; far: d = 2 m, half extent asin(0.1) = 0.1002
+    near, far = math.asin(0.2), math.asin(0.1)
+    # the far one straight behind the near one: hidden; the near one is never hidden by a farther one
+    assert list(g.unoccluded_fraction([1.0, 2.0], [0.0, 0.0], 0.2)) == [1.0, 0.0]
+    # far centre on the near one's edge: [edge - 0.1002, edge + 0.1002] half behind it
+    v = g.unoccluded_fraction([1.0, 2.0], [0.0, near], 0.2)
+    assert v[0] == 1.0 and v[1] == pytest.approx(0.5, abs=2 / 400)
+    # clear of each other by 0.01 rad: both fully visible
+    assert list(g.unoccluded_fraction([1.0, 2.0], [0.0, near + far + 0.01], 0.2)) == [1.0, 1.0]
+    # across the seam behind the robot: bearings pi - 0.01 and -pi + 0.01 are 0.02 rad apart
+    assert list(g.unoccluded_fraction([1.0, 2.0], [math.pi - 0.01, -math.pi + 0.01], 0.2)) == [1.0, 0.0]
+    # at the same distance neither hides the other
+    assert list(g.unoccluded_fraction([1.5, 1.5], [0.0, 0.05], 0.2)) == [1.0, 1.0]
+    # three: the middle distance one is hidden on one side only, by the nearest (a quarter of it)
+    v = g.unoccluded_fraction([1.0, 2.0, 3.0], [0.0, near + far / 2, -2.0], 0.2)
+    assert v[1] == pytest.approx(0.75, abs=2 / 400) and v[2] == 1.0

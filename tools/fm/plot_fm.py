@@ -58,7 +58,8 @@ def heatmap(values: np.ndarray, x_edges: np.ndarray, y_edges: np.ndarray, vmax: 
     img[top:top + ph, left:left + pw] = cv2.resize(diverging(values, vmax), (pw, ph),
                                                      interpolation=cv2.INTER_NEAREST)
     cv2.rectangle(img, (left, top), (left + pw, top + ph), BLACK, 1)
-    for xv in (-785, -392, 0, 392, 785):
+    half = int(x_edges[-1])                      # 785 for the 1571 px panorama
+    for xv in (-half, -(half // 2), 0, half // 2, half):
         u = int(round(left + (xv - x_edges[0]) / (x_edges[-1] - x_edges[0]) * pw))
         cv2.line(img, (u, top + ph), (u, top + ph + 4), BLACK, 1)
         (tw, _), _ = cv2.getTextSize(str(xv), _FONT, 0.35, 1)
@@ -117,8 +118,11 @@ def model_surface(model: ForwardModel, xc: np.ndarray, yc: np.ndarray, geo: Geom
 
 
 def fig5(s: np.ndarray, m: np.ndarray, ds: np.ndarray, models: list[tuple[str, ForwardModel]],
-         out_dir: str | Path, pan_w: int = 1571) -> list[Path]:
-    """Write fig5-surfaces.png and fig5-slices.png into ``out_dir``; returns the paths."""
+         out_dir: str | Path, pan_w: int) -> list[Path]:
+    """Write fig5-surfaces.png and fig5-slices.png into ``out_dir``; returns the paths.
+
+    s, ds : (n, 3) states and deltas (w, x, y) px; m : (n,) moves; pan_w : panorama width, px.
+    """
     out_dir = Path(out_dir)
     fwd = m == Move.FORWARD
     sf, dsf = s[fwd], ds[fwd]

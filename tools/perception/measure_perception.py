@@ -203,7 +203,8 @@ def print_report(rows: list[tuple[str, str, str]], tally: Tally) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m tools.perception.measure_perception", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.perception.measure_perception",
+                                 description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=None)
     ap.add_argument("--dir", default="data/arrangements/experiment", help="folder of arrangement YAML files")
     ap.add_argument("--seed", type=int, default=0)
