@@ -1,5 +1,5 @@
-"""make models (tools/make_models.py): the rule that chooses the default visual FM, and the
-files it writes, on synthetic data from the camera geometry (tools/synth_fm.py)."""
+"""make models (tools/fm/make_models.py): the rule that chooses the default visual FM, and the
+files it writes, on synthetic data from the camera geometry (tools/fm/synth.py)."""
 import math
 import re
 

@@ -8,7 +8,7 @@ rotation deltas) to ``--out`` and the range-correct geometric model to
 ``--out-geometric``, each with its fit statistics and provenance (dataset, date, examples),
 and, with ``--plots``, fig5-surfaces.png and fig5-slices.png (the committed ones are
 docs/fig5-*.png, from the full simulated collection).  ``models/fm.yaml``, the default
-model, is written by tools/make_models.py, which chooses between the two by their tests.
+model, is written by tools/fm/make_models.py (make models), which chooses between the two by their tests.
 """
 from __future__ import annotations
 
@@ -49,10 +49,11 @@ def main(argv: list[str] | None = None) -> int:
     n = fit.n_examples
     try:
         p1 = save_model(project_path(args.out), paper, pstats, _provenance(ds_, n, "tools.fit_fm (paper forms)"),
-                        header="Visual FM, the paper's forms (Sect. 3.2.1), fitted by tools/fit_fm.py.")
+                        header="Visual FM, the paper's forms (Sect. 3.2.1), fitted by tools/fm/fit_fm.py.")
         p2 = save_model(project_path(args.out_geometric), geo, gstats,
                         _provenance(ds_, n, "tools.fit_fm (geometric)"),
-                        header="Visual FM, range-correct geometric model (pta/forward.py), fitted by tools/fit_fm.py.")
+                        header="Visual FM, range-correct geometric model (pta/forward.py), "
+                               "fitted by tools/fm/fit_fm.py.")
         print(f"wrote {p1}\nwrote {p2}")
         if args.plots:
             from tools.fm.plot_fm import fig5
