@@ -3,9 +3,7 @@
 Each command lives in ``robot/commands/<name>.py`` with two functions:
 ``add_arguments(parser)`` and ``run(args, cfg) -> int``.  This file only dispatches and
 turns errors into exit codes (DESIGN.md): 0 success, 2 bad input (one line on stderr
-naming the file, key or value), 1 run-time failure.  Only commands that exist are listed
-in COMMANDS (add the line with the module); a listed command whose module does not import
-is a run-time failure (exit 1, one line naming the module), never silently left out.
+naming the file, key or value), 1 run-time failure.
 """
 from __future__ import annotations
 
@@ -15,7 +13,9 @@ import sys
 
 from robot.errors import BadInputError, PtaError
 
-# command name -> (module under robot.commands, one-line help)
+# command name -> (module under robot.commands, one-line help).  Only commands that exist are
+# listed (add the line with the module); a listed command whose module does not import is a
+# run-time failure (exit 1, one line naming the module), never silently left out.
 COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("run", "the supervisor: capture -> unfold -> segment -> correct -> simulate -> act"),
     "sim-robot": ("sim_robot", "a simulated Pioneer speaking P2OS on a pty or TCP"),

@@ -12,7 +12,7 @@ import pytest
 
 from robot.sim.groundtruth import passable
 from robot.sim.world import Pose, load_arrangement
-from tools.gen.arrangements import generate_all, write_files
+from tools.gen_arrangements import generate_all, write_files
 
 ROOT = Path(__file__).resolve().parent.parent / "data" / "arrangements"
 R = 0.20          # obstacle radius, m

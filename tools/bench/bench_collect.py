@@ -14,7 +14,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from tools.bench.core import Bench
+from tools.bench import Bench
 
 STEPS = 10
 

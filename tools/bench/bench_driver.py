@@ -10,7 +10,7 @@ from __future__ import annotations
 from robot.p2os.packet import Parser, frame
 from robot.p2os.sip import decode_sip, encode_sip, factors_for
 from robot.p2os.state import StateTracker
-from tools.bench.core import Bench
+from tools.bench import Bench
 
 
 def benchmarks(cfg) -> list[Bench]:

@@ -10,7 +10,7 @@ import numpy as np
 
 from pta.forward import CorrectionStep, ForwardModel, GeometricFM, PaperFM
 from pta.forward_fit import fit_geometric, fit_paper
-from tools.bench.core import Bench
+from tools.bench import Bench
 
 
 def _states(rng, shape):

@@ -8,7 +8,7 @@ from __future__ import annotations
 from robot.config import project_path
 from robot.sim.groundtruth import passable
 from robot.sim.world import load_arrangement
-from tools.bench.core import Bench
+from tools.bench import Bench
 from tools.gen.arrangements import generate_all
 
 

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from tools.bench.core import Bench
+from tools.bench import Bench
 
 
 def _frames(cfg, k: int = 20) -> list[np.ndarray]:

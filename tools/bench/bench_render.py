@@ -11,7 +11,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from robot.sim.omnicam import OmniCamera
-from tools.bench.core import Bench
+from tools.bench import Bench
 
 # a funnel-shaped corridor: (x, y) in m, world frame; the robot at (0, 0) facing +y
 ARRANGEMENT = ((-0.62, 0.00, "red"), (0.62, 0.00, "green"), (-0.70, 0.75, "yellow"), (0.68, 0.72, "red"),

@@ -10,7 +10,7 @@ from __future__ import annotations
 from robot.p2os.commands import Cmd
 from robot.p2os.packet import command
 from robot.sim.pioneer import SimPioneer
-from tools.bench.core import Bench
+from tools.bench import Bench
 
 
 class _Clock:

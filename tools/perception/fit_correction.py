@@ -24,44 +24,8 @@ from pathlib import Path
 import numpy as np
 
 from robot.config import load_config
-from tools.perception.matching import Collected, collect, fit_all
-from tools.plot import GREEN, RED, BLACK, BLUE, Figure, hstack, save_png
-
-PAPER = {"far": (2.12, 1.35, -197.6, 0.97), "near": (3.53, -0.039, -291.4, 0.80),
-         "y_from_w": (0.265, 87.0, 0.98), "w_from_y": (3.68, -316.2, float("nan"))}
-
-
-def paper_rms(c: Collected, split_y: float = 135.0) -> dict:
-    """rms residual of the paper's own formulas on these segments [px]."""
-    far = c.y <= split_y
-    P = PAPER
-    rf = c.w - (P["far"][0] * c.y + P["far"][1] * c.h + P["far"][2])
-    rn = c.w - (P["near"][0] * c.y + P["near"][1] * c.h + P["near"][2])
-    ry = c.y - (P["y_from_w"][0] * c.w + P["y_from_w"][1])
-
-    def rms(v):
-        return float(np.sqrt(np.mean(v ** 2))) if v.size else float("nan")
-    return {"far": rms(rf[far]), "near": rms(rn[~far]), "y_from_w": rms(ry)}
-
-
-def figures(c: Collected, fits: dict, split_y: float = 135.0) -> list[np.ndarray]:
-    """Paper Fig. 4: h over y (split marked), w over h, w over y with the fitted lines."""
-    far = c.y <= split_y
-    lab_f, lab_n = f"y <= {split_y:g}", f"y > {split_y:g}"
-    f1 = Figure(title="h over y", xlabel="y [px]", ylabel="h [px]", width=960, height=360, legend="upper left")
-    f1.scatter(c.y[far], c.h[far], RED, lab_f, size=1).scatter(c.y[~far], c.h[~far], GREEN, lab_n, size=1)
-    hmax = float(np.max(c.h)) if c.h.size else 1.0
-    f1.line([split_y, split_y], [0, hmax * 1.05], BLACK, "", size=1)
-    f2 = Figure(title="w over h", xlabel="h [px]", ylabel="w [px]", width=480, height=360, legend="upper left")
-    f2.scatter(c.h[far], c.w[far], RED, lab_f, size=1).scatter(c.h[~far], c.w[~far], GREEN, lab_n, size=1)
-    f3 = Figure(title="w over y", xlabel="y [px]", ylabel="w [px]", width=480, height=360, legend="upper left")
-    f3.scatter(c.y[far], c.w[far], RED, lab_f, size=1).scatter(c.y[~far], c.w[~far], GREEN, lab_n, size=1)
-    ys = np.array([float(np.min(c.y)), float(np.max(c.y))]) if c.y.size else np.array([85.0, 200.0])
-    a, b = fits["w_from_y"][0]
-    f3.line(ys, a * ys + b, BLACK, f"fit w = {a:.2f} y {b:+.1f}")
-    f3.line(ys, PAPER["w_from_y"][0] * ys + PAPER["w_from_y"][1], BLUE, "paper w = 3.68 y - 316.2", size=1)
-    return [f1.render(), f2.render(), f3.render()]
-
+from tools.perception.matching import PAPER, collect, figures, fit_all, paper_rms
+from tools.plot import hstack, save_png
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m tools.perception.fit_correction", description=__doc__.splitlines()[0])
