@@ -9,7 +9,7 @@ from robot.config import project_path
 from robot.sim.groundtruth import passable
 from robot.sim.world import load_arrangement
 from tools.bench import Bench
-from tools.gen.arrangements import generate_all
+from tools.gen_arrangements import generate_all
 
 
 def benchmarks(cfg) -> list[Bench]:

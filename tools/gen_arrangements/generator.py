@@ -1,6 +1,6 @@
 """The generator of the committed obstacle arrangements under data/arrangements/ (deterministic per seed).
 
-The command line is tools/gen_arrangements.py (``python -m tools.gen_arrangements``).
+The command line is tools/gen_arrangements/__main__.py (``python -m tools.gen_arrangements``).
 
 * ``experiment/`` -- the paper's test set (Sect. 4.2): 20 dead ends (``dead_end-01..20``) and
   40 corridors (``corridor-01..40``), 10 obstacles each.  Every arrangement is a wall of 10

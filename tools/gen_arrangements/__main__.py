@@ -2,7 +2,7 @@
 
     python -m tools.gen_arrangements [--seed N] [--out data/arrangements]
 
-The sets and their rules: tools/gen/arrangements.py.
+The sets and their rules: tools/gen_arrangements/generator.py.
 """
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import sys
 import time
 from pathlib import Path
 
-from tools.gen.arrangements import generate_all, write_files
+from tools.gen_arrangements.generator import generate_all, write_files
 
 
 def main(argv: list[str] | None = None) -> int:

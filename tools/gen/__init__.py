@@ -1,1 +1,0 @@
-"""Generators of committed data (the arrangements under data/arrangements/)."""
