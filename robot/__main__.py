@@ -16,7 +16,9 @@ import sys
 
 from robot.errors import BadInputError, PtaError
 
-# command name -> (module under robot.commands, one-line help)
+# command name -> (module under robot.commands, one-line help).  Only commands that exist are
+# listed (add the line with the module); a listed command whose module does not import is a
+# run-time failure (exit 1, one line naming the module), never silently left out.
 COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("run", "the supervisor: capture -> unfold -> segment -> correct -> simulate -> act"),
     "sim-robot": ("sim_robot", "a simulated Pioneer speaking P2OS on a pty or TCP"),
@@ -24,10 +26,15 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "render": ("render", "one raw camera frame from the simulated world"),
     "perceive": ("perceive", "unfold, segment, correct; print the obstacles"),
     "calibrate": ("calibrate", "find the mirror's centre and radii in a raw frame"),
-    "classify": ("classify", "one simulation run: corridor or dead end"),
     "collect-fm": ("collect_fm", "forward-model training collection (random walks)"),
-    "collect-im": ("collect_im", "inverse-model training collection (short-term search)"),
 }
+
+
+class CommandImportError(Exception):
+    """A listed command whose module cannot be imported."""
+
+    def __init__(self, name: str, module: str, err: BaseException):
+        super().__init__(f"command {name!r}: cannot import {module} ({type(err).__name__}: {err})")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -44,10 +51,8 @@ def build_parser() -> tuple[argparse.ArgumentParser, dict]:
     for name, (modname, help_) in COMMANDS.items():
         try:
             mod = importlib.import_module(f"robot.commands.{modname}")
-        except ModuleNotFoundError as err:
-            if err.name != f"robot.commands.{modname}":
-                raise
-            continue  # not built yet
+        except ImportError as err:
+            raise CommandImportError(name, f"robot.commands.{modname}", err) from err
         p = sub.add_parser(name, help=help_, description=help_)
         p.add_argument("--config", default=None, help="config file (default: config.yaml at the project root)")
         mod.add_arguments(p)
@@ -74,7 +79,11 @@ def config_overrides(module, args) -> tuple[dict, dict[str, str]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser, modules = build_parser()
+    try:
+        parser, modules = build_parser()
+    except CommandImportError as err:
+        print(f"pta-robot: {err}", file=sys.stderr)
+        return 1
     args = parser.parse_args(argv)
     if not args.command:
         parser.print_help(sys.stderr)

@@ -47,7 +47,7 @@ def test_paper_forward_against_hand_computation():
                   [50.0, -IW / 4, 120.0],     # abeam left: sin = -1
                   [50.0, -IW / 2, 120.0]])    # straight behind: cos = -1
     d = m.delta(s, F)
-    dw = 0.00501 * 120 ** 2 - 0.482 * 120     # 14.304 (sim-camera.md Sect. 7: 14.3)
+    dw = 0.00501 * 120 ** 2 - 0.482 * 120     # 14.304 (docs/simulated-world.md Sect. 7: 14.3)
     dx = 0.00555 * 120 ** 2 - 0.473 * 120     # 23.16 (23.2)
     dy = 0.00123 * 120 ** 2 - 0.118 * 120     # 3.552 (3.6)
     assert d[0] == pytest.approx([dw, 0.0, dy], abs=1e-9)
@@ -196,7 +196,7 @@ def test_fit_on_the_camera_geometry_finds_the_executed_step(tmp_path):
     """End to end: a noise-free synthetic dataset from the sim-camera geometry (executed step
     0.077 m) -> learning examples -> fit: the step comes back."""
     from robot.dataset import learning_examples, load_dataset, observed_segments
-    from tools.synth_fm import write_dataset
+    from tools.fm.synth import write_dataset
 
     write_dataset(tmp_path / "ds", 16, seed=3, noise_sd=0.0, motion_noise=0.0, step_m=0.077)
     d = load_dataset(tmp_path / "ds")
@@ -209,10 +209,10 @@ def test_fit_on_the_camera_geometry_finds_the_executed_step(tmp_path):
 
 # --------------------------------------------------------------------------- range test
 def test_range_test_geometric_approaches_and_paper_recedes_at_4m():
-    from tools.fm_eval import range_test
-    from tools.synth_fm import Camera
+    from tools.fm.evaluation import range_test
+    from tools.fm.camera import Camera
 
-    cam = Camera()
+    cam = Camera.from_config()
     geo = range_test(ForwardModel(GeometricFM(step_m=0.077)), cam, (2.0, 3.0, 4.0), step_m=0.077)
     # real robot: contact at w > 215, d = 0.2 / sin(215 / (2 K)) = 0.480 m; floor((d - 0.480) / 0.077) + 1
     assert [r.steps_real for r in geo] == [20, 33, 46]

@@ -1,27 +1,16 @@
-"""Fit the visual forward models to a dataset, print them beside the paper's, draw Fig. 5.
-
-    python -m tools.fit_fm --dataset DIR [--out models/fm-paperfit.yaml]
-                           [--out-geometric models/fm-geometric.yaml] [--plots docs]
-
-Writes the paper's forms (all nine coefficients: three pairs for forward moves, the two
-rotation deltas) to ``--out`` and the range-correct geometric model to
-``--out-geometric``, each with its fit statistics and provenance (dataset, date, examples),
-and, with ``--plots``, fig5-surfaces.png and fig5-slices.png (the committed ones are
-docs/fig5-*.png, from the full simulated collection).  ``models/fm.yaml``, the default
-model, is written by tools/make_models.py, which chooses between the two by their tests.
-"""
+"""Fitting both visual forward models to a dataset and printing them beside the paper's
+(used by the command lines tools/fm/fit_fm.py and tools/fm/make_models.py)."""
 from __future__ import annotations
 
-import argparse
 import datetime as _dt
 import sys
 from dataclasses import dataclass
 
 import numpy as np
 
-from pta.forward import ForwardModel, GeometricFM, PaperFM
+from pta.forward import GeometricFM, PaperFM
 from pta.forward_fit import fit_geometric, fit_paper
-from robot.dataset import learning_examples, load_dataset, observed_segments
+from robot.dataset import learning_examples, observed_segments
 
 PAPER = PaperFM()
 
@@ -80,7 +69,8 @@ def print_table(paper: PaperFM, geo, paper_stats: dict, geo_stats: dict, wy_lin:
             print(f"  {name}: a y^2 + b y changes sign at y = {-b / a:.1f} (paper {-getattr(PAPER, name)[1] / getattr(PAPER, name)[0]:.1f})",
                   file=out)
     print("geometric model: back-project by w, step, re-project", file=out)
-    print(f"  step_m {geo.step_m:.4f} (sim-camera.md: 0.077 for the paper's FM), w_offset {geo.w_offset:+.2f} px, "
+    print(f"  step_m {geo.step_m:.4f} (docs/simulated-world.md: 0.077 for the paper's FM), "
+          f"w_offset {geo.w_offset:+.2f} px, "
           f"radius_m {geo.radius_m:.3f}", file=out)
     c0, c1, c2 = geo.y_of_w
     print(f"  Y(w) = {c0:.2f} + {c1:.4f} w {c2:+.3g} w^2 (R^2 {geo_stats['r2_y_of_w']:.3f}, RMS "
@@ -92,53 +82,3 @@ def print_table(paper: PaperFM, geo, paper_stats: dict, geo_stats: dict, wy_lin:
     a1, b1, a2, b2 = wy_lin
     print(f"linear w-y relation of the data (correction step): y = {a1:.3f} w {b1:+.1f} (paper 0.265 w + 87.0), "
           f"w = {a2:.2f} y {b2:+.1f} (paper 3.68 y - 318.2)", file=out)
-
-
-def main(argv: list[str] | None = None) -> int:
-    from robot.config import load_config, project_path
-    from robot.errors import BadInputError
-    from robot.models import save_model
-
-    ap = argparse.ArgumentParser(prog="python -m tools.fit_fm", description=__doc__.splitlines()[0])
-    ap.add_argument("--dataset", required=True, help="dataset folder (collect-fm output)")
-    ap.add_argument("--out", default="models/fm-paperfit.yaml",
-                    help="fitted paper forms (relative to the project root)")
-    ap.add_argument("--out-geometric", default="models/fm-geometric.yaml", help="fitted geometric model")
-    ap.add_argument("--plots", default=None, help="folder for the Fig. 5 PNGs (the committed ones: docs)")
-    ap.add_argument("--config", default=None)
-    args = ap.parse_args(argv)
-    try:
-        cfg = load_config(args.config)
-        ds_ = load_dataset(args.dataset)
-        fit = fit_dataset(ds_, radius_m=cfg.world.obstacle_diameter_m / 2)
-    except BadInputError as err:
-        print(f"fit_fm: {err}", file=sys.stderr)
-        return 2
-    except ValueError as err:
-        print(f"fit_fm: {args.dataset}: {err}", file=sys.stderr)
-        return 2
-    paper, pstats, geo, gstats = fit.paper, fit.paper_stats, fit.geometric, fit.geometric_stats
-    print_table(paper, geo, pstats, gstats, fit.wy_lin)
-    s, m, ds = fit.examples
-    n = fit.n_examples
-    try:
-        p1 = save_model(project_path(args.out), paper, pstats, _provenance(ds_, n, "tools.fit_fm (paper forms)"),
-                        header="Visual FM, the paper's forms (Sect. 3.2.1), fitted by tools/fit_fm.py.")
-        p2 = save_model(project_path(args.out_geometric), geo, gstats,
-                        _provenance(ds_, n, "tools.fit_fm (geometric)"),
-                        header="Visual FM, range-correct geometric model (pta/forward.py), fitted by tools/fit_fm.py.")
-        print(f"wrote {p1}\nwrote {p2}")
-        if args.plots:
-            from tools.plot_fm import fig5
-
-            models = [("paper form (fit)", ForwardModel(paper)), ("geometric (fit)", ForwardModel(geo))]
-            for p in fig5(s, m, ds, models, project_path(args.plots), pan_w=ds_.pan_w):
-                print(f"wrote {p}")
-    except BadInputError as err:
-        print(f"fit_fm: {err}", file=sys.stderr)
-        return 2
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,36 +1,30 @@
-"""Refit the correction models of paper Sect. 2.2.2 on segments of the simulated camera.
-
-    python -m tools.fit_correction [--n 13000] [--seed 0] [--out out/fig4] [--config F]
-
-Collects segments of fully visible obstacles as the paper did (13,000 obstacles, distance
-d uniform in [0.42, 4.0] m, bearing uniform), rendered by the simulated camera and put
-through the robot's own perception (unfold, segment).  Several obstacles share a frame,
-spaced in bearing so that none hides another.  Fits
-
-    w = a y + b h + c     for y <= 135 and for y > 135   (paper: R^2 0.97 and 0.80)
-    y = a w + b           all segments                   (paper Eq. 1: 0.265, 87.0, R^2 0.98)
-    w = a y + b           all segments                   (paper Fig. 4: 3.68, -316.2)
-
-prints the coefficients and R^2 beside the paper's, the rms of the paper's own formulas on
-these segments, and writes the relation plots of the paper's Fig. 4 as PNG.
+"""The correction models' relations (paper Sect. 2.2.2, Fig. 4) on rendered segments: segments of
+the simulated camera matched to the obstacles they came from, the linear fits, the paper's
+formulas' residuals, and the Fig. 4 panels; used by the command lines
+tools/perception/fit_correction.py and tools/perception/measure_perception.py.
 """
 from __future__ import annotations
 
-import argparse
 import math
-import sys
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from robot.config import load_config
-from tools.plot import GREEN, RED, BLACK, BLUE, Figure, hstack, save_png
+from pta import geometry
+from tools.plot import GREEN, RED, BLACK, BLUE, Figure
 
-PX_PER_RAD = 1571 / (2 * math.pi)
+COLORS = ("red", "green", "yellow")
 PAPER = {"far": (2.12, 1.35, -197.6, 0.97), "near": (3.53, -0.039, -291.4, 0.80),
          "y_from_w": (0.265, 87.0, 0.98), "w_from_y": (3.68, -316.2, float("nan"))}
-COLORS = ("red", "green", "yellow")
+
+
+def truth_of(dx: float, dy: float, theta_deg: float, color: str, radius: float, pan_w: int):
+    """(colour, x_true px, half-width px) of an obstacle whose centre is (dx, dy) m from the robot
+    (world frame) seen from heading theta_deg: the column of its centre (+ = right) and half
+    its segment width K asin(R / d)."""
+    x = float(geometry.x_of_world(dx, dy, theta_deg, pan_w))
+    half = float(geometry.width_at(math.hypot(dx, dy), radius, pan_w)) / 2
+    return color, x, half
 
 
 @dataclass
@@ -48,13 +42,6 @@ class Collected:
     n_extra: int           # segments matching no obstacle
 
 
-def bearing_px(dx: float, dy: float, theta_deg: float, pan_w: int = 1571) -> float:
-    """Panorama x [px] of a world direction (dx, dy) seen from heading theta_deg (+ = right)."""
-    alpha = math.atan2(dy, dx) - math.radians(theta_deg)          # CCW from forward, + = left
-    x = -alpha * pan_w / (2 * math.pi)
-    return (x + pan_w / 2) % pan_w - pan_w / 2
-
-
 def place(rng: np.random.Generator, k: int, d_range=(0.42, 4.0), radius=0.2, gap_deg=4.0, tries=200):
     """Up to k (distance m, bearing rad CCW) pairs whose angular extents, +-asin(R/d), keep
     gap_deg apart: no obstacle hides another."""
@@ -63,15 +50,15 @@ def place(rng: np.random.Generator, k: int, d_range=(0.42, 4.0), radius=0.2, gap
         if len(out) == k:
             break
         d, b = rng.uniform(*d_range), rng.uniform(-math.pi, math.pi)
-        half = math.asin(radius / d)
-        ok = all(abs((b - b2 + math.pi) % (2 * math.pi) - math.pi) > half + math.asin(radius / d2)
+        half = float(geometry.half_width_rad(d, radius))
+        ok = all(abs(float(geometry.wrap_angle(b - b2))) > half + float(geometry.half_width_rad(d2, radius))
                  + math.radians(gap_deg) for d2, b2 in out)
         if ok:
             out.append((d, b))
     return out
 
 
-def match(segs: np.ndarray, truth: list[tuple[str, float, float]], pan_w: int = 1571):
+def match(segs: np.ndarray, truth: list[tuple[str, float, float]], pan_w: int):
     """Pair segments with true obstacles by colour and nearest bearing.
 
     truth : [(colour, x_true px, half-width px), ...].  A segment matches the obstacle of
@@ -85,7 +72,7 @@ def match(segs: np.ndarray, truth: list[tuple[str, float, float]], pan_w: int = 
         for s, seg in enumerate(segs):
             if seg["color"] != col:
                 continue
-            dx = abs((seg["x"] - xt + pan_w / 2) % pan_w - pan_w / 2)
+            dx = abs(geometry.wrap_x_one(seg["x"] - xt, pan_w))
             if dx <= half + 4.0:
                 cand.append((dx, t, s))
     taken_t = set()
@@ -123,8 +110,7 @@ def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(
             ox, oy = pose.x + d * math.cos(a), pose.y + d * math.sin(a)
             col = COLORS[int(rng.integers(len(COLORS)))]
             obs.append(Obstacle(ox, oy, col))
-            truth.append((col, bearing_px(ox - pose.x, oy - pose.y, pose.theta_deg, pan_w),
-                          math.asin(radius / d) * PX_PER_RAD))
+            truth.append(truth_of(ox - pose.x, oy - pose.y, pose.theta_deg, col, radius, pan_w))
             dist.append(d)
         segs = perception.segments(cam.render(obs, pose, rng))
         pairs, miss, ext = match(segs, truth, pan_w)
@@ -189,50 +175,3 @@ def figures(c: Collected, fits: dict, split_y: float = 135.0) -> list[np.ndarray
     f3.line(ys, a * ys + b, BLACK, f"fit w = {a:.2f} y {b:+.1f}")
     f3.line(ys, PAPER["w_from_y"][0] * ys + PAPER["w_from_y"][1], BLUE, "paper w = 3.68 y - 316.2", size=1)
     return [f1.render(), f2.render(), f3.render()]
-
-
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m tools.fit_correction", description=__doc__.splitlines()[0])
-    ap.add_argument("--config", default=None)
-    ap.add_argument("--n", type=int, default=13000, help="obstacles to collect (paper: 13,000)")
-    ap.add_argument("--per-frame", type=int, default=4, help="obstacles per rendered frame")
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--out", default="out/fig4", help="PNG prefix (writes PREFIX.png and PREFIX-*.png)")
-    args = ap.parse_args(argv)
-    cfg = load_config(args.config)
-    rng = np.random.default_rng(args.seed)
-    c = collect(cfg, args.n, rng, args.per_frame)
-    split = cfg.correction.split_y
-    fits, rms = fit_all(c, split), paper_rms(c, split)
-    print(f"obstacles rendered {c.n_placed}, segments matched {len(c.w)}, missed {c.n_missed}, "
-          f"unmatched segments {c.n_extra} (seed {args.seed})")
-    print(f"{'relation':30s} | {'paper':32s} | {'this camera':40s} | n     | paper formula rms")
-    names = {"far": f"w = a y + b h + c, y <= {split:g}", "near": f"w = a y + b h + c, y > {split:g}",
-             "y_from_w": "y = a w + b (all)", "w_from_y": "w = a y + b (all)"}
-    for key in ("far", "near", "y_from_w", "w_from_y"):
-        coef, r2, n = fits[key]
-        p = PAPER[key]
-        ptxt = ", ".join(f"{v:g}" for v in p[:-1]) + (f"  R2 {p[-1]:.2f}" if not math.isnan(p[-1]) else "")
-        otxt = ", ".join(f"{v:.3f}" if abs(v) < 10 else f"{v:.1f}" for v in coef) + f"  R2 {r2:.3f}"
-        rtxt = f"{rms[key]:.2f} px" if key in rms else ""
-        print(f"{names[key]:30s} | {ptxt:32s} | {otxt:40s} | {n:5d} | {rtxt}")
-    print("config lines (correction section) for these fits:")
-    print(f"  far: [{fits['far'][0][0]:.3f}, {fits['far'][0][1]:.3f}, {fits['far'][0][2]:.1f}]")
-    print(f"  near: [{fits['near'][0][0]:.3f}, {fits['near'][0][1]:.3f}, {fits['near'][0][2]:.1f}]")
-    print(f"  y_from_w: [{fits['y_from_w'][0][0]:.4f}, {fits['y_from_w'][0][1]:.2f}]")
-    imgs = figures(c, fits, split)
-    out = Path(args.out)
-    for img, suffix in zip(imgs, ("y-h", "h-w", "y-w")):
-        save_png(out.with_name(out.name + f"-{suffix}.png"), img)
-    import cv2
-
-    bottom = hstack(imgs[1:])
-    top = cv2.copyMakeBorder(imgs[0], 0, 0, 0, max(0, bottom.shape[1] - imgs[0].shape[1]),
-                             cv2.BORDER_CONSTANT, value=(255, 255, 255))
-    save_png(out.with_name(out.name + ".png"), np.vstack([top, bottom]))
-    print(f"wrote {out}.png and {out}-y-h.png, -h-w.png, -y-w.png")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

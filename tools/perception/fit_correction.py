@@ -1,0 +1,74 @@
+"""Refit the correction models of paper Sect. 2.2.2 on segments of the simulated camera.
+
+    python -m tools.perception.fit_correction [--n 13000] [--seed 0] [--out out/fig4] [--config F]
+
+Collects segments of fully visible obstacles as the paper did (13,000 obstacles, distance
+d uniform in [0.42, 4.0] m, bearing uniform), rendered by the simulated camera and put
+through the robot's own perception (unfold, segment).  Several obstacles share a frame,
+spaced in bearing so that none hides another.  Fits
+
+    w = a y + b h + c     for y <= 135 and for y > 135   (paper: R^2 0.97 and 0.80)
+    y = a w + b           all segments                   (paper Eq. 1: 0.265, 87.0, R^2 0.98)
+    w = a y + b           all segments                   (paper Fig. 4: 3.68, -316.2)
+
+prints the coefficients and R^2 beside the paper's, the rms of the paper's own formulas on
+these segments, and writes the relation plots of the paper's Fig. 4 as PNG.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from robot.config import load_config
+from tools.perception.matching import PAPER, collect, figures, fit_all, paper_rms
+from tools.plot import hstack, save_png
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m tools.perception.fit_correction", description=__doc__.splitlines()[0])
+    ap.add_argument("--config", default=None)
+    ap.add_argument("--n", type=int, default=13000, help="obstacles to collect (paper: 13,000)")
+    ap.add_argument("--per-frame", type=int, default=4, help="obstacles per rendered frame")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default="out/fig4", help="PNG prefix (writes PREFIX.png and PREFIX-*.png)")
+    args = ap.parse_args(argv)
+    cfg = load_config(args.config)
+    rng = np.random.default_rng(args.seed)
+    c = collect(cfg, args.n, rng, args.per_frame)
+    split = cfg.correction.split_y
+    fits, rms = fit_all(c, split), paper_rms(c, split)
+    print(f"obstacles rendered {c.n_placed}, segments matched {len(c.w)}, missed {c.n_missed}, "
+          f"unmatched segments {c.n_extra} (seed {args.seed})")
+    print(f"{'relation':30s} | {'paper':32s} | {'this camera':40s} | n     | paper formula rms")
+    names = {"far": f"w = a y + b h + c, y <= {split:g}", "near": f"w = a y + b h + c, y > {split:g}",
+             "y_from_w": "y = a w + b (all)", "w_from_y": "w = a y + b (all)"}
+    for key in ("far", "near", "y_from_w", "w_from_y"):
+        coef, r2, n = fits[key]
+        p = PAPER[key]
+        ptxt = ", ".join(f"{v:g}" for v in p[:-1]) + (f"  R2 {p[-1]:.2f}" if not math.isnan(p[-1]) else "")
+        otxt = ", ".join(f"{v:.3f}" if abs(v) < 10 else f"{v:.1f}" for v in coef) + f"  R2 {r2:.3f}"
+        rtxt = f"{rms[key]:.2f} px" if key in rms else ""
+        print(f"{names[key]:30s} | {ptxt:32s} | {otxt:40s} | {n:5d} | {rtxt}")
+    print("config lines (correction section) for these fits:")
+    print(f"  far: [{fits['far'][0][0]:.3f}, {fits['far'][0][1]:.3f}, {fits['far'][0][2]:.1f}]")
+    print(f"  near: [{fits['near'][0][0]:.3f}, {fits['near'][0][1]:.3f}, {fits['near'][0][2]:.1f}]")
+    print(f"  y_from_w: [{fits['y_from_w'][0][0]:.4f}, {fits['y_from_w'][0][1]:.2f}]")
+    imgs = figures(c, fits, split)
+    out = Path(args.out)
+    for img, suffix in zip(imgs, ("y-h", "h-w", "y-w")):
+        save_png(out.with_name(out.name + f"-{suffix}.png"), img)
+    import cv2
+
+    bottom = hstack(imgs[1:])
+    top = cv2.copyMakeBorder(imgs[0], 0, 0, 0, max(0, bottom.shape[1] - imgs[0].shape[1]),
+                             cv2.BORDER_CONSTANT, value=(255, 255, 255))
+    save_png(out.with_name(out.name + ".png"), np.vstack([top, bottom]))
+    print(f"wrote {out}.png and {out}-y-h.png, -h-w.png, -y-w.png")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
