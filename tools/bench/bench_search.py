@@ -7,7 +7,7 @@ configured FM and tactile threshold, and count the FM predictions it needs again
 3279 of enumerating the prefix tree of all 3^7 sequences (15309 sequence by sequence); for
 scale, one enumeration as a single batched rollout of all 2187 sequences is timed too.
 
-    python -m tools.bench_search [--n 200] [--seed 0] [--area 1.5] [--model models/fm-paper.yaml]
+    python -m tools.bench.bench_search [--n 200] [--seed 0] [--area 1.5] [--model models/fm-paper.yaml]
 
 Self-contained (``main``); ``benchmarks(cfg)`` gives the same timings to ``make bench``.
 """
@@ -17,7 +17,6 @@ import argparse
 import itertools
 import sys
 import time
-from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -25,6 +24,7 @@ import numpy as np
 from pta.forward import ForwardModel, GeometricFM, tactile
 from pta.geometry import width_at, x_of_bearing
 from pta.search import SearchCosts, short_term_search
+from tools.bench.core import Bench
 
 RADIUS_M = 0.2       # obstacle radius of the simulated world, m
 
@@ -96,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config
     from robot.models import forward_model_from_config
 
-    ap = argparse.ArgumentParser(prog="python -m tools.bench_search", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.bench.bench_search", description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=200, help="random states (calls), default 200")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--model", default=None, help="FM file (default: the config's forward.model)")
@@ -128,16 +128,6 @@ def main(argv: list[str] | None = None) -> int:
 
 
 # --------------------------------------------------------------------------- make bench
-@dataclass
-class _Bench:  # the fields tools/bench.py reads (kept local so this file stands alone)
-    name: str
-    fn: Callable[[], object]
-    n: int = 50
-    warmup: int = 3
-    budget_ms: float | None = None
-    note: str = ""
-
-
 def benchmarks(cfg) -> list:
     from robot.models import forward_model_from_config
 
@@ -145,7 +135,7 @@ def benchmarks(cfg) -> list:
     tw = cfg.forward.tactile_w
     states = perceived_states(np.random.default_rng(0), fm, 200)
     it = itertools.cycle(states)
-    return [_Bench("IM short-term search, 10 obstacles", lambda: short_term_search(next(it), fm, tw), n=200,
+    return [Bench("IM short-term search, 10 obstacles", lambda: short_term_search(next(it), fm, tw), n=200,
                    note="random perceived-like states, one per call")]
 
 
