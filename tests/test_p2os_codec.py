@@ -198,3 +198,17 @@ def test_parser_accepts_the_manuals_largest_byte_count_and_rejects_one_more():
     c = checksum(body)
     too_long = b"\xfa\xfb" + bytes([250]) + body + bytes([c >> 8, c & 0xFF])
     assert parser.feed(too_long) == [] and parser.stats.bad_length >= 1
+
+
+def test_expire_returns_a_packet_hidden_behind_a_bogus_header():
+    parser = Parser()
+    assert parser.feed(b"\xfa\xfb\x40" + bytes.fromhex("FAFB03000000")) == []   # waits for 64 bytes
+    assert parser.expire() == [Packet(0, b"")]
+    assert parser.stats.timeout == 1 and parser.pending == 0
+
+
+def test_expire_all_leaves_nothing_pending():
+    parser = Parser()
+    parser.feed(b"\xfa\xfb\x40\x01\x02\xfa\xfb\x30\x05")      # two nested partial headers
+    assert parser.expire_all() == [] and parser.pending == 0
+    assert parser.stats.timeout == 2

@@ -477,6 +477,70 @@ def test_unknown_and_ignored_commands_are_silent():
     assert abs(r.last_sip()[2]["x"] - 10) <= 1
 
 
+# ============================================================ half-received packets (sect. 4)
+BOGUS_HEADER = b"\xfa\xfb\x40\x0b"          # announces 64 more bytes that never come
+
+
+def test_partial_packet_dropped_after_100ms_of_silence():
+    r = Rig()
+    r.robot.receive(BOGUS_HEADER)
+    r.clock.t += 0.05
+    r.robot.tick()
+    assert r.robot.parser.pending                # 50 ms: still waiting for the rest
+    r.clock.t += 0.06                             # 110 ms without a byte: ARIA drops it
+    assert r.send(PULSE) == [(0, b"")]            # a clean SYNC0 is answered at once
+    assert r.robot.parser.stats.timeout == 1
+
+
+def test_packet_hidden_behind_a_bogus_header_is_found_after_the_timeout():
+    r = Rig()
+    r.robot.receive(BOGUS_HEADER[:3] + pkt(PULSE))   # the SYNC0 sits inside the announced 64 bytes
+    assert r.robot.pop_output() == b""
+    r.clock.t += 0.15
+    r.robot.tick()
+    assert split(r.robot.pop_output())[0] == [(0, b"")]
+
+
+def test_new_client_forgets_a_half_sent_packet():
+    r = Rig()
+    r.robot.receive(BOGUS_HEADER)
+    r.robot.new_client()                          # no time passes: only the fresh parser helps
+    assert r.send(PULSE) == [(0, b"")]
+
+
+def _burst(rng) -> bytes:
+    """64 KiB of random bytes with an FA FB header every 97 bytes, ending in a partial header."""
+    data = bytearray(rng.integers(0, 256, size=65536, dtype="uint8").tobytes())
+    for i in range(0, len(data) - 2, 97):
+        data[i:i + 2] = b"\xfa\xfb"
+    return bytes(data) + b"\xfa\xfb\xf9"
+
+
+def test_tcp_client_after_a_garbage_burst_connects_at_once():
+    """The robot's clock is frozen, so the mid-packet timeout never fires: only a fresh parser
+    per TCP client lets the second client's SYNC0 through."""
+    import numpy as np
+
+    robot = SimPioneer(SimRobotConfig(), clock=Clock())
+    with serve_tcp(SimRobotConfig(), "127.0.0.1", 0, robot=robot) as server:
+        with socket.create_connection(("127.0.0.1", server.port), timeout=2) as c1:
+            c1.sendall(_burst(np.random.default_rng(97)))
+            end = time.monotonic() + 5.0
+            while time.monotonic() < end:           # until the robot has read it all
+                with server.lock:
+                    if robot.parser.stats.skipped_bytes + robot.parser.stats.bad > 60000:
+                        break
+                time.sleep(0.02)
+        c2 = socket.create_connection(("127.0.0.1", server.port), timeout=2)
+        c2.settimeout(0.05)
+        try:
+            _handshake(c2.sendall, _sock_reader(c2))    # each reply within 2 s (was: none for 9.7 s)
+            c2.sendall(pkt(CLOSE, 1))
+        finally:
+            c2.close()
+        assert server.clients_served == 2
+
+
 # ============================================================ CONFIG (sect. 11)
 CONFIG_LAYOUT = [  # written from the reference's field order
     ("type", "s"), ("subtype", "s"), ("serial", "s"), ("fourmot", "B"), ("rot_vel_top", "H"),

@@ -20,6 +20,7 @@ ARG_STR = 0x2B   # string: length byte + characters
 MAX_PACKET = 200  # whole packet we send, header included (section 1: ARIA and AMRISim keep to it)
 MAX_COUNT = 249   # largest byte count we accept (AROS manual, section 1; ARIA's buffer holds 265)
 MIN_COUNT = 3     # type + checksum
+MIDPACKET_TIMEOUT_S = 0.1  # a partial packet with no byte for this long is dropped (ARIA, section 4)
 
 _U16LE = struct.Struct("<H")
 
@@ -147,12 +148,25 @@ class Parser:
         """Bytes held for a packet not yet complete."""
         return len(self._buf)
 
-    def expire(self) -> None:
-        """Abandon a partial packet (the caller saw no byte for too long mid-packet)."""
+    def expire(self) -> list[Packet]:
+        """Abandon a partial packet (the caller saw no byte for too long mid-packet).
+
+        Returns the good packets the rescan of the rest finds (a bogus header may have hidden
+        a whole packet behind it); what is still partial after that stays pending."""
         if len(self._buf) >= 2 and self._buf.startswith(SYNC):
             self.stats.timeout += 1
             del self._buf[:1]
-            self.feed(b"")  # rescan what is left
-        elif self._buf:
+            return self.feed(b"")  # rescan what is left
+        if self._buf:
             self.stats.skipped_bytes += len(self._buf)
             self._buf.clear()
+        return []
+
+    def expire_all(self) -> list[Packet]:
+        """Abandon every partial packet held (the line was silent too long): each rejected
+        header is counted as a timeout, good packets found in the rescans are returned, and
+        nothing is pending afterwards.  At most one rescan per byte held."""
+        out: list[Packet] = []
+        while self._buf:
+            out += self.expire()
+        return out

@@ -19,7 +19,10 @@ What it does, point by point of the reference's section 13:
   RVEL (and ROTATE, its alias on ARIA/AMRISim), SETRA +-, SONAR, STOP, VEL2, E_STOP; the rest
   (BATTERYINFO, IOREQUEST, ENCODER, unknown numbers) silently ignored;
 * motion needs the motors enabled (they start disabled, as on a real robot: FLAGS bit 0);
-* bad checksums are dropped and counted by the :class:`robot.p2os.packet.Parser`;
+* bad checksums are dropped and counted by the :class:`robot.p2os.packet.Parser`; a partial
+  packet with no byte for 100 ms is dropped (ARIA's mid-packet timeout, sect. 4), and a
+  transport calls :meth:`SimPioneer.new_client` when a new client connects, so nothing a
+  previous client left half-sent is kept;
 * the watchdog of real ARCOS: ``watchdog_s`` without any command stops the motion (braking
   at the e-stop deceleration); any command, PULSE included, resets it.
 
@@ -43,7 +46,7 @@ from typing import Callable
 import numpy as np
 
 from robot.p2os.commands import Cmd, PacketType
-from robot.p2os.packet import Parser, frame
+from robot.p2os.packet import MIDPACKET_TIMEOUT_S, Parser, frame
 from robot.p2os.sip import FLAG_ESTOP, FLAG_MOTORS, STALL_LEFT, STALL_RIGHT, encode_sip, factors_for
 from robot.sim.body import Body, FreeBody
 from robot.sim.kinematics import Drive, Limits, wrap180
@@ -144,6 +147,7 @@ class SimPioneer:
             estop_decel=float(sim_cfg.e_stop_decel_mm_s2),
             estop_rot_decel=math.degrees(sim_cfg.e_stop_decel_mm_s2 * self.model.diff_conv)))
         self.parser = Parser()
+        self._last_rx = clock()          # when the last byte from the client arrived
         self.stats = SimStats()
         self.session = Session.WAIT_SYNC0
         self.motors = False
@@ -187,13 +191,31 @@ class SimPioneer:
         if self.faults.link_cut(self._since_open(now)):
             self.faults.stats.cut_bytes_in += len(data)
             return
-        for pkt in self.parser.feed(data):
+        if data:
+            self._last_rx = now
+        self._execute(self.parser.feed(data), now)
+
+    def new_client(self) -> None:
+        """A new client on the line (a TCP accept, a port opened): forget any half-received
+        packet of the previous one; the counters carry on."""
+        self.parser = Parser(stats=self.parser.stats)
+        self._last_rx = self.clock()
+
+    def _execute(self, packets, now: float) -> None:
+        for pkt in packets:
             self.stats.commands += 1
             self._command(pkt.ptype, pkt.int_arg(), bool(pkt.data), now)
+
+    def _expire_partial(self, now: float) -> None:
+        """ARIA's mid-packet timeout on the robot side: a partial packet with no byte for
+        MIDPACKET_TIMEOUT_S is dropped (good packets hidden behind a bogus header still count)."""
+        if self.parser.pending and now - self._last_rx > MIDPACKET_TIMEOUT_S:
+            self._execute(self.parser.expire_all(), now)
 
     def tick(self, now: float | None = None) -> None:
         """Advance kinematics, faults and the watchdog to ``now``; emit the SIPs that are due."""
         now = self.clock() if now is None else now
+        self._expire_partial(now)
         cycle = self.cfg.sip_cycle_s
         while self._next_sip is not None and self._next_sip <= now:
             self._advance(self._next_sip)

@@ -191,6 +191,8 @@ class TcpServer(_Server):
                 except OSError:
                     self.client = None
                 else:
+                    with self.lock:
+                        self.robot.new_client()       # nothing half-sent by the last client survives
                     self.client.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
                     self.client.settimeout(1.0)
                     self.clients_served += 1
@@ -260,7 +262,10 @@ class InProcessRobot(_Server):
                 raise OSError(errno.EBUSY, "already open")
             self.port = port
             port._rxbuf = bytearray()
-            return port._rxbuf
+            self._inbox.clear()
+        with self.lock:                           # (never inside rx: the robot thread takes them in turn)
+            self.robot.new_client()
+        return port._rxbuf
 
     def disconnect(self, port) -> None:
         with self.rx:
