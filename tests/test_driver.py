@@ -20,13 +20,14 @@ from pathlib import Path
 import pytest
 
 from robot.config import RobotConfig, SimRobotConfig
-from robot.errors import RobotConnectionError, RobotMotionError
+from robot.errors import RobotConnectionError, RobotMotionError, RobotTimeoutError
 from robot.p2os import link as link_mod
 from robot.p2os.commands import Cmd
 from robot.p2os.driver import Pioneer
 from robot.p2os.packet import Parser, command
 from robot.sim.transports import serve_pty, serve_tcp
 
+import amrisim_like
 from amrisim_like import AmrisimLike
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -35,6 +36,8 @@ ANGLE_UNIT_DEG = math.degrees(0.001534)   # SIP heading resolution (sect. 9)
 SIM = dataclasses.replace(SimRobotConfig(), trans_accel_mm_s2=1000, rot_accel_deg_s2=400)
 FAST = dataclasses.replace(RobotConfig(), sync_timeout_s=0.3, link_timeout_s=1.0, reconnect_initial_s=0.1,
                            reconnect_max_s=0.4)
+# for the AMRISim-like emulator, which never answers CONFIG, and a short motion timeout
+EMU = dataclasses.replace(FAST, send_config=False, motion_timeout_s=1.5)
 
 pytestmark = pytest.mark.timeout(60)
 
@@ -439,3 +442,126 @@ def test_threads_do_not_outlive_close():
         assert not any(n.startswith("p2os") for n in left), left
     finally:
         srv.stop()
+
+
+# ---------------------------------------------------------------------------- the independent codec
+# tests/amrisim_like.py speaks P2OS through its own checksum, framing and SIP layout, written from
+# the reference; a bug in robot/p2os's codec that our simulator (sharing that codec) cannot show
+# makes these fail.
+@pytest.fixture
+def emulator(request):
+    made = []
+
+    def make(**kw):
+        made.append(AmrisimLike(**kw))
+        return made[-1]
+    yield make
+    for emu in made:
+        emu.stop()
+
+
+def test_the_emulators_own_codec_gives_the_reference_vectors():
+    """The emulator's codec is the yardstick: it must itself give sect. 2's bytes."""
+    assert amrisim_like.frame(8, bytes.fromhex("3B6400")) == bytes.fromhex("FAFB06083B64006C3B")      # MOVE 100
+    assert amrisim_like.frame(11, bytes.fromhex("1B6400")) == bytes.fromhex("FAFB060B1B64006F1B")     # VEL -100
+    sync2 = b"AMRISim\0Pioneer\0p3dx-sh\0"
+    assert amrisim_like.frame(2, sync2) == bytes.fromhex("FAFB1B02") + sync2 + bytes.fromhex("5F52")
+    assert amrisim_like.Reader().feed(b"\x00\xfa" + bytes.fromhex("FAFB060D1B0F001C1B")) == [(13, bytes.fromhex("1B0F00"))]
+    assert amrisim_like.int_arg(bytes.fromhex("1B0F00")) == -15
+
+
+def test_move_and_turn_against_the_independent_emulator(emulator):
+    emu = emulator()
+    with Pioneer(EMU, port=emu.url) as robot:
+        assert (robot.identity.name, robot.identity.robot_class, robot.identity.subtype) == (
+            "AMRISim", "Pioneer", "p3dx-sh")
+        s = robot.move(100)
+        with emu.lock:
+            assert (s.x_mm, s.y_mm) == pytest.approx((emu.x, emu.y), abs=1.0)
+            assert emu.x == pytest.approx(100.0, abs=1e-6)
+        s = robot.turn(-30)
+        with emu.lock:
+            assert emu.th == pytest.approx(-29.0, abs=1e-6)          # the emulator stops 1 deg short
+            assert s.theta_deg == pytest.approx(emu.th, abs=0.1)
+        s = robot.move(-80)                                            # along the new heading, backwards
+        with emu.lock:
+            assert (s.x_mm, s.y_mm) == pytest.approx((emu.x, emu.y), abs=1.0)
+            assert emu.y == pytest.approx(80 * math.sin(math.radians(29)), abs=1e-6)
+
+
+@pytest.mark.parametrize("tail", [True, False], ids=["with-rotvel-field", "rotvel-from-wheels"])
+def test_wheel_speeds_left_and_right_as_the_emulator_sends_them(emulator, tail):
+    """Turning CCW while driving: the right wheel is the faster (sect. 9); without the optional
+    ROTVEL field the driver works out the rotation from the wheels."""
+    emu = emulator(tail=tail)
+    with Pioneer(EMU, port=emu.url) as robot:
+        robot.set_velocity(100, 30)
+        wait_until(lambda: abs(robot.state.rotvel_deg_s - 30) < 0.5 and abs(robot.state.vel_mm_s - 100) < 1.0,
+                   3.0, "driving at 100 mm/s and turning at 30 deg/s")
+        s = robot.state
+        with emu.lock:
+            left, right = emu.wheels
+        assert (s.left_mm_s, s.right_mm_s) == (left, right)
+        assert right - left > 150                                  # 2 x 30 deg/s / DiffConvFactor = 187 mm/s
+        robot.stop()
+
+
+def test_p3dx_distance_units_against_the_independent_emulator(emulator):
+    emu = emulator(subtype="p3dx")                               # 0.485 mm per unit (sect. 9)
+    with Pioneer(EMU, port=emu.url) as robot:
+        assert robot.identity.subtype == "p3dx"
+        s = robot.move(100)
+        with emu.lock:
+            assert emu.x == pytest.approx(100.0, abs=1e-6)
+        assert s.x_mm == pytest.approx(100.0, abs=0.5)
+
+
+def test_negative_start_and_the_15_bit_wrap_against_the_independent_emulator(emulator):
+    """x = -50 mm is the 15-bit counter 32718 (sect. 10); a MOVE 100 crosses the wrap to +50."""
+    emu = emulator(x0_mm=-50.0)
+    with Pioneer(EMU, port=emu.url) as robot:
+        wait_until(lambda: robot.state.sip_count > 0, 2.0, "a first SIP")
+        assert robot.state.x_mm == pytest.approx(-50.0, abs=0.5)
+        s = robot.move(100)
+        with emu.lock:
+            assert emu.x == pytest.approx(50.0, abs=1e-6)
+        assert s.x_mm == pytest.approx(50.0, abs=0.5)
+
+
+def _halted_after(emu, cmd):
+    """Did the driver send VEL 0 and RVEL 0 after the last ``cmd`` (waiting 1 s for them to arrive)?"""
+    def halted():
+        with emu.lock:
+            cmds = list(emu.commands)
+        last = max(i for i, (c, _) in enumerate(cmds) if c == cmd)
+        return {(Cmd.VEL, 0), (Cmd.RVEL, 0)} <= set(cmds[last + 1:])
+    try:
+        wait_until(halted, 1.0, "halted")
+    except AssertionError:
+        return False
+    return True
+
+
+def test_a_move_that_stops_short_is_not_done_it_times_out(emulator):
+    emu = emulator(move_short_mm=30.0)
+    with Pioneer(EMU, port=emu.url) as robot:
+        with pytest.raises(RobotTimeoutError, match=r"move\(100 mm\) not done after 1.5 s: at 70 of 100 mm"):
+            robot.move(100)
+        assert _halted_after(emu, Cmd.MOVE)
+
+
+def test_a_move_whose_wheels_never_stop_times_out(emulator):
+    """There, but never stopped: done needs both (sect. 8)."""
+    emu = emulator(settle_mm_s=20.0)
+    with Pioneer(EMU, port=emu.url) as robot:
+        with pytest.raises(RobotTimeoutError, match=r"at 100 of 100 mm, 20 mm/s"):
+            robot.move(100)
+        assert _halted_after(emu, Cmd.MOVE)
+
+
+def test_a_turn_that_stops_short_is_not_done_it_times_out(emulator):
+    emu = emulator(turn_short_deg=5.0)                             # beyond the 2 deg tolerance
+    with Pioneer(EMU, port=emu.url) as robot:
+        with pytest.raises(RobotTimeoutError, match=r"turn\(15 deg\) not done after 1.5 s: turned 10.0 of 15 deg"):
+            robot.turn(15)
+        assert _halted_after(emu, Cmd.DHEAD)
