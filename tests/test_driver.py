@@ -24,6 +24,7 @@ from robot.errors import RobotConnectionError, RobotMotionError, RobotTimeoutErr
 from robot.p2os import link as link_mod
 from robot.p2os.commands import Cmd
 from robot.p2os.driver import Pioneer
+from robot.p2os.link_state import LinkState
 from robot.p2os.packet import Parser, command
 from robot.sim.transports import serve_pty, serve_tcp
 
@@ -121,7 +122,7 @@ def test_handshake_open_config_enable_then_close_disables_motors(sim, sent):
         assert (robot.identity.name, robot.identity.robot_class, robot.identity.subtype) == (
             SIM.name, "Pioneer", SIM.subtype)
         assert robot.robot_config["watchdog_ms"] == round(SIM.watchdog_s * 1000)
-        assert robot.link_up
+        assert robot.link_up and robot.link_state is LinkState.UP
         wait_until(lambda: robot.state.motors_enabled, 2.0, "motors enabled in a SIP")
         *_, motors, is_open = sim_state(srv)
         assert motors and is_open
@@ -132,6 +133,7 @@ def test_handshake_open_config_enable_then_close_disables_motors(sim, sent):
     assert cmds[:4] == [0, 1, 2, Cmd.OPEN]
     assert sent[-2:] == [(Cmd.ENABLE, 0), (Cmd.CLOSE, None)]
     assert not robot.state.motors_enabled   # a SIP showed them off before CLOSE went out
+    assert robot.link_state is LinkState.IDLE and not robot.link_up
     *_, motors, is_open = sim_state(srv)
     assert not motors and not is_open
 
@@ -272,6 +274,7 @@ def test_link_cut_is_detected_motions_fail_then_reconnection_resumes():
             wait_until(lambda: not robot.link_up, cut_start + FAST.link_timeout_s + 2.0, "link loss detected")
             down = robot.state
             assert not down.link_up and down.vel_mm_s == 0.0 and not down.moving
+            assert robot.link_state in (LinkState.DOWN, LinkState.SYNC)   # lost, perhaps already retrying
             with pytest.raises(RobotConnectionError, match="link to the robot on .* is down"):
                 robot.move(100)
             wait_until(lambda: robot.link_up, 10.0, "reconnected")

@@ -30,6 +30,7 @@ from robot.p2os.commands import SIP_TYPES, Cmd, PacketType
 from robot.p2os.config_packet import decode_config
 from robot.p2os.handshake import RESET_TYPES, Identity, synchronise
 from robot.p2os.link import Link
+from robot.p2os.link_state import LinkState, LinkStateMachine
 from robot.p2os.packet import Packet
 from robot.p2os.sip import decode_sip, factors_for, norm_deg
 from robot.p2os.state import RobotState, StateTracker
@@ -61,13 +62,12 @@ class Pioneer:
         self.reconnects = 0
         self._link = Link(self.url, cfg.baud, self._on_packet, self._on_port_broken)
         self._cond = threading.Condition()
-        self._mode = "idle"                       # idle | sync | open | down
+        self._link_state = LinkStateMachine(self.url)   # robot/p2os/link_state.py; under _cond
         self._sync_q: collections.deque[Packet] = collections.deque()
         self._tracker: StateTracker | None = None
         self._history: collections.deque[tuple[int, RobotState]] = collections.deque(maxlen=HISTORY)
         self._seq = 0
         self._decode_bad = 0
-        self._link_up = False
         self._last_sip = 0.0
         self._down_reason = ""
         self._config_seen = threading.Event()
@@ -87,6 +87,9 @@ class Pioneer:
         try:
             self._establish()
         except BaseException:
+            with self._cond:
+                if self._state is not LinkState.IDLE:
+                    self._link_state.go(LinkState.IDLE, "first connection failed")
             self._link.close()
             raise
         self._supervisor = threading.Thread(target=self._supervise, name="p2os-supervisor", daemon=True)
@@ -106,7 +109,16 @@ class Pioneer:
 
     @property
     def link_up(self) -> bool:
-        return self._link_up
+        return self._state.link_up
+
+    @property
+    def link_state(self) -> LinkState:
+        """Where the link is: idle, sync, opening, up or down (robot/p2os/link_state.py)."""
+        return self._state
+
+    @property
+    def _state(self) -> LinkState:
+        return self._link_state.state
 
     def move(self, mm: float) -> RobotState:
         """MOVE ``mm`` (+ ahead) and wait until done: within move_tolerance_mm of the target along
@@ -170,7 +182,7 @@ class Pioneer:
         self._stopping.set()
         if self._supervisor is not None and self._supervisor is not threading.current_thread():
             self._supervisor.join(timeout=5.0)
-        if self._link_up:
+        if self.link_up:
             try:
                 with self._cond:
                     seq0 = self._seq
@@ -183,8 +195,8 @@ class Pioneer:
             except RobotConnectionError as err:
                 log.warning("closing %s: %s", self.url, err)
         with self._cond:
-            self._link_up = False
-            self._mode = "idle"
+            if self._state is not LinkState.IDLE:
+                self._link_state.go(LinkState.IDLE, "close()")
             self._cond.notify_all()
         self._link.close()
 
@@ -210,7 +222,7 @@ class Pioneer:
         """Handshake, OPEN, CONFIG, SETV/SETRV, ENABLE 1, first SIP.  Runs in the caller (first
         connection) or in the supervisor (reconnection)."""
         with self._cond:
-            self._mode = "sync"
+            self._link_state.go(LinkState.SYNC, "connect()" if self._state is LinkState.IDLE else "reconnection")
             self._sync_q.clear()
         # (no reset_input_buffer here: flushing under the reader's select makes pyserial's read see
         # "readiness but no data" and call the port dead; the handshake's 200 ms drain does the flush)
@@ -229,7 +241,7 @@ class Pioneer:
                 self._tracker = StateTracker(conv, ident.subtype)
             else:
                 self._tracker.set_factors(conv, ident.subtype)
-            self._mode = "open"
+            self._link_state.go(LinkState.OPENING, f"SYNC2 from {ident.name!r}, sending OPEN")
             seq0 = self._seq
         self._link.send(Cmd.OPEN)
         if self.cfg.send_config:
@@ -247,12 +259,10 @@ class Pioneer:
             got_sip = self._seq > seq0
         if not got_sip and self._wait_sip(lambda s, q: True,
                                           self.cfg.link_timeout_s - (time.monotonic() - t0)) is None:
-            with self._cond:
-                self._mode = "idle"
             raise RobotConnectionError(f"robot {ident.name!r} on {self.url} finished the handshake but sent no SIP "
                                        f"within {self.cfg.link_timeout_s} s of OPEN (another client on the line?)")
         with self._cond:
-            self._link_up = True
+            self._link_state.go(LinkState.UP, "SIPs after OPEN")
             self._last_sip = time.monotonic()
         log.info("connected to %s %s (%s) on %s", ident.robot_class, ident.name, ident.subtype, self.url)
 
@@ -284,7 +294,7 @@ class Pioneer:
         poll = min(0.05, cfg.keepalive_s / 5)
         backoff = cfg.reconnect_initial_s
         while not self._stopping.is_set():
-            if self._link_up:
+            if self.link_up:
                 backoff = cfg.reconnect_initial_s
                 now = time.monotonic()
                 if now - self._last_sip > cfg.link_timeout_s:
@@ -308,18 +318,17 @@ class Pioneer:
                 log.info("reconnecting to %s failed: %s; next try in %.2f s", self.url, err,
                          min(backoff * 2, cfg.reconnect_max_s))
                 with self._cond:
-                    if not self._link_up:
-                        self._mode = "down"
+                    if self._state in (LinkState.SYNC, LinkState.OPENING):
+                        self._link_state.go(LinkState.DOWN, f"reconnection failed: {err}")
                 backoff = min(backoff * 2, cfg.reconnect_max_s)
 
     def _lose_link(self, reason: str, rebase: bool = False) -> None:
         with self._cond:
             if rebase and self._tracker is not None:
                 self._tracker.rebase()
-            if not self._link_up:
+            if not self.link_up:
                 return
-            self._link_up = False
-            self._mode = "down"
+            self._link_state.go(LinkState.DOWN, reason)
             self._down_reason = reason
             if self._tracker is not None:
                 self._tracker.link_lost()
@@ -337,12 +346,12 @@ class Pioneer:
     def _on_packet(self, pkt: Packet, now: float) -> None:
         t = pkt.ptype
         with self._cond:
-            mode = self._mode
-            if mode == "sync":
+            state = self._state
+            if state is LinkState.SYNC:
                 self._sync_q.append(pkt)
                 self._cond.notify_all()
                 return
-        if mode != "open":
+        if not state.takes_sips:
             return
         if t in RESET_TYPES:
             self._lose_link(f"controller reset notice (packet type 0x{t:02X})", rebase=True)
@@ -355,7 +364,7 @@ class Pioneer:
                 log.debug("bad SIP dropped: %s", err)
                 return
             with self._cond:
-                if self._mode != "open" or self._tracker is None:
+                if not self._state.takes_sips or self._tracker is None:
                     return
                 st = self._tracker.update(raw, now, self._ok(), self._bad())
                 self._seq += 1
@@ -379,7 +388,7 @@ class Pioneer:
     def _require_link(self, what: str) -> None:
         if self._closed:
             raise RobotConnectionError(f"{what}: the driver for {self.url} is closed")
-        if not self._link_up:
+        if not self.link_up:
             reason = self._down_reason or "not connected"
             raise RobotConnectionError(f"{what}: the link to the robot on {self.url} is down ({reason}); "
                                        "reconnecting in the background (check the cable, the robot's power, "
@@ -415,7 +424,7 @@ class Pioneer:
                         if ok(s, q):
                             return s
                 rem = end - time.monotonic()
-                if rem <= 0 or not self._link_up and self._mode != "open":
+                if rem <= 0 or not self._state.takes_sips:
                     return None
                 self._cond.wait(min(rem, 0.2))
 
@@ -427,7 +436,7 @@ class Pioneer:
             while True:
                 new = [(q, s) for q, s in self._history if q > seen]
                 rem = end - time.monotonic()
-                if new or rem <= 0 or not self._link_up:
+                if new or rem <= 0 or not self.link_up:
                     return new
                 self._cond.wait(rem)
 
@@ -457,7 +466,7 @@ class Pioneer:
                 good = good + 1 if within(s) and s.stopped else 0
                 if good >= cfg.stopped_cycles:
                     return self.state
-            if not self._link_up:
+            if not self.link_up:
                 raise RobotConnectionError(f"{what}: the link to {self.url} was lost ({self._down_reason}), "
                                            f"last known {where(self.state)}; reconnecting in the "
                                            "background (check the cable, the robot's power)")
