@@ -8,11 +8,12 @@ import time
 import pytest
 
 from robot.errors import ProtocolError, RobotConnectionError
-from robot.p2os.config_packet import decode_config
+from robot.p2os.config_packet import CONFIG_LAYOUT, decode_config, encode_config
 from robot.p2os.handshake import synchronise
 from robot.p2os.packet import Packet
-from robot.p2os.sip import ConvFactors, RawSip
+from robot.p2os.sip import RawSip
 from robot.p2os.state import RobotState, StateTracker
+from robot.p2os.subtypes import SUBTYPES
 
 SIP = 0x32
 IDENT = b"robbie\0Pioneer\0P3DX-SH\0"
@@ -132,7 +133,7 @@ def test_sync2_reply_without_three_strings_is_a_protocol_error():
 
 
 # ---------------------------------------------------------------------------- state tracker
-P3DX_SH = ConvFactors(1.0, 0.001534, 1.0)
+P3DX_SH = SUBTYPES["p3dx-sh"]
 
 
 def raw(x=0, y=0, th=0, lvel=0, rvel=0, battery=130, sb=0, flags=1, moving=False, bx10=None, rv10=None):
@@ -141,7 +142,7 @@ def raw(x=0, y=0, th=0, lvel=0, rvel=0, battery=130, sb=0, flags=1, moving=False
 
 
 def test_state_bits_velocities_and_battery():
-    tr = StateTracker(P3DX_SH, "p3dx-sh")
+    tr = StateTracker(P3DX_SH)
     # bit 0 left stall, bit 8 right stall, front bumpers segments 1 and 3 (bits 9 + 0, 9 + 2), rear segment 2 (bit 2)
     sb = 0x0001 | 0x0100 | (1 << 9) | (1 << 11) | (1 << 2)
     s = tr.update(raw(lvel=100, rvel=200, battery=131, sb=sb, flags=0x21, moving=True), 5.0, 7, 2)
@@ -246,3 +247,36 @@ def test_link_state_machine_walks_the_table_and_refuses_the_rest(caplog):
     m.go(S.SYNC, "test")
     with pytest.raises(IllegalTransition):
         m.go(S.UP, "skips OPEN")
+
+
+AMRISIM_CONFIG_VALUES = dict(   # the values amrisim_like_config() packs by hand, named as our table names them
+    robot_type="Pioneer", subtype="p3dx-sh", serial="SIM", four_mot=0, rot_vel_top=9999, trans_vel_top=9999,
+    rot_accel_top=9999, trans_accel_top=9999, pwm_max=0, name="AMRISim", sip_cycle_ms=100, host_baud=0,
+    aux1_baud=0, has_gripper=0, front_sonar=1, rear_sonar=1, low_battery_dv=110, rev_count=16570,
+    watchdog_ms=2000, normal_mpacs=0, stall_val=0, stall_count=0, joy_vel=0, joy_rot_vel=0, rot_vel_max=150,
+    trans_vel_max=3000, rot_accel=100, rot_decel=100, rot_kp=0, rot_kv=0, rot_ki=0, trans_accel=300,
+    trans_decel=300)
+
+
+def test_config_table_encodes_the_hand_built_bytes():
+    assert encode_config(AMRISIM_CONFIG_VALUES, upto="trans_decel") == amrisim_like_config()
+    back = decode_config(amrisim_like_config())
+    assert {k: back[k] for k in AMRISIM_CONFIG_VALUES} == AMRISIM_CONFIG_VALUES
+
+
+def test_config_encode_names_a_missing_or_bad_field():
+    values = dict(AMRISIM_CONFIG_VALUES)
+    del values["watchdog_ms"]
+    with pytest.raises(ValueError, match="'watchdog_ms' has no value"):
+        encode_config(values, upto="trans_decel")
+    with pytest.raises(ValueError, match="'sip_cycle_ms': value 300 does not fit"):
+        encode_config(dict(AMRISIM_CONFIG_VALUES, sip_cycle_ms=300), upto="trans_decel")
+    with pytest.raises(ValueError, match="NUL inside"):
+        encode_config(dict(AMRISIM_CONFIG_VALUES, name="a\0b"), upto="trans_decel")
+
+
+def test_config_decode_stops_inside_a_run_of_numbers():
+    cut = amrisim_like_config()[:-3]                 # TransDecel gone, TransAccel cut in half
+    c = decode_config(cut)
+    assert c["rot_ki"] == 0 and c["trans_accel"] is None and c["trans_decel"] is None
+    assert len(CONFIG_LAYOUT.names) == len(set(CONFIG_LAYOUT.names))

@@ -1,4 +1,5 @@
 """P2OS codec and parser against the byte vectors of p2os-protocol.md section 2, and fuzzed."""
+import math
 import struct
 
 import pytest
@@ -6,7 +7,8 @@ from hypothesis import given, settings, strategies as st
 
 from robot.p2os.commands import Cmd
 from robot.p2os.packet import Packet, Parser, checksum, command, frame, parse_int_arg
-from robot.p2os.sip import ConvFactors, Odometry, decode_sip, encode_sip
+from robot.p2os.sip import Odometry, decode_sip, encode_sip
+from robot.p2os.subtypes import SUBTYPES, subtype_params
 
 # (packet, hex bytes) from the protocol reference, section 2 (observed on the wire against ARIA)
 VECTORS = [
@@ -122,7 +124,7 @@ def _sip(x, y, th=0):
     return decode_sip(t, d)
 
 
-@pytest.mark.parametrize("conv", [ConvFactors(1.0, 0.001534, 1.0), ConvFactors(0.485, 0.001534, 1.0)])
+@pytest.mark.parametrize("conv", [SUBTYPES["p3dx-sh"], SUBTYPES["p3dx"]], ids=["p3dx-sh", "p3dx"])
 def test_odometry_unwraps_15_bit_counter_both_ways(conv):
     odo = Odometry(conv)
     raw = 32700
@@ -212,3 +214,24 @@ def test_expire_all_leaves_nothing_pending():
     parser.feed(b"\xfa\xfb\x40\x01\x02\xfa\xfb\x30\x05")      # two nested partial headers
     assert parser.expire_all() == [] and parser.pending == 0
     assert parser.stats.timeout == 2
+
+
+# sect. 9, typed from the reference: subtype -> (DistConvFactor, AngleConvFactor, VelConvFactor,
+# DiffConvFactor, Vel2Divisor, MaxVelocity, MaxRVelocity)
+REFERENCE_SUBTYPES = {
+    "p3dx-sh": (1.0, 0.001534, 1.0, 0.0056, 20, 2200, 500),
+    "p3dx": (0.485, 0.001534, 1.0, 0.0056, 20, 2200, 500),
+}
+
+
+@pytest.mark.parametrize("name", sorted(REFERENCE_SUBTYPES))
+def test_subtype_table_holds_the_references_factors(name):
+    p = subtype_params(name.upper())              # ARIA lower-cases the SYNC2 subtype
+    assert (p.dist_mm, p.angle_rad, p.vel_mm_s, p.diff_conv, p.vel2_divisor, p.trans_vel_top,
+            p.rot_vel_top) == REFERENCE_SUBTYPES[name]
+    assert p.angle_rad == pytest.approx(2 * math.pi / 4096, rel=1e-3)
+
+
+def test_unknown_subtype_names_the_known_ones():
+    with pytest.raises(KeyError, match="p3dx-sh, p3dx"):
+        subtype_params("p3at-sh")

@@ -571,6 +571,27 @@ def parse_config(data: bytes) -> tuple[dict, int]:
     return out, len(data) - off
 
 
+def test_our_config_table_is_the_references_field_order():
+    """robot/p2os/config_packet.py's table, which the driver reads and the robot writes, against
+    the one typed here from sect. 11 (names differ, kinds and order must not)."""
+    from robot.p2os.config_packet import CONFIG_FIELDS
+
+    assert [k for _, k in CONFIG_FIELDS[:len(CONFIG_LAYOUT)]] == [k for _, k in CONFIG_LAYOUT]
+    assert CONFIG_FIELDS[len(CONFIG_LAYOUT) - 1][0] == "charge_threshold"
+
+
+def test_driver_decoder_reads_the_robots_config_as_this_test_does():
+    from robot.p2os.config_packet import CONFIG_FIELDS, decode_config
+
+    r = Rig(name="pta-sim")
+    r.connect()
+    (reply,) = r.send(CONFIG, 1)
+    ours = decode_config(reply[1])
+    mine, _ = parse_config(reply[1])
+    for (name, _), (their, _) in zip(CONFIG_LAYOUT, CONFIG_FIELDS):
+        assert ours[their] == mine[name], name
+
+
 def test_config_packet_field_by_field():
     r = Rig(name="pta-sim", trans_vel_max_mm_s=400, rot_vel_max_deg_s=100, trans_accel_mm_s2=300,
             rot_accel_deg_s2=100)

@@ -8,14 +8,15 @@ the 200 ms flush, three SYNC round trips, stopped_cycles SIP cycles).
 from __future__ import annotations
 
 from robot.p2os.packet import Parser, frame
-from robot.p2os.sip import decode_sip, encode_sip, factors_for
+from robot.p2os.sip import decode_sip, encode_sip
 from robot.p2os.state import StateTracker
+from robot.p2os.subtypes import subtype_params
 from tools.bench import Bench
 
 
 def benchmarks(cfg) -> list[Bench]:
     sub = cfg.sim.subtype
-    tracker = StateTracker(factors_for(sub), sub)
+    tracker = StateTracker(subtype_params(sub))
     ptype, data = encode_sip(True, 1234, 5678, 100, 200, 210, 130, 0, 0, 1, rotvel_x10=50,
                              sonar=tuple((k, 5000) for k in range(16)))
     wire = frame(ptype, data)

@@ -1,13 +1,14 @@
-"""The CONFIG packet (type 0x20), field order as a table (p2os-protocol.md sect. 11).
+"""The CONFIG packet (type 0x20): its field order as one table, read by the driver and written
+by the simulated robot (p2os-protocol.md sect. 11).
 
-Only the leading fields up to TransKI are read; like ARIA, a packet that ends early gives
-None for the missing fields instead of failing (AMRISim's ends at ChargeThreshold).
+Like ARIA, a packet that ends early gives None for the missing fields instead of failing
+(AMRISim's ends at ChargeThreshold); the simulated robot ends there too.
 """
 from __future__ import annotations
 
-import struct
+from robot.p2os.layout import Layout
 
-# (name, kind): "s" NUL-terminated string, "B" u8, "H" u16, "h" s16 -- in wire order
+# (name, kind): "s" NUL-terminated string, else a little-endian struct code -- in wire order
 CONFIG_FIELDS: tuple[tuple[str, str], ...] = (
     ("robot_type", "s"), ("subtype", "s"), ("serial", "s"), ("four_mot", "B"),
     ("rot_vel_top", "H"), ("trans_vel_top", "H"), ("rot_accel_top", "H"), ("trans_accel_top", "H"),
@@ -17,30 +18,25 @@ CONFIG_FIELDS: tuple[tuple[str, str], ...] = (
     ("stall_count", "H"), ("joy_vel", "H"), ("joy_rot_vel", "H"), ("rot_vel_max", "H"),
     ("trans_vel_max", "H"), ("rot_accel", "H"), ("rot_decel", "H"), ("rot_kp", "H"), ("rot_kv", "H"),
     ("rot_ki", "H"), ("trans_accel", "H"), ("trans_decel", "H"), ("trans_kp", "H"), ("trans_kv", "H"),
-    ("trans_ki", "H"),
+    ("trans_ki", "H"), ("front_bumps", "B"), ("rear_bumps", "B"), ("charger", "B"), ("sonar_cycle", "B"),
+    ("autobaud", "B"), ("gyro_type", "B"), ("drift_factor", "h"), ("aux2_baud", "B"), ("aux3_baud", "B"),
+    ("ticks_mm", "H"), ("shutdown_voltage_dv", "H"), ("firmware", "s"), ("gyro_cw", "H"), ("gyro_ccw", "H"),
+    ("kinematics_delay", "B"), ("lat_vel_top", "H"), ("lat_accel_top", "H"), ("lat_vel_max", "H"),
+    ("lat_accel", "H"), ("lat_decel", "H"), ("charge_threshold", "H"),
+    # newer firmware only
+    ("pdb_port", "B"), ("gyro_rate_limit", "H"), ("high_temp_shutdown", "b"), ("power_bits", "H"),
+    ("battery_type", "B"), ("soc_low", "H"), ("soc_shutdown", "H"), ("bootloader", "s"),
+    ("config_flags", "I"), ("gyro_fw_version", "h"),
 )
-_STRUCTS = {k: struct.Struct("<" + k) for k in "BHh"}
+CONFIG_LAYOUT = Layout(CONFIG_FIELDS)
+AMRISIM_LAST_FIELD = "charge_threshold"   # where AMRISim's CONFIG ends (sect. 11), and ours
 
 
 def decode_config(data: bytes) -> dict[str, str | int | None]:
     """Fields of a CONFIG packet's data (after the type byte); missing trailing fields are None."""
-    out: dict[str, str | int | None] = {}
-    off = 0
-    for name, kind in CONFIG_FIELDS:
-        if kind == "s":
-            end = data.find(b"\0", off)
-            if end < 0:
-                out[name] = None
-                off = len(data)
-                continue
-            out[name] = data[off:end].decode("latin-1")
-            off = end + 1
-        else:
-            st = _STRUCTS[kind]
-            if off + st.size > len(data):
-                out[name] = None
-                off = len(data)
-                continue
-            out[name] = st.unpack_from(data, off)[0]
-            off += st.size
-    return out
+    return CONFIG_LAYOUT.decode(data)
+
+
+def encode_config(values: dict, upto: str = AMRISIM_LAST_FIELD) -> bytes:
+    """A CONFIG packet's data from ``values`` (every field up to ``upto``); ValueError names a bad one."""
+    return CONFIG_LAYOUT.encode(values, upto)

@@ -32,8 +32,9 @@ from robot.p2os.handshake import RESET_TYPES, Identity, synchronise
 from robot.p2os.link import Link
 from robot.p2os.link_state import LinkState, LinkStateMachine
 from robot.p2os.packet import Packet
-from robot.p2os.sip import decode_sip, factors_for, norm_deg
+from robot.p2os.sip import decode_sip, norm_deg
 from robot.p2os.state import RobotState, StateTracker
+from robot.p2os.subtypes import subtype_params
 
 log = logging.getLogger(__name__)
 
@@ -229,18 +230,18 @@ class Pioneer:
         ident = synchronise(self._send_bare, self._recv_sync, url=self.url, baud=self.cfg.baud,
                             tries=self.cfg.sync_tries, timeout_s=self.cfg.sync_timeout_s)
         try:
-            conv = factors_for(ident.subtype)
+            conv = subtype_params(ident.subtype)
         except KeyError as err:
             raise ProtocolError(f"robot {ident.name!r} on {self.url} is of unknown subtype {ident.subtype!r} "
-                                f"({err.args[0]}); add its conversion factors to robot/p2os/sip.py") from None
+                                f"({err.args[0]}); add its row to robot/p2os/subtypes.py") from None
         self.identity = ident
         time.sleep(SIP_CYCLE_S)
         self._config_seen.clear()
         with self._cond:
             if self._tracker is None:
-                self._tracker = StateTracker(conv, ident.subtype)
+                self._tracker = StateTracker(conv)
             else:
-                self._tracker.set_factors(conv, ident.subtype)
+                self._tracker.set_factors(conv)
             self._link_state.go(LinkState.OPENING, f"SYNC2 from {ident.name!r}, sending OPEN")
             seq0 = self._seq
         self._link.send(Cmd.OPEN)

@@ -1,6 +1,6 @@
 """The standard SIP: layout as a table, encoding (simulator), decoding and odometry (driver).
 
-Protocol sections 9 and 10.  Offsets count from the first byte after the type byte.
+Protocol sections 9 and 10; the conversion factors come from robot/p2os/subtypes.py.  Offsets count from the first byte after the type byte.
 XPOS/YPOS are 15-bit counters that wrap at 32768; :class:`Odometry` unwraps them into
 continuous millimetres the way ARIA does (differences above 4096 are wraps).
 """
@@ -11,6 +11,8 @@ import struct
 from dataclasses import dataclass
 
 from robot.p2os.commands import PacketType
+from robot.p2os.layout import Layout
+from robot.p2os.subtypes import Subtype
 
 # field name, struct code (little-endian), meaning -- in wire order (section 10)
 SIP_FIELDS: tuple[tuple[str, str, str], ...] = (
@@ -28,13 +30,16 @@ SIP_FIELDS: tuple[tuple[str, str, str], ...] = (
 )
 SIP_HEAD = struct.Struct("<" + "".join(code for _, code, _ in SIP_FIELDS))
 SONAR_READING = struct.Struct("<BH")
-# optional tail that we send and read: gripper, anport, analog, digin, digout, battery x10,
-# charge state, rotvel x10 (deg/s), fault flags
-SIP_TAIL = struct.Struct("<BBBBBHBhH")
-# where the two tail fields the driver reads sit in it (a shorter SIP may end after either)
-_U16, _S16 = struct.Struct("<H"), struct.Struct("<h")
-TAIL_BATTERY_X10 = struct.calcsize("<BBBBB")
-TAIL_ROTVEL_X10 = struct.calcsize("<BBBBBHB")
+# the optional fields after the sonar readings, in wire order (a SIP may end after any of them)
+SIP_TAIL_FIELDS: tuple[tuple[str, str], ...] = (
+    ("gripper", "B"), ("anport", "B"), ("analog", "B"), ("digin", "B"), ("digout", "B"),
+    ("battery_x10", "H"),      # decivolts
+    ("charge_state", "B"),
+    ("rotvel_x10", "h"),       # 0.1 deg/s, CCW +
+    ("fault_flags", "H"), ("latvel", "h"), ("temperature", "b"), ("state_of_charge", "B"),
+)
+SIP_TAIL = Layout(SIP_TAIL_FIELDS)
+SIP_TAIL_LAST_SENT = "fault_flags"   # the simulated robot's SIPs end here
 
 FLAG_MOTORS = 1 << 0
 FLAG_ESTOP = 1 << 5
@@ -42,29 +47,6 @@ STALL_LEFT = 1 << 0
 STALL_RIGHT = 1 << 8
 POS_MASK = 0x7FFF
 WRAP = 32768
-
-
-@dataclass(frozen=True)
-class ConvFactors:
-    """Conversion factors of one robot subtype (section 9)."""
-
-    dist_mm: float      # robot distance unit -> mm
-    angle_rad: float    # angle unit -> rad
-    vel_mm_s: float     # velocity unit -> mm/s
-
-
-SUBTYPES: dict[str, ConvFactors] = {
-    "p3dx-sh": ConvFactors(1.0, 0.001534, 1.0),
-    "p3dx": ConvFactors(0.485, 0.001534, 1.0),
-}
-
-
-def factors_for(subtype: str) -> ConvFactors:
-    """Conversion factors for a SYNC2 subtype (case-insensitive, as ARIA lower-cases it)."""
-    try:
-        return SUBTYPES[subtype.lower()]
-    except KeyError:
-        raise KeyError(f"unknown robot subtype {subtype!r} (known: {', '.join(SUBTYPES)})") from None
 
 
 @dataclass(frozen=True)
@@ -100,13 +82,9 @@ def decode_sip(ptype: int, data: bytes) -> RawSip:
     sonar = tuple(SONAR_READING.unpack_from(data, off + k * SONAR_READING.size) for k in range(n))
     off += n * SONAR_READING.size
     # like ARIA, check the remaining length before each optional field: a SIP may end anywhere
-    bx10 = _optional(_U16, data, off + TAIL_BATTERY_X10)
-    rv10 = _optional(_S16, data, off + TAIL_ROTVEL_X10)
-    return RawSip(moving=ptype == PacketType.SIP_MOVING, sonar=sonar, battery_x10=bx10, rotvel_x10=rv10, **head)
-
-
-def _optional(st: struct.Struct, data: bytes, off: int) -> int | None:
-    return st.unpack_from(data, off)[0] if len(data) >= off + st.size else None
+    tail = SIP_TAIL.decode(data[off:])
+    return RawSip(moving=ptype == PacketType.SIP_MOVING, sonar=sonar, battery_x10=tail["battery_x10"],
+                  rotvel_x10=tail["rotvel_x10"], **head)
 
 
 def encode_sip(moving: bool, xpos: int, ypos: int, thpos: int, lvel: int, rvel: int, battery: int,
@@ -117,7 +95,9 @@ def encode_sip(moving: bool, xpos: int, ypos: int, thpos: int, lvel: int, rvel: 
                          max(0, min(255, battery)), stall_bumpers & 0xFFFF, _s16(control), flags & 0xFFFF,
                          0, len(sonar))
     data += b"".join(SONAR_READING.pack(d, r) for d, r in sonar)
-    data += SIP_TAIL.pack(0, 0, 0, 0xFF, 0xFF, max(0, min(65535, battery)), 0, _s16(rotvel_x10), 0)
+    data += SIP_TAIL.encode(dict(gripper=0, anport=0, analog=0, digin=0xFF, digout=0xFF,
+                                 battery_x10=max(0, min(65535, battery)), charge_state=0,
+                                 rotvel_x10=_s16(rotvel_x10), fault_flags=0), upto=SIP_TAIL_LAST_SENT)
     return (PacketType.SIP_MOVING if moving else PacketType.SIP_STOPPED), data
 
 
@@ -135,7 +115,7 @@ class Odometry:
     back to 0, which is a difference like any other.
     """
 
-    def __init__(self, conv: ConvFactors):
+    def __init__(self, conv: Subtype):
         self.conv = conv
         self._last: tuple[int, int, int] | None = None
         self.x_mm = 0.0

@@ -11,12 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from robot.p2os.sip import FLAG_ESTOP, FLAG_MOTORS, STALL_LEFT, STALL_RIGHT, ConvFactors, Odometry, RawSip, norm_deg
-
-# DiffConvFactor (1/mm) by subtype: omega = (R - L) / 2 * factor, rad/s (sect. 9); used only
-# when a SIP lacks the optional ROTVEL field.
-DIFF_CONV: dict[str, float] = {"p3dx-sh": 0.0056, "p3dx": 0.0056}
-DEFAULT_DIFF_CONV = 0.0056
+from robot.p2os.sip import FLAG_ESTOP, FLAG_MOTORS, STALL_LEFT, STALL_RIGHT, Odometry, RawSip, norm_deg
+from robot.p2os.subtypes import Subtype
 
 # ARIA's isStopped thresholds (sect. 8)
 STOPPED_VEL_MM_S = 4.0
@@ -80,19 +76,17 @@ class StateTracker:
     while the link was down.
     """
 
-    def __init__(self, conv: ConvFactors, subtype: str = "p3dx-sh"):
-        self.conv = conv
-        self.diff_conv = DIFF_CONV.get(subtype.lower(), DEFAULT_DIFF_CONV)
+    def __init__(self, conv: Subtype):
+        self.conv = conv                 # the subtype's row (robot/p2os/subtypes.py)
         self._odo = Odometry(conv)
         self._offset = (0.0, 0.0, 0.0)
         self._rebase = False
         self.state = RobotState()
 
-    def set_factors(self, conv: ConvFactors, subtype: str) -> None:
+    def set_factors(self, conv: Subtype) -> None:
         """New conversion factors (a reconnection to a robot of another subtype): re-reference."""
         if conv != self.conv:
             self.conv = conv
-            self.diff_conv = DIFF_CONV.get(subtype.lower(), DEFAULT_DIFF_CONV)
             had = self.state.sip_count > 0
             self._odo = Odometry(conv)
             self._rebase = had
@@ -117,7 +111,7 @@ class StateTracker:
         if sip.rotvel_x10 is not None:
             rotvel = sip.rotvel_x10 / 10.0
         else:
-            rotvel = math.degrees((right - left) / 2.0 * self.diff_conv)
+            rotvel = math.degrees((right - left) / 2.0 * c.diff_conv)   # sect. 9, DiffConvFactor
         battery = sip.battery_x10 / 10.0 if sip.battery_x10 else sip.battery / 10.0
         sb = sip.stall_bumpers
         self.state = RobotState(

@@ -37,7 +37,6 @@ even though the body did not get through), so odometry and true pose part at con
 from __future__ import annotations
 
 import math
-import struct
 import time
 from dataclasses import dataclass
 from enum import Enum
@@ -47,7 +46,9 @@ import numpy as np
 
 from robot.p2os.commands import Cmd, PacketType
 from robot.p2os.packet import MIDPACKET_TIMEOUT_S, Parser, frame
-from robot.p2os.sip import FLAG_ESTOP, FLAG_MOTORS, STALL_LEFT, STALL_RIGHT, encode_sip, factors_for
+from robot.p2os.config_packet import encode_config
+from robot.p2os.sip import FLAG_ESTOP, FLAG_MOTORS, STALL_LEFT, STALL_RIGHT, encode_sip
+from robot.p2os.subtypes import subtype_params
 from robot.sim.body import Body, FreeBody
 from robot.sim.kinematics import Drive, Limits, wrap180
 from robot.sim.faults import FaultInjector, parse_faults
@@ -55,24 +56,6 @@ from robot.sim.faults import FaultInjector, parse_faults
 SUBSTEP_S = 0.01          # kinematics integration step
 FLAG_SONARS = 0b11110     # FLAGS bits 1-4: sonar arrays 1-4 enabled
 MAX_LATE_SIPS = 5         # fell further behind than this many cycles: skip ahead, no burst
-
-
-@dataclass(frozen=True)
-class DriveModel:
-    """Per-subtype drive constants not in the SIP factors (protocol sect. 9)."""
-
-    diff_conv: float      # 1/mm: rot vel (rad/s) = (R - L) / 2 * diff_conv
-    vel2_divisor: float   # mm/s per VEL2 step
-    trans_vel_top: int    # absolute maxima reported in CONFIG
-    rot_vel_top: int
-    trans_accel_top: int
-    rot_accel_top: int
-
-
-DRIVE_MODELS: dict[str, DriveModel] = {
-    "p3dx-sh": DriveModel(0.0056, 20.0, 2200, 500, 5000, 2000),
-    "p3dx": DriveModel(0.0056, 20.0, 2200, 500, 5000, 2000),
-}
 
 
 class Session(Enum):
@@ -134,8 +117,7 @@ class SimPioneer:
         self.on_output = on_output
         self.body: Body = body if body is not None else FreeBody()
         self.clock = clock
-        self.conv = factors_for(sim_cfg.subtype)
-        self.model = DRIVE_MODELS[sim_cfg.subtype.lower()]
+        self.conv = self.model = subtype_params(sim_cfg.subtype)   # one row: units and limits (sect. 9)
         if faults is None:
             faults = FaultInjector(parse_faults(sim_cfg.faults), np.random.default_rng(sim_cfg.seed))
         self.faults = faults
@@ -290,34 +272,23 @@ class SimPioneer:
         """CONFIG (type 0x20), fields in the order of sect. 11, ending at ChargeThreshold like AMRISim."""
         m, lim, cfg = self.model, self.drive.lim, self.cfg
         self.stats.configs += 1
-
-        def s(text: str) -> bytes:
-            return text.encode("ascii") + b"\0"
-
-        def pack(fmt: str, *vals) -> bytes:
-            return struct.pack("<" + fmt, *(int(round(v)) for v in vals))
-
-        low_batt_dv = 110
-        data = b"".join((
-            s("Pioneer"), s(cfg.subtype), s("SIM"),
-            pack("B", 0),                                                       # 4-motor flag
-            pack("HHHHH", m.rot_vel_top, m.trans_vel_top, m.rot_accel_top, m.trans_accel_top, 1000),
-            s(cfg.name),
-            pack("BBB", min(255, round(cfg.sip_cycle_s * 1000)), 0, 0),         # SipCycle ms, HostBaud, Aux1
-            pack("HHB", 0, 1, 1),                                               # gripper, front/rear sonar
-            pack("HHH", low_batt_dv, 16570, min(65535, round(cfg.watchdog_s * 1000))),
-            pack("BHH", 0, 255, 100),                                           # NormalMPacs, StallVal, StallCount
-            pack("HH", 600, 100),                                               # JoyVel, JoyRotVel
-            pack("HH", lim.rot_vmax, lim.trans_vmax),                           # current maxima
-            pack("HH", lim.rot_accel, lim.rot_decel), pack("HHH", 40, 20, 0),   # RotAccel/Decel, KP KV KI
-            pack("HH", lim.trans_accel, lim.trans_decel), pack("HHH", 40, 30, 0),
-            pack("BBBBBB", 0, 0, 0, 40, 0, 0),    # front/rear bumps, charger, SonarCycle, autobaud 0, gyro
-            pack("h", 0), pack("BB", 0, 0),       # DriftFactor, Aux2/Aux3 baud
-            pack("HH", 128, 105),                 # TicksMM, ShutdownVoltage dV
-            s("SIM-1.0"),                         # firmware version
-            pack("HHB", 0, 0, 0),                 # GyroCW, GyroCCW, KinematicsDelay
-            pack("HHHHHH", 0, 0, 0, 0, 0, 0),     # lateral tops/max/accel/decel (none), ChargeThreshold
-        ))
+        values = dict(
+            robot_type="Pioneer", subtype=cfg.subtype, serial="SIM", four_mot=0,
+            rot_vel_top=m.rot_vel_top, trans_vel_top=m.trans_vel_top, rot_accel_top=m.rot_accel_top,
+            trans_accel_top=m.trans_accel_top, pwm_max=1000, name=cfg.name,
+            sip_cycle_ms=min(255, round(cfg.sip_cycle_s * 1000)), host_baud=0, aux1_baud=0,
+            has_gripper=0, front_sonar=1, rear_sonar=1, low_battery_dv=110, rev_count=16570,
+            watchdog_ms=min(65535, round(cfg.watchdog_s * 1000)), normal_mpacs=0, stall_val=255, stall_count=100,
+            joy_vel=600, joy_rot_vel=100,
+            rot_vel_max=round(lim.rot_vmax), trans_vel_max=round(lim.trans_vmax),          # current maxima
+            rot_accel=round(lim.rot_accel), rot_decel=round(lim.rot_decel), rot_kp=40, rot_kv=20, rot_ki=0,
+            trans_accel=round(lim.trans_accel), trans_decel=round(lim.trans_decel), trans_kp=40, trans_kv=30,
+            trans_ki=0, front_bumps=0, rear_bumps=0, charger=0, sonar_cycle=40,
+            autobaud=0,                                   # HOSTBAUD is not emulated (sect. 13.5)
+            gyro_type=0, drift_factor=0, aux2_baud=0, aux3_baud=0, ticks_mm=128, shutdown_voltage_dv=105,
+            firmware="SIM-1.0", gyro_cw=0, gyro_ccw=0, kinematics_delay=0,
+            lat_vel_top=0, lat_accel_top=0, lat_vel_max=0, lat_accel=0, lat_decel=0, charge_threshold=0)
+        data = encode_config(values)                      # ends at ChargeThreshold, like AMRISim
         return frame(PacketType.CONFIG, data)
 
     # ================================================================== commands in

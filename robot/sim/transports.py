@@ -262,7 +262,6 @@ class InProcessRobot(_Server):
                 raise OSError(errno.EBUSY, "already open")
             self.port = port
             port._rxbuf = bytearray()
-            self._inbox.clear()
         with self.lock:                           # (never inside rx: the robot thread takes them in turn)
             self.robot.new_client()
         return port._rxbuf
