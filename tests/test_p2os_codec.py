@@ -235,3 +235,19 @@ def test_subtype_table_holds_the_references_factors(name):
 def test_unknown_subtype_names_the_known_ones():
     with pytest.raises(KeyError, match="p3dx-sh, p3dx"):
         subtype_params("p3at-sh")
+
+
+def test_odometry_heading_follows_thpos_and_wraps_at_180():
+    # THPOS in 2 pi / 4096 rad units (sect. 9): 512 units = 45 deg, 2000 = 175.8 deg
+    unit = math.degrees(0.001534)
+    odo = Odometry(SUBTYPES["p3dx-sh"])
+    odo.update(_sip(0, 0, 0))
+    odo.update(_sip(0, 0, 512))
+    assert odo.theta_deg == pytest.approx(512 * unit)
+    odo.update(_sip(0, 0, -512))
+    assert odo.theta_deg == pytest.approx(-512 * unit)
+    odo.update(_sip(0, 0, 2000))
+    odo.update(_sip(0, 0, -2000))                 # the counter jumps from +175.8 to -175.8 deg
+    assert odo.theta_deg == pytest.approx(-2000 * unit)
+    odo.update(_sip(0, 0, 4096 + 512))            # a counter past a full turn: 405 deg is 45 deg
+    assert odo.theta_deg == pytest.approx(512 * unit, abs=0.01)

@@ -415,6 +415,9 @@ def test_watchdog_stops_a_vel_after_2s_of_silence():
     stopped = [t for t, ty, _ in r.sips() if ty == 0x32 and t > t0]
     assert stopped and 2.0 <= stopped[0] - t0 <= 2.0 + 300 / 2000 + 0.11
     assert r.last_sip()[2]["l"] == 0
+    # not a cycle early either: the SIP at 2.0 s of silence still shows (about) the full speed
+    at_2s = [v["l"] for t, _, v in r.sips() if abs(t - t0 - 2.0) < 0.006]
+    assert len(at_2s) == 1 and at_2s[0] >= 300 - 2000 * 0.01
 
 
 def test_pulse_keeps_the_watchdog_quiet():
