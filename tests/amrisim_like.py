@@ -18,6 +18,9 @@ driver fail against it even though our simulator, sharing that codec, would stil
   client must count as bad and drop;
 * robots that misbehave on purpose: ``move_short_mm`` (a MOVE stops that far short),
   ``settle_mm_s`` (after a MOVE the wheels keep turning at that speed: never stopped);
+* ``lag``: a command takes effect only after the next SIP has gone out, so that SIP still shows
+  the old state (legal: a SIP may predate a command); with ``stale_stall`` the robot starts
+  with both stall bits set, left from an earlier contact, until the next motion command;
 * ``subtype`` p3dx reports distances in 0.485 mm units (sect. 9); ``x0_mm`` starts the robot
   elsewhere than 0 (a negative x is a 15-bit counter just below 32768);
 * :meth:`reset` plays a controller reset: a 0xFE packet, the session closed, odometry back to 0.
@@ -116,13 +119,16 @@ class AmrisimLike:
 
     def __init__(self, short_sips: bool = False, tail: bool = True, subtype: str = "p3dx-sh",
                  move_short_mm: float = 0.0, turn_short_deg: float = 1.0, settle_mm_s: float = 0.0,
-                 x0_mm: float = 0.0):
+                 x0_mm: float = 0.0, lag: bool = False, stale_stall: bool = False):
         self.short_sips = short_sips
         self.tail = tail
         self.subtype = subtype
         self.move_short_mm = move_short_mm
         self.turn_short_deg = turn_short_deg
         self.settle_mm_s = settle_mm_s
+        self.lag = lag
+        self.stall = 0x0101 if stale_stall else 0     # STALL AND BUMPERS: bits 0 and 8, both wheels
+        self._pending: list[tuple[int, int | None]] = []   # lagged commands, applied after the next SIP
         self.short_sent = 0
         self._reset = threading.Event()
         self.listener = socket.socket()
@@ -200,7 +206,10 @@ class AmrisimLike:
                     continue
                 with self.lock:
                     self.commands.append((c, arg))
-                    self._command(c, arg)
+                    if self.lag and c != 2:
+                        self._pending.append((c, arg))
+                    else:
+                        self._command(c, arg)
                 if c == 2:
                     return            # CLOSE ends the session (M handleCommand)
             if self._reset.is_set():
@@ -218,6 +227,9 @@ class AmrisimLike:
                 next_sip += 0.1
                 with self.lock:
                     sip = self._sip()
+                    for c, arg in self._pending:           # lagged: after this SIP was made
+                        self._command(c, arg)
+                    self._pending.clear()
                     self.cycles += 1
                     if self.short_sips and self.cycles % 3 == 0:
                         sip += frame(0x32, b"\x01\x02\x03\x04\x05")   # checksummed, but too short
@@ -229,6 +241,8 @@ class AmrisimLike:
                     return
 
     def _command(self, c, arg):
+        if c in (8, 11, 13, 21) and arg is not None:
+            self.stall = 0                # a new motion clears the stall bits
         if c == 18:
             self.configs_asked += 1     # CONFIG: never answered
         elif c == 4 and arg is not None:
@@ -276,7 +290,7 @@ class AmrisimLike:
         half_track = math.radians(self.w) / DIFF_CONV      # mm/s each wheel adds for the rotation
         self.wheels = (round(self.v - half_track), round(self.v + half_track))
         head = dict(xpos=round(self.x / dist) & 0x7FFF, ypos=round(self.y / dist) & 0x7FFF, thpos=th_units,
-                    lvel=self.wheels[0], rvel=self.wheels[1], battery=130, stall_bumpers=0, control=th_units,
+                    lvel=self.wheels[0], rvel=self.wheels[1], battery=130, stall_bumpers=self.stall, control=th_units,
                     flags=0x1F if self.motors else 0x1E, compass=0, sonar_count=16)
         d = pack(SIP_LAYOUT, head) + b"".join(struct.pack("<BH", k, 5000) for k in range(16))
         if self.tail:

@@ -568,3 +568,15 @@ def test_a_turn_that_stops_short_is_not_done_it_times_out(emulator):
         with pytest.raises(RobotTimeoutError, match=r"turn\(15 deg\) not done after 1.5 s: turned 10.0 of 15 deg"):
             robot.turn(15)
         assert _halted_after(emu, Cmd.DHEAD)
+
+
+def test_the_sip_that_may_predate_a_motion_command_is_not_judged(emulator):
+    """A robot whose next SIP still shows the state before the command (stall bits left from an
+    earlier contact, cleared by the new motion): the driver must not call the motion stalled."""
+    emu = emulator(lag=True, stale_stall=True)
+    with Pioneer(EMU, port=emu.url) as robot:
+        wait_until(lambda: robot.state.stalled, 2.0, "the stale stall bits in a SIP")
+        s = robot.move(100)
+        assert not s.stalled
+        with emu.lock:
+            assert emu.x == pytest.approx(100.0, abs=1e-6)
