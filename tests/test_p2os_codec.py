@@ -251,3 +251,12 @@ def test_odometry_heading_follows_thpos_and_wraps_at_180():
     assert odo.theta_deg == pytest.approx(-2000 * unit)
     odo.update(_sip(0, 0, 4096 + 512))            # a counter past a full turn: 405 deg is 45 deg
     assert odo.theta_deg == pytest.approx(512 * unit, abs=0.01)
+
+
+def test_a_packet_inside_a_rejected_frame_is_still_found():
+    # a bogus header whose count (9) swallows a whole PULSE; its checksum fails, and the search
+    # restarts at the byte after its FA (sect. 4's recommendation), not after the 9 bytes (ARIA)
+    stream = b"\xfa\xfb\x09" + bytes.fromhex("FAFB03000000") + b"\x55\x66\x77"
+    parser = Parser()
+    assert parser.feed(stream) == [Packet(0, b"")]
+    assert parser.stats.bad_checksum == 1

@@ -1045,3 +1045,17 @@ def test_on_output_callback_gets_the_bytes_instead_of_the_queue():
     robot.receive(pkt(PULSE) + pkt(OPEN))
     assert sent == [bytes.fromhex("FAFB03000000"), bytes.fromhex("FAFB03010001")]
     assert robot.pop_output() == b""
+
+
+def test_fault_checksum_always_changes_the_checksum():
+    """Each corruption must change the checksum (a flip by 0 would let a 'corrupted' packet through)."""
+    import numpy as np
+
+    from robot.sim.faults import FaultInjector
+
+    inj = FaultInjector(parse_faults("checksum=1"), np.random.default_rng(11))
+    good = pkt(MOVE, 100)
+    for _ in range(3000):
+        out = inj.outgoing(good, is_sip=True)
+        assert out[:-1] == good[:-1] and out[-1] != good[-1]
+    assert inj.stats.corrupted == 3000
