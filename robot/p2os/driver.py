@@ -14,6 +14,8 @@ PULSE whenever nothing else went out for ~0.8 keepalive_s, declares the link los
 SIP came for link_timeout_s (or on a controller-reset packet 0xFE/0xFF), and then reconnects
 in the background with exponential back-off.  While the link is down the motors are treated as
 stopped (the robot's watchdog stops it) and motion calls raise RobotConnectionError.
+Where the link is (idle, sync, opening, up, down) is one LinkState moved along the table of
+robot/p2os/link_state.py; ``link_up`` is read from it.
 """
 from __future__ import annotations
 
