@@ -415,6 +415,9 @@ def test_watchdog_stops_a_vel_after_2s_of_silence():
     stopped = [t for t, ty, _ in r.sips() if ty == 0x32 and t > t0]
     assert stopped and 2.0 <= stopped[0] - t0 <= 2.0 + 300 / 2000 + 0.11
     assert r.last_sip()[2]["l"] == 0
+    # not a cycle early either: the SIP at 2.0 s of silence still shows (about) the full speed
+    at_2s = [v["l"] for t, _, v in r.sips() if abs(t - t0 - 2.0) < 0.006]
+    assert len(at_2s) == 1 and at_2s[0] >= 300 - 2000 * 0.01
 
 
 def test_pulse_keeps_the_watchdog_quiet():
@@ -477,6 +480,70 @@ def test_unknown_and_ignored_commands_are_silent():
     assert abs(r.last_sip()[2]["x"] - 10) <= 1
 
 
+# ============================================================ half-received packets (sect. 4)
+BOGUS_HEADER = b"\xfa\xfb\x40\x0b"          # announces 64 more bytes that never come
+
+
+def test_partial_packet_dropped_after_100ms_of_silence():
+    r = Rig()
+    r.robot.receive(BOGUS_HEADER)
+    r.clock.t += 0.05
+    r.robot.tick()
+    assert r.robot.parser.pending                # 50 ms: still waiting for the rest
+    r.clock.t += 0.06                             # 110 ms without a byte: ARIA drops it
+    assert r.send(PULSE) == [(0, b"")]            # a clean SYNC0 is answered at once
+    assert r.robot.parser.stats.timeout == 1
+
+
+def test_packet_hidden_behind_a_bogus_header_is_found_after_the_timeout():
+    r = Rig()
+    r.robot.receive(BOGUS_HEADER[:3] + pkt(PULSE))   # the SYNC0 sits inside the announced 64 bytes
+    assert r.robot.pop_output() == b""
+    r.clock.t += 0.15
+    r.robot.tick()
+    assert split(r.robot.pop_output())[0] == [(0, b"")]
+
+
+def test_new_client_forgets_a_half_sent_packet():
+    r = Rig()
+    r.robot.receive(BOGUS_HEADER)
+    r.robot.new_client()                          # no time passes: only the fresh parser helps
+    assert r.send(PULSE) == [(0, b"")]
+
+
+def _burst(rng) -> bytes:
+    """64 KiB of random bytes with an FA FB header every 97 bytes, ending in a partial header."""
+    data = bytearray(rng.integers(0, 256, size=65536, dtype="uint8").tobytes())
+    for i in range(0, len(data) - 2, 97):
+        data[i:i + 2] = b"\xfa\xfb"
+    return bytes(data) + b"\xfa\xfb\xf9"
+
+
+def test_tcp_client_after_a_garbage_burst_connects_at_once():
+    """The robot's clock is frozen, so the mid-packet timeout never fires: only a fresh parser
+    per TCP client lets the second client's SYNC0 through."""
+    import numpy as np
+
+    robot = SimPioneer(SimRobotConfig(), clock=Clock())
+    with serve_tcp(SimRobotConfig(), "127.0.0.1", 0, robot=robot) as server:
+        with socket.create_connection(("127.0.0.1", server.port), timeout=2) as c1:
+            c1.sendall(_burst(np.random.default_rng(97)))
+            end = time.monotonic() + 5.0
+            while time.monotonic() < end:           # until the robot has read it all
+                with server.lock:
+                    if robot.parser.stats.skipped_bytes + robot.parser.stats.bad > 60000:
+                        break
+                time.sleep(0.02)
+        c2 = socket.create_connection(("127.0.0.1", server.port), timeout=2)
+        c2.settimeout(0.05)
+        try:
+            _handshake(c2.sendall, _sock_reader(c2))    # each reply within 2 s (was: none for 9.7 s)
+            c2.sendall(pkt(CLOSE, 1))
+        finally:
+            c2.close()
+        assert server.clients_served == 2
+
+
 # ============================================================ CONFIG (sect. 11)
 CONFIG_LAYOUT = [  # written from the reference's field order
     ("type", "s"), ("subtype", "s"), ("serial", "s"), ("fourmot", "B"), ("rot_vel_top", "H"),
@@ -505,6 +572,27 @@ def parse_config(data: bytes) -> tuple[dict, int]:
             out[name] = struct.unpack_from("<" + kind, data, off)[0]
             off += struct.calcsize(kind)
     return out, len(data) - off
+
+
+def test_our_config_table_is_the_references_field_order():
+    """robot/p2os/config_packet.py's table, which the driver reads and the robot writes, against
+    the one typed here from sect. 11 (names differ, kinds and order must not)."""
+    from robot.p2os.config_packet import CONFIG_FIELDS
+
+    assert [k for _, k in CONFIG_FIELDS[:len(CONFIG_LAYOUT)]] == [k for _, k in CONFIG_LAYOUT]
+    assert CONFIG_FIELDS[len(CONFIG_LAYOUT) - 1][0] == "charge_threshold"
+
+
+def test_driver_decoder_reads_the_robots_config_as_this_test_does():
+    from robot.p2os.config_packet import CONFIG_FIELDS, decode_config
+
+    r = Rig(name="pta-sim")
+    r.connect()
+    (reply,) = r.send(CONFIG, 1)
+    ours = decode_config(reply[1])
+    mine, _ = parse_config(reply[1])
+    for (name, _), (their, _) in zip(CONFIG_LAYOUT, CONFIG_FIELDS):
+        assert ours[their] == mine[name], name
 
 
 def test_config_packet_field_by_field():
@@ -961,3 +1049,17 @@ def test_on_output_callback_gets_the_bytes_instead_of_the_queue():
     robot.receive(pkt(PULSE) + pkt(OPEN))
     assert sent == [bytes.fromhex("FAFB03000000"), bytes.fromhex("FAFB03010001")]
     assert robot.pop_output() == b""
+
+
+def test_fault_checksum_always_changes_the_checksum():
+    """Each corruption must change the checksum (a flip by 0 would let a 'corrupted' packet through)."""
+    import numpy as np
+
+    from robot.sim.faults import FaultInjector
+
+    inj = FaultInjector(parse_faults("checksum=1"), np.random.default_rng(11))
+    good = pkt(MOVE, 100)
+    for _ in range(3000):
+        out = inj.outgoing(good, is_sip=True)
+        assert out[:-1] == good[:-1] and out[-1] != good[-1]
+    assert inj.stats.corrupted == 3000
