@@ -20,13 +20,12 @@ from typing import Callable
 import serial
 
 from robot.errors import BadInputError, RobotConnectionError
-from robot.p2os.packet import Packet, Parser, command
+from robot.p2os.packet import MIDPACKET_TIMEOUT_S, Packet, Parser, command
 
 log = logging.getLogger(__name__)
 
 READ_TIMEOUT_S = 0.05
 WRITE_TIMEOUT_S = 1.0
-MIDPACKET_TIMEOUT_S = 0.1
 
 
 def open_port(url: str, baud: int) -> serial.SerialBase:
@@ -151,9 +150,9 @@ class Link:
                 last_byte = now
                 packets = self._parser.feed(data)
             else:
-                if self._parser.pending and now - last_byte > MIDPACKET_TIMEOUT_S:
-                    self._parser.expire()
                 packets = []
+                if self._parser.pending and now - last_byte > MIDPACKET_TIMEOUT_S:
+                    packets = self._parser.expire()  # a packet a bogus header hid is not lost
             for pkt in packets:
                 try:
                     self._on_packet(pkt, now)
