@@ -102,3 +102,11 @@ collect_fm:  # forward-model training collection
   ahead_deg: 90.0  # 'ahead' for that check: within this angle of straight ahead (the body, 0.25 m radius, can graze a close obstacle up to ~75 deg aside)
   empty_steps: 3  # end a sequence after this many perceptions in a row without an obstacle
   time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-fm --time-scale)
+im:  # inverse model
+  model: models/im.npz  # IM file (relative to the project root), with its YAML sidecar models/im.yaml
+  strict_tactile: false  # refuse an IM trained for another forward.tactile_w (false: warn)
+  blob_h_of_w: [-2.239, 0.6501, -0.001803]  # blob circle centre row: h-hat(w) = a + b w + c w^2 px, a camera calibration (pta/blob.py: 2000 obstacles rendered by robot/sim/omnicam.py, d 0.42-4 m, seed 0, rms 0.98 px)
+  blob_radius_scale: 1.0  # blob circle diameter / segment width scaled to the blob image
+  max_components: 20  # PLS components tried per module by cross-validation
+  cv_folds: 5  # cross-validation folds (grouped by arrangement, else by start)
+  test_fraction: 0.25  # fraction of arrangements held out for the accuracy report

@@ -215,6 +215,22 @@ class CollectFmConfig:
 
 
 @dataclass(frozen=True)
+class InverseConfig:
+    """The inverse model (paper Sect. 3.3): its file, its blob image, its training (tools/train_im.py)."""
+
+    model: str = _f("models/im.npz", "IM file (relative to the project root), with its YAML sidecar models/im.yaml")
+    strict_tactile: bool = _f(False, "refuse an IM trained for another forward.tactile_w (false: warn)")
+    blob_h_of_w: tuple[float, float, float] = _f(
+        (-2.239, 0.6501, -0.001803), "blob circle centre row: h-hat(w) = a + b w + c w^2 px, a camera calibration "
+        "(pta/blob.py: 2000 obstacles rendered by robot/sim/omnicam.py, d 0.42-4 m, seed 0, rms 0.98 px)")
+    blob_radius_scale: float = _f(1.0, "blob circle diameter / segment width scaled to the blob image",
+                                  lo=0.05, hi=4.0)
+    max_components: int = _f(20, "PLS components tried per module by cross-validation", lo=1, hi=200)
+    cv_folds: int = _f(5, "cross-validation folds (grouped by arrangement, else by start)", lo=2, hi=50)
+    test_fraction: float = _f(0.25, "fraction of arrangements held out for the accuracy report", lo=0.0, hi=0.9)
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole of config.yaml."""
 
@@ -226,6 +242,7 @@ class Config:
     correction: CorrectionConfig = _fd(CorrectionConfig, "correction of sensory states")
     forward: ForwardConfig = _fd(ForwardConfig, "forward models")
     collect_fm: CollectFmConfig = _fd(CollectFmConfig, "forward-model training collection")
+    im: InverseConfig = _fd(InverseConfig, "inverse model")
 
 
 # --------------------------------------------------------------------------- loading
