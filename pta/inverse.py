@@ -16,6 +16,12 @@ Everything below works on the three module outputs ``q`` of shape (..., 3) in th
   preference), p is uniform.  NaN outputs (no module output) are treated the same way.
 * :func:`decide_random` (IM-RANDOM): forward 2/3, left 1/6, right 1/6.
 
+:class:`InverseModel` holds the three modules themselves (means x-bar and coefficients beta
+over the 8274 pixels of the blob image, :mod:`pta.blob`) and gives their outputs q: from
+images (:meth:`InverseModel.qhat_images`, Eq. 4 as written) or from states
+(:meth:`InverseModel.qhat`, from the circles' per-row runs and row prefix sums of beta,
+without drawing; equal to drawing then Eq. 4 to float rounding).
+
 Drawing consumes exactly one ``rng.random()`` value per decision (the move is the first i
 with u < cumsum(p)[i]), so a batched caller and a scalar one fed the same generator in the
 same order draw the same moves.  Every batched function has a scalar twin (``*_one``).
@@ -23,9 +29,12 @@ same order draw the same moves.  Every batched function has a scalar twin (``*_o
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from pta.blob import BlobMapping, row_prefix, row_spans, span_dot
+from pta.blob import draw as draw_blobs
 from pta.moves import Move
 
 F, L, R = Move.FORWARD, Move.LEFT, Move.RIGHT
@@ -142,3 +151,76 @@ def decide_random(shape, rng: np.random.Generator) -> np.ndarray:
 def decide_random_one(rng: np.random.Generator) -> Move:
     """Scalar twin of :func:`decide_random`."""
     return draw_one(RANDOM_P, float(rng.random()))
+
+
+# --------------------------------------------------------------------------- the modules
+@dataclass(frozen=True, eq=False)
+class InverseModel:
+    """The IM's three regression modules (paper Sect. 3.3.1), in the order of ``PAIRS``.
+
+    means : (3, blob_h * blob_w) float64, x-bar(m1, m2) of paper Eq. 4 (blob pixels, 0..1).
+    betas : (3, blob_h * blob_w) float64, beta(m1, m2) of paper Eq. 4.
+    blob : the blob-image mapping the modules were trained with.
+    tactile_w : the tactile threshold (px) of the short-term search that made the training
+        labels (paper Sect. 3.2.3); a model is only meaningful with the same threshold.
+    n_components : PLS components per module (metadata; 0 = unknown).
+    """
+
+    means: np.ndarray
+    betas: np.ndarray
+    blob: BlobMapping
+    tactile_w: float
+    n_components: tuple[int, int, int] = (0, 0, 0)
+    _offset: np.ndarray = field(init=False, repr=False)
+    _prefix: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        n = self.blob.n_pixels
+        arrays = {}
+        for name in ("means", "betas"):
+            a = np.array(getattr(self, name), dtype=np.float64)
+            if a.shape != (3, n):
+                raise ValueError(f"{name}: expected shape (3, {n}), got {a.shape}")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"{name}: contains NaN or infinite values")
+            a.setflags(write=False)
+            arrays[name] = a
+        if not (math.isfinite(self.tactile_w) and self.tactile_w > 0):
+            raise ValueError(f"tactile_w: expected a positive number, got {self.tactile_w!r}")
+        object.__setattr__(self, "means", arrays["means"])
+        object.__setattr__(self, "betas", arrays["betas"])
+        object.__setattr__(self, "tactile_w", float(self.tactile_w))
+        object.__setattr__(self, "n_components", tuple(int(k) for k in self.n_components))
+        # Eq. 4 as 0.5 - beta . x-bar + beta . x: the constant once, beta's row prefix sums once
+        object.__setattr__(self, "_offset", 0.5 - np.einsum("kp,kp->k", self.betas, self.means))
+        object.__setattr__(self, "_prefix", row_prefix(self.betas, self.blob))
+
+    def qhat_images(self, x) -> np.ndarray:
+        """Module outputs of images x (..., 8274) or (..., 42, 197) -> q (..., 3).
+
+        q-hat(m1, m2) = 0.5 + beta(m1, m2) . (x - x-bar(m1, m2)) (paper Eq. 4).
+        """
+        x = np.asarray(x, np.float64)
+        if x.shape[-2:] == (self.blob.blob_h, self.blob.blob_w):
+            x = x.reshape(x.shape[:-2] + (self.blob.n_pixels,))
+        if x.shape[-1] != self.blob.n_pixels:
+            raise ValueError(f"images: expected (..., {self.blob.n_pixels}) or (..., {self.blob.blob_h}, "
+                             f"{self.blob.blob_w}), got {x.shape}")
+        return 0.5 + np.einsum("...kp,kp->...k", x[..., None, :] - self.means, self.betas)  # paper Eq. 4
+
+    def qhat_drawn(self, s) -> np.ndarray:
+        """Module outputs of states s (..., n, 3) by drawing the blob images: (..., 3)."""
+        return self.qhat_images(draw_blobs(s, self.blob))
+
+    def qhat(self, s) -> np.ndarray:
+        """Module outputs of states s (..., n, 3) (w, x, y) px, NaN rows absent -> q (..., 3).
+
+        Paper Eq. 4 summed over the circles' runs (pta.blob.row_spans) with row prefix sums
+        of beta: equal to :meth:`qhat_drawn` to float rounding.
+        """
+        start, end = row_spans(s, self.blob)
+        return self._offset + span_dot(start, end, self._prefix)
+
+    def decide(self, s) -> np.ndarray:
+        """IM-DET moves of states s (..., n, 3) -> (...) int (Move values)."""
+        return decide_det(self.qhat(s))
