@@ -105,6 +105,17 @@ def save_im(path: str | Path, model: InverseModel, meta: dict | None = None) -> 
 
 def _read_arrays(path: Path) -> dict[str, np.ndarray]:
     try:
+        with open(path, "rb") as fh:
+            head = fh.read(6)
+    except FileNotFoundError:
+        raise IMFileError(f"{path}: IM file not found") from None
+    except OSError as err:
+        raise IMFileError(f"{path}: cannot read IM file ({err})") from None
+    if not head.startswith(b"PK"):
+        what = ("a pickle, which is never loaded" if head[:1] == b"\x80" else
+                "a single .npy array" if head == b"\x93NUMPY" else f"starts with {head!r}")
+        raise IMFileError(f"{path}: not an .npz archive ({what})")
+    try:
         z = np.load(path, allow_pickle=False)
         if not isinstance(z, np.lib.npyio.NpzFile):
             raise IMFileError(f"{path}: not an .npz archive (a single array?)")

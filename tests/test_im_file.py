@@ -75,11 +75,11 @@ def test_truncated_and_corrupt_files(tmp_path):
     p = saved(tmp_path)
     data = p.read_bytes()
     p.write_bytes(data[: len(data) // 2])
-    one_line_error(p, "corrupt")
+    one_line_error(p, "truncated")
     p.write_bytes(b"PK\x03\x04" + b"\x00" * 100)
     one_line_error(p, "corrupt")
     p.write_bytes(b"this is not an npz file at all")
-    one_line_error(p, "")
+    one_line_error(p, "not an .npz archive")
     one_line_error(tmp_path / "absent.npz", "not found")
 
 
@@ -89,7 +89,7 @@ def test_flipped_bytes_inside_a_compressed_array(tmp_path):
     mid = len(data) // 3
     data[mid:mid + 64] = bytes(64)
     p.write_bytes(bytes(data))
-    one_line_error(p, "")
+    one_line_error(p, "corrupt")
 
 
 def test_pickled_object_arrays_are_refused(tmp_path):
