@@ -1,0 +1,369 @@
+"""Train the inverse model (paper Sect. 3.3.2): one PLS regression per pair of moves.
+
+    python -m tools.train_im DATASET [--out models/im.npz] [--config F] [--seed 0]
+                             [--max-components K] [--plots DIR]
+
+DATASET is a folder written by the IM collection (``collect-im``, the short-term searches
+of paper Sect. 3.3.2), following the conventions of robot/dataset.py::
+
+    DATASET/manifest.yaml    format: pta-im-dataset/1
+                             meta: {tactile_w: 215.0, fm_model: models/fm.yaml, ...}  (the search's)
+    DATASET/seq-00000.npz    one file per movement sequence (one set-up and start), plain arrays:
+      states       (T, K, 3) float64  perceived state s = (w, x, y) px per step, NaN-padded obstacles
+      labels       (T,) uint8         first move of the best sequence (Move: 0 F, 1 L, 2 R);
+                                      255 = no label (every searched sequence collided)
+      arrangement  () int             set-up index (optional; default: the file's number)
+      start        () int             start index within the set-up (optional; default 0)
+
+Steps:
+
+1. Examples: every step with a label; its blob image (pta.blob.draw, the config's ``im``
+   mapping) flattened to 8274 pixels (0/1).
+2. Held out: ``im.test_fraction`` of the arrangements (drawn with --seed) are kept apart.
+3. Per module (m1, m2) in pta.inverse.PAIRS: the training examples labelled m1 (q = 1) or
+   m2 (q = 0); ``sklearn.cross_decomposition.PLSRegression`` (scale=False: the pixels share
+   one scale).  The number of components, 1..``im.max_components``, is chosen by grouped
+   cross-validation (``sklearn.model_selection.GroupKFold`` over arrangements, or over
+   sequences when there are fewer arrangements than folds, so neighbouring frames never sit
+   on both sides): the smallest k whose mean squared error is within one standard error of
+   the best (the one-standard-error rule).  A fit with K components holds every fit with
+   k < K (NIPALS deflates one component at a time), so each fold is fitted once.
+4. Conversion to paper Eq. 4: sklearn predicts q = c + (x - x-mean) . beta with c the mean
+   training target (the share of m1), so x-bar = x-mean - (c - 0.5) beta / |beta|^2 gives
+   0.5 + beta . (x - x-bar) exactly (:func:`eq4_from_pls`).
+5. Scores: each module's accuracy (q > 0.5 means m1) and the whole IM's (IM-DET, pta.inverse)
+   against the labels on the held-out arrangements; written to the model's YAML sidecar with
+   the chosen components and the CV table.  The model (trained on the training arrangements)
+   is saved with robot/im_model.py.
+6. ``--plots DIR``: DIR/fig6-im.png, the paper's Fig. 6: a blob image, then each module's
+   mean image and beta image (positive white, negative black), written with cv2.imwrite.
+
+Exit 0 on success, 2 on bad input (one line naming the file), 1 on a run-time failure.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import re
+import sys
+import zipfile
+import zlib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from pta.blob import BlobMapping, draw
+from pta.inverse import PAIRS, InverseModel, decide_det
+from robot.errors import BadInputError
+from robot.yamlfile import read_yaml
+
+FORMAT = "pta-im-dataset/1"
+NO_LABEL = 255
+_SEQ_RE = re.compile(r"^seq-(\d{5})\.npz$")
+
+
+class IMDatasetError(BadInputError):
+    """An IM dataset folder, manifest or sequence file that cannot be used."""
+
+
+# --------------------------------------------------------------------------- dataset
+@dataclass(frozen=True)
+class Examples:
+    """Labelled IM examples: states (N, K, 3) px NaN-padded, labels (N,) Move values,
+    arrangement (N,) and sequence (N,) group ids; meta: the manifest's meta."""
+
+    states: np.ndarray
+    labels: np.ndarray
+    arrangement: np.ndarray
+    sequence: np.ndarray
+    meta: dict
+    n_unlabelled: int = 0
+
+
+def _load_sequence(path: Path, number: int) -> dict:
+    try:
+        with open(path, "rb") as fh:
+            if not fh.read(2) == b"PK":
+                raise IMDatasetError(f"{path}: not an .npz archive")
+        with np.load(path, allow_pickle=False) as z:
+            for key in ("states", "labels"):
+                if key not in z.files:
+                    raise IMDatasetError(f"{path}: {key}: missing array")
+            a = {k: z[k] for k in z.files if k in ("states", "labels", "arrangement", "start")}
+    except IMDatasetError:
+        raise
+    except (zipfile.BadZipFile, zlib.error, ValueError, OSError, EOFError, KeyError) as err:
+        raise IMDatasetError(f"{path}: corrupt or unreadable sequence file ({type(err).__name__}: {err})") from None
+    s, lab = a["states"], a["labels"]
+    if s.dtype.kind != "f" or s.ndim != 3 or s.shape[2] != 3:
+        raise IMDatasetError(f"{path}: states: expected (T, K, 3) floats, got {s.dtype} {s.shape}")
+    if lab.dtype != np.uint8 or lab.shape != (s.shape[0],):
+        raise IMDatasetError(f"{path}: labels: expected ({s.shape[0]},) uint8, got {lab.dtype} {lab.shape}")
+    bad = (lab > 2) & (lab != NO_LABEL)
+    if bad.any():
+        raise IMDatasetError(f"{path}: labels: {int(lab[bad][0])} is not 0, 1, 2 or {NO_LABEL} (step "
+                             f"{int(np.argmax(bad))})")
+    if np.isinf(s).any():
+        raise IMDatasetError(f"{path}: states: infinite values")
+    ids = {}
+    for key, default in (("arrangement", number), ("start", 0)):
+        v = a.get(key, np.array(default))
+        if v.shape != () or v.dtype.kind not in "iu":
+            raise IMDatasetError(f"{path}: {key}: expected one integer, got {v.dtype} {v.shape}")
+        ids[key] = int(v)
+    return {"states": s.astype(np.float64), "labels": lab, **ids}
+
+
+def load_examples(folder: str | Path) -> Examples:
+    """The labelled examples of an IM dataset folder (format in the module docstring)."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise IMDatasetError(f"{folder}: not a dataset folder")
+    mpath = folder / "manifest.yaml"
+    data = read_yaml(mpath, f"dataset manifest (is {folder} an IM dataset folder?)", IMDatasetError)
+    if not isinstance(data, dict):
+        raise IMDatasetError(f"{mpath}: the top level must be a mapping, got {type(data).__name__}")
+    if data.get("format") != FORMAT:
+        raise IMDatasetError(f"{mpath}: format: {data.get('format')!r} is not {FORMAT!r}")
+    meta = data.get("meta") or {}
+    if not isinstance(meta, dict):
+        raise IMDatasetError(f"{mpath}: meta: expected a mapping, got {meta!r}")
+    files = sorted((int(m.group(1)), p) for p in folder.iterdir() if (m := _SEQ_RE.match(p.name)))
+    if not files:
+        raise IMDatasetError(f"{folder}: no seq-NNNNN.npz files")
+    seqs = [_load_sequence(p, i) for i, p in files]
+    k = max(s["states"].shape[1] for s in seqs)
+    states, labels, arr, seq = [], [], [], []
+    unlabelled = 0
+    for (i, _), s in zip(files, seqs):
+        keep = s["labels"] != NO_LABEL
+        unlabelled += int(np.sum(~keep))
+        st = np.full((int(keep.sum()), k, 3), np.nan)
+        st[:, :s["states"].shape[1]] = s["states"][keep]
+        states.append(st)
+        labels.append(s["labels"][keep].astype(np.int64))
+        arr.append(np.full(len(st), s["arrangement"]))
+        seq.append(np.full(len(st), i))
+    return Examples(np.concatenate(states), np.concatenate(labels), np.concatenate(arr), np.concatenate(seq),
+                    dict(meta), unlabelled)
+
+
+# --------------------------------------------------------------------------- PLS
+def pls_prefix_betas(pls, k: int) -> np.ndarray:
+    """beta (P,) of the first k components of a fitted single-target PLSRegression(scale=False).
+
+    coef = W (P^T W)^-1 q^T; P^T W is upper triangular, so the first k columns of the
+    rotations are the rotations of the k-component fit.
+    """
+    return pls.x_rotations_[:, :k] @ pls.y_loadings_[0, :k]
+
+
+def eq4_from_pls(pls, x_mean: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(x-bar, beta) of paper Eq. 4 for a fitted single-target PLSRegression.
+
+    x_mean : (P,) the mean of the training images (what the fit centred on).  sklearn
+    predicts c + (x - x_mean) . beta with c = intercept_; x-bar = x_mean - (c - 0.5) beta /
+    |beta|^2 turns this into 0.5 + beta . (x - x-bar).
+    """
+    beta = np.asarray(pls.coef_, np.float64).reshape(-1)
+    c = float(np.asarray(pls.intercept_).reshape(-1)[0])
+    bb = float(beta @ beta)
+    if bb == 0.0:
+        if abs(c - 0.5) > 1e-12:
+            raise ValueError(f"a module with beta = 0 and intercept {c} cannot be written as Eq. 4")
+        return np.array(x_mean, np.float64), beta
+    return np.asarray(x_mean, np.float64) - (c - 0.5) * beta / bb, beta
+
+
+def choose_components(X, q, groups, max_k: int, folds: int) -> tuple[int, dict]:
+    """The number of PLS components by grouped K-fold CV and the one-standard-error rule.
+
+    X (N, P) images, q (N,) targets 0/1, groups (N,).  Returns (k, table) with table's
+    ``mse``, ``se``, ``accuracy`` lists for k = 1..K.
+    """
+    from sklearn.cross_decomposition import PLSRegression
+    from sklearn.model_selection import GroupKFold
+
+    n_groups = len(np.unique(groups))
+    if n_groups < 2:
+        raise ValueError("cross-validation needs examples from at least 2 groups")
+    splits = list(GroupKFold(n_splits=min(folds, n_groups)).split(X, q, groups))
+    kmax = min(max_k, min(len(tr) for tr, _ in splits) - 1, X.shape[1])
+    if kmax < 1:
+        raise ValueError("too few examples for cross-validation")
+    mse, acc = np.zeros((len(splits), kmax)), np.zeros((len(splits), kmax))
+    for f, (tr, va) in enumerate(splits):
+        pls = PLSRegression(n_components=kmax, scale=False).fit(X[tr], q[tr])
+        t = (X[va] - X[tr].mean(axis=0)) @ pls.x_rotations_                     # (n_va, K) scores
+        pred = float(np.mean(q[tr])) + np.cumsum(t * pls.y_loadings_[0], axis=1)  # k = 1..K at once
+        mse[f] = np.mean((pred - q[va, None]) ** 2, axis=0)
+        acc[f] = np.mean((pred > 0.5) == (q[va, None] > 0.5), axis=0)
+    mean = mse.mean(axis=0)
+    se = mse.std(axis=0, ddof=1) / np.sqrt(len(splits))     # GroupKFold gives at least 2 folds
+    best = int(np.argmin(mean))
+    k = int(np.nonzero(mean <= mean[best] + se[best])[0][0]) + 1
+    return k, {"folds": len(splits), "mse": mean.tolist(), "se": se.tolist(),
+               "accuracy": acc.mean(axis=0).tolist(), "best_k": best + 1}
+
+
+def fit_module(X, q, groups, max_k: int, folds: int):
+    """One regression module: (x-bar, beta, k, cv table) on images X (N, P), targets q (N,) 0/1.
+
+    Pixels that never change over these examples (the top rows no circle reaches) are left
+    out of the fit: centred, they are zero columns, whose PLS weights and beta are 0 anyway.
+    """
+    from sklearn.cross_decomposition import PLSRegression
+
+    cols = np.nonzero(X.min(axis=0) != X.max(axis=0))[0]
+    Xv = X[:, cols]
+    k, table = choose_components(Xv, q, groups, max_k, folds)
+    pls = PLSRegression(n_components=k, scale=False).fit(Xv, q)
+    xbar_v, beta_v = eq4_from_pls(pls, Xv.mean(axis=0))
+    xbar, beta = X.mean(axis=0), np.zeros(X.shape[1])
+    xbar[cols], beta[cols] = xbar_v, beta_v
+    table["varying_pixels"] = int(len(cols))
+    return xbar, beta, k, table
+
+
+def train(ex: Examples, blob: BlobMapping, tactile_w: float, max_k: int = 20, folds: int = 5,
+          test_fraction: float = 0.25, rng: np.random.Generator | None = None) -> tuple[InverseModel, dict]:
+    """The IM from labelled examples, and its scores (module docstring, steps 1-5)."""
+    rng = rng if rng is not None else np.random.default_rng(0)
+    arrs = np.unique(ex.arrangement)
+    n_test = int(round(test_fraction * len(arrs))) if len(arrs) > 1 else 0
+    n_test = min(max(n_test, 1 if test_fraction > 0 and len(arrs) > 1 else 0), len(arrs) - 1)
+    test_arr = np.sort(rng.permutation(arrs)[:n_test])
+    is_test = np.isin(ex.arrangement, test_arr)
+    X = draw(ex.states, blob).reshape(len(ex.states), -1).astype(np.float64)
+    tr = ~is_test
+    cv_groups = ex.arrangement if len(np.unique(ex.arrangement[tr])) >= folds else ex.sequence
+    means, betas, ks, tables = [], [], [], {}
+    for m1, m2 in PAIRS:
+        sel = tr & np.isin(ex.labels, (m1, m2))
+        n1, n2 = int(np.sum(sel & (ex.labels == m1))), int(np.sum(sel & (ex.labels == m2)))
+        name = f"{m1.name.lower()}-{m2.name.lower()}"
+        if min(n1, n2) < 2:
+            raise ValueError(f"module {name}: needs training examples of both moves, got {n1} {m1.name} "
+                             f"and {n2} {m2.name}")
+        xbar, beta, k, table = fit_module(X[sel], (ex.labels[sel] == m1).astype(np.float64), cv_groups[sel],
+                                          max_k, folds)
+        means.append(xbar)
+        betas.append(beta)
+        ks.append(k)
+        tables[name] = {"n_examples": [n1, n2], "components": k, **table}
+    model = InverseModel(np.array(means), np.array(betas), blob, tactile_w, tuple(ks))
+    scores = {"train_examples": int(tr.sum()), "test_examples": int(is_test.sum()),
+              "test_arrangements": [int(a) for a in test_arr], "cv_groups": "arrangement"
+              if cv_groups is ex.arrangement else "sequence", "modules": tables}
+    if is_test.any():
+        q = model.qhat_images(X[is_test])
+        lab = ex.labels[is_test]
+        for j, (m1, m2) in enumerate(PAIRS):
+            name = f"{m1.name.lower()}-{m2.name.lower()}"
+            sel = np.isin(lab, (m1, m2))
+            tables[name]["test_accuracy"] = float(np.mean((q[sel, j] > 0.5) == (lab[sel] == m1))) if sel.any() \
+                else None
+            tables[name]["test_examples"] = int(sel.sum())
+        scores["test_accuracy_det"] = float(np.mean(decide_det(q) == lab))
+        scores["test_label_counts"] = np.bincount(lab, minlength=3).tolist()
+    return model, scores
+
+
+# --------------------------------------------------------------------------- Fig. 6
+def figure6(model: InverseModel, example: np.ndarray, zoom: int = 3) -> np.ndarray:
+    """The paper's Fig. 6 as a BGR image: a blob image, each module's mean and beta image."""
+    import cv2
+
+    h, w = model.blob.blob_h, model.blob.blob_w
+
+    def big(img01):
+        g = np.clip(np.round(255 * img01), 0, 255).astype(np.uint8)
+        g = cv2.resize(g, (w * zoom, h * zoom), interpolation=cv2.INTER_NEAREST)
+        return cv2.copyMakeBorder(g, 22, 6, 6, 6, cv2.BORDER_CONSTANT, value=96)
+
+    def title(img, text):
+        cv2.putText(img, text, (6, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.45, 255, 1, cv2.LINE_AA)
+        return img
+
+    blob = title(big(draw(example, model.blob).astype(float)), "blob image")
+    tiles_m, tiles_b = [], []
+    for j, (m1, m2) in enumerate(PAIRS):
+        name = f"{m1.name.lower()}-{m2.name.lower()}"
+        tiles_m.append(title(big(model.means[j].reshape(h, w)), f"mean {name}"))
+        b = model.betas[j].reshape(h, w)
+        scale = float(np.max(np.abs(b))) or 1.0
+        tiles_b.append(title(big(0.5 + 0.5 * b / scale), f"beta {name} (+-{scale:.2g})"))
+    rows = [np.hstack(tiles_m), np.hstack(tiles_b)]
+    top = np.full_like(rows[0][: blob.shape[0]], 96)
+    x0 = (top.shape[1] - blob.shape[1]) // 2
+    top[:, x0:x0 + blob.shape[1]] = blob
+    return cv2.cvtColor(np.vstack([top] + rows), cv2.COLOR_GRAY2BGR)
+
+
+# --------------------------------------------------------------------------- command line
+def main(argv: list[str] | None = None) -> int:
+    from robot.config import load_config, project_path
+    from robot.im_model import save_im
+
+    ap = argparse.ArgumentParser(prog="python -m tools.train_im", description=__doc__.split("\n")[0])
+    ap.add_argument("dataset", help="IM dataset folder (collect-im)")
+    ap.add_argument("--out", default=None, help="model file (default: the config's im.model)")
+    ap.add_argument("--config", default=None)
+    ap.add_argument("--seed", type=int, default=0, help="seed of the held-out arrangement draw")
+    ap.add_argument("--max-components", type=int, default=None, help="override im.max_components")
+    ap.add_argument("--plots", default=None, metavar="DIR", help="write DIR/fig6-im.png (paper Fig. 6)")
+    args = ap.parse_args(argv)
+    try:
+        cfg = load_config(args.config)
+        ex = load_examples(args.dataset)
+        meta = ex.meta
+        tw = meta.get("tactile_w", cfg.forward.tactile_w)
+        if isinstance(tw, bool) or not isinstance(tw, (int, float)) or not tw > 0:
+            raise IMDatasetError(f"{Path(args.dataset) / 'manifest.yaml'}: meta.tactile_w: expected a positive "
+                                 f"number, got {tw!r}")
+        if args.max_components is not None and args.max_components < 1:
+            raise BadInputError(f"--max-components: {args.max_components} is below 1")
+        blob = BlobMapping(cfg.im.blob_h_of_w, cfg.im.blob_radius_scale, cfg.perception.pan_w, cfg.perception.pan_h)
+        max_k = args.max_components or cfg.im.max_components
+        try:
+            model, scores = train(ex, blob, float(tw), max_k, cfg.im.cv_folds, cfg.im.test_fraction,
+                                  np.random.default_rng(args.seed))
+        except ValueError as err:
+            raise IMDatasetError(f"{args.dataset}: {err}") from None
+        out = project_path(args.out if args.out is not None else cfg.im.model)
+        side = {"fm_model": meta.get("fm_model", cfg.forward.model), "scores": scores,
+                "provenance": {"source": "tools.train_im", "dataset": str(args.dataset), "seed": args.seed,
+                               "examples": int(len(ex.labels)), "unlabelled_steps": ex.n_unlabelled,
+                               "tactile_w_from": "dataset meta" if "tactile_w" in meta else "config (not in the "
+                               "dataset's meta)", "max_components": max_k, "cv_folds": cfg.im.cv_folds,
+                               "date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+                               "dataset_meta": meta}}
+        save_im(out, model, side)
+    except BadInputError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    for name, t in scores["modules"].items():
+        print(f"{name:14s} components {t['components']:2d} (CV best {t['best_k']}, {t['folds']} folds)  "
+              f"CV mse {t['mse'][t['components'] - 1]:.4f}  CV acc {t['accuracy'][t['components'] - 1]:.3f}  "
+              f"held-out acc {t.get('test_accuracy', float('nan')) or float('nan'):.3f} "
+              f"({t.get('test_examples', 0)} ex.)")
+    if "test_accuracy_det" in scores:
+        print(f"IM-DET held-out accuracy {scores['test_accuracy_det']:.3f} on {scores['test_examples']} examples "
+              f"of arrangements {scores['test_arrangements']}")
+    print(f"wrote {out}")
+    if args.plots:
+        import cv2
+
+        d = Path(args.plots)
+        d.mkdir(parents=True, exist_ok=True)
+        png = d / "fig6-im.png"
+        if not cv2.imwrite(str(png), figure6(model, ex.states[0])):
+            print(f"error: {png}: cv2.imwrite failed", file=sys.stderr)
+            return 1
+        print(f"wrote {png}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
