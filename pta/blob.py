@@ -136,56 +136,77 @@ def draw(s, mapping: BlobMapping) -> np.ndarray:
     return out
 
 
+def _run_keys(c, v, r, ic, bw: int) -> np.ndarray:
+    """Each circle's run of columns in each row, as sort keys lo * 1024 + hi + 1 (bw * 1024: none).
+
+    c, v, r : (M,) centre column (one copy), centre row, radius; ic : (H, 1) row centres.
+    Returns (H, M) int64.
+    """
+    dy = ic - v                                               # (H, M)
+    dy2 = dy * dy
+    r2 = r * r
+    with np.errstate(invalid="ignore"):
+        half = np.sqrt(np.maximum(r2 - dy2, 0.0))             # NaN for an absent circle
+
+        def inside(j):
+            dx = (j + 0.5) - c
+            return dx * dx + dy2 <= r2
+
+        lo = np.ceil(c - half - 0.5)
+        hi = np.floor(c + half - 0.5)
+        nan = np.isnan(lo)
+        lo[nan], hi[nan] = 1.0, 0.0
+        # the sqrt guess may be one pixel off at an end: settle both ends by draw()'s own test
+        lo -= inside(lo - 1.0)
+        lo += ~inside(lo)
+        hi += inside(hi + 1.0)
+        hi -= ~inside(hi)
+    np.maximum(lo, 0.0, out=lo)
+    np.minimum(hi, bw - 1.0, out=hi)
+    key = lo * 1024.0 + hi + 1.0
+    key[hi < lo] = bw * 1024.0
+    return key.astype(np.int64)
+
+
 def row_spans(s, mapping: BlobMapping) -> tuple[np.ndarray, np.ndarray]:
     """The union of a state's circles as disjoint runs of columns, per image row.
 
-    s : (..., n, 3) (w, x, y) px.  Returns start, end (..., blob_h, 2 n) int64: in row i the
-    columns start..end (inclusive) are white, each white pixel in exactly one run; unused
-    runs have start = 0, end = -1.
+    s : (..., n, 3) (w, x, y) px.  Returns start, end (..., blob_h, S) int64, S <= 2 n (as
+    many as the fullest row of the batch needs): in row i the columns start..end (inclusive)
+    are white, each white pixel in exactly one run; unused runs have start = 0, end = -1.
 
-    Each circle is taken with the one copy of its centre that can reach into the image
-    across the seam (u + blob_w left of the middle, u - blob_w right of it): the third copy
-    of :func:`draw` is farther than blob_w / 2 + 0.5 from every pixel centre, beyond any
-    radius (:meth:`BlobMapping.circles` caps r at blob_w / 2).
+    Each circle is taken at its centre u and, when it reaches within r of a border, with the
+    one copy that can reach into the image across the seam (u + blob_w left of the middle,
+    u - blob_w right of it); :func:`draw`'s other copy is farther than blob_w / 2 + 0.5 from
+    every pixel centre, beyond any radius (:meth:`BlobMapping.circles` caps r at blob_w / 2).
     """
     u, v, r = mapping.circles(s)
-    bw = mapping.blob_w
-    ic = np.arange(mapping.blob_h, dtype=np.float64) + 0.5
-    dy = ic - v[..., None]
-    dy2 = (dy * dy)[..., None, :]                             # (..., n, 1, H)
-    r2 = (r * r)[..., None, None]                             # (..., n, 1, 1)
-    half = np.sqrt(np.maximum(r2 - dy2, 0.0))                 # NaN for an absent circle
-    other = np.where(u < 0.5 * bw, u + 1.0 * bw, u + -1.0 * bw)  # as draw() adds k * blob_w
-    c = np.stack([u, other], axis=-1)[..., None]              # (..., n, 2, 1)
-
-    def inside(j):
-        dx = (j + 0.5) - c
-        return dx * dx + dy2 <= r2
-
+    lead, n = u.shape[:-1], u.shape[-1]
+    bw, bh = mapping.blob_w, mapping.blob_h
+    u, v, r = u.reshape(-1), v.reshape(-1), r.reshape(-1)     # circles on the last axis: long inner loops
+    ic = (np.arange(bh, dtype=np.float64) + 0.5)[:, None]
+    empty_key = bw * 1024
+    # the copy across the seam, only for circles that reach within r of a border (others: no run)
     with np.errstate(invalid="ignore"):
-        lo = np.ceil(c - half - 0.5)
-        hi = np.floor(c + half - 0.5)
-        lo = np.where(np.isnan(lo), 1.0, lo)
-        hi = np.where(np.isnan(hi), 0.0, hi)
-        # the sqrt guess may be one pixel off at an end: settle both ends by draw()'s own test
-        lo = np.where(inside(lo - 1.0), lo - 1.0, lo)
-        lo = np.where(inside(lo), lo, lo + 1.0)
-        hi = np.where(inside(hi + 1.0), hi + 1.0, hi)
-        hi = np.where(inside(hi), hi, hi - 1.0)
-    lo = np.maximum(lo, 0.0)
-    hi = np.minimum(hi, bw - 1.0)
-    empty = hi < lo
-    # sort each row's runs by lo with one key, lo * 1024 + hi + 1 (empty runs: lo = bw, sort last)
-    key = np.where(empty, bw * 1024.0, lo * 1024.0 + hi + 1.0).astype(np.int64)
-    lead = key.shape[:-3]
-    key = np.sort(np.moveaxis(key.reshape(lead + (-1, mapping.blob_h)), -1, -2), axis=-1)  # (..., H, 2n)
-    lo, hi = key >> 10, (key & 1023) - 1
+        seam = np.nonzero((u < r + 0.5 + 1e-6) | (u > bw - 0.5 - r - 1e-6))[0]  # margin: rounding
+    other = np.where(u[seam] < 0.5 * bw, u[seam] + 1.0 * bw, u[seam] + -1.0 * bw)  # as draw() adds k * blob_w
+    keys = np.full((bh, 2, u.size), empty_key, np.int64)
+    keys[:, 0] = _run_keys(u, v, r, ic, bw)
+    if seam.size:
+        keys[:, 1, seam] = _run_keys(other, v[seam], r[seam], ic, bw)
+    keys = keys.reshape(bh, 2, -1, n)                                          # (H, 2, B, n)
+    keys = np.sort(np.moveaxis(keys, 2, 0).reshape((-1, bh, 2 * n)), axis=-1)  # (B, H, 2n)
+    # keep only as many runs per row as the fullest row of the batch has
+    s_max = max(int(np.max(np.sum(keys < empty_key, axis=-1), initial=0)), 1)
+    keys = keys[..., :s_max]
+    lo, hi = keys >> 10, (keys & 1023) - 1
     # a run sorted after others keeps only what lies right of every earlier run's end
     reach = np.maximum.accumulate(hi, axis=-1)
     start = lo.copy()
     np.maximum(start[..., 1:], reach[..., :-1] + 1, out=start[..., 1:])
     used = hi >= start
-    return np.where(used, start, 0), np.where(used, hi, -1)
+    shape = lead + (bh, s_max)
+    return np.where(used, start, 0).reshape(shape), np.where(used, hi, -1).reshape(shape)
 
 
 def row_prefix(weights, mapping: BlobMapping) -> np.ndarray:
@@ -210,10 +231,14 @@ def span_dot(start, end, prefix: np.ndarray) -> np.ndarray:
     weight k over the image's white pixels.
     """
     k, h, w1 = prefix.shape
-    flat = np.ascontiguousarray(prefix.reshape(k, h * w1).T)            # (H (W + 1), K)
     base = (np.arange(h, dtype=np.int64) * w1)[:, None]                 # (H, 1)
-    run = flat[base + end + 1] - flat[base + start]                     # (..., H, S, K)
-    return run.reshape(run.shape[:-3] + (-1, k)).sum(axis=-2)
+    i_end, i_start = (base + end + 1).reshape(-1), (base + start).reshape(-1)
+    lead = np.shape(start)[:-2]
+    out = np.empty(lead + (k,), np.float64)
+    for j in range(k):  # one contiguous 1-D table per weight image: np.take on it is the fast gather
+        flat = prefix[j].reshape(-1)
+        out[..., j] = (np.take(flat, i_end) - np.take(flat, i_start)).reshape(lead + (-1,)).sum(axis=-1)
+    return out
 
 
 __all__ = ["BlobMapping", "draw", "row_spans", "row_prefix", "span_dot"]

@@ -109,7 +109,7 @@ def test_runs_paint_exactly_the_drawn_pixels_once(seam):
     states = random_states(rng, 40, 9, seam=seam)
     imgs = draw(states, MAP)
     start, end = row_spans(states, MAP)
-    assert start.shape == (40, 42, 18)
+    assert start.shape[:2] == (40, 42) and start.shape[2] <= 18
     img, cnt = paint(start, end, (40,))
     np.testing.assert_array_equal(img, imgs)
     assert cnt.max() == 1                              # overlaps merged: each pixel counted once
