@@ -24,7 +24,7 @@ def loop_image(state, h_of_w=H_OF_W, scale=1.0):
         if math.isnan(w) or math.isnan(x) or math.isnan(y):
             continue
         u = (x + 785.5) * 197 / 1571
-        r = min(scale * w * 197 / 1571 / 2, 98.5)
+        r = scale * w * 197 / 1571 / 2
         v = (y + max(a + b * w + c * w * w, 0.0) / 2) * 42 / 214
         for i in range(42):
             for j in range(197):
@@ -114,6 +114,28 @@ def test_runs_paint_exactly_the_drawn_pixels_once(seam):
     np.testing.assert_array_equal(img, imgs)
     assert cnt.max() == 1                              # overlaps merged: each pixel counted once
     assert (cnt.sum() == imgs.sum())
+
+
+def test_runs_by_hand_two_circles_and_the_seam():
+    # the straight-ahead circle of test_straight_ahead_circle_by_hand (row 25: columns 92..104)
+    # and one centred on the seam (x = 785.5 -> u = 0), same size: row 25 holds 3 runs
+    s = np.array([[100.0, 0.0, 110.0], [100.0, 785.5, 110.0]])
+    start, end = row_spans(s, MAP)
+    runs = sorted((int(a), int(e)) for a, e in zip(start[25], end[25]) if e >= a)
+    # seam circle: columns whose centre is within 6.25 px of 0 (or of 197): 0..5 and 191..196
+    assert runs == [(0, 5), (92, 104), (191, 196)]
+    img, cnt = paint(start, end, ())
+    np.testing.assert_array_equal(img, draw(s, MAP))
+    assert not any(e >= a for a, e in zip(start[10], end[10]))
+
+
+def test_huge_widths_fill_rows_around_the_panorama():
+    # w beyond a half turn never comes from a real segment; circles wider than the image still wrap right
+    s = np.array([[3000.0, 500.0, 120.0], [1700.0, -20.0, 90.0]])
+    img = draw(s, MAP)
+    np.testing.assert_array_equal(img, loop_image(s))
+    np.testing.assert_array_equal(paint(*row_spans(s, MAP), ())[0], img)
+    assert img.all(axis=1).sum() >= 1
 
 
 def test_runs_on_integer_states_and_boundary_radii():

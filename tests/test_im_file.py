@@ -65,8 +65,8 @@ def one_line_error(p, match, **kw):
     with pytest.raises(IMFileError) as err:
         load_im(p, **kw)
     msg = str(err.value)
-    assert "\n" not in msg and str(p) in msg, msg
-    assert match in msg, msg
+    assert "\n" not in msg and msg.startswith(str(p)), msg
+    assert match in msg[len(str(p)):], msg
     assert isinstance(err.value, BadInputError)
     return msg
 
@@ -92,12 +92,28 @@ def test_flipped_bytes_inside_a_compressed_array(tmp_path):
     one_line_error(p, "corrupt")
 
 
+UNPICKLED = []
+
+
+def _mark():
+    UNPICKLED.append(1)
+    return 0.0
+
+
+class Trap:
+    """Unpickling a Trap calls _mark: proof that a loader unpickled."""
+
+    def __reduce__(self):
+        return (_mark, ())
+
+
 def test_pickled_object_arrays_are_refused(tmp_path):
     p = saved(tmp_path)
     a = arrays_of(p)
-    a["betas"] = np.array([object()] * 3, dtype=object)
+    a["betas"] = np.array([Trap()] * 3, dtype=object)
     np.savez(p, **a)
-    one_line_error(p, "pickle")
+    one_line_error(p, "pickled (object) array")
+    assert UNPICKLED == []
     p.write_bytes(pickle.dumps({"means": 1}))
     one_line_error(p, "pickle")
 

@@ -61,6 +61,15 @@ def test_one_standard_error_rule_on_a_known_signal():
     assert mse[k - 1] <= mse[best] + se[best]
     assert all(mse[j] > mse[best] + se[best] for j in range(k - 1))   # the smallest such k
     assert 1 <= k <= 4
+    # the table's errors (all k from one K-component fit per fold) are those of separate k-component fits
+    from sklearn.model_selection import GroupKFold
+    groups = np.arange(300) // 10
+    for kk in (1, 2, 5):
+        errs = []
+        for tr, va in GroupKFold(n_splits=5).split(X, q, groups):
+            p = PLSRegression(n_components=kk, scale=False).fit(X[tr], q[tr])
+            errs.append(np.mean((p.predict(X[va]).reshape(-1) - q[va]) ** 2))
+        assert mse[kk - 1] == pytest.approx(np.mean(errs), rel=1e-9)
 
 
 def test_training_on_a_synthetic_dataset_by_the_command_line(tmp_path, capsys):
