@@ -98,8 +98,7 @@ class BlobMapping:
         """Circle centres and radii of states s (..., n, 3) (w, x, y) px.
 
         Returns u (..., n) centre column in [0, blob_w), v (..., n) centre row, r (..., n)
-        radius, all in blob px (continuous coordinates); r is NaN for an absent obstacle and
-        at most blob_w / 2 (such a circle already fills its middle row around the panorama).
+        radius, all in blob px (continuous coordinates); r is NaN for an absent obstacle.
         """
         s = np.asarray(s, np.float64)
         if s.ndim < 2 or s.shape[-1] != 3:
@@ -111,7 +110,7 @@ class BlobMapping:
         u = np.mod((x + self.pan_w / 2.0) * sx, self.blob_w)
         u = np.where(u >= self.blob_w, 0.0, u)  # np.mod may round a tiny negative up to blob_w
         v = (y + 0.5 * h) * sy
-        r = np.minimum(0.5 * self.radius_scale * sx * np.maximum(w, 0.0), 0.5 * self.blob_w)
+        r = 0.5 * self.radius_scale * sx * np.maximum(w, 0.0)
         absent = np.isnan(s).any(axis=-1)
         return np.where(absent, 0.0, u), np.where(absent, 0.0, v), np.where(absent, np.nan, r)
 
@@ -177,8 +176,8 @@ def row_spans(s, mapping: BlobMapping) -> tuple[np.ndarray, np.ndarray]:
 
     Each circle is taken at its centre u and, when it reaches within r of a border, with the
     one copy that can reach into the image across the seam (u + blob_w left of the middle,
-    u - blob_w right of it); :func:`draw`'s other copy is farther than blob_w / 2 + 0.5 from
-    every pixel centre, beyond any radius (:meth:`BlobMapping.circles` caps r at blob_w / 2).
+    u - blob_w right of it); :func:`draw`'s third copy is never the nearest to a pixel centre
+    (every centre lies within blob_w / 2 of one of these two), so it adds no pixel.
     """
     u, v, r = mapping.circles(s)
     lead, n = u.shape[:-1], u.shape[-1]
