@@ -14,11 +14,13 @@ about where its segment lies.  In continuous image coordinates (pixel (i, j) cov
 * centre row v = (y + h-hat(w) / 2) sy, the middle of the segment (its top row is y, its
   bottom edge y + h).  h is not predicted during simulation, so it is estimated from w by
   h-hat(w) = a + b w + c w^2 (clipped at 0), a calibration of the camera kept in
-  ``h_of_w``.  Fitted on 2000 fully visible obstacles rendered by the simulated camera
-  (robot/sim/omnicam.py, default config, distances 0.42-4 m, seed 0) and measured by
-  robot/perception.py: (a, b, c) = (-2.239, 0.6501, -0.001803), rms 0.98 px, R^2 0.994
-  (h grows with w until the chassis starts hiding near obstacles, w ~ 180 px).  For scale:
-  w = 100 px gives r = 6.3 blob px, h-hat = 44.8 px.
+  ``h_of_w`` (config ``im.blob_h_of_w``; every IM file stores the mapping it was trained
+  with).  Fitted by least squares on 2000 fully visible obstacles rendered by the simulated
+  camera (robot/sim/omnicam.py, default config, distances 0.42-4 m, 4 per frame, seed 0:
+  tools.fit_correction's ``collect``) and measured by robot/perception.py: (a, b, c) =
+  (-2.239, 0.6501, -0.001803), rms 0.98 px, R^2 0.994 (h grows with w until the chassis
+  starts hiding near obstacles, w ~ 180 px; a plane in (w, y) leaves rms 3.4 px).  For
+  scale: w = 100 px gives r = 6.27 blob px and h-hat = 44.7 px.
 
 A pixel is white when its centre lies in a circle (distance <= r), the horizontal distance
 measured around the closed panorama (the left and right borders are neighbours), i.e. to the
