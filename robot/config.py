@@ -216,7 +216,7 @@ class CollectFmConfig:
 
 @dataclass(frozen=True)
 class InverseConfig:
-    """The inverse model (paper Sect. 3.3): its file, its blob image, its training (tools/train_im.py)."""
+    """The inverse model (paper Sect. 3.3): its file, its blob image, its training (tools/im/train_im.py)."""
 
     model: str = _f("models/im.npz", "IM file (relative to the project root), with its YAML sidecar models/im.yaml")
     strict_tactile: bool = _f(False, "refuse an IM trained for another forward.tactile_w (false: warn)")

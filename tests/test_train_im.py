@@ -1,4 +1,4 @@
-"""IM training (tools/train_im.py): sklearn's PLS as Eq. 4, component choice, and a synthetic dataset."""
+"""IM training (tools/im/train_im.py): sklearn's PLS as Eq. 4, component choice, and a synthetic dataset."""
 import numpy as np
 import pytest
 import yaml
@@ -8,7 +8,7 @@ from pta.blob import BlobMapping, draw
 from pta.inverse import InverseModel
 from robot.im_model import load_im, sidecar
 from tests.im_synth import make_dataset, rule
-from tools import train_im
+from tools.im import train_im
 
 MAP = BlobMapping((-2.239, 0.6501, -0.001803))
 

@@ -1,6 +1,6 @@
 """Train the inverse model (paper Sect. 3.3.2): one PLS regression per pair of moves.
 
-    python -m tools.train_im DATASET [--out models/im.npz] [--config F] [--seed 0]
+    python -m tools.im.train_im DATASET [--out models/im.npz] [--config F] [--seed 0]
                              [--max-components K] [--plots DIR]
 
 DATASET is a folder written by the IM collection (``collect-im``, the short-term searches
@@ -306,7 +306,7 @@ def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
     from robot.im_model import save_im
 
-    ap = argparse.ArgumentParser(prog="python -m tools.train_im", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.im.train_im", description=__doc__.split("\n")[0])
     ap.add_argument("dataset", help="IM dataset folder (collect-im)")
     ap.add_argument("--out", default=None, help="model file (default: the config's im.model)")
     ap.add_argument("--config", default=None)
@@ -333,7 +333,7 @@ def main(argv: list[str] | None = None) -> int:
             raise IMDatasetError(f"{args.dataset}: {err}") from None
         out = project_path(args.out if args.out is not None else cfg.im.model)
         side = {"fm_model": meta.get("fm_model", cfg.forward.model), "scores": scores,
-                "provenance": {"source": "tools.train_im", "dataset": str(args.dataset), "seed": args.seed,
+                "provenance": {"source": "tools.im.train_im", "dataset": str(args.dataset), "seed": args.seed,
                                "examples": int(len(ex.labels)), "unlabelled_steps": ex.n_unlabelled,
                                "tactile_w_from": "dataset meta" if "tactile_w" in meta else "config (not in the "
                                "dataset's meta)", "max_components": max_k, "cv_folds": cfg.im.cv_folds,

@@ -1,6 +1,6 @@
 """Benchmark of the inverse model's outputs, drawn vs spans (pta/inverse.py, pta/blob.py).
 
-    python -m tools.bench_im [--n 200] [--obstacles 12]
+    python -m tools.bench.bench_im [--n 200] [--obstacles 12]
 
 Long-term simulation calls ``InverseModel.qhat(s)`` once per simulated step for all its
 trials, s (n_trials, n_obstacles, 3) -> (n_trials, 3).  Timed for one state and for a
@@ -55,14 +55,14 @@ def time_ms(fn, n: int, warmup: int = 3) -> tuple[float, float, float]:
 
 
 def benchmarks(cfg) -> list:
-    """For ``make bench`` (tools/bench.py)."""
-    from tools.bench import Bench
+    """For ``make bench`` (tools/bench)."""
+    from tools.bench.core import Bench
 
     return [Bench(name, fn, n=100 if "spans" in name else 20) for name, fn in cases()]
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m tools.bench_im", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.bench.bench_im", description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=200, help="timed calls per case")
     ap.add_argument("--obstacles", type=int, default=12, help="obstacles per state")
     args = ap.parse_args(argv)
