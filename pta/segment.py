@@ -107,7 +107,8 @@ def components(mask: np.ndarray) -> np.ndarray:
 
     Runs of occupied columns are independent (an empty column separates them), so each
     run is labelled on its own; a run across the seam is labelled on the stitched strip
-    (right part, then left part), which joins the borders.
+    (right part, then left part), which joins the borders.  When every column is occupied
+    there is no empty column to cut at: see :func:`_components_all_columns`.
 
     mask : (rows, pan_w) uint8, nonzero = set.
     Returns (n, 5) int64 array of (left, top, width, height, area); ``left`` is in
@@ -115,7 +116,10 @@ def components(mask: np.ndarray) -> np.ndarray:
     """
     pan_w = mask.shape[1]
     out = []
-    for start, length in column_runs(mask.max(axis=0) > 0):
+    runs = column_runs(mask.max(axis=0) > 0)
+    if runs == [(0, pan_w)]:                                          # no empty column to cut at
+        return _components_all_columns(mask)
+    for start, length in runs:
         if start + length <= pan_w:
             strip = mask[:, start:start + length]
         else:
@@ -134,6 +138,47 @@ def components(mask: np.ndarray) -> np.ndarray:
         st[:, 1] += by
         out.append(st)
     return np.concatenate(out) if out else np.zeros((0, 5), np.int64)
+
+
+def _components_all_columns(mask: np.ndarray) -> np.ndarray:
+    """:func:`components` when every column holds a set pixel: label the plain mask, then
+    join the components that touch across the seam (8-connected: rows r-1..r+1 of column 0
+    beside row r of the last column) and give each joined one its bounding box on the
+    closed panorama (the complement of the widest gap in the columns it covers)."""
+    pan_w = mask.shape[1]
+    n, lab, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8, ltype=cv2.CV_32S)
+    parent = list(range(n))
+
+    def root(a):
+        while parent[a] != a:
+            a = parent[a]
+        return a
+
+    right, left = lab[:, -1], lab[:, 0]
+    for dr in (-1, 0, 1):
+        a = right[max(0, -dr):len(right) - max(0, dr)]
+        b = left[max(0, dr):len(left) - max(0, -dr)]
+        for i, j in set(zip(a[(a > 0) & (b > 0)].tolist(), b[(a > 0) & (b > 0)].tolist())):
+            parent[root(i)] = root(j)
+    groups: dict[int, list[int]] = {}
+    for k in range(1, n):
+        groups.setdefault(root(k), []).append(k)
+    out = []
+    for members in groups.values():
+        st = stats[members].astype(np.int64)
+        top, bottom = int(st[:, 1].min()), int((st[:, 1] + st[:, 3]).max())
+        occ = np.zeros(pan_w, bool)
+        for lft, _, wd, _, _ in st:
+            occ[lft:lft + wd] = True
+        cols = column_runs(occ)
+        if cols == [(0, pan_w)]:
+            lft, wd = 0, pan_w
+        else:                                                         # the widest gap is outside the box
+            gaps = [((cols[(i + 1) % len(cols)][0] - (a + b)) % pan_w, i) for i, (a, b) in enumerate(cols)]
+            gap, i = max(gaps)
+            lft, wd = cols[(i + 1) % len(cols)][0], pan_w - gap
+        out.append((lft, top, wd, bottom - top, int(st[:, 4].sum())))
+    return np.array(out, np.int64).reshape(-1, 5)
 
 
 def segment(pan: np.ndarray, params: SegmentParams, row0: int = 0) -> np.ndarray:

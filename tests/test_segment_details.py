@@ -140,3 +140,28 @@ def test_cropping_at_crop_row_never_lets_a_segment_reaching_above_the_horizon_in
         full, crop = segment(pan, PARAMS), segment(pan[row0:], PARAMS, row0)
         assert np.array_equal(full, crop), top
         assert len(full) == (1 if top >= 85 else 0)
+
+
+def test_seam_blob_is_one_segment_even_when_every_column_is_occupied():
+    # a band round the whole panorama leaves no empty column to cut the ring at; the blob
+    # across the seam must still be joined: 11 + 20 columns, rows 130..160
+    pan = blank()
+    pan[100:111, :] = RED
+    pan[130:161, 1560:1571] = RED
+    pan[130:161, 0:20] = RED
+    segs = np.sort(segment(pan, PARAMS), order="y")
+    assert len(segs) == 2
+    assert (segs[0]["w"], segs[0]["h"], segs[0]["x"], segs[0]["area"]) == (1571, 11, 0.0, 1571 * 11)
+    # as in test_perception's seam case: w = 31, centre 1575 -> x = -781, left 1560
+    assert (segs[1]["w"], segs[1]["h"], segs[1]["x"], segs[1]["area"], segs[1]["left"]) == (31, 31, -781.0, 961, 1560)
+
+
+def test_components_all_columns_join_diagonally_across_the_seam():
+    m = np.zeros((40, 30), np.uint8)
+    m[5:8, :] = 1                          # the band: every column occupied
+    m[20:30, 25:30] = 1                    # a blob across the seam: 5 + 4 columns
+    m[20:30, 0:4] = 1
+    m[31, 29] = 1                          # and a pixel touching (32, 0) only diagonally
+    m[32, 0] = 1
+    got = sorted(tuple(int(v) for v in c) for c in components(m))
+    assert got == [(0, 5, 30, 3, 90), (25, 20, 9, 10, 90), (29, 31, 2, 2, 2)]
