@@ -144,7 +144,7 @@ def _components_all_columns(mask: np.ndarray) -> np.ndarray:
     """:func:`components` when every column holds a set pixel: label the plain mask, then
     join the components that touch across the seam (8-connected: rows r-1..r+1 of column 0
     beside row r of the last column) and give each joined one its bounding box on the
-    closed panorama (the complement of the widest gap in the columns it covers)."""
+    closed panorama (the run of columns its members cover)."""
     pan_w = mask.shape[1]
     n, lab, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8, ltype=cv2.CV_32S)
     parent = list(range(n))
@@ -170,13 +170,8 @@ def _components_all_columns(mask: np.ndarray) -> np.ndarray:
         occ = np.zeros(pan_w, bool)
         for lft, _, wd, _, _ in st:
             occ[lft:lft + wd] = True
-        cols = column_runs(occ)
-        if cols == [(0, pan_w)]:
-            lft, wd = 0, pan_w
-        else:                                                         # the widest gap is outside the box
-            gaps = [((cols[(i + 1) % len(cols)][0] - (a + b)) % pan_w, i) for i, (a, b) in enumerate(cols)]
-            gap, i = max(gaps)
-            lft, wd = cols[(i + 1) % len(cols)][0], pan_w - gap
+        # every member of a joined group touches a border, so its columns form one run on the ring
+        lft, wd = column_runs(occ)[0]
         out.append((lft, top, wd, bottom - top, int(st[:, 4].sum())))
     return np.array(out, np.int64).reshape(-1, 5)
 
