@@ -85,6 +85,7 @@ def _edit(path, fn):
     (lambda d: d["forward"].update(step_m=0.1), "forward.step_m: unknown key for kind paper"),
     (lambda d: d.update(comment="x"), "comment: unknown key"),
     (lambda d: d["rotation"].pop("right"), "rotation.right: missing"),
+    (lambda d: d["rotation"].update(forward=[0, 0, 0]), "rotation.forward: unknown key"),
     (lambda d: d.update(pan_w=0), "pan_w: expected an integer >= 2, got 0"),
     (lambda d: d.update(correction_step="yes"), "correction_step: expected true or false, got 'yes'"),
     (lambda d: d.update(kind="geometric", forward={"radius_m": -0.2, "step_m": 0.077, "w_offset": 0,
