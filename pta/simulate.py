@@ -1,0 +1,434 @@
+"""Long-term internal simulation (paper Sects. 3.4 and 4.1): the scalar reference.
+
+From the corrected initial state s0 a *trial* iterates IM -> motor command -> visual FM ->
+tactile FM; a *run* is up to 30 trials from the same s0 and labels the arrangement corridor
+as soon as one trial meets the corridor criterion (paper Sect. 3.4).  This module holds the
+conditions, the criteria, the limits, the results and a plain reference implementation
+(one obstacle list of floats, scalar FM calls :meth:`ForwardModel.predict_one`, one IM call
+per decision).  :mod:`pta.simulate_fast` is its compiled twin, tested to give identical runs.
+
+Trial (paper Sect. 3.4, as implemented)
+    The trial holds the move sequence and, beside it, the predicted state after every prefix
+    (``states[i]`` = the state after ``moves[:i]``; ``states[0]`` = s0).  Each step the IM
+    decides on the current state, anti-oscillation may edit the decision (below), and every
+    move appended to the sequence is predicted by the visual FM and checked at once by the
+    *running* criteria: the tactile FM (any w > ``limits.w_max`` = collision), more than
+    ``max_turns`` turns, |left - right| > ``max_turn_imbalance``, and (optional) the largest w
+    along the path above ``max_w_px``.  The first violation ends the trial (not met).  A trial
+    whose sequence reaches ``limits.max_steps`` (60) moves unviolated is then judged by the
+    *end* criteria (optional: progress, net rotation); if they pass it meets the criterion.
+    A trial that has used ``limits.max_im_invocations`` (300) IM invocations stops, not met
+    (paper Sect. 4.1.2; the cap is applied in every mode, it can bind only under FORWARD).
+
+Anti-oscillation (paper Sect. 4.1.2)
+    A decision *cancels* when it is a turn and the last move of the sequence is the opposite
+    turn.  NONE: kept.  CONTINUE: the decision becomes the last move's direction.  FORWARD:
+    the last move (the first turn) is deleted from the sequence, the visual FM runs for the
+    second turn on the current state (the result replaces the state before the deleted turn,
+    "kept consistent by executing the visual FM for the second turn"; it is not
+    tactile-checked: it stands for the state before the first turn, which was), then a
+    forward move is tested with the FMs; if collision-free it is appended (with that
+    prediction), else the IM decides again on the restored state.  FORWARD-CONTINUE: as
+    FORWARD, but when the tested forward collides, two turns in the direction of the deleted
+    turn are appended (each predicted and checked as any move).  Moves appended by these
+    rules and by the PARTIAL restart are not IM decisions and are never edited themselves.
+
+Restart (paper Sect. 4.1.3)
+    FULL: every trial starts from s0 with an empty sequence.  PARTIAL (trials 2, 3, ...): with
+    n the length of the previous trial's final sequence, a branch step k is drawn uniformly in
+    {0, ..., floor(2 n / 3)}; the new trial keeps the previous ``moves[:k]`` and
+    ``states[:k + 1]`` (reused, not recomputed: no FM invocations), then appends 3 rotations,
+    all left or all right (equal chance), each predicted and checked as any move, then
+    follows the IM again.
+
+Counting (compare paper Table 3)
+    One *FM invocation* = one prediction of one trial's whole state (all obstacles, visual
+    and tactile FM together) for one move: every move appended to a sequence (IM decisions,
+    the PARTIAL rotations, the inserted forward or turns), the FM run for a deleted second
+    turn, and the tested forward move whether it is kept or not.  Reused PARTIAL prefixes are
+    not counted again.  One *IM invocation* = one decision of the IM on one state (for
+    RANDOM too, although no q is computed).  A run's counts are the sums over its trials.
+
+Random stream (one ``numpy.random.Generator`` per run, consumed only through
+``rng.random()``, in simulation order)
+    * each IM-PROB / IM-RANDOM decision: one value (:func:`pta.inverse.draw_one`); DET: none;
+    * at each PARTIAL restart, before the trial's first move: one value for the branch step
+      (k = floor(u (floor(2 n / 3) + 1))), then one for the direction (u < 0.5: left).
+    Nothing else draws, so the same seed gives the same run, and runs side by side each
+    need their own generator (e.g. spawned from one ``numpy.random.SeedSequence``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum, IntEnum
+from typing import Protocol, Sequence
+
+import numpy as np
+
+from pta.forward import ForwardModel, tactile_one
+from pta.inverse import decide_det_one, decide_prob_one, decide_random_one
+from pta.moves import Move, format_moves
+
+__all__ = ["IMType", "AntiOscillation", "Restart", "Condition", "CONDITIONS", "CorridorCriterion",
+           "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
+           "net_rotation_deg", "simulate_run", "run_label"]
+
+F, L, R = int(Move.FORWARD), int(Move.LEFT), int(Move.RIGHT)
+
+
+# --------------------------------------------------------------------------- conditions
+class IMType(str, Enum):
+    """The three IMs of paper Sect. 4.1.1."""
+
+    DET = "DET"
+    PROB = "PROB"
+    RANDOM = "RANDOM"
+
+
+class AntiOscillation(str, Enum):
+    """The anti-oscillation modes of paper Sect. 4.1.2."""
+
+    NONE = "NONE"
+    CONTINUE = "CONTINUE"
+    FORWARD = "FORWARD"
+    FORWARD_CONTINUE = "FORWARD-CONTINUE"
+
+
+class Restart(str, Enum):
+    """The restart modes of paper Sect. 4.1.3."""
+
+    FULL = "FULL"
+    PARTIAL = "PARTIAL"
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One task condition (paper Sect. 4.2), written ``DET/FORWARD-CONTINUE/PARTIAL``."""
+
+    im: IMType = IMType.DET
+    anti_oscillation: AntiOscillation = AntiOscillation.FORWARD_CONTINUE
+    restart: Restart = Restart.PARTIAL
+
+    def __post_init__(self):
+        object.__setattr__(self, "im", IMType(self.im))
+        object.__setattr__(self, "anti_oscillation", AntiOscillation(self.anti_oscillation))
+        object.__setattr__(self, "restart", Restart(self.restart))
+
+    def __str__(self) -> str:
+        return f"{self.im.value}/{self.anti_oscillation.value}/{self.restart.value}"
+
+    @classmethod
+    def parse(cls, text: str) -> "Condition":
+        """'DET/FORWARD-CONTINUE/PARTIAL' (case-insensitive) -> Condition; ValueError naming the bad part."""
+        parts = str(text).strip().upper().split("/")
+        if len(parts) != 3:
+            raise ValueError(f"condition {text!r}: expected IM/ANTI-OSCILLATION/RESTART, "
+                             f"e.g. DET/FORWARD-CONTINUE/PARTIAL")
+        for part, enum in zip(parts, (IMType, AntiOscillation, Restart)):
+            if part not in {e.value for e in enum}:
+                raise ValueError(f"condition {text!r}: {part!r} is not one of "
+                                 f"{', '.join(e.value for e in enum)}")
+        return cls(*parts)
+
+
+CONDITIONS: tuple[Condition, ...] = tuple(Condition(i, a, r) for i in IMType for a in AntiOscillation
+                                          for r in Restart)  # the paper's 24 (Sect. 4.2)
+
+
+# --------------------------------------------------------------------------- criteria, limits
+@dataclass(frozen=True)
+class CorridorCriterion:
+    """When a trial shows a passage, from motor data (paper Sect. 3.4) plus optional extras.
+
+    The defaults are the paper's criterion; every extra is off (None) by default.
+
+    Running (checked after every appended move; the first violation ends the trial):
+      max_turns : at most this many turns in the sequence (paper: 20).
+      max_turn_imbalance : |left - right| at most this (paper: 10).
+      max_w_px : clearance along the imagined path: the largest predicted w of any obstacle,
+          px, at most this (None: off).  Collisions (``Limits.w_max``) always count.
+    At the end (a sequence that reached ``Limits.max_steps`` moves):
+      min_progress_m : the dead-reckoned progress along the initial heading, m, at least this
+          (None: off); see :func:`progress_m`.
+      max_net_rotation_deg : |final heading - initial heading|, deg, at most this (None: off).
+    Run level:
+      trials_to_agree : a run is a corridor when this many trials met the criterion (paper: 1).
+    Calibrations for the dead reckoning (from the robot, not the method):
+      step_m : executed forward step, m (models/fm.yaml: 0.0767).
+      turn_deg : executed rotation, deg (paper 13.7; ours 59.8 px / K = 13.7).
+    """
+
+    max_turns: int = 20
+    max_turn_imbalance: int = 10
+    max_w_px: float | None = None
+    min_progress_m: float | None = None
+    max_net_rotation_deg: float | None = None
+    trials_to_agree: int = 1
+    step_m: float = 0.0767
+    turn_deg: float = 13.7
+
+    def __post_init__(self):
+        for name in ("max_turns", "max_turn_imbalance", "trials_to_agree"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
+                raise ValueError(f"{name}: expected a non-negative integer, got {v!r}")
+        if self.trials_to_agree < 1:
+            raise ValueError(f"trials_to_agree: must be at least 1, got {self.trials_to_agree}")
+        for name in ("max_w_px", "min_progress_m", "max_net_rotation_deg", "step_m", "turn_deg"):
+            v = getattr(self, name)
+            if v is not None and not math.isfinite(float(v)):
+                raise ValueError(f"{name}: expected a finite number or None, got {v!r}")
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Sizes of trials and runs (paper Sects. 3.2.3, 3.4, 4.1.2).
+
+    max_steps : moves in a complete trial (60).
+    max_trials : trials per run (30).
+    max_im_invocations : IM invocations after which a trial stops, not met (300).
+    w_max : tactile FM threshold, px: a predicted w above it is a collision (paper: 215).
+    """
+
+    max_steps: int = 60
+    max_trials: int = 30
+    max_im_invocations: int = 300
+    w_max: float = 215.0
+
+    def __post_init__(self):
+        for name in ("max_steps", "max_trials", "max_im_invocations"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+                raise ValueError(f"{name}: expected a positive integer, got {v!r}")
+        if not math.isfinite(float(self.w_max)):
+            raise ValueError(f"w_max: expected a finite number, got {self.w_max!r}")
+
+
+class TrialEnd(IntEnum):
+    """Why a trial ended (MET: it meets the corridor criterion)."""
+
+    MET = 0
+    COLLISION = 1
+    TURNS = 2
+    IMBALANCE = 3
+    CLEARANCE = 4
+    IM_CAP = 5
+    PROGRESS = 6
+    NET_ROTATION = 7
+
+
+# --------------------------------------------------------------------------- results
+@dataclass(frozen=True)
+class TrialResult:
+    """One trial: its final sequence (a move string), why it ended, its own invocation counts."""
+
+    sequence: str
+    end: TrialEnd
+    fm_invocations: int
+    im_invocations: int
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """One simulation run (paper Sect. 3.4).
+
+    label : 'corridor' or 'dead_end'.
+    trials : trials carried out (1..max_trials).
+    fm_invocations, im_invocations : sums over the trials (see the module docstring).
+    sequence : the moves of the last trial (the successful one for a corridor), e.g. 'FFLF'.
+    trial_results : every trial in order (for pictures and diagnostics).
+    """
+
+    label: str
+    trials: int
+    fm_invocations: int
+    im_invocations: int
+    sequence: str
+    trial_results: tuple[TrialResult, ...] = field(default=())
+
+    @property
+    def corridor(self) -> bool:
+        return self.label == "corridor"
+
+    @property
+    def sequences(self) -> tuple[str, ...]:
+        return tuple(t.sequence for t in self.trial_results)
+
+
+def run_label(corridor: bool) -> str:
+    return "corridor" if corridor else "dead_end"
+
+
+# --------------------------------------------------------------------------- dead reckoning
+def progress_m(moves, step_m: float, turn_deg: float) -> float:
+    """Dead-reckoned progress along the initial heading, m, from the moves alone.
+
+    Rotations turn on the spot by ``turn_deg`` (L +, R -); each forward move advances
+    ``step_m`` along the current heading: progress = sum over F of step_m cos(heading).
+    """
+    heading, p = 0, 0.0
+    for m in moves:
+        m = int(m)
+        if m == F:
+            p += step_m * math.cos(math.radians(heading * turn_deg))
+        else:
+            heading += 1 if m == L else -1
+    return p
+
+
+def net_rotation_deg(moves, turn_deg: float) -> float:
+    """(left - right) turn_deg, deg: the final heading relative to the initial one."""
+    n_l = sum(1 for m in moves if int(m) == L)
+    n_r = sum(1 for m in moves if int(m) == R)
+    return (n_l - n_r) * turn_deg
+
+
+# --------------------------------------------------------------------------- the reference
+class InverseModelLike(Protocol):
+    """What the simulation needs of an IM: module outputs q-hat for a batch of states."""
+
+    def qhat(self, s: np.ndarray) -> np.ndarray:
+        """s: (n_trials, n_obstacles, 3) (w, x, y) px -> q (n_trials, 3) in ``pta.inverse.PAIRS`` order."""
+
+
+class _Trial:
+    """The working state of one trial in the reference (sequence, states, counters)."""
+
+    def __init__(self, moves: list[int], states: list[list[tuple]]):
+        self.moves = moves
+        self.states = states
+        self.fm = 0
+        self.im = 0
+
+
+def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits) -> TrialEnd | None:
+    """The running criteria on the sequence and its last predicted state."""
+    s = tr.states[-1]
+    if tactile_one([o[0] for o in s], lim.w_max):
+        return TrialEnd.COLLISION
+    n_l = tr.moves.count(L)
+    n_r = tr.moves.count(R)
+    if n_l + n_r > crit.max_turns:
+        return TrialEnd.TURNS
+    if abs(n_l - n_r) > crit.max_turn_imbalance:
+        return TrialEnd.IMBALANCE
+    if crit.max_w_px is not None and any(o[0] > crit.max_w_px for o in s):
+        return TrialEnd.CLEARANCE
+    return None
+
+
+def _end_violation(tr: _Trial, crit: CorridorCriterion) -> TrialEnd | None:
+    """The end criteria on a complete sequence."""
+    if crit.min_progress_m is not None and progress_m(tr.moves, crit.step_m, crit.turn_deg) < crit.min_progress_m:
+        return TrialEnd.PROGRESS
+    if (crit.max_net_rotation_deg is not None
+            and abs(net_rotation_deg(tr.moves, crit.turn_deg)) > crit.max_net_rotation_deg):
+        return TrialEnd.NET_ROTATION
+    return None
+
+
+def _predict(fm: ForwardModel, s: list[tuple], move: int) -> list[tuple]:
+    return [fm.predict_one(o, move) for o in s]
+
+
+def _decide(im, im_type: IMType, s: list[tuple], rng: np.random.Generator) -> int:
+    if im_type == IMType.RANDOM:
+        return int(decide_random_one(rng))
+    q = np.asarray(im.qhat(np.asarray(s, np.float64).reshape(1, len(s), 3)), np.float64).reshape(3)
+    return int(decide_det_one(q) if im_type == IMType.DET else decide_prob_one(q, rng))
+
+
+def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condition,
+           crit: CorridorCriterion, lim: Limits, rng: np.random.Generator) -> TrialEnd:
+    """Run one trial on ``tr`` (which may hold a reused prefix) and say why it ended."""
+
+    def push(m: int, state=None) -> TrialEnd | None:
+        if state is None:
+            state = _predict(fm, tr.states[-1], m)
+            tr.fm += 1
+        tr.moves.append(m)
+        tr.states.append(state)
+        return _running_violation(tr, crit, lim)
+
+    def full() -> bool:
+        return len(tr.moves) >= lim.max_steps
+
+    for m in forced:                                 # the PARTIAL restart's 3 rotations
+        if full():
+            break
+        bad = push(m)
+        if bad is not None:
+            return bad
+    ao = cond.anti_oscillation
+    while not full():
+        if tr.im >= lim.max_im_invocations:          # paper Sect. 4.1.2: stop after 300
+            return TrialEnd.IM_CAP
+        m = _decide(im, cond.im, tr.states[-1], rng)
+        tr.im += 1
+        prev = tr.moves[-1] if tr.moves else F
+        if m != F and prev != F and m != prev:       # the decision cancels the last turn
+            if ao == AntiOscillation.CONTINUE:
+                m = prev
+            elif ao in (AntiOscillation.FORWARD, AntiOscillation.FORWARD_CONTINUE):
+                tr.moves.pop()                       # delete both turns ...
+                after_first = tr.states.pop()
+                tr.states[-1] = _predict(fm, after_first, m)  # ... the FM runs for the second
+                tr.fm += 1
+                ahead = _predict(fm, tr.states[-1], F)         # test a forward move
+                tr.fm += 1
+                if not tactile_one([o[0] for o in ahead], lim.w_max):
+                    bad = push(F, ahead)
+                    if bad is not None:
+                        return bad
+                elif ao == AntiOscillation.FORWARD_CONTINUE:
+                    for _ in range(2):               # two turns in the first turn's direction
+                        if full():
+                            break
+                        bad = push(prev)
+                        if bad is not None:
+                            return bad
+                continue                             # FORWARD on a collision: the IM again
+        bad = push(m)
+        if bad is not None:
+            return bad
+    bad = _end_violation(tr, crit)
+    return TrialEnd.MET if bad is None else bad
+
+
+def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: Condition,
+                 rng: np.random.Generator, criterion: CorridorCriterion = CorridorCriterion(),
+                 limits: Limits = Limits()) -> RunResult:
+    """One simulation run from s0 (paper Sect. 3.4), the scalar reference.
+
+    s0 : (n_obstacles, 3) corrected initial state (w, x, y), px; NaN rows (absent) are dropped.
+    fm : the visual FM (its correction step as configured); the tactile FM is ``limits.w_max``.
+    im : anything with ``qhat(s)`` (:class:`InverseModelLike`); unused (may be None) for RANDOM.
+    condition : IM type, anti-oscillation and restart mode.
+    rng : the run's own generator; draws as the module docstring lists.
+    """
+    s0 = np.asarray(s0, np.float64).reshape(-1, 3)
+    start = [tuple(float(v) for v in row) for row in s0 if not np.isnan(row).any()]
+    trials: list[TrialResult] = []
+    prev: _Trial | None = None
+    met = 0
+    while len(trials) < limits.max_trials:
+        forced: list[int] = []
+        if condition.restart == Restart.PARTIAL and prev is not None:
+            n = len(prev.moves)
+            k = int(rng.random() * (2 * n // 3 + 1))        # branch step in {0, ..., floor(2n/3)}
+            forced = [L if rng.random() < 0.5 else R] * 3
+            tr = _Trial(prev.moves[:k], prev.states[:k + 1])
+        else:
+            tr = _Trial([], [start])
+        end = _trial(tr, forced, fm, im, condition, criterion, limits, rng)
+        trials.append(TrialResult(format_moves(tr.moves), end, tr.fm, tr.im))
+        prev = tr
+        if end == TrialEnd.MET:
+            met += 1
+            if met >= criterion.trials_to_agree:
+                break
+    return RunResult(label=run_label(met >= criterion.trials_to_agree), trials=len(trials),
+                     fm_invocations=sum(t.fm_invocations for t in trials),
+                     im_invocations=sum(t.im_invocations for t in trials),
+                     sequence=trials[-1].sequence, trial_results=tuple(trials))

@@ -1,0 +1,506 @@
+"""Compiled twin of :mod:`pta.simulate` (numba): the same runs, draw for draw, much faster.
+
+:func:`simulate_run_fast` takes the same arguments as :func:`pta.simulate.simulate_run` and
+returns the same :class:`~pta.simulate.RunResult` (sequences, labels, counts, trial ends); the
+tests hold it to the reference on random states in all 24 conditions.  The whole run (IM,
+visual and tactile FM, anti-oscillation, restart, criteria) is one compiled call; under
+PARTIAL the new trial's prefix states are the previous trial's, left in place in one state
+buffer (nothing recomputed, nothing copied).  Draws come from the run's own
+``numpy.random.Generator``, which numba advances in place (``rng.random()``, as the reference).
+
+The IM is evaluated inside the compiled code when it is a *circle-span IM*: each module is
+linear in a binary blob image (paper Eq. 4), and the blob image is a union of circles, so
+q_k = const_k + sum over the covered pixels of beta_k, summed row by row as differences of
+per-row prefix sums of beta over the union of the circles' spans (a pixel covered twice
+counts once).  :class:`CircleSpanIM` holds those arrays and gives the numpy ``qhat`` of the
+same image (drawn, then the dot product), so it also serves the reference.  An IM without
+``span_arrays()`` falls back to the reference (correct, not fast).
+
+Rasterisation of :class:`CircleSpanIM` (the blob image, H rows x W columns; an obstacle
+(w, x, y) is a circle with centre (cx, cy) = (cx0 + cx1 x, cy0 + cy1 y) and radius
+r = r0 + r1 w, image px): pixel (i, j) is white when (i + 0.5 - cy)^2 < r^2 and
+|j + 0.5 - cx| < sqrt(r^2 - (i + 0.5 - cy)^2) for j or j +- W (columns wrap; rows do not).
+The IM of ``pta/blob.py`` can provide these arrays as long as its mapping is affine in
+(w, x, y) and its rule is this one; otherwise :func:`_qhat_spans` is the one place to change.
+
+Compiled code is cached (``cache=True``); numba writes the cache beside this file unless
+``NUMBA_CACHE_DIR`` names another directory (set it where the source tree is read-only).
+The first call in a fresh process without a cache compiles (seconds; see tools/bench_simulate.py).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from pta.forward import ForwardModel, GeometricFM, PaperFM
+from pta.moves import format_moves
+from pta.simulate import (AntiOscillation, Condition, CorridorCriterion, IMType, Limits, Restart,
+                          RunResult, TrialEnd, TrialResult, run_label, simulate_run)
+
+__all__ = ["CircleSpanIM", "simulate_run_fast", "simulate_runs", "spawn_generators"]
+
+_IM_CODE = {IMType.DET: 0, IMType.PROB: 1, IMType.RANDOM: 2}
+_AO_CODE = {AntiOscillation.NONE: 0, AntiOscillation.CONTINUE: 1, AntiOscillation.FORWARD: 2,
+            AntiOscillation.FORWARD_CONTINUE: 3}
+
+
+# --------------------------------------------------------------------------- the circle-span IM
+@dataclass(frozen=True, eq=False)
+class CircleSpanIM:
+    """A linear IM on a binary blob image of circles (paper Eq. 4), in compiled-friendly arrays.
+
+    beta : (3, H, W) float, the modules' coefficients per pixel (white = 1), PAIRS order.
+    const : (3,) float, q_k of a black image: 0.5 - beta_k . x-bar_k.
+    circle : (cx0, cx1, cy0, cy1, r0, r1), image px per panorama px (see the module docstring).
+    """
+
+    beta: np.ndarray
+    const: np.ndarray
+    circle: tuple[float, float, float, float, float, float]
+
+    def __post_init__(self):
+        beta = np.ascontiguousarray(self.beta, np.float64)
+        if beta.ndim != 3 or beta.shape[0] != 3:
+            raise ValueError(f"beta: expected (3, H, W), got {beta.shape}")
+        const = np.ascontiguousarray(self.const, np.float64).reshape(3)
+        circle = tuple(float(v) for v in self.circle)
+        if len(circle) != 6:
+            raise ValueError(f"circle: expected 6 coefficients, got {len(circle)}")
+        object.__setattr__(self, "beta", beta)
+        object.__setattr__(self, "const", const)
+        object.__setattr__(self, "circle", circle)
+        prefix = np.zeros(beta.shape[:2] + (beta.shape[2] + 1,))
+        np.cumsum(beta, axis=2, out=prefix[:, :, 1:])    # prefix[k, i, j] = sum of beta[k, i, :j]
+        object.__setattr__(self, "_prefix", prefix)
+
+    def span_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(prefix (3, H, W + 1), const (3,), circle (6,)) for the compiled evaluation."""
+        return self._prefix, self.const, np.asarray(self.circle, np.float64)
+
+    def image(self, s: np.ndarray) -> np.ndarray:
+        """The blob images: s (n, n_obstacles, 3), NaN rows absent -> (n, H, W) bool."""
+        s = np.asarray(s, np.float64)
+        _, h, w_img = self.beta.shape
+        cx0, cx1, cy0, cy1, r0, r1 = self.circle
+        cx = cx0 + cx1 * s[..., 1]                         # (n, m)
+        cy = cy0 + cy1 * s[..., 2]
+        r = r0 + r1 * s[..., 0]
+        rows = np.arange(h)[:, None, None] + 0.5             # (H, 1, 1)
+        dyv = rows - cy                                      # (H, n, m)
+        with np.errstate(invalid="ignore"):
+            h2 = r * r - dyv * dyv
+            ok = (h2 > 0) & (r > 0)
+            half = np.sqrt(np.where(ok, h2, 0.0))
+            j0 = np.floor(cx - half - 0.5) + 1               # first column with j + 0.5 - cx > -half
+            j1 = np.ceil(cx + half - 0.5) - 1                # last column with j + 0.5 - cx < half
+        ln = np.where(ok, j1 - j0 + 1, 0)
+        j0 = np.where(ok, j0, 0).astype(np.int64)
+        cols = np.arange(w_img)[:, None, None, None]         # (W, 1, 1, 1)
+        cover = ((cols - j0) % w_img < ln) | (ln >= w_img)   # (W, H, n, m)
+        cover &= ok & (ln > 0)
+        return np.moveaxis(cover.any(axis=-1), (0, 1, 2), (2, 1, 0))
+
+    def qhat(self, s: np.ndarray) -> np.ndarray:
+        """Module outputs q (n, 3) for states s (n, n_obstacles, 3): const + beta . image."""
+        img = self.image(s).astype(np.float64)
+        return self.const + np.einsum("nhw,khw->nk", img, self.beta)
+
+
+# --------------------------------------------------------------------------- compiled parts
+@njit(cache=True)
+def _wrap_x(x, pan_w):
+    half = pan_w / 2.0                                     # pta.geometry.wrap_x_one
+    r = np.fmod(np.fmod(x + half, pan_w) + pan_w, pan_w) - half   # fmod is exact
+    return r - pan_w if r >= half else r
+
+
+@njit(cache=True)
+def _y_rel(w, c0, c1, c2, wv, has_v):
+    if has_v:                                              # GeometricFM.y_rel_one
+        w = min(w, wv) if c2 < 0 else max(w, wv)
+    return c0 + c1 * w + c2 * w * w
+
+
+@njit(cache=True)
+def _predict(src, dst, n, move, kind, coef, rot, pan_w, corr):
+    """ForwardModel.predict_one for every obstacle: src (n, 3) -> dst (n, 3)."""
+    for o in range(n):
+        w, x, y = src[o, 0], src[o, 1], src[o, 2]
+        if move == 0:
+            if kind == 0:                                  # PaperFM, paper Sect. 3.2.1 Eqs. 2-3
+                g = 2.0 * math.pi * x / pan_w
+                c, sn = math.cos(g), math.sin(g)
+                dw = c * (coef[0] * y * y + coef[1] * y)
+                dx = sn * (coef[2] * y * y + coef[3] * y)
+                dy = c * (coef[4] * y * y + coef[5] * y)
+            else:                                          # GeometricFM.forward_delta_one
+                radius, step, w0 = coef[0], coef[1], coef[2]
+                k = pan_w / (2.0 * math.pi)
+                u = min(max((w - w0) / (2.0 * k), 1e-6), math.pi / 2)
+                d = radius / math.sin(u)
+                alpha = -x / k
+                px = d * math.cos(alpha) - step
+                py = d * math.sin(alpha)
+                d2 = math.hypot(px, py)
+                w2 = w0 + 2.0 * k * (math.pi / 2 if d2 <= radius else math.asin(radius / d2))
+                x2 = -k * math.atan2(py, px)
+                has_v = coef[7] != 0.0
+                dw = w2 - w
+                dx = _wrap_x(x2 - x, pan_w)
+                dy = (_y_rel(w2, coef[3], coef[4], coef[5], coef[6], has_v)
+                      - _y_rel(w, coef[3], coef[4], coef[5], coef[6], has_v))
+        else:
+            dw, dx, dy = rot[move - 1, 0], rot[move - 1, 1], rot[move - 1, 2]
+        w, x, y = w + dw, _wrap_x(x + dx, pan_w), y + dy
+        if corr[0] != 0.0:                                 # correction step, paper Sect. 3.2.2
+            w_corr = (w + (corr[1] * y + corr[2])) / 2.0
+            w, y = w_corr, corr[3] * w_corr + corr[4]
+        dst[o, 0], dst[o, 1], dst[o, 2] = w, x, y
+
+
+@njit(cache=True)
+def _collides(s, n, w_max):
+    for o in range(n):
+        if s[o, 0] > w_max:
+            return True
+    return False
+
+
+@njit(cache=True)
+def _qhat_spans(s, n, prefix, const, circle, q, ps, pe, cnt):
+    """q (3,) of state s (n, 3) by spans of the union of circles against row prefix sums of beta."""
+    h = prefix.shape[1]
+    w_img = prefix.shape[2] - 1
+    cnt[:] = 0
+    for o in range(n):
+        cx = circle[0] + circle[1] * s[o, 1]
+        cy = circle[2] + circle[3] * s[o, 2]
+        r = circle[4] + circle[5] * s[o, 0]
+        if not r > 0:
+            continue
+        i_lo = max(0, int(math.floor(cy - r - 0.5)))
+        i_hi = min(h - 1, int(math.ceil(cy + r - 0.5)))
+        for i in range(i_lo, i_hi + 1):
+            dyv = i + 0.5 - cy
+            h2 = r * r - dyv * dyv
+            if not h2 > 0:
+                continue
+            half = math.sqrt(h2)
+            j0 = int(math.floor(cx - half - 0.5)) + 1
+            ln = int(math.ceil(cx + half - 0.5)) - 1 - j0 + 1
+            if ln <= 0:
+                continue
+            c = cnt[i]
+            if ln >= w_img:
+                ps[i, c], pe[i, c] = 0, w_img
+                cnt[i] = c + 1
+            else:
+                a = j0 % w_img
+                if a + ln <= w_img:
+                    ps[i, c], pe[i, c] = a, a + ln
+                    cnt[i] = c + 1
+                else:
+                    ps[i, c], pe[i, c] = a, w_img
+                    ps[i, c + 1], pe[i, c + 1] = 0, a + ln - w_img
+                    cnt[i] = c + 2
+    q[0], q[1], q[2] = const[0], const[1], const[2]
+    for i in range(h):
+        c = cnt[i]
+        if c == 0:
+            continue
+        for a in range(1, c):                              # insertion sort by start
+            sa, ea = ps[i, a], pe[i, a]
+            b = a - 1
+            while b >= 0 and ps[i, b] > sa:
+                ps[i, b + 1], pe[i, b + 1] = ps[i, b], pe[i, b]
+                b -= 1
+            ps[i, b + 1], pe[i, b + 1] = sa, ea
+        cur_s, cur_e = ps[i, 0], pe[i, 0]
+        for a in range(1, c + 1):
+            if a < c and ps[i, a] <= cur_e:                # overlapping or touching: merge
+                cur_e = max(cur_e, pe[i, a])
+                continue
+            for k in range(3):                             # paper Eq. 4 over this span
+                q[k] += prefix[k, i, cur_e] - prefix[k, i, cur_s]
+            if a < c:
+                cur_s, cur_e = ps[i, a], pe[i, a]
+
+
+@njit(cache=True)
+def _draw(p0, p1, u):
+    acc = 0.0                                              # pta.inverse.draw_one
+    acc += p0
+    if u < acc:
+        return 0
+    acc += p1
+    if u < acc:
+        return 1
+    return 2
+
+
+@njit(cache=True)
+def _decide(im_type, q, rng):
+    """pta.inverse.decide_det_one / decide_prob_one / decide_random_one."""
+    if im_type == 2:
+        return _draw(2.0 / 3.0, 1.0 / 6.0, rng.random())
+    q_fl, q_fr, q_lr = q[0], q[1], q[2]
+    if im_type == 0:                                       # goodness, paper Eq. 5; ties to F, L
+        g0 = min(q_fl, q_fr)
+        g1 = min(1.0 - q_fl, q_lr)
+        g2 = min(1.0 - q_fr, 1.0 - q_lr)
+        best, best_g = 0, -np.inf
+        if g0 == g0 and g0 > best_g:
+            best, best_g = 0, g0
+        if g1 == g1 and g1 > best_g:
+            best, best_g = 1, g1
+        if g2 == g2 and g2 > best_g:
+            best, best_g = 2, g2
+        return best
+    c_fl = min(max(q_fl, 0.0), 1.0)                        # IM-PROB, paper Sect. 4.1.1
+    c_fr = min(max(q_fr, 0.0), 1.0)
+    c_lr = min(max(q_lr, 0.0), 1.0)
+    p0, p1, p2 = c_fl * c_fr, (1.0 - c_fl) * c_lr, (1.0 - c_fr) * (1.0 - c_lr)
+    total = p0 + p1 + p2
+    u = rng.random()
+    if not (total > 0 and math.isfinite(total)):
+        return _draw(1.0 / 3.0, 1.0 / 3.0, u)
+    return _draw(p0 / total, p1 / total, u)
+
+
+@njit(cache=True)
+def _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px):
+    """The running criteria after move t - 1: end code, or -1."""
+    if _collides(states[t], n, w_max):
+        return 1
+    if n_l + n_r > max_turns:
+        return 2
+    if abs(n_l - n_r) > max_imb:
+        return 3
+    if max_w_px == max_w_px and _collides(states[t], n, max_w_px):
+        return 4
+    return -1
+
+
+@njit(cache=True)
+def _end(moves, t, min_prog, max_rot, step_m, turn_deg):
+    """The end criteria of a complete sequence: end code, or 0 (met)."""
+    if min_prog == min_prog:
+        heading, p = 0, 0.0
+        for a in range(t):
+            if moves[a] == 0:
+                p += step_m * math.cos(heading * turn_deg * (math.pi / 180.0))
+            else:
+                heading += 1 if moves[a] == 1 else -1
+        if p < min_prog:
+            return 6
+    if max_rot == max_rot:
+        n_l, n_r = 0, 0
+        for a in range(t):
+            if moves[a] == 1:
+                n_l += 1
+            elif moves[a] == 2:
+                n_r += 1
+        if abs((n_l - n_r) * turn_deg) > max_rot:
+            return 7
+    return 0
+
+
+@njit(cache=True)
+def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, partial,
+         max_turns, max_imb, agree, max_w_px, min_prog, max_rot, step_m, turn_deg,
+         max_steps, max_trials, max_im, w_max, rng,
+         out_moves, out_len, out_end, out_fm, out_im):
+    """One run (pta.simulate.simulate_run); fills out_* per trial, returns (trials, met)."""
+    n = s0.shape[0]
+    states = np.empty((max_steps + 1, n, 3))
+    states[0] = s0
+    ahead = np.empty((n, 3))
+    moves = np.zeros(max_steps, np.int64)
+    q = np.empty(3)
+    ps = np.empty((prefix.shape[1], 2 * n + 2), np.int64)
+    pe = np.empty((prefix.shape[1], 2 * n + 2), np.int64)
+    cnt = np.zeros(prefix.shape[1], np.int64)
+    t = 0                                                  # length of the sequence
+    met = 0
+    trials = 0
+    while trials < max_trials:
+        n_forced, forced = 0, 0
+        if partial and trials > 0:
+            k = int(rng.random() * (2 * t // 3 + 1))       # branch step in {0, ..., floor(2n/3)}
+            forced = 1 if rng.random() < 0.5 else 2
+            n_forced = 3
+            t = k                                          # the prefix states stay in place
+        else:
+            t = 0
+            states[0] = s0                                 # FORWARD may have re-predicted it
+        n_l, n_r = 0, 0
+        for a in range(t):
+            if moves[a] == 1:
+                n_l += 1
+            elif moves[a] == 2:
+                n_r += 1
+        fm, im = 0, 0
+        end = -1
+        for _ in range(n_forced):                          # the PARTIAL restart's rotations
+            if t >= max_steps:
+                break
+            _predict(states[t], states[t + 1], n, forced, kind, coef, rot, pan_w, corr)
+            fm += 1
+            moves[t] = forced
+            t += 1
+            if forced == 1:
+                n_l += 1
+            else:
+                n_r += 1
+            end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
+            if end >= 0:
+                break
+        while end < 0 and t < max_steps:
+            if im >= max_im:                               # paper Sect. 4.1.2: stop after 300
+                end = 5
+                break
+            if im_type != 2:
+                _qhat_spans(states[t], n, prefix, const, circle, q, ps, pe, cnt)
+            m = _decide(im_type, q, rng)
+            im += 1
+            prev = moves[t - 1] if t > 0 else 0
+            if m != 0 and prev != 0 and m != prev:         # the decision cancels the last turn
+                if ao == 1:
+                    m = prev
+                elif ao >= 2:
+                    t -= 1                                 # delete both turns, FM for the second
+                    if prev == 1:
+                        n_l -= 1
+                    else:
+                        n_r -= 1
+                    _predict(states[t + 1], states[t], n, m, kind, coef, rot, pan_w, corr)
+                    fm += 1
+                    _predict(states[t], ahead, n, 0, kind, coef, rot, pan_w, corr)
+                    fm += 1
+                    if not _collides(ahead, n, w_max):     # a forward move instead
+                        states[t + 1] = ahead
+                        moves[t] = 0
+                        t += 1
+                        end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
+                    elif ao == 3:                          # two turns in the first's direction
+                        for _ in range(2):
+                            if t >= max_steps:
+                                break
+                            _predict(states[t], states[t + 1], n, prev, kind, coef, rot, pan_w, corr)
+                            fm += 1
+                            moves[t] = prev
+                            t += 1
+                            if prev == 1:
+                                n_l += 1
+                            else:
+                                n_r += 1
+                            end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
+                            if end >= 0:
+                                break
+                    continue
+            _predict(states[t], states[t + 1], n, m, kind, coef, rot, pan_w, corr)
+            fm += 1
+            moves[t] = m
+            t += 1
+            if m == 1:
+                n_l += 1
+            elif m == 2:
+                n_r += 1
+            end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
+        if end < 0:
+            end = _end(moves, t, min_prog, max_rot, step_m, turn_deg)
+        out_moves[trials, :t] = moves[:t]
+        out_len[trials] = t
+        out_end[trials] = end
+        out_fm[trials] = fm
+        out_im[trials] = im
+        trials += 1
+        if end == 0:
+            met += 1
+            if met >= agree:
+                break
+    return trials, met
+
+
+# --------------------------------------------------------------------------- the Python side
+def _fm_arrays(fm: ForwardModel):
+    p = fm.params
+    coef = np.zeros(8)
+    if isinstance(p, PaperFM):
+        kind = 0
+        coef[:6] = (*p.dw, *p.dx, *p.dy)
+    elif isinstance(p, GeometricFM):
+        kind = 1
+        c0, c1, c2 = p.y_of_w
+        wv = p._w_vertex()
+        coef[:] = (p.radius_m, p.step_m, p.w_offset, c0, c1, c2, 0.0 if wv is None else wv,
+                   0.0 if wv is None else 1.0)
+    else:
+        raise TypeError(f"no compiled form for forward model {type(p).__name__}")
+    rot = np.array([p.left, p.right], np.float64)
+    c = fm.correction
+    corr = np.zeros(5) if c is None else np.array([1.0, *c.w_from_y, *c.y_from_w])
+    return kind, coef, rot, float(p.pan_w), corr
+
+
+def _off(v) -> float:
+    return math.nan if v is None else float(v)
+
+
+_NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.zeros(6))
+
+
+def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.random.Generator,
+                      criterion: CorridorCriterion = CorridorCriterion(),
+                      limits: Limits = Limits()) -> RunResult:
+    """:func:`pta.simulate.simulate_run`, compiled; the same arguments, the same result.
+
+    ``im`` must offer ``span_arrays()`` (a :class:`CircleSpanIM`) unless the IM is RANDOM;
+    any other IM runs the reference instead.
+    """
+    if condition.im != IMType.RANDOM and not hasattr(im, "span_arrays"):
+        return simulate_run(s0, fm, im, condition, rng, criterion, limits)
+    s0 = np.asarray(s0, np.float64).reshape(-1, 3)
+    s0 = np.ascontiguousarray(s0[~np.isnan(s0).any(axis=1)])
+    kind, coef, rot, pan_w, corr = _fm_arrays(fm)
+    prefix, const, circle = _NO_IM if condition.im == IMType.RANDOM else im.span_arrays()
+    mt, ms = limits.max_trials, limits.max_steps
+    out_moves = np.zeros((mt, ms), np.uint8)
+    out_len = np.zeros(mt, np.int64)
+    out_end = np.zeros(mt, np.int64)
+    out_fm = np.zeros(mt, np.int64)
+    out_im = np.zeros(mt, np.int64)
+    c = criterion
+    trials, met = _run(s0, kind, coef, rot, pan_w, corr, _IM_CODE[condition.im], prefix, const, circle,
+                       _AO_CODE[condition.anti_oscillation], condition.restart == Restart.PARTIAL,
+                       int(c.max_turns), int(c.max_turn_imbalance), int(c.trials_to_agree),
+                       _off(c.max_w_px), _off(c.min_progress_m), _off(c.max_net_rotation_deg),
+                       float(c.step_m), float(c.turn_deg), int(ms), int(mt),
+                       int(limits.max_im_invocations), float(limits.w_max), rng,
+                       out_moves, out_len, out_end, out_fm, out_im)
+    results = tuple(TrialResult(format_moves(out_moves[i, :out_len[i]]), TrialEnd(int(out_end[i])),
+                                int(out_fm[i]), int(out_im[i])) for i in range(trials))
+    return RunResult(label=run_label(met >= c.trials_to_agree), trials=int(trials),
+                     fm_invocations=int(out_fm[:trials].sum()), im_invocations=int(out_im[:trials].sum()),
+                     sequence=results[-1].sequence, trial_results=results)
+
+
+def spawn_generators(seed, n: int) -> list[np.random.Generator]:
+    """n independent generators, one per run, from ``numpy.random.SeedSequence(seed)``."""
+    return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
+
+
+def simulate_runs(s0_batch, fm: ForwardModel, im, condition: Condition, rngs,
+                  criterion: CorridorCriterion = CorridorCriterion(),
+                  limits: Limits = Limits()) -> list[RunResult]:
+    """Many runs side by side: s0_batch a sequence of (n_obstacles_i, 3) initial states, rngs one
+    generator per run (see :func:`spawn_generators`).  Run i equals
+    ``simulate_run(s0_batch[i], ..., rngs[i])``.  Parallelism over cores is the caller's (joblib)."""
+    s0_batch = list(s0_batch)
+    rngs = list(rngs)
+    if len(rngs) != len(s0_batch):
+        raise ValueError(f"rngs: one generator per run needed, got {len(rngs)} for {len(s0_batch)} runs")
+    return [simulate_run_fast(s, fm, im, condition, g, criterion, limits) for s, g in zip(s0_batch, rngs)]
