@@ -1,0 +1,349 @@
+"""Long-term internal simulation (paper Sects. 3.4, 4.1): modes and criteria on hand-built cases,
+invocation counts traced by hand, and the compiled twin held to the scalar reference."""
+import math
+
+import numpy as np
+import pytest
+
+from pta.forward import CorrectionStep, ForwardModel, GeometricFM, PaperFM
+from pta.geometry import width_at
+from pta.moves import Move, format_moves, parse_moves
+from pta.simulate import (CONDITIONS, Condition, CorridorCriterion, Limits, TrialEnd, net_rotation_deg,
+                          progress_m, simulate_run)
+from pta.simulate_fast import CircleSpanIM, simulate_run_fast, simulate_runs, spawn_generators
+from robot.models import load_model
+
+PAPER = ForwardModel(PaperFM(), None)                     # rotations exactly (0, +-60, 0)
+ONE = Limits(max_trials=1)
+EMPTY = np.empty((0, 3))
+BLOCK = np.array([[200.0, 0.0, 150.0]])                   # straight ahead: every forward collides (w + 40)
+# Module outputs (F-L, F-R, L-R) for which IM-DET picks each move (goodness 1 vs 0, paper Eq. 5)
+Q_FOR = {Move.FORWARD: (1.0, 1.0, 0.5), Move.LEFT: (0.0, 0.5, 1.0), Move.RIGHT: (0.5, 0.0, 0.0)}
+
+
+class ScriptIM:
+    """Says the scripted moves in turn, then ``then`` for ever; records the states it saw."""
+
+    def __init__(self, script: str, then: str = "F"):
+        self.script = list(parse_moves(script))
+        self.then = Move.from_letter(then)
+        self.seen = []
+
+    def qhat(self, s):
+        assert s.shape[0] == 1 and s.shape[-1] == 3
+        self.seen.append(np.array(s[0]))
+        m = self.script.pop(0) if self.script else self.then
+        return np.array([Q_FOR[Move(int(m))]])
+
+
+def run(script, cond, s0=EMPTY, then="F", fm=PAPER, criterion=CorridorCriterion(), limits=ONE, seed=0):
+    im = ScriptIM(script, then)
+    return simulate_run(s0, fm, im, Condition.parse(cond), np.random.default_rng(seed), criterion, limits), im
+
+
+# --------------------------------------------------------------------------- anti-oscillation
+def test_continue_turns_a_cancelling_turn_into_the_previous_direction():
+    r_none, _ = run("FLR", "DET/NONE/FULL")
+    r_cont, _ = run("FLR", "DET/CONTINUE/FULL")
+    assert r_none.sequence == "FLR" + "F" * 57
+    assert r_cont.sequence == "FLL" + "F" * 57
+    r_cont, _ = run("RL", "DET/CONTINUE/FULL")
+    assert r_cont.sequence.startswith("RRF")
+
+
+def test_forward_deletes_the_pair_and_inserts_a_forward_counted_by_hand():
+    r, im = run("FLRL", "DET/FORWARD/FULL")
+    assert r.sequence == "FFL" + "F" * 57
+    # IM: F, L, R, L, then 57 F = 61.  FM: the 60 moves of the sequence (the inserted F is the
+    # tested forward's prediction) + the deleted L + the run for the cancelling R = 62.
+    assert (r.im_invocations, r.fm_invocations, r.trials, r.label) == (61, 62, 1, "corridor")
+    # the IM decided its 4th move on the state after F, F (the L-R pair gone, x back where it was)
+    assert np.array_equal(im.seen[3], im.seen[0])          # no obstacles: both empty
+    r2, im2 = run("FLRL", "DET/FORWARD/FULL", s0=np.array([[50.0, -300.0, 100.0]]))
+    expected = PAPER.predict_one(PAPER.predict_one((50.0, -300.0, 100.0), 0), 0)
+    np.testing.assert_allclose(im2.seen[3][0], expected, rtol=0, atol=1e-12)
+
+
+def test_forward_lets_the_im_decide_again_when_forward_collides():
+    r, im = run("LRF", "DET/FORWARD/FULL", s0=BLOCK)
+    assert r.sequence == "F" and r.trial_results[0].end == TrialEnd.COLLISION
+    assert (r.im_invocations, r.fm_invocations) == (3, 4)   # L; R-run + tested F; F
+    np.testing.assert_allclose(im.seen[2], BLOCK, atol=1e-12)  # decided again on the restored state
+
+
+def test_forward_continue_inserts_two_turns_of_the_first_direction_when_forward_collides():
+    r, _ = run("LRF", "DET/FORWARD-CONTINUE/FULL", s0=BLOCK)
+    assert r.sequence == "LLF" and r.trial_results[0].end == TrialEnd.COLLISION
+    assert (r.im_invocations, r.fm_invocations) == (3, 6)   # L; R-run + tested F + L + L; F
+    r, _ = run("RLF", "DET/FORWARD-CONTINUE/FULL", s0=BLOCK)
+    assert r.sequence == "RRF"
+    r, _ = run("FLR", "DET/FORWARD-CONTINUE/FULL")           # forward free: a forward, as FORWARD
+    assert r.sequence == "FF" + "F" * 58
+
+
+class DeadlockIM:
+    """A deterministic IM (a function of the state alone): left while the obstacle is at x < 30
+    px, else right -- with an obstacle ahead it says L, R, L, R, ... for ever."""
+
+    def qhat(self, s):
+        return np.array([Q_FOR[Move.LEFT] if s[0, 0, 1] < 30 else Q_FOR[Move.RIGHT]])
+
+
+def test_the_300_invocation_cap_ends_an_im_det_deadlock_under_forward():
+    r = simulate_run(BLOCK, PAPER, DeadlockIM(), Condition.parse("DET/FORWARD/FULL"),
+                     np.random.default_rng(0), limits=ONE)
+    t = r.trial_results[0]
+    assert t.end == TrialEnd.IM_CAP and r.label == "dead_end"
+    assert t.im_invocations == 300 and t.sequence == ""     # the 300th decision was an R, deleted
+    assert t.fm_invocations == 150 * 3                      # per L, R: the L, the R-run, the tested F
+    r = simulate_run(BLOCK, PAPER, DeadlockIM(), Condition.parse("DET/FORWARD/FULL"),
+                     np.random.default_rng(0), limits=Limits(max_trials=1, max_im_invocations=7))
+    assert r.im_invocations == 7 and r.sequence == "L"
+
+
+# --------------------------------------------------------------------------- restart
+def test_partial_keeps_a_prefix_within_two_thirds_then_three_equal_rotations():
+    geo = ForwardModel(GeometricFM(), None)
+    w = float(width_at(1.5, 0.2))
+    s0 = np.array([[w, 0.0, 87.0 + 0.265 * w]])             # 1.5 m ahead: all-forward collides
+    ks, dirs = set(), set()
+    for seed in range(40):
+        im = ScriptIM("", "F")
+        r = simulate_run(s0, geo, im, Condition.parse("DET/NONE/PARTIAL"), np.random.default_rng(seed),
+                         limits=Limits(max_trials=2))
+        first, second = r.trial_results
+        n = len(first.sequence)
+        assert first.sequence == "F" * n and first.end == TrialEnd.COLLISION and n > 6
+        u = np.random.default_rng(seed).random(2)           # DET draws nothing but the restart's two
+        k = int(u[0] * (2 * n // 3 + 1))
+        turn = "L" if u[1] < 0.5 else "R"
+        assert 0 <= k <= 2 * n // 3
+        assert second.sequence.startswith("F" * k + turn * 3)
+        assert second.fm_invocations == len(second.sequence) - k   # the prefix is reused, not recomputed
+        ks.add(k)
+        dirs.add(turn)
+    assert dirs == {"L", "R"} and len(ks) >= 4
+
+
+# --------------------------------------------------------------------------- the criterion
+@pytest.mark.parametrize("script, end, length", [
+    ("LF" * 10 + "RF" * 10, TrialEnd.MET, 60),              # 20 turns, |L-R| up to 10: passes
+    ("LF" * 10 + "RF" * 11, TrialEnd.TURNS, 41),            # the 21st turn (move 41) ends it
+    ("LF" * 10, TrialEnd.MET, 60),                          # |L-R| = 10 at the end: passes
+    ("LF" * 11, TrialEnd.IMBALANCE, 21),                    # the 11th left turn ends it
+    ("RF" * 11, TrialEnd.IMBALANCE, 21),
+])
+def test_corridor_criterion_at_its_edges(script, end, length):
+    r, _ = run(script, "DET/NONE/FULL")
+    t = r.trial_results[0]
+    assert (t.end, len(t.sequence)) == (end, length)
+    assert r.label == ("corridor" if end == TrialEnd.MET else "dead_end")
+
+
+def test_a_run_stops_at_the_first_trial_that_meets_the_criterion_and_counts_all_trials():
+    r, _ = run("", "RANDOM/NONE/FULL", limits=Limits())     # no obstacles: the walk must only keep the turns
+    assert r.label == "corridor" and r.trial_results[-1].end == TrialEnd.MET
+    assert all(t.end != TrialEnd.MET for t in r.trial_results[:-1])
+    assert r.fm_invocations == sum(len(t.sequence) for t in r.trial_results)   # NONE: one FM per move
+    assert r.im_invocations == r.fm_invocations
+
+
+def test_progress_and_net_rotation_by_hand():
+    assert progress_m(parse_moves("FFLF"), 0.1, 90.0) == pytest.approx(0.2)
+    assert progress_m(parse_moves("LLLF"), 0.1, 60.0) == pytest.approx(-0.1)
+    assert progress_m(parse_moves("RFLF"), 0.1, 90.0) == pytest.approx(0.1)
+    assert progress_m(parse_moves("LFRRF"), 0.5, 60.0) == pytest.approx(0.5)   # 0.5 cos 60 + 0.5 cos -60
+    assert net_rotation_deg(parse_moves("LLRFL"), 13.7) == pytest.approx(27.4)
+
+
+def test_progress_criterion_on_a_hand_built_trial():
+    script = "F" * 20 + "L" * 5
+    hand = 20 * 0.0767 + 35 * 0.0767 * math.cos(math.radians(5 * 13.7))    # 2.518 m
+    for need, end in ((hand - 0.01, TrialEnd.MET), (hand + 0.01, TrialEnd.PROGRESS)):
+        r, _ = run(script, "DET/NONE/FULL", criterion=CorridorCriterion(min_progress_m=need))
+        assert r.trial_results[0].end == end and len(r.sequence) == 60
+    r, _ = run("L" * 10, "DET/NONE/FULL")                   # the mouth escape: turns about, 'corridor'
+    assert r.label == "corridor"
+    r, _ = run("L" * 10, "DET/NONE/FULL", criterion=CorridorCriterion(min_progress_m=0.3))
+    assert r.trial_results[0].end == TrialEnd.PROGRESS      # 50 x 0.0767 cos 137 deg < 0
+
+
+def test_net_rotation_and_clearance_criteria():
+    crit = CorridorCriterion(max_net_rotation_deg=90.0)
+    r, _ = run("L" * 6, "DET/NONE/FULL", criterion=crit)    # 82.2 deg
+    assert r.trial_results[0].end == TrialEnd.MET
+    r, _ = run("L" * 7, "DET/NONE/FULL", criterion=crit)    # 95.9 deg
+    assert r.trial_results[0].end == TrialEnd.NET_ROTATION
+    geo = ForwardModel(GeometricFM(), None)
+    w = float(width_at(1.0, 0.2))
+    s0 = np.array([[w, 0.0, 87.0 + 0.265 * w]])
+    r0, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo)
+    r1, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo, criterion=CorridorCriterion(max_w_px=150.0))
+    assert r0.trial_results[0].end == TrialEnd.COLLISION
+    assert r1.trial_results[0].end == TrialEnd.CLEARANCE and len(r1.sequence) < len(r0.sequence)
+
+
+def test_conditions_parse_and_print():
+    assert len(CONDITIONS) == 24 and len(set(CONDITIONS)) == 24
+    c = Condition.parse("prob/forward-continue/full")
+    assert str(c) == "PROB/FORWARD-CONTINUE/FULL"
+    for bad in ("DET/FORWARD", "DET/SIDEWAYS/FULL", "SMART/NONE/FULL"):
+        with pytest.raises(ValueError):
+            Condition.parse(bad)
+
+
+# --------------------------------------------------------------------------- the circle-span IM
+def test_blob_image_by_hand_and_wrapping():
+    beta = np.zeros((3, 9, 20))
+    im = CircleSpanIM(beta, [0.5] * 3, (10.5, 1.0, 5.5, 1.0, 1.2, 0.0))   # centre at pixel (5, 10)
+    img = im.image(np.array([[[0.0, 0.0, 0.0]]]))[0]
+    assert sorted(zip(*np.nonzero(img))) == [(4, 10), (5, 9), (5, 10), (5, 11), (6, 10)]
+    img = im.image(np.array([[[0.0, -10.0, 0.0]]]))[0]     # centre at column 0: wraps to 19
+    assert sorted(zip(*np.nonzero(img))) == [(4, 0), (5, 0), (5, 1), (5, 19), (6, 0)]
+
+
+def _random_states(rng, n_states, lo=3, hi=12):
+    out = []
+    for _ in range(n_states):
+        n = int(rng.integers(lo, hi))
+        w = rng.uniform(20, 190, n)
+        out.append(np.stack([w, rng.uniform(-785, 785, n), 87 + 0.3 * w + rng.normal(0, 2, n)], 1))
+    return out
+
+
+def test_compiled_spans_equal_drawing_then_dot_product(rng):
+    from pta.simulate_fast import _qhat_spans
+    beta = rng.normal(0, 1e-3, (3, 42, 197))
+    im = CircleSpanIM(beta, rng.normal(0.5, 0.1, 3), (785.5 * 197 / 1571, 197 / 1571, 0, 42 / 214, 0.0, 0.2))
+    for s in _random_states(rng, 30, 8, 25):                # crowded: circles overlap and wrap
+        q = np.empty(3)
+        n = len(s)
+        buf = np.empty((42, 2 * n + 2), np.int64)
+        _qhat_spans(s, n, *im.span_arrays(), q, buf, buf.copy(), np.zeros(42, np.int64))
+        np.testing.assert_allclose(q, im.qhat(s[None])[0], rtol=0, atol=1e-12)
+
+
+def stub_im():
+    """Turns away from obstacles ahead; dyadic coefficients, so every sum is exact in any order."""
+    h, w = 42, 197
+    cols = np.arange(w) + 0.5 - w / 2
+    beta = np.zeros((3, h, w))
+    beta[0][:, (cols > -25) & (cols < 35)] = -1 / 256
+    beta[1][:, (cols > -35) & (cols < 25)] = -1 / 256
+    beta[2][:, (cols > 0) & (cols < 60)] = 1 / 512
+    beta[2][:, (cols < 0) & (cols > -60)] = -1 / 512
+    return CircleSpanIM(beta, [45 / 64, 45 / 64, 0.5], (785.5 * w / 1571, w / 1571, 0.0, h / 214, 0.0, w / 1571 / 2))
+
+
+def test_stub_im_turns_away_from_an_obstacle_ahead():
+    from pta.inverse import decide_det
+    im = stub_im()
+    s = np.array([[[120.0, 60.0, 120.0]], [[120.0, -60.0, 120.0]], [[120.0, 600.0, 120.0]]])
+    assert list(decide_det(im.qhat(s))) == [Move.LEFT, Move.RIGHT, Move.FORWARD]
+
+
+FILE_FM = ForwardModel(load_model("models/fm.yaml")[0], None)
+PAPER_CORR = ForwardModel(PaperFM(), CorrectionStep())
+
+
+@pytest.mark.parametrize("cond", CONDITIONS, ids=str)
+def test_fast_equals_reference_in_every_condition(cond):
+    rng = np.random.default_rng(CONDITIONS.index(cond))
+    im = stub_im()
+    limits = Limits(max_trials=5)
+    for i, s0 in enumerate(_random_states(rng, 6)):
+        fm = FILE_FM if i % 2 == 0 else PAPER_CORR
+        seed = int(rng.integers(2**31))
+        a = simulate_run(s0, fm, im, cond, np.random.default_rng(seed), limits=limits)
+        b = simulate_run_fast(s0, fm, im, cond, np.random.default_rng(seed), limits=limits)
+        assert a == b
+
+
+@pytest.mark.parametrize("cond", ["DET/FORWARD-CONTINUE/PARTIAL", "PROB/FORWARD/FULL", "RANDOM/CONTINUE/PARTIAL"])
+def test_fast_equals_reference_with_the_extra_criteria_and_full_runs(cond):
+    cond = Condition.parse(cond)
+    rng = np.random.default_rng(7)
+    im = stub_im()
+    crits = [CorridorCriterion(min_progress_m=0.3), CorridorCriterion(max_net_rotation_deg=60.0, max_w_px=190.0),
+             CorridorCriterion(trials_to_agree=2, max_turns=12)]
+    for i, s0 in enumerate(_random_states(rng, 3)):
+        seed = int(rng.integers(2**31))
+        crit = crits[i]
+        limits = Limits() if i == 0 else Limits(max_trials=8, w_max=200.0, max_im_invocations=45 * i)
+        a = simulate_run(s0, FILE_FM, im, cond, np.random.default_rng(seed), crit, limits)
+        b = simulate_run_fast(s0, FILE_FM, im, cond, np.random.default_rng(seed), crit, limits)
+        assert a == b
+
+
+def test_same_seed_same_run_and_the_seed_matters():
+    im = stub_im()
+    s0 = _random_states(np.random.default_rng(3), 1)[0]
+    for text in ("PROB/FORWARD/PARTIAL", "RANDOM/NONE/FULL"):
+        cond = Condition.parse(text)
+        a = simulate_run_fast(s0, FILE_FM, im, cond, np.random.default_rng(11))
+        b = simulate_run_fast(s0, FILE_FM, im, cond, np.random.default_rng(11))
+        assert a == b
+        others = [simulate_run_fast(s0, FILE_FM, im, cond, np.random.default_rng(s)) for s in range(12, 16)]
+        assert any(o.sequences != a.sequences for o in others)
+    a = simulate_run(s0, FILE_FM, im, Condition.parse("PROB/NONE/FULL"), np.random.default_rng(5),
+                     limits=Limits(max_trials=3))
+    b = simulate_run(s0, FILE_FM, im, Condition.parse("PROB/NONE/FULL"), np.random.default_rng(5),
+                     limits=Limits(max_trials=3))
+    assert a == b
+
+
+def test_runs_side_by_side_equal_runs_one_by_one():
+    im = stub_im()
+    states = _random_states(np.random.default_rng(4), 5)
+    cond = Condition.parse("PROB/FORWARD-CONTINUE/PARTIAL")
+    batch = simulate_runs(states, FILE_FM, im, cond, spawn_generators(8, 5))
+    single = [simulate_run_fast(s, FILE_FM, im, cond, g) for s, g in zip(states, spawn_generators(8, 5))]
+    assert batch == single
+    with pytest.raises(ValueError):
+        simulate_runs(states, FILE_FM, im, cond, spawn_generators(8, 4))
+
+
+def test_nan_rows_are_absent_obstacles():
+    im = stub_im()
+    s0 = _random_states(np.random.default_rng(5), 1)[0]
+    padded = np.vstack([s0, np.full((3, 3), np.nan)])
+    cond = Condition.parse("DET/FORWARD-CONTINUE/PARTIAL")
+    a = simulate_run_fast(s0, FILE_FM, im, cond, np.random.default_rng(1))
+    assert simulate_run_fast(padded, FILE_FM, im, cond, np.random.default_rng(1)) == a
+    assert simulate_run(padded, FILE_FM, im, cond, np.random.default_rng(1)) == a
+
+
+def test_clearance_ends_the_trial_at_the_first_move_past_it_in_both_implementations():
+    geo = ForwardModel(GeometricFM(), None)
+    w0 = float(width_at(1.2, 0.2))
+    s0 = np.array([[w0, 0.0, 87.0 + 0.265 * w0]])
+    ws, s = [], tuple(s0[0])
+    for _ in range(8):                                     # the approach, predicted by hand
+        s = geo.predict_one(s, Move.FORWARD)
+        ws.append(s[0])
+    always_f = CircleSpanIM(np.zeros((3, 42, 197)), [1.0, 1.0, 0.5], (98.5, 0.125, 0.0, 0.2, 0.0, 0.06))
+    crit = CorridorCriterion(max_w_px=ws[5] - 1e-9)        # the 6th forward is the first past it
+    for impl in (simulate_run, simulate_run_fast):
+        r = impl(s0, geo, always_f, Condition.parse("DET/NONE/FULL"), np.random.default_rng(0), crit, ONE)
+        assert r.sequence == "F" * 6 and r.trial_results[0].end == TrialEnd.CLEARANCE
+
+
+def test_det_full_repeats_the_same_trial_even_when_rotations_do_not_cancel():
+    # IM-DET with FULL restarts always gives the same sequence (paper Sect. 4.1.3); with
+    # rotations of 60 and 45 px a FORWARD deletion re-predicts a state that differs from s0,
+    # which must not leak into the next trial's start.
+    skew = ForwardModel(PaperFM(left=(0.0, 60.0, 0.0), right=(0.0, -45.0, 0.0)), None)
+    im = stub_im()
+    cond = Condition.parse("DET/FORWARD/FULL")
+    deleted_early = 0
+    rng = np.random.default_rng(21)
+    for s0 in _random_states(rng, 40):
+        ahead = [rng.uniform(120, 180), rng.uniform(-100, 100), 0.0]   # an obstacle ahead: turn at once
+        s0 = np.vstack([s0, [ahead[0], ahead[1], 87 + 0.3 * ahead[0]]])
+        r = simulate_run_fast(s0, skew, im, cond, np.random.default_rng(0), limits=Limits(max_trials=3))
+        assert len(set(r.trial_results)) == 1
+        ref = simulate_run(s0, skew, im, cond, np.random.default_rng(0), limits=Limits(max_trials=3))
+        assert ref == r
+        t = r.trial_results[0]
+        deleted_early += t.im_invocations > len(t.sequence)
+    assert deleted_early > 0                                # the case the test is about did occur
