@@ -6,14 +6,14 @@ STAMP  := $(VENV)/.installed
 CONFIG ?= config.yaml
 ARGS   ?=
 
-.PHONY: venv run test bench sim-robot collect-fm models clean
+.PHONY: venv run test bench sim-robot collect-fm models experiment clean
 
 venv: $(STAMP)
 
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "pta-robot needs Python >= 3.11, found " + sys.version.split()[0])'
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev]'
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,dask]'
 	@touch $(STAMP)
 
 run: $(STAMP)
@@ -33,6 +33,9 @@ collect-fm: $(STAMP)
 
 models: $(STAMP)
 	$(PY) -m tools.make_models --config $(CONFIG) $(ARGS)
+
+experiment: $(STAMP)
+	$(PY) -m tools.experiment --config $(CONFIG) $(ARGS)
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis

@@ -110,3 +110,21 @@ im:  # inverse model
   max_components: 20  # PLS components tried per module by cross-validation
   cv_folds: 5  # cross-validation folds (grouped by arrangement, else by start)
   test_fraction: 0.25  # fraction of arrangements held out for the accuracy report
+simulate:  # internal simulation and the experiment
+  condition: DET/FORWARD-CONTINUE/PARTIAL  # task condition IM/ANTI-OSCILLATION/RESTART (paper Sect. 4.1): IM DET, PROB, RANDOM; NONE, CONTINUE, FORWARD, FORWARD-CONTINUE; FULL, PARTIAL
+  max_trials: 30  # simulation trials per run (paper Sect. 3.4: 30)
+  max_steps: 60  # moves of a complete trial (paper Sect. 3.4: 60)
+  max_im_invocations: 300  # IM invocations after which a trial stops (paper Sect. 4.1.2: 300)
+  max_turns: 20  # corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)
+  max_turn_imbalance: 10  # corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)
+  max_w_px: null  # extra criterion, clearance: largest predicted w along the path, px (null: off)
+  min_progress_m: null  # extra criterion: dead-reckoned progress along the initial heading of a complete trial, m, at least this (null: off)
+  max_net_rotation_deg: null  # extra criterion: |net rotation| of a complete trial, deg, at most this (null: off)
+  trials_to_agree: 1  # a run is a corridor when this many trials met the criterion (paper: 1)
+  step_m: null  # dead reckoning: executed forward step, m (null: the FM file's forward.step_m)
+  turn_deg: null  # dead reckoning: executed rotation, deg (null: from the FM file's left rotation dx / K, K = pan_w / 2 pi)
+  fast: true  # run the compiled twin (pta/simulate_fast.py, identical runs) instead of the scalar reference
+  seed: 0  # seed of the simulation runs (and of the experiment's frames)
+  arrangements: data/arrangements/experiment  # the experiment's arrangements (relative to the project root; paper Sect. 4.2: 60)
+  repetitions: 10  # experiment: runs per arrangement and condition, each from its own rendered frame (paper Sect. 4.2: 10)
+  jobs: -1  # experiment: joblib n_jobs (-1: all cores)

@@ -25,6 +25,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "drive": ("drive", "connect to a robot, move and turn, print the final state"),
     "render": ("render", "one raw camera frame from the simulated world"),
     "perceive": ("perceive", "unfold, segment, correct; print the obstacles"),
+    "classify": ("classify", "one simulation run per input: corridor or dead end"),
     "calibrate": ("calibrate", "find the mirror's centre and radii in a raw frame"),
     "collect-fm": ("collect_fm", "forward-model training collection (random walks)"),
 }

@@ -231,6 +231,41 @@ class InverseConfig:
 
 
 @dataclass(frozen=True)
+class SimulateConfig:
+    """Long-term internal simulation and the experiment (paper Sects. 3.4, 4; robot/simulation.py)."""
+
+    condition: str = _f("DET/FORWARD-CONTINUE/PARTIAL", "task condition IM/ANTI-OSCILLATION/RESTART (paper Sect. 4.1): "
+                        "IM DET, PROB, RANDOM; NONE, CONTINUE, FORWARD, FORWARD-CONTINUE; FULL, PARTIAL")
+    max_trials: int = _f(30, "simulation trials per run (paper Sect. 3.4: 30)", lo=1, hi=10000)
+    max_steps: int = _f(60, "moves of a complete trial (paper Sect. 3.4: 60)", lo=1, hi=10000)
+    max_im_invocations: int = _f(300, "IM invocations after which a trial stops (paper Sect. 4.1.2: 300)", lo=1,
+                                 hi=1000000)
+    max_turns: int = _f(20, "corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)", lo=0,
+                        hi=10000)
+    max_turn_imbalance: int = _f(10, "corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)",
+                                 lo=0, hi=10000)
+    max_w_px: float | None = _f(None, "extra criterion, clearance: largest predicted w along the path, px (null: off)",
+                                lo=1.0, hi=2000.0)
+    min_progress_m: float | None = _f(None, "extra criterion: dead-reckoned progress along the initial heading of a "
+                                            "complete trial, m, at least this (null: off)", lo=-100.0, hi=100.0)
+    max_net_rotation_deg: float | None = _f(None, "extra criterion: |net rotation| of a complete trial, deg, at most "
+                                                  "this (null: off)", lo=0.0, hi=100000.0)
+    trials_to_agree: int = _f(1, "a run is a corridor when this many trials met the criterion (paper: 1)", lo=1,
+                              hi=10000)
+    step_m: float | None = _f(None, "dead reckoning: executed forward step, m (null: the FM file's forward.step_m)",
+                              lo=0.001, hi=10.0)
+    turn_deg: float | None = _f(None, "dead reckoning: executed rotation, deg (null: from the FM file's left rotation "
+                                      "dx / K, K = pan_w / 2 pi)", lo=0.01, hi=180.0)
+    fast: bool = _f(True, "run the compiled twin (pta/simulate_fast.py, identical runs) instead of the scalar reference")
+    seed: int = _f(0, "seed of the simulation runs (and of the experiment's frames)", lo=0)
+    arrangements: str = _f("data/arrangements/experiment", "the experiment's arrangements (relative to the project "
+                                                          "root; paper Sect. 4.2: 60)")
+    repetitions: int = _f(10, "experiment: runs per arrangement and condition, each from its own rendered frame "
+                              "(paper Sect. 4.2: 10)", lo=1, hi=10000)
+    jobs: int = _f(-1, "experiment: joblib n_jobs (-1: all cores)", lo=-64, hi=1024)
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole of config.yaml."""
 
@@ -243,6 +278,7 @@ class Config:
     forward: ForwardConfig = _fd(ForwardConfig, "forward models")
     collect_fm: CollectFmConfig = _fd(CollectFmConfig, "forward-model training collection")
     im: InverseConfig = _fd(InverseConfig, "inverse model")
+    simulate: SimulateConfig = _fd(SimulateConfig, "internal simulation and the experiment")
 
 
 # --------------------------------------------------------------------------- loading
@@ -339,6 +375,14 @@ def from_dict(data: dict | None, source: str = "<config>") -> Config:
 
 
 def _cross_check(cfg: Config, source: str) -> None:
+    from pta.simulate import Condition
+
+    try:
+        Condition.parse(cfg.simulate.condition)
+    except ValueError as err:
+        raise ConfigError(f"{source}: simulate.condition: {err}") from None
+    if cfg.simulate.jobs == 0:
+        raise ConfigError(f"{source}: simulate.jobs: 0 is not a number of jobs (-1: all cores, n > 0: n)")
     cal = cfg.camera.calibration
     if cal.r_in >= cal.r_out:
         raise ConfigError(f"{source}: camera.calibration.r_in: {cal.r_in} must be below r_out {cal.r_out}")

@@ -1,0 +1,181 @@
+"""The simulation edge: models and settings from the config, perceived start states, one run.
+
+:func:`simulation_from_config` is the one place that builds what a simulation run needs
+(visual FM, IM, task condition, corridor criterion, limits) from a :class:`robot.config.Config`;
+``classify``, the experiment (tools/experiment), the Fig. 7 picture and the supervisor use it.
+:func:`perceive_start` renders an arrangement's start frame with the simulated camera and
+perceives it (unfold, segment, correct: paper Sect. 2.2), giving the corrected initial state s0.
+The maths is in :mod:`pta.simulate` (scalar reference) and :mod:`pta.simulate_fast` (its
+compiled twin, the same runs).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from pta.forward import ForwardModel, GeometricFM
+from pta.geometry import px_per_rad
+from pta.simulate import (Condition, CorridorCriterion, IMType, Limits, RunResult, simulate_run)
+from robot.errors import BadInputError
+
+__all__ = ["Simulation", "parse_condition", "simulation_from_config", "criterion_from_config",
+           "limits_from_config", "load_im_for", "perceive_start", "StartFrame", "dead_reckoning"]
+
+
+def parse_condition(text: str) -> Condition:
+    """'DET/FORWARD-CONTINUE/PARTIAL' -> Condition; BadInputError (one line) naming the bad part."""
+    try:
+        return Condition.parse(text)
+    except ValueError as err:
+        raise BadInputError(str(err)) from None
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """Everything one simulation run needs (paper Sect. 3.4).
+
+    fm : the visual FM (with its correction step as configured); tactile FM = ``limits.w_max``.
+    im : the IM (``qhat(s)``), None for IM-RANDOM; ``fast_im`` is its compiled form.
+    condition, criterion, limits : as :func:`pta.simulate.simulate_run` takes them.
+    fast : run :func:`pta.simulate_fast.simulate_run_fast` (identical runs) instead of the reference.
+    """
+
+    fm: ForwardModel
+    im: object | None
+    condition: Condition
+    criterion: CorridorCriterion
+    limits: Limits
+    fast: bool = True
+    fast_im: object | None = None
+
+    def run(self, s0, rng: np.random.Generator) -> RunResult:
+        """One run from the corrected initial state s0 (n, 3) (w, x, y) px with the run's own generator."""
+        if self.fast:
+            from pta.simulate_fast import simulate_run_fast
+
+            im = self.fast_im if self.fast_im is not None else self.im
+            return simulate_run_fast(s0, self.fm, im, self.condition, rng, self.criterion, self.limits)
+        return simulate_run(s0, self.fm, self.im, self.condition, rng, self.criterion, self.limits)
+
+    def with_condition(self, condition: Condition) -> "Simulation":
+        """The same models and settings under another condition (an IM is needed unless RANDOM)."""
+        if condition.im != IMType.RANDOM and self.im is None:
+            raise BadInputError(f"condition {condition}: needs an IM, none loaded")
+        return replace(self, condition=condition)
+
+
+def dead_reckoning(cfg, fm: ForwardModel) -> tuple[float, float]:
+    """(step_m, turn_deg) of one executed forward move and one rotation: the config's
+    ``simulate.step_m`` / ``turn_deg`` if set, else from the FM file (forward step; the left
+    rotation's dx / K, K = pan_w / 2 pi px per rad), else :class:`CorridorCriterion`'s defaults."""
+    s = cfg.simulate
+    default = CorridorCriterion()
+    p = fm.params
+    step = s.step_m if s.step_m is not None else (p.step_m if isinstance(p, GeometricFM) else default.step_m)
+    if s.turn_deg is not None:
+        turn = s.turn_deg
+    else:
+        turn = math.degrees(abs(float(p.left[1])) / px_per_rad(p.pan_w))  # dx = K * angle
+    return float(step), float(turn)
+
+
+def criterion_from_config(cfg, fm: ForwardModel) -> CorridorCriterion:
+    """The corridor criterion of ``simulate`` (paper Sect. 3.4 plus the optional extras)."""
+    s = cfg.simulate
+    step, turn = dead_reckoning(cfg, fm)
+    try:
+        return CorridorCriterion(max_turns=s.max_turns, max_turn_imbalance=s.max_turn_imbalance,
+                                 max_w_px=s.max_w_px, min_progress_m=s.min_progress_m,
+                                 max_net_rotation_deg=s.max_net_rotation_deg,
+                                 trials_to_agree=s.trials_to_agree, step_m=step, turn_deg=turn)
+    except ValueError as err:
+        raise BadInputError(f"simulate: {err}") from None
+
+
+def limits_from_config(cfg) -> Limits:
+    s = cfg.simulate
+    return Limits(max_steps=s.max_steps, max_trials=s.max_trials, max_im_invocations=s.max_im_invocations,
+                  w_max=cfg.forward.tactile_w)
+
+
+def load_im_for(cfg):
+    """The configured IM (``im.model``); a missing file is one line that says what to do."""
+    from robot.config import project_path
+    from robot.im_model import inverse_model_from_config
+
+    path = project_path(cfg.im.model)
+    if not path.is_file():
+        shown = cfg.im.model if not Path(cfg.im.model).is_absolute() else str(path)
+        raise BadInputError(f"{shown} not found: run make models")
+    im, _ = inverse_model_from_config(cfg)
+    return im
+
+
+def compiled_im(im):
+    """The compiled-friendly form of an IM for :mod:`pta.simulate_fast` (None: the reference decides).
+
+    An IM that offers ``span_arrays()`` is used as it is; an :class:`pta.inverse.InverseModel`
+    becomes a :class:`pta.simulate_fast.CircleSpanIM` of its betas, constant 0.5 - beta . x-bar
+    and blob mapping, when that class takes the mapping (else the fast path falls back to the
+    reference for it, which is correct but slow).
+    """
+    if im is None or hasattr(im, "span_arrays"):
+        return im
+    try:
+        from pta.simulate_fast import CircleSpanIM
+
+        blob = im.blob
+        beta = np.asarray(im.betas, np.float64).reshape(3, blob.blob_h, blob.blob_w)
+        const = 0.5 - np.einsum("kp,kp->k", im.betas, im.means)          # paper Eq. 4's constant
+        return CircleSpanIM(beta=beta, const=const, mapping=tuple(blob.to_array()))
+    except (TypeError, AttributeError, ValueError):
+        return None
+
+
+def simulation_from_config(cfg, condition: Condition | str | None = None, im=None,
+                           need_im: bool | None = None) -> Simulation:
+    """(fm, im, condition, criterion, limits) from a config: the one builder.
+
+    condition : a Condition or its text (default ``simulate.condition``).
+    im : an IM to use instead of the configured file (tests, tools).
+    need_im : load the IM file even for IM-RANDOM (the experiment needs it for DET and PROB);
+        default: only when the condition needs it.
+    """
+    from robot.models import forward_model_from_config
+
+    if condition is None:
+        condition = cfg.simulate.condition
+    if not isinstance(condition, Condition):
+        condition = parse_condition(condition)
+    fm = forward_model_from_config(cfg)
+    if need_im is None:
+        need_im = condition.im != IMType.RANDOM
+    if im is None and need_im:
+        im = load_im_for(cfg)
+    return Simulation(fm=fm, im=im, condition=condition, criterion=criterion_from_config(cfg, fm),
+                      limits=limits_from_config(cfg), fast=cfg.simulate.fast, fast_im=compiled_im(im))
+
+
+@dataclass(frozen=True)
+class StartFrame:
+    """A perceived start: the arrangement, its segments and the corrected initial state s0 (n, 3) px."""
+
+    arrangement: object
+    segments: np.ndarray
+    s0: np.ndarray
+
+
+def perceive_start(path: str | Path, cfg, rng: np.random.Generator, perception=None) -> StartFrame:
+    """Render an arrangement's start frame (camera noise from ``rng``), perceive and correct it."""
+    from robot.perception import Perception
+    from robot.sim.arrangement import load_arrangement
+    from robot.sim.omnicam import OmniCamera
+
+    arr = load_arrangement(path, cfg.world)
+    raw = OmniCamera.from_config(cfg).render(arr.obstacles, arr.robot, rng)
+    perception = perception if perception is not None else Perception(cfg)
+    segs, s0 = perception.perceive(raw, str(path))
+    return StartFrame(arr, segs, np.asarray(s0, np.float64).reshape(-1, 3))

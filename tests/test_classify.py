@@ -1,0 +1,133 @@
+"""`python -m robot classify`: bad input is one line and exit 2; --json gives DESIGN.md's fields,
+one line per input of a folder, the perceived corrected state and the run the scalar reference
+gives for it; the same seed gives the same output."""
+import json
+import shutil
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+import robot.__main__ as cli
+from sim_im import write_config
+
+ROOT = Path(__file__).resolve().parent.parent
+ARR = ROOT / "data" / "arrangements" / "experiment"
+
+
+@pytest.fixture(scope="module")
+def cfg_file(tmp_path_factory):
+    return write_config(tmp_path_factory.mktemp("classify"))
+
+
+def classify(capsys, *args):
+    code = cli.main(["classify", *map(str, args)])
+    out, err = capsys.readouterr()
+    return code, out.splitlines(), err.splitlines()
+
+
+def one_line_error(code, out, err, *words):
+    assert code == 2 and out == [] and len(err) == 1, (code, out, err)
+    for w in words:
+        assert w in err[0], err[0]
+
+
+def test_a_missing_file_is_one_line_naming_it(capsys, cfg_file, tmp_path):
+    gone = tmp_path / "nope.yaml"
+    one_line_error(*classify(capsys, "--config", cfg_file, "--world", ARR / "corridor-01.yaml", gone), str(gone),
+                   "not found")
+    one_line_error(*classify(capsys, "--config", cfg_file, "--image", tmp_path / "x.png"), "x.png", "not found")
+
+
+def test_an_unknown_condition_is_one_line_naming_the_bad_part(capsys, cfg_file):
+    one_line_error(*classify(capsys, "--config", cfg_file, "--world", ARR / "corridor-01.yaml", "--condition",
+                             "DET/SIDEWAYS/PARTIAL"), "SIDEWAYS")
+    one_line_error(*classify(capsys, "--config", cfg_file, "--world", ARR / "corridor-01.yaml", "--condition",
+                             "DET/FORWARD"), "DET/FORWARD")
+
+
+def test_an_image_that_is_not_a_frame_is_one_line(capsys, cfg_file, tmp_path):
+    small = tmp_path / "small.png"
+    cv2.imwrite(str(small), np.zeros((100, 120, 3), np.uint8))
+    one_line_error(*classify(capsys, "--config", cfg_file, "--image", small), "small.png", "120x100")
+    text = tmp_path / "text.png"
+    text.write_text("not an image")
+    one_line_error(*classify(capsys, "--config", cfg_file, "--image", text), "text.png", "not a readable image")
+
+
+def test_a_bad_or_missing_im_file_is_one_line(capsys, tmp_path):
+    bad = tmp_path / "im.npz"
+    bad.write_bytes(b"PK\x03\x04 truncated rubbish")
+    cfg = write_config(tmp_path, bad)
+    one_line_error(*classify(capsys, "--config", cfg, "--world", ARR / "corridor-01.yaml"), str(bad))
+    missing = tmp_path / "missing.yaml"
+    missing.write_text("im:\n  model: models/no-such-im.npz\n")
+    one_line_error(*classify(capsys, "--config", missing, "--world", ARR / "corridor-01.yaml"),
+                   "models/no-such-im.npz not found: run make models")
+
+
+def test_lines_already_printed_stay_when_a_later_input_is_bad(capsys, cfg_file, tmp_path):
+    small = tmp_path / "b-small.png"
+    cv2.imwrite(str(small), np.zeros((100, 120, 3), np.uint8))
+    from robot.config import load_config
+    from robot.sim.arrangement import load_arrangement
+    from robot.sim.omnicam import OmniCamera
+    cfg = load_config(cfg_file)
+    arr = load_arrangement(ARR / "corridor-03.yaml", cfg.world)
+    good = tmp_path / "a-good.png"
+    cv2.imwrite(str(good), OmniCamera.from_config(cfg).render(arr.obstacles, arr.robot, np.random.default_rng(3)))
+    code, out, err = classify(capsys, "--config", cfg_file, "--image", tmp_path, "--json",
+                              "--condition", "RANDOM/FORWARD/FULL")
+    assert code == 2 and len(err) == 1 and "b-small.png" in err[0]
+    assert [json.loads(line)["input"] for line in out] == [str(good)]
+
+
+def test_json_one_line_per_input_of_a_folder_equal_to_perception_and_the_reference(capsys, cfg_file, tmp_path):
+    from pta.simulate import Condition, simulate_run
+    from robot.config import load_config
+    from robot.perception import Perception
+    from robot.sim.arrangement import load_arrangement
+    from robot.sim.omnicam import OmniCamera
+    from sim_im import hand_im
+
+    folder = tmp_path / "set"
+    folder.mkdir()
+    names = ["dead_end-02.yaml", "corridor-05.yaml"]
+    for n in names:
+        shutil.copy(ARR / n, folder / n)
+    (folder / "notes.txt").write_text("not an arrangement")
+    code, out, err = classify(capsys, "--config", cfg_file, "--world", folder, "--json", "--seed", "7",
+                              "--frame-seed", "11")
+    assert code == 0, err
+    assert len(out) == 2
+    recs = [json.loads(line) for line in out]
+    assert [r["input"] for r in recs] == [str(folder / n) for n in sorted(names)]
+    cfg = load_config(cfg_file)
+    cam, perception = OmniCamera.from_config(cfg), Perception(cfg)
+    from robot.models import forward_model_from_config
+    fm = forward_model_from_config(cfg)
+    for r, n in zip(recs, sorted(names)):
+        assert {"label", "input", "trials", "fm_invocations", "im_invocations", "sequence", "obstacles",
+                "condition", "seconds"} <= set(r)
+        assert r["condition"] == "DET/FORWARD-CONTINUE/PARTIAL" and r["truth"] == n.split("-")[0]
+        arr = load_arrangement(folder / n, cfg.world)
+        _, s0 = perception.perceive(cam.render(arr.obstacles, arr.robot, np.random.default_rng(11)))
+        np.testing.assert_allclose(np.array(r["obstacles"]), s0, atol=1e-3)
+        ref = simulate_run(s0, fm, hand_im(), Condition(), np.random.default_rng(7))
+        assert (r["label"], r["trials"], r["fm_invocations"], r["im_invocations"], r["sequence"]) == \
+            (ref.label, ref.trials, ref.fm_invocations, ref.im_invocations, ref.sequence)
+        assert r["seconds"] > 0
+
+
+def test_the_same_seed_gives_the_same_output(capsys, cfg_file):
+    def once(seed):
+        code, out, _ = classify(capsys, "--config", cfg_file, "--world", ARR / "corridor-07.yaml", "--json",
+                                "--condition", "PROB/FORWARD/FULL", "--seed", seed)
+        assert code == 0
+        r = json.loads(out[0])
+        r.pop("seconds")
+        return r
+    a, b, c = once(5), once(5), once(6)
+    assert a == b
+    assert (a["sequence"], a["fm_invocations"], a["obstacles"]) != (c["sequence"], c["fm_invocations"], c["obstacles"])
