@@ -1,0 +1,76 @@
+"""Paper Fig. 7: the perceived obstacles sit at robot_frame_xy of the corrected state, in their
+colours; the true ones faintly at the arrangement's places; the paths are dead-reckoned."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pta.geometry import robot_frame_xy
+
+ROOT = Path(__file__).resolve().parent.parent
+ARR = ROOT / "data" / "arrangements" / "experiment"
+
+
+@pytest.fixture(scope="module")
+def drawn():
+    from robot.config import load_config
+    from tools.experiment.fig7 import picture
+
+    cfg = load_config(None)
+    return cfg, picture(cfg, str(ARR / "corridor-04.yaml"), "RANDOM/FORWARD/FULL", 6)
+
+
+def px(view, ahead, left):
+    # independent of View.to_px: ahead is up, left is left, `scale` px per m from the start pixel
+    return int(round(view.cx - left * view.scale)), int(round(view.cy - ahead * view.scale))
+
+
+def test_perceived_obstacles_are_at_robot_frame_xy_of_the_corrected_state(drawn):
+    from tools.experiment.birdseye import COLORS
+
+    cfg, (img, view, start, result, sim) = drawn
+    s0 = start.s0
+    assert len(s0) == 10
+    xy = robot_frame_xy(s0[:, 0], s0[:, 1], cfg.world.obstacle_diameter_m / 2, cfg.perception.pan_w,
+                        sim.fm.params.w_offset)
+    for (ahead, left), color in zip(xy, start.segments["color"]):
+        c, r = px(view, ahead, left)
+        assert tuple(img[r, c]) == COLORS[str(color)], (ahead, left, color)
+    # a perceived obstacle to the robot's left is drawn left of the start, one ahead above it
+    k = int(np.argmax(xy[:, 1]))
+    assert px(view, *xy[k])[0] < view.cx
+
+
+def test_true_obstacles_are_drawn_faintly_where_the_arrangement_has_them(drawn):
+    from tools.experiment.birdseye import COLORS, FAINT
+
+    cfg, (img, view, start, result, sim) = drawn
+    r = start.arrangement.robot
+    assert (r.x, r.y, r.theta_deg) == (0.0, 0.0, 90.0)      # facing +y: ahead = y, left = -x
+    seen = 0
+    for o in start.arrangement.obstacles:
+        c, rr = px(view, o.y, -o.x)
+        pix = tuple(img[rr, c])
+        assert pix == FAINT or pix in COLORS.values()        # a perceived one may lie on top
+        seen += pix == FAINT
+    assert seen >= 2
+
+
+def test_the_successful_trial_is_drawn_along_its_dead_reckoned_moves(drawn):
+    from tools.experiment.birdseye import SUCCESS
+
+    cfg, (img, view, start, result, sim) = drawn
+    assert result.corridor
+    seq = result.sequence
+    step, turn = sim.criterion.step_m, np.radians(sim.criterion.turn_deg)
+    h, a, l = 0.0, 0.0, 0.0
+    hits = total = 0
+    for m in seq:
+        if m == "F":
+            a, l = a + step * np.cos(h), l + step * np.sin(h)
+            c, r = px(view, a, l)
+            total += 1
+            hits += np.abs(img[r - 1:r + 2, c - 1:c + 2].astype(int) - SUCCESS).sum(axis=-1).min() < 60
+        else:
+            h += turn if m == "L" else -turn
+    assert total > 20 and hits >= 0.9 * total
