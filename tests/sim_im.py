@@ -2,7 +2,8 @@
 
 The IM turns away from obstacles ahead: module forward-left (q(F, L)) and forward-right
 (q(F, R)) lose by every white pixel in the central columns of the blob image, and the
-left-right module prefers the side with fewer white pixels near the centre.  It is not a
+left-right module prefers the side with fewer white pixels near the centre.  A little seeded
+noise on beta keeps two moves from ever tying exactly (a tie would be decided by float rounding).  It is not a
 trained IM; it only has to make DET, PROB and the anti-oscillation modes do something.
 """
 from pathlib import Path
@@ -21,6 +22,7 @@ def hand_im(tactile_w: float = 215.0) -> InverseModel:
     beta[1][:, np.abs(cols) < 30] = -1 / 200                   # ... nor F over R
     beta[2][:, (cols > 0) & (cols < 60)] = 1 / 400             # obstacle on the right: L over R
     beta[2][:, (cols < 0) & (cols > -60)] = -1 / 400
+    beta += np.random.default_rng(0).normal(0.0, 2e-5, beta.shape)  # no exact ties between moves
     means = np.zeros((3, blob.n_pixels))
     means[0] = means[1] = -0.2 * 200 / blob.n_pixels            # q = 0.7 for a black image
     return InverseModel(means=means, betas=beta.reshape(3, -1), blob=blob, tactile_w=tactile_w)

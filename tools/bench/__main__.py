@@ -25,6 +25,9 @@ def main(argv: list[str]) -> int:
         for b in mod.benchmarks(cfg):
             if pattern not in b.name:
                 continue
+            if b.skip:
+                print(f"{b.name:44s} SKIPPED: {b.skip}", flush=True)
+                continue
             med, p10, p90 = run_bench(b)
             budget = f"{b.budget_ms:.1f}" if b.budget_ms is not None else "-"
             flag = ""

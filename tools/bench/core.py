@@ -3,6 +3,8 @@
 Benchmarks live in modules ``tools/bench/bench_*.py``; each defines ``benchmarks(cfg)`` that
 returns a list of :class:`Bench`.  A bench's ``fn`` is timed ``n`` times after
 ``warmup`` untimed calls (:func:`run_bench`): median and 10th-90th percentile spread, ms.
+``setup`` (if any) runs once before, untimed; a bench with ``skip`` set is not run, and the
+harness prints the reason instead of figures.  ``fn`` may rewrite ``note`` (printed after it ran).
 """
 from __future__ import annotations
 
@@ -25,6 +27,8 @@ class Bench:
     warmup: int = 3
     budget_ms: float | None = None
     note: str = ""
+    setup: Callable[[], object] | None = None
+    skip: str = ""
 
 
 def machine() -> str:
@@ -50,6 +54,8 @@ def discover():
 
 
 def run_bench(b: Bench) -> tuple[float, float, float]:
+    if b.setup is not None:
+        b.setup()
     for _ in range(b.warmup):
         b.fn()
     times = np.empty(b.n)

@@ -1,0 +1,67 @@
+"""The simulate: config section and the one builder of (fm, im, condition, criterion, limits)."""
+import math
+
+import numpy as np
+import pytest
+
+from robot.config import load_config
+from robot.errors import BadInputError, ConfigError
+from sim_im import write_config
+
+
+def test_defaults_are_the_papers_and_the_extras_are_off(tmp_path):
+    from robot.simulation import simulation_from_config
+
+    sim = simulation_from_config(load_config(write_config(tmp_path)))
+    assert str(sim.condition) == "DET/FORWARD-CONTINUE/PARTIAL"
+    c, lim = sim.criterion, sim.limits
+    assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
+    assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg) == (None, None, None)
+    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations, lim.w_max) == (60, 30, 300, 215.0)
+    # dead reckoning from models/fm.yaml: step 0.07667 m; left rotation dx 59.789 px = 59.789 / (1571 / 2 pi) rad
+    assert c.step_m == pytest.approx(0.0766730776113531)
+    assert c.turn_deg == pytest.approx(math.degrees(59.78876898481215 * 2 * math.pi / 1571))
+    assert 13.6 < c.turn_deg < 13.8
+
+
+def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):
+    from robot.simulation import simulation_from_config
+
+    extra = ("simulate:\n  condition: prob/forward/full\n  max_turns: 7\n  max_turn_imbalance: 3\n"
+             "  min_progress_m: 0.3\n  max_trials: 4\n  max_steps: 12\n  step_m: 0.1\n  turn_deg: 15.0\n"
+             "forward:\n  tactile_w: 190.0\n")
+    sim = simulation_from_config(load_config(write_config(tmp_path, extra=extra)))
+    assert str(sim.condition) == "PROB/FORWARD/FULL"
+    assert (sim.criterion.max_turns, sim.criterion.max_turn_imbalance, sim.criterion.min_progress_m) == (7, 3, 0.3)
+    assert (sim.criterion.step_m, sim.criterion.turn_deg) == (0.1, 15.0)
+    assert (sim.limits.max_trials, sim.limits.max_steps, sim.limits.w_max) == (4, 12, 190.0)
+    r = sim.run(np.array([[40.0, 0.0, 97.0]]), np.random.default_rng(0))
+    assert r.trials <= 4 and all(len(t.sequence) <= 12 for t in r.trial_results)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("simulate:\n  condition: DET/SIDEWAYS/FULL\n", ["simulate.condition", "SIDEWAYS"]),
+    ("simulate:\n  jobs: 0\n", ["simulate.jobs"]),
+    ("simulate:\n  max_turns: -1\n", ["simulate.max_turns", "-1"]),
+    ("simulate:\n  min_progress_m: fast\n", ["simulate.min_progress_m", "fast"]),
+])
+def test_bad_simulate_values_are_one_line_naming_the_key(tmp_path, text, words):
+    p = tmp_path / "c.yaml"
+    p.write_text(text)
+    with pytest.raises(ConfigError) as err:
+        load_config(p)
+    assert all(w in str(err.value) for w in words) and "\n" not in str(err.value)
+
+
+def test_a_missing_im_says_run_make_models_and_random_needs_none(tmp_path):
+    from robot.simulation import simulation_from_config
+
+    p = tmp_path / "c.yaml"
+    p.write_text("im:\n  model: models/im-not-here.npz\n")
+    cfg = load_config(p)
+    with pytest.raises(BadInputError, match=r"^models/im-not-here.npz not found: run make models$"):
+        simulation_from_config(cfg)
+    sim = simulation_from_config(cfg, "RANDOM/NONE/FULL")
+    assert sim.im is None and sim.run(np.zeros((0, 3)), np.random.default_rng(0)).label in ("corridor", "dead_end")
+    with pytest.raises(BadInputError):
+        sim.with_condition(sim.condition.parse("DET/NONE/FULL"))
