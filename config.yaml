@@ -127,4 +127,5 @@ simulate:  # internal simulation and the experiment
   seed: 0  # seed of the simulation runs (and of the experiment's frames)
   arrangements: data/arrangements/experiment  # the experiment's arrangements (relative to the project root; paper Sect. 4.2: 60)
   repetitions: 10  # experiment: runs per arrangement and condition, each from its own rendered frame (paper Sect. 4.2: 10)
+  frames: per_repetition  # experiment: render and perceive each arrangement's start frame once per repetition (its own camera noise) or once for all repetitions
   jobs: -1  # experiment: joblib n_jobs (-1: all cores)

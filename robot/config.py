@@ -262,6 +262,9 @@ class SimulateConfig:
                                                           "root; paper Sect. 4.2: 60)")
     repetitions: int = _f(10, "experiment: runs per arrangement and condition, each from its own rendered frame "
                               "(paper Sect. 4.2: 10)", lo=1, hi=10000)
+    frames: str = _f("per_repetition", "experiment: render and perceive each arrangement's start frame once per "
+                                       "repetition (its own camera noise) or once for all repetitions",
+                     choices=("per_repetition", "once"))
     jobs: int = _f(-1, "experiment: joblib n_jobs (-1: all cores)", lo=-64, hi=1024)
 
 

@@ -2,6 +2,7 @@
 own), each row of the CSV replays through the scalar reference, and the Dask backend on a
 two-worker local cluster gives the same records as joblib's default backend."""
 import csv
+import json
 import math
 import re
 import shutil
@@ -116,6 +117,8 @@ def test_every_record_replays_through_perception_and_the_scalar_reference(setup,
                            limits_from_config(cfg))
         assert (r["label"], int(r["trials"]), int(r["fm_invocations"]), int(r["im_invocations"]), r["sequence"]) \
             == (ref.label, ref.trials, ref.fm_invocations, ref.im_invocations, ref.sequence)
+        np.testing.assert_allclose(np.array(json.loads(r["obstacles"])).reshape(-1, 3), start.s0, atol=1e-3)
+        assert int(r["n_obstacles"]) == len(start.s0) > 0
     seeds = {(r["arrangement"], r["repetition"]): r["frame_seed"] for r in rows}
     assert len(set(seeds.values())) == len(seeds)          # a fresh frame per arrangement and repetition
 
@@ -168,4 +171,6 @@ def test_dask_backend_gives_the_records_of_the_default_backend(setup):
                                   dashboard_address=None) as cluster:
         on_dask = run_experiment(cfg, arr, 1, conds, jobs=2, backend_name="dask",
                                  scheduler=cluster.scheduler_address, progress=False)
+        ran = {name: w.state.executed_count for name, w in cluster.workers.items()}
+    assert sum(ran.values()) >= 3                          # the three arrangements ran on the cluster
     assert len(plain) == 3 * 2 and strip(on_dask) == strip(plain)

@@ -1,7 +1,7 @@
 """`make experiment`: the paper's experiment (Sect. 4) and its three tables beside ours.
 
     python -m tools.experiment [--config F] [--arrangements DIR] [--reps N] [--conditions C,C|all]
-        [--jobs N] [--seed N] [--criterion KEY=VALUE ...] [--out DIR]
+        [--jobs N] [--seed N] [--frames per_repetition|once] [--criterion KEY=VALUE ...] [--out DIR]
         [--backend loky|dask --scheduler ADDRESS] [--no-progress]
 
 Writes to ``--out`` (default results/): table1-success.md, table2-trials.md, table3-fm.md
@@ -32,6 +32,8 @@ def parse_args(argv):
     p.add_argument("--seed", type=int, default=None, help="seed of frames and runs (default simulate.seed)")
     p.add_argument("--criterion", action="append", default=[], metavar="KEY=VALUE",
                    help="override simulate.KEY of the corridor criterion, e.g. min_progress_m=0.3 (repeatable)")
+    p.add_argument("--frames", choices=("per_repetition", "once"), default=None,
+                   help="a rendered frame per repetition or one for all (default simulate.frames)")
     p.add_argument("--out", default="results", help="output folder (default results/)")
     p.add_argument("--backend", choices=("loky", "dask"), default="loky", help="joblib backend")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (with --backend dask)")
@@ -49,7 +51,8 @@ def load(args):
     over, names = criterion_overrides(args.criterion)
     sim = over.setdefault("simulate", {})
     for flag, key, value in (("--seed", "seed", args.seed), ("--reps", "repetitions", args.reps),
-                             ("--jobs", "jobs", args.jobs), ("--arrangements", "arrangements", args.arrangements)):
+                             ("--jobs", "jobs", args.jobs), ("--arrangements", "arrangements", args.arrangements),
+                             ("--frames", "frames", args.frames)):
         if value is not None:
             sim[key] = value
             names[f"simulate.{key}"] = flag

@@ -1,14 +1,15 @@
 """The experiment's grid of runs (paper Sect. 4.2), parallel over cores or a Dask cluster.
 
 A *task* is one arrangement: for each repetition its start frame is rendered with the
-simulated camera (noise from that repetition's frame seed), perceived and corrected ONCE, and
+simulated camera (noise from that repetition's frame seed; with ``simulate.frames: once`` the
+frame seed of repetition 0 for all), perceived and corrected ONCE, and
 every requested condition runs from that same corrected s0 (so the conditions are compared
 on the same frames; each repetition sees a fresh frame, paper Sect. 4.2: "the image of every
 obstacle arrangement is presented 10 times").  Tasks run through joblib (``n_jobs``); under
 ``joblib.parallel_config(backend="dask")`` the same call runs on a Dask cluster.
 
 Seeds (all 32-bit integers from ``numpy.random.SeedSequence``, recorded per run):
-  frame_seed = SeedSequence([seed, arrangement index, repetition]).generate_state(1)[0]
+  frame_seed = SeedSequence([seed, arrangement index, repetition (0 if frames: once)]).generate_state(1)[0]
   run_seed   = SeedSequence([seed, arrangement index, repetition, condition index]).generate_state(1)[0]
 with the condition index into :data:`pta.simulate.CONDITIONS` (so a subset of conditions
 gives the same runs as the full grid).  ``python -m robot classify --world F --condition C
@@ -16,6 +17,7 @@ gives the same runs as the full grid).  ``python -m robot classify --world F --c
 """
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,7 +27,7 @@ import numpy as np
 from pta.simulate import CONDITIONS, Condition
 
 RECORD_FIELDS = ("arrangement", "truth", "repetition", "condition", "seed", "frame_seed", "label", "trials",
-                 "fm_invocations", "im_invocations", "seconds", "n_obstacles", "sequence")
+                 "fm_invocations", "im_invocations", "seconds", "n_obstacles", "obstacles", "sequence")
 
 
 def derived_seed(*entropy: int) -> int:
@@ -56,6 +58,12 @@ def arrangement_files(folder: str | Path) -> list[Path]:
     return files
 
 
+def obstacles_text(s0: np.ndarray) -> str:
+    """The corrected initial state as compact JSON [[w, x, y], ...], px to 3 decimals."""
+    return json.dumps([[round(float(v), 3) for v in row] for row in np.asarray(s0).reshape(-1, 3)],
+                      separators=(",", ":"))
+
+
 def run_task(task: Task, cfg, sim) -> list[dict]:
     """Every run of one task (see the module docstring): records as dicts of RECORD_FIELDS."""
     from robot.perception import Perception
@@ -65,7 +73,7 @@ def run_task(task: Task, cfg, sim) -> list[dict]:
     seed = cfg.simulate.seed
     out = []
     for rep in task.repetitions:
-        frame_seed = derived_seed(seed, task.index, rep)
+        frame_seed = derived_seed(seed, task.index, rep if cfg.simulate.frames == "per_repetition" else 0)
         start = perceive_start(task.path, cfg, np.random.default_rng(frame_seed), perception)
         for cond in task.conditions:
             run_seed = derived_seed(seed, task.index, rep, CONDITIONS.index(cond))
@@ -75,7 +83,8 @@ def run_task(task: Task, cfg, sim) -> list[dict]:
                         "repetition": rep, "condition": str(cond), "seed": run_seed, "frame_seed": frame_seed,
                         "label": r.label, "trials": r.trials, "fm_invocations": r.fm_invocations,
                         "im_invocations": r.im_invocations, "seconds": time.perf_counter() - t0,
-                        "n_obstacles": int(len(start.s0)), "sequence": r.sequence})
+                        "n_obstacles": int(len(start.s0)), "obstacles": obstacles_text(start.s0),
+                        "sequence": r.sequence})
     return out
 
 

@@ -95,8 +95,9 @@ def provenance(command: str, cfg, n_runs: int, seconds: float) -> str:
         f"Commit: {git_commit()}  ",
         f"Models: FM {cfg.forward.model}, IM {cfg.im.model}, tactile threshold {cfg.forward.tactile_w:g} px  ",
         f"Criterion and limits (simulate): {', '.join(f'{k}={v}' for k, v in crit.items())}  ",
-        f"Runs: {n_runs} in {seconds:.1f} s (seed {cfg.simulate.seed}; frames: one rendered frame per arrangement "
-        f"and repetition, shared by all conditions)",
+        f"Runs: {n_runs} in {seconds:.1f} s (seed {cfg.simulate.seed}; frames: one rendered frame per arrangement"
+        f"{' and repetition' if cfg.simulate.frames == 'per_repetition' else ' for all repetitions'}, "
+        f"shared by all conditions)",
     ])
 
 
