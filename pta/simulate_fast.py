@@ -13,15 +13,17 @@ linear in a binary blob image (paper Eq. 4), and the blob image is a union of ci
 q_k = const_k + sum over the covered pixels of beta_k, summed row by row as differences of
 per-row prefix sums of beta over the union of the circles' spans (a pixel covered twice
 counts once).  :class:`CircleSpanIM` holds those arrays and gives the numpy ``qhat`` of the
-same image (drawn, then the dot product), so it also serves the reference.  An IM without
-``span_arrays()`` falls back to the reference (correct, not fast).
+same image (drawn, then the dot product), so it also serves the reference.  An IM that
+:func:`span_arrays_of` does not know falls back to the reference (correct, not fast).
 
-Rasterisation of :class:`CircleSpanIM` (the blob image, H rows x W columns; an obstacle
-(w, x, y) is a circle with centre (cx, cy) = (cx0 + cx1 x, cy0 + cy1 y) and radius
-r = r0 + r1 w, image px): pixel (i, j) is white when (i + 0.5 - cy)^2 < r^2 and
-|j + 0.5 - cx| < sqrt(r^2 - (i + 0.5 - cy)^2) for j or j +- W (columns wrap; rows do not).
-The IM of ``pta/blob.py`` can provide these arrays as long as its mapping is affine in
-(w, x, y) and its rule is this one; otherwise :func:`_qhat_spans` is the one place to change.
+Rasterisation of :class:`CircleSpanIM` follows ``pta.blob`` (the blob-image module of the IM):
+an obstacle (w, x, y) is a circle of centre column u = mod((x + pan_w / 2) sx, blob_w), centre
+row v = (y + h-hat(w) / 2) sy with h-hat(w) = max(a + b w + c w^2, 0), and radius
+r = radius_scale sx max(w, 0) / 2 (sx = blob_w / pan_w, sy = blob_h / pan_h); pixel (i, j) is
+white when (j + 0.5 - u')^2 + (i + 0.5 - v)^2 <= r^2 for u' one of u - blob_w, u, u + blob_w
+(the panorama is closed).  The mapping is passed as the 8 numbers of
+``pta.blob.BlobMapping.to_array``, so the trained IM (means, betas, blob mapping) gives
+``span_arrays()`` = (row prefix sums of beta, 0.5 - beta . x-bar, mapping.to_array()).
 
 Compiled code is cached (``cache=True``); numba writes the cache beside this file unless
 ``NUMBA_CACHE_DIR`` names another directory (set it where the source tree is read-only).
@@ -40,7 +42,7 @@ from pta.moves import format_moves
 from pta.simulate import (AntiOscillation, Condition, CorridorCriterion, IMType, Limits, Restart,
                           RunResult, TrialEnd, TrialResult, run_label, simulate_run)
 
-__all__ = ["CircleSpanIM", "simulate_run_fast", "simulate_runs", "spawn_generators"]
+__all__ = ["CircleSpanIM", "span_arrays_of", "simulate_run_fast", "simulate_runs", "spawn_generators"]
 
 _IM_CODE = {IMType.DET: 0, IMType.PROB: 1, IMType.RANDOM: 2}
 _AO_CODE = {AntiOscillation.NONE: 0, AntiOscillation.CONTINUE: 1, AntiOscillation.FORWARD: 2,
@@ -52,59 +54,67 @@ _AO_CODE = {AntiOscillation.NONE: 0, AntiOscillation.CONTINUE: 1, AntiOscillatio
 class CircleSpanIM:
     """A linear IM on a binary blob image of circles (paper Eq. 4), in compiled-friendly arrays.
 
-    beta : (3, H, W) float, the modules' coefficients per pixel (white = 1), PAIRS order.
+    beta : (3, blob_h, blob_w) float, the modules' coefficients per pixel (white = 1), PAIRS order.
     const : (3,) float, q_k of a black image: 0.5 - beta_k . x-bar_k.
-    circle : (cx0, cx1, cy0, cy1, r0, r1), image px per panorama px (see the module docstring).
+    mapping : (a, b, c, radius_scale, pan_w, pan_h, blob_w, blob_h), the layout of
+        ``pta.blob.BlobMapping.to_array`` (see the module docstring for the circles).
     """
 
     beta: np.ndarray
     const: np.ndarray
-    circle: tuple[float, float, float, float, float, float]
+    mapping: tuple[float, ...] = (-2.239, 0.6501, -0.001803, 1.0, 1571, 214, 197, 42)
 
     def __post_init__(self):
+        mapping = np.asarray(self.mapping, np.float64).reshape(-1)
+        if mapping.shape != (8,) or not np.all(np.isfinite(mapping)):
+            raise ValueError(f"mapping: expected 8 finite numbers, got {self.mapping!r}")
         beta = np.ascontiguousarray(self.beta, np.float64)
-        if beta.ndim != 3 or beta.shape[0] != 3:
-            raise ValueError(f"beta: expected (3, H, W), got {beta.shape}")
-        const = np.ascontiguousarray(self.const, np.float64).reshape(3)
-        circle = tuple(float(v) for v in self.circle)
-        if len(circle) != 6:
-            raise ValueError(f"circle: expected 6 coefficients, got {len(circle)}")
+        if beta.shape != (3, int(mapping[7]), int(mapping[6])):
+            raise ValueError(f"beta: expected (3, {int(mapping[7])}, {int(mapping[6])}), got {beta.shape}")
         object.__setattr__(self, "beta", beta)
-        object.__setattr__(self, "const", const)
-        object.__setattr__(self, "circle", circle)
+        object.__setattr__(self, "const", np.ascontiguousarray(self.const, np.float64).reshape(3))
+        object.__setattr__(self, "mapping", tuple(float(v) for v in mapping))
         prefix = np.zeros(beta.shape[:2] + (beta.shape[2] + 1,))
         np.cumsum(beta, axis=2, out=prefix[:, :, 1:])    # prefix[k, i, j] = sum of beta[k, i, :j]
         object.__setattr__(self, "_prefix", prefix)
 
     def span_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(prefix (3, H, W + 1), const (3,), circle (6,)) for the compiled evaluation."""
-        return self._prefix, self.const, np.asarray(self.circle, np.float64)
+        """(prefix (3, H, W + 1), const (3,), mapping (8,)) for the compiled evaluation."""
+        return self._prefix, self.const, np.asarray(self.mapping, np.float64)
+
+    def circles(self, s: np.ndarray):
+        """Centre column u in [0, W), centre row v, radius r (blob px) of states s (..., n, 3)."""
+        a, b, c, scale, pan_w, pan_h, bw, bh = self.mapping
+        s = np.asarray(s, np.float64)
+        w, x, y = s[..., 0], s[..., 1], s[..., 2]
+        sx, sy = bw / pan_w, bh / pan_h
+        h = np.maximum(a + w * (b + c * w), 0.0)         # h-hat(w), panorama px
+        u = np.mod((x + pan_w / 2.0) * sx, bw)
+        u = np.where(u >= bw, 0.0, u)
+        v = (y + 0.5 * h) * sy
+        r = 0.5 * scale * sx * np.maximum(w, 0.0)
+        return u, v, r
 
     def image(self, s: np.ndarray) -> np.ndarray:
-        """The blob images: s (n, n_obstacles, 3), NaN rows absent -> (n, H, W) bool."""
+        """The blob images: s (n, n_obstacles, 3), NaN rows absent -> (n, H, W) bool (drawn)."""
         s = np.asarray(s, np.float64)
+        s = np.where(np.isnan(s).any(axis=-1, keepdims=True), np.nan, s)
+        u, v, r = self.circles(s)
         _, h, w_img = self.beta.shape
-        cx0, cx1, cy0, cy1, r0, r1 = self.circle
-        cx = cx0 + cx1 * s[..., 1]                         # (n, m)
-        cy = cy0 + cy1 * s[..., 2]
-        r = r0 + r1 * s[..., 0]
-        rows = np.arange(h)[:, None, None] + 0.5             # (H, 1, 1)
-        dyv = rows - cy                                      # (H, n, m)
-        with np.errstate(invalid="ignore"):
-            h2 = r * r - dyv * dyv
-            ok = (h2 > 0) & (r > 0)
-            half = np.sqrt(np.where(ok, h2, 0.0))
-            j0 = np.floor(cx - half - 0.5) + 1               # first column with j + 0.5 - cx > -half
-            j1 = np.ceil(cx + half - 0.5) - 1                # last column with j + 0.5 - cx < half
-        ln = np.where(ok, j1 - j0 + 1, 0)
-        j0 = np.where(ok, j0, 0).astype(np.int64)
-        cols = np.arange(w_img)[:, None, None, None]         # (W, 1, 1, 1)
-        cover = ((cols - j0) % w_img < ln) | (ln >= w_img)   # (W, H, n, m)
-        cover &= ok & (ln > 0)
-        return np.moveaxis(cover.any(axis=-1), (0, 1, 2), (2, 1, 0))
+        jc = np.arange(w_img, dtype=np.float64) + 0.5
+        ic = np.arange(h, dtype=np.float64) + 0.5
+        dy = ic - v[..., None]                            # (n, m, H)
+        dy2 = (dy * dy)[..., :, None]
+        r2 = (r * r)[..., None, None]
+        out = np.zeros(u.shape[:-1] + (h, w_img), bool)
+        for k in (-1.0, 0.0, 1.0):                        # the centre and its copies across the seam
+            dx = jc - (u + k * w_img)[..., None]          # (n, m, W)
+            with np.errstate(invalid="ignore"):
+                out |= ((dx * dx)[..., None, :] + dy2 <= r2).any(axis=-3)
+        return out
 
     def qhat(self, s: np.ndarray) -> np.ndarray:
-        """Module outputs q (n, 3) for states s (n, n_obstacles, 3): const + beta . image."""
+        """Module outputs q (n, 3) for states s (n, n_obstacles, 3): const + beta . image (paper Eq. 4)."""
         img = self.image(s).astype(np.float64)
         return self.const + np.einsum("nhw,khw->nk", img, self.beta)
 
@@ -170,42 +180,59 @@ def _collides(s, n, w_max):
 
 
 @njit(cache=True)
-def _qhat_spans(s, n, prefix, const, circle, q, ps, pe, cnt):
-    """q (3,) of state s (n, 3) by spans of the union of circles against row prefix sums of beta."""
+def _inside(j, c, dy2, r2):
+    dx = (j + 0.5) - c
+    return dx * dx + dy2 <= r2
+
+
+@njit(cache=True)
+def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
+    """q (3,) of state s (n, 3): paper Eq. 4 over the union of the circles' runs per row,
+    from row prefix sums of beta.  Pixels as CircleSpanIM.image, bit for bit: the runs start
+    from the sqrt guess and are settled by the same pixel-centre test."""
+    a, b, c, scale, pan_w, pan_h, bw, bh = (mapping[0], mapping[1], mapping[2], mapping[3],
+                                            mapping[4], mapping[5], mapping[6], mapping[7])
     h = prefix.shape[1]
     w_img = prefix.shape[2] - 1
+    sx, sy = bw / pan_w, bh / pan_h
     cnt[:] = 0
     for o in range(n):
-        cx = circle[0] + circle[1] * s[o, 1]
-        cy = circle[2] + circle[3] * s[o, 2]
-        r = circle[4] + circle[5] * s[o, 0]
-        if not r > 0:
-            continue
-        i_lo = max(0, int(math.floor(cy - r - 0.5)))
-        i_hi = min(h - 1, int(math.ceil(cy + r - 0.5)))
+        w, x, y = s[o, 0], s[o, 1], s[o, 2]
+        hh = max(a + w * (b + c * w), 0.0)
+        u = np.fmod((x + pan_w / 2.0) * sx, bw)          # numpy's mod: sign of the divisor
+        if u < 0:
+            u += bw
+        if u >= bw:
+            u = 0.0
+        v = (y + 0.5 * hh) * sy
+        r = 0.5 * scale * sx * max(w, 0.0)
+        r2 = r * r
+        i_lo = max(0, int(math.floor(v - r - 1.0)))
+        i_hi = min(h - 1, int(math.ceil(v + r + 1.0)))
         for i in range(i_lo, i_hi + 1):
-            dyv = i + 0.5 - cy
-            h2 = r * r - dyv * dyv
-            if not h2 > 0:
+            dy = (i + 0.5) - v
+            dy2 = dy * dy
+            if not dy2 <= r2:
                 continue
-            half = math.sqrt(h2)
-            j0 = int(math.floor(cx - half - 0.5)) + 1
-            ln = int(math.ceil(cx + half - 0.5)) - 1 - j0 + 1
-            if ln <= 0:
-                continue
-            c = cnt[i]
-            if ln >= w_img:
-                ps[i, c], pe[i, c] = 0, w_img
-                cnt[i] = c + 1
-            else:
-                a = j0 % w_img
-                if a + ln <= w_img:
-                    ps[i, c], pe[i, c] = a, a + ln
-                    cnt[i] = c + 1
-                else:
-                    ps[i, c], pe[i, c] = a, w_img
-                    ps[i, c + 1], pe[i, c + 1] = 0, a + ln - w_img
-                    cnt[i] = c + 2
+            half = math.sqrt(max(r2 - dy2, 0.0))
+            for k in (-1.0, 0.0, 1.0):
+                cc = u + k * bw
+                lo = math.ceil(cc - half - 0.5)
+                hi = math.floor(cc + half - 0.5)
+                while _inside(lo - 1.0, cc, dy2, r2):
+                    lo -= 1.0
+                while lo <= hi and not _inside(lo, cc, dy2, r2):
+                    lo += 1.0
+                while _inside(hi + 1.0, cc, dy2, r2):
+                    hi += 1.0
+                while hi >= lo and not _inside(hi, cc, dy2, r2):
+                    hi -= 1.0
+                lo = max(lo, 0.0)
+                hi = min(hi, w_img - 1.0)
+                if hi < lo:
+                    continue
+                ps[i, cnt[i]], pe[i, cnt[i]] = int(lo), int(hi) + 1
+                cnt[i] += 1
     q[0], q[1], q[2] = const[0], const[1], const[2]
     for i in range(h):
         c = cnt[i]
@@ -223,7 +250,7 @@ def _qhat_spans(s, n, prefix, const, circle, q, ps, pe, cnt):
             if a < c and ps[i, a] <= cur_e:                # overlapping or touching: merge
                 cur_e = max(cur_e, pe[i, a])
                 continue
-            for k in range(3):                             # paper Eq. 4 over this span
+            for k in range(3):                             # paper Eq. 4 over this run
                 q[k] += prefix[k, i, cur_e] - prefix[k, i, cur_s]
             if a < c:
                 cur_s, cur_e = ps[i, a], pe[i, a]
@@ -320,8 +347,8 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
     ahead = np.empty((n, 3))
     moves = np.zeros(max_steps, np.int64)
     q = np.empty(3)
-    ps = np.empty((prefix.shape[1], 2 * n + 2), np.int64)
-    pe = np.empty((prefix.shape[1], 2 * n + 2), np.int64)
+    ps = np.empty((prefix.shape[1], 3 * n + 1), np.int64)
+    pe = np.empty((prefix.shape[1], 3 * n + 1), np.int64)
     cnt = np.zeros(prefix.shape[1], np.int64)
     t = 0                                                  # length of the sequence
     met = 0
@@ -450,7 +477,22 @@ def _off(v) -> float:
     return math.nan if v is None else float(v)
 
 
-_NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.zeros(6))
+_NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0, 1571, 214, 1, 1]))
+
+
+def span_arrays_of(im):
+    """(prefix (3, H, W + 1), const (3,), mapping (8,)) of an IM the compiled run can evaluate, or None.
+
+    ``im.span_arrays()`` when it has one; else the arrays of ``pta.inverse.InverseModel`` as it
+    stands (``_prefix``, ``_offset``, ``blob.to_array()``), read without importing it.
+    """
+    if hasattr(im, "span_arrays"):
+        return im.span_arrays()
+    prefix, offset, blob = (getattr(im, k, None) for k in ("_prefix", "_offset", "blob"))
+    if prefix is None or offset is None or not hasattr(blob, "to_array"):
+        return None
+    return (np.ascontiguousarray(prefix, np.float64), np.ascontiguousarray(offset, np.float64).reshape(3),
+            np.asarray(blob.to_array(), np.float64).reshape(8))
 
 
 def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.random.Generator,
@@ -458,15 +500,16 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
                       limits: Limits = Limits()) -> RunResult:
     """:func:`pta.simulate.simulate_run`, compiled; the same arguments, the same result.
 
-    ``im`` must offer ``span_arrays()`` (a :class:`CircleSpanIM`) unless the IM is RANDOM;
-    any other IM runs the reference instead.
+    The IM is evaluated in the compiled code when :func:`span_arrays_of` knows it (unused for
+    RANDOM); any other IM runs the reference instead (the same result, not fast).
     """
-    if condition.im != IMType.RANDOM and not hasattr(im, "span_arrays"):
+    spans = None if condition.im == IMType.RANDOM else span_arrays_of(im)
+    if condition.im != IMType.RANDOM and spans is None:
         return simulate_run(s0, fm, im, condition, rng, criterion, limits)
     s0 = np.asarray(s0, np.float64).reshape(-1, 3)
     s0 = np.ascontiguousarray(s0[~np.isnan(s0).any(axis=1)])
     kind, coef, rot, pan_w, corr = _fm_arrays(fm)
-    prefix, const, circle = _NO_IM if condition.im == IMType.RANDOM else im.span_arrays()
+    prefix, const, circle = _NO_IM if spans is None else spans
     mt, ms = limits.max_trials, limits.max_steps
     out_moves = np.zeros((mt, ms), np.uint8)
     out_len = np.zeros(mt, np.int64)

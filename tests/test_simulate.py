@@ -194,12 +194,17 @@ def test_conditions_parse_and_print():
 
 # --------------------------------------------------------------------------- the circle-span IM
 def test_blob_image_by_hand_and_wrapping():
-    beta = np.zeros((3, 9, 20))
-    im = CircleSpanIM(beta, [0.5] * 3, (10.5, 1.0, 5.5, 1.0, 1.2, 0.0))   # centre at pixel (5, 10)
-    img = im.image(np.array([[[0.0, 0.0, 0.0]]]))[0]
-    assert sorted(zip(*np.nonzero(img))) == [(4, 10), (5, 9), (5, 10), (5, 11), (6, 10)]
-    img = im.image(np.array([[[0.0, -10.0, 0.0]]]))[0]     # centre at column 0: wraps to 19
+    # a 20 x 9 image with sx = sy = 1 and h-hat = 0: u = x + 10, v = y, r = w / 2
+    im = CircleSpanIM(np.zeros((3, 9, 20)), [0.5] * 3, (0.0, 0.0, 0.0, 1.0, 20, 9, 20, 9))
+    plus = [(4, 10), (5, 9), (5, 10), (5, 11), (6, 10)]
+    img = im.image(np.array([[[2.4, 0.5, 5.5]]]))[0]        # centre of pixel (5, 10), r = 1.2
+    assert sorted(zip(*np.nonzero(img))) == plus
+    img = im.image(np.array([[[2.0, 0.5, 5.5]]]))[0]        # r = 1: distance 1 is inside (<=)
+    assert sorted(zip(*np.nonzero(img))) == plus
+    img = im.image(np.array([[[2.4, -9.5, 5.5]]]))[0]       # centre in column 0: wraps to 19
     assert sorted(zip(*np.nonzero(img))) == [(4, 0), (5, 0), (5, 1), (5, 19), (6, 0)]
+    img = im.image(np.array([[[2.4, -9.5, 5.5], [np.nan, 0.0, 0.0]]]))[0]   # NaN row: absent
+    assert img.sum() == 5
 
 
 def _random_states(rng, n_states, lo=3, hi=12):
@@ -214,13 +219,20 @@ def _random_states(rng, n_states, lo=3, hi=12):
 def test_compiled_spans_equal_drawing_then_dot_product(rng):
     from pta.simulate_fast import _qhat_spans
     beta = rng.normal(0, 1e-3, (3, 42, 197))
-    im = CircleSpanIM(beta, rng.normal(0.5, 0.1, 3), (785.5 * 197 / 1571, 197 / 1571, 0, 42 / 214, 0.0, 0.2))
+    im = CircleSpanIM(beta, rng.normal(0.5, 0.1, 3))
     for s in _random_states(rng, 30, 8, 25):                # crowded: circles overlap and wrap
         q = np.empty(3)
         n = len(s)
-        buf = np.empty((42, 2 * n + 2), np.int64)
+        buf = np.empty((42, 3 * n + 1), np.int64)
         _qhat_spans(s, n, *im.span_arrays(), q, buf, buf.copy(), np.zeros(42, np.int64))
         np.testing.assert_allclose(q, im.qhat(s[None])[0], rtol=0, atol=1e-12)
+    dyadic = CircleSpanIM(np.round(beta * 2**20) / 2**20, [0.5, 0.25, 0.75])    # sums exact in any order
+    for s in _random_states(rng, 30, 8, 25):
+        q = np.empty(3)
+        n = len(s)
+        buf = np.empty((42, 3 * n + 1), np.int64)
+        _qhat_spans(s, n, *dyadic.span_arrays(), q, buf, buf.copy(), np.zeros(42, np.int64))
+        assert np.array_equal(q, dyadic.qhat(s[None])[0])       # the same pixels, bit for bit
 
 
 def stub_im():
@@ -232,7 +244,7 @@ def stub_im():
     beta[1][:, (cols > -35) & (cols < 25)] = -1 / 256
     beta[2][:, (cols > 0) & (cols < 60)] = 1 / 512
     beta[2][:, (cols < 0) & (cols > -60)] = -1 / 512
-    return CircleSpanIM(beta, [45 / 64, 45 / 64, 0.5], (785.5 * w / 1571, w / 1571, 0.0, h / 214, 0.0, w / 1571 / 2))
+    return CircleSpanIM(beta, [45 / 64, 45 / 64, 0.5])
 
 
 def test_stub_im_turns_away_from_an_obstacle_ahead():
@@ -321,7 +333,7 @@ def test_clearance_ends_the_trial_at_the_first_move_past_it_in_both_implementati
     for _ in range(8):                                     # the approach, predicted by hand
         s = geo.predict_one(s, Move.FORWARD)
         ws.append(s[0])
-    always_f = CircleSpanIM(np.zeros((3, 42, 197)), [1.0, 1.0, 0.5], (98.5, 0.125, 0.0, 0.2, 0.0, 0.06))
+    always_f = CircleSpanIM(np.zeros((3, 42, 197)), [1.0, 1.0, 0.5])
     crit = CorridorCriterion(max_w_px=ws[5] - 1e-9)        # the 6th forward is the first past it
     for impl in (simulate_run, simulate_run_fast):
         r = impl(s0, geo, always_f, Condition.parse("DET/NONE/FULL"), np.random.default_rng(0), crit, ONE)

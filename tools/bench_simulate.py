@@ -41,7 +41,7 @@ def stub_im():
     beta[1][:, (cols > -35) & (cols < 25)] = -1 / 256     # forward-right
     beta[2][:, (cols > 0) & (cols < 60)] = 1 / 512        # left-right: obstacle right -> left
     beta[2][:, (cols < 0) & (cols > -60)] = -1 / 512
-    return CircleSpanIM(beta, [45 / 64, 45 / 64, 0.5], (785.5 * w / 1571, w / 1571, 0.0, h / 214, 0.0, w / 1571 / 2))
+    return CircleSpanIM(beta, [45 / 64, 45 / 64, 0.5])
 
 
 def arrangement_states(fm):
