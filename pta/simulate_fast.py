@@ -216,6 +216,8 @@ def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
                 continue
             half = math.sqrt(max(r2 - dy2, 0.0))
             for k in (-1.0, 0.0, 1.0):
+                if (k < 0 and u + r + 1.0 < bw) or (k > 0 and u - r - 1.0 > 0):
+                    continue                               # this copy cannot reach into the image
                 cc = u + k * bw
                 lo = math.ceil(cc - half - 0.5)
                 hi = math.floor(cc + half - 0.5)

@@ -205,6 +205,17 @@ def test_blob_image_by_hand_and_wrapping():
     assert sorted(zip(*np.nonzero(img))) == [(4, 0), (5, 0), (5, 1), (5, 19), (6, 0)]
     img = im.image(np.array([[[2.4, -9.5, 5.5], [np.nan, 0.0, 0.0]]]))[0]   # NaN row: absent
     assert img.sum() == 5
+    from pta.simulate_fast import _qhat_spans               # the compiled runs cover the same pixels
+    beta = np.zeros((3, 9, 20))
+    beta[0] = 1.0                                           # module 0 counts white pixels
+    beta[1, 5] = np.arange(20)                              # module 1 sums the columns of row 5
+    counter = CircleSpanIM(beta, [0.0] * 3, im.mapping)
+    for s, count, cols in (([2.4, 0.5, 5.5], 5, 9 + 10 + 11), ([2.0, 0.5, 5.5], 5, 30),
+                           ([2.4, -9.5, 5.5], 5, 0 + 1 + 19), ([0.0, 0.5, 5.5], 1, 10)):
+        q = np.empty(3)
+        buf = np.empty((9, 4), np.int64)
+        _qhat_spans(np.array([s]), 1, *counter.span_arrays(), q, buf, buf.copy(), np.zeros(9, np.int64))
+        assert (q[0], q[1]) == (count, cols)
 
 
 def _random_states(rng, n_states, lo=3, hi=12):
