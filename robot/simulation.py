@@ -38,7 +38,7 @@ class Simulation:
     """Everything one simulation run needs (paper Sect. 3.4).
 
     fm : the visual FM (with its correction step as configured); tactile FM = ``limits.w_max``.
-    im : the IM (``qhat(s)``), None for IM-RANDOM; ``fast_im`` is its compiled form.
+    im : the IM (``qhat(s)``; an :class:`pta.inverse.InverseModel` runs compiled), None for IM-RANDOM.
     condition, criterion, limits : as :func:`pta.simulate.simulate_run` takes them.
     fast : run :func:`pta.simulate_fast.simulate_run_fast` (identical runs) instead of the reference.
     """
@@ -49,15 +49,13 @@ class Simulation:
     criterion: CorridorCriterion
     limits: Limits
     fast: bool = True
-    fast_im: object | None = None
 
     def run(self, s0, rng: np.random.Generator) -> RunResult:
         """One run from the corrected initial state s0 (n, 3) (w, x, y) px with the run's own generator."""
         if self.fast:
             from pta.simulate_fast import simulate_run_fast
 
-            im = self.fast_im if self.fast_im is not None else self.im
-            return simulate_run_fast(s0, self.fm, im, self.condition, rng, self.criterion, self.limits)
+            return simulate_run_fast(s0, self.fm, self.im, self.condition, rng, self.criterion, self.limits)
         return simulate_run(s0, self.fm, self.im, self.condition, rng, self.criterion, self.limits)
 
     def with_condition(self, condition: Condition) -> "Simulation":
@@ -114,27 +112,6 @@ def load_im_for(cfg):
     return im
 
 
-def compiled_im(im):
-    """The compiled-friendly form of an IM for :mod:`pta.simulate_fast` (None: the reference decides).
-
-    An IM that offers ``span_arrays()`` is used as it is; an :class:`pta.inverse.InverseModel`
-    becomes a :class:`pta.simulate_fast.CircleSpanIM` of its betas, constant 0.5 - beta . x-bar
-    and blob mapping, when that class takes the mapping (else the fast path falls back to the
-    reference for it, which is correct but slow).
-    """
-    if im is None or hasattr(im, "span_arrays"):
-        return im
-    try:
-        from pta.simulate_fast import CircleSpanIM
-
-        blob = im.blob
-        beta = np.asarray(im.betas, np.float64).reshape(3, blob.blob_h, blob.blob_w)
-        const = 0.5 - np.einsum("kp,kp->k", im.betas, im.means)          # paper Eq. 4's constant
-        return CircleSpanIM(beta=beta, const=const, mapping=tuple(blob.to_array()))
-    except (TypeError, AttributeError, ValueError):
-        return None
-
-
 def simulation_from_config(cfg, condition: Condition | str | None = None, im=None,
                            need_im: bool | None = None) -> Simulation:
     """(fm, im, condition, criterion, limits) from a config: the one builder.
@@ -156,7 +133,7 @@ def simulation_from_config(cfg, condition: Condition | str | None = None, im=Non
     if im is None and need_im:
         im = load_im_for(cfg)
     return Simulation(fm=fm, im=im, condition=condition, criterion=criterion_from_config(cfg, fm),
-                      limits=limits_from_config(cfg), fast=cfg.simulate.fast, fast_im=compiled_im(im))
+                      limits=limits_from_config(cfg), fast=cfg.simulate.fast)
 
 
 @dataclass(frozen=True)
