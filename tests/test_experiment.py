@@ -174,3 +174,15 @@ def test_dask_backend_gives_the_records_of_the_default_backend(setup):
         ran = {name: w.state.executed_count for name, w in cluster.workers.items()}
     assert sum(ran.values()) >= 3                          # the three arrangements ran on the cluster
     assert len(plain) == 3 * 2 and strip(on_dask) == strip(plain)
+
+
+def test_without_a_trained_im_the_experiment_says_run_make_models(setup, tmp_path, capsys):
+    from tools.experiment.__main__ import main
+
+    d, cfg, arr = setup
+    bare = tmp_path / "c.yaml"
+    bare.write_text("im:\n  model: models/im-not-made.npz\n")
+    code = main(["--config", str(bare), "--arrangements", str(arr), "--out", str(tmp_path / "o"), "--no-progress"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and err == ["experiment: models/im-not-made.npz not found: run make models"]
+    assert not (tmp_path / "o").exists()
