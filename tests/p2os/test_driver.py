@@ -28,10 +28,10 @@ from robot.p2os.link_state import LinkState
 from robot.p2os.packet import Parser, command
 from robot.sim.transports import serve_pty, serve_tcp
 
-import amrisim_like
-from amrisim_like import AmrisimLike
+from tests.helpers import amrisim_like
+from tests.helpers.amrisim_like import AmrisimLike
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 ANGLE_UNIT_DEG = math.degrees(0.001534)   # SIP heading resolution (sect. 9)
 # a brisk robot (the simulator's default accelerations are a real P3-DX's): motions take ~0.5 s
 SIM = dataclasses.replace(SimRobotConfig(), trans_accel_mm_s2=1000, rot_accel_deg_s2=400)
@@ -379,7 +379,7 @@ def test_e_stop_and_stop_commands_halt_a_velocity():
 
 # ---------------------------------------------------------------------------- the drive command
 def test_drive_command_json_against_an_amrisim_like_emulator():
-    """Another emulator (tests/amrisim_like.py): SIPs always 0x32, motors on from the start, no CONFIG
+    """Another emulator (tests/helpers/amrisim_like.py): SIPs always 0x32, motors on from the start, no CONFIG
     reply, DHEAD stopping 1 deg short, unknown packet types after every SIP."""
     emu = AmrisimLike()
     try:
@@ -448,7 +448,7 @@ def test_threads_do_not_outlive_close():
 
 
 # ---------------------------------------------------------------------------- the independent codec
-# tests/amrisim_like.py speaks P2OS through its own checksum, framing and SIP layout, written from
+# tests/helpers/amrisim_like.py speaks P2OS through its own checksum, framing and SIP layout, written from
 # the reference; a bug in robot/p2os's codec that our simulator (sharing that codec) cannot show
 # makes these fail.
 @pytest.fixture

@@ -321,7 +321,7 @@ def test_pixel_exact_model_by_hand():
     assert y + h - 1 == 159
 
 
-REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference" / "sim_camera_check.py"
+REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference" / "sim_camera_check.py"
 
 
 def test_pinned_values_against_the_external_reference_script_when_present():

@@ -1,4 +1,4 @@
-"""The simulated world: executed motion vs odometry, contact (arrangement files: test_arrangement_file.py)."""
+"""The simulated world: executed motion vs odometry, contact (arrangement files: test_arrangement.py)."""
 import math
 from dataclasses import replace
 

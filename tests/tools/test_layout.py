@@ -14,7 +14,7 @@ import pytest
 
 from robot.config import Config
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 TOOLS = sorted((ROOT / "tools").rglob("*.py"))
 
 
@@ -79,7 +79,7 @@ def test_no_function_in_tools_is_over_80_lines():
 def _mentioned_tool_modules() -> dict[str, list[str]]:
     """Every ``-m tools.<name>`` in the Makefile, README, docs, tools and tests -> where."""
     files = [ROOT / "Makefile", ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")), *TOOLS,
-             *sorted((ROOT / "tests").glob("*.py"))]
+             *sorted((ROOT / "tests").rglob("*.py"))]
     found: dict[str, list[str]] = {}
     for f in files:
         for m in re.finditer(r"-m (tools(?:\.\w+)*)(?![\w.<])", f.read_text(encoding="utf-8")):

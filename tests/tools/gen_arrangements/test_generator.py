@@ -15,7 +15,7 @@ from robot.sim.arrangement import Pose, load_arrangement
 from robot.sim.groundtruth import passable
 from tools.gen_arrangements import generate_all, write_files
 
-ROOT = Path(__file__).resolve().parent.parent / "data" / "arrangements"
+ROOT = Path(__file__).resolve().parents[3] / "data" / "arrangements"
 R = 0.20          # obstacle radius, m
 D = 0.40          # obstacle diameter, m
 
