@@ -118,3 +118,9 @@ def test_unoccluded_fraction_by_hand():
     # three: the middle distance one is hidden on one side only, by the nearest (a quarter of it)
     v = g.unoccluded_fraction([1.0, 2.0, 3.0], [0.0, near + far / 2, -2.0], 0.2)
     assert v[1] == pytest.approx(0.75, abs=2 / 400) and v[2] == 1.0
+
+
+def test_scalar_wrap_on_the_boundary():
+    assert g.wrap_x_one(785.5) == -785.5 and g.wrap_x_one(-785.5) == -785.5
+    assert g.wrap_x_one(785.4) == pytest.approx(785.4) and g.wrap_x_one(1571.0 + 10.0) == pytest.approx(10.0)
+    assert g.wrap_x(np.array([785.5]))[0] == -785.5

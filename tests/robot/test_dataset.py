@@ -1,118 +1,16 @@
-"""Forward-model files and FM datasets: round trips, errors that name the file and key,
-crash safety and resume, learning examples against hand-computed differences."""
-import math
+"""FM datasets (robot/dataset.py): sequences, crash safety and resume, errors that name the file
+and key, learning examples against hand-computed differences."""
 import os
 
 import numpy as np
 import pytest
 import yaml
 
-from pta.forward import ForwardModel, GeometricFM, PaperFM
+from pta.forward import PaperFM
 from pta.moves import Move
-from robot.config import DEFAULT_CONFIG, Config, ForwardConfig
 from robot.dataset import (DatasetError, DatasetWriter, Sequence, SequenceBuilder, learning_examples,
                            load_dataset, load_sequence, observed_segments)
-from robot.errors import BadInputError
-from robot.models import forward_model_from_config, load_model, save_model
-
-MODELS = DEFAULT_CONFIG.parent / "models"
-
-
-# --------------------------------------------------------------------------- model files
-def test_shipped_paper_model_has_the_papers_coefficients():
-    params, meta = load_model(MODELS / "fm-paper.yaml")
-    assert isinstance(params, PaperFM)
-    # paper Sect. 3.2.1, typed from the paper
-    assert params.dw == (0.00501, -0.482) and params.dx == (0.00555, -0.473) and params.dy == (0.00123, -0.118)
-    assert params.left == (0.0, 60.0, 0.0) and params.right == (0.0, -60.0, 0.0)
-    assert params.pan_w == 1571
-
-
-def test_config_default_is_the_chosen_model_and_the_correction_step_follows_the_model_file(tmp_path):
-    # models/fm.yaml is what make models chose (the geometric model, its file says correction off)
-    fm = forward_model_from_config(Config())
-    assert fm.kind == "geometric" and fm.correction is None
-    assert load_model(MODELS / "fm.yaml")[1]["correction_step"] is False
-    # the paper's file asks for the correction step, with the paper's constants from the config
-    paper = forward_model_from_config(Config(), path=MODELS / "fm-paper.yaml")
-    assert paper.kind == "paper" and paper.correction is not None
-    assert paper.correction.w_from_y == (3.68, -318.2) and paper.correction.y_from_w == (0.265, 87.0)
-    # forward.correction_step true/false overrides the file; the argument overrides both
-    on = Config(forward=ForwardConfig(correction_step=True))
-    off = Config(forward=ForwardConfig(correction_step=False))
-    assert forward_model_from_config(on).correction is not None
-    assert forward_model_from_config(off, path=MODELS / "fm-paper.yaml").correction is None
-    assert forward_model_from_config(on, correction=False).correction is None
-    # a file that does not say: on, as the paper
-    save_model(tmp_path / "m.yaml", PaperFM())
-    assert load_model(tmp_path / "m.yaml")[1]["correction_step"] is None
-    assert forward_model_from_config(Config(), path=tmp_path / "m.yaml").correction is not None
-
-
-@pytest.mark.parametrize("params", [
-    PaperFM(dw=(0.0041, -0.39), left=(0.01, 59.8, -0.02)),
-    GeometricFM(step_m=0.0773, w_offset=0.11, y_of_w=(85.2, 0.3085, -0.000197)),
-])
-def test_model_yaml_round_trip(tmp_path, params):
-    fit = {"n_forward": 4536, "r2_dx": 0.98, "left_sd": [2.0, 2.0, 1.5]}
-    prov = {"dataset": "/data/fm-01", "date": "2024-05-01T10:00:00+00:00", "n_examples": 9923}
-    path = save_model(tmp_path / "m.yaml", params, fit, prov, header="a test model", correction_step=False)
-    back, meta = load_model(path)
-    assert back == params
-    assert meta == {"correction_step": False, "fit": fit, "provenance": prov}
-    assert not (tmp_path / "m.yaml.tmp").exists()
-
-
-def _paper_dict():
-    return {"kind": "paper", "pan_w": 1571,
-            "forward": {"dw": [0.00501, -0.482], "dx": [0.00555, -0.473], "dy": [0.00123, -0.118]},
-            "rotation": {"left": [0, 60, 0], "right": [0, -60, 0]}}
-
-
-def _edit(path, fn):
-    d = _paper_dict()
-    fn(d)
-    path.write_text(yaml.safe_dump(d))
-
-
-@pytest.mark.parametrize("edit, needle", [
-    (lambda d: d.update(kind="mlp"), "kind: 'mlp' is not one of paper, geometric"),
-    (lambda d: d["forward"].pop("dx"), "forward.dx: missing"),
-    (lambda d: d["forward"].update(dx=[0.1]), "forward.dx: expected a list of 2 numbers, got [0.1]"),
-    (lambda d: d["forward"].update(dy=[0.1, "a"]), "forward.dy[1]: expected a finite number, got 'a'"),
-    (lambda d: d["forward"].update(dy=[0.1, float("nan")]), "forward.dy[1]: expected a finite number"),
-    (lambda d: d["forward"].update(dw=[True, 1.0]), "forward.dw[0]: expected a finite number, got True"),
-    (lambda d: d["forward"].update(step_m=0.1), "forward.step_m: unknown key for kind paper"),
-    (lambda d: d.update(comment="x"), "comment: unknown key"),
-    (lambda d: d["rotation"].pop("right"), "rotation.right: missing"),
-    (lambda d: d["rotation"].update(forward=[0, 0, 0]), "rotation.forward: unknown key"),
-    (lambda d: d.update(pan_w=0), "pan_w: expected an integer >= 2, got 0"),
-    (lambda d: d.update(correction_step="yes"), "correction_step: expected true or false, got 'yes'"),
-    (lambda d: d.update(kind="geometric", forward={"radius_m": -0.2, "step_m": 0.077, "w_offset": 0,
-                                                   "y_of_w": [87, 0.265, 0]}), "radius_m: must be positive"),
-])
-def test_bad_model_files_are_named(tmp_path, edit, needle):
-    path = tmp_path / "fm.yaml"
-    _edit(path, edit)
-    with pytest.raises(BadInputError) as e:
-        load_model(path)
-    msg = str(e.value)
-    assert msg.startswith(str(path)) and needle in msg and "\n" not in msg
-
-
-def test_unreadable_model_files(tmp_path):
-    bad = tmp_path / "bad.yaml"
-    bad.write_text("kind: [paper\n")
-    with pytest.raises(BadInputError, match=r"bad.yaml: not valid YAML at line"):
-        load_model(bad)
-    bad.write_text("- 1\n- 2\n")
-    with pytest.raises(BadInputError, match="top level must be a mapping"):
-        load_model(bad)
-    bad.write_text("!!python/object:os.system {}\n")         # safe_load refuses objects
-    with pytest.raises(BadInputError, match="not valid YAML"):
-        load_model(bad)
-    with pytest.raises(BadInputError, match="model file not found"):
-        load_model(tmp_path / "none.yaml")
+from robot.models import load_model, save_model
 
 
 # --------------------------------------------------------------------------- sequences
@@ -250,98 +148,11 @@ def test_corrupt_sequence_file_is_named(tmp_path):
         load_dataset(out)
 
 
-def _paper_step_by_hand(s, m, aw=0.0045, bw=-0.42):
-    """The paper's FM (Sect. 3.2.1, Eqs. 2-3) written out again in plain floats, for data that
-    the model under test did not make: rotations (0, +-60, 0), x wrapped to [-785.5, 785.5)."""
-    w, x, y = s
-    if m == Move.LEFT:
-        x += 60.0
-    elif m == Move.RIGHT:
-        x -= 60.0
-    else:
-        g = 2.0 * math.pi * x / 1571.0
-        w, x, y = (w + math.cos(g) * (aw * y * y + bw * y), x + math.sin(g) * (0.00555 * y * y - 0.473 * y),
-                   y + math.cos(g) * (0.00123 * y * y - 0.118 * y))
-    return w, (x + 785.5) % 1571.0 - 785.5, y
-
-
-def _track_by_hand(s0, moves, t0):
-    """(T+1, 4) tracks (w, h, x, y), NaN before step t0, from s0 at t0 on."""
-    out = np.full((len(moves) + 1, 4), np.nan)
-    s = s0
-    for t in range(t0, len(moves) + 1):
-        out[t] = (s[0], 20.0, s[1], s[2])
-        if t < len(moves):
-            s = _paper_step_by_hand(s, int(moves[t]))
-    return out
-
-
-def test_fifty_step_pairs_and_error_against_an_independent_rollout(rng):
-    from tools.fm.evaluation import fifty_step_error, fifty_step_pairs
-
-    seqs, want_s0, want_end = [], [], []
-    for i in range(4):
-        moves = rng.choice(3, 60, p=[0.6, 0.2, 0.2]).astype(np.uint8)
-        s0 = (rng.uniform(30, 120), rng.uniform(-700, 700), rng.uniform(95, 125))
-        kept = _track_by_hand(s0, moves, 5)                          # first seen at step 5: 5..55
-        late = _track_by_hand(s0, moves, 10 + i % 2)                 # 10 + 50 = 60 fits, 11 + 50 does not
-        gap = _track_by_hand(s0, moves, 0)
-        gap[30] = np.nan                                             # lost at step 30: never 50 steps in a row
-        lost = _track_by_hand(s0, moves, 2)
-        lost[52] = np.nan                                            # lost exactly at the 50th step after 2
-        seqs.append(Sequence(moves=moves, tracks=np.stack([kept, late, gap, lost], 1), colors=[0, 1, 2, 0]))
-        want_s0 += [kept[5, [0, 2, 3]]] + ([late[10, [0, 2, 3]]] if i % 2 == 0 else [])
-        want_end += [kept[55, [0, 2, 3]]] + ([late[60, [0, 2, 3]]] if i % 2 == 0 else [])
-    s0, mv, se = fifty_step_pairs(seqs)
-    assert mv.shape == (50, 6)
-    np.testing.assert_array_equal(s0, want_s0)
-    np.testing.assert_array_equal(se, want_end)
-    np.testing.assert_array_equal(mv[:, 0], seqs[0].moves[5:55])
-    np.testing.assert_array_equal(mv[:, 1], seqs[0].moves[10:60])
-    # the model with the same coefficients follows the hand rollout; the paper's dw does not
-    e = fifty_step_error(ForwardModel(PaperFM(dw=(0.0045, -0.42))), s0, mv, se)
-    assert e["n"] == 6 and max(e["x"], e["y"], e["w"]) < 1e-6
-    other = fifty_step_error(ForwardModel(PaperFM()), s0, mv, se)
-    assert other["w"] > 1.0 and other["x"] < 1e-6 < other["w"]      # dw differs, dx and dy do not
-
-
-def test_fifty_step_error_by_hand_on_left_turns_across_the_seam():
-    from tools.fm.evaluation import fifty_step_error
-
-    # 50 left turns from x0 = -619: real x = -619 + 50 * 60 = 2381 -> 810 -> -761; a model turning
-    # 59 px per step predicts -619 + 2950 = 2331 -> 760: 50 px apart across the seam (not 1521)
-    s0 = np.array([[80.0, -619.0, 110.0]])
-    se = np.array([[80.0, -761.0, 110.0]])
-    mv = np.full((50, 1), Move.LEFT, np.uint8)
-    assert fifty_step_error(ForwardModel(PaperFM()), s0, mv, se) == {"x": 0.0, "y": 0.0, "w": 0.0, "n": 1}
-    e = fifty_step_error(ForwardModel(PaperFM(left=(0.1, 59.0, -0.2))), s0, mv, se)
-    assert e["x"] == pytest.approx(50.0) and e["w"] == pytest.approx(5.0) and e["y"] == pytest.approx(10.0)
-
-
 def test_numpy_scalars_in_statistics_and_meta_are_stored_as_numbers(tmp_path):
     path = save_model(tmp_path / "m.yaml", PaperFM(), {"n_forward": np.int64(12), "r2_dx": np.float64(0.5)})
     assert load_model(path)[1]["fit"] == {"n_forward": 12, "r2_dx": 0.5}
     DatasetWriter(tmp_path / "ds", COLORS, {"seed": np.int64(3), "step": (0.1, 0.2)})
     DatasetWriter(tmp_path / "ds", COLORS, {"seed": 3, "step": [0.1, 0.2]})   # the same parameters: resumes
-
-
-def test_fit_and_eval_commands_on_a_small_synthetic_dataset(tmp_path, capsys):
-    from tools.fm import fit_fm, fm_eval
-    from tools.fm.synth import write_dataset
-
-    write_dataset(tmp_path / "ds", 8, seed=1, mean_len=55)
-    out, geo = tmp_path / "fm.yaml", tmp_path / "fm-geo.yaml"
-    assert fit_fm.main(["--dataset", str(tmp_path / "ds"), "--out", str(out), "--out-geometric", str(geo),
-                        "--plots", str(tmp_path / "png")]) == 0
-    assert load_model(out)[0].kind == "paper" and load_model(geo)[0].kind == "geometric"
-    assert load_model(geo)[1]["provenance"]["dataset"] == str(tmp_path / "ds")
-    assert (tmp_path / "png" / "fig5-surfaces.png").stat().st_size > 0
-    capsys.readouterr()
-    assert fm_eval.main(["--dataset", str(tmp_path / "ds"), "--model", str(out), "--model", str(geo)]) == 0
-    text = capsys.readouterr().out
-    assert "50-step test" in text and "range test" in text and "35.50" in text   # the paper's figures beside
-    assert fit_fm.main(["--dataset", str(tmp_path / "nothing")]) == 2
-    assert fm_eval.main(["--model", str(tmp_path / "none.yaml")]) == 2
 
 
 def test_sequence_rejects_a_negative_move_as_a_value_error():

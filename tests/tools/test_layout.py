@@ -1,10 +1,8 @@
 """tools/ grouped by purpose: a command line imports helper modules, never another command line;
-every ``python -m tools.<name>`` the project mentions exists; the tools' camera geometry is
-pta.geometry with the config's panorama width (no private copy of K = 1571 / 2 pi)."""
+every ``python -m tools.<name>`` the project mentions exists; no private copy of K = 1571 / 2 pi
+in tools (the tools' geometry itself: tests/tools/fm/test_camera.py, perception/test_matching.py)."""
 import ast
-import dataclasses
 import importlib.util
-import math
 import re
 import subprocess
 import sys
@@ -12,7 +10,6 @@ from pathlib import Path
 
 import pytest
 
-from robot.config import Config
 
 ROOT = Path(__file__).resolve().parents[2]
 TOOLS = sorted((ROOT / "tools").rglob("*.py"))
@@ -122,52 +119,3 @@ def test_no_private_copy_of_the_panorama_geometry_in_tools():
         for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
             code = line.split("#")[0]
             assert not re.search(r"\b1571\b|PX_PER_RAD|\b250\.03\b", code), f"{path.relative_to(ROOT)}:{i}: {line}"
-
-
-# --------------------------------------------------------------------------- the tools' geometry
-def _cfg(pan_w: int) -> Config:
-    cfg = Config()
-    return dataclasses.replace(cfg, perception=dataclasses.replace(cfg.perception, pan_w=pan_w))
-
-
-@pytest.mark.parametrize("pan_w", [1571, 628])
-def test_closed_form_camera_takes_the_panorama_width_from_the_config(pan_w):
-    from tools.fm.camera import Camera
-
-    cam = Camera.from_config(_cfg(pan_w))
-    k = pan_w / (2 * math.pi)
-    w, h, x, y = cam.segment(1.0, 0.5)
-    assert w == pytest.approx(2 * k * math.asin(0.2))           # 100.7 px at 1571
-    assert x == pytest.approx(-0.5 * k)                          # 0.5 rad to the left: x < 0
-    # the top row: below the rim's tangent at row 113.5 (docs/simulated-world.md Sect. 6), by at most 2
-    assert 113.5 < y < 115.5
-    assert cam.distance_at_width(2 * k * math.asin(0.2 / 1.7)) == pytest.approx(1.7)
-    # behind the robot, x wraps into [-pan_w / 2, pan_w / 2)
-    assert cam.segment(1.0, -math.pi)[2] == pytest.approx(-pan_w / 2)
-
-
-def test_truth_of_an_obstacle_by_hand():
-    from tools.perception.matching import truth_of
-
-    k = 1571 / (2 * math.pi)
-    # heading 90 (looking along +y): an obstacle 1 m along +x is 90 deg to the right
-    col, x, half = truth_of(1.0, 0.0, 90.0, "red", 0.2, 1571)
-    assert col == "red" and x == pytest.approx(k * math.pi / 2) and half == pytest.approx(k * math.asin(0.2))
-    # 2 m ahead-left at 45 deg, heading 0 (looking along +x): x = -K pi / 4
-    _, x, half = truth_of(math.sqrt(2), math.sqrt(2), 0.0, "green", 0.2, 1571)
-    assert x == pytest.approx(-k * math.pi / 4) and half == pytest.approx(k * math.asin(0.1))
-    # another panorama width scales both
-    _, x, half = truth_of(1.0, 0.0, 90.0, "red", 0.2, 628)
-    assert x == pytest.approx(628 / 4) and half == pytest.approx(628 / (2 * math.pi) * math.asin(0.2))
-
-
-def test_match_pairs_across_the_seam_and_by_colour():
-    from tools.perception.matching import match
-
-    segs = [{"color": "red", "x": 784.0}, {"color": "green", "x": 10.0}, {"color": "red", "x": 300.0}]
-    truth = [("red", -784.0, 20.0), ("green", 40.0, 20.0), ("yellow", 300.0, 20.0)]
-    pairs, miss, extra = match(segs, truth, 1571)
-    # 784 and -784 are 3 px apart across the seam; green at 30 px > 20 + 4; nothing yellow
-    assert pairs == [(0, 0)] and miss == [1, 2] and extra == [1, 2]
-    pairs, _, _ = match(segs, [("green", 40.0, 27.0)], 1571)
-    assert pairs == [(0, 1)]
