@@ -489,3 +489,15 @@ def test_on_output_callback_gets_the_bytes_instead_of_the_queue():
     robot.receive(pkt(PULSE) + pkt(OPEN))
     assert sent == [bytes.fromhex("FAFB03000000"), bytes.fromhex("FAFB03010001")]
     assert robot.pop_output() == b""
+
+
+@pytest.mark.parametrize("v, w_deg", [(200.0, 0.0), (0.0, 30.0), (100.0, -20.0)])
+def test_sip_wheel_speeds_from_the_body_speeds_by_hand(v, w_deg):
+    """Sect. 9-10: with DiffConv 0.0056 /mm, L = v - w / DiffConv and R = v + w / DiffConv (w in
+    rad/s, speeds in mm/s on the p3dx-sh); ROTVEL is w in 0.1 deg/s.  Read with the test codec."""
+    robot = SimPioneer(SimRobotConfig(), clock=Clock())
+    robot.drive.v, robot.drive.w = v, w_deg
+    [(ptype, data)], bad = split(robot.sip_packet())
+    s, w = sip(data), math.radians(w_deg)
+    assert bad == 0 and (s["l"], s["r"]) == (round(v - w / DIFF_CONV), round(v + w / DIFF_CONV))
+    assert tail(data)["rotvel_x10"] == round(w_deg * 10)
