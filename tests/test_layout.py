@@ -53,3 +53,40 @@ def test_the_p2os_driver_knows_nothing_of_the_simulator():
             bad += [f"{path.relative_to(ROOT)} imports {n}" for n in names if n == "robot.sim" or
                     n.startswith("robot.sim.") or n == "robot.connect"]
     assert not bad, "; ".join(bad)
+
+
+# tests/<folder>/ -> the source folder its tests belong to (tests/README.md)
+TEST_FOLDERS = {"p2os": "robot/p2os", "sim": "robot/sim", "sim/urlhandler": "robot/sim/urlhandler",
+                "commands": "robot/commands", "collect": "robot/collect", "robot": "robot", "pta": "pta",
+                "tools": "tools"}
+WHOLE_PACKAGE = {"tools/test_layout.py"}          # tests of a package as a whole, not of one module
+ALIASES = {"cli": "__main__"}                     # robot/__main__.py is the command line
+
+
+def _source_folder(rel: Path) -> str | None:
+    folder = rel.parent.as_posix()
+    if folder in TEST_FOLDERS:
+        return TEST_FOLDERS[folder]
+    top, _, rest = folder.partition("/")
+    return f"{TEST_FOLDERS[top]}/{rest}" if top == "tools" and rest else None
+
+
+def test_test_files_mirror_the_source():
+    """Every tests/<folder>/test_<module>[_<aspect>].py names a module of the folder it mirrors."""
+    tests = ROOT / "tests"
+    bad = []
+    for path in sorted(tests.rglob("test_*.py")):
+        rel = path.relative_to(tests)
+        if rel.parent == Path(".") or rel.as_posix() in WHOLE_PACKAGE:
+            continue
+        src = _source_folder(rel)
+        if src is None:
+            bad.append(f"tests/{rel}: no source folder for tests/{rel.parent}/ (tests/README.md)")
+            continue
+        words = path.stem[len("test_"):].split("_")
+        names = ["_".join(words[:n]) for n in range(len(words), 0, -1)]
+        if not any((ROOT / src / f"{ALIASES.get(n, n)}.py").is_file() for n in names):
+            bad.append(f"tests/{rel}: no module {src}/{names[0]}.py (nor a shorter prefix)")
+        if not (path.parent / "__init__.py").is_file():
+            bad.append(f"tests/{rel.parent}/ has no __init__.py")
+    assert not bad, "; ".join(bad)
