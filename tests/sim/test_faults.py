@@ -2,7 +2,6 @@
 simulated robot's bytes, read with the independent codec of tests/helpers/p2os_wire.py."""
 from __future__ import annotations
 
-
 import pytest
 
 from robot.errors import ConfigError
