@@ -7,7 +7,7 @@ from sklearn.cross_decomposition import PLSRegression
 from pta.blob import BlobMapping, draw
 from pta.inverse import InverseModel
 from robot.im_model import load_im, sidecar
-from tests.im_synth import make_dataset, rule
+from tests.helpers.im_synth import make_dataset, rule
 from tools.im import train_im
 
 MAP = BlobMapping((-2.239, 0.6501, -0.001803))
