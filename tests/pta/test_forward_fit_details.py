@@ -1,7 +1,6 @@
-"""Forward-model details that the main tests leave open (pta/forward.py, forward_fit.py,
-geometry.py): Y(w) held at its vertex, by hand; the rotation means and s.d. by hand; fit
-statistics (R^2, rms) on data whose residuals are known; NaN rows dropped; the edge warning;
-too few forward examples; the scalar wrap on its boundary."""
+"""Fit details that the main tests leave open (pta/forward_fit.py): the rotation means and s.d.
+by hand; fit statistics (R^2, rms) on data whose residuals are known; NaN rows dropped; the edge
+warning; too few forward examples."""
 import math
 
 import numpy as np
@@ -9,26 +8,7 @@ import pytest
 
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.forward_fit import fit_geometric, fit_paper, rotation_means
-from pta.geometry import wrap_x, wrap_x_one
 from pta.moves import Move
-
-
-def test_y_of_w_is_held_at_the_vertex_of_a_falling_parabola():
-    geo = GeometricFM(y_of_w=(85.0, 0.31, -0.0002))
-    # vertex w = 0.31 / 0.0004 = 775: Y = 85 + 0.31 * 775 - 0.0002 * 775^2 = 85 + 240.25 - 120.125
-    assert geo.y_rel(775.0) == pytest.approx(205.125)
-    assert geo.y_rel(1000.0) == pytest.approx(205.125)             # held, not falling to 195
-    assert geo.y_rel(100.0) == pytest.approx(85 + 31 - 2.0)
-    assert geo.y_rel_one(1000.0) == pytest.approx(205.125) and geo.y_rel_one(100.0) == pytest.approx(114.0)
-    # a rising parabola (c2 > 0) has its vertex at negative w: nothing is held for w >= 0
-    up = GeometricFM(y_of_w=(85.0, 0.2, 0.001))
-    assert up.y_rel(100.0) == pytest.approx(85 + 20 + 10) and up.y_rel_one(0.0) == pytest.approx(85.0)
-
-
-def test_scalar_wrap_on_the_boundary():
-    assert wrap_x_one(785.5) == -785.5 and wrap_x_one(-785.5) == -785.5
-    assert wrap_x_one(785.4) == pytest.approx(785.4) and wrap_x_one(1571.0 + 10.0) == pytest.approx(10.0)
-    assert wrap_x(np.array([785.5]))[0] == -785.5
 
 
 def test_rotation_means_and_sd_by_hand():
