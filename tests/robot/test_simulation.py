@@ -6,7 +6,7 @@ import pytest
 
 from robot.config import load_config
 from robot.errors import BadInputError, ConfigError
-from sim_im import write_config
+from tests.helpers.sim_im import write_config
 
 
 def test_defaults_are_the_papers_and_the_extras_are_off(tmp_path):

@@ -7,7 +7,7 @@ import pytest
 
 from pta.geometry import robot_frame_xy
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 ARR = ROOT / "data" / "arrangements" / "experiment"
 
 

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sim_im import hand_im, write_config
+from tests.helpers.sim_im import hand_im, write_config
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 ARR = ROOT / "data" / "arrangements" / "experiment"
 CONDS = ("DET/FORWARD-CONTINUE/PARTIAL", "RANDOM/FORWARD/FULL")
 

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 import robot.__main__ as cli
-from sim_im import write_config
+from tests.helpers.sim_im import write_config
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 ARR = ROOT / "data" / "arrangements" / "experiment"
 
 
@@ -89,7 +89,7 @@ def test_json_one_line_per_input_of_a_folder_equal_to_perception_and_the_referen
     from robot.perception import Perception
     from robot.sim.arrangement import load_arrangement
     from robot.sim.omnicam import OmniCamera
-    from sim_im import hand_im
+    from tests.helpers.sim_im import hand_im
 
     folder = tmp_path / "set"
     folder.mkdir()
