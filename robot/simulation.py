@@ -2,7 +2,7 @@
 
 :func:`simulation_from_config` is the one place that builds what a simulation run needs
 (visual FM, IM, task condition, corridor criterion, limits) from a :class:`robot.config.Config`;
-``classify``, the experiment (tools/experiment), the Fig. 7 picture and the supervisor use it.
+``classify``, the experiment (tools/experiment) and the Fig. 7 picture use it (the supervisor is to).
 :func:`perceive_start` renders an arrangement's start frame with the simulated camera and
 perceives it (unfold, segment, correct: paper Sect. 2.2), giving the corrected initial state s0.
 The maths is in :mod:`pta.simulate` (scalar reference) and :mod:`pta.simulate_fast` (its
