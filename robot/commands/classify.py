@@ -85,6 +85,7 @@ def run(args, cfg) -> int:
     perception = Perception(cfg)
     seed = cfg.simulate.seed if args.seed is None else args.seed
     frame_seed = (seed if args.frame_seed is None else args.frame_seed) if world else None
+    sim.run(np.zeros((0, 3)), np.random.default_rng(0))   # load the compiled code outside `seconds`
     for path in inputs:
         truth = None
         if world:

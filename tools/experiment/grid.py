@@ -71,6 +71,7 @@ def run_task(task: Task, cfg, sim) -> list[dict]:
 
     perception = Perception(cfg)
     seed = cfg.simulate.seed
+    sim.run(np.zeros((0, 3)), np.random.default_rng(0))   # load the compiled code outside `seconds`
     out = []
     for rep in task.repetitions:
         frame_seed = derived_seed(seed, task.index, rep if cfg.simulate.frames == "per_repetition" else 0)
