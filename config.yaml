@@ -83,22 +83,21 @@ perception:  # unfolding and segmentation
   min_fill: 0.4  # minimum fill ratio, coloured pixels / bounding box (paper: 0.4)
   min_area: 150  # minimum segment area in px (paper: 150)
 correction:  # correction of sensory states
-  split_y: 135.0  # far model for y <= split_y, near model above
-  far: [2.12, 1.35, -197.6]  # w-hat = a y + b h + c for y <= split_y
-  near: [3.53, -0.039, -291.4]  # w-hat = a y + b h + c for y > split_y
-  y_from_w: [0.265, 87.0]  # y-tilde = a w-tilde + b (paper Eq. 1)
+  model: models/correction.yaml  # correction-model file (relative to the project root; robot/correction_file.py): correction.yaml is what make models fitted on our camera, correction-paper.yaml the paper's (fitted on its camera)
 forward:  # forward models
   model: models/fm.yaml  # visual FM model file (relative to the project root): fm.yaml is what make models chose by the 50-step and range tests, fm-paper.yaml the paper's
   correction_step: null  # correction step in long-term simulation (paper Sect. 3.2): null = as the model file says (make models measured it: off for fm.yaml, where it raised the 50-step errors; on in fm-paper.yaml), true/false overrides
   w_from_y: [3.68, -318.2]  # w-hat' = a y-hat + b in the correction step
-  tactile_w: 215.0  # tactile FM: a collision when any predicted w exceeds this (px)
+  y_from_w: [0.265, 87.0]  # y-hat_corr = a w-hat_corr + b in the correction step (paper Eq. 1)
+  tactile_w: null  # tactile FM: a collision when any predicted w exceeds this (px); null = the FM file's tactile.w (make models derives it from tactile_clearance_m through the camera geometry); 215 = the paper's (its camera at 0.30 m)
+  tactile_clearance_m: 0.35  # make models: the imagined robot's clearance radius, m; the tactile threshold is the width of an obstacle whose centre is this plus the obstacle radius away. 0.35 = half of world.passage_disc_m, so the imagined robot passes where the ground truth's disc passes (paper: 0.30, its bumper ring)
 collect_fm:  # forward-model training collection
   set_ups: data/arrangements/fm  # folder of set-up YAML files, used in sorted order and cycled (relative to the project root)
   sequences: 120  # random motor sequences to record (paper: 120)
   steps_min: 45  # shortest sequence, moves (drawn uniformly; paper: 55 on average)
   steps_max: 65  # longest sequence, moves
   p_forward: 0.5  # probability of drawing F; L and R share the rest (paper: ca. 6300 F, 3100 L, 3600 R)
-  near_margin_px: 30.0  # F is replaced by a turn when an obstacle ahead has w above forward.tactile_w minus this (a step near contact adds ~30 px)
+  near_w_px: 185.0  # F is replaced by a turn when an obstacle ahead is wider than this (px; 187 px is 0.55 m centre to centre on the rendered camera): keeps the real body clear during the walk; not forward.tactile_w, which is derived from the FM this collection trains
   ahead_deg: 90.0  # 'ahead' for that check: within this angle of straight ahead (the body, 0.25 m radius, can graze a close obstacle up to ~75 deg aside)
   empty_steps: 3  # end a sequence after this many perceptions in a row without an obstacle
   time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-fm --time-scale)

@@ -22,3 +22,6 @@ fit:
     without_correction: {x: 35.5, y: 4.75, w: 17.0}
     with_correction: {x: 40.6, y: 4.16, w: 16.3}
 provenance: {source: 'paper Sect. 3.2.1, coefficients as printed', dataset: null, date: null}
+# The paper's tactile threshold (Sect. 3.2.3): where ITS camera saw an obstacle at its 0.30 m bumper
+# ring. Our camera: 0.48 m centre distance (tools/fm/tactile.py derives ours for fm.yaml).
+tactile: {w: 215.0, clearance_m: 0.3, source: 'paper Sect. 3.2.3, as printed'}

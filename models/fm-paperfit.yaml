@@ -47,3 +47,6 @@ provenance:
   date: '2026-12-13T09:18:37+00:00'
   n_examples: 9780
   model: paperfit
+tactile: {w: 186.2756, clearance_m: 0.35, radius_m: 0.2, distance_m: 0.55, w_offset: 0.16718775692276827,
+  pan_w: 1571, rule: 'w = w_offset + 2K asin(R / d), d = clearance_m + radius_m, K = pan_w / 2 pi (pta.geometry.width_at)',
+  paper: '215 px: its camera at its 0.30 m bumper ring (Sect. 3.2.3); config forward.tactile_w: 215'}

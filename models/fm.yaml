@@ -65,3 +65,6 @@ provenance:
       paperfit, correction on: {range_test_passed: false, relative_error: 2.6738}
       geometric, correction off: {range_test_passed: true, relative_error: 0.3946}
       geometric, correction on: {range_test_passed: false, relative_error: 2.6412}
+tactile: {w: 186.2756, clearance_m: 0.35, radius_m: 0.2, distance_m: 0.55, w_offset: 0.16718775692276827,
+  pan_w: 1571, rule: 'w = w_offset + 2K asin(R / d), d = clearance_m + radius_m, K = pan_w / 2 pi (pta.geometry.width_at)',
+  paper: '215 px: its camera at its 0.30 m bumper ring (Sect. 3.2.3); config forward.tactile_w: 215'}

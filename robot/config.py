@@ -171,12 +171,11 @@ class PerceptionConfig:
 
 @dataclass(frozen=True)
 class CorrectionConfig:
-    """Correction of the initial sensory state (paper Sect. 2.2.2)."""
+    """Correction of the initial sensory state (paper Sect. 2.2.2): its coefficients, a camera calibration."""
 
-    split_y: float = _f(135.0, "far model for y <= split_y, near model above", lo=0.0, hi=2048.0)
-    far: tuple[float, float, float] = _f((2.12, 1.35, -197.6), "w-hat = a y + b h + c for y <= split_y")
-    near: tuple[float, float, float] = _f((3.53, -0.039, -291.4), "w-hat = a y + b h + c for y > split_y")
-    y_from_w: tuple[float, float] = _f((0.265, 87.0), "y-tilde = a w-tilde + b (paper Eq. 1)")
+    model: str = _f("models/correction.yaml", "correction-model file (relative to the project root; robot/"
+                                              "correction_file.py): correction.yaml is what make models fitted on "
+                                              "our camera, correction-paper.yaml the paper's (fitted on its camera)")
 
 
 @dataclass(frozen=True)
@@ -189,8 +188,17 @@ class ForwardConfig:
                                             "the model file says (make models measured it: off for fm.yaml, where it "
                                             "raised the 50-step errors; on in fm-paper.yaml), true/false overrides")
     w_from_y: tuple[float, float] = _f((3.68, -318.2), "w-hat' = a y-hat + b in the correction step")
-    tactile_w: float = _f(215.0, "tactile FM: a collision when any predicted w exceeds this (px)", lo=1.0,
-                          hi=2000.0)
+    y_from_w: tuple[float, float] = _f((0.265, 87.0), "y-hat_corr = a w-hat_corr + b in the correction step "
+                                                      "(paper Eq. 1)")
+    tactile_w: float | None = _f(None, "tactile FM: a collision when any predicted w exceeds this (px); null = the "
+                                       "FM file's tactile.w (make models derives it from tactile_clearance_m through "
+                                       "the camera geometry); 215 = the paper's (its camera at 0.30 m)", lo=1.0,
+                                 hi=2000.0)
+    tactile_clearance_m: float = _f(0.35, "make models: the imagined robot's clearance radius, m; the tactile "
+                                          "threshold is the width of an obstacle whose centre is this plus the "
+                                          "obstacle radius away. 0.35 = half of world.passage_disc_m, so the "
+                                          "imagined robot passes where the ground truth's disc passes (paper: "
+                                          "0.30, its bumper ring)", lo=0.01, hi=5.0)
 
 
 @dataclass(frozen=True)
@@ -204,8 +212,10 @@ class CollectFmConfig:
     steps_max: int = _f(65, "longest sequence, moves", lo=1, hi=10000)
     p_forward: float = _f(0.5, "probability of drawing F; L and R share the rest (paper: ca. 6300 F, 3100 L, "
                                "3600 R)", lo=0.0, hi=1.0)
-    near_margin_px: float = _f(30.0, "F is replaced by a turn when an obstacle ahead has w above forward.tactile_w "
-                                     "minus this (a step near contact adds ~30 px)", lo=0.0, hi=1000.0)
+    near_w_px: float = _f(185.0, "F is replaced by a turn when an obstacle ahead is wider than this (px; 187 px "
+                                 "is 0.55 m centre to centre on the rendered camera): keeps the real body clear "
+                                 "during the walk; not forward.tactile_w, which is derived from the FM this "
+                                 "collection trains", lo=0.0, hi=2000.0)
     ahead_deg: float = _f(90.0, "'ahead' for that check: within this angle of straight ahead (the body, 0.25 m "
                                 "radius, can graze a close obstacle up to ~75 deg aside)", lo=0.0, hi=180.0)
     empty_steps: int = _f(3, "end a sequence after this many perceptions in a row without an obstacle", lo=1,

@@ -206,11 +206,13 @@ def load_im(path: str | Path, expect_tactile_w: float | None = None,
 
 
 def inverse_model_from_config(cfg, path: str | Path | None = None) -> tuple[InverseModel, dict]:
-    """The IM the config names (``im.model``), checked against ``forward.tactile_w``."""
+    """The IM the config names (``im.model``), checked against the configured tactile threshold
+    (robot.models.tactile_w_from_config: ``forward.tactile_w``, else the FM file's)."""
     from robot.config import project_path
+    from robot.models import tactile_w_from_config
 
     return load_im(project_path(path if path is not None else cfg.im.model),
-                   expect_tactile_w=cfg.forward.tactile_w, strict=cfg.im.strict_tactile)
+                   expect_tactile_w=tactile_w_from_config(cfg), strict=cfg.im.strict_tactile)
 
 
 __all__ = ["IMFileError", "MODULE_NAMES", "save_im", "load_im", "sidecar", "inverse_model_from_config"]

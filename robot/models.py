@@ -18,6 +18,9 @@ Format (DESIGN.md "Models")::
       right: [0.0, -60.0, 0.0]
     correction_step: false           # optional: use the correction step with this model (make models
                                      # sets it by the tests; absent: on, as the paper)
+    tactile:                         # optional: the tactile threshold for this camera (paper Sect. 3.2.3)
+      w: 186.2                       # px: a collision when any predicted w exceeds it
+      ...                            # how it was derived (clearance_m, radius_m, distance_m, w_offset, rule)
     fit: {...}                       # optional: fit statistics (numbers, strings, lists of numbers)
     provenance: {...}                # optional: source, dataset, date, n_examples, ...
 
@@ -42,11 +45,11 @@ _FORWARD_KEYS = {
     "paper": {"dw": 2, "dx": 2, "dy": 2},
     "geometric": {"radius_m": None, "step_m": None, "w_offset": None, "y_of_w": 3},
 }
-_TOP_KEYS = {"kind", "pan_w", "forward", "rotation", "correction_step", "fit", "provenance"}
+_TOP_KEYS = {"kind", "pan_w", "forward", "rotation", "correction_step", "tactile", "fit", "provenance"}
 
 
 class ModelFileError(BadInputError):
-    """A forward-model file that cannot be used."""
+    """A model file (visual FM, correction model) that cannot be used."""
 
 
 def _num(v: Any, where: str) -> float:
@@ -88,8 +91,8 @@ def _plain(v: Any, where: str) -> Any:
 def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]:
     """Validate a mapping (as yaml.safe_load gives it) into FM parameters and its metadata.
 
-    Returns (params, meta) with meta = {"correction_step": bool or None (absent), "fit": {...},
-    "provenance": {...}}.
+    Returns (params, meta) with meta = {"correction_step": bool or None (absent), "tactile": {"w": px,
+    ...} or None (absent), "fit": {...}, "provenance": {...}}.
     """
     if not isinstance(data, dict):
         raise ModelFileError(f"{source}: the top level must be a mapping, got {type(data).__name__}")
@@ -132,7 +135,16 @@ def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]
     corr = data.get("correction_step")
     if corr is not None and not isinstance(corr, bool):
         raise ModelFileError(f"{source}: correction_step: expected true or false, got {corr!r}")
-    meta = {"correction_step": corr,
+    tactile = data.get("tactile")
+    if tactile is not None:
+        tactile = _plain(_mapping(tactile, f"{source}: tactile"), f"{source}: tactile")
+        if "w" not in tactile:
+            raise ModelFileError(f"{source}: tactile.w: missing")
+        tw = _num(tactile["w"], f"{source}: tactile.w")
+        if tw <= 0:
+            raise ModelFileError(f"{source}: tactile.w: expected a positive width in px, got {tactile['w']!r}")
+        tactile["w"] = tw
+    meta = {"correction_step": corr, "tactile": tactile,
             "fit": _plain(_mapping(data.get("fit") or {}, f"{source}: fit"), f"{source}: fit"),
             "provenance": _plain(_mapping(data.get("provenance") or {}, f"{source}: provenance"),
                                  f"{source}: provenance")}
@@ -140,7 +152,7 @@ def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]
 
 
 def model_to_dict(params: FMParams, fit: dict | None = None, provenance: dict | None = None,
-                  correction_step: bool | None = None) -> dict:
+                  correction_step: bool | None = None, tactile: dict | None = None) -> dict:
     """The YAML mapping of ``params`` (inverse of :func:`model_from_dict`)."""
     if isinstance(params, PaperFM):
         forward = {"dw": list(params.dw), "dx": list(params.dx), "dy": list(params.dy)}
@@ -157,6 +169,8 @@ def model_to_dict(params: FMParams, fit: dict | None = None, provenance: dict | 
         out["fit"] = _plain(fit, "fit")
     if provenance:
         out["provenance"] = _plain(provenance, "provenance")
+    if tactile:
+        out["tactile"] = _plain(tactile, "tactile")     # last: the FM's own lines stay as they were
     return out
 
 
@@ -167,10 +181,11 @@ def load_model(path: str | Path) -> tuple[FMParams, dict]:
 
 
 def save_model(path: str | Path, params: FMParams, fit: dict | None = None,
-               provenance: dict | None = None, header: str = "", correction_step: bool | None = None) -> Path:
+               provenance: dict | None = None, header: str = "", correction_step: bool | None = None,
+               tactile: dict | None = None) -> Path:
     """Write a forward-model YAML file atomically (temporary name, fsync, rename)."""
     path = Path(path)
-    text = yaml.safe_dump(model_to_dict(params, fit, provenance, correction_step), sort_keys=False,
+    text = yaml.safe_dump(model_to_dict(params, fit, provenance, correction_step, tactile), sort_keys=False,
                           default_flow_style=None, width=100)
     if header:
         text = "".join(f"# {line}\n" for line in header.splitlines()) + text
@@ -195,9 +210,26 @@ def forward_model_from_config(cfg, path: str | Path | None = None,
     on = correction if correction is not None else cfg.forward.correction_step
     if on is None:
         on = True if meta["correction_step"] is None else meta["correction_step"]
-    step = CorrectionStep(w_from_y=tuple(cfg.forward.w_from_y), y_from_w=tuple(cfg.correction.y_from_w))
+    step = CorrectionStep(w_from_y=tuple(cfg.forward.w_from_y), y_from_w=tuple(cfg.forward.y_from_w))
     return ForwardModel(params, step if on else None)
 
 
-__all__ = ["ModelFileError", "load_model", "save_model", "model_from_dict", "model_to_dict",
+def tactile_w_from_config(cfg, path: str | Path | None = None) -> float:
+    """The tactile threshold, px (paper Sect. 3.2.3), as every reader must use it (the search, the IM
+    file check, the IM training, the benchmarks): ``forward.tactile_w`` if set, else the ``tactile.w``
+    of the FM file the config names (``forward.model``, or ``path``), which make models derives from
+    the robot's clearance and the camera geometry.  ModelFileError when neither gives one."""
+    if cfg.forward.tactile_w is not None:
+        return float(cfg.forward.tactile_w)
+    from robot.config import project_path
+
+    p = project_path(path if path is not None else cfg.forward.model)
+    tactile = load_model(p)[1]["tactile"]
+    if tactile is None:
+        raise ModelFileError(f"{p}: tactile: missing (no tactile threshold in this FM file; rerun make models or "
+                             f"set forward.tactile_w, e.g. the paper's 215)")
+    return float(tactile["w"])
+
+
+__all__ = ["ModelFileError", "tactile_w_from_config", "load_model", "save_model", "model_from_dict", "model_to_dict",
            "forward_model_from_config"]

@@ -1,17 +1,18 @@
 """The perception edge: raw camera frame -> obstacle segments and the corrected initial state.
 
 Holds the unfolding maps (computed once from ``camera.calibration``) and the segmentation
-parameters (``perception``) and the correction coefficients (``correction``); the maths is
+parameters (``perception``) and the correction model (the file ``correction.model`` names, a
+camera calibration: robot/correction_file.py); the maths is
 in :mod:`pta.unfold`, :mod:`pta.segment` and :mod:`pta.correct` (paper Sect. 2.2).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from pta.correct import corrected_state
 from pta.segment import SegmentParams, color_labels, crop_row, hue_lut, segment_labels
 from pta.unfold import crop_maps, unfold, unfold_labels, unfold_maps
 from robot.config import Config
+from robot.correction_file import CorrectionModel, correction_from_config
 from robot.errors import BadInputError
 
 
@@ -25,14 +26,15 @@ class Perception:
         that passes the horizon filter); :meth:`perceive` unfolds only rows row0.. .
     box : (x0, y0, x1, y1), the part of the raw frame those rows sample; only it is
         denoised and classified.
+    correction : the correction model of the initial state (robot/correction_file.py).
 
     With nearest-pixel unfolding the raw box is classified first and the colour labels are
     unfolded (:func:`pta.unfold.unfold_labels`, identical segments at a third of the cost);
     with linear unfolding the colour panorama is unfolded and then classified.
     """
 
-    def __init__(self, cfg: Config):
-        cal, p, c = cfg.camera.calibration, cfg.perception, cfg.correction
+    def __init__(self, cfg: Config, correction: CorrectionModel | None = None):
+        cal, p = cfg.camera.calibration, cfg.perception
         self.pan_w, self.pan_h = p.pan_w, p.pan_h
         self.nearest = p.interpolation == "nearest"
         self.denoise_ksize = p.denoise_ksize
@@ -45,7 +47,15 @@ class Perception:
                                     value_min=p.value_min, morph_ksize=p.morph_ksize,
                                     horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area)
         self._lut, self._names = hue_lut(self.params.colors)
-        self.correction = (c.far, c.near, c.y_from_w, c.split_y)
+        self._correction, self._cfg = correction, cfg
+
+    @property
+    def correction(self) -> CorrectionModel:
+        """The correction model: the one given, else the file ``correction.model`` names, read on first
+        use (segmentation alone, e.g. when fitting that file, does not need it)."""
+        if self._correction is None:
+            self._correction = correction_from_config(self._cfg)
+        return self._correction
 
     def _check(self, raw: np.ndarray, source: str) -> np.ndarray:
         if not isinstance(raw, np.ndarray) or raw.dtype != np.uint8 or raw.ndim != 3 or raw.shape[2] != 3:
@@ -73,8 +83,7 @@ class Perception:
 
     def correct(self, segs: np.ndarray) -> np.ndarray:
         """Corrected initial state (w~, x, y~) of segments, (n, 3) px (paper Sect. 2.2.2)."""
-        far, near, y_from_w, split_y = self.correction
-        return corrected_state(segs, far, near, y_from_w, split_y)
+        return self.correction.corrected_state(segs)
 
     def perceive(self, raw: np.ndarray, source: str = "frame") -> tuple[np.ndarray, np.ndarray]:
         """Segments and corrected initial state of one raw (H, W, 3) uint8 BGR frame.

@@ -307,7 +307,7 @@ def test_forward_is_replaced_by_a_turn_away_from_a_close_obstacle_ahead():
 
 def test_ahead_is_the_configured_angle_at_its_edge():
     """ahead_deg of the panorama's 360 deg = 1571 px: 90 deg is |x| <= 392.75 px, 45 deg 196.4 px.
-    An obstacle wider than near_w (215 - 30 = 185 px) just inside blocks F, just outside not."""
+    An obstacle wider than near_w (185 px) just inside blocks F, just outside not."""
     for ahead_deg, inside, outside in ((90.0, 390.0, 395.0), (45.0, 195.0, 198.0), (180.0, 784.0, None)):
         cfg = _cfg(ahead_deg=ahead_deg)
         p = WalkParams.from_config(cfg)
@@ -318,8 +318,13 @@ def test_ahead_is_the_configured_angle_at_its_edge():
                 assert safe_move(Move.FORWARD, np.array([[200.0, sign * outside, 140.0]]), p) == Move.FORWARD
 
 
-def test_near_width_is_tactile_w_minus_the_margin_from_the_config():
-    p = WalkParams.from_config(_cfg(near_margin_px=40.0))          # 215 - 40 = 175 px
+def test_near_width_is_the_configured_one_not_the_tactile_threshold():
+    # the FM walk guards the real body with its own width; the tactile threshold is derived from
+    # the FM this walk's data trains, so it must not move the walk (nor the FM coefficients)
+    cfg = _cfg(near_w_px=175.0)
+    p = WalkParams.from_config(cfg)
+    other = dataclasses.replace(cfg, forward=dataclasses.replace(cfg.forward, tactile_w=150.0))
+    assert WalkParams.from_config(other) == p
     assert safe_move(Move.FORWARD, np.array([[176.0, 0.0, 140.0]]), p) == Move.LEFT
     assert safe_move(Move.FORWARD, np.array([[174.0, 0.0, 140.0]]), p) == Move.FORWARD
 
@@ -368,7 +373,7 @@ def test_a_stall_ends_the_sequence_and_the_next_one_starts_clean(tmp_path):
     d = tmp_path / "setups"
     d.mkdir()
     shutil.copy(FM / "fm-001.yaml", d / "fm-001.yaml")
-    cfg = _cfg(p_forward=1.0, near_margin_px=0.0)
+    cfg = _cfg(p_forward=1.0, near_w_px=215.0)
     arr = load_arrangement(d / "fm-001.yaml", cfg.world)
     world = World(arr, cfg.world, cfg.sim, np.random.default_rng(0))
     summary = collect_fm(cfg, tmp_path / "ds", 2, seed=0, world=world, progress=False, set_ups=d)

@@ -15,9 +15,10 @@ def test_shipped_config_equals_paper_defaults():
     # spot-check paper values (paper Sect. 2.2.1, 2.2.2, 3.2.3)
     assert (cfg.perception.pan_w, cfg.perception.pan_h) == (1571, 214)
     assert cfg.perception.min_area == 150 and cfg.perception.min_fill == 0.4
-    assert cfg.correction.far == (2.12, 1.35, -197.6)
-    assert cfg.correction.y_from_w == (0.265, 87.0)
-    assert cfg.forward.tactile_w == 215.0
+    # calibrations of our camera come from model files (rule: they belong to the camera)
+    assert cfg.correction.model == "models/correction.yaml"
+    assert cfg.forward.y_from_w == (0.265, 87.0) and cfg.forward.w_from_y == (3.68, -318.2)
+    assert cfg.forward.tactile_w is None and cfg.forward.tactile_clearance_m == 0.35
 
 
 def test_every_key_in_file_has_a_comment():
@@ -32,7 +33,9 @@ def test_every_key_in_file_has_a_comment():
     ({"robot": {"keepalive_s": "fast"}}, "robot.keepalive_s: expected a number, got 'fast'"),
     ({"robot": {"sync_tries": 0}}, "robot.sync_tries: 0 is below the minimum 1"),
     ({"camera": {"calibration": {"r_out": 5000}}}, "camera.calibration.r_out: 5000.0 is above the maximum"),
-    ({"correction": {"far": [1, 2]}}, "correction.far: expected 3 numbers"),
+    ({"correction": {"far": [1, 2, 3]}}, "correction.far: unknown key (known: model)"),
+    ({"forward": {"y_from_w": [1, 2, 3]}}, "forward.y_from_w: expected 2 numbers"),
+    ({"forward": {"tactile_w": 0.5}}, "forward.tactile_w: 0.5 is below the minimum 1.0"),
     ({"forward": {"correction_step": "yes"}}, "forward.correction_step: expected true or false"),
     ({"perception": {"colors": {"red": [[0, 200]]}}}, "perception.colors.red"),
     ({"sim": {"seed": True}}, "sim.seed: expected an integer, got True"),

@@ -56,10 +56,13 @@ def test_config_default_is_the_chosen_model_and_the_correction_step_follows_the_
 def test_model_yaml_round_trip(tmp_path, params):
     fit = {"n_forward": 4536, "r2_dx": 0.98, "left_sd": [2.0, 2.0, 1.5]}
     prov = {"dataset": "/data/fm-01", "date": "2024-05-01T10:00:00+00:00", "n_examples": 9923}
-    path = save_model(tmp_path / "m.yaml", params, fit, prov, header="a test model", correction_step=False)
+    tactile = {"w": 186.25, "clearance_m": 0.35}
+    path = save_model(tmp_path / "m.yaml", params, fit, prov, header="a test model", correction_step=False,
+                      tactile=tactile)
     back, meta = load_model(path)
     assert back == params
-    assert meta == {"correction_step": False, "fit": fit, "provenance": prov}
+    assert meta == {"correction_step": False, "tactile": tactile, "fit": fit, "provenance": prov}
+    assert load_model(save_model(tmp_path / "n.yaml", params))[1]["tactile"] is None
     assert not (tmp_path / "m.yaml.tmp").exists()
 
 

@@ -82,7 +82,7 @@ def synth(tmp_path_factory):
 
 def test_make_models_picks_the_geometric_model_on_data_where_the_paper_forms_recede(synth, capsys):
     out = synth / "models"
-    assert make_models.main(["--dataset", str(synth / "ds"), "--out-models", str(out)]) == 0
+    assert make_models.main(["--dataset", str(synth / "ds"), "--out-models", str(out), "--correction-n", "0"]) == 0
     text = capsys.readouterr().out
     paper, _ = load_model(out / "fm-paperfit.yaml")
     # the constructed case: an obstacle 4 m straight ahead sits above the horizon row at which the
@@ -132,12 +132,58 @@ def test_without_dataset_it_collects_into_the_seeded_run_folder(synth, tmp_path,
 
     monkeypatch.setattr(make_models, "collect", fake_collect)
     rc = make_models.main(["--seed", "7", "--sequences", "12", "--out", str(tmp_path / "fm"),
-                           "--out-models", str(tmp_path / "models")])
+                           "--out-models", str(tmp_path / "models"), "--correction-n", "0"])
     assert rc == 0 and calls == [(tmp_path / "fm", 12, 7)]
     assert load_model(tmp_path / "models" / "fm.yaml")[1]["provenance"]["seed"] == 7
     Summary.interrupted = True
-    assert make_models.main(["--out", str(tmp_path / "fm2"), "--out-models", str(tmp_path / "m2")]) == 1
+    assert make_models.main(["--out", str(tmp_path / "fm2"), "--out-models", str(tmp_path / "m2"),
+                            "--correction-n", "0"]) == 1
     assert not (tmp_path / "m2").exists()
     capsys.readouterr()
     assert make_models.main(["--dataset", str(tmp_path / "none")]) == 2
     assert make_models.main(["--dataset", str(synth / "ds"), "--sequences", "3"]) == 2
+
+
+# --------------------------------------------------------------------------- calibrations of our camera
+def _run(ds, out, *extra):
+    return make_models.main(["--dataset", str(ds), "--out-models", str(out), *extra])
+
+
+def test_make_models_writes_the_correction_file_deterministically_and_the_tactile_block(synth, tmp_path, capsys):
+    from robot.correction_file import load_correction
+
+    out = tmp_path / "m"
+    assert _run(synth / "ds", out, "--correction-n", "200", "--seed", "3") == 0
+    first = (out / "correction.yaml").read_bytes()
+    assert _run(synth / "ds", out, "--correction-n", "200", "--seed", "3") == 0
+    assert (out / "correction.yaml").read_bytes() == first                  # same seed, same file
+    model, meta = load_correction(out / "correction.yaml")
+    prov = meta["provenance"]
+    assert prov["seed"] == 3 and prov["n"] == 200 and "--correction-n 200" in prov["command"]
+    assert all(0.0 < meta["fit"][k]["r2"] <= 1.0 and meta["fit"][k]["n"] > 0 for k in ("far", "near", "y_from_w"))
+    assert meta["fit"]["far"]["n"] + meta["fit"]["near"]["n"] == 200
+    assert _run(synth / "ds", out, "--correction-n", "200", "--seed", "4") == 0
+    assert load_correction(out / "correction.yaml")[0] != model              # another seed, other obstacles
+    # the tactile block: 2K asin(R / (r_clear + R)) + the geometric fit's w_offset, in every fitted file
+    geo, _ = load_model(out / "fm-geometric.yaml")
+    want = 2 * 1571 / (2 * math.pi) * math.asin(0.2 / 0.55) + geo.w_offset
+    for name in ("fm.yaml", "fm-geometric.yaml", "fm-paperfit.yaml"):
+        t = load_model(out / name)[1]["tactile"]
+        assert t["w"] == pytest.approx(want, abs=1e-3) and t["clearance_m"] == 0.35, name
+        assert (out / name).read_text().rstrip().splitlines()[-1].startswith("  ")   # appended last
+    assert f"tactile threshold: {want:.2f} px" in capsys.readouterr().out
+
+
+def test_the_fm_does_not_depend_on_the_derived_threshold(synth, tmp_path):
+    """The FM's range test ends at --range-contact-w (the paper's 215 px), not at the threshold
+    derived from the FM: another clearance changes only the tactile block."""
+    import yaml
+
+    cfg = tmp_path / "config.yaml"
+    cfg.write_text(yaml.safe_dump({"forward": {"tactile_clearance_m": 0.6}}))
+    assert _run(synth / "ds", tmp_path / "a", "--correction-n", "0") == 0
+    assert _run(synth / "ds", tmp_path / "b", "--correction-n", "0", "--config", str(cfg)) == 0
+    a, b = (yaml.safe_load((tmp_path / d / "fm.yaml").read_text()) for d in "ab")
+    ta, tb = a.pop("tactile"), b.pop("tactile")
+    a["provenance"].pop("date"), b["provenance"].pop("date")
+    assert a == b and tb["w"] < ta["w"]

@@ -16,7 +16,7 @@ from pta.correct import correct, corrected_state
 from pta.mirror import find_mirror
 from pta.segment import SEGMENT_DTYPE, SegmentParams, components, segment
 from pta.unfold import unfold, unfold_maps
-from robot.config import load_config
+from robot.config import DEFAULT_CONFIG, load_config
 
 PAN_W, PAN_H = 1571, 214
 COLORS = {"red": ((0, 8), (172, 180)), "yellow": ((20, 35),), "green": ((45, 85),)}
@@ -265,11 +265,14 @@ def test_perceive_json_contract(cfg, tmp_path, capsys):
     ob = out["obstacles"][0]
     assert ob["color"] == "yellow" and abs(ob["x"]) <= 1.0
     assert len(out["corrected"]) == 1 and len(out["corrected"][0]) == 3
-    # the corrected state is the paper's Sect. 2.2.2 correction of the printed measurement
+    # the corrected state is the Sect. 2.2.2 correction of the printed measurement, with the
+    # coefficients of the configured correction-model file (read here as plain YAML)
+    import yaml
+    c = yaml.safe_load((DEFAULT_CONFIG.parent / cfg.correction.model).read_text())
     w, h, y = ob["w"], ob["h"], ob["y"]
-    w_hat = 2.12 * y + 1.35 * h - 197.6 if y <= 135 else 3.53 * y - 0.039 * h - 291.4
-    w_t = (w + w_hat) / 2
-    assert out["corrected"][0] == pytest.approx([w_t, ob["x"], 0.265 * w_t + 87.0], abs=1e-3)
+    a, b, k = c["far"] if y <= c["split_y"] else c["near"]
+    w_t = (w + a * y + b * h + k) / 2
+    assert out["corrected"][0] == pytest.approx([w_t, ob["x"], c["y_from_w"][0] * w_t + c["y_from_w"][1]], abs=1e-3)
     assert cv2.imread(str(png)) is not None
 
 

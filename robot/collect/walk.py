@@ -4,9 +4,11 @@ Motor sequence (paper Sect. 3.2.1): its length is drawn uniformly from steps_min
 (paper: 55 steps on average for the FM), each move F with p_forward, L and R with
 (1 - p_forward) / 2 each (paper: ca. 6300 F, 3100 L, 3600 R examples).  Collisions are
 avoided: a drawn F becomes a turn away from the obstacle when an obstacle within ahead_deg of
-straight ahead is wider than forward.tactile_w - near_margin_px (one more step could touch
+straight ahead is wider than collect_fm.near_w_px (one more step could touch
 it; measured on the rendered camera, w is 187 px at 0.55 m, 205 at 0.50, 229 at contact,
-0.45 m centre to centre, whatever the bearing).  "Ahead" is the whole front half by default:
+0.45 m centre to centre, whatever the bearing).  This guard is the real body's during the
+FM collection, not the tactile threshold: that one is derived from the FM this collection
+trains (make models), so it cannot steer the collection.  "Ahead" is the whole front half by default:
 the robot's body (0.25 m radius) grazes an obstacle passing 0.45 m or closer, so a close
 obstacle 70 deg aside is still in the way.
 """
@@ -38,7 +40,7 @@ class WalkParams:
         if c.steps_min > c.steps_max:
             raise ConfigError(f"collect_fm.steps_min: {c.steps_min} is above steps_max {c.steps_max}")
         return cls(steps_min=c.steps_min, steps_max=c.steps_max, p_forward=c.p_forward,
-                   near_w=cfg.forward.tactile_w - c.near_margin_px,
+                   near_w=c.near_w_px,
                    ahead_px=c.ahead_deg * cfg.perception.pan_w / 360.0, empty_steps=c.empty_steps)
 
 

@@ -94,7 +94,7 @@ def run(fm: ForwardModel, tactile_w: float, n: int, seed: int, costs: SearchCost
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config
-    from robot.models import forward_model_from_config
+    from robot.models import forward_model_from_config, tactile_w_from_config
 
     ap = argparse.ArgumentParser(prog="python -m tools.bench.bench_search", description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=200, help="random states (calls), default 200")
@@ -106,7 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     cfg = load_config(None)
     fm = forward_model_from_config(cfg, args.model)
-    tw = cfg.forward.tactile_w
+    tw = tactile_w_from_config(cfg, args.model)
     costs = SearchCosts()
     r = run(fm, tw, args.n, args.seed, costs, args.area)
     tree = tree_predictions(costs.depth)
@@ -129,10 +129,10 @@ def main(argv: list[str] | None = None) -> int:
 
 # --------------------------------------------------------------------------- make bench
 def benchmarks(cfg) -> list:
-    from robot.models import forward_model_from_config
+    from robot.models import forward_model_from_config, tactile_w_from_config
 
     fm = forward_model_from_config(cfg)
-    tw = cfg.forward.tactile_w
+    tw = tactile_w_from_config(cfg)
     states = perceived_states(np.random.default_rng(0), fm, 200)
     it = itertools.cycle(states)
     return [Bench("IM short-term search, 10 obstacles", lambda: short_term_search(next(it), fm, tw), n=200,

@@ -37,6 +37,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="model file (repeatable; default: models/fm-paper.yaml and any fitted models)")
     ap.add_argument("--distances", default="2,3,4", help="range test distances, m (comma-separated)")
     ap.add_argument("--horizon", type=int, default=HORIZON)
+    ap.add_argument("--contact-w", type=float, default=215.0,
+                    help="range test: contact width, px (default the paper's 215, as make models uses it)")
     ap.add_argument("--config", default=None)
     args = ap.parse_args(argv)
     try:
@@ -58,9 +60,9 @@ def main(argv: list[str] | None = None) -> int:
     except BadInputError as err:
         print(f"fm_eval: {err}", file=sys.stderr)
         return 2
-    correction = CorrectionStep(w_from_y=cfg.forward.w_from_y, y_from_w=cfg.correction.y_from_w)
+    correction = CorrectionStep(w_from_y=cfg.forward.w_from_y, y_from_w=cfg.forward.y_from_w)
     report(models, Camera.from_config(cfg), correction, dataset, distances,
-           step_m=cfg.robot.step_mm / 1000 * cfg.sim.forward_fraction, w_max=cfg.forward.tactile_w,
+           step_m=cfg.robot.step_mm / 1000 * cfg.sim.forward_fraction, w_max=args.contact_w,
            horizon=args.horizon)
     return 0
 

@@ -28,7 +28,15 @@
    examples), and ``correction_step``: the chosen setting in fm.yaml, and for a sibling
    the better of its own two by the same rule (robot.models.forward_model_from_config uses
    it unless the config's forward.correction_step overrides it); fm.yaml also records the
-   choice and its rule.
+   choice and its rule.  Each also gets a ``tactile`` block, the tactile threshold for our
+   camera (:func:`make_tactile`, tools/fm/tactile.py: the width of an obstacle at the
+   imagined robot's clearance, forward.tactile_clearance_m, plus its radius), appended so the
+   FM's own lines are what they were.  The range test ends at ``--range-contact-w`` (the
+   paper's 215 px), not at that threshold, so the FM's choice does not depend on it.
+6. The correction model of paper Sect. 2.2.2 for our camera (:func:`make_correction`,
+   tools/perception/correction_fit.py): ``--correction-n`` obstacles rendered with a
+   Generator from ``--seed``, written to correction.yaml in ``--out-models`` (no date: the
+   same seed gives the same file).
 
 It prints one report: the coefficients beside the paper's, the 50-step errors beside the
 paper's (x 35.5, y 4.75, w 17.0 px without the correction step; 40.6, 4.16, 16.3 with it),
@@ -152,8 +160,11 @@ def collect(cfg, out: Path, sequences: int | None, seed: int, time_scale: float 
     return summary
 
 
-def evaluate(fit, cfg, dataset, distances, tolerance: float, min_steps: int, out=None):
-    """Both tests for the two fitted models and the paper's; returns {(name, corr): Candidate}."""
+def evaluate(fit, cfg, dataset, distances, tolerance: float, min_steps: int, out=None, contact_w: float = 215.0):
+    """Both tests for the two fitted models and the paper's; returns {(name, corr): Candidate}.
+
+    contact_w : px, where the range test's drive ends (the paper's 215 px by default: fixed, so the
+    choice of the FM does not depend on the tactile threshold that is derived from it)."""
     from robot.models import load_model
     from robot.config import project_path
     from tools.fm.evaluation import report
@@ -163,9 +174,9 @@ def evaluate(fit, cfg, dataset, distances, tolerance: float, min_steps: int, out
     models = [("paper's forms, fitted", ForwardModel(fit.paper)),
               ("geometric, fitted", ForwardModel(fit.geometric)),
               ("paper's coefficients (reference)", paper_ref)]
-    correction = CorrectionStep(w_from_y=tuple(cfg.forward.w_from_y), y_from_w=tuple(cfg.correction.y_from_w))
+    correction = CorrectionStep(w_from_y=tuple(cfg.forward.w_from_y), y_from_w=tuple(cfg.forward.y_from_w))
     figures = report(models, Camera.from_config(cfg), correction, dataset, distances,
-                     step_m=cfg.robot.step_mm / 1000 * cfg.sim.forward_fraction, w_max=cfg.forward.tactile_w,
+                     step_m=cfg.robot.step_mm / 1000 * cfg.sim.forward_fraction, w_max=contact_w,
                      out=out)
     cands = {}
     for (label, _), name in zip(models[:2], ("paperfit", "geometric")):
@@ -198,8 +209,9 @@ def _relative(path: Path) -> str:
 
 
 def write_models(out_dir: Path, fit, dataset, cands: dict, chosen: Candidate, reason: str, seed, tolerance: float,
-                 min_steps: int) -> list[Path]:
-    """fm-paperfit.yaml, fm-geometric.yaml and fm.yaml (the chosen one) with provenance."""
+                 min_steps: int, tactile: dict | None = None) -> list[Path]:
+    """fm-paperfit.yaml, fm-geometric.yaml and fm.yaml (the chosen one) with provenance, and each
+    with the ``tactile`` block (:func:`make_tactile`) when given."""
     from robot.models import save_model
 
     date = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
@@ -214,7 +226,7 @@ def write_models(out_dir: Path, fit, dataset, cands: dict, chosen: Candidate, re
         written.append(save_model(out_dir / f"fm-{name}.yaml", p, fitrec, base | {"model": name},
                                   header=f"Visual FM, {what}, fitted by tools/make_models.py (make models);\n"
                                          f"correction step {'on' if corr else 'off'} by the same tests.",
-                                  correction_step=corr))
+                                  correction_step=corr, tactile=tactile))
     p, stats, what = params[chosen.name]
     choice = {"model": chosen.name, "file": f"fm-{chosen.name}.yaml", "correction_step": chosen.correction,
               "reason": reason, "rule": RULE, "range_tolerance": tolerance, "range_min_steps": min_steps,
@@ -224,8 +236,34 @@ def write_models(out_dir: Path, fit, dataset, cands: dict, chosen: Candidate, re
               f"correction step {'on' if chosen.correction else 'off'} ({reason}).")
     written.append(save_model(out_dir / "fm.yaml", p, dict(stats) | results_record(cands, chosen.name),
                               base | {"model": chosen.name, "choice": choice}, header=header,
-                              correction_step=chosen.correction))
+                              correction_step=chosen.correction, tactile=tactile))
     return written
+
+
+# --------------------------------------------------------------------------- calibrations of our camera
+def make_tactile(cfg, fit) -> dict:
+    """The tactile threshold for our camera (tools/fm/tactile.py), from the geometric fit's width
+    offset (the camera's, whichever FM is chosen); printed beside the paper's 215 px."""
+    from tools.fm.tactile import tactile_record
+
+    rec = tactile_record(cfg, fit.geometric.w_offset, fit.geometric.pan_w)
+    print(f"tactile threshold: {rec['w']:.2f} px = obstacle centre {rec['distance_m']:g} m away (clearance "
+          f"{rec['clearance_m']:g} m + obstacle radius {rec['radius_m']:g} m, w_offset {rec['w_offset']:.3f} px); "
+          f"paper 215 px")
+    return rec
+
+
+def make_correction(cfg, out_dir: Path, seed: int, n: int, command: str) -> Path:
+    """Fit the correction models of paper Sect. 2.2.2 on our camera (n obstacles, seeded) and write
+    ``out_dir``/correction.yaml (tools/perception/correction_fit.py); prints R^2 beside the paper's."""
+    from tools.perception.correction_fit import fit_correction_file
+
+    path, model, rec = fit_correction_file(cfg, Path(out_dir) / "correction.yaml", n, seed, command=command)
+    for key in ("far", "near", "y_from_w"):
+        coef = getattr(model, key)
+        print(f"correction {key:8s}: {', '.join(f'{v:.4g}' for v in coef)}  R2 {rec[key]['r2']:.3f} "
+              f"(paper {rec[key]['paper_r2']:.2f}), n {rec[key]['n']}")
+    return path
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -241,6 +279,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--distances", default="2,3,4", help="range test distances, m (comma-separated)")
     ap.add_argument("--range-tolerance", type=float, default=0.15,
                     help="range test: allowed |steps - real steps| / real steps (at least 2 steps)")
+    ap.add_argument("--range-contact-w", type=float, default=215.0,
+                    help="range test: contact width, px (default the paper's tactile threshold, 215)")
+    ap.add_argument("--correction-n", type=int, default=13000,
+                    help="obstacles rendered to fit models/correction.yaml (paper: 13,000; 0 = skip that stage)")
     return ap
 
 
@@ -254,6 +296,8 @@ def checked_distances(args) -> tuple[float, ...]:
         raise BadInputError(f"--distances: {args.distances!r} is not a comma-separated list of metres") from None
     if not 0.0 <= args.range_tolerance <= 1.0:
         raise BadInputError(f"--range-tolerance: {args.range_tolerance} is outside 0..1")
+    if args.correction_n < 0:
+        raise BadInputError(f"--correction-n: {args.correction_n} is negative")
     if args.dataset is not None and (args.out is not None or args.sequences is not None):
         raise BadInputError("--dataset: given with --out/--sequences (use an existing dataset or collect one)")
     return distances
@@ -304,7 +348,7 @@ def main(argv: list[str] | None = None) -> int:
     t_fit = time.monotonic()
     print(f"dataset {dataset.path}: {len(dataset)} sequences, seed {seed}, {fit.n_examples} learning examples")
     print_table(fit.paper, fit.geometric, fit.paper_stats, fit.geometric_stats, fit.wy_lin)
-    cands = evaluate(fit, cfg, dataset, distances, args.range_tolerance, 2)
+    cands = evaluate(fit, cfg, dataset, distances, args.range_tolerance, 2, contact_w=args.range_contact_w)
     if not any(c.fifty.get("n") for c in cands.values()):
         print(f"make_models: {dataset.path}: no obstacle tracked for 50 steps: no 50-step test, no choice",
               file=sys.stderr)
@@ -314,8 +358,11 @@ def main(argv: list[str] | None = None) -> int:
     t_eval = time.monotonic()
     try:
         for p in write_models(project_path(args.out_models), fit, dataset, cands, chosen, reason, seed,
-                              args.range_tolerance, 2):
+                              args.range_tolerance, 2, tactile=make_tactile(cfg, fit)):
             print(f"wrote {p}")
+        if args.correction_n:
+            cmd = "python -m tools.make_models " + " ".join(sys.argv[1:] if argv is None else argv)
+            print(f"wrote {make_correction(cfg, project_path(args.out_models), args.seed, args.correction_n, cmd)}")
         if args.plots:
             from tools.fm.plot_fm import fig5
 
@@ -323,7 +370,7 @@ def main(argv: list[str] | None = None) -> int:
             models = [("paper form (fit)", ForwardModel(fit.paper)), ("geometric (fit)", ForwardModel(fit.geometric))]
             for p in fig5(s, m, ds, models, project_path(args.plots), pan_w=dataset.pan_w):
                 print(f"wrote {p}")
-    except BadInputError as err:
+    except (BadInputError, ValueError) as err:
         print(f"make_models: {err}", file=sys.stderr)
         return 2
     print(f"make_models: collection {t_collect:.0f} s, fit {t_fit - t0 - t_collect:.1f} s, tests "

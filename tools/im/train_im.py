@@ -305,6 +305,7 @@ def figure6(model: InverseModel, example: np.ndarray, zoom: int = 3) -> np.ndarr
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
     from robot.im_model import save_im
+    from robot.models import tactile_w_from_config
 
     ap = argparse.ArgumentParser(prog="python -m tools.im.train_im", description=__doc__.split("\n")[0])
     ap.add_argument("dataset", help="IM dataset folder (collect-im)")
@@ -318,7 +319,7 @@ def main(argv: list[str] | None = None) -> int:
         cfg = load_config(args.config)
         ex = load_examples(args.dataset)
         meta = ex.meta
-        tw = meta.get("tactile_w", cfg.forward.tactile_w)
+        tw = meta["tactile_w"] if "tactile_w" in meta else tactile_w_from_config(cfg)
         if isinstance(tw, bool) or not isinstance(tw, (int, float)) or not tw > 0:
             raise IMDatasetError(f"{Path(args.dataset) / 'manifest.yaml'}: meta.tactile_w: expected a positive "
                                  f"number, got {tw!r}")

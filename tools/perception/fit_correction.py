@@ -1,6 +1,7 @@
 """Refit the correction models of paper Sect. 2.2.2 on segments of the simulated camera.
 
     python -m tools.perception.fit_correction [--n 13000] [--seed 0] [--out out/fig4] [--config F]
+                                              [--write models/correction.yaml]
 
 Collects segments of fully visible obstacles as the paper did (13,000 obstacles, distance
 d uniform in [0.42, 4.0] m, bearing uniform), rendered by the simulated camera and put
@@ -12,7 +13,9 @@ spaced in bearing so that none hides another.  Fits
     w = a y + b           all segments                   (paper Fig. 4: 3.68, -316.2)
 
 prints the coefficients and R^2 beside the paper's, the rms of the paper's own formulas on
-these segments, and writes the relation plots of the paper's Fig. 4 as PNG.
+these segments, and writes the relation plots of the paper's Fig. 4 as PNG.  With ``--write``
+it also writes the fitted correction-model file as ``make models`` does
+(tools/perception/correction_fit.py; same seed and n, same coefficients).
 """
 from __future__ import annotations
 
@@ -23,7 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.config import load_config
+from robot.config import load_config, project_path
+from tools.perception.correction_fit import SPLIT_Y, fit_correction_file
 from tools.perception.matching import PAPER, collect, figures, fit_all, paper_rms
 from tools.plot import hstack, save_png
 
@@ -34,11 +38,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--per-frame", type=int, default=4, help="obstacles per rendered frame")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="out/fig4", help="PNG prefix (writes PREFIX.png and PREFIX-*.png)")
+    ap.add_argument("--split-y", type=float, default=SPLIT_Y, help="far/near split, px (paper: 135)")
+    ap.add_argument("--write", default=None, metavar="FILE",
+                    help="write the fitted correction-model file (e.g. models/correction.yaml)")
     args = ap.parse_args(argv)
     cfg = load_config(args.config)
     rng = np.random.default_rng(args.seed)
     c = collect(cfg, args.n, rng, args.per_frame)
-    split = cfg.correction.split_y
+    if args.write:
+        cmd = "python -m tools.perception.fit_correction " + " ".join(sys.argv[1:] if argv is None else argv)
+        path, _, _ = fit_correction_file(cfg, project_path(args.write), args.n, args.seed, args.per_frame,
+                                         args.split_y, command=cmd, collected=c)
+        print(f"wrote {path}")
+    split = args.split_y
     fits, rms = fit_all(c, split), paper_rms(c, split)
     print(f"obstacles rendered {c.n_placed}, segments matched {len(c.w)}, missed {c.n_missed}, "
           f"unmatched segments {c.n_extra} (seed {args.seed})")
@@ -52,10 +64,6 @@ def main(argv: list[str] | None = None) -> int:
         otxt = ", ".join(f"{v:.3f}" if abs(v) < 10 else f"{v:.1f}" for v in coef) + f"  R2 {r2:.3f}"
         rtxt = f"{rms[key]:.2f} px" if key in rms else ""
         print(f"{names[key]:30s} | {ptxt:32s} | {otxt:40s} | {n:5d} | {rtxt}")
-    print("config lines (correction section) for these fits:")
-    print(f"  far: [{fits['far'][0][0]:.3f}, {fits['far'][0][1]:.3f}, {fits['far'][0][2]:.1f}]")
-    print(f"  near: [{fits['near'][0][0]:.3f}, {fits['near'][0][1]:.3f}, {fits['near'][0][2]:.1f}]")
-    print(f"  y_from_w: [{fits['y_from_w'][0][0]:.4f}, {fits['y_from_w'][0][1]:.2f}]")
     imgs = figures(c, fits, split)
     out = Path(args.out)
     for img, suffix in zip(imgs, ("y-h", "h-w", "y-w")):

@@ -1,6 +1,7 @@
 """Perception measured against the simulated world's truth (issue: perception, Measure).
 
     python -m tools.perception.measure_perception [--seed 0] [--n-fit 2000] [--dir data/arrangements/experiment]
+                                                  [--correction models/correction-paper.yaml]
 
 On the start frame of each arrangement (rendered with the world's true geometry, noise from
 --seed), segments are matched to the true obstacles by colour and nearest bearing.  Reports
@@ -26,6 +27,7 @@ import numpy as np
 from robot.config import load_config, project_path
 from pta.correct import correct
 from pta import geometry
+from tools.perception.correction_fit import SPLIT_Y
 from tools.perception.matching import collect, fit_all, linfit, match, truth_of
 
 DETECT_RANGE_M = 4.0
@@ -203,19 +205,32 @@ def print_report(rows: list[tuple[str, str, str]], tally: Tally) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from robot.errors import BadInputError
+
+    try:
+        return _main(argv)
+    except BadInputError as err:
+        print(f"measure_perception: {err}", file=sys.stderr)
+        return 2
+
+
+def _main(argv: list[str] | None) -> int:
     ap = argparse.ArgumentParser(prog="python -m tools.perception.measure_perception",
                                  description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=None)
     ap.add_argument("--dir", default="data/arrangements/experiment", help="folder of arrangement YAML files")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--n-fit", type=int, default=2000, help="single obstacles collected for the y = a w + b fit")
+    ap.add_argument("--correction", default=None, metavar="FILE",
+                    help="correction-model file for w~ (default: the config's correction.model)")
     args = ap.parse_args(argv)
 
     from robot.perception import Perception
     from robot.sim.omnicam import OmniCamera
     from robot.sim.arrangement import load_arrangement
 
-    cfg = load_config(args.config)
+    overrides = {"correction": {"model": args.correction}} if args.correction else None
+    cfg = load_config(args.config, overrides, {"correction.model": "--correction"})
     rng = np.random.default_rng(args.seed)
     radius = cfg.world.obstacle_diameter_m / 2
     pan_w = cfg.perception.pan_w
@@ -231,10 +246,10 @@ def main(argv: list[str] | None = None) -> int:
         measure_arrangement(arr.name, arr, cam, perception, rng, tally, radius, pan_w)
 
     m = Measured.of(tally, radius, pan_w)
-    print(f"{len(paths)} arrangements, {len(m.d)} obstacles, seed {args.seed}")
+    print(f"{len(paths)} arrangements, {len(m.d)} obstacles, seed {args.seed}, correction {cfg.correction.model}")
     rows = arrangement_rows(m, tally)
     if args.n_fit > 0:
-        rows += collected_rows(m, collect(cfg, args.n_fit, rng), cfg.correction.split_y)
+        rows += collected_rows(m, collect(cfg, args.n_fit, rng), SPLIT_Y)
     print_report(rows, tally)
     return 0
 

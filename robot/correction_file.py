@@ -1,0 +1,115 @@
+"""Correction-model files (YAML): the coefficients of paper Sect. 2.2.2 for one camera.
+
+The correction of the initial sensory state (pta/correct.py) uses two linear models of the
+width from the vertical offset and the height, split at ``split_y``, and the line y(w) of
+paper Eq. 1.  They were fitted on the paper's camera; they belong to the camera, not to the
+method, so they live in a model file that ``make models`` fits on ours (models/correction.yaml,
+the default) beside the paper's own (models/correction-paper.yaml).  Format::
+
+    split_y: 135.0                   # far model for y <= split_y, near model above, px
+    far: [2.12, 1.35, -197.6]        # w-hat = a y + b h + c, y <= split_y
+    near: [3.53, -0.039, -291.4]     # w-hat = a y + b h + c, y > split_y
+    y_from_w: [0.265, 87.0]          # y-tilde = a w-tilde + b (paper Eq. 1)
+    fit: {...}                       # optional: R^2, n, rms per model
+    provenance: {...}                # optional: command, seed, n, ...
+
+Every error is a :class:`robot.models.ModelFileError` whose one line names the file, the key
+and the bad value.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from robot.models import ModelFileError, _mapping, _num, _nums, _plain
+from robot.yamlfile import read_yaml
+
+_KEYS = {"split_y": None, "far": 3, "near": 3, "y_from_w": 2}
+_TOP_KEYS = set(_KEYS) | {"fit", "provenance"}
+
+
+@dataclass(frozen=True)
+class CorrectionModel:
+    """The correction coefficients (paper Sect. 2.2.2), px.
+
+    far, near : (a, b, c) of w-hat = a y + b h + c for y <= split_y and y > split_y.
+    y_from_w : (a, b) of y-tilde = a w-tilde + b (paper Eq. 1).
+    """
+
+    far: tuple[float, float, float]
+    near: tuple[float, float, float]
+    y_from_w: tuple[float, float]
+    split_y: float = 135.0
+
+    def corrected_state(self, segments: np.ndarray) -> np.ndarray:
+        """(n, 3) corrected initial state (w~, x, y~) of (n,) SEGMENT_DTYPE segments, px."""
+        from pta.correct import corrected_state
+
+        return corrected_state(segments, self.far, self.near, self.y_from_w, self.split_y)
+
+
+def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[CorrectionModel, dict]:
+    """Validate a mapping (as yaml.safe_load gives it); returns (model, {"fit", "provenance"})."""
+    if not isinstance(data, dict):
+        raise ModelFileError(f"{source}: the top level must be a mapping, got {type(data).__name__}")
+    unknown = sorted(set(map(str, data)) - _TOP_KEYS)
+    if unknown:
+        raise ModelFileError(f"{source}: {unknown[0]}: unknown key (known: {', '.join(sorted(_TOP_KEYS))})")
+    kwargs: dict[str, Any] = {}
+    for key, n in _KEYS.items():
+        if key not in data:
+            raise ModelFileError(f"{source}: {key}: missing")
+        where = f"{source}: {key}"
+        kwargs[key] = _num(data[key], where) if n is None else _nums(data[key], n, where)
+    meta = {k: _plain(_mapping(data.get(k) or {}, f"{source}: {k}"), f"{source}: {k}") for k in ("fit", "provenance")}
+    return CorrectionModel(**kwargs), meta
+
+
+def correction_to_dict(model: CorrectionModel, fit: dict | None = None, provenance: dict | None = None) -> dict:
+    """The YAML mapping of ``model`` (inverse of :func:`correction_from_dict`)."""
+    out: dict[str, Any] = {"split_y": float(model.split_y), "far": [float(v) for v in model.far],
+                           "near": [float(v) for v in model.near], "y_from_w": [float(v) for v in model.y_from_w]}
+    if fit:
+        out["fit"] = _plain(fit, "fit")
+    if provenance:
+        out["provenance"] = _plain(provenance, "provenance")
+    return out
+
+
+def load_correction(path: str | Path) -> tuple[CorrectionModel, dict]:
+    """Read a correction-model YAML file; returns (model, meta) as :func:`correction_from_dict`."""
+    return correction_from_dict(read_yaml(path, "correction model file", ModelFileError), str(path))
+
+
+def save_correction(path: str | Path, model: CorrectionModel, fit: dict | None = None,
+                    provenance: dict | None = None, header: str = "") -> Path:
+    """Write a correction-model YAML file atomically (temporary name, fsync, rename)."""
+    path = Path(path)
+    text = yaml.safe_dump(correction_to_dict(model, fit, provenance), sort_keys=False,
+                          default_flow_style=None, width=100)
+    if header:
+        text = "".join(f"# {line}\n" for line in header.splitlines()) + text
+    tmp = path.with_name(path.name + ".tmp")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+    return path
+
+
+def correction_from_config(cfg) -> CorrectionModel:
+    """The correction model the config names (``correction.model``, relative to the project root)."""
+    from robot.config import project_path
+
+    return load_correction(project_path(cfg.correction.model))[0]
+
+
+__all__ = ["CorrectionModel", "correction_from_dict", "correction_to_dict", "load_correction",
+           "save_correction", "correction_from_config"]

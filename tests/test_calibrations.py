@@ -1,0 +1,237 @@
+"""Calibrations of our camera and robot as model files (issue 10, items 9 and 10): the correction
+model of paper Sect. 2.2.2 (robot/correction_file.py, models/correction*.yaml) and the tactile
+threshold of Sect. 3.2.3 derived from the clearance and the camera geometry (tools/fm/tactile.py,
+the FM files' ``tactile`` block, robot.models.tactile_w_from_config)."""
+import dataclasses
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from pta.segment import SEGMENT_DTYPE
+from robot.config import DEFAULT_CONFIG, load_config, project_path
+from robot.correction_file import (CorrectionModel, correction_from_config, load_correction,
+                                   save_correction)
+from robot.models import ModelFileError, load_model, tactile_w_from_config
+from robot.perception import Perception
+from tools.fm.tactile import tactile_record
+from tools.perception.correction_fit import fitted_model
+from tools.perception.matching import Collected, fit_all
+
+ROOT = DEFAULT_CONFIG.parent
+GOOD = {"split_y": 135.0, "far": [1.0, 2.0, 3.0], "near": [4.0, -0.5, -300.0], "y_from_w": [0.5, 10.0]}
+
+
+def _with(cfg, **sections):
+    return dataclasses.replace(cfg, **{k: dataclasses.replace(getattr(cfg, k), **v) for k, v in sections.items()})
+
+
+def _segments(rows):
+    """(n,) SEGMENT_DTYPE from (w, h, x, y) rows."""
+    segs = np.zeros(len(rows), SEGMENT_DTYPE)
+    for s, (w, h, x, y) in zip(segs, rows):
+        s["w"], s["h"], s["x"], s["y"] = w, h, x, y
+    return segs
+
+
+# --------------------------------------------------------------------------- the correction file
+def test_correction_file_round_trips(tmp_path):
+    m = CorrectionModel(far=(2.5, 1.25, -190.125), near=(3.0, -0.0625, -280.5), y_from_w=(0.3, 85.0), split_y=140.0)
+    p = save_correction(tmp_path / "c.yaml", m, {"far": {"r2": 0.99, "n": 10}}, {"seed": 3}, header="hello")
+    got, meta = load_correction(p)
+    assert got == m and meta["fit"]["far"] == {"r2": 0.99, "n": 10} and meta["provenance"] == {"seed": 3}
+    assert p.read_text().startswith("# hello\n")
+    assert not (tmp_path / "c.yaml.tmp").exists()
+
+
+def test_both_committed_correction_files_load_and_the_paper_one_is_the_papers():
+    paper, pmeta = load_correction(ROOT / "models/correction-paper.yaml")
+    assert paper == CorrectionModel((2.12, 1.35, -197.6), (3.53, -0.039, -291.4), (0.265, 87.0), 135.0)
+    ours, meta = load_correction(ROOT / "models/correction.yaml")
+    assert ours != paper and meta["provenance"]["seed"] == 0 and meta["provenance"]["n"] == 13000
+    assert all(0.9 < meta["fit"][k]["r2"] <= 1.0 for k in ("far", "near", "y_from_w"))
+    assert correction_from_config(load_config()) == ours          # the default is the fitted one
+
+
+@pytest.mark.parametrize("edit, needle", [
+    (lambda d: d.pop("near"), r"near: missing$"),
+    (lambda d: d.update(far=[1.0, 2.0]), r"far: expected a list of 3 numbers, got \[1.0, 2.0\]$"),
+    (lambda d: d.update(y_from_w=[0.5, "x"]), r"y_from_w\[1\]: expected a finite number, got 'x'$"),
+    (lambda d: d.update(split_y=float("nan")), r"split_y: expected a finite number, got nan$"),
+    (lambda d: d.update(bogus=1), r"bogus: unknown key \(known: far, fit, near, provenance, split_y, y_from_w\)$"),
+    (lambda d: d.update(fit=[1]), r"fit: expected a mapping, got \[1\]$"),
+])
+def test_bad_correction_files_are_refused_with_one_line_naming_file_and_key(tmp_path, edit, needle):
+    data = yaml.safe_load(yaml.safe_dump(GOOD))
+    edit(data)
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(data))
+    with pytest.raises(ModelFileError) as err:
+        load_correction(p)
+    msg = str(err.value)
+    assert "\n" not in msg and msg.startswith(str(p)) and re.search(needle, msg), msg
+
+
+def test_missing_or_broken_correction_file_is_one_line(tmp_path):
+    with pytest.raises(ModelFileError, match=r"none\.yaml: correction model file not found$"):
+        load_correction(tmp_path / "none.yaml")
+    (tmp_path / "b.yaml").write_text("far: [1, 2\n")
+    with pytest.raises(ModelFileError, match=r"b\.yaml: not valid YAML at line"):
+        load_correction(tmp_path / "b.yaml")
+    (tmp_path / "l.yaml").write_text("- 1\n")
+    with pytest.raises(ModelFileError, match=r"l\.yaml: the top level must be a mapping, got list$"):
+        load_correction(tmp_path / "l.yaml")
+
+
+def test_perceive_with_a_bad_correction_file_exits_2_with_one_line(tmp_path):
+    bad = tmp_path / "corr.yaml"
+    bad.write_text(yaml.safe_dump({**GOOD, "near": [1.0]}))
+    cfg = tmp_path / "config.yaml"
+    cfg.write_text(yaml.safe_dump({"correction": {"model": str(bad)}}))
+    world = ROOT / "data/arrangements/experiment/corridor-01.yaml"
+    r = subprocess.run([sys.executable, "-m", "robot", "perceive", "--config", str(cfg), "--world", str(world)],
+                       capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and str(bad) in lines[0] and "near: expected a list of 3 numbers" in lines[0]
+
+
+# --------------------------------------------------------------------------- perception uses the file
+def test_perception_corrects_with_the_files_coefficients(tmp_path):
+    p = tmp_path / "corr.yaml"
+    p.write_text(yaml.safe_dump(GOOD))
+    cfg = _with(load_config(), correction={"model": str(p)})
+    segs = _segments([(100, 20, 5.0, 120), (180, 30, -7.0, 150)])
+    got = Perception(cfg).correct(segs)
+    # far (y = 120 <= 135): w^ = 1*120 + 2*20 + 3 = 163, w~ = (100 + 163)/2 = 131.5, y~ = 0.5*131.5 + 10 = 75.75
+    # near (y = 150): w^ = 4*150 - 0.5*30 - 300 = 285, w~ = (180 + 285)/2 = 232.5, y~ = 126.25
+    np.testing.assert_allclose(got, [[131.5, 5.0, 75.75], [232.5, -7.0, 126.25]])
+    # change the file: the corrected state follows (split moved above y = 150: both far now)
+    p.write_text(yaml.safe_dump({**GOOD, "split_y": 160.0, "y_from_w": [0.25, 80.0]}))
+    got = Perception(cfg).correct(segs)
+    # second: w^ = 150 + 60 + 3 = 213, w~ = 196.5, y~ = 0.25*196.5 + 80 = 129.125
+    np.testing.assert_allclose(got, [[131.5, 5.0, 0.25 * 131.5 + 80.0], [196.5, -7.0, 129.125]])
+
+
+# --------------------------------------------------------------------------- the fit
+def test_the_fit_recovers_known_coefficients_on_synthetic_segments():
+    rng = np.random.default_rng(4)
+    n = 4000
+    y = rng.uniform(90, 180, n)
+    h = rng.uniform(5, 60, n)
+    far = y <= 135
+    w = np.where(far, 2.5 * y + 1.2 * h - 200.0, 3.2 * y - 0.1 * h - 280.0) + rng.normal(0, 0.5, n)
+    c = Collected(d=np.ones(n), x_true=np.zeros(n), w=w, h=h, x=np.zeros(n), y=y, n_placed=n, n_missed=0, n_extra=0)
+    # y = a w + b on the same segments: a least-squares line checked against numpy's own polyfit
+    m = fitted_model(fit_all(c, 135.0), 135.0)
+    assert np.all(np.abs(np.subtract(m.far, (2.5, 1.2, -200.0))) <= (0.01, 0.01, 1.0)), m.far
+    assert np.all(np.abs(np.subtract(m.near, (3.2, -0.1, -280.0))) <= (0.01, 0.01, 1.5)), m.near
+    np.testing.assert_allclose(m.y_from_w, np.polyfit(w, y, 1), rtol=1e-5)
+    # too few segments on one side is refused, not fitted from nothing
+    few = Collected(d=np.ones(50), x_true=np.zeros(50), w=w[:50], h=h[:50], x=np.zeros(50),
+                    y=np.full(50, 100.0), n_placed=50, n_missed=0, n_extra=0)
+    with pytest.raises(ValueError, match="near: only 0 segments"):
+        fitted_model(fit_all(few, 135.0), 135.0)
+
+
+# --------------------------------------------------------------------------- the tactile threshold
+def test_tactile_threshold_from_the_geometry_by_hand():
+    cfg = _with(load_config(), forward={"tactile_clearance_m": 0.35}, world={"obstacle_diameter_m": 0.4})
+    k = 1571 / (2 * math.pi)
+    by_hand = 2 * k * math.asin(0.2 / 0.55)                 # = 186.12 px at d = 0.35 + 0.2 m
+    assert by_hand == pytest.approx(186.1, abs=0.05)
+    rec = tactile_record(cfg, w_offset=0.5, pan_w=1571)
+    assert rec["w"] == pytest.approx(by_hand + 0.5, abs=1e-4) and rec["distance_m"] == pytest.approx(0.55)
+    # the paper's own case: a 0.30 m ring gives d = 0.5 m, 2K asin(0.4) = 205.9 px on an ideal camera
+    rec = tactile_record(_with(cfg, forward={"tactile_clearance_m": 0.3}), w_offset=0.0, pan_w=1571)
+    assert rec["w"] == pytest.approx(2 * k * math.asin(0.4), abs=1e-4)
+
+
+def test_committed_fm_files_carry_the_derived_threshold_and_the_paper_file_215():
+    cfg = load_config()
+    params, meta = load_model(ROOT / "models/fm.yaml")
+    assert meta["tactile"]["w"] == pytest.approx(
+        2 * 1571 / (2 * math.pi) * math.asin(0.2 / 0.55) + params.w_offset, abs=1e-3)
+    assert tactile_w_from_config(cfg) == meta["tactile"]["w"]                   # null: from the file
+    assert load_model(ROOT / "models/fm-paper.yaml")[1]["tactile"]["w"] == 215.0
+    paper_cfg = _with(cfg, forward={"model": "models/fm-paper.yaml"})
+    assert tactile_w_from_config(paper_cfg) == 215.0
+    assert tactile_w_from_config(_with(cfg, forward={"tactile_w": 215.0})) == 215.0    # explicit overrides
+
+
+def _fm_with_tactile(tmp_path, w):
+    text = (ROOT / "models/fm.yaml").read_text()
+    data = yaml.safe_load(text)
+    data["tactile"] = {"w": w}
+    p = tmp_path / "fm.yaml"
+    p.write_text(yaml.safe_dump(data))
+    return p
+
+
+def test_an_fm_file_without_or_with_a_bad_tactile_block(tmp_path):
+    data = yaml.safe_load((ROOT / "models/fm.yaml").read_text())
+    del data["tactile"]
+    p = tmp_path / "fm.yaml"
+    p.write_text(yaml.safe_dump(data))
+    cfg = _with(load_config(), forward={"model": str(p)})
+    with pytest.raises(ModelFileError, match=r"fm\.yaml: tactile: missing .*set forward\.tactile_w"):
+        tactile_w_from_config(cfg)
+    assert tactile_w_from_config(_with(cfg, forward={"tactile_w": 200.0})) == 200.0
+    for bad, needle in ((-3.0, "tactile.w: expected a positive width"), ("wide", "tactile.w: expected a finite")):
+        p2 = _fm_with_tactile(tmp_path, bad)
+        with pytest.raises(ModelFileError, match=needle):
+            load_model(p2)
+
+
+def test_no_reader_bypasses_tactile_w_from_config():
+    """Every reader of the threshold goes through robot.models.tactile_w_from_config: nothing else
+    reads the config value itself (a new reader that did would see null, or a stale number)."""
+    offenders = []
+    for py in list((ROOT / "robot").rglob("*.py")) + list((ROOT / "tools").rglob("*.py")) + \
+            list((ROOT / "pta").rglob("*.py")):
+        for i, line in enumerate(py.read_text().splitlines(), 1):
+            # attribute access (cfg.forward.tactile_w, self.cfg.forward.tactile_w), not prose
+            if re.search(r"[\w)\]]\.forward\.tactile_w\b", line) and py.name != "models.py":
+                offenders.append(f"{py.relative_to(ROOT)}:{i}: {line.strip()}")
+    assert offenders == []
+
+
+def test_search_im_check_and_training_use_the_same_threshold(tmp_path, monkeypatch):
+    from pta.inverse import InverseModel
+    from pta.blob import BlobMapping
+    from robot.im_model import IMFileError, inverse_model_from_config, load_im, save_im
+    from tests.im_synth import make_dataset
+    from tools.bench import bench_search
+    from tools.im import train_im
+
+    fm = _fm_with_tactile(tmp_path, 190.5)
+    cfg = _with(load_config(), forward={"model": str(fm)}, im={"strict_tactile": True})
+    cfg_file = tmp_path / "config.yaml"
+    cfg_file.write_text(yaml.safe_dump({"forward": {"model": str(fm)}, "im": {"strict_tactile": True}}))
+    # the search (make bench's IM short-term search)
+    seen = []
+    monkeypatch.setattr(bench_search, "short_term_search", lambda s, f, tw, *a: seen.append(tw))
+    (b,) = bench_search.benchmarks(cfg)
+    b.fn()
+    assert seen == [190.5]
+    # the IM file check: an IM searched at 190.5 loads under strict, one at 215 is refused naming both
+    blob = BlobMapping(cfg.im.blob_h_of_w)
+    z = np.zeros((3, 197 * 42))
+    for tw in (190.5, 215.0):
+        save_im(tmp_path / f"im{tw}.npz", InverseModel(z, z, blob, tw, (1, 1, 1)), {"fm_model": str(fm)})
+    assert inverse_model_from_config(cfg, tmp_path / "im190.5.npz")[0].tactile_w == 190.5
+    with pytest.raises(IMFileError, match=r"searched with a tactile threshold of 215 px, the config says 190.5"):
+        inverse_model_from_config(cfg, tmp_path / "im215.0.npz")
+    # the training: a dataset that does not say its threshold gets the configured one
+    ds = make_dataset(tmp_path / "ds", np.random.default_rng(2), n_arrangements=12, starts=2, steps=10)
+    man = yaml.safe_load((ds / "manifest.yaml").read_text())
+    del man["meta"]["tactile_w"]
+    (ds / "manifest.yaml").write_text(yaml.safe_dump(man))
+    out = tmp_path / "trained.npz"
+    assert train_im.main([str(ds), "--out", str(out), "--config", str(cfg_file), "--max-components", "3"]) == 0
+    assert load_im(out)[0].tactile_w == 190.5

@@ -1,0 +1,63 @@
+"""The correction model of paper Sect. 2.2.2 fitted on our camera and written as a model file
+(models/correction.yaml, format robot/correction_file.py); used by ``make models``
+(tools/fm/make_models.py) and by ``python -m tools.perception.fit_correction --write``.
+
+The data are the paper's kind: fully visible obstacles, distance uniform in [0.42, 4.0] m, bearing
+uniform, rendered by the simulated camera and segmented by the robot's own perception
+(tools/perception/matching.py ``collect``).  Deterministic: one Generator from ``seed``, and no
+date in the file, so the same seed and n give the same file byte for byte.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from robot.correction_file import CorrectionModel, save_correction
+from tools.perception.matching import PAPER, collect, fit_all, paper_rms
+
+SPLIT_Y = 135.0   # px: the paper's split between far (fully visible) and near (partly hidden by the chassis)
+
+
+def fitted_model(fits: dict, split_y: float = SPLIT_Y) -> CorrectionModel:
+    """A :class:`CorrectionModel` of :func:`tools.perception.matching.fit_all`'s fits; ValueError when a
+    model could not be fitted (fewer than 4 segments on one side of the split)."""
+    for key in ("far", "near", "y_from_w"):
+        if not np.all(np.isfinite(fits[key][0])):
+            raise ValueError(f"correction fit: {key}: only {fits[key][2]} segments, too few to fit "
+                             f"(raise the number of obstacles)")
+    r = lambda v: round(float(v), 6)  # noqa: E731 - short, keeps the file readable and stable
+    return CorrectionModel(far=tuple(map(r, fits["far"][0])), near=tuple(map(r, fits["near"][0])),
+                           y_from_w=tuple(map(r, fits["y_from_w"][0])), split_y=float(split_y))
+
+
+def fit_record(fits: dict, rms_paper: dict) -> dict:
+    """R^2, n and the paper's own R^2 and rms on these segments, per model."""
+    out = {}
+    for key in ("far", "near", "y_from_w"):
+        _, r2, n = fits[key]
+        out[key] = {"r2": round(float(r2), 4), "n": int(n), "paper_r2": PAPER[key][-1],
+                    "paper_formula_rms_px": round(float(rms_paper[key]), 3)}
+    return out
+
+
+def fit_correction_file(cfg, path: str | Path, n: int, seed: int, per_frame: int = 4, split_y: float = SPLIT_Y,
+                        command: str = "", collected=None) -> tuple[Path, CorrectionModel, dict]:
+    """Render n obstacles (a Generator from ``seed``), fit the correction models, write ``path``.
+
+    collected : the :class:`tools.perception.matching.Collected` of exactly that rendering, when the
+    caller has it already (fit_correction prints and plots the same data).
+    Returns (path written, model, fit record).  ValueError when a model cannot be fitted.
+    """
+    c = collected if collected is not None else collect(cfg, n, np.random.default_rng(seed), per_frame)
+    fits = fit_all(c, split_y)
+    model = fitted_model(fits, split_y)
+    fit = fit_record(fits, paper_rms(c, split_y))
+    prov = {"source": "tools.perception.correction_fit", "command": command, "seed": int(seed), "n": int(n),
+            "per_frame": int(per_frame), "segments_matched": int(len(c.w)), "obstacles_missed": int(c.n_missed),
+            "camera": "robot/sim/omnicam.py (config camera.sim), segmented by robot/perception.py",
+            "data": "fully visible obstacles, d uniform in [0.42, 4.0] m, bearing uniform (paper Sect. 2.2.2)"}
+    header = ("Correction of the initial sensory state (paper Sect. 2.2.2) fitted on OUR camera (provenance.command:\n"
+              "make models, or the same fit by tools.perception.fit_correction --write); the paper's coefficients\n"
+              "(its camera) are in correction-paper.yaml. Format: robot/correction_file.py.")
+    return save_correction(path, model, fit, prov, header), model, fit
