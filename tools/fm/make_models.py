@@ -307,6 +307,8 @@ def print_notes(cfg, out_models: str, chosen: Candidate) -> None:
     """Where the config does not use what was just written."""
     if cfg.forward.model != str(Path(out_models) / "fm.yaml"):
         print(f"make_models: note: the config uses forward.model {cfg.forward.model}")
+    if cfg.correction.model != str(Path(out_models) / "correction.yaml"):
+        print(f"make_models: note: the config uses correction.model {cfg.correction.model}")
     if cfg.forward.correction_step not in (None, chosen.correction):
         print(f"make_models: note: the config's forward.correction_step {str(cfg.forward.correction_step).lower()} "
               f"overrides the chosen {str(chosen.correction).lower()}")
