@@ -89,6 +89,7 @@ def test_json_one_line_per_input_of_a_folder_equal_to_perception_and_the_referen
     from robot.perception import Perception
     from robot.sim.arrangement import load_arrangement
     from robot.sim.omnicam import OmniCamera
+    from robot.simulation import criterion_from_config, limits_from_config
     from tests.helpers.sim_im import hand_im
 
     folder = tmp_path / "set"
@@ -114,7 +115,8 @@ def test_json_one_line_per_input_of_a_folder_equal_to_perception_and_the_referen
         arr = load_arrangement(folder / n, cfg.world)
         _, s0 = perception.perceive(cam.render(arr.obstacles, arr.robot, np.random.default_rng(11)))
         np.testing.assert_allclose(np.array(r["obstacles"]), s0, atol=1e-3)
-        ref = simulate_run(s0, fm, hand_im(), Condition(), np.random.default_rng(7))
+        ref = simulate_run(s0, fm, hand_im(), Condition(), np.random.default_rng(7), criterion_from_config(cfg, fm),
+                           limits_from_config(cfg))
         assert (r["label"], r["trials"], r["fm_invocations"], r["im_invocations"], r["sequence"]) == \
             (ref.label, ref.trials, ref.fm_invocations, ref.im_invocations, ref.sequence)
         assert r["seconds"] > 0

@@ -1,8 +1,10 @@
 """The simulate: config section and the one builder of (fm, im, condition, criterion, limits)."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from robot.config import load_config
 from robot.errors import BadInputError, ConfigError
@@ -17,7 +19,9 @@ def test_defaults_are_the_papers_and_the_extras_are_off(tmp_path):
     c, lim = sim.criterion, sim.limits
     assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
     assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg) == (None, None, None)
-    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations, lim.w_max) == (60, 30, 300, 215.0)
+    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (60, 30, 300)
+    fm_file = yaml.safe_load((Path(__file__).resolve().parents[2] / "models" / "fm.yaml").read_text())
+    assert lim.w_max == fm_file["tactile"]["w"]            # forward.tactile_w: null -> the FM file's
     # dead reckoning from models/fm.yaml: step 0.07667 m; left rotation dx 59.789 px = 59.789 / (1571 / 2 pi) rad
     assert c.step_m == pytest.approx(0.0766730776113531)
     assert c.turn_deg == pytest.approx(math.degrees(59.78876898481215 * 2 * math.pi / 1571))

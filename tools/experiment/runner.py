@@ -89,11 +89,14 @@ def git_commit() -> str:
 
 def provenance(command: str, cfg, n_runs: int, seconds: float) -> str:
     """The header of every results file: command, commit, models, criterion, size, time."""
+    from robot.models import tactile_w_from_config
+
     crit = {k: getattr(cfg.simulate, k) for k in CRITERION_KEYS}
     return "\n".join([
         f"Command: `{command}`  ",
         f"Commit: {git_commit()}  ",
-        f"Models: FM {cfg.forward.model}, IM {cfg.im.model}, tactile threshold {cfg.forward.tactile_w:g} px  ",
+        f"Models: FM {cfg.forward.model}, IM {cfg.im.model}, correction {cfg.correction.model}, tactile threshold "
+        f"{tactile_w_from_config(cfg):g} px  ",
         f"Criterion and limits (simulate): {', '.join(f'{k}={v}' for k, v in crit.items())}  ",
         f"Runs: {n_runs} in {seconds:.1f} s (seed {cfg.simulate.seed}; frames: one rendered frame per arrangement"
         f"{' and repetition' if cfg.simulate.frames == 'per_repetition' else ' for all repetitions'}, "

@@ -17,7 +17,11 @@ def drawn():
     from tools.experiment.fig7 import picture
 
     cfg = load_config(None)
-    return cfg, picture(cfg, str(ARR / "corridor-04.yaml"), "RANDOM/FORWARD/FULL", 6)
+    for seed in range(40):                                  # the first seed whose run finds the corridor
+        out = picture(cfg, str(ARR / "corridor-04.yaml"), "RANDOM/FORWARD/FULL", seed, frame_seed=0)
+        if out[3].corridor:
+            return cfg, out
+    pytest.fail("no corridor in 40 RANDOM/FORWARD/FULL runs on corridor-04")
 
 
 def px(view, ahead, left):
@@ -53,7 +57,14 @@ def test_true_obstacles_are_drawn_faintly_where_the_arrangement_has_them(drawn):
         pix = tuple(img[rr, c])
         assert pix == FAINT or pix in COLORS.values()        # a perceived one may lie on top
         seen += pix == FAINT
-    assert seen >= 2
+    assert seen >= 1
+    # alone (no perceived obstacles, no paths) every true centre is faint
+    from tools.experiment.birdseye import draw, true_xy
+    alone, v = draw(np.zeros((0, 2)), [], true_xy(start.arrangement), [], None, 0.2, 0.25)
+    for o in start.arrangement.obstacles:
+        c, rr = px(v, o.y, -o.x)
+        assert tuple(alone[rr, c]) == FAINT
+    assert tuple(alone[0, 0]) == (255, 255, 255)
 
 
 def test_the_successful_trial_is_drawn_along_its_dead_reckoned_moves(drawn):
