@@ -2,15 +2,14 @@
 constants, a model file without pan_w is the paper's panorama."""
 import yaml
 
-from robot.config import Config, CorrectionConfig, ForwardConfig
+from robot.config import Config, ForwardConfig
 from robot.models import forward_model_from_config, load_model, save_model
 from pta.forward import PaperFM
 
 
 def test_correction_step_takes_the_configs_constants(tmp_path):
     save_model(tmp_path / "m.yaml", PaperFM())
-    cfg = Config(forward=ForwardConfig(correction_step=True, w_from_y=(3.5, -300.0)),
-                 correction=CorrectionConfig(y_from_w=(0.25, 90.0)))
+    cfg = Config(forward=ForwardConfig(correction_step=True, w_from_y=(3.5, -300.0), y_from_w=(0.25, 90.0)))
     fm = forward_model_from_config(cfg, path=tmp_path / "m.yaml")
     assert fm.correction.w_from_y == (3.5, -300.0) and fm.correction.y_from_w == (0.25, 90.0)
 

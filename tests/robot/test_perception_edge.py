@@ -8,6 +8,8 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+
+from robot.correction_file import CorrectionModel, save_correction
 import pytest
 
 from robot.config import load_config
@@ -62,12 +64,13 @@ def test_the_raw_box_labels_exactly_what_the_whole_frame_does(cfg):
     assert whole.any() and np.array_equal(whole, boxed)
 
 
-def test_config_values_reach_the_segmenter_and_the_correction(cfg):
+def test_config_values_reach_the_segmenter_and_the_correction(cfg, tmp_path):
     per = dataclasses.replace(cfg.perception, min_area=777, min_fill=0.55, horizon_row=90, saturation_min=99,
                               value_min=61, morph_ksize=5)
-    cor = dataclasses.replace(cfg.correction, split_y=140.0, far=(2.0, 1.0, -190.0), near=(3.0, 0.0, -280.0),
-                              y_from_w=(0.3, 80.0))
-    p = Perception(dataclasses.replace(cfg, perception=per, correction=cor))
+    cor = CorrectionModel(split_y=140.0, far=(2.0, 1.0, -190.0), near=(3.0, 0.0, -280.0), y_from_w=(0.3, 80.0))
+    path = save_correction(tmp_path / "corr.yaml", cor)
+    p = Perception(dataclasses.replace(cfg, perception=per,
+                                       correction=dataclasses.replace(cfg.correction, model=str(path))))
     assert (p.params.min_area, p.params.min_fill, p.params.horizon_row, p.params.saturation_min,
             p.params.value_min, p.params.morph_ksize) == (777, 0.55, 90, 99, 61, 5)
     segs = np.array([(40.0, 30.0, -12.5, 110.0, 900, "red", 0), (40.0, 30.0, 7.0, 150.0, 900, "red", 0),
