@@ -110,3 +110,13 @@ im:  # inverse model
   max_components: 20  # PLS components tried per module by cross-validation
   cv_folds: 5  # cross-validation folds (grouped by arrangement, else by start)
   test_fraction: 0.25  # fraction of arrangements held out for the accuracy report
+liveview:  # the live view (web page)
+  enabled: false  # serve the live view while the supervisor runs (off on the robot by default)
+  host: 127.0.0.1  # address to bind; anything but 127.0.0.1 / ::1 / localhost needs liveview.token
+  port: 8102  # TCP port (0: any free port, printed at start)
+  token: ""  # shared secret for clients other than 127.0.0.1 / ::1 and for the e-stop (header X-Liveview-Token or ?token=); empty: loopback only, no e-stop
+  max_fps: 2.0  # pictures rendered per second at most (in the live view's own thread)
+  idle_s: 5.0  # no picture is rendered when no request came for this long, s
+  jpeg_quality: 80  # JPEG quality of the raw frame
+  birdseye_px: 480  # side of the bird's-eye picture, px
+  birdseye_m: 4.0  # side of the square the bird's-eye picture shows, m

@@ -231,6 +231,23 @@ class InverseConfig:
 
 
 @dataclass(frozen=True)
+class LiveViewConfig:
+    """The live view (robot/liveview): a read-only web page of what the robot perceives and imagines."""
+
+    enabled: bool = _f(False, "serve the live view while the supervisor runs (off on the robot by default)")
+    host: str = _f("127.0.0.1", "address to bind; anything but 127.0.0.1 / ::1 / localhost needs liveview.token")
+    port: int = _f(8102, "TCP port (0: any free port, printed at start)", lo=0, hi=65535)
+    token: str = _f("", "shared secret for clients other than 127.0.0.1 / ::1 and for the e-stop "
+                        "(header X-Liveview-Token or ?token=); empty: loopback only, no e-stop")
+    max_fps: float = _f(2.0, "pictures rendered per second at most (in the live view's own thread)",
+                        lo=0.1, hi=30.0)
+    idle_s: float = _f(5.0, "no picture is rendered when no request came for this long, s", lo=0.5, hi=3600.0)
+    jpeg_quality: int = _f(80, "JPEG quality of the raw frame", lo=10, hi=100)
+    birdseye_px: int = _f(480, "side of the bird's-eye picture, px", lo=120, hi=2000)
+    birdseye_m: float = _f(4.0, "side of the square the bird's-eye picture shows, m", lo=0.5, hi=50.0)
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole of config.yaml."""
 
@@ -243,6 +260,7 @@ class Config:
     forward: ForwardConfig = _fd(ForwardConfig, "forward models")
     collect_fm: CollectFmConfig = _fd(CollectFmConfig, "forward-model training collection")
     im: InverseConfig = _fd(InverseConfig, "inverse model")
+    liveview: LiveViewConfig = _fd(LiveViewConfig, "the live view (web page)")
 
 
 # --------------------------------------------------------------------------- loading

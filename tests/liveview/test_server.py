@@ -1,0 +1,142 @@
+"""robot/liveview/server.py over real HTTP on loopback: routes, pictures, the token and the e-stop.
+
+"Remote" clients are real connections from 127.0.0.2 (robot/liveview/access.py treats only
+127.0.0.1 / ::1 as local), so the refusal is tested end to end without leaving the machine.
+"""
+import dataclasses
+import http.client
+import json
+
+import cv2
+import numpy as np
+import pytest
+
+from robot.errors import ConfigError
+from robot.liveview import LiveView
+
+TOKEN = "lab-s3cret"
+
+
+def request(view, path, method="GET", source="127.0.0.1", headers=None, host="127.0.0.1"):
+    conn = http.client.HTTPConnection(host, view.port, timeout=10, source_address=(source, 0))
+    try:
+        conn.request(method, path, headers=headers or {})
+        r = conn.getresponse()
+        return r.status, r.getheader("Content-Type"), r.read()
+    finally:
+        conn.close()
+
+
+@pytest.fixture
+def view(cfg, lv_cfg):
+    estops = []
+    v = LiveView(dataclasses.replace(lv_cfg, token=TOKEN), cfg.world.obstacle_diameter_m / 2, 1571,
+                 on_estop=lambda: estops.append(1))
+    v.estops = estops
+    v.start()
+    yield v
+    v.close()
+
+
+def test_off_by_default_on_loopback(cfg):
+    assert cfg.liveview.enabled is False and cfg.liveview.host == "127.0.0.1" and cfg.liveview.token == ""
+
+
+def test_status_and_pictures_of_the_last_cycle(view, feed):
+    code, mime, body = request(view, "/status.json")
+    assert code == 200 and json.loads(body)["cycle"] == 0 and json.loads(body)["state"] is None
+    view.publish(feed.snapshot(1, "SIMULATING", None))
+    view.publish(feed.snapshot(2, "ACTING", "dead_end"))
+    code, mime, body = request(view, "/status.json")
+    s = json.loads(body)
+    assert code == 200 and mime == "application/json"
+    assert (s["state"], s["cycle"], s["label"], s["trials"], s["fm_invocations"]) == ("ACTING", 2, "dead_end", 3, 61)
+    assert s["link"]["up"] is True and s["battery_v"] == 12.6 and s["timings_ms"]["perceive"] == 3.5
+    assert sorted(s["server"]["pictures"]) == ["birdseye.png", "blob.png", "panorama.png", "raw.jpg"]
+    sizes = {"raw.jpg": (576, 720), "panorama.png": (214, 1571), "blob.png": (42, 197),
+             "birdseye.png": (view.cfg.birdseye_px, view.cfg.birdseye_px)}
+    for name, shape in sizes.items():
+        code, mime, body = request(view, f"/img/{name}")
+        assert code == 200, name
+        img = cv2.imdecode(np.frombuffer(body, np.uint8), cv2.IMREAD_UNCHANGED)
+        assert img.shape[:2] == shape, name
+    # the panorama is the snapshot's, boxes added: away from the boxes the pixels are the frame's
+    code, _, body = request(view, "/img/panorama.png")
+    pan = cv2.imdecode(np.frombuffer(body, np.uint8), cv2.IMREAD_COLOR)
+    assert np.array_equal(pan[:40], feed.panorama[:40]) and not np.array_equal(pan, feed.panorama)
+    code, _, body = request(view, "/img/blob.png")
+    assert np.array_equal(cv2.imdecode(np.frombuffer(body, np.uint8), 0) > 0, feed.blob)
+    assert request(view, "/img/nothing.png")[0] == 404
+    code, mime, body = request(view, "/")
+    assert code == 200 and mime.startswith("text/html") and b"status.json" in body
+
+
+def test_remote_clients_need_the_token(view, feed):
+    view.publish(feed.snapshot(1))
+    for path in ("/", "/status.json", "/img/raw.jpg"):
+        assert request(view, path, source="127.0.0.2")[0] == 403, path
+        assert request(view, path + "?token=wrong", source="127.0.0.2")[0] == 403, path
+        assert request(view, path + f"?token={TOKEN}", source="127.0.0.2")[0] == 200, path
+        assert request(view, path, source="127.0.0.2", headers={"X-Liveview-Token": TOKEN})[0] == 200, path
+        assert request(view, path)[0] == 200, path                       # 127.0.0.1 reads freely
+
+
+def test_the_estop_needs_the_token_even_from_loopback(view):
+    assert request(view, "/estop", "POST")[0] == 403
+    assert request(view, "/estop?token=wrong", "POST")[0] == 403
+    assert view.estops == []
+    assert request(view, f"/estop?token={TOKEN}", "POST", source="127.0.0.2")[0] == 200
+    assert view.estops == [1]
+    for method in ("PUT", "DELETE", "PATCH"):
+        assert request(view, "/estop", method)[0] in (403, 405)
+    assert view.estops == [1]
+
+
+def test_no_estop_without_a_callback_nor_without_a_token(cfg, lv_cfg):
+    calls = []
+    v = LiveView(lv_cfg, 0.2, 1571, on_estop=lambda: calls.append(1))      # token "": no e-stop at all
+    v.start()
+    try:
+        assert request(v, "/estop", "POST")[0] == 403
+        assert request(v, "/estop?token=", "POST")[0] == 403
+        assert request(v, "/status.json", source="127.0.0.2")[0] == 403  # and no remote reads
+    finally:
+        v.close()
+    assert calls == []
+    v = LiveView(dataclasses.replace(lv_cfg, token=TOKEN), 0.2, 1571)
+    v.start()
+    try:
+        assert request(v, f"/estop?token={TOKEN}", "POST")[0] == 404
+    finally:
+        v.close()
+
+
+def test_binding_elsewhere_without_a_token_refuses_to_start(cfg, lv_cfg):
+    with pytest.raises(ConfigError, match=r"liveview\.token"):
+        LiveView(dataclasses.replace(lv_cfg, host="0.0.0.0"), 0.2, 1571)
+    with pytest.raises(ConfigError, match=r"liveview\.token"):
+        LiveView.from_config(dataclasses.replace(cfg, liveview=dataclasses.replace(lv_cfg, host="127.0.0.2")))
+
+
+def test_a_taken_port_names_the_key(cfg, lv_cfg):
+    a = LiveView(lv_cfg, 0.2, 1571)
+    a.start()
+    try:
+        b = LiveView(dataclasses.replace(lv_cfg, port=a.port), 0.2, 1571)
+        with pytest.raises(ConfigError, match=rf"^liveview\.port: cannot bind 127\.0\.0\.1:{a.port}"):
+            b.start()
+        b.close()
+    finally:
+        a.close()
+
+
+def test_bound_on_another_address_with_a_token(feed, lv_cfg):
+    v = LiveView(dataclasses.replace(lv_cfg, host="127.0.0.2", token=TOKEN), 0.2, 1571)
+    assert v.start().startswith("http://127.0.0.2:")
+    try:
+        v.publish(feed.snapshot(4))
+        assert request(v, "/status.json", host="127.0.0.2", source="127.0.0.2")[0] == 403
+        code, _, body = request(v, "/status.json", host="127.0.0.2", headers={"X-Liveview-Token": TOKEN})
+        assert code == 200 and json.loads(body)["cycle"] == 4
+    finally:
+        v.close()
