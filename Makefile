@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 CONFIG ?= config.yaml
 ARGS   ?=
 
-.PHONY: venv run test bench sim-robot collect-fm models clean
+.PHONY: venv run test browser bench sim-robot collect-fm models clean
 
 venv: $(STAMP)
 
@@ -19,8 +19,16 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(PY) -m robot run --config $(CONFIG) $(ARGS)
 
-test: $(STAMP)
+test: $(STAMP) browser
 	$(PY) -m pytest $(ARGS)
+
+# The live view's browser test drives Debian's chromium + chromium-driver: installed here when
+# missing and the machine allows it (root, apt-get); where it cannot, that test fails saying how.
+browser:
+	@command -v chromium >/dev/null 2>&1 && command -v chromedriver >/dev/null 2>&1 || \
+	  { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1 && \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver) \
+	    >/dev/null 2>&1 || echo "make: could not install chromium chromium-driver (needs root and apt-get)"; }
 
 bench: $(STAMP)
 	$(PY) -m tools.bench $(ARGS)

@@ -117,6 +117,6 @@ liveview:  # the live view (web page)
   token: ""  # shared secret for clients other than 127.0.0.1 / ::1 and for the e-stop (header X-Liveview-Token or ?token=); empty: loopback only, no e-stop
   max_fps: 2.0  # pictures rendered per second at most (in the live view's own thread)
   idle_s: 5.0  # no picture is rendered when no request came for this long, s
-  jpeg_quality: 80  # JPEG quality of the raw frame
+  jpeg_quality: 80  # JPEG quality of the raw frame and the panorama
   birdseye_px: 480  # side of the bird's-eye picture, px
   birdseye_m: 4.0  # side of the square the bird's-eye picture shows, m

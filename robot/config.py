@@ -242,7 +242,7 @@ class LiveViewConfig:
     max_fps: float = _f(2.0, "pictures rendered per second at most (in the live view's own thread)",
                         lo=0.1, hi=30.0)
     idle_s: float = _f(5.0, "no picture is rendered when no request came for this long, s", lo=0.5, hi=3600.0)
-    jpeg_quality: int = _f(80, "JPEG quality of the raw frame", lo=10, hi=100)
+    jpeg_quality: int = _f(80, "JPEG quality of the raw frame and the panorama", lo=10, hi=100)
     birdseye_px: int = _f(480, "side of the bird's-eye picture, px", lo=120, hi=2000)
     birdseye_m: float = _f(4.0, "side of the square the bird's-eye picture shows, m", lo=0.5, hi=50.0)
 

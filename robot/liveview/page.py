@@ -37,7 +37,7 @@ PAGE = """<!doctype html>
 <script>
 const token = new URLSearchParams(location.search).get("token");
 const q = (extra) => { const p = new URLSearchParams(extra); if (token) p.set("token", token); return "?" + p; };
-const names = {raw: "raw.jpg", birdseye: "birdseye.png", blob: "blob.png", panorama: "panorama.png"};
+const names = {raw: "raw.jpg", birdseye: "birdseye.png", blob: "blob.png", panorama: "panorama.jpg"};
 let shown = -1;
 function set(id, v) { document.getElementById(id).textContent = (v === null || v === undefined) ? "-" : v; }
 async function poll() {

@@ -126,20 +126,26 @@ def birdseye(snap, radius_m: float, pan_w: int, w_offset: float = 0.0, side_px: 
     return img
 
 
-def available(snap) -> list[str]:
+def available(snap, can_unfold: bool = False) -> list[str]:
     """The file names :func:`render_all` gives for ``snap`` (without rendering anything)."""
-    return ["birdseye.png"] + [name for name, a in (("raw.jpg", snap.raw), ("panorama.png", snap.panorama),
+    pan = snap.panorama if snap.panorama is not None or not can_unfold else snap.raw
+    return ["birdseye.png"] + [name for name, a in (("raw.jpg", snap.raw), ("panorama.jpg", pan),
                                                     ("blob.png", snap.blob)) if a is not None]
 
 
 def render_all(snap, radius_m: float, pan_w: int, w_offset: float = 0.0, jpeg_quality: int = 80,
-               side_px: int = 480, side_m: float = 4.0) -> dict[str, Picture]:
-    """Every picture the page shows, by file name; a picture whose data the snapshot lacks is left out."""
+               side_px: int = 480, side_m: float = 4.0, unfold=None) -> dict[str, Picture]:
+    """Every picture the page shows, by file name; a picture whose data the snapshot lacks is left out.
+
+    unfold : raw (H, W, 3) -> panorama (pan_h, pan_w, 3), used here (in the renderer's thread) when the
+    snapshot carries a raw frame but no panorama, so the control loop need not unfold one for watchers.
+    """
     out = {"birdseye.png": encode(birdseye(snap, radius_m, pan_w, w_offset, side_px, side_m), ".png")}
     if snap.raw is not None:
         out["raw.jpg"] = encode(np.ascontiguousarray(snap.raw), ".jpg", jpeg_quality)
-    if snap.panorama is not None:
-        out["panorama.png"] = encode(panorama_boxes(snap.panorama, snap.segments), ".png")
+    pan = snap.panorama if snap.panorama is not None or unfold is None or snap.raw is None else unfold(snap.raw)
+    if pan is not None:
+        out["panorama.jpg"] = encode(panorama_boxes(pan, snap.segments), ".jpg", jpeg_quality)  # PNG: 10x slower
     if snap.blob is not None:
         out["blob.png"] = encode(blob_image(snap.blob), ".png")
     return out

@@ -5,7 +5,7 @@ Routes (GET unless said):
   /                  the page (robot/liveview/page.py)
   /status.json       :meth:`robot.snapshot.CycleSnapshot.status` of the last cycle plus
                      ``server``: {pictures, renders, render_ms, render_error, estop, watchers}
-  /img/<name>        raw.jpg, panorama.png (segments boxed), blob.png, birdseye.png
+  /img/<name>        raw.jpg, panorama.jpg (segments boxed), blob.png, birdseye.png
   POST /estop        calls the supervisor's e-stop callback; needs the token, from anywhere
 
 Every request from a client other than 127.0.0.1 / ::1 needs the token (403 otherwise,
@@ -37,26 +37,32 @@ class LiveView(Watcher):
     cfg : robot.config.LiveViewConfig.  radius_m, pan_w, w_offset : the obstacle radius (m), the
     panorama width (px) and the camera's width offset (px) of pta.geometry.robot_frame_xy, for the
     bird's-eye view.  on_estop : a callable the supervisor gives (it sends E_STOP), or None (no
-    e-stop; /estop answers 404).  The constructor checks the bind (ConfigError naming
+    e-stop; /estop answers 404).  unfold : raw frame -> panorama, run in the renderer's thread when a
+    snapshot has a raw frame but no panorama (the supervisor need not unfold one for the live view).  The constructor checks the bind (ConfigError naming
     liveview.token); :meth:`start` binds and returns the page's address.
     """
 
     def __init__(self, cfg, radius_m: float, pan_w: int, w_offset: float = 0.0,
-                 on_estop: Callable[[], None] | None = None):
+                 on_estop: Callable[[], None] | None = None, unfold: Callable | None = None):
         access.check_bind(cfg.host, cfg.token)
         self.cfg = cfg
         self.on_estop = on_estop
+        self.unfold = unfold
         self.renderer = Renderer(partial(render_all, radius_m=radius_m, pan_w=pan_w, w_offset=w_offset,
                                          jpeg_quality=cfg.jpeg_quality, side_px=cfg.birdseye_px,
-                                         side_m=cfg.birdseye_m),
+                                         side_m=cfg.birdseye_m, unfold=unfold),
                                  cfg.max_fps, cfg.idle_s)
         self._httpd: ThreadingHTTPServer | None = None
         self._thread: threading.Thread | None = None
 
     @classmethod
     def from_config(cls, cfg, w_offset: float = 0.0, on_estop: Callable[[], None] | None = None) -> "LiveView":
-        """From the whole Config: liveview section, world.obstacle_diameter_m, perception.pan_w."""
-        return cls(cfg.liveview, cfg.world.obstacle_diameter_m / 2.0, cfg.perception.pan_w, w_offset, on_estop)
+        """From the whole Config: liveview section, world.obstacle_diameter_m, perception (pan_w, the
+        unfolding of snapshots that carry no panorama)."""
+        from robot.perception import Perception
+
+        return cls(cfg.liveview, cfg.world.obstacle_diameter_m / 2.0, cfg.perception.pan_w, w_offset, on_estop,
+                   unfold=Perception(cfg).panorama)
 
     # ----------------------------------------------------------------- Watcher
     def publish(self, snap) -> None:
@@ -98,7 +104,7 @@ class LiveView(Watcher):
         out = snap.status() if snap is not None else {"state": None, "cycle": 0, "label": None, "trials": 0,
                                                       "fm_invocations": 0, "link": {}, "battery_v": None,
                                                       "timings_ms": {}}
-        out["server"] = {"pictures": available(snap) if snap is not None else [],
+        out["server"] = {"pictures": available(snap, self.unfold is not None) if snap is not None else [],
                          "renders": self.renderer.renders, "render_ms": round(self.renderer.render_ms, 2),
                          "render_error": self.renderer.error, "estop": self.on_estop is not None}
         return out

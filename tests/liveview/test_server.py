@@ -52,18 +52,22 @@ def test_status_and_pictures_of_the_last_cycle(view, feed):
     assert code == 200 and mime == "application/json"
     assert (s["state"], s["cycle"], s["label"], s["trials"], s["fm_invocations"]) == ("ACTING", 2, "dead_end", 3, 61)
     assert s["link"]["up"] is True and s["battery_v"] == 12.6 and s["timings_ms"]["perceive"] == 3.5
-    assert sorted(s["server"]["pictures"]) == ["birdseye.png", "blob.png", "panorama.png", "raw.jpg"]
-    sizes = {"raw.jpg": (576, 720), "panorama.png": (214, 1571), "blob.png": (42, 197),
+    assert sorted(s["server"]["pictures"]) == ["birdseye.png", "blob.png", "panorama.jpg", "raw.jpg"]
+    sizes = {"raw.jpg": (576, 720), "panorama.jpg": (214, 1571), "blob.png": (42, 197),
              "birdseye.png": (view.cfg.birdseye_px, view.cfg.birdseye_px)}
     for name, shape in sizes.items():
         code, mime, body = request(view, f"/img/{name}")
         assert code == 200, name
         img = cv2.imdecode(np.frombuffer(body, np.uint8), cv2.IMREAD_UNCHANGED)
         assert img.shape[:2] == shape, name
-    # the panorama is the snapshot's, boxes added: away from the boxes the pixels are the frame's
-    code, _, body = request(view, "/img/panorama.png")
-    pan = cv2.imdecode(np.frombuffer(body, np.uint8), cv2.IMREAD_COLOR)
-    assert np.array_equal(pan[:40], feed.panorama[:40]) and not np.array_equal(pan, feed.panorama)
+    # the panorama is the snapshot's (JPEG: close, not equal), boxes added on the segments' edges
+    code, _, body = request(view, "/img/panorama.jpg")
+    pan = cv2.imdecode(np.frombuffer(body, np.uint8), cv2.IMREAD_COLOR).astype(int)
+    assert np.abs(pan[:40] - feed.panorama[:40]).mean() < 3
+    seg = max(feed.segments, key=lambda g: g["w"])
+    col = int(round(seg["x"] + 785 - seg["w"] / 2))              # the box's left edge, mid-height
+    row = int(round(seg["y"] + seg["h"] / 2))
+    assert np.abs(pan[row, col - 1:col + 2] - feed.panorama[row, col - 1:col + 2]).max() > 60
     code, _, body = request(view, "/img/blob.png")
     assert np.array_equal(cv2.imdecode(np.frombuffer(body, np.uint8), 0) > 0, feed.blob)
     assert request(view, "/img/nothing.png")[0] == 404
@@ -138,5 +142,20 @@ def test_bound_on_another_address_with_a_token(feed, lv_cfg):
         assert request(v, "/status.json", host="127.0.0.2", source="127.0.0.2")[0] == 403
         code, _, body = request(v, "/status.json", host="127.0.0.2", headers={"X-Liveview-Token": TOKEN})
         assert code == 200 and json.loads(body)["cycle"] == 4
+    finally:
+        v.close()
+
+
+def test_from_config_unfolds_the_panorama_in_its_own_thread(cfg, lv_cfg, feed):
+    v = LiveView.from_config(dataclasses.replace(cfg, liveview=lv_cfg))
+    v.start()
+    try:
+        v.publish(dataclasses.replace(feed.snapshot(7), panorama=None))   # the loop did not unfold one
+        s = json.loads(request(v, "/status.json")[2])
+        assert "panorama.jpg" in s["server"]["pictures"]
+        code, _, body = request(v, "/img/panorama.jpg")
+        pan = cv2.imdecode(np.frombuffer(body, np.uint8), cv2.IMREAD_COLOR).astype(int)
+        assert code == 200 and pan.shape == feed.panorama.shape
+        assert np.abs(pan[:40] - feed.panorama[:40]).mean() < 3               # the same unfolding
     finally:
         v.close()
