@@ -79,12 +79,11 @@ class LiveView(Watcher):
     # ----------------------------------------------------------------- the server
     def start(self) -> str:
         """Bind (ConfigError when the port cannot be had) and serve in a daemon thread; the URL."""
-        server_cls = _Server6 if ":" in self.cfg.host else ThreadingHTTPServer
+        server_cls = _Server6 if ":" in self.cfg.host else _Server
         try:
             self._httpd = server_cls((self.cfg.host, self.cfg.port), partial(_Handler, self))
         except OSError as err:
             raise ConfigError(f"liveview.port: cannot bind {self.cfg.host}:{self.cfg.port} ({err.strerror})") from None
-        self._httpd.daemon_threads = True
         self._thread = threading.Thread(target=self._httpd.serve_forever, name="liveview-http", daemon=True)
         self._thread.start()
         return self.url
@@ -110,7 +109,22 @@ class LiveView(Watcher):
         return out
 
 
-class _Server6(ThreadingHTTPServer):
+class _Server(ThreadingHTTPServer):
+    daemon_threads = True
+
+    def handle_error(self, request, client_address):
+        """A watcher that goes away mid-answer (a closed tab) is a debug line, anything else a warning;
+        never a traceback on stderr."""
+        import sys
+
+        err = sys.exc_info()[1]
+        if isinstance(err, ConnectionError):
+            log.debug("live view client %s went away: %s", client_address[0], err)
+        else:
+            log.warning("live view request from %s failed: %s: %s", client_address[0], type(err).__name__, err)
+
+
+class _Server6(_Server):
     import socket as _socket
     address_family = _socket.AF_INET6
 

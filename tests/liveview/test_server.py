@@ -159,3 +159,18 @@ def test_from_config_unfolds_the_panorama_in_its_own_thread(cfg, lv_cfg, feed):
         assert np.abs(pan[:40] - feed.panorama[:40]).mean() < 3               # the same unfolding
     finally:
         v.close()
+
+
+def test_a_watcher_going_away_prints_no_traceback(lv_cfg, capfd, caplog):
+    v = LiveView(lv_cfg, 0.2, 1571)
+    v.start()
+    try:
+        for err in (BrokenPipeError(32, "Broken pipe"), ValueError("odd")):
+            try:
+                raise err
+            except Exception:
+                v._httpd.handle_error(None, ("127.0.0.1", 4242))    # what socketserver calls
+    finally:
+        v.close()
+    assert capfd.readouterr().err == ""
+    assert [r.levelname for r in caplog.records] == ["WARNING"] and "ValueError: odd" in caplog.text

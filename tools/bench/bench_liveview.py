@@ -6,9 +6,12 @@ image of its state, then ``publish`` of a snapshot of it -- timed per cycle
 
   * without a live view (the reference),
   * with a live view nobody watches (publish stores a reference and sets an event),
-  * with a watcher: a thread in this process polls /status.json 4 times a second and fetches the
-    four pictures on every new cycle, as the page does, so the renderer thread renders at
-    ``liveview.max_fps`` (OpenCV, PNG/JPEG) beside the loop and the HTTP threads share its GIL.
+  * with a watcher: another process (as a browser is) polls /status.json 4 times a second and
+    fetches the four pictures on every new cycle, as the page does, so the renderer thread renders
+    at ``liveview.max_fps`` (OpenCV, PNG/JPEG) beside the loop and the HTTP threads share its GIL.
+
+Each mode runs N cycles (about a second) after a warm-up, so the time shares of the renders and
+requests (a fixed rate per second, whatever the cycle's length) average out over the window.
 
 The snapshot carries no panorama: the live view unfolds one from the raw frame in its renderer
 thread (``LiveView.from_config``), so the loop needs to unfold only the rows it segments.  The
@@ -23,8 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 import sys
-import threading
-import urllib.request
+import subprocess
 
 import numpy as np
 
@@ -35,38 +37,36 @@ from robot.perception import Perception
 from robot.snapshot import CycleSnapshot
 from tools.bench.core import Bench, run_bench
 
-N = 60
-WARMUP = 3
+N = 400        # ~1 s of cycles: several polls and renders fall in the window
+WARMUP = 100   # the first poll and render happen during the warm-up
 SEQUENCES = ("FFFFLLFFFRRR", "FFFFFFFLFFFFFFRFFFFF", "F" * 30)
 
 
+POLLER = """
+import json, sys, time, urllib.request
+url, shown = sys.argv[1], -1
+get = lambda p: urllib.request.urlopen(url + p, timeout=10).read()
+while True:
+    s = json.loads(get("status.json"))
+    if s["cycle"] != shown:
+        shown = s["cycle"]
+        for name in s["server"]["pictures"]:
+            get("img/" + name + "?cycle=" + str(shown))
+    time.sleep(0.25)
+"""
+
+
 class _Poller:
-    """A browser-like watcher in a thread: status 4 times a second, the pictures on each new cycle."""
+    """A browser-like watcher in its own process (as a browser is): status 4 times a second, the
+    pictures on each new cycle, as robot/liveview/page.py does."""
 
     def __init__(self, url: str):
-        self.url, self.stop, self.fetched = url, threading.Event(), 0
-        self.thread = threading.Thread(target=self._run, daemon=True)
-        self.thread.start()
-
-    def _get(self, path: str) -> bytes:
-        with urllib.request.urlopen(self.url + path, timeout=10) as r:
-            return r.read()
-
-    def _run(self):
-        import json
-
-        shown = -1
-        while not self.stop.wait(0.25):
-            s = json.loads(self._get("status.json"))
-            if s["cycle"] != shown:
-                shown = s["cycle"]
-                for name in s["server"]["pictures"]:
-                    self._get(f"img/{name}?cycle={shown}")
-                    self.fetched += 1
+        self.proc = subprocess.Popen([sys.executable, "-c", POLLER, url], stdout=subprocess.DEVNULL,
+                                     stderr=subprocess.DEVNULL)
 
     def close(self):
-        self.stop.set()
-        self.thread.join(5)
+        self.proc.terminate()
+        self.proc.wait(5)
 
 
 class _Cycles:
@@ -169,12 +169,12 @@ def benchmarks(cfg) -> list[Bench]:
             Bench("liveview: cycle + publish, a watcher polling", Lazy("watched"), n=N, warmup=WARMUP,
                   note=note + "; renders at max_fps in another thread"),
             Bench("liveview: render all pictures (its thread)", render_once, n=20, warmup=2,
-                  note="raw JPEG, boxed panorama PNG, blob PNG, bird's-eye PNG"),
+                  note="raw JPEG, boxed panorama JPEG, blob PNG, bird's-eye PNG"),
             Bench("liveview: full panorama unfold (its thread)", unfold_once, n=20, warmup=2,
                   note="what a snapshot without panorama costs the renderer, not the loop")]
 
 
-def main(rounds: int = 6, n: int = 40) -> int:
+def main(rounds: int = 6, n: int = N) -> int:
     """The benches, then the three cycle modes interleaved over ``rounds`` rounds of ``n`` cycles
     (rotating order, so that the load of a shared machine falls on all three alike); the
     overhead is the median over rounds of each mode's median against the reference's."""
