@@ -126,19 +126,21 @@ def birdseye(snap, radius_m: float, pan_w: int, w_offset: float = 0.0, side_px: 
     return img
 
 
-def available(snap, can_unfold: bool = False) -> list[str]:
+def available(snap, can_unfold: bool = False, can_blob: bool = False) -> list[str]:
     """The file names :func:`render_all` gives for ``snap`` (without rendering anything)."""
     pan = snap.panorama if snap.panorama is not None or not can_unfold else snap.raw
+    blob = snap.blob if snap.blob is not None or not can_blob else (True if len(snap.obstacles) else None)
     return ["birdseye.png"] + [name for name, a in (("raw.jpg", snap.raw), ("panorama.jpg", pan),
-                                                    ("blob.png", snap.blob)) if a is not None]
+                                                    ("blob.png", blob)) if a is not None]
 
 
 def render_all(snap, radius_m: float, pan_w: int, w_offset: float = 0.0, jpeg_quality: int = 80,
-               side_px: int = 480, side_m: float = 4.0, unfold=None) -> dict[str, Picture]:
+               side_px: int = 480, side_m: float = 4.0, unfold=None, blob_of=None) -> dict[str, Picture]:
     """Every picture the page shows, by file name; a picture whose data the snapshot lacks is left out.
 
     unfold : raw (H, W, 3) -> panorama (pan_h, pan_w, 3), used here (in the renderer's thread) when the
     snapshot carries a raw frame but no panorama, so the control loop need not unfold one for watchers.
+    blob_of : obstacles (n, 3) (w, x, y) px -> (blob_h, blob_w) bool, likewise when it carries no blob image.
     """
     out = {"birdseye.png": encode(birdseye(snap, radius_m, pan_w, w_offset, side_px, side_m), ".png")}
     if snap.raw is not None:
@@ -146,6 +148,9 @@ def render_all(snap, radius_m: float, pan_w: int, w_offset: float = 0.0, jpeg_qu
     pan = snap.panorama if snap.panorama is not None or unfold is None or snap.raw is None else unfold(snap.raw)
     if pan is not None:
         out["panorama.jpg"] = encode(panorama_boxes(pan, snap.segments), ".jpg", jpeg_quality)  # PNG: 10x slower
-    if snap.blob is not None:
-        out["blob.png"] = encode(blob_image(snap.blob), ".png")
+    blob = snap.blob
+    if blob is None and blob_of is not None and len(snap.obstacles):
+        blob = blob_of(np.asarray(snap.obstacles, float).reshape(-1, 3))
+    if blob is not None:
+        out["blob.png"] = encode(blob_image(blob), ".png")
     return out

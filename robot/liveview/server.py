@@ -38,31 +38,40 @@ class LiveView(Watcher):
     panorama width (px) and the camera's width offset (px) of pta.geometry.robot_frame_xy, for the
     bird's-eye view.  on_estop : a callable the supervisor gives (it sends E_STOP), or None (no
     e-stop; /estop answers 404).  unfold : raw frame -> panorama, run in the renderer's thread when a
-    snapshot has a raw frame but no panorama (the supervisor need not unfold one for the live view).  The constructor checks the bind (ConfigError naming
-    liveview.token); :meth:`start` binds and returns the page's address.
+    snapshot has a raw frame but no panorama (the supervisor need not unfold one for the live view);
+    blob_of : obstacles (n, 3) -> blob image, likewise for a snapshot without a blob image.
+    The constructor checks the bind (ConfigError naming liveview.token); :meth:`start` binds and
+    returns the page's address.
     """
 
     def __init__(self, cfg, radius_m: float, pan_w: int, w_offset: float = 0.0,
-                 on_estop: Callable[[], None] | None = None, unfold: Callable | None = None):
+                 on_estop: Callable[[], None] | None = None, unfold: Callable | None = None,
+                 blob_of: Callable | None = None):
         access.check_bind(cfg.host, cfg.token)
         self.cfg = cfg
         self.on_estop = on_estop
-        self.unfold = unfold
+        self.unfold, self.blob_of = unfold, blob_of
         self.renderer = Renderer(partial(render_all, radius_m=radius_m, pan_w=pan_w, w_offset=w_offset,
                                          jpeg_quality=cfg.jpeg_quality, side_px=cfg.birdseye_px,
-                                         side_m=cfg.birdseye_m, unfold=unfold),
+                                         side_m=cfg.birdseye_m, unfold=unfold, blob_of=blob_of),
                                  cfg.max_fps, cfg.idle_s)
         self._httpd: ThreadingHTTPServer | None = None
         self._thread: threading.Thread | None = None
 
     @classmethod
-    def from_config(cls, cfg, w_offset: float = 0.0, on_estop: Callable[[], None] | None = None) -> "LiveView":
+    def from_config(cls, cfg, w_offset: float = 0.0, on_estop: Callable[[], None] | None = None,
+                    blob_mapping=None) -> "LiveView":
         """From the whole Config: liveview section, world.obstacle_diameter_m, perception (pan_w, the
-        unfolding of snapshots that carry no panorama)."""
+        unfolding of snapshots that carry no panorama) and the blob image of those that carry none
+        (``blob_mapping``: the IM's pta.blob.BlobMapping; default: the one ``im`` configures)."""
+        from pta.blob import BlobMapping, draw
         from robot.perception import Perception
 
+        if blob_mapping is None:
+            blob_mapping = BlobMapping(cfg.im.blob_h_of_w, cfg.im.blob_radius_scale, cfg.perception.pan_w,
+                                       cfg.perception.pan_h)
         return cls(cfg.liveview, cfg.world.obstacle_diameter_m / 2.0, cfg.perception.pan_w, w_offset, on_estop,
-                   unfold=Perception(cfg).panorama)
+                   unfold=Perception(cfg).panorama, blob_of=partial(draw, mapping=blob_mapping))
 
     # ----------------------------------------------------------------- Watcher
     def publish(self, snap) -> None:
@@ -103,7 +112,7 @@ class LiveView(Watcher):
         out = snap.status() if snap is not None else {"state": None, "cycle": 0, "label": None, "trials": 0,
                                                       "fm_invocations": 0, "link": {}, "battery_v": None,
                                                       "timings_ms": {}}
-        out["server"] = {"pictures": available(snap, self.unfold is not None) if snap is not None else [],
+        out["server"] = {"pictures": available(snap, self.unfold is not None, self.blob_of is not None) if snap is not None else [],
                          "renders": self.renderer.renders, "render_ms": round(self.renderer.render_ms, 2),
                          "render_error": self.renderer.error, "estop": self.on_estop is not None}
         return out

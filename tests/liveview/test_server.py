@@ -146,13 +146,15 @@ def test_bound_on_another_address_with_a_token(feed, lv_cfg):
         v.close()
 
 
-def test_from_config_unfolds_the_panorama_in_its_own_thread(cfg, lv_cfg, feed):
+def test_from_config_unfolds_the_panorama_and_draws_the_blob_in_its_own_thread(cfg, lv_cfg, feed):
     v = LiveView.from_config(dataclasses.replace(cfg, liveview=lv_cfg))
     v.start()
     try:
-        v.publish(dataclasses.replace(feed.snapshot(7), panorama=None))   # the loop did not unfold one
+        v.publish(dataclasses.replace(feed.snapshot(7), panorama=None, blob=None))   # as the supervisor does
         s = json.loads(request(v, "/status.json")[2])
-        assert "panorama.jpg" in s["server"]["pictures"]
+        assert {"panorama.jpg", "blob.png"} <= set(s["server"]["pictures"])
+        code, _, body = request(v, "/img/blob.png")
+        assert code == 200 and np.array_equal(cv2.imdecode(np.frombuffer(body, np.uint8), 0) > 0, feed.blob)
         code, _, body = request(v, "/img/panorama.jpg")
         pan = cv2.imdecode(np.frombuffer(body, np.uint8), cv2.IMREAD_COLOR).astype(int)
         assert code == 200 and pan.shape == feed.panorama.shape
