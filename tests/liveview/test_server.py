@@ -129,7 +129,7 @@ def test_a_taken_port_names_the_key(cfg, lv_cfg):
         b = LiveView(dataclasses.replace(lv_cfg, port=a.port), 0.2, 1571)
         with pytest.raises(ConfigError, match=rf"^liveview\.port: cannot bind 127\.0\.0\.1:{a.port}"):
             b.start()
-        b.close()
+        assert not b.renderer._thread.is_alive()          # nothing left running after a refused start
     finally:
         a.close()
 
