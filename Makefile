@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 CONFIG ?= config.yaml
 ARGS   ?=
 
-.PHONY: venv run test bench sim-robot collect-fm models clean
+.PHONY: venv run test bench sim-robot collect-fm collect-im models clean
 
 venv: $(STAMP)
 
@@ -30,6 +30,9 @@ sim-robot: $(STAMP)
 
 collect-fm: $(STAMP)
 	$(PY) -m robot collect-fm --config $(CONFIG) $(ARGS)
+
+collect-im: $(STAMP)
+	$(PY) -m robot collect-im --config $(CONFIG) $(ARGS)
 
 models: $(STAMP)
 	$(PY) -m tools.make_models --config $(CONFIG) $(ARGS)

@@ -102,3 +102,19 @@ collect_fm:  # forward-model training collection
   ahead_deg: 90.0  # 'ahead' for that check: within this angle of straight ahead (the body, 0.25 m radius, can graze a close obstacle up to ~75 deg aside)
   empty_steps: 3  # end a sequence after this many perceptions in a row without an obstacle
   time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-fm --time-scale)
+collect_im:  # inverse-model training collection
+  set_ups: data/arrangements/im  # folder of set-up YAML files (paper: 6 arrangements of about 10 obstacles), used in sorted order (relative to the project root)
+  headings: 8  # viewing directions per set-up: the start heading turned in 360/headings deg steps (paper: 8)
+  start_fraction: 1.0  # where the robot stands: this fraction of the way from the set-up's start position to the centroid of its obstacles (1 = the centroid)
+  steps: 100  # real moves per start, a search before each (paper: 100)
+  p_forward: 0.5  # random move: probability of F; L and R share the rest
+  ring_margin_px: 25.0  # back off at the bumper ring: no F while an obstacle ahead is wider than forward.tactile_w minus this (one step near contact adds ~30 px)
+  ahead_deg: 90.0  # 'ahead' for backing off: within this angle of straight ahead
+  seek_w_px: 150.0  # bias towards obstacles: while no obstacle is wider than this (about 0.75 m away), the move heads for the widest one with probability p_seek
+  p_seek: 0.8  # probability of heading for the widest obstacle when none is near (else random)
+  depth: 7  # short-term search: moves per simulated sequence (paper: 7)
+  cost_forward: 0.0  # short-term search: cost of F (paper: 0)
+  cost_rotation: 20.0  # short-term search: cost of L or R (paper: 20)
+  cost_switch: 10.0  # short-term search: switching between translation and rotation (paper: 10)
+  cost_reversal: 1000.0  # short-term search: switching between the rotations (paper: 1000)
+  time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-im --time-scale)

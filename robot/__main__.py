@@ -27,6 +27,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "perceive": ("perceive", "unfold, segment, correct; print the obstacles"),
     "calibrate": ("calibrate", "find the mirror's centre and radii in a raw frame"),
     "collect-fm": ("collect_fm", "forward-model training collection (random walks)"),
+    "collect-im": ("collect_im", "inverse-model training collection (short-term search labels)"),
 }
 
 

@@ -215,6 +215,38 @@ class CollectFmConfig:
 
 
 @dataclass(frozen=True)
+class CollectImConfig:
+    """The inverse-model training collection, ``collect-im`` (paper Sect. 3.3.2; robot/collect/im.py)."""
+
+    set_ups: str = _f("data/arrangements/im", "folder of set-up YAML files (paper: 6 arrangements of about 10 "
+                                              "obstacles), used in sorted order (relative to the project root)")
+    headings: int = _f(8, "viewing directions per set-up: the start heading turned in 360/headings deg steps "
+                          "(paper: 8)", lo=1, hi=360)
+    start_fraction: float = _f(1.0, "where the robot stands: this fraction of the way from the set-up's start "
+                                    "position to the centroid of its obstacles (1 = the centroid)", lo=0.0, hi=1.0)
+    steps: int = _f(100, "real moves per start, a search before each (paper: 100)", lo=1, hi=10000)
+    p_forward: float = _f(0.5, "random move: probability of F; L and R share the rest", lo=0.0, hi=1.0)
+    ring_margin_px: float = _f(25.0, "back off at the bumper ring: no F while an obstacle ahead is wider than "
+                                     "forward.tactile_w minus this (one step near contact adds ~30 px)",
+                               lo=0.0, hi=1000.0)
+    ahead_deg: float = _f(90.0, "'ahead' for backing off: within this angle of straight ahead", lo=0.0, hi=180.0)
+    seek_w_px: float = _f(150.0, "bias towards obstacles: while no obstacle is wider than this (about 0.75 m "
+                                 "away), the move heads for the widest one with probability p_seek", lo=0.0,
+                          hi=2000.0)
+    p_seek: float = _f(0.8, "probability of heading for the widest obstacle when none is near (else random)",
+                       lo=0.0, hi=1.0)
+    depth: int = _f(7, "short-term search: moves per simulated sequence (paper: 7)", lo=1, hi=12)
+    cost_forward: float = _f(0.0, "short-term search: cost of F (paper: 0)", lo=0.0, hi=1e6)
+    cost_rotation: float = _f(20.0, "short-term search: cost of L or R (paper: 20)", lo=0.0, hi=1e6)
+    cost_switch: float = _f(10.0, "short-term search: switching between translation and rotation (paper: 10)",
+                            lo=0.0, hi=1e6)
+    cost_reversal: float = _f(1000.0, "short-term search: switching between the rotations (paper: 1000)",
+                              lo=0.0, hi=1e6)
+    time_scale: float = _f(20.0, "sim.time_scale of a collection in the simulated world (collect-im --time-scale)",
+                           lo=0.1, hi=100.0)
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole of config.yaml."""
 
@@ -226,6 +258,7 @@ class Config:
     correction: CorrectionConfig = _fd(CorrectionConfig, "correction of sensory states")
     forward: ForwardConfig = _fd(ForwardConfig, "forward models")
     collect_fm: CollectFmConfig = _fd(CollectFmConfig, "forward-model training collection")
+    collect_im: CollectImConfig = _fd(CollectImConfig, "inverse-model training collection")
 
 
 # --------------------------------------------------------------------------- loading

@@ -281,13 +281,13 @@ def load_sequence(path: str | Path) -> Sequence:
         raise DatasetError(f"{path}: {err}") from None
 
 
-def _read_manifest(path: Path) -> dict:
+def _read_manifest(path: Path, fmt: str = FORMAT) -> dict:
     mpath = path / MANIFEST
     data = read_yaml(mpath, f"dataset manifest (is {path} a dataset folder?)", DatasetError)
     if not isinstance(data, dict):
         raise DatasetError(f"{mpath}: the top level must be a mapping, got {type(data).__name__}")
-    if data.get("format") != FORMAT:
-        raise DatasetError(f"{mpath}: format: {data.get('format')!r} is not {FORMAT!r}")
+    if data.get("format") != fmt:
+        raise DatasetError(f"{mpath}: format: {data.get('format')!r} is not {fmt!r}")
     pan_w = data.get("pan_w")
     if isinstance(pan_w, bool) or not isinstance(pan_w, int) or pan_w < 2:
         raise DatasetError(f"{mpath}: pan_w: expected an integer >= 2, got {pan_w!r}")
@@ -323,7 +323,16 @@ class DatasetWriter:
     meta : collection parameters (seed, planned sequences, set-ups, step...); when the
         folder exists, ``meta``, ``colors`` and ``pan_w`` must equal what its manifest
         says, else DatasetError (resuming with other parameters would mix two collections).
+
+    Another kind of dataset (robot/im_dataset.py) subclasses it with its own ``FORMAT``,
+    ``HEADER``, ``load`` (a sequence file -> its object) and ``entry`` (its manifest line).
     """
+
+    FORMAT = FORMAT
+    HEADER = ("# pta-robot forward-model dataset (robot/dataset.py). The seq-*.npz files are the truth;\n"
+              "# 'sequences' is an index rewritten after every completed sequence.\n")
+    load = staticmethod(lambda path: load_sequence(path))
+    entry = staticmethod(lambda index, seq: _entry(index, seq))
 
     def __init__(self, path: str | Path, colors: Iterable[str], meta: dict | None = None, pan_w: int = PAN_W):
         self.path = Path(path)
@@ -331,7 +340,7 @@ class DatasetWriter:
         self.meta = _to_plain(dict(meta or {}))
         self.pan_w = int(pan_w)
         if (self.path / MANIFEST).exists():
-            data = _read_manifest(self.path)
+            data = _read_manifest(self.path, self.FORMAT)
             mpath = self.path / MANIFEST
             for key, mine in (("colors", self.colors), ("pan_w", self.pan_w), ("meta", self._plain_meta())):
                 if data.get(key, {} if key == "meta" else None) != mine:
@@ -341,7 +350,7 @@ class DatasetWriter:
             for tmp in self.path.glob("seq-*.npz.tmp"):  # a sequence interrupted by a crash
                 tmp.unlink()
             # the files are the truth: (re)build the index from them, checking each one
-            self._index = {i: _entry(i, load_sequence(self.path / seq_name(i)))
+            self._index = {i: self.entry(i, self.load(self.path / seq_name(i)))
                            for i in _complete_indices(self.path)}
             self._write_manifest()
         else:
@@ -371,18 +380,17 @@ class DatasetWriter:
             raise ValueError(f"sequence index out of range: {index}")
         if seq.colors.size and (seq.colors.min() < -1 or seq.colors.max() >= len(self.colors)):
             raise ValueError(f"colour index out of range for {self.colors}: {seq.colors.tolist()}")
-        out = save_sequence(self.path / seq_name(index), seq)
-        self._index[index] = _entry(index, seq)
+        out = self.path / seq_name(index)
+        _write_atomic(out, lambda fh: np.savez_compressed(fh, **seq.arrays()))
+        self._index[index] = self.entry(index, seq)
         self._write_manifest()
         return out
 
     def _write_manifest(self) -> None:
         index = [self._index[i] for i in sorted(self._index)]
-        data = {"format": FORMAT, "created": self.created, "pan_w": self.pan_w, "colors": self.colors,
+        data = {"format": self.FORMAT, "created": self.created, "pan_w": self.pan_w, "colors": self.colors,
                 "meta": self.meta, "sequences": index}
-        text = ("# pta-robot forward-model dataset (robot/dataset.py). The seq-*.npz files are the truth;\n"
-                "# 'sequences' is an index rewritten after every completed sequence.\n"
-                + yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100))
+        text = (self.HEADER + yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100))
         _write_atomic(self.path / MANIFEST, lambda fh: fh.write(text.encode("utf-8")))
 
 

@@ -132,13 +132,16 @@ class RealStage(_Stage):
         return None
 
 
-def open_stage(cfg: Config, first_arr, world=None, operator: Callable[[str], None] | None = None):
+def open_stage(cfg: Config, first_arr, world=None, operator: Callable[[str], None] | None = None,
+               time_scale: float | None = None):
     """The stage of ``cfg.robot.port``, robot connected and camera open (a context manager).
 
     first_arr : the first set-up (the world built here starts in it).
     world : simulated port only: a robot.sim.world.World to drive in (default: one built here,
         whose execution noise is then reseeded per sequence by :meth:`SimStage.place`).
     operator : real robot only (default :func:`ask_operator`).
+    time_scale : simulated port only: the clock speed-up (default ``collect_fm.time_scale``;
+        the IM collection passes ``collect_im.time_scale``).
     """
     from robot.camera import open_camera
     from robot.connect import open_robot, sim_robot_name
@@ -156,7 +159,7 @@ def open_stage(cfg: Config, first_arr, world=None, operator: Callable[[str], Non
     reseed = world is None
     if world is None:
         world = World(first_arr, cfg.world, cfg.sim, np.random.default_rng(0))   # reseeded for every sequence
-    conn = open_robot(cfg, world=world, time_scale=cfg.collect_fm.time_scale)
+    conn = open_robot(cfg, world=world, time_scale=cfg.collect_fm.time_scale if time_scale is None else time_scale)
     try:
         camera = open_camera(dataclasses.replace(cfg, camera=dataclasses.replace(cfg.camera, source="sim")),
                              world=world, rng=np.random.default_rng(0))

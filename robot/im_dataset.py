@@ -1,0 +1,192 @@
+"""Inverse-model datasets: one file per start of the IM collection, crash-safe and resumable.
+
+The folder follows robot/dataset.py (``manifest.yaml`` with format ``pta-im-dataset/1``, one
+``seq-NNNNN.npz`` per start, each written to a temporary name, fsynced, renamed; the files are
+the truth, a rerun resumes after the last complete one) and is what tools/train_im.py reads.
+The manifest's ``meta`` records what the labels depend on: ``tactile_w`` (px), ``fm_model``
+(the FM file, relative to the project root), its sha256 and ``fm_correction``, the search's
+costs and depth, and the walk's parameters.
+
+A sequence file holds (T perceptions, each followed by one real move; K = most segments seen):
+
+==============  ===============  ========================================================
+key             shape, dtype     meaning
+==============  ===============  ========================================================
+states          (T, K, 3) f8     perceived s = (w, x, y) px, raw (no correction), NaN-padded
+labels          (T,) u1          first move of the least-cost collision-free sequence
+                                 (Move: 0 F, 1 L, 2 R); 255 = no label (every sequence collided)
+cost            (T,) f8          its motor cost (inf when none)
+feasible        (T,) bool        some sequence was predicted to be collision-free
+start_contact   (T,) bool        the tactile FM fired on the perceived state itself
+best            (T,) unicode     the best sequence ('FFFFFLF'; '' when none)
+n_predictions   (T,) i4          FM predictions the search made
+heights         (T, K) f8        segment height h px (beside s, as the FM data keeps it), NaN-padded
+colors          (T, K) i1        colour index into the manifest's ``colors``, -1 padding
+moves           (T,) u1          the real move executed after perception t
+odom            (T, 3) f8        odometry (x_mm, y_mm, theta_deg) at each perception
+true_pose       (T, 3) f8        ground-truth pose (x_m, y_m, theta_deg) (simulated world), NaN if unknown
+arrangement     () i4            set-up index (sorted file order)
+start           () i4            viewing direction index within the set-up
+info_keys       (n,) unicode     free-form description (set-up, seed, end, ...)
+info_values     (n,) unicode
+version         () i4            1
+==============  ===============  ========================================================
+"""
+from __future__ import annotations
+
+import zipfile
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from robot.dataset import MANIFEST, DatasetError, DatasetWriter, _complete_indices, _read_manifest, seq_name
+
+FORMAT = "pta-im-dataset/1"
+VERSION = 1
+NO_LABEL = 255
+_PER_STEP = {"labels": "u", "cost": "f", "feasible": "b", "start_contact": "b", "best": "U", "n_predictions": "i",
+             "moves": "u"}
+_KEYS = ("states", "heights", "colors", "odom", "true_pose", "arrangement", "start", "info_keys", "info_values",
+         "version") + tuple(_PER_STEP)
+
+
+@dataclass(frozen=True)
+class ImSequence:
+    """The steps of one start (shapes in the module docstring)."""
+
+    states: np.ndarray
+    heights: np.ndarray
+    colors: np.ndarray
+    labels: np.ndarray
+    cost: np.ndarray
+    feasible: np.ndarray
+    start_contact: np.ndarray
+    best: np.ndarray
+    n_predictions: np.ndarray
+    moves: np.ndarray
+    odom: np.ndarray
+    true_pose: np.ndarray
+    arrangement: int
+    start: int
+    info: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        states = np.asarray(self.states, np.float64)
+        if states.ndim != 3 or states.shape[2] != 3:
+            raise ValueError(f"states: expected (T, K, 3), got {states.shape}")
+        t, k = states.shape[:2]
+        conv = {"heights": (np.float64, (t, k)), "colors": (np.int8, (t, k)), "labels": (np.uint8, (t,)),
+                "cost": (np.float64, (t,)), "feasible": (np.bool_, (t,)), "start_contact": (np.bool_, (t,)),
+                "best": (np.str_, (t,)), "n_predictions": (np.int32, (t,)), "moves": (np.uint8, (t,)),
+                "odom": (np.float64, (t, 3)), "true_pose": (np.float64, (t, 3))}
+        object.__setattr__(self, "states", states)
+        for name, (dtype, shape) in conv.items():
+            a = np.asarray(getattr(self, name)).astype(dtype)
+            if a.shape != shape:
+                raise ValueError(f"{name}: expected shape {shape}, got {a.shape}")
+            object.__setattr__(self, name, a)
+        bad = (self.labels > 2) & (self.labels != NO_LABEL)
+        if bad.any() or np.any(self.moves > 2):
+            raise ValueError(f"labels/moves: values must be 0, 1, 2 (labels also {NO_LABEL})")
+        if np.any((self.labels == NO_LABEL) == self.feasible):
+            raise ValueError(f"labels: {NO_LABEL} exactly where no sequence is feasible")
+        seen = ~np.isnan(states[..., 0])
+        if np.any(seen != (self.colors >= 0)):
+            raise ValueError("colors: -1 exactly where a state row is padding")
+        object.__setattr__(self, "arrangement", int(self.arrangement))
+        object.__setattr__(self, "start", int(self.start))
+        object.__setattr__(self, "info", {str(a): str(b) for a, b in dict(self.info).items()})
+
+    @property
+    def n_steps(self) -> int:
+        """T, perceptions (and labels) in this start."""
+        return len(self.labels)
+
+    def label_counts(self) -> dict:
+        """{'F', 'L', 'R', 'none'}: labels of each kind."""
+        c = np.bincount(self.labels[self.labels != NO_LABEL], minlength=3)
+        return {"F": int(c[0]), "L": int(c[1]), "R": int(c[2]), "none": int(np.sum(self.labels == NO_LABEL))}
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The plain arrays stored in a sequence file."""
+        keys = sorted(self.info)
+        out = {k: getattr(self, k) for k in ("states", "heights", "colors", "odom", "true_pose") + tuple(_PER_STEP)}
+        out.update(arrangement=np.array(self.arrangement, np.int32), start=np.array(self.start, np.int32),
+                   info_keys=np.array(keys, dtype=np.str_),
+                   info_values=np.array([self.info[k] for k in keys], dtype=np.str_),
+                   version=np.array(VERSION, np.int32))
+        return out
+
+
+def load_im_sequence(path: str | Path) -> ImSequence:
+    """Read one IM sequence file (allow_pickle=False); anything wrong -> DatasetError naming the file."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            missing = [k for k in _KEYS if k not in z.files]
+            if missing:
+                raise DatasetError(f"{path}: {missing[0]}: missing array (not an IM sequence file?)")
+            a = {k: z[k] for k in _KEYS}
+    except DatasetError:
+        raise
+    except FileNotFoundError:
+        raise DatasetError(f"{path}: sequence file not found") from None
+    except (zipfile.BadZipFile, zlib.error, ValueError, OSError, EOFError, KeyError) as err:
+        raise DatasetError(f"{path}: corrupt or unreadable sequence file ({type(err).__name__}: {err})") from None
+    if int(a["version"]) != VERSION:
+        raise DatasetError(f"{path}: version: {int(a['version'])} is not {VERSION}")
+    for key, kind in _PER_STEP.items():
+        if a[key].dtype.kind != kind:
+            raise DatasetError(f"{path}: {key}: dtype {a[key].dtype} (expected kind {kind})")
+    try:
+        return ImSequence(**{k: a[k] for k in _KEYS if k not in ("info_keys", "info_values", "version")},
+                          info=dict(zip(a["info_keys"].tolist(), a["info_values"].tolist())))
+    except (ValueError, TypeError) as err:
+        raise DatasetError(f"{path}: {err}") from None
+
+
+def _entry(index: int, seq: ImSequence) -> dict:
+    return {"index": index, "file": seq_name(index), "arrangement": seq.arrangement, "start": seq.start,
+            "steps": seq.n_steps, "labels": seq.label_counts()}
+
+
+class ImDatasetWriter(DatasetWriter):
+    """Create or resume an IM dataset folder (robot.dataset.DatasetWriter's rules: meta must match)."""
+
+    FORMAT = FORMAT
+    HEADER = ("# pta-robot inverse-model dataset (robot/im_dataset.py, collect-im). The seq-*.npz files are the\n"
+              "# truth; 'sequences' is an index rewritten after every completed start.\n")
+    load = staticmethod(load_im_sequence)
+    entry = staticmethod(_entry)
+
+
+@dataclass(frozen=True)
+class ImDataset:
+    """A loaded IM dataset: manifest fields and the complete sequences (by sequence number)."""
+
+    path: Path
+    colors: tuple[str, ...]
+    meta: dict
+    sequences: tuple[tuple[int, ImSequence], ...]
+
+    def __iter__(self):
+        return iter(seq for _, seq in self.sequences)
+
+    def __len__(self):
+        return len(self.sequences)
+
+
+def load_im_dataset(path: str | Path) -> ImDataset:
+    """Read an IM dataset folder; a corrupt file -> DatasetError naming it."""
+    path = Path(path)
+    if not path.is_dir():
+        raise DatasetError(f"{path}: not a dataset folder")
+    data = _read_manifest(path, FORMAT)
+    seqs = tuple((i, load_im_sequence(path / seq_name(i))) for i in _complete_indices(path))
+    return ImDataset(path=path, colors=tuple(data["colors"]), meta=dict(data.get("meta") or {}), sequences=seqs)
+
+
+__all__ = ["FORMAT", "NO_LABEL", "MANIFEST", "ImSequence", "ImDatasetWriter", "ImDataset", "load_im_sequence",
+           "load_im_dataset"]

@@ -1,0 +1,303 @@
+"""collect-im: the IM training collection by short-term search in the simulated world (robot/collect/im.py).
+
+Expected values come from elsewhere than the collector: labels from pta.search run again on
+the stored states with the FM file loaded here and the paper's costs written out here; the
+walk's rules from hand-built states; the start poses from the set-up file's obstacle
+coordinates; the stored states from the world's geometry (true pose -> bearing -> panorama x).
+"""
+import dataclasses
+import hashlib
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pta.forward import CorrectionStep, ForwardModel
+from pta.moves import Move
+from pta.search import SearchCosts, short_term_search
+from robot.collect.im import collect_im, start_pose
+from robot.collect.im_walk import ImWalkParams, next_move
+from robot.collect.recorder import sequence_rngs
+from robot.config import load_config
+from robot.im_dataset import NO_LABEL, load_im_dataset, load_im_sequence
+from robot.models import load_model
+from robot.sim.arrangement import load_arrangement
+
+ROOT = Path(__file__).resolve().parent.parent
+IM = ROOT / "data" / "arrangements" / "im"
+PAN_W = 1571
+N_STARTS, STEPS, SEED = 2, 10, 3
+TACTILE_W = 212.0          # not the default 215: the collection must use the configured threshold
+
+
+def _cfg(port="sim://collect-im-test", **im):
+    cfg = load_config()
+    return dataclasses.replace(cfg, robot=dataclasses.replace(cfg.robot, port=port),
+                               forward=dataclasses.replace(cfg.forward, tactile_w=TACTILE_W),
+                               collect_im=dataclasses.replace(cfg.collect_im, steps=STEPS, **im))
+
+
+@pytest.fixture(scope="module")
+def set_up_dir(tmp_path_factory):
+    d = tmp_path_factory.mktemp("im-setups")
+    for name in ("im-01.yaml", "im-04.yaml"):
+        shutil.copy(IM / name, d / name)
+    return d
+
+
+@pytest.fixture(scope="module")
+def collection(set_up_dir, tmp_path_factory):
+    out = tmp_path_factory.mktemp("im") / "ds"
+    summary = collect_im(_cfg(), out, N_STARTS, seed=SEED, progress=False, set_ups=set_up_dir)
+    return out, summary, load_im_dataset(out)
+
+
+def _fm_as_configured():
+    """The configured FM, built here from the file: correction per the file (config leaves it null)."""
+    cfg = load_config()
+    assert cfg.forward.correction_step is None
+    params, meta = load_model(ROOT / cfg.forward.model)
+    on = True if meta["correction_step"] is None else meta["correction_step"]
+    step = CorrectionStep(w_from_y=tuple(cfg.forward.w_from_y), y_from_w=tuple(cfg.correction.y_from_w))
+    return ForwardModel(params, step if on else None), on
+
+
+PAPER_COSTS = SearchCosts(forward=0.0, rotation=20.0, switch=10.0, reversal=1000.0, depth=7)
+
+
+# ---------------------------------------------------------------------------- labels
+def test_each_stored_label_is_the_search_on_the_stored_state(collection):
+    _, _, ds = collection
+    fm, _ = _fm_as_configured()
+    n_turn = 0
+    for seq in ds:
+        assert seq.n_steps == STEPS
+        for t in range(seq.n_steps):
+            s = seq.states[t][~np.isnan(seq.states[t, :, 0])]
+            r = short_term_search(s, fm, TACTILE_W, PAPER_COSTS)
+            want = NO_LABEL if r.first_move is None else int(r.first_move)
+            assert seq.labels[t] == want, (seq.info["set_up"], t)
+            assert seq.best[t] == r.letters and seq.feasible[t] == r.feasible
+            assert seq.cost[t] == r.cost and seq.start_contact[t] == r.start_contact
+            assert seq.n_predictions[t] == r.n_predictions
+            n_turn += int(want in (Move.LEFT, Move.RIGHT))
+    assert n_turn > 0     # the check covered turn labels, not only F
+
+
+def test_the_dataset_records_the_threshold_and_the_fm_file_it_used(collection):
+    _, _, ds = collection
+    cfg = load_config()
+    _, on = _fm_as_configured()
+    m = ds.meta
+    assert m["tactile_w"] == TACTILE_W and m["fm_model"] == cfg.forward.model
+    assert m["fm_sha256"] == hashlib.sha256((ROOT / cfg.forward.model).read_bytes()).hexdigest()
+    assert m["fm_correction"] is on
+    assert m["search"] == {"forward": 0.0, "rotation": 20.0, "switch": 10.0, "reversal": 1000.0, "depth": 7}
+
+
+def test_stored_states_are_the_raw_perception_of_the_world(collection):
+    """Each stored obstacle's x is where the world puts an obstacle of its colour (true pose ->
+    bearing -> column), and its w is the raw segment width for that distance (the rendered
+    camera: 187 px at 0.55 m, 229 at 0.45 m; a corrected w would move off it)."""
+    from pta.geometry import width_at
+
+    _, _, ds = collection
+    cfg = load_config()
+    checked = 0
+    for seq in ds:
+        arr = load_arrangement(IM / seq.info["set_up_file"], cfg.world)
+        for t in range(seq.n_steps):
+            pose = seq.true_pose[t]
+            for k in np.flatnonzero(seq.colors[t] >= 0):
+                w, x, _ = seq.states[t, k]
+                color = ds.colors[seq.colors[t, k]]
+                best = None
+                for o in arr.obstacles:
+                    if o.color != color:
+                        continue
+                    d = math.hypot(o.x - pose[0], o.y - pose[1])
+                    bearing = math.degrees(math.atan2(o.y - pose[1], o.x - pose[0])) - pose[2]
+                    xe = ((-bearing * PAN_W / 360.0) + PAN_W / 2) % PAN_W - PAN_W / 2
+                    dx = abs((x - xe + PAN_W / 2) % PAN_W - PAN_W / 2)
+                    if best is None or dx < best[0]:
+                        best = (dx, d)
+                assert best[0] <= 8.0, (seq.info["set_up"], t, k)
+                if best[1] < 0.9 and abs(x) < 300:       # near and fully visible: w from the distance
+                    assert abs(w - width_at(best[1], 0.2)) < 12.0, (w, best[1])
+                    checked += 1
+    assert checked > 5
+
+
+# ---------------------------------------------------------------------------- starts
+def test_starts_stand_at_the_obstacles_centroid_facing_eight_directions(collection):
+    _, _, ds = collection
+    cfg = load_config()
+    arr = load_arrangement(IM / "im-01.yaml", cfg.world)
+    cx = sum(o.x for o in arr.obstacles) / len(arr.obstacles)
+    cy = sum(o.y for o in arr.obstacles) / len(arr.obstacles)
+    for k, seq in enumerate(ds):                     # starts 0, 1: im-01 directions 0 and 1
+        assert seq.arrangement == 0 and seq.start == k
+        assert np.allclose(seq.true_pose[0], (cx, cy, 90.0 + 45.0 * k), atol=1e-5)
+    p = start_pose(arr, 5, 8, 0.5)
+    assert (p.x, p.y) == pytest.approx((cx / 2, cy / 2), abs=1e-6) and p.theta_deg == pytest.approx(-135.0)
+
+
+# ---------------------------------------------------------------------------- the walk's knobs
+P = ImWalkParams(p_forward=0.5, near_w=180.0, ahead_px=392.75, seek_w=150.0, p_seek=1.0, aim_px=32.7)
+
+
+def test_no_forward_move_inside_the_ring_margin_ahead():
+    rng = np.random.default_rng(0)
+    close_right = np.array([[185.0, 100.0, 140.0], [90.0, -300.0, 110.0]])
+    close_left = np.array([[185.0, -390.0, 140.0]])
+    moves = [next_move(rng, close_right, P) for _ in range(300)]
+    assert all(m != Move.FORWARD for m, _ in moves)
+    assert any(why == "backoff" and m == Move.LEFT for m, why in moves)      # turned away from the right
+    assert all(m != Move.FORWARD for m, _ in (next_move(rng, close_left, P) for _ in range(300)))
+    # just outside the margin (w 179 < 180) or behind (|x| > 392.75): F is drawn again
+    for s in (np.array([[179.0, 0.0, 140.0]]), np.array([[200.0, 400.0, 140.0]])):
+        ms = [next_move(rng, s, P)[0] for _ in range(300)]
+        assert 100 < ms.count(Move.FORWARD) < 200
+
+
+def test_seek_heads_for_the_widest_obstacle_when_none_is_near():
+    rng = np.random.default_rng(1)
+    far = lambda x: np.array([[120.0, x, 120.0], [80.0, -x, 110.0]])   # widest at x
+    for x, want in ((-200.0, Move.LEFT), (200.0, Move.RIGHT), (30.0, Move.FORWARD), (-700.0, Move.LEFT)):
+        assert all(next_move(rng, far(x), P) == (want, "seek") for _ in range(50))
+    # one obstacle at seek_w or wider: no seeking, random moves with p_forward
+    ms = [next_move(rng, np.array([[150.0, -200.0, 130.0]]), P) for _ in range(600)]
+    assert all(why == "random" for _, why in ms)
+    freq = np.bincount([m for m, _ in ms], minlength=3) / 600
+    assert abs(freq[0] - 0.5) < 0.07 and abs(freq[1] - 0.25) < 0.07
+    # p_seek 0.3: about 30 % seek
+    p = dataclasses.replace(P, p_seek=0.3)
+    whys = [next_move(rng, far(-200.0), p)[1] for _ in range(1000)]
+    assert abs(whys.count("seek") / 1000 - 0.3) < 0.05
+
+
+def test_the_walk_executes_what_its_rules_decide_at_every_step(collection):
+    """Replayed with the start's own Generator: each executed move is next_move of the stored
+    state, and no F was executed with an obstacle ahead inside the margin."""
+    _, _, ds = collection
+    params = ImWalkParams.from_config(_cfg())
+    assert params.near_w == TACTILE_W - load_config().collect_im.ring_margin_px
+    for index, seq in ds.sequences:
+        rng = sequence_rngs(SEED, index)[0]
+        whys = {"random": 0, "seek": 0, "backoff": 0}
+        for t in range(seq.n_steps):
+            s = seq.states[t][~np.isnan(seq.states[t, :, 0])]
+            m, why = next_move(rng, s, params)
+            assert seq.moves[t] == m, (index, t)
+            whys[why] += 1
+            ahead = (s[:, 0] > params.near_w) & (np.abs(s[:, 1]) <= params.ahead_px)
+            assert not (ahead.any() and m == Move.FORWARD)
+        assert whys == {w: int(seq.info[f"moves_{w}"]) for w in whys}
+
+
+# ---------------------------------------------------------------------------- summary, files
+def test_summary_counts_from_the_files(collection):
+    out, summary, _ = collection
+    lab = np.concatenate([np.load(p, allow_pickle=False)["labels"] for p in sorted(out.glob("seq-*.npz"))])
+    assert summary.labels == {"F": int(np.sum(lab == 0)), "L": int(np.sum(lab == 1)), "R": int(np.sum(lab == 2))}
+    assert summary.infeasible == int(np.sum(lab == NO_LABEL)) and summary.steps == len(lab) == N_STARTS * STEPS
+    text = "\n".join(summary.lines())
+    assert "1300" in text and "2400" in text and "1100" in text and f"F: {summary.labels['F']:6d}" in text
+    assert summary.stalls == 0
+
+
+def test_a_corrupt_sequence_file_is_refused_naming_it(collection, tmp_path):
+    from robot.dataset import DatasetError
+
+    out, _, _ = collection
+    bad = tmp_path / "seq-00000.npz"
+    bad.write_bytes((out / "seq-00000.npz").read_bytes()[:200])
+    with pytest.raises(DatasetError, match="seq-00000.npz: corrupt"):
+        load_im_sequence(bad)
+
+
+# ---------------------------------------------------------------------------- resume
+def test_killed_halfway_and_rerun_it_resumes_with_the_same_dataset(collection, set_up_dir, tmp_path):
+    out = tmp_path / "ds"
+    cfg_file = tmp_path / "config.yaml"
+    cfg_file.write_text(f"forward: {{tactile_w: {TACTILE_W}}}\n", encoding="utf-8")
+    cmd = [sys.executable, "-m", "robot", "collect-im", "--config", str(cfg_file), "--out", str(out),
+           "--starts", "3", "--steps", str(STEPS), "--seed", str(SEED), "--world-set", str(set_up_dir),
+           "--no-progress"]
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "seq-00001.npz").exists():
+            assert proc.poll() is None, proc.stderr.read().decode()
+            assert time.monotonic() < deadline, "no second sequence file"
+            time.sleep(0.005)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(10)
+    before = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in out.glob("seq-*.npz")}
+    assert {"seq-00000.npz", "seq-00001.npz"} <= set(before) and len(before) < 3
+    done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["manifest.yaml", "seq-00000.npz", "seq-00001.npz",
+                                                     "seq-00002.npz"]
+    for name, (data, mtime) in before.items():
+        assert (out / name).read_bytes() == data and (out / name).stat().st_mtime_ns == mtime
+    assert f"3 starts ({3 - len(before)} recorded now" in done.stdout
+    _, _, ref = collection                        # the uninterrupted in-process run, same seed
+    resumed = load_im_dataset(out)
+    for (i, a), (j, b) in zip(ref.sequences, resumed.sequences):
+        assert i == j
+        for key in ("states", "heights", "colors", "labels", "cost", "best", "moves"):
+            np.testing.assert_array_equal(getattr(a, key), getattr(b, key))
+        np.testing.assert_allclose(a.true_pose, b.true_pose, rtol=0, atol=1e-9)
+
+
+def test_resuming_with_other_parameters_is_refused(collection, set_up_dir):
+    from robot.errors import BadInputError
+
+    out, _, _ = collection
+    with pytest.raises(BadInputError, match="meta"):
+        collect_im(_cfg(p_seek=0.5), out, N_STARTS, seed=SEED, progress=False, set_ups=set_up_dir)
+
+
+# ---------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize("args, config, needle", [
+    (["--starts", "99"], None, "--starts: 99 is outside 0..16"),
+    (["--steps", "0"], None, "--steps: 0 is below the minimum 1"),
+    (["--seed", "-1"], None, "--seed: -1"),
+    (["--time-scale", "1000"], None, "--time-scale: 1000.0 is above the maximum"),
+    (["--world-set", "/nonexistent/im"], None, "set-up folder not found"),
+    ([], "collect_im: {p_seek: 2}\n", "collect_im.p_seek: 2.0 is above the maximum 1.0"),
+    (["--world-set", "CROWDED"], None, "robot starts inside obstacles[2]"),
+])
+def test_bad_flags_and_config_exit_2_with_one_line(tmp_path, set_up_dir, args, config, needle):
+    if "CROWDED" in args:       # a set-up whose obstacle centroid is an obstacle's centre: no room to stand
+        (tmp_path / "w").mkdir()
+        (tmp_path / "w" / "crowded.yaml").write_text(
+            "name: crowded\nrobot: {x: 0.0, y: 0.0, theta_deg: 90.0}\nobstacles:\n"
+            "  - {x: -1.0, y: 1.0, color: red}\n  - {x: 1.0, y: 1.0, color: red}\n"
+            "  - {x: 0.0, y: 1.0, color: green}\n", encoding="utf-8")
+        args = ["--world-set", str(tmp_path / "w")]
+    cmd = [sys.executable, "-m", "robot", "collect-im", "--out", str(tmp_path / "ds"), "--no-progress"]
+    if "--world-set" not in args:
+        cmd += ["--world-set", str(set_up_dir)]
+    if config is not None:
+        (tmp_path / "c.yaml").write_text(config, encoding="utf-8")
+        cmd += ["--config", str(tmp_path / "c.yaml")]
+    r = subprocess.run(cmd + args, cwd=ROOT, env=dict(os.environ, PYTHONPATH=str(ROOT)), capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], r.stderr
+    assert not list((tmp_path / "ds").glob("seq-*.npz")) if (tmp_path / "ds").exists() else True
