@@ -226,15 +226,16 @@ class CollectImConfig:
                                     "position to the centroid of its obstacles (1 = the centroid)", lo=0.0, hi=1.0)
     steps: int = _f(100, "real moves per start, a search before each (paper: 100)", lo=1, hi=10000)
     p_forward: float = _f(0.5, "random move: probability of F; L and R share the rest", lo=0.0, hi=1.0)
-    ring_margin_px: float = _f(25.0, "back off at the bumper ring: no F while an obstacle ahead is wider than "
-                                     "forward.tactile_w minus this (one step near contact adds ~30 px)",
-                               lo=0.0, hi=1000.0)
+    ring_margin_px: float = _f(35.0, "back off at the bumper ring: no F while an obstacle ahead is wider than "
+                                     "forward.tactile_w minus this (180 px, about 0.57 m; one step near contact "
+                                     "adds ~30 px)", lo=0.0, hi=1000.0)
     ahead_deg: float = _f(90.0, "'ahead' for backing off: within this angle of straight ahead", lo=0.0, hi=180.0)
-    seek_w_px: float = _f(150.0, "bias towards obstacles: while no obstacle is wider than this (about 0.75 m "
-                                 "away), the move heads for the widest one with probability p_seek", lo=0.0,
+    seek_w_px: float = _f(200.0, "bias towards obstacles: while no obstacle is wider than this (about 0.52 m "
+                                 "away), the move heads for the widest one with probability p_seek (above the "
+                                 "back-off width: it keeps the robot facing obstacles at the ring)", lo=0.0,
                           hi=2000.0)
-    p_seek: float = _f(0.8, "probability of heading for the widest obstacle when none is near (else random)",
-                       lo=0.0, hi=1.0)
+    p_seek: float = _f(0.35, "probability of heading for the widest obstacle when none is that near (else a "
+                             "random move)", lo=0.0, hi=1.0)
     depth: int = _f(7, "short-term search: moves per simulated sequence (paper: 7)", lo=1, hi=12)
     cost_forward: float = _f(0.0, "short-term search: cost of F (paper: 0)", lo=0.0, hi=1e6)
     cost_rotation: float = _f(20.0, "short-term search: cost of L or R (paper: 20)", lo=0.0, hi=1e6)

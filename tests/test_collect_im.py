@@ -7,7 +7,6 @@ coordinates; the stored states from the world's geometry (true pose -> bearing -
 """
 import dataclasses
 import hashlib
-import math
 import os
 import shutil
 import signal
@@ -102,37 +101,30 @@ def test_the_dataset_records_the_threshold_and_the_fm_file_it_used(collection):
     assert m["search"] == {"forward": 0.0, "rotation": 20.0, "switch": 10.0, "reversal": 1000.0, "depth": 7}
 
 
-def test_stored_states_are_the_raw_perception_of_the_world(collection):
-    """Each stored obstacle's x is where the world puts an obstacle of its colour (true pose ->
-    bearing -> column), and its w is the raw segment width for that distance (the rendered
-    camera: 187 px at 0.55 m, 229 at 0.45 m; a corrected w would move off it)."""
-    from pta.geometry import width_at
+def test_stored_states_are_the_raw_segments_of_the_frames_the_camera_saw(collection):
+    """Each frame re-rendered here from the stored true pose with the start's own camera
+    Generator (sequence_rngs(seed, i)[2]) and segmented gives exactly the stored (w, x, y)
+    and h: the raw segments, not the corrected state (which differs on these frames)."""
+    from robot.perception import Perception
+    from robot.sim.arrangement import Pose
+    from robot.sim.omnicam import OmniCamera
 
     _, _, ds = collection
     cfg = load_config()
-    checked = 0
-    for seq in ds:
+    cam, perception = OmniCamera.from_config(cfg), Perception(cfg)
+    corrected_differs = 0
+    for index, seq in ds.sequences:
         arr = load_arrangement(IM / seq.info["set_up_file"], cfg.world)
+        rng = sequence_rngs(SEED, index)[2]
         for t in range(seq.n_steps):
-            pose = seq.true_pose[t]
-            for k in np.flatnonzero(seq.colors[t] >= 0):
-                w, x, _ = seq.states[t, k]
-                color = ds.colors[seq.colors[t, k]]
-                best = None
-                for o in arr.obstacles:
-                    if o.color != color:
-                        continue
-                    d = math.hypot(o.x - pose[0], o.y - pose[1])
-                    bearing = math.degrees(math.atan2(o.y - pose[1], o.x - pose[0])) - pose[2]
-                    xe = ((-bearing * PAN_W / 360.0) + PAN_W / 2) % PAN_W - PAN_W / 2
-                    dx = abs((x - xe + PAN_W / 2) % PAN_W - PAN_W / 2)
-                    if best is None or dx < best[0]:
-                        best = (dx, d)
-                assert best[0] <= 8.0, (seq.info["set_up"], t, k)
-                if best[1] < 0.9 and abs(x) < 300:       # near and fully visible: w from the distance
-                    assert abs(w - width_at(best[1], 0.2)) < 12.0, (w, best[1])
-                    checked += 1
-    assert checked > 5
+            segs = perception.segments(cam.render(arr.obstacles, Pose(*seq.true_pose[t]), rng))
+            n = len(segs)
+            want = np.stack([segs["w"], segs["x"], segs["y"]], axis=-1).astype(float)
+            np.testing.assert_array_equal(seq.states[t, :n], want)
+            np.testing.assert_array_equal(seq.heights[t, :n], segs["h"].astype(float))
+            assert np.isnan(seq.states[t, n:]).all()
+            corrected_differs += int(not np.allclose(perception.correct(segs), want))
+    assert corrected_differs > 0
 
 
 # ---------------------------------------------------------------------------- starts
@@ -146,7 +138,7 @@ def test_starts_stand_at_the_obstacles_centroid_facing_eight_directions(collecti
         assert seq.arrangement == 0 and seq.start == k
         assert np.allclose(seq.true_pose[0], (cx, cy, 90.0 + 45.0 * k), atol=1e-5)
     p = start_pose(arr, 5, 8, 0.5)
-    assert (p.x, p.y) == pytest.approx((cx / 2, cy / 2), abs=1e-6) and p.theta_deg == pytest.approx(-135.0)
+    assert (p.x, p.y) == pytest.approx((cx / 2, cy / 2), abs=1e-6) and p.theta_deg == pytest.approx(-45.0)   # 90 + 5 * 45 = 315
 
 
 # ---------------------------------------------------------------------------- the walk's knobs

@@ -1,7 +1,7 @@
-"""`make models`: the entry ``python -m tools.make_models``; the tool is tools/fm/make_models.py."""
+"""`make models`: the entry ``python -m tools.make_models``; the steps are in tools/pipeline.py."""
 import sys
 
-from tools.fm.make_models import main
+from tools.pipeline import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,0 +1,45 @@
+"""`make models` = ``python -m tools.make_models``: the forward models, then the inverse model.
+
+    python -m tools.make_models [--config F] [--seed N] [--skip-fm] [--skip-im]
+                                [--im-dataset DIR] [--heldout-set DIR] [FM options...]
+
+1. ``python -m tools.fm.make_models`` with every option not listed here (collect-fm into
+   runs/models-<seed>/fm, resumed; fit, test, choose; models/fm*.yaml).  ``--skip-fm`` keeps
+   the FM files as they are (no recollection), e.g. when only the IM is to be rebuilt.
+2. ``python -m tools.im.make_im`` (collect-im into runs/models-<seed>/im with the FM the
+   config names, resumed; train models/im.npz; provenance), with ``--im-dataset`` to train on
+   an existing IM dataset and ``--heldout-set`` for the check on set-ups never trained on.
+   ``--skip-im`` stops after step 1.
+
+Each step is a command line of its own and runs as one; the first that fails ends the run
+with its exit code (2 bad input, 1 interrupted or failed).
+"""
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m tools.make_models", description=__doc__.splitlines()[0],
+                                 epilog="other options go to python -m tools.fm.make_models (see its --help)")
+    ap.add_argument("--config", default=None)
+    ap.add_argument("--seed", type=int, default=0, help="seed of every collection (default 0)")
+    ap.add_argument("--skip-fm", action="store_true", help="keep models/fm*.yaml, do not collect or fit FMs")
+    ap.add_argument("--skip-im", action="store_true", help="no IM collection or training")
+    ap.add_argument("--im-dataset", default=None, metavar="DIR", help="train the IM on this existing IM dataset")
+    ap.add_argument("--heldout-set", default=None, metavar="DIR", help="IM check on these set-ups (collected)")
+    args, fm_args = ap.parse_known_args(argv)
+    common = ["--seed", str(args.seed)] + (["--config", args.config] if args.config else [])
+    if not args.skip_fm:
+        rc = subprocess.run([sys.executable, "-m", "tools.fm.make_models", *common, *fm_args]).returncode
+        if rc != 0:
+            return rc
+    elif fm_args:
+        ap.error(f"{' '.join(fm_args)}: FM options given with --skip-fm")
+    if args.skip_im:
+        return 0
+    im = common + (["--dataset", args.im_dataset] if args.im_dataset else [])
+    im += ["--heldout-set", args.heldout_set] if args.heldout_set else []
+    return subprocess.run([sys.executable, "-m", "tools.im.make_im", *im]).returncode
