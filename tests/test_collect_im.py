@@ -32,7 +32,7 @@ from robot.sim.arrangement import load_arrangement
 ROOT = Path(__file__).resolve().parent.parent
 IM = ROOT / "data" / "arrangements" / "im"
 PAN_W = 1571
-N_STARTS, STEPS, SEED = 2, 10, 3
+N_STARTS, STEPS, SEED = 3, 10, 3
 TACTILE_W = 212.0          # not the default 215: the collection must use the configured threshold
 
 
@@ -134,9 +134,10 @@ def test_starts_stand_at_the_obstacles_centroid_facing_eight_directions(collecti
     arr = load_arrangement(IM / "im-01.yaml", cfg.world)
     cx = sum(o.x for o in arr.obstacles) / len(arr.obstacles)
     cy = sum(o.y for o in arr.obstacles) / len(arr.obstacles)
-    for k, seq in enumerate(ds):                     # starts 0, 1: im-01 directions 0 and 1
+    for k, seq in enumerate(ds):                     # starts 0, 1, 2: im-01 directions 0, 1, 2
         assert seq.arrangement == 0 and seq.start == k
-        assert np.allclose(seq.true_pose[0], (cx, cy, 90.0 + 45.0 * k), atol=1e-5)
+        assert np.allclose(seq.true_pose[0, :2], (cx, cy), atol=1e-5)
+        assert abs((seq.true_pose[0, 2] - (90.0 + 45.0 * k) + 180.0) % 360.0 - 180.0) < 1e-5
     p = start_pose(arr, 5, 8, 0.5)
     assert (p.x, p.y) == pytest.approx((cx / 2, cy / 2), abs=1e-6) and p.theta_deg == pytest.approx(-45.0)   # 90 + 5 * 45 = 315
 
@@ -221,7 +222,7 @@ def test_killed_halfway_and_rerun_it_resumes_with_the_same_dataset(collection, s
     cfg_file = tmp_path / "config.yaml"
     cfg_file.write_text(f"forward: {{tactile_w: {TACTILE_W}}}\n", encoding="utf-8")
     cmd = [sys.executable, "-m", "robot", "collect-im", "--config", str(cfg_file), "--out", str(out),
-           "--starts", "3", "--steps", str(STEPS), "--seed", str(SEED), "--world-set", str(set_up_dir),
+           "--starts", str(N_STARTS), "--steps", str(STEPS), "--seed", str(SEED), "--world-set", str(set_up_dir),
            "--no-progress"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -238,18 +239,18 @@ def test_killed_halfway_and_rerun_it_resumes_with_the_same_dataset(collection, s
             proc.kill()
             proc.wait(10)
     before = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in out.glob("seq-*.npz")}
-    assert {"seq-00000.npz", "seq-00001.npz"} <= set(before) and len(before) < 3
+    assert {"seq-00000.npz", "seq-00001.npz"} <= set(before) and len(before) < N_STARTS
     done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in out.iterdir()) == ["manifest.yaml", "seq-00000.npz", "seq-00001.npz",
                                                      "seq-00002.npz"]
     for name, (data, mtime) in before.items():
         assert (out / name).read_bytes() == data and (out / name).stat().st_mtime_ns == mtime
-    assert f"3 starts ({3 - len(before)} recorded now" in done.stdout
+    assert f"{N_STARTS} starts ({N_STARTS - len(before)} recorded now" in done.stdout
     _, _, ref = collection                        # the uninterrupted in-process run, same seed
     resumed = load_im_dataset(out)
+    assert [i for i, _ in ref.sequences] == [i for i, _ in resumed.sequences] == list(range(N_STARTS))
     for (i, a), (j, b) in zip(ref.sequences, resumed.sequences):
-        assert i == j
         for key in ("states", "heights", "colors", "labels", "cost", "best", "moves"):
             np.testing.assert_array_equal(getattr(a, key), getattr(b, key))
         np.testing.assert_allclose(a.true_pose, b.true_pose, rtol=0, atol=1e-9)
