@@ -37,7 +37,8 @@ def main(argv: list[str] | None = None) -> int:
         if rc != 0:
             return rc
     elif fm_args:
-        ap.error(f"{' '.join(fm_args)}: FM options given with --skip-fm")
+        print(f"make_models: {' '.join(fm_args)}: FM options given with --skip-fm", file=sys.stderr)
+        return 2
     if args.skip_im:
         return 0
     im = common + (["--dataset", args.im_dataset] if args.im_dataset else [])

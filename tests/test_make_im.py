@@ -1,0 +1,95 @@
+"""The IM part of make models (tools/im/make_im.py, tools/pipeline.py) and the collection's
+dataset as tools/im/train_im.py reads it."""
+import dataclasses
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pta.blob import BlobMapping
+from pta.inverse import InverseModel
+from robot.collect.im import collect_im
+from robot.config import load_config
+from robot.im_dataset import NO_LABEL, load_im_dataset
+from tools.im.make_im import heldout_scores
+
+ROOT = Path(__file__).resolve().parent.parent
+IM = ROOT / "data" / "arrangements" / "im"
+
+
+@pytest.fixture(scope="module")
+def dataset(tmp_path_factory):
+    d = tmp_path_factory.mktemp("im-setups")
+    shutil.copy(IM / "im-02.yaml", d / "im-02.yaml")
+    cfg = load_config()
+    cfg = dataclasses.replace(cfg, robot=dataclasses.replace(cfg.robot, port="sim://make-im-test"),
+                              collect_im=dataclasses.replace(cfg.collect_im, steps=12, headings=2))
+    out = tmp_path_factory.mktemp("im") / "ds"
+    collect_im(cfg, out, seed=7, progress=False, set_ups=d)
+    return out
+
+
+def test_train_im_reads_the_collection_as_written(dataset):
+    from tools.im.train_im import load_examples
+
+    ds = load_im_dataset(dataset)
+    ex = load_examples(dataset)
+    keep = [seq.labels != NO_LABEL for seq in ds]
+    assert len(ex.labels) == sum(int(k.sum()) for k in keep) and ex.n_unlabelled == sum(int((~k).sum()) for k in keep)
+    np.testing.assert_array_equal(ex.labels, np.concatenate([seq.labels[k] for seq, k in zip(ds, keep)]))
+    assert set(ex.arrangement) == {0} and ex.meta["tactile_w"] == load_config().forward.tactile_w
+    row = 0
+    for seq, k in zip(ds, keep):
+        st = seq.states[k]
+        np.testing.assert_array_equal(ex.states[row:row + len(st), :st.shape[1]], st)
+        row += len(st)
+
+
+def _model(means_offset: float | None) -> InverseModel:
+    """Betas zero (every q-hat 0.5), or beta = 1 on pixel 0 with x-bar -0.1 there (every q-hat >= 0.6)."""
+    cfg = load_config()
+    blob = BlobMapping(cfg.im.blob_h_of_w, cfg.im.blob_radius_scale, cfg.perception.pan_w, cfg.perception.pan_h)
+    means, betas = np.zeros((3, blob.n_pixels)), np.zeros((3, blob.n_pixels))
+    if means_offset is not None:
+        betas[:, 0], means[:, 0] = 1.0, means_offset
+    return InverseModel(means, betas, blob, cfg.forward.tactile_w)
+
+
+def test_heldout_scores_count_agreement_per_module_and_overall(dataset):
+    lab = np.concatenate([seq.labels[seq.labels != NO_LABEL] for seq in load_im_dataset(dataset)]).astype(int)
+    n = {m: int(np.sum(lab == m)) for m in (0, 1, 2)}
+    assert min(n.values()) > 0
+    # every q-hat 0.5: each module says its second move (q > 0.5 is m1), DET ties to F
+    s = heldout_scores(_model(None), dataset)
+    assert s["examples"] == len(lab) and s["label_counts"] == [n[0], n[1], n[2]]
+    assert s["accuracy_det"] == pytest.approx(n[0] / len(lab))
+    assert s["modules"]["forward-left"]["accuracy"] == pytest.approx(n[1] / (n[0] + n[1]))
+    assert s["modules"]["forward-right"]["accuracy"] == pytest.approx(n[2] / (n[0] + n[2]))
+    assert s["modules"]["left-right"]["accuracy"] == pytest.approx(n[2] / (n[1] + n[2]))
+    # every q-hat above 0.5: each module says its first move, DET says F
+    s = heldout_scores(_model(-0.1), dataset)
+    assert s["modules"]["forward-left"]["accuracy"] == pytest.approx(n[0] / (n[0] + n[1]))
+    assert s["modules"]["left-right"]["accuracy"] == pytest.approx(n[1] / (n[1] + n[2]))
+    assert s["accuracy_det"] == pytest.approx(n[0] / len(lab))
+
+
+@pytest.mark.parametrize("argv, code, needle", [
+    (["--skip-fm", "--skip-im"], 0, None),
+    (["--skip-fm", "--skip-im", "--dataset", "runs/fm"], 2, "FM options given with --skip-fm"),
+])
+def test_make_models_options(argv, code, needle):
+    r = subprocess.run([sys.executable, "-m", "tools.make_models", *argv], cwd=ROOT, capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=60)
+    assert r.returncode == code, r.stderr
+    if needle:
+        assert len(r.stderr.strip().splitlines()) == 1 and needle in r.stderr
+
+
+def test_make_im_refuses_dataset_with_out_in_one_line(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "tools.im.make_im", "--dataset", str(tmp_path), "--out", str(tmp_path)],
+                       cwd=ROOT, capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=60)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "--dataset" in r.stderr
