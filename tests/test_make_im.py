@@ -80,6 +80,7 @@ def test_heldout_scores_count_agreement_per_module_and_overall(dataset):
 @pytest.mark.parametrize("argv, code, needle", [
     (["--skip-fm", "--skip-im"], 0, None),
     (["--skip-fm", "--skip-im", "--dataset", "runs/fm"], 2, "FM options given with --skip-fm"),
+    (["--skip-fm", "--heldout-seed", "0"], 2, "--heldout-seed: 0 makes the committed set-ups"),
 ])
 def test_make_models_options(argv, code, needle):
     r = subprocess.run([sys.executable, "-m", "tools.make_models", *argv], cwd=ROOT, capture_output=True, text=True,
@@ -93,3 +94,9 @@ def test_make_im_refuses_dataset_with_out_in_one_line(tmp_path):
     r = subprocess.run([sys.executable, "-m", "tools.im.make_im", "--dataset", str(tmp_path), "--out", str(tmp_path)],
                        cwd=ROOT, capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=60)
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "--dataset" in r.stderr
+
+
+def test_make_im_trains_on_everything_only_with_a_heldout_set(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "tools.im.make_im", "--dataset", str(tmp_path), "--train-all"],
+                       cwd=ROOT, capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=60)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "--train-all" in r.stderr

@@ -1,15 +1,18 @@
 """`make models` = ``python -m tools.make_models``: the forward models, then the inverse model.
 
     python -m tools.make_models [--config F] [--seed N] [--skip-fm] [--skip-im]
-                                [--im-dataset DIR] [--heldout-set DIR] [FM options...]
+                                [--im-dataset DIR] [--heldout-seed N | --no-heldout] [FM options...]
 
 1. ``python -m tools.fm.make_models`` with every option not listed here (collect-fm into
    runs/models-<seed>/fm, resumed; fit, test, choose; models/fm*.yaml).  ``--skip-fm`` keeps
    the FM files as they are (no recollection), e.g. when only the IM is to be rebuilt.
 2. ``python -m tools.im.make_im`` (collect-im into runs/models-<seed>/im with the FM the
    config names, resumed; train models/im.npz; provenance), with ``--im-dataset`` to train on
-   an existing IM dataset and ``--heldout-set`` for the check on set-ups never trained on.
-   ``--skip-im`` stops after step 1.
+   an existing IM dataset.  Held out: 6 more IM set-ups generated with another seed
+   (``python -m tools.gen_arrangements --seed 1`` into runs/heldout-seed1,
+   never used for training or tuning) are collected the same way, the IM is trained on
+   every arrangement of its own data and checked there (``--no-heldout``: train_im's own
+   split of the 6 arrangements instead).  ``--skip-im`` stops after step 1.
 
 Each step is a command line of its own and runs as one; the first that fails ends the run
 with its exit code (2 bad input, 1 interrupted or failed).
@@ -29,7 +32,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--skip-fm", action="store_true", help="keep models/fm*.yaml, do not collect or fit FMs")
     ap.add_argument("--skip-im", action="store_true", help="no IM collection or training")
     ap.add_argument("--im-dataset", default=None, metavar="DIR", help="train the IM on this existing IM dataset")
-    ap.add_argument("--heldout-set", default=None, metavar="DIR", help="IM check on these set-ups (collected)")
+    ap.add_argument("--heldout-seed", type=int, default=1, metavar="N",
+                    help="IM check on 6 set-ups made by python -m tools.gen_arrangements --seed N (default 1; "
+                         "never trained or tuned on), the IM trained on every arrangement of its own data")
+    ap.add_argument("--no-heldout", action="store_true", help="no extra held-out set: train_im's own split only")
     args, fm_args = ap.parse_known_args(argv)
     common = ["--seed", str(args.seed)] + (["--config", args.config] if args.config else [])
     if not args.skip_fm:
@@ -42,5 +48,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.skip_im:
         return 0
     im = common + (["--dataset", args.im_dataset] if args.im_dataset else [])
-    im += ["--heldout-set", args.heldout_set] if args.heldout_set else []
+    if not args.no_heldout:
+        if args.heldout_seed == 0:
+            print("make_models: --heldout-seed: 0 makes the committed set-ups, not held-out ones", file=sys.stderr)
+            return 2
+        out = f"runs/heldout-seed{args.heldout_seed}"
+        rc = subprocess.run([sys.executable, "-m", "tools.gen_arrangements", "--seed", str(args.heldout_seed),
+                             "--out", out], stdout=subprocess.DEVNULL).returncode
+        if rc != 0:
+            return rc
+        im += ["--heldout-set", f"{out}/im", "--train-all"]
     return subprocess.run([sys.executable, "-m", "tools.im.make_im", *im]).returncode

@@ -1,7 +1,7 @@
 """The IM part of `make models`: collect IM data by short-term search, train models/im.npz, check it.
 
     python -m tools.im.make_im [--config F] [--seed N] [--dataset DIR | --out DIR] [--model F]
-                               [--heldout-set DIR [--heldout-out DIR]] [--plots DIR]
+                               [--heldout-set DIR [--heldout-out DIR] [--train-all]] [--plots DIR]
 
 1. Data: a simulated IM collection (robot.collect.im.collect_im, the ``collect-im`` mode,
    with the configured FM and tactile threshold) with ``--seed`` into ``--out`` (default
@@ -10,6 +10,8 @@
 2. Training: ``python -m tools.im.train_im`` on it (one PLS module per pair of moves; the
    held-out arrangements and the scores are that tool's), writing ``--model`` (default the
    config's im.model) and its sidecar.
+   With ``--train-all`` (needs ``--heldout-set``) on every arrangement of it (a copy of the
+   config with im.test_fraction 0).
 3. With ``--heldout-set DIR``: an IM collection on those set-ups (e.g. made by
    ``python -m tools.gen_arrangements --seed 1 --out runs/heldout``, so never used for
    training or tuning) into ``--heldout-out`` (default runs/models-<seed>/im-heldout), and
@@ -72,12 +74,31 @@ def heldout_scores(model, dataset_dir: Path) -> dict:
     return out
 
 
-def train(dataset: Path, model: Path, config: str | None, seed: int, plots: str | None) -> int:
-    """``python -m tools.im.train_im`` (a command line of its own: run, not imported)."""
+def train(dataset: Path, model: Path, config: str | None, seed: int, plots: str | None,
+          test_fraction: float | None = None) -> int:
+    """``python -m tools.im.train_im`` (a command line of its own: run, not imported).
+
+    test_fraction : if given, the training runs on a copy of the config with this
+        im.test_fraction (0: every arrangement of the dataset is trained on).
+    """
+    import tempfile
+
+    import yaml
+
+    from robot.config import DEFAULT_CONFIG, load_config
+    from robot.yamlfile import read_yaml
+
     cmd = [sys.executable, "-m", TRAIN_MODULE, str(dataset), "--out", str(model), "--seed", str(seed)]
-    cmd += ["--config", config] if config else []
     cmd += ["--plots", plots] if plots else []
-    return subprocess.run(cmd).returncode
+    if test_fraction is None:
+        return subprocess.run(cmd + (["--config", config] if config else [])).returncode
+    data = read_yaml(Path(config) if config else DEFAULT_CONFIG, "config file") or {}
+    data.setdefault("im", {})["test_fraction"] = float(test_fraction)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "config.yaml"
+        path.write_text(yaml.safe_dump(data), encoding="utf-8")
+        load_config(path)                       # the same checks as any config
+        return subprocess.run(cmd + ["--config", str(path)]).returncode
 
 
 def add_provenance(model_path: Path, dataset: Path, extra: dict) -> None:
@@ -102,6 +123,9 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--heldout-out", default=None, metavar="DIR",
                     help="their collection folder (default runs/models-<seed>/im-heldout; resumed)")
     ap.add_argument("--plots", default=None, metavar="DIR", help="also write DIR/fig6-im.png")
+    ap.add_argument("--train-all", action="store_true",
+                    help="train on every arrangement of the dataset (im.test_fraction 0); the held-out check is "
+                         "then --heldout-set's alone")
     return ap
 
 
@@ -117,6 +141,8 @@ def main(argv: list[str] | None = None) -> int:
         cfg = load_config(args.config)
         if args.seed < 0:
             raise BadInputError(f"--seed: {args.seed} is below the minimum 0")
+        if args.train_all and args.heldout_set is None:
+            raise BadInputError("--train-all: needs --heldout-set (else nothing is held out)")
         if args.dataset is not None and args.out is not None:
             raise BadInputError("--dataset: given with --out (use an existing dataset or collect one)")
         model_path = project_path(args.model or cfg.im.model)
@@ -129,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
                 return 1
         ds = load_im_dataset(path)
         t_collect = time.monotonic() - t0
-        rc = train(path, model_path, args.config, args.seed, args.plots)
+        rc = train(path, model_path, args.config, args.seed, args.plots, 0.0 if args.train_all else None)
         if rc != 0:
             return rc
         extra = {"collection": {"dataset": _relative(path), "seed": ds.meta.get("seed"), "starts": len(ds),
