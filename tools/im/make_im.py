@@ -64,7 +64,7 @@ def heldout_scores(model, dataset_dir: Path) -> dict:
         labels.append(seq.labels[keep].astype(int))
     s, lab = np.concatenate(states), np.concatenate(labels)
     q = model.qhat(s)
-    out = {"dataset": str(dataset_dir), "examples": int(len(lab)), "label_counts": np.bincount(lab, minlength=3)
+    out = {"dataset": _relative(dataset_dir), "examples": int(len(lab)), "label_counts": np.bincount(lab, minlength=3)
            .tolist(), "accuracy_det": float(np.mean(decide_det(q) == lab)), "modules": {}}
     for j, (m1, m2) in enumerate(PAIRS):
         sel = np.isin(lab, (m1, m2))
@@ -88,17 +88,20 @@ def train(dataset: Path, model: Path, config: str | None, seed: int, plots: str 
     from robot.config import DEFAULT_CONFIG, load_config
     from robot.yamlfile import read_yaml
 
-    cmd = [sys.executable, "-m", TRAIN_MODULE, str(dataset), "--out", str(model), "--seed", str(seed)]
-    cmd += ["--plots", plots] if plots else []
+    root = DEFAULT_CONFIG.parent        # run from the project root: the provenance names the dataset relative to it
+    cmd = [sys.executable, "-m", TRAIN_MODULE, _relative(dataset), "--out", str(Path(model).resolve()),
+           "--seed", str(seed)]
+    cmd += ["--plots", str(Path(plots).resolve())] if plots else []
+    config = str(Path(config).resolve()) if config else None
     if test_fraction is None:
-        return subprocess.run(cmd + (["--config", config] if config else [])).returncode
+        return subprocess.run(cmd + (["--config", config] if config else []), cwd=root).returncode
     data = read_yaml(Path(config) if config else DEFAULT_CONFIG, "config file") or {}
     data.setdefault("im", {})["test_fraction"] = float(test_fraction)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "config.yaml"
         path.write_text(yaml.safe_dump(data), encoding="utf-8")
         load_config(path)                       # the same checks as any config
-        return subprocess.run(cmd + ["--config", str(path)]).returncode
+        return subprocess.run(cmd + ["--config", str(path)], cwd=root).returncode
 
 
 def add_provenance(model_path: Path, dataset: Path, extra: dict) -> None:
