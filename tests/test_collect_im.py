@@ -6,6 +6,7 @@ walk's rules from hand-built states; the start poses from the set-up file's obst
 coordinates; the stored states from the world's geometry (true pose -> bearing -> panorama x).
 """
 import dataclasses
+import math
 import hashlib
 import os
 import shutil
@@ -294,3 +295,39 @@ def test_bad_flags_and_config_exit_2_with_one_line(tmp_path, set_up_dir, args, c
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and needle in lines[0], r.stderr
     assert not list((tmp_path / "ds").glob("seq-*.npz")) if (tmp_path / "ds").exists() else True
+
+
+# ---------------------------------------------------------------------------- the operator
+def test_real_robot_path_asks_the_operator_before_each_start(tmp_path, set_up_dir):
+    """A real port (TCP to a simulated Pioneer) and an image-file camera: the operator is told,
+    before each start, where each obstacle goes relative to the robot as that start faces
+    (the centroid start, heading turned by 45 deg per direction); no true pose is recorded."""
+    from robot.imagefile import write_image
+    from robot.sim.omnicam import OmniCamera
+    from robot.sim.transports import serve_tcp
+    from robot.sim.world import World
+
+    cfg0 = load_config()
+    arr = load_arrangement(IM / "im-01.yaml", cfg0.world)
+    image = tmp_path / "frame.png"
+    write_image(image, OmniCamera.from_config(cfg0).render(arr.obstacles, arr.robot, np.random.default_rng(0)))
+    world = World(arr, cfg0.world, cfg0.sim, np.random.default_rng(0))
+    asked = []
+    with serve_tcp(cfg0.sim, "127.0.0.1", 0, body=world) as srv:
+        cfg = _cfg(port=srv.url)
+        cfg = dataclasses.replace(cfg, camera=dataclasses.replace(cfg.camera, source=str(image)),
+                                  collect_im=dataclasses.replace(cfg.collect_im, steps=1))
+        collect_im(cfg, tmp_path / "ds", 2, seed=0, operator=asked.append, progress=False, set_ups=set_up_dir)
+    assert len(asked) == 2 and all("im-01" in a for a in asked)
+    cx = sum(o.x for o in arr.obstacles) / len(arr.obstacles)
+    cy = sum(o.y for o in arr.obstacles) / len(arr.obstacles)
+    for k, text in enumerate(asked):            # the first obstacle, from the start of direction k
+        o = arr.obstacles[0]
+        d = math.hypot(o.x - cx, o.y - cy)
+        b = (math.degrees(math.atan2(o.y - cy, o.x - cx)) - (90.0 + 45.0 * k) + 180.0) % 360.0 - 180.0
+        line = text.splitlines()[1]
+        assert f"{d:.2f} m" in line and f"{abs(b):.0f} deg to the {'LEFT' if b > 0 else 'RIGHT'}" in line
+    ds = load_im_dataset(tmp_path / "ds")
+    assert ds.meta["world"] == "real" and len(ds) == 2
+    for seq in ds:
+        assert np.isnan(seq.true_pose).all() and seq.n_steps == 1
