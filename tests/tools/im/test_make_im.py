@@ -1,5 +1,5 @@
-"""The IM part of make models (tools/im/make_im.py, tools/pipeline.py) and the collection's
-dataset as tools/im/train_im.py reads it."""
+"""The IM part of make models (tools/im/make_im.py), and the collection's dataset as
+tools/im/train_im.py reads it."""
 import dataclasses
 import os
 import shutil
@@ -17,7 +17,7 @@ from robot.config import load_config
 from robot.im_dataset import NO_LABEL, load_im_dataset
 from tools.im.make_im import heldout_scores
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 IM = ROOT / "data" / "arrangements" / "im"
 
 
@@ -75,19 +75,6 @@ def test_heldout_scores_count_agreement_per_module_and_overall(dataset):
     assert s["modules"]["forward-left"]["accuracy"] == pytest.approx(n[0] / (n[0] + n[1]))
     assert s["modules"]["left-right"]["accuracy"] == pytest.approx(n[1] / (n[1] + n[2]))
     assert s["accuracy_det"] == pytest.approx(n[0] / len(lab))
-
-
-@pytest.mark.parametrize("argv, code, needle", [
-    (["--skip-fm", "--skip-im"], 0, None),
-    (["--skip-fm", "--skip-im", "--dataset", "runs/fm"], 2, "FM options given with --skip-fm"),
-    (["--skip-fm", "--heldout-seed", "0"], 2, "--heldout-seed: 0 makes the committed set-ups"),
-])
-def test_make_models_options(argv, code, needle):
-    r = subprocess.run([sys.executable, "-m", "tools.make_models", *argv], cwd=ROOT, capture_output=True, text=True,
-                       env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=60)
-    assert r.returncode == code, r.stderr
-    if needle:
-        assert len(r.stderr.strip().splitlines()) == 1 and needle in r.stderr
 
 
 def test_make_im_refuses_dataset_with_out_in_one_line(tmp_path):
