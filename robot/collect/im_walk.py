@@ -6,8 +6,8 @@ paper's ca. 1300 F / 2400 L / 1100 R say its walks kept close to obstacles witho
 the ring.  Each step's move is decided from the perceived state s (n, 3) (w, x, y) px:
 
 1. **random** (the default): F with p_forward, L and R with (1 - p_forward) / 2 each;
-2. **seek** (bias towards obstacles): when no obstacle is wider than seek_w (about 0.7 m
-   away at 150 px), with probability p_seek the move heads for the widest obstacle: F when
+2. **seek** (bias towards obstacles): when no obstacle is wider than seek_w (default 200 px,
+   about 0.52 m away), with probability p_seek the move heads for the widest obstacle: F when
    it is within aim_px of straight ahead (half a turn's shift, so one more turn would not
    bring it nearer the centre), else the turn that brings it towards the centre (L when it is
    on the left, x < 0: a left turn adds about +60 px to x);
@@ -15,6 +15,13 @@ the ring.  Each step's move is decided from the perceived state s (n, 3) (w, x, 
    of straight ahead is wider than forward.tactile_w - ring_margin_px: it becomes a turn away
    from the widest such obstacle (robot.collect.walk.safe_move, the FM walk's rule), so no F
    is ever executed inside that margin.
+
+Since seek_w (200 px) is above the back-off width (215 - 35 = 180 px), a robot that has come
+near an obstacle keeps turning towards it and away from it at the ring: it faces obstacles
+often, where the search says "turn".  The defaults were tuned on im-01, im-03 and im-05
+(4 directions, 1200 steps): a far-seeking walk (seek below 150 px, p_seek 0.8, margin 25 px)
+gave 50 % F and 8 % infeasible steps; seek below 200 px with p_seek 0.6, 13 % F; the
+defaults, 29 % F / 39 % L / 32 % R, 1.5 % infeasible, no stall (paper: 27 / 50 / 23 %).
 
 Two draws per step (seek or not, the random move) whatever is used, so one Generator gives
 the same draws for the same steps.
