@@ -13,7 +13,7 @@ At each of ``steps`` real steps (paper: 100) the robot perceives (the RAW segmen
 applies no correction to IM training data, Sect. 2.2.2), runs the short-term search
 (pta/search.py) on the perceived state with the configured FM (``forward.model``, its
 correction setting: robot.models.forward_model_from_config) and tactile threshold
-``forward.tactile_w``, stores (state, label, cost, feasible, start_contact, best sequence),
+(robot.models.tactile_w_from_config: ``forward.tactile_w``, else the FM file's), stores (state, label, cost, feasible, start_contact, best sequence),
 then makes one real move of the IM walk (robot/collect/im_walk.py).  A stall (contact) ends
 the start early.  Stored with robot/im_dataset.py (crash-safe, resumable; robot/collect/
 recorder.py): a rerun skips the complete starts, and start ``i`` draws only from Generators
@@ -39,6 +39,7 @@ from robot.collect.walk import execute
 from robot.config import Config, project_path, with_overrides
 from robot.errors import BadInputError, RobotMotionError
 from robot.im_dataset import NO_LABEL, ImDatasetWriter, ImSequence
+from robot.models import tactile_w_from_config
 
 
 def search_costs(cfg: Config) -> SearchCosts:
@@ -86,7 +87,7 @@ def collection_meta(cfg: Config, fm, seed: int, set_up_dir, n_set_ups: int, para
     return {"mode": "collect-im", "world": "simulated" if sim_robot_name(cfg.robot.port) is not None else "real",
             "seed": int(seed), "set_ups": str(set_up_dir), "set_up_count": n_set_ups, "headings": c.headings,
             "start_fraction": c.start_fraction, "steps": c.steps,
-            "tactile_w": cfg.forward.tactile_w, "fm_model": str(cfg.forward.model),
+            "tactile_w": tactile_w_from_config(cfg), "fm_model": str(cfg.forward.model),
             "fm_sha256": _sha256(project_path(cfg.forward.model)), "fm_correction": fm.correction is not None,
             "search": dataclasses.asdict(search_costs(cfg)),
             "walk": {"p_forward": params.p_forward, "near_w": params.near_w, "ahead_px": round(params.ahead_px, 3),
@@ -155,7 +156,7 @@ def record_start(index, seed, start, stage, perception, color_index, fm, costs, 
     a, k, path, arr = start
     move_rng, world_rng, camera_rng = sequence_rngs(seed, index)
     stage.place(arr, index, world_rng, camera_rng)
-    robot, tactile_w = stage.robot, cfg.forward.tactile_w
+    robot, tactile_w = stage.robot, tactile_w_from_config(cfg)
     rows = []
     end = "length"
     whys = {"random": 0, "seek": 0, "backoff": 0}

@@ -35,6 +35,7 @@ import numpy as np
 from pta.moves import Move
 from robot.collect.walk import safe_move
 from robot.config import Config
+from robot.models import tactile_w_from_config
 
 WHY = ("random", "seek", "backoff")
 
@@ -53,7 +54,7 @@ class ImWalkParams:
     @classmethod
     def from_config(cls, cfg: Config) -> "ImWalkParams":
         c, pan_w = cfg.collect_im, cfg.perception.pan_w
-        return cls(p_forward=c.p_forward, near_w=cfg.forward.tactile_w - c.ring_margin_px,
+        return cls(p_forward=c.p_forward, near_w=tactile_w_from_config(cfg) - c.ring_margin_px,
                    ahead_px=c.ahead_deg * pan_w / 360.0, seek_w=c.seek_w_px, p_seek=c.p_seek,
                    aim_px=cfg.robot.turn_deg * pan_w / 720.0)
 

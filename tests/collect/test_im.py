@@ -65,7 +65,7 @@ def _fm_as_configured():
     assert cfg.forward.correction_step is None
     params, meta = load_model(ROOT / cfg.forward.model)
     on = True if meta["correction_step"] is None else meta["correction_step"]
-    step = CorrectionStep(w_from_y=tuple(cfg.forward.w_from_y), y_from_w=tuple(cfg.correction.y_from_w))
+    step = CorrectionStep(w_from_y=tuple(cfg.forward.w_from_y), y_from_w=tuple(cfg.forward.y_from_w))
     return ForwardModel(params, step if on else None), on
 
 

@@ -15,6 +15,7 @@ from pta.inverse import InverseModel
 from robot.collect.im import collect_im
 from robot.config import load_config
 from robot.im_dataset import NO_LABEL, load_im_dataset
+from robot.models import load_model
 from tools.im.make_im import heldout_scores
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -41,7 +42,9 @@ def test_train_im_reads_the_collection_as_written(dataset):
     keep = [seq.labels != NO_LABEL for seq in ds]
     assert len(ex.labels) == sum(int(k.sum()) for k in keep) and ex.n_unlabelled == sum(int((~k).sum()) for k in keep)
     np.testing.assert_array_equal(ex.labels, np.concatenate([seq.labels[k] for seq, k in zip(ds, keep)]))
-    assert set(ex.arrangement) == {0} and ex.meta["tactile_w"] == load_config().forward.tactile_w
+    # the config leaves forward.tactile_w null: the FM file's threshold
+    assert load_config().forward.tactile_w is None
+    assert set(ex.arrangement) == {0} and ex.meta["tactile_w"] == load_model(ROOT / "models" / "fm.yaml")[1]["tactile"]["w"]
     row = 0
     for seq, k in zip(ds, keep):
         st = seq.states[k]
@@ -56,7 +59,7 @@ def _model(means_offset: float | None) -> InverseModel:
     means, betas = np.zeros((3, blob.n_pixels)), np.zeros((3, blob.n_pixels))
     if means_offset is not None:
         betas[:, 0], means[:, 0] = 1.0, means_offset
-    return InverseModel(means, betas, blob, cfg.forward.tactile_w)
+    return InverseModel(means, betas, blob, 215.0)
 
 
 def test_heldout_scores_count_agreement_per_module_and_overall(dataset):
