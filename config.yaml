@@ -107,7 +107,7 @@ collect_im:  # inverse-model training collection
   start_fraction: 1.0  # where the robot stands: this fraction of the way from the set-up's start position to the centroid of its obstacles (1 = the centroid)
   steps: 100  # real moves per start, a search before each (paper: 100)
   p_forward: 0.5  # random move: probability of F; L and R share the rest
-  ring_margin_px: 35.0  # back off at the bumper ring: no F while an obstacle ahead is wider than forward.tactile_w minus this (180 px, about 0.57 m; one step near contact adds ~30 px)
+  ring_margin_px: 35.0  # back off at the bumper ring: no F while an obstacle ahead is wider than the tactile threshold minus this (151 px, about 0.68 m, with the FM file's 186.3 px; 180 px with the paper's 215; one step near contact adds 20-30 px)
   ahead_deg: 90.0  # 'ahead' for backing off: within this angle of straight ahead
   seek_w_px: 200.0  # bias towards obstacles: while no obstacle is wider than this (about 0.52 m away), the move heads for the widest one with probability p_seek (above the back-off width: it keeps the robot facing obstacles at the ring)
   p_seek: 0.35  # probability of heading for the widest obstacle when none is that near (else a random move)

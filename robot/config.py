@@ -237,8 +237,8 @@ class CollectImConfig:
     steps: int = _f(100, "real moves per start, a search before each (paper: 100)", lo=1, hi=10000)
     p_forward: float = _f(0.5, "random move: probability of F; L and R share the rest", lo=0.0, hi=1.0)
     ring_margin_px: float = _f(35.0, "back off at the bumper ring: no F while an obstacle ahead is wider than "
-                                     "forward.tactile_w minus this (180 px, about 0.57 m; one step near contact "
-                                     "adds ~30 px)", lo=0.0, hi=1000.0)
+                                     "the tactile threshold minus this (151 px, about 0.68 m, with the FM file's "
+                                     "186.3 px; 180 px with the paper's 215; one step near contact adds 20-30 px)", lo=0.0, hi=1000.0)
     ahead_deg: float = _f(90.0, "'ahead' for backing off: within this angle of straight ahead", lo=0.0, hi=180.0)
     seek_w_px: float = _f(200.0, "bias towards obstacles: while no obstacle is wider than this (about 0.52 m "
                                  "away), the move heads for the widest one with probability p_seek (above the "

@@ -12,14 +12,14 @@ the ring.  Each step's move is decided from the perceived state s (n, 3) (w, x, 
    bring it nearer the centre), else the turn that brings it towards the centre (L when it is
    on the left, x < 0: a left turn adds about +60 px to x);
 3. **back off** (at the ring): the move from 1 or 2 is F while an obstacle within ahead_px
-   of straight ahead is wider than forward.tactile_w - ring_margin_px: it becomes a turn away
+   of straight ahead is wider than the tactile threshold - ring_margin_px: it becomes a turn away
    from the widest such obstacle (robot.collect.walk.safe_move, the FM walk's rule), so no F
    is ever executed inside that margin.
 
-Since seek_w (200 px) is above the back-off width (215 - 35 = 180 px), a robot that has come
-near an obstacle keeps turning towards it and away from it at the ring: it faces obstacles
-often, where the search says "turn".  The defaults were tuned on im-01, im-03 and im-05
-(4 directions, 1200 steps): a far-seeking walk (seek below 150 px, p_seek 0.8, margin 25 px)
+Since seek_w (200 px) is above the back-off width (tactile threshold - 35 px), a robot that
+has come near an obstacle keeps turning towards it and away from it at the ring: it faces
+obstacles often, where the search says "turn".  The defaults were tuned on im-01, im-03 and
+im-05 (4 directions, 1200 steps) with the paper's threshold, 215 px: a far-seeking walk (seek below 150 px, p_seek 0.8, margin 25 px)
 gave 50 % F and 8 % infeasible steps; seek below 200 px with p_seek 0.6, 13 % F; the
 defaults, 29 % F / 39 % L / 32 % R, 1.5 % infeasible, no stall (paper: 27 / 50 / 23 %).
 
