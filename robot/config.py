@@ -225,6 +225,39 @@ class CollectFmConfig:
 
 
 @dataclass(frozen=True)
+class CollectImConfig:
+    """The inverse-model training collection, ``collect-im`` (paper Sect. 3.3.2; robot/collect/im.py)."""
+
+    set_ups: str = _f("data/arrangements/im", "folder of set-up YAML files (paper: 6 arrangements of about 10 "
+                                              "obstacles), used in sorted order (relative to the project root)")
+    headings: int = _f(8, "viewing directions per set-up: the start heading turned in 360/headings deg steps "
+                          "(paper: 8)", lo=1, hi=360)
+    start_fraction: float = _f(1.0, "where the robot stands: this fraction of the way from the set-up's start "
+                                    "position to the centroid of its obstacles (1 = the centroid)", lo=0.0, hi=1.0)
+    steps: int = _f(100, "real moves per start, a search before each (paper: 100)", lo=1, hi=10000)
+    p_forward: float = _f(0.5, "random move: probability of F; L and R share the rest", lo=0.0, hi=1.0)
+    ring_margin_px: float = _f(35.0, "back off at the bumper ring: no F while an obstacle ahead is wider than "
+                                     "the tactile threshold minus this (151 px, about 0.68 m, with the FM file's "
+                                     "186.3 px; 180 px with the paper's 215; one step near contact adds 20-30 px)", lo=0.0, hi=1000.0)
+    ahead_deg: float = _f(90.0, "'ahead' for backing off: within this angle of straight ahead", lo=0.0, hi=180.0)
+    seek_w_px: float = _f(200.0, "bias towards obstacles: while no obstacle is wider than this (about 0.52 m "
+                                 "away), the move heads for the widest one with probability p_seek (above the "
+                                 "back-off width: it keeps the robot facing obstacles at the ring)", lo=0.0,
+                          hi=2000.0)
+    p_seek: float = _f(0.35, "probability of heading for the widest obstacle when none is that near (else a "
+                             "random move)", lo=0.0, hi=1.0)
+    depth: int = _f(7, "short-term search: moves per simulated sequence (paper: 7)", lo=1, hi=12)
+    cost_forward: float = _f(0.0, "short-term search: cost of F (paper: 0)", lo=0.0, hi=1e6)
+    cost_rotation: float = _f(20.0, "short-term search: cost of L or R (paper: 20)", lo=0.0, hi=1e6)
+    cost_switch: float = _f(10.0, "short-term search: switching between translation and rotation (paper: 10)",
+                            lo=0.0, hi=1e6)
+    cost_reversal: float = _f(1000.0, "short-term search: switching between the rotations (paper: 1000)",
+                              lo=0.0, hi=1e6)
+    time_scale: float = _f(20.0, "sim.time_scale of a collection in the simulated world (collect-im --time-scale)",
+                           lo=0.1, hi=100.0)
+
+
+@dataclass(frozen=True)
 class InverseConfig:
     """The inverse model (paper Sect. 3.3): its file, its blob image, its training (tools/im/train_im.py)."""
 
@@ -307,6 +340,7 @@ class Config:
     correction: CorrectionConfig = _fd(CorrectionConfig, "correction of sensory states")
     forward: ForwardConfig = _fd(ForwardConfig, "forward models")
     collect_fm: CollectFmConfig = _fd(CollectFmConfig, "forward-model training collection")
+    collect_im: CollectImConfig = _fd(CollectImConfig, "inverse-model training collection")
     im: InverseConfig = _fd(InverseConfig, "inverse model")
     simulate: SimulateConfig = _fd(SimulateConfig, "internal simulation and the experiment")
     liveview: LiveViewConfig = _fd(LiveViewConfig, "the live view (web page)")
