@@ -27,7 +27,7 @@ white when (j + 0.5 - u')^2 + (i + 0.5 - v)^2 <= r^2 for u' one of u - blob_w, u
 
 Compiled code is cached (``cache=True``); numba writes the cache beside this file unless
 ``NUMBA_CACHE_DIR`` names another directory (set it where the source tree is read-only).
-The first call in a fresh process without a cache compiles (seconds; see tools/bench_simulate.py).
+The first call in a fresh process without a cache compiles (seconds; see tools/bench/bench_simulate.py).
 """
 from __future__ import annotations
 
