@@ -13,12 +13,7 @@ interrupted).
 """
 from __future__ import annotations
 
-import signal
-import threading
-from pathlib import Path
-
-from robot.config import project_path
-from robot.errors import ConfigError
+from robot.commands._collection import run_collection
 
 DEFAULT_OUT = "runs/fm"     # under the project root (ignored by git: /runs/)
 # flag -> the config key it overrides (robot/__main__.py hands them to load_config, which checks them)
@@ -47,20 +42,4 @@ def add_arguments(parser) -> None:
 def run(args, cfg) -> int:
     from robot.collect import collect_fm
 
-    if args.seed < 0:
-        raise ConfigError(f"--seed: {args.seed} is below the minimum 0")
-    stop = threading.Event()
-
-    def on_term(signum, frame):     # only sets the flag; collect_fm stops between steps
-        stop.set()
-
-    old = signal.signal(signal.SIGTERM, on_term)
-    try:
-        out = project_path(DEFAULT_OUT) if args.out is None else Path(args.out).resolve()
-        set_ups = None if args.world_set is None else Path(args.world_set).resolve()
-        summary = collect_fm(cfg, out, args.sequences, args.seed, progress=not args.no_progress, set_ups=set_ups,
-                             stop=stop)
-    finally:
-        signal.signal(signal.SIGTERM, old)
-    print("\n".join(summary.lines()), flush=True)
-    return 130 if summary.interrupted else 0
+    return run_collection(collect_fm, args, cfg, args.sequences, DEFAULT_OUT)

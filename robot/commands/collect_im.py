@@ -15,12 +15,7 @@ resumes (exit 130 when interrupted).
 """
 from __future__ import annotations
 
-import signal
-import threading
-from pathlib import Path
-
-from robot.config import project_path
-from robot.errors import ConfigError
+from robot.commands._collection import run_collection
 
 DEFAULT_OUT = "runs/im"     # under the project root (ignored by git: /runs/)
 # flag -> the config key it overrides (robot/__main__.py hands them to load_config, which checks them)
@@ -46,20 +41,4 @@ def add_arguments(parser) -> None:
 def run(args, cfg) -> int:
     from robot.collect.im import collect_im
 
-    if args.seed < 0:
-        raise ConfigError(f"--seed: {args.seed} is below the minimum 0")
-    stop = threading.Event()
-
-    def on_term(signum, frame):     # only sets the flag; collect_im stops between steps
-        stop.set()
-
-    old = signal.signal(signal.SIGTERM, on_term)
-    try:
-        out = project_path(DEFAULT_OUT) if args.out is None else Path(args.out).resolve()
-        set_ups = None if args.world_set is None else Path(args.world_set).resolve()
-        summary = collect_im(cfg, out, args.starts, args.seed, progress=not args.no_progress, set_ups=set_ups,
-                             stop=stop)
-    finally:
-        signal.signal(signal.SIGTERM, old)
-    print("\n".join(summary.lines()), flush=True)
-    return 130 if summary.interrupted else 0
+    return run_collection(collect_im, args, cfg, args.starts, DEFAULT_OUT)
