@@ -18,16 +18,14 @@ and the bad value.
 """
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from robot.models import ModelFileError, _mapping, _num, _nums, _plain
-from robot.yamlfile import read_yaml
+from robot.yamlfile import read_yaml, write_yaml
 
 _KEYS = {"split_y": None, "far": 3, "near": 3, "y_from_w": 2}
 _TOP_KEYS = set(_KEYS) | {"fit", "provenance"}
@@ -89,19 +87,7 @@ def load_correction(path: str | Path) -> tuple[CorrectionModel, dict]:
 def save_correction(path: str | Path, model: CorrectionModel, fit: dict | None = None,
                     provenance: dict | None = None, header: str = "") -> Path:
     """Write a correction-model YAML file atomically (temporary name, fsync, rename)."""
-    path = Path(path)
-    text = yaml.safe_dump(correction_to_dict(model, fit, provenance), sort_keys=False,
-                          default_flow_style=None, width=100)
-    if header:
-        text = "".join(f"# {line}\n" for line in header.splitlines()) + text
-    tmp = path.with_name(path.name + ".tmp")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    return path
+    return write_yaml(path, correction_to_dict(model, fit, provenance), header)
 
 
 def correction_from_config(cfg) -> CorrectionModel:

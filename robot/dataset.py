@@ -40,7 +40,6 @@ associated starts a new track.
 from __future__ import annotations
 
 import datetime as _dt
-import os
 import re
 import zipfile
 from dataclasses import dataclass, field
@@ -51,8 +50,9 @@ import numpy as np
 import yaml
 
 from pta.geometry import PAN_W, wrap_x
+from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
-from robot.yamlfile import read_yaml
+from robot.yamlfile import read_yaml, write_yaml
 
 FORMAT = "pta-fm-dataset/1"
 VERSION = 1
@@ -219,34 +219,10 @@ class SequenceBuilder:
 
 
 # --------------------------------------------------------------------------- files
-def _fsync_dir(path: Path) -> None:
-    try:
-        fd = os.open(path, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
-
-
-def _write_atomic(path: Path, write) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as fh:
-        write(fh)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    _fsync_dir(path.parent)
-
-
 def save_sequence(path: str | Path, seq: Sequence) -> Path:
     """Write one sequence file crash-safely (temporary name, fsync, rename)."""
     path = Path(path)
-    _write_atomic(path, lambda fh: np.savez_compressed(fh, **seq.arrays()))
-    return path
+    return write_atomic(path, lambda fh: np.savez_compressed(fh, **seq.arrays()))
 
 
 def load_sequence(path: str | Path) -> Sequence:
@@ -325,12 +301,13 @@ class DatasetWriter:
         says, else DatasetError (resuming with other parameters would mix two collections).
 
     Another kind of dataset (robot/im_dataset.py) subclasses it with its own ``FORMAT``,
-    ``HEADER``, ``load`` (a sequence file -> its object) and ``entry`` (its manifest line).
+    ``HEADER`` (the manifest's comment lines, without ``#``), ``load`` (a sequence file -> its
+    object) and ``entry`` (its manifest line).
     """
 
     FORMAT = FORMAT
-    HEADER = ("# pta-robot forward-model dataset (robot/dataset.py). The seq-*.npz files are the truth;\n"
-              "# 'sequences' is an index rewritten after every completed sequence.\n")
+    HEADER = ("pta-robot forward-model dataset (robot/dataset.py). The seq-*.npz files are the truth;\n"
+              "'sequences' is an index rewritten after every completed sequence.\n")
     load = staticmethod(lambda path: load_sequence(path))
     entry = staticmethod(lambda index, seq: _entry(index, seq))
 
@@ -381,7 +358,7 @@ class DatasetWriter:
         if seq.colors.size and (seq.colors.min() < -1 or seq.colors.max() >= len(self.colors)):
             raise ValueError(f"colour index out of range for {self.colors}: {seq.colors.tolist()}")
         out = self.path / seq_name(index)
-        _write_atomic(out, lambda fh: np.savez_compressed(fh, **seq.arrays()))
+        write_atomic(out, lambda fh: np.savez_compressed(fh, **seq.arrays()))
         self._index[index] = self.entry(index, seq)
         self._write_manifest()
         return out
@@ -390,8 +367,7 @@ class DatasetWriter:
         index = [self._index[i] for i in sorted(self._index)]
         data = {"format": self.FORMAT, "created": self.created, "pan_w": self.pan_w, "colors": self.colors,
                 "meta": self.meta, "sequences": index}
-        text = (self.HEADER + yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100))
-        _write_atomic(self.path / MANIFEST, lambda fh: fh.write(text.encode("utf-8")))
+        write_yaml(self.path / MANIFEST, data, self.HEADER)
 
 
 # --------------------------------------------------------------------------- reading

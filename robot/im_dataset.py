@@ -156,8 +156,8 @@ class ImDatasetWriter(DatasetWriter):
     """Create or resume an IM dataset folder (robot.dataset.DatasetWriter's rules: meta must match)."""
 
     FORMAT = FORMAT
-    HEADER = ("# pta-robot inverse-model dataset (robot/im_dataset.py, collect-im). The seq-*.npz files are the\n"
-              "# truth; 'sequences' is an index rewritten after every completed start.\n")
+    HEADER = ("pta-robot inverse-model dataset (robot/im_dataset.py, collect-im). The seq-*.npz files are the\n"
+              "truth; 'sequences' is an index rewritten after every completed start.\n")
     load = staticmethod(load_im_sequence)
     entry = staticmethod(_entry)
 

@@ -28,19 +28,18 @@ from __future__ import annotations
 
 import logging
 import math
-import os
 import zipfile
 import zlib
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from pta.blob import BlobMapping
 from pta.inverse import PAIRS, InverseModel
+from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
-from robot.yamlfile import read_yaml
+from robot.yamlfile import read_yaml, write_yaml
 
 FORMAT = "pta-im/1"
 VERSION = 1
@@ -72,15 +71,6 @@ def _plain(v: Any) -> Any:
     return str(v)
 
 
-def _write_atomic(path: Path, write) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as fh:
-        write(fh)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-
-
 def save_im(path: str | Path, model: InverseModel, meta: dict | None = None) -> Path:
     """Write ``model`` to ``path`` (.npz) and its sidecar (.yaml), each atomically.
 
@@ -96,10 +86,9 @@ def save_im(path: str | Path, model: InverseModel, meta: dict | None = None) -> 
     side = {"format": FORMAT, "tactile_w": model.tactile_w, "fm_model": meta.pop("fm_model", None),
             "n_components": dict(zip(MODULE_NAMES, model.n_components))}
     side.update(meta)
-    text = ("# pta-robot inverse model (robot/im_model.py); the arrays are in " + path.name + "\n"
-            + yaml.safe_dump(_plain(side), sort_keys=False, default_flow_style=None, width=100))
-    _write_atomic(path, lambda fh: np.savez_compressed(fh, **arrays))
-    _write_atomic(sidecar(path), lambda fh: fh.write(text.encode("utf-8")))
+    write_atomic(path, lambda fh: np.savez_compressed(fh, **arrays))
+    write_yaml(sidecar(path), _plain(side),
+               f"pta-robot inverse model (robot/im_model.py); the arrays are in {path.name}")
     return path
 
 

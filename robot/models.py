@@ -30,16 +30,14 @@ the key and the bad value.
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from pta.forward import KINDS, CorrectionStep, FMParams, ForwardModel, GeometricFM, PaperFM
 from robot.errors import BadInputError
-from robot.yamlfile import read_yaml
+from robot.yamlfile import read_yaml, write_yaml
 
 _FORWARD_KEYS = {
     "paper": {"dw": 2, "dx": 2, "dy": 2},
@@ -184,19 +182,7 @@ def save_model(path: str | Path, params: FMParams, fit: dict | None = None,
                provenance: dict | None = None, header: str = "", correction_step: bool | None = None,
                tactile: dict | None = None) -> Path:
     """Write a forward-model YAML file atomically (temporary name, fsync, rename)."""
-    path = Path(path)
-    text = yaml.safe_dump(model_to_dict(params, fit, provenance, correction_step, tactile), sort_keys=False,
-                          default_flow_style=None, width=100)
-    if header:
-        text = "".join(f"# {line}\n" for line in header.splitlines()) + text
-    tmp = path.with_name(path.name + ".tmp")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    return path
+    return write_yaml(path, model_to_dict(params, fit, provenance, correction_step, tactile), header)
 
 
 def forward_model_from_config(cfg, path: str | Path | None = None,

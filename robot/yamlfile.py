@@ -1,8 +1,11 @@
-"""Reading a YAML file the one safe way: ``yaml.safe_load``, every failure as one line.
+"""Reading a YAML file the one safe way: ``yaml.safe_load``, every failure as one line; writing one
+atomically.
 
 Config files, arrangements, model files and dataset manifests all come through here, so
 a missing, unreadable or malformed file is reported the same way everywhere: the path, what
-the file was meant to be, and for a syntax error the line and column.
+the file was meant to be, and for a syntax error the line and column.  Model files, their
+sidecars and dataset manifests are written by :func:`write_yaml` (``yaml.safe_dump``, key
+order kept, a comment header, crash-safe through robot/atomicfile.py).
 """
 from __future__ import annotations
 
@@ -11,6 +14,7 @@ from typing import Any
 
 import yaml
 
+from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
 
 
@@ -29,3 +33,14 @@ def read_yaml(path: str | Path, what: str, error: type[BadInputError] = BadInput
         mark = getattr(err, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         raise error(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+
+
+def write_yaml(path: str | Path, data: Any, comment: str = "") -> Path:
+    """Write ``data`` (YAML-safe values) to ``path`` atomically, creating the folder; every line of
+    ``comment`` goes above it as ``# line``.  Keys stay in their order; block style for mappings,
+    flow style for lists of scalars, lines up to 100 characters.  Returns ``path``."""
+    path = Path(path)
+    text = "".join(f"# {line}\n" for line in comment.splitlines())
+    text += yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return write_atomic(path, lambda fh: fh.write(text.encode("utf-8")))

@@ -73,7 +73,7 @@ def test_crash_during_a_sequence_loses_only_that_sequence_and_resume_starts_ther
     for i in range(3):
         w.write(i, _tiny_sequence())
 
-    import robot.dataset as dsmod
+    import robot.atomicfile as dsmod
 
     real_replace = os.replace
 
