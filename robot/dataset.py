@@ -41,7 +41,6 @@ from __future__ import annotations
 
 import datetime as _dt
 import re
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
@@ -52,6 +51,7 @@ import yaml
 from pta.geometry import PAN_W, wrap_x
 from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
+from robot.npzfile import read_npz
 from robot.yamlfile import read_yaml, write_yaml
 
 FORMAT = "pta-fm-dataset/1"
@@ -228,18 +228,7 @@ def save_sequence(path: str | Path, seq: Sequence) -> Path:
 def load_sequence(path: str | Path) -> Sequence:
     """Read one sequence file (allow_pickle=False); anything wrong -> DatasetError naming the file."""
     path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            missing = [k for k in _KEYS if k not in z.files]
-            if missing:
-                raise DatasetError(f"{path}: {missing[0]}: missing array (not a sequence file?)")
-            a = {k: z[k] for k in _KEYS}
-    except DatasetError:
-        raise
-    except FileNotFoundError:
-        raise DatasetError(f"{path}: sequence file not found") from None
-    except (zipfile.BadZipFile, ValueError, OSError, EOFError, KeyError) as err:
-        raise DatasetError(f"{path}: corrupt or unreadable sequence file ({type(err).__name__}: {err})") from None
+    a = read_npz(path, _KEYS, "sequence file", "a sequence file", DatasetError)
     if int(a["version"]) != VERSION:
         raise DatasetError(f"{path}: version: {int(a['version'])} is not {VERSION}")
     kinds = {"moves": "ui", "tracks": "f", "colors": "i", "dropped": "i", "odom": "f", "true_pose": "f",

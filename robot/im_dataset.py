@@ -34,14 +34,13 @@ version         () i4            1
 """
 from __future__ import annotations
 
-import zipfile
-import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from robot.dataset import MANIFEST, DatasetError, DatasetWriter, _complete_indices, _read_manifest, seq_name
+from robot.npzfile import read_npz
 
 FORMAT = "pta-im-dataset/1"
 VERSION = 1
@@ -123,18 +122,7 @@ class ImSequence:
 def load_im_sequence(path: str | Path) -> ImSequence:
     """Read one IM sequence file (allow_pickle=False); anything wrong -> DatasetError naming the file."""
     path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            missing = [k for k in _KEYS if k not in z.files]
-            if missing:
-                raise DatasetError(f"{path}: {missing[0]}: missing array (not an IM sequence file?)")
-            a = {k: z[k] for k in _KEYS}
-    except DatasetError:
-        raise
-    except FileNotFoundError:
-        raise DatasetError(f"{path}: sequence file not found") from None
-    except (zipfile.BadZipFile, zlib.error, ValueError, OSError, EOFError, KeyError) as err:
-        raise DatasetError(f"{path}: corrupt or unreadable sequence file ({type(err).__name__}: {err})") from None
+    a = read_npz(path, _KEYS, "sequence file", "an IM sequence file", DatasetError)
     if int(a["version"]) != VERSION:
         raise DatasetError(f"{path}: version: {int(a['version'])} is not {VERSION}")
     for key, kind in _PER_STEP.items():

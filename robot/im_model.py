@@ -28,8 +28,6 @@ from __future__ import annotations
 
 import logging
 import math
-import zipfile
-import zlib
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +37,7 @@ from pta.blob import BlobMapping
 from pta.inverse import PAIRS, InverseModel
 from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
+from robot.npzfile import read_npz
 from robot.yamlfile import read_yaml, write_yaml
 
 FORMAT = "pta-im/1"
@@ -90,41 +89,6 @@ def save_im(path: str | Path, model: InverseModel, meta: dict | None = None) -> 
     write_yaml(sidecar(path), _plain(side),
                f"pta-robot inverse model (robot/im_model.py); the arrays are in {path.name}")
     return path
-
-
-def _read_arrays(path: Path) -> dict[str, np.ndarray]:
-    try:
-        with open(path, "rb") as fh:
-            head = fh.read(6)
-    except FileNotFoundError:
-        raise IMFileError(f"{path}: IM file not found") from None
-    except OSError as err:
-        raise IMFileError(f"{path}: cannot read IM file ({err})") from None
-    if not head.startswith(b"PK"):
-        what = ("a pickle, which is never loaded" if head[:1] == b"\x80" else
-                "a single .npy array" if head == b"\x93NUMPY" else f"starts with {head!r}")
-        raise IMFileError(f"{path}: not an .npz archive ({what})")
-    try:
-        z = np.load(path, allow_pickle=False)
-        if not isinstance(z, np.lib.npyio.NpzFile):
-            raise IMFileError(f"{path}: not an .npz archive (a single array?)")
-        try:
-            missing = [k for k in _ARRAYS if k not in z.files]
-            if missing:
-                raise IMFileError(f"{path}: {missing[0]}: missing array (not an IM file?)")
-            return {k: z[k] for k in _ARRAYS}
-        finally:
-            z.close()
-    except IMFileError:
-        raise
-    except FileNotFoundError:
-        raise IMFileError(f"{path}: IM file not found") from None
-    except ValueError as err:
-        if "pickle" in str(err).lower() or "object" in str(err).lower():
-            raise IMFileError(f"{path}: holds a pickled (object) array; IM files are plain arrays only") from None
-        raise IMFileError(f"{path}: corrupt or unreadable IM file ({err})") from None
-    except (zipfile.BadZipFile, zlib.error, OSError, EOFError, KeyError) as err:
-        raise IMFileError(f"{path}: corrupt or truncated IM file ({type(err).__name__}: {err})") from None
 
 
 def _check_arrays(path: Path, a: dict[str, np.ndarray]) -> InverseModel:
@@ -183,7 +147,7 @@ def load_im(path: str | Path, expect_tactile_w: float | None = None,
     (:class:`IMFileError`) when ``strict``.
     """
     path = Path(path)
-    model = _check_arrays(path, _read_arrays(path))
+    model = _check_arrays(path, read_npz(path, _ARRAYS, "IM file", "an IM file", IMFileError))
     meta = _read_sidecar(path, model)
     if expect_tactile_w is not None and float(expect_tactile_w) != model.tactile_w:
         msg = (f"{path}: tactile_w: the model's labels were searched with a tactile threshold of "

@@ -46,8 +46,6 @@ import argparse
 import datetime as _dt
 import re
 import sys
-import zipfile
-import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -56,6 +54,7 @@ import numpy as np
 from pta.blob import BlobMapping, draw
 from pta.inverse import PAIRS, InverseModel, decide_det
 from robot.errors import BadInputError
+from robot.npzfile import read_npz
 from robot.yamlfile import read_yaml
 
 FORMAT = "pta-im-dataset/1"
@@ -82,19 +81,8 @@ class Examples:
 
 
 def _load_sequence(path: Path, number: int) -> dict:
-    try:
-        with open(path, "rb") as fh:
-            if not fh.read(2) == b"PK":
-                raise IMDatasetError(f"{path}: not an .npz archive")
-        with np.load(path, allow_pickle=False) as z:
-            for key in ("states", "labels"):
-                if key not in z.files:
-                    raise IMDatasetError(f"{path}: {key}: missing array")
-            a = {k: z[k] for k in z.files if k in ("states", "labels", "arrangement", "start")}
-    except IMDatasetError:
-        raise
-    except (zipfile.BadZipFile, zlib.error, ValueError, OSError, EOFError, KeyError) as err:
-        raise IMDatasetError(f"{path}: corrupt or unreadable sequence file ({type(err).__name__}: {err})") from None
+    a = read_npz(path, ("states", "labels"), "sequence file", "an IM sequence file", IMDatasetError,
+                 optional=("arrangement", "start"))
     s, lab = a["states"], a["labels"]
     if s.dtype.kind != "f" or s.ndim != 3 or s.shape[2] != 3:
         raise IMDatasetError(f"{path}: states: expected (T, K, 3) floats, got {s.dtype} {s.shape}")
