@@ -26,10 +26,10 @@ from robot.collect.recorder import odometry, perceive, record_all, sequence_rngs
 from robot.collect.stage import load_set_ups, open_stage
 from robot.collect.summary import FmSummary, summarize
 from robot.collect.tracker import Tracker
-from robot.collect.walk import WalkParams, draw_plan, execute, safe_move
+from robot.collect.walk import WalkParams, draw_plan, execute_or_stall, safe_move
 from robot.config import Config, with_overrides
 from robot.dataset import DatasetWriter, SequenceBuilder
-from robot.errors import BadInputError, RobotMotionError
+from robot.errors import BadInputError
 
 
 def collect_fm(cfg: Config, out_dir: str | Path, n_sequences: int | None = None, seed: int = 0, world=None,
@@ -130,11 +130,7 @@ def record_sequence(index, seed, path, arr, stage, perception, color_index, para
             break
         m = safe_move(int(proposed), seg4[:, [0, 2, 3]], params)
         overridden += int(m != proposed)
-        try:
-            execute(robot, m, cfg)
-        except RobotMotionError:
-            if robot.state.e_stop:
-                raise
+        if not execute_or_stall(robot, m, cfg):
             end = "stall"                     # contact: the move is not a clean example; the sequence ends
             break
         seg4 = observe(m)

@@ -35,9 +35,9 @@ from robot.collect.im_summary import ImSummary, summarize_im
 from robot.collect.im_walk import ImWalkParams, next_move
 from robot.collect.recorder import odometry, perceive, record_all, sequence_rngs
 from robot.collect.stage import load_set_ups, open_stage
-from robot.collect.walk import execute
+from robot.collect.walk import execute_or_stall
 from robot.config import Config, project_path, with_overrides
-from robot.errors import BadInputError, RobotMotionError
+from robot.errors import BadInputError
 from robot.im_dataset import NO_LABEL, ImDatasetWriter, ImSequence
 from robot.models import tactile_w_from_config
 
@@ -169,11 +169,7 @@ def record_start(index, seed, start, stage, perception, color_index, fm, costs, 
         move, why = next_move(move_rng, s, params)
         whys[why] += 1
         rows.append((seg4, col, res, move, odometry(robot), stage.true_pose()))
-        try:
-            execute(robot, move, cfg)
-        except RobotMotionError:
-            if robot.state.e_stop:
-                raise
+        if not execute_or_stall(robot, move, cfg):
             end = "stall"                     # contact: the start ends
             break
     kmax = max([len(r[0]) for r in rows] + [0])

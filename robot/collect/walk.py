@@ -20,7 +20,7 @@ import numpy as np
 
 from pta.moves import Move
 from robot.config import Config
-from robot.errors import ConfigError
+from robot.errors import ConfigError, RobotMotionError
 
 
 @dataclass(frozen=True)
@@ -76,3 +76,15 @@ def execute(robot, move: int, cfg: Config) -> None:
         robot.move(cfg.robot.step_mm)
     else:
         robot.turn(cfg.robot.turn_deg if move == Move.LEFT else -cfg.robot.turn_deg)
+
+
+def execute_or_stall(robot, move: int, cfg: Config) -> bool:
+    """:func:`execute` ``move``; False when it stalled (a RobotMotionError: contact in the world, the
+    sequence ends there), True when done.  A motion error with the e-stop on is raised."""
+    try:
+        execute(robot, move, cfg)
+    except RobotMotionError:
+        if robot.state.e_stop:
+            raise
+        return False
+    return True
