@@ -26,6 +26,7 @@ from robot.config import load_config
 from robot.dataset import load_dataset
 from robot.sim.arrangement import load_arrangement
 from robot.sim.world import World
+from tests.helpers.kill_resume import assert_untouched, kill_when_written, sequence_files
 
 ROOT = Path(__file__).resolve().parent.parent
 FM = ROOT / "data" / "arrangements" / "fm"
@@ -183,29 +184,14 @@ def test_killed_halfway_and_rerun_it_resumes_and_loses_at_most_one_sequence(coll
            "--seed", str(SEED), "--world-set", str(set_up_dir), "--steps-min", str(STEPS[0]),
            "--steps-max", str(STEPS[1]), "--no-progress"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    try:
-        second = out / "seq-00001.npz"
-        deadline = time.monotonic() + 120
-        while not second.exists():
-            assert proc.poll() is None, proc.stderr.read().decode()
-            assert time.monotonic() < deadline, "no second sequence file"
-            time.sleep(0.005)
-        proc.send_signal(signal.SIGKILL)
-        proc.wait(10)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait(10)
-    before = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in out.glob("seq-*.npz")}
+    kill_when_written(cmd, out / "seq-00001.npz", ROOT, env)
+    before = sequence_files(out)
     assert {"seq-00000.npz", "seq-00001.npz"} <= set(before) and len(before) < N_SEQ
 
     done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in out.iterdir()) == ["manifest.yaml"] + [f"seq-{i:05d}.npz" for i in range(N_SEQ)]
-    for name, (data, mtime) in before.items():
-        p = out / name
-        assert p.read_bytes() == data and p.stat().st_mtime_ns == mtime
+    assert_untouched(out, before)
     assert f"{N_SEQ} sequences ({N_SEQ - len(before)} recorded now" in done.stdout
 
     # same seed -> the same sequences as the uninterrupted in-process run (odometry excepted:

@@ -10,10 +10,8 @@ import math
 import hashlib
 import os
 import shutil
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +27,7 @@ from robot.config import load_config
 from robot.im_dataset import NO_LABEL, load_im_dataset
 from robot.models import load_model
 from robot.sim.arrangement import load_arrangement
+from tests.helpers.kill_resume import assert_untouched, kill_when_written, sequence_files
 
 ROOT = Path(__file__).resolve().parents[2]
 IM = ROOT / "data" / "arrangements" / "im"
@@ -183,27 +182,14 @@ def test_killed_halfway_and_rerun_it_resumes_with_the_same_dataset(collection, s
            "--starts", str(N_STARTS), "--steps", str(STEPS), "--seed", str(SEED), "--world-set", str(set_up_dir),
            "--no-progress"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    try:
-        deadline = time.monotonic() + 120
-        while not (out / "seq-00001.npz").exists():
-            assert proc.poll() is None, proc.stderr.read().decode()
-            assert time.monotonic() < deadline, "no second sequence file"
-            time.sleep(0.005)
-        proc.send_signal(signal.SIGKILL)
-        proc.wait(10)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait(10)
-    before = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in out.glob("seq-*.npz")}
+    kill_when_written(cmd, out / "seq-00001.npz", ROOT, env)
+    before = sequence_files(out)
     assert {"seq-00000.npz", "seq-00001.npz"} <= set(before) and len(before) < N_STARTS
     done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in out.iterdir()) == ["manifest.yaml", "seq-00000.npz", "seq-00001.npz",
                                                      "seq-00002.npz"]
-    for name, (data, mtime) in before.items():
-        assert (out / name).read_bytes() == data and (out / name).stat().st_mtime_ns == mtime
+    assert_untouched(out, before)
     assert f"{N_STARTS} starts ({N_STARTS - len(before)} recorded now" in done.stdout
     _, _, ref = collection                        # the uninterrupted in-process run, same seed
     resumed = load_im_dataset(out)
