@@ -52,7 +52,7 @@ from pta.geometry import PAN_W, wrap_x
 from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
 from robot.npzfile import read_npz
-from robot.yamlfile import read_yaml, write_yaml
+from robot.yamlfile import plain, read_yaml, write_yaml
 
 FORMAT = "pta-fm-dataset/1"
 VERSION = 1
@@ -63,19 +63,6 @@ _KEYS = ("moves", "tracks", "colors", "dropped", "odom", "true_pose", "info_keys
 
 class DatasetError(BadInputError):
     """A dataset folder, manifest or sequence file that cannot be used."""
-
-
-def _to_plain(v):
-    """Collection parameters as YAML-safe values (numpy scalars -> Python numbers, tuples -> lists)."""
-    if isinstance(v, dict):
-        return {str(k): _to_plain(a) for k, a in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_to_plain(a) for a in v]
-    if isinstance(v, np.generic):
-        return v.item()
-    if v is None or isinstance(v, (bool, int, float, str)):
-        return v
-    return str(v)
 
 
 def seq_name(index: int) -> str:
@@ -303,7 +290,7 @@ class DatasetWriter:
     def __init__(self, path: str | Path, colors: Iterable[str], meta: dict | None = None, pan_w: int = PAN_W):
         self.path = Path(path)
         self.colors = [str(c) for c in colors]
-        self.meta = _to_plain(dict(meta or {}))
+        self.meta = plain(dict(meta or {}))
         self.pan_w = int(pan_w)
         if (self.path / MANIFEST).exists():
             data = _read_manifest(self.path, self.FORMAT)

@@ -29,7 +29,6 @@ from __future__ import annotations
 import logging
 import math
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -38,7 +37,7 @@ from pta.inverse import PAIRS, InverseModel
 from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
 from robot.npzfile import read_npz
-from robot.yamlfile import read_yaml, write_yaml
+from robot.yamlfile import plain, read_yaml, write_yaml
 
 FORMAT = "pta-im/1"
 VERSION = 1
@@ -57,19 +56,6 @@ def sidecar(path: str | Path) -> Path:
     return Path(path).with_suffix(".yaml")
 
 
-def _plain(v: Any) -> Any:
-    """Metadata as YAML-safe values (numpy scalars -> numbers, tuples -> lists)."""
-    if isinstance(v, dict):
-        return {str(k): _plain(a) for k, a in v.items()}
-    if isinstance(v, (list, tuple, np.ndarray)):
-        return [_plain(a) for a in v]
-    if isinstance(v, np.generic):
-        return v.item()
-    if v is None or isinstance(v, (bool, int, float, str)):
-        return v
-    return str(v)
-
-
 def save_im(path: str | Path, model: InverseModel, meta: dict | None = None) -> Path:
     """Write ``model`` to ``path`` (.npz) and its sidecar (.yaml), each atomically.
 
@@ -86,7 +72,7 @@ def save_im(path: str | Path, model: InverseModel, meta: dict | None = None) -> 
             "n_components": dict(zip(MODULE_NAMES, model.n_components))}
     side.update(meta)
     write_atomic(path, lambda fh: np.savez_compressed(fh, **arrays))
-    write_yaml(sidecar(path), _plain(side),
+    write_yaml(sidecar(path), plain(side),
                f"pta-robot inverse model (robot/im_model.py); the arrays are in {path.name}")
     return path
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
 from robot.atomicfile import write_atomic
@@ -33,6 +34,20 @@ def read_yaml(path: str | Path, what: str, error: type[BadInputError] = BadInput
         mark = getattr(err, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         raise error(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+
+
+def plain(v: Any) -> Any:
+    """``v`` as YAML-safe values for :func:`write_yaml`: mapping keys as strings, tuples and arrays as
+    lists, numpy scalars as Python numbers, anything else that is not a plain value as its str."""
+    if isinstance(v, dict):
+        return {str(k): plain(a) for k, a in v.items()}
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return [plain(a) for a in v]
+    if isinstance(v, np.generic):
+        return v.item()
+    if v is None or isinstance(v, (bool, int, float, str)):
+        return v
+    return str(v)
 
 
 def write_yaml(path: str | Path, data: Any, comment: str = "") -> Path:
