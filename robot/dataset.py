@@ -52,7 +52,7 @@ from pta.geometry import PAN_W, wrap_x
 from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
 from robot.npzfile import read_npz
-from robot.yamlfile import plain, read_yaml, write_yaml
+from robot.yamlfile import plain, read_format, write_yaml
 
 FORMAT = "pta-fm-dataset/1"
 VERSION = 1
@@ -235,11 +235,7 @@ def load_sequence(path: str | Path) -> Sequence:
 
 def _read_manifest(path: Path, fmt: str = FORMAT) -> dict:
     mpath = path / MANIFEST
-    data = read_yaml(mpath, f"dataset manifest (is {path} a dataset folder?)", DatasetError)
-    if not isinstance(data, dict):
-        raise DatasetError(f"{mpath}: the top level must be a mapping, got {type(data).__name__}")
-    if data.get("format") != fmt:
-        raise DatasetError(f"{mpath}: format: {data.get('format')!r} is not {fmt!r}")
+    data = read_format(mpath, f"dataset manifest (is {path} a dataset folder?)", fmt, DatasetError)
     pan_w = data.get("pan_w")
     if isinstance(pan_w, bool) or not isinstance(pan_w, int) or pan_w < 2:
         raise DatasetError(f"{mpath}: pan_w: expected an integer >= 2, got {pan_w!r}")

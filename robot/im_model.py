@@ -37,7 +37,7 @@ from pta.inverse import PAIRS, InverseModel
 from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
 from robot.npzfile import read_npz
-from robot.yamlfile import plain, read_yaml, write_yaml
+from robot.yamlfile import plain, read_format, write_yaml
 
 FORMAT = "pta-im/1"
 VERSION = 1
@@ -113,11 +113,7 @@ def _check_arrays(path: Path, a: dict[str, np.ndarray]) -> InverseModel:
 
 def _read_sidecar(path: Path, model: InverseModel) -> dict:
     side = sidecar(path)
-    data = read_yaml(side, f"IM sidecar of {path.name}", IMFileError)
-    if not isinstance(data, dict):
-        raise IMFileError(f"{side}: the top level must be a mapping, got {type(data).__name__}")
-    if data.get("format") != FORMAT:
-        raise IMFileError(f"{side}: format: {data.get('format')!r} is not {FORMAT!r}")
+    data = read_format(side, f"IM sidecar of {path.name}", FORMAT, IMFileError)
     tw = data.get("tactile_w")
     if isinstance(tw, bool) or not isinstance(tw, (int, float)) or float(tw) != model.tactile_w:
         raise IMFileError(f"{side}: tactile_w: {tw!r} differs from {path.name}'s {model.tactile_w}")

@@ -36,6 +36,17 @@ def read_yaml(path: str | Path, what: str, error: type[BadInputError] = BadInput
         raise error(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
 
 
+def read_format(path: str | Path, what: str, fmt: str, error: type[BadInputError] = BadInputError) -> dict:
+    """The mapping in ``path`` (:func:`read_yaml`), whose ``format`` key must be ``fmt``; raises
+    ``error`` naming the file when the top level is not a mapping or the format is another."""
+    data = read_yaml(path, what, error)
+    if not isinstance(data, dict):
+        raise error(f"{path}: the top level must be a mapping, got {type(data).__name__}")
+    if data.get("format") != fmt:
+        raise error(f"{path}: format: {data.get('format')!r} is not {fmt!r}")
+    return data
+
+
 def plain(v: Any) -> Any:
     """``v`` as YAML-safe values for :func:`write_yaml`: mapping keys as strings, tuples and arrays as
     lists, numpy scalars as Python numbers, anything else that is not a plain value as its str."""

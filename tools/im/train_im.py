@@ -55,7 +55,7 @@ from pta.blob import BlobMapping, draw
 from pta.inverse import PAIRS, InverseModel, decide_det
 from robot.errors import BadInputError
 from robot.npzfile import read_npz
-from robot.yamlfile import read_yaml
+from robot.yamlfile import read_format
 
 FORMAT = "pta-im-dataset/1"
 NO_LABEL = 255
@@ -109,11 +109,7 @@ def load_examples(folder: str | Path) -> Examples:
     if not folder.is_dir():
         raise IMDatasetError(f"{folder}: not a dataset folder")
     mpath = folder / "manifest.yaml"
-    data = read_yaml(mpath, f"dataset manifest (is {folder} an IM dataset folder?)", IMDatasetError)
-    if not isinstance(data, dict):
-        raise IMDatasetError(f"{mpath}: the top level must be a mapping, got {type(data).__name__}")
-    if data.get("format") != FORMAT:
-        raise IMDatasetError(f"{mpath}: format: {data.get('format')!r} is not {FORMAT!r}")
+    data = read_format(mpath, f"dataset manifest (is {folder} an IM dataset folder?)", FORMAT, IMDatasetError)
     meta = data.get("meta") or {}
     if not isinstance(meta, dict):
         raise IMDatasetError(f"{mpath}: meta: expected a mapping, got {meta!r}")
