@@ -40,9 +40,7 @@ associated starts a new track.
 from __future__ import annotations
 
 import datetime as _dt
-import os
 import re
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
@@ -51,8 +49,10 @@ import numpy as np
 import yaml
 
 from pta.geometry import PAN_W, wrap_x
+from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
-from robot.yamlfile import read_yaml
+from robot.npzfile import read_npz
+from robot.yamlfile import plain, read_format, write_yaml
 
 FORMAT = "pta-fm-dataset/1"
 VERSION = 1
@@ -63,19 +63,6 @@ _KEYS = ("moves", "tracks", "colors", "dropped", "odom", "true_pose", "info_keys
 
 class DatasetError(BadInputError):
     """A dataset folder, manifest or sequence file that cannot be used."""
-
-
-def _to_plain(v):
-    """Collection parameters as YAML-safe values (numpy scalars -> Python numbers, tuples -> lists)."""
-    if isinstance(v, dict):
-        return {str(k): _to_plain(a) for k, a in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_to_plain(a) for a in v]
-    if isinstance(v, np.generic):
-        return v.item()
-    if v is None or isinstance(v, (bool, int, float, str)):
-        return v
-    return str(v)
 
 
 def seq_name(index: int) -> str:
@@ -219,51 +206,16 @@ class SequenceBuilder:
 
 
 # --------------------------------------------------------------------------- files
-def _fsync_dir(path: Path) -> None:
-    try:
-        fd = os.open(path, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
-
-
-def _write_atomic(path: Path, write) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as fh:
-        write(fh)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    _fsync_dir(path.parent)
-
-
 def save_sequence(path: str | Path, seq: Sequence) -> Path:
     """Write one sequence file crash-safely (temporary name, fsync, rename)."""
     path = Path(path)
-    _write_atomic(path, lambda fh: np.savez_compressed(fh, **seq.arrays()))
-    return path
+    return write_atomic(path, lambda fh: np.savez_compressed(fh, **seq.arrays()))
 
 
 def load_sequence(path: str | Path) -> Sequence:
     """Read one sequence file (allow_pickle=False); anything wrong -> DatasetError naming the file."""
     path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            missing = [k for k in _KEYS if k not in z.files]
-            if missing:
-                raise DatasetError(f"{path}: {missing[0]}: missing array (not a sequence file?)")
-            a = {k: z[k] for k in _KEYS}
-    except DatasetError:
-        raise
-    except FileNotFoundError:
-        raise DatasetError(f"{path}: sequence file not found") from None
-    except (zipfile.BadZipFile, ValueError, OSError, EOFError, KeyError) as err:
-        raise DatasetError(f"{path}: corrupt or unreadable sequence file ({type(err).__name__}: {err})") from None
+    a = read_npz(path, _KEYS, "sequence file", "a sequence file", DatasetError)
     if int(a["version"]) != VERSION:
         raise DatasetError(f"{path}: version: {int(a['version'])} is not {VERSION}")
     kinds = {"moves": "ui", "tracks": "f", "colors": "i", "dropped": "i", "odom": "f", "true_pose": "f",
@@ -283,11 +235,7 @@ def load_sequence(path: str | Path) -> Sequence:
 
 def _read_manifest(path: Path, fmt: str = FORMAT) -> dict:
     mpath = path / MANIFEST
-    data = read_yaml(mpath, f"dataset manifest (is {path} a dataset folder?)", DatasetError)
-    if not isinstance(data, dict):
-        raise DatasetError(f"{mpath}: the top level must be a mapping, got {type(data).__name__}")
-    if data.get("format") != fmt:
-        raise DatasetError(f"{mpath}: format: {data.get('format')!r} is not {fmt!r}")
+    data = read_format(mpath, f"dataset manifest (is {path} a dataset folder?)", fmt, DatasetError)
     pan_w = data.get("pan_w")
     if isinstance(pan_w, bool) or not isinstance(pan_w, int) or pan_w < 2:
         raise DatasetError(f"{mpath}: pan_w: expected an integer >= 2, got {pan_w!r}")
@@ -325,19 +273,20 @@ class DatasetWriter:
         says, else DatasetError (resuming with other parameters would mix two collections).
 
     Another kind of dataset (robot/im_dataset.py) subclasses it with its own ``FORMAT``,
-    ``HEADER``, ``load`` (a sequence file -> its object) and ``entry`` (its manifest line).
+    ``HEADER`` (the manifest's comment lines, without ``#``), ``load`` (a sequence file -> its
+    object) and ``entry`` (its manifest line).
     """
 
     FORMAT = FORMAT
-    HEADER = ("# pta-robot forward-model dataset (robot/dataset.py). The seq-*.npz files are the truth;\n"
-              "# 'sequences' is an index rewritten after every completed sequence.\n")
+    HEADER = ("pta-robot forward-model dataset (robot/dataset.py). The seq-*.npz files are the truth;\n"
+              "'sequences' is an index rewritten after every completed sequence.\n")
     load = staticmethod(lambda path: load_sequence(path))
     entry = staticmethod(lambda index, seq: _entry(index, seq))
 
     def __init__(self, path: str | Path, colors: Iterable[str], meta: dict | None = None, pan_w: int = PAN_W):
         self.path = Path(path)
         self.colors = [str(c) for c in colors]
-        self.meta = _to_plain(dict(meta or {}))
+        self.meta = plain(dict(meta or {}))
         self.pan_w = int(pan_w)
         if (self.path / MANIFEST).exists():
             data = _read_manifest(self.path, self.FORMAT)
@@ -381,7 +330,7 @@ class DatasetWriter:
         if seq.colors.size and (seq.colors.min() < -1 or seq.colors.max() >= len(self.colors)):
             raise ValueError(f"colour index out of range for {self.colors}: {seq.colors.tolist()}")
         out = self.path / seq_name(index)
-        _write_atomic(out, lambda fh: np.savez_compressed(fh, **seq.arrays()))
+        write_atomic(out, lambda fh: np.savez_compressed(fh, **seq.arrays()))
         self._index[index] = self.entry(index, seq)
         self._write_manifest()
         return out
@@ -390,8 +339,7 @@ class DatasetWriter:
         index = [self._index[i] for i in sorted(self._index)]
         data = {"format": self.FORMAT, "created": self.created, "pan_w": self.pan_w, "colors": self.colors,
                 "meta": self.meta, "sequences": index}
-        text = (self.HEADER + yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100))
-        _write_atomic(self.path / MANIFEST, lambda fh: fh.write(text.encode("utf-8")))
+        write_yaml(self.path / MANIFEST, data, self.HEADER)
 
 
 # --------------------------------------------------------------------------- reading

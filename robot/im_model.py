@@ -28,19 +28,16 @@ from __future__ import annotations
 
 import logging
 import math
-import os
-import zipfile
-import zlib
 from pathlib import Path
-from typing import Any
 
 import numpy as np
-import yaml
 
 from pta.blob import BlobMapping
 from pta.inverse import PAIRS, InverseModel
+from robot.atomicfile import write_atomic
 from robot.errors import BadInputError
-from robot.yamlfile import read_yaml
+from robot.npzfile import read_npz
+from robot.yamlfile import plain, read_format, write_yaml
 
 FORMAT = "pta-im/1"
 VERSION = 1
@@ -59,28 +56,6 @@ def sidecar(path: str | Path) -> Path:
     return Path(path).with_suffix(".yaml")
 
 
-def _plain(v: Any) -> Any:
-    """Metadata as YAML-safe values (numpy scalars -> numbers, tuples -> lists)."""
-    if isinstance(v, dict):
-        return {str(k): _plain(a) for k, a in v.items()}
-    if isinstance(v, (list, tuple, np.ndarray)):
-        return [_plain(a) for a in v]
-    if isinstance(v, np.generic):
-        return v.item()
-    if v is None or isinstance(v, (bool, int, float, str)):
-        return v
-    return str(v)
-
-
-def _write_atomic(path: Path, write) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as fh:
-        write(fh)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-
-
 def save_im(path: str | Path, model: InverseModel, meta: dict | None = None) -> Path:
     """Write ``model`` to ``path`` (.npz) and its sidecar (.yaml), each atomically.
 
@@ -96,46 +71,10 @@ def save_im(path: str | Path, model: InverseModel, meta: dict | None = None) -> 
     side = {"format": FORMAT, "tactile_w": model.tactile_w, "fm_model": meta.pop("fm_model", None),
             "n_components": dict(zip(MODULE_NAMES, model.n_components))}
     side.update(meta)
-    text = ("# pta-robot inverse model (robot/im_model.py); the arrays are in " + path.name + "\n"
-            + yaml.safe_dump(_plain(side), sort_keys=False, default_flow_style=None, width=100))
-    _write_atomic(path, lambda fh: np.savez_compressed(fh, **arrays))
-    _write_atomic(sidecar(path), lambda fh: fh.write(text.encode("utf-8")))
+    write_atomic(path, lambda fh: np.savez_compressed(fh, **arrays))
+    write_yaml(sidecar(path), plain(side),
+               f"pta-robot inverse model (robot/im_model.py); the arrays are in {path.name}")
     return path
-
-
-def _read_arrays(path: Path) -> dict[str, np.ndarray]:
-    try:
-        with open(path, "rb") as fh:
-            head = fh.read(6)
-    except FileNotFoundError:
-        raise IMFileError(f"{path}: IM file not found") from None
-    except OSError as err:
-        raise IMFileError(f"{path}: cannot read IM file ({err})") from None
-    if not head.startswith(b"PK"):
-        what = ("a pickle, which is never loaded" if head[:1] == b"\x80" else
-                "a single .npy array" if head == b"\x93NUMPY" else f"starts with {head!r}")
-        raise IMFileError(f"{path}: not an .npz archive ({what})")
-    try:
-        z = np.load(path, allow_pickle=False)
-        if not isinstance(z, np.lib.npyio.NpzFile):
-            raise IMFileError(f"{path}: not an .npz archive (a single array?)")
-        try:
-            missing = [k for k in _ARRAYS if k not in z.files]
-            if missing:
-                raise IMFileError(f"{path}: {missing[0]}: missing array (not an IM file?)")
-            return {k: z[k] for k in _ARRAYS}
-        finally:
-            z.close()
-    except IMFileError:
-        raise
-    except FileNotFoundError:
-        raise IMFileError(f"{path}: IM file not found") from None
-    except ValueError as err:
-        if "pickle" in str(err).lower() or "object" in str(err).lower():
-            raise IMFileError(f"{path}: holds a pickled (object) array; IM files are plain arrays only") from None
-        raise IMFileError(f"{path}: corrupt or unreadable IM file ({err})") from None
-    except (zipfile.BadZipFile, zlib.error, OSError, EOFError, KeyError) as err:
-        raise IMFileError(f"{path}: corrupt or truncated IM file ({type(err).__name__}: {err})") from None
 
 
 def _check_arrays(path: Path, a: dict[str, np.ndarray]) -> InverseModel:
@@ -174,11 +113,7 @@ def _check_arrays(path: Path, a: dict[str, np.ndarray]) -> InverseModel:
 
 def _read_sidecar(path: Path, model: InverseModel) -> dict:
     side = sidecar(path)
-    data = read_yaml(side, f"IM sidecar of {path.name}", IMFileError)
-    if not isinstance(data, dict):
-        raise IMFileError(f"{side}: the top level must be a mapping, got {type(data).__name__}")
-    if data.get("format") != FORMAT:
-        raise IMFileError(f"{side}: format: {data.get('format')!r} is not {FORMAT!r}")
+    data = read_format(side, f"IM sidecar of {path.name}", FORMAT, IMFileError)
     tw = data.get("tactile_w")
     if isinstance(tw, bool) or not isinstance(tw, (int, float)) or float(tw) != model.tactile_w:
         raise IMFileError(f"{side}: tactile_w: {tw!r} differs from {path.name}'s {model.tactile_w}")
@@ -194,7 +129,7 @@ def load_im(path: str | Path, expect_tactile_w: float | None = None,
     (:class:`IMFileError`) when ``strict``.
     """
     path = Path(path)
-    model = _check_arrays(path, _read_arrays(path))
+    model = _check_arrays(path, read_npz(path, _ARRAYS, "IM file", "an IM file", IMFileError))
     meta = _read_sidecar(path, model)
     if expect_tactile_w is not None and float(expect_tactile_w) != model.tactile_w:
         msg = (f"{path}: tactile_w: the model's labels were searched with a tactile threshold of "
