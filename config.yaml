@@ -110,3 +110,22 @@ im:  # inverse model
   max_components: 20  # PLS components tried per module by cross-validation
   cv_folds: 5  # cross-validation folds (grouped by arrangement, else by start)
   test_fraction: 0.25  # fraction of arrangements held out for the accuracy report
+supervisor:  # the supervisor (run)
+  act: drive  # what the robot does with an affordance: drive (corridor: follow the successful trial; dead end: turn away) or none (perceive and classify only)
+  cycles: 12  # capture-perceive-simulate-act cycles of a run (run --cycles; 0 = until stopped, the service's setting)
+  steps_per_cycle: 5  # moves of the successful trial executed before re-perceiving and re-simulating (so forward-model errors do not accumulate)
+  turn_away_deg: 180.0  # dead end: turn away by about this much (executed turns of simulate's dead-reckoned turn), then report
+  stop_when_clear: true  # a finite run ends when no obstacle is perceived within clear_ahead_deg of straight ahead (the arrangement is behind the robot)
+  clear_ahead_deg: 100.0  # 'ahead' for stop_when_clear, deg either side of straight ahead
+  min_progress_m: 1.0  # the supervisor's extra corridor criterion: a met trial must make this much dead-reckoned headway (m) before the robot drives it (null: the simulate section's criterion alone)
+  drop_after_move: 0  # frames always dropped after a move (a capture card's buffer depth; 0 for the simulated camera)
+  fresh_frame_tries: 5  # after a move, frames grabbed at most until one is newer than the end of the motion (then a camera fault)
+  fault_backoff_initial_s: 0.5  # first wait before retrying the failing part after a fault
+  fault_backoff_max_s: 10.0  # longest wait between retries (the back-off doubles up to it)
+  max_faults: 0  # give up (exit 1, systemd restarts) after this many faults in a row (0 = never)
+  reconnect_wait_s: 5.0  # CONNECTING: wait this long for the driver's link to come up before counting a fault
+  record: false  # save each cycle's raw frame, obstacles, label and moves under the data folder (make run: on)
+  data_dir: runs  # data folder when run has no --out and systemd gives no $STATE_DIRECTORY (relative to the working directory)
+  sim_link: pty  # how run reaches a sim:// robot: pty = the simulated Pioneer on a real pseudo-terminal through pyserial and the driver, inprocess = the sim:// URL
+  sim_time_scale: 4.0  # sim.time_scale of a run in the simulated world
+  birdseye_px_per_m: 120.0  # scale of the run's bird's-eye picture

@@ -231,6 +231,48 @@ class InverseConfig:
 
 
 @dataclass(frozen=True)
+class SupervisorConfig:
+    """The supervisor, ``run`` (robot/supervisor/): the state machine's knobs, acting, recording."""
+
+    act: str = _f("drive", "what the robot does with an affordance: drive (corridor: follow the successful "
+                           "trial; dead end: turn away) or none (perceive and classify only)", choices=("none", "drive"))
+    cycles: int = _f(12, "capture-perceive-simulate-act cycles of a run (run --cycles; 0 = until stopped, the "
+                         "service's setting)", lo=0, hi=100000000)
+    steps_per_cycle: int = _f(5, "moves of the successful trial executed before re-perceiving and re-simulating "
+                                 "(so forward-model errors do not accumulate)", lo=1, hi=1000)
+    turn_away_deg: float = _f(180.0, "dead end: turn away by about this much (executed turns of simulate's "
+                                     "dead-reckoned turn), then report", lo=0.0, hi=720.0)
+    stop_when_clear: bool = _f(True, "a finite run ends when no obstacle is perceived within clear_ahead_deg of "
+                                     "straight ahead (the arrangement is behind the robot)")
+    clear_ahead_deg: float = _f(100.0, "'ahead' for stop_when_clear, deg either side of straight ahead", lo=0.0,
+                                hi=180.0)
+    min_progress_m: float | None = _f(1.0, "the supervisor's extra corridor criterion: a met trial must make "
+                                           "this much dead-reckoned headway (m) before the robot drives it "
+                                           "(null: the simulate section's criterion alone)", lo=-100.0, hi=100.0)
+    drop_after_move: int = _f(0, "frames always dropped after a move (a capture card's buffer depth; 0 for the "
+                                 "simulated camera)", lo=0, hi=100)
+    fresh_frame_tries: int = _f(5, "after a move, frames grabbed at most until one is newer than the end of the "
+                                   "motion (then a camera fault)", lo=1, hi=1000)
+    fault_backoff_initial_s: float = _f(0.5, "first wait before retrying the failing part after a fault",
+                                        lo=0.0, hi=600.0)
+    fault_backoff_max_s: float = _f(10.0, "longest wait between retries (the back-off doubles up to it)",
+                                    lo=0.0, hi=3600.0)
+    max_faults: int = _f(0, "give up (exit 1, systemd restarts) after this many faults in a row (0 = never)",
+                         lo=0, hi=1000000)
+    reconnect_wait_s: float = _f(5.0, "CONNECTING: wait this long for the driver's link to come up before "
+                                      "counting a fault", lo=0.1, hi=600.0)
+    record: bool = _f(False, "save each cycle's raw frame, obstacles, label and moves under the data folder "
+                             "(make run: on)")
+    data_dir: str = _f("runs", "data folder when run has no --out and systemd gives no $STATE_DIRECTORY "
+                               "(relative to the working directory)")
+    sim_link: str = _f("pty", "how run reaches a sim:// robot: pty = the simulated Pioneer on a real "
+                              "pseudo-terminal through pyserial and the driver, inprocess = the sim:// URL",
+                       choices=("pty", "inprocess"))
+    sim_time_scale: float = _f(4.0, "sim.time_scale of a run in the simulated world", lo=0.1, hi=100.0)
+    birdseye_px_per_m: float = _f(120.0, "scale of the run's bird's-eye picture", lo=10.0, hi=2000.0)
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole of config.yaml."""
 
@@ -243,6 +285,7 @@ class Config:
     forward: ForwardConfig = _fd(ForwardConfig, "forward models")
     collect_fm: CollectFmConfig = _fd(CollectFmConfig, "forward-model training collection")
     im: InverseConfig = _fd(InverseConfig, "inverse model")
+    supervisor: SupervisorConfig = _fd(SupervisorConfig, "the supervisor (run)")
 
 
 # --------------------------------------------------------------------------- loading
@@ -345,6 +388,10 @@ def _cross_check(cfg: Config, source: str) -> None:
     if cfg.robot.reconnect_initial_s > cfg.robot.reconnect_max_s:
         raise ConfigError(f"{source}: robot.reconnect_initial_s: {cfg.robot.reconnect_initial_s} "
                           f"is above reconnect_max_s {cfg.robot.reconnect_max_s}")
+    sup = cfg.supervisor
+    if sup.fault_backoff_initial_s > sup.fault_backoff_max_s:
+        raise ConfigError(f"{source}: supervisor.fault_backoff_initial_s: {sup.fault_backoff_initial_s} "
+                          f"is above fault_backoff_max_s {sup.fault_backoff_max_s}")
     for name, ranges in cfg.perception.colors.items():
         ok = isinstance(ranges, tuple) and len(ranges) > 0 and all(
             isinstance(r, tuple) and len(r) == 2 and all(isinstance(v, int) and not isinstance(v, bool)

@@ -1,98 +1,121 @@
-"""`run`: the robot's main job.
+"""`run [--config F] [--world F] [--cycles N] [--out DIR] [--json]`: the supervisor (robot/supervisor/).
 
-Until the supervisor (capture -> unfold -> segment -> correct -> simulate -> act) exists,
-this connects to the robot (by default the in-process simulated Pioneer standing in
-``world.arrangement``), drives it through a short scripted sequence with the real driver
-and prints odometry, and, in the simulated world, the true pose, after every step.
-SIGINT/SIGTERM only set a flag; the loop then stops the robot and closes the link.
+With the default config (``robot.port: sim://``) the robot is the simulated Pioneer standing in
+``--world F`` (default ``world.arrangement``), served on a real pseudo-terminal and driven
+through the real driver (``supervisor.sim_link``), seen by the rendered camera; with a real
+port (``--port /dev/ttyUSB0``, ``camera.source: 0``) it is the robot.  It loops capture ->
+unfold -> segment -> correct -> simulate -> act for ``--cycles`` cycles (0: until SIGTERM),
+then prints a short summary: the affordances, the executed moves and, in the simulated
+world, whether the body touched an obstacle and whether it got through (the world's ground
+truth), the peak memory and the path of a bird's-eye picture of the run.  ``--json``: the
+summary as one JSON object on the last line (DESIGN.md).
+
+Transitions are logged to stderr as one JSON line each.  Anything written at run time goes
+under the data folder: ``--out DIR``, else systemd's ``$STATE_DIRECTORY``, else
+``supervisor.data_dir``.
 """
 from __future__ import annotations
 
 import json
-import signal
-import threading
+import logging
+import os
+import sys
 from pathlib import Path
 
 import numpy as np
 
-from robot.config import project_path
-from robot.errors import BadInputError, RobotMotionError
-from robot.sdnotify import notify
+from robot.errors import BadInputError
 
-CONFIG_FLAGS = {"--port": "robot.port"}    # flag -> config key it overrides (robot/__main__.py)
-SCRIPT = "FFLFFRRFFL"  # forward 100 mm, left/right 15 deg (paper Sect. 2.1)
+CONFIG_FLAGS = {"--port": "robot.port", "--im": "im.model", "--act": "supervisor.act",
+                "--record": "supervisor.record"}      # flag -> config key it overrides (robot/__main__.py)
 
 
 def add_arguments(p) -> None:
     p.add_argument("--world", default=None, help="arrangement YAML for the simulated robot (default: world.arrangement)")
-    p.add_argument("--cycles", type=int, default=len(SCRIPT), help=f"steps to drive (default {len(SCRIPT)})")
-    p.add_argument("--out", default=None, help="folder for a JSON-lines log of every step")
-    p.add_argument("--seed", type=int, default=0, help="seed of the simulated world")
+    p.add_argument("--cycles", type=int, default=None, help="cycles to run, 0 = until stopped (default supervisor.cycles)")
+    p.add_argument("--out", default=None, help="data folder (recordings, the bird's-eye picture)")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object on the last line")
+    p.add_argument("--seed", type=int, default=0, help="seed of the simulated world and of the simulation runs")
     p.add_argument("--port", default=None, help="override robot.port (pyserial URL)")
+    p.add_argument("--im", default=None, help="override im.model (IM file)")
+    p.add_argument("--act", default=None, choices=("none", "drive"), help="override supervisor.act")
+    p.add_argument("--record", action="store_const", const=True, default=None,
+                   help="save every cycle's frame, obstacles, label and moves (supervisor.record)")
 
 
-def _simulated_world(cfg, world_path, seed):
-    """The World of the arrangement ``world_path`` (checked with the config's world sizes), noise from ``seed``."""
-    from robot.sim.arrangement import load_arrangement
-    from robot.sim.world import World
+def data_folder(args, cfg) -> Path:
+    """--out, else $STATE_DIRECTORY (its first entry), else supervisor.data_dir."""
+    state = os.environ.get("STATE_DIRECTORY", "").split(":")[0]
+    return Path(args.out or state or cfg.supervisor.data_dir)
 
-    arr = load_arrangement(project_path(world_path), cfg.world)
-    return World(arr, cfg.world, cfg.sim, np.random.default_rng(seed)), arr
+
+def _logging() -> None:
+    root = logging.getLogger()
+    if not root.handlers:
+        h = logging.StreamHandler(sys.stderr)
+        h.setFormatter(logging.Formatter("%(message)s"))
+        root.addHandler(h)
+        root.setLevel(logging.INFO)
 
 
 def run(args, cfg) -> int:
+    from robot.camera import open_camera
     from robot.connect import open_robot, sim_robot_name
+    from robot.perception import Perception
+    from robot.supervisor.loop import Supervisor, summary
+    from robot.supervisor.recorder import Recorder
+    from robot.supervisor.signals import SignalQueue
+    from robot.supervisor.simulation import supervisor_simulation
 
-    if args.cycles < 0:
-        raise BadInputError(f"--cycles {args.cycles}: must be >= 0")
-    port = cfg.robot.port                       # --port is robot.port (CONFIG_FLAGS)
-    world = None
-    if sim_robot_name(port) is not None:
-        world, arr = _simulated_world(cfg, args.world or cfg.world.arrangement, args.seed)
-        print(f"simulated Pioneer in {arr.name} ({len(arr.obstacles)} obstacles, label {arr.label})")
-    stop = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
-    log = None
-    if args.out:
-        Path(args.out).mkdir(parents=True, exist_ok=True)
-        log = open(Path(args.out) / "run.jsonl", "a", encoding="utf-8")
+    cycles = cfg.supervisor.cycles if args.cycles is None else args.cycles
+    if cycles < 0:
+        raise BadInputError(f"--cycles {cycles}: must be >= 0")
+    _logging()
+    signals = SignalQueue().install()
+    link = None
     try:
-        with open_robot(cfg, world=world) as conn:
-            robot = conn.robot
-            ident = robot.identity
-            print(f"connected to {port}: {ident.name if ident else '?'} ({ident.subtype if ident else '?'})")
-            notify("READY=1")
-            print(f"{'step':>4} {'move':>4} | {'odo x mm':>9} {'y mm':>8} {'th deg':>7}"
-                  + (" | true x m   y m  th deg" if world else ""))
-            for k in range(args.cycles):
-                if stop.is_set():
-                    break
-                m = SCRIPT[k % len(SCRIPT)]
-                try:
-                    if m == "F":
-                        st = robot.move(cfg.robot.step_mm)
-                    else:
-                        st = robot.turn(cfg.robot.turn_deg if m == "L" else -cfg.robot.turn_deg)
-                except RobotMotionError as err:
-                    print(f"{k:4d} {m:>4} | stopped: {err}")
-                    break
-                line = f"{k:4d} {m:>4} | {st.x_mm:9.1f} {st.y_mm:8.1f} {st.theta_deg:7.1f}"
-                rec = {"step": k, "move": m, "x_mm": st.x_mm, "y_mm": st.y_mm, "theta_deg": st.theta_deg}
-                if world is not None:
-                    tp = world.true_pose
-                    line += f" | {tp.x:6.3f} {tp.y:6.3f} {tp.theta_deg:6.1f}"
-                    rec["true_pose"] = [tp.x, tp.y, tp.theta_deg]
-                print(line, flush=True)
-                notify("WATCHDOG=1")
-                if log:
-                    log.write(json.dumps(rec) + "\n")
-                    log.flush()
-            notify("STOPPING=1")
-            st = robot.state
-            print(f"final odometry: x {st.x_mm:.1f} mm, y {st.y_mm:.1f} mm, theta {st.theta_deg:.1f} deg; "
-                  f"battery {st.battery_v:.1f} V; packets ok {st.packets_ok}, bad {st.packets_bad}")
+        simulated = sim_robot_name(cfg.robot.port) is not None
+        if simulated:
+            from robot.supervisor.simlink import SimLink, simulated_world
+
+            world = simulated_world(cfg, args.world or cfg.world.arrangement, args.seed)
+            link = SimLink(cfg, world)
+            connect = link.open
+            camera = lambda: open_camera(cfg, world=world)      # noqa: E731
+            print(f"simulated Pioneer on {link.port} in {world.arrangement.name} "
+                  f"({len(world.obstacles)} obstacles, label {world.arrangement.label})", flush=True)
+        else:
+            if args.world:
+                raise BadInputError(f"--world: {cfg.robot.port!r} is a real robot; a simulated world needs sim://")
+            connect = lambda: open_robot(cfg)      # noqa: E731
+            camera = lambda: open_camera(cfg)      # noqa: E731
+        simulation = supervisor_simulation(cfg)
+        out = data_folder(args, cfg)
+        recorder = Recorder(out) if cfg.supervisor.record else None
+        sup = Supervisor(cfg, connect, camera, simulation, Perception(cfg), np.random.default_rng(args.seed),
+                         cycles=cycles, referee=link, signals=signals, recorder=recorder)
+        signals.on_request = sup.interrupt
+        record = sup.run()
+        summ = summary(record, link)
+        if link is not None:
+            from robot.supervisor.birdseye import save_run_picture
+
+            world = link.world
+            title = (f"{world.arrangement.name}: {' '.join(record.labels) or '-'}; collided {summ['collided']}, "
+                     f"through {summ['through']}")
+            pic = save_run_picture(out / f"birdseye-{world.arrangement.name}.png", world.arrangement,
+                                   record.true_path, cfg.world, title, cfg.supervisor.birdseye_px_per_m)
+            summ["birdseye"] = str(pic)
     finally:
-        if log:
-            log.close()
+        signals.finished()
+        if link is not None:
+            link.close()
+    print(f"affordances: {summ['affordances'] or 'none'} ({' '.join(summ['labels']) or '-'})")
+    print(f"moves: {summ['moves'] or '-'} ({len(summ['moves'])}); faults: {summ['faults']}")
+    if summ["collided"] is not None:
+        print(f"collided: {summ['collided']}; through: {summ['through']} (the simulated world's ground truth)")
+        print(f"bird's-eye picture: {summ['birdseye']}")
+    print(f"peak memory (RSS): {summ['peak_rss_mb']:.0f} MB")
+    if args.json:
+        print(json.dumps(summ), flush=True)
     return 0

@@ -1,0 +1,394 @@
+""":class:`Supervisor`: the state machine of robot/supervisor/states.py at work.
+
+One cycle: CAPTURING (a fresh frame, robot/supervisor/frames.py) -> PERCEIVING (unfold,
+segment, correct: paper Sect. 2.2) -> SIMULATING (one long-term simulation run: paper
+Sect. 3.4) -> ACTING (``supervisor.act``):
+
+* corridor: the successful trial's moves, ``steps_per_cycle`` of them, one by one; then the
+  next cycle perceives and simulates again from where the robot really is, so the forward
+  model's errors do not accumulate along the drive;
+* dead end: turn away (``turn_away_deg``, in the executed turn of one L, about 180 deg),
+  report it, and perceive again.
+
+Between any two moves the loop checks for a stop request; a stall, a bumper, the e-stop
+(robot/p2os/driver.py raises RobotMotionError and has stopped the robot) or a lost link
+(RobotConnectionError) ends the plan at once.  Every exception of a stage goes to one
+handler, :meth:`Supervisor._fault`: motors stopped, FAULT, a back-off (doubling from
+``fault_backoff_initial_s`` to ``fault_backoff_max_s``, reset after a healthy cycle), then the
+failing part is retried: the link (CONNECTING: wait for the driver's reconnection, or reopen),
+the camera (reopened), a motion (perceive again).  The loop never acts on a frame older than
+the end of the last motion; when frames stop coming it faults and the robot stands.
+
+systemd (robot/sdnotify.py): READY=1 after the first handshake, WATCHDOG=1 from healthy states
+(every transition into one, every executed move), STATUS= with the state and the last
+affordance, STOPPING=1 at the end.  Nothing is pinged from a thread: a loop that hangs
+stops the pings and systemd's watchdog restarts the service.
+"""
+from __future__ import annotations
+
+import logging
+import math
+import resource
+import threading
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from robot.errors import CameraError, ProtocolError, RobotConnectionError, RobotMotionError, RobotTimeoutError
+from robot.sdnotify import notify as sd_notify
+from robot.snapshot import CycleSnapshot
+from robot.supervisor.frames import fresh_frame
+from robot.supervisor.states import Machine, State
+
+log = logging.getLogger("robot.supervisor")
+
+# exception type -> the part a FAULT retries (first match wins)
+FAULT_PARTS: tuple[tuple[type, str], ...] = (
+    (RobotConnectionError, "link"),
+    (ProtocolError, "link"),
+    (CameraError, "camera"),
+    (RobotMotionError, "motion"),
+    (RobotTimeoutError, "motion"),
+)
+# the part -> the event that leaves FAULT to retry it
+RETRY_EVENT = {"link": "retry_link", "camera": "retry", "motion": "retry"}
+
+
+class GiveUp(RobotConnectionError):
+    """Too many faults in a row (supervisor.max_faults): the process exits 1 and systemd restarts it."""
+
+
+@dataclass
+class RunRecord:
+    """What a run did: the summary's material (DESIGN.md, ``run --json``)."""
+
+    labels: list = field(default_factory=list)
+    moves: str = ""
+    true_path: list | None = None
+    faults: list = field(default_factory=list)
+    cycles: int = 0
+    turned_away: int = 0
+
+
+class Supervisor:
+    """The supervisor loop.
+
+    cfg : robot.config.Config.
+    connect : () -> robot.connect.Connection (opens and handshakes the robot).
+    open_camera : () -> a frame source (robot/camera.py interface).
+    simulation : has ``run(s0, rng) -> pta.simulate.RunResult`` and ``criterion`` (turn_deg, step_m).
+    perception : robot.perception.Perception.
+    rng : numpy.random.Generator of the simulation runs (one run after another, in order).
+    cycles : cycles to run (0: until stopped); default ``supervisor.cycles``.
+    referee : the SimLink of a simulated robot (``true_pose()``, ``world``), or None on a real robot.
+    signals : robot.supervisor.signals.SignalQueue or None; its ``requested`` is checked between stages.
+    watchers : robot.snapshot.Watcher objects; each gets every cycle's snapshot.
+    recorder : robot.supervisor.recorder.Recorder or None.
+    notify : sd_notify(state) (robot/sdnotify.py).
+    """
+
+    def __init__(self, cfg, connect, open_camera, simulation, perception, rng: np.random.Generator, *,
+                 cycles: int | None = None, referee=None, signals=None, watchers=(), recorder=None,
+                 notify=sd_notify, listeners=()):
+        self.cfg, self.sup = cfg, cfg.supervisor
+        self._connect_fn, self._open_camera = connect, open_camera
+        self.simulation, self.perception, self.rng = simulation, perception, rng
+        self.cycles = self.sup.cycles if cycles is None else int(cycles)
+        self.referee, self.signals, self.watchers, self.recorder = referee, signals, list(watchers), recorder
+        self.notify = notify
+        self.machine = Machine(list(listeners))
+        self.conn = None
+        self.camera = None
+        self.record = RunRecord(true_path=[] if referee is not None else None)
+        self._ready_sent = False
+        self._motion_end: float | None = None
+        self._backoff = self.sup.fault_backoff_initial_s
+        self._in_a_row = 0
+        self._conn_lock = threading.Lock()
+        self._cycle = 0
+        self._timings: dict = {}
+        self._frame = None
+        self._segs = None
+        self._s0 = None
+        self._result = None
+        self._label = None
+        self._clear = False
+        self._handlers = {State.STARTING: lambda: ("started", "supervisor up"),
+                          State.CONNECTING: self._connecting, State.CAPTURING: self._capturing,
+                          State.PERCEIVING: self._perceiving, State.SIMULATING: self._simulating,
+                          State.ACTING: self._acting, State.FAULT: self._retrying}
+        self._fault_part = None
+        pan_w = cfg.perception.pan_w
+        self._ahead_px = self.sup.clear_ahead_deg / 360.0 * pan_w
+
+    # ------------------------------------------------------------------ the loop
+    @property
+    def state(self) -> State:
+        return self.machine.state
+
+    def _stop_requested(self) -> bool:
+        return self.signals is not None and self.signals.requested.is_set()
+
+    def _go(self, event: str, cause: str = "") -> None:
+        st = self.machine.go(event, cause, self._cycle, self._timings)
+        label = self._label or "none yet"
+        self.notify(f"STATUS={st.value}; cycle {self._cycle}; last affordance: {label}")
+        if st.healthy:
+            self.notify("WATCHDOG=1")
+
+    def run(self) -> RunRecord:
+        """Run until the cycles are done, the arrangement is behind, or a stop is requested."""
+        if self.referee is not None:
+            self.record.true_path.append(list(self.referee.true_pose()))
+        try:
+            while self.state is not State.STOPPING:
+                if self._stop_requested():
+                    self._go("stop", f"signal {self.signals.signum}")
+                    break
+                try:
+                    event, cause = self._handlers[self.state]()
+                except GiveUp:
+                    raise
+                except (RobotConnectionError, ProtocolError, CameraError, RobotMotionError,
+                        RobotTimeoutError) as err:
+                    if self._stop_requested():
+                        continue
+                    self._fault(err)
+                    continue
+                self._go(event, cause)
+        finally:
+            self._shutdown()
+        return self.record
+
+    # ------------------------------------------------------------------ states
+    def _connecting(self):
+        t0 = time.monotonic()
+        with self._conn_lock:
+            conn = self.conn
+        if conn is None or getattr(conn.robot, "_closed", False):
+            if conn is not None:
+                self._close_conn()
+            conn = self._connect_fn()
+            with self._conn_lock:
+                self.conn = conn
+        else:
+            end = time.monotonic() + self.sup.reconnect_wait_s
+            while not conn.robot.link_up:
+                if self._stop_requested():
+                    return "stop", "signal while reconnecting"
+                if time.monotonic() > end:
+                    raise RobotConnectionError(f"the link to {conn.port} did not come back within "
+                                               f"{self.sup.reconnect_wait_s:g} s (supervisor.reconnect_wait_s)")
+                time.sleep(0.02)
+        self._timings["connect"] = (time.monotonic() - t0) * 1000
+        if not self._ready_sent:
+            self.notify("READY=1")
+            self._ready_sent = True
+        ident = conn.robot.identity
+        return "connected", f"robot on {conn.port}: {ident.name if ident else '?'}"
+
+    def _capturing(self):
+        self._cycle += 1
+        self._timings = {}
+        t0 = time.monotonic()
+        if self.camera is None:
+            self.camera = self._open_camera()
+        frame, ts, dropped = fresh_frame(self.camera, self._motion_end, self.sup.fresh_frame_tries,
+                                         self.sup.drop_after_move)
+        self._frame = frame
+        self._timings["capture"] = (time.monotonic() - t0) * 1000
+        return "frame", f"frame at {ts:.3f}, {dropped} stale dropped"
+
+    def _perceiving(self):
+        t0 = time.monotonic()
+        self._segs, self._s0 = self.perception.perceive(self._frame, "camera frame")
+        self._timings["perceive"] = (time.monotonic() - t0) * 1000
+        n = len(self._segs)
+        if self.sup.stop_when_clear and self.cycles > 0:
+            ahead = np.abs(self._segs["x"]) <= self._ahead_px
+            if not ahead.any():
+                self._publish(clear=True)
+                return "clear", f"no obstacle within {self.sup.clear_ahead_deg:g} deg of ahead: arrangement behind"
+        return "perceived", f"{n} obstacle(s)"
+
+    def _simulating(self):
+        t0 = time.monotonic()
+        self._result = self.simulation.run(self._s0, self.rng)
+        self._label = self._result.label
+        self.record.labels.append(self._label)
+        self._timings["simulate"] = (time.monotonic() - t0) * 1000
+        r = self._result
+        return "simulated", f"{r.label} after {r.trials} trial(s), {r.fm_invocations} FM invocations"
+
+    def _plan(self) -> str:
+        if self.sup.act == "none":
+            return ""
+        if self._result.corridor:
+            return self._result.sequence[:self.sup.steps_per_cycle]
+        n = int(round(self.sup.turn_away_deg / float(self.simulation.criterion.turn_deg)))
+        return "L" * n
+
+    def _acting(self):
+        t0 = time.monotonic()
+        plan = self._plan()
+        done = ""
+        try:
+            for m in plan:
+                if self._stop_requested():
+                    break
+                self._execute(m)
+                done += m
+        finally:
+            self._timings["act"] = (time.monotonic() - t0) * 1000
+            if plan and not self._result.corridor and done == plan:
+                self.record.turned_away += 1
+                log.info('{"event": "dead_end", "cycle": %d, "turned_away_deg": %.0f}', self._cycle,
+                         len(done) * float(self.simulation.criterion.turn_deg))
+            if done or not plan:
+                self._publish()
+        self.record.cycles = self._cycle
+        self._in_a_row = 0
+        self._backoff = self.sup.fault_backoff_initial_s
+        if self.cycles and self._cycle >= self.cycles:
+            return "stop", f"{self.cycles} cycle(s) done"
+        what = "drove" if self._result.corridor else "turned away"
+        return "acted", f"{what} {done or '(nothing)'}"
+
+    def _execute(self, m: str) -> None:
+        robot = self.conn.robot
+        rc = self.cfg.robot
+        try:
+            if m == "F":
+                st = robot.move(rc.step_mm)
+            else:
+                st = robot.turn(rc.turn_deg if m == "L" else -rc.turn_deg)
+        finally:
+            self._motion_end = time.monotonic()
+        if st.bumpers_front or st.bumpers_rear:
+            robot.stop()
+            raise RobotMotionError(f"bumper pressed after {m} (front 0x{st.bumpers_front:02X}, "
+                                   f"rear 0x{st.bumpers_rear:02X}); robot stopped")
+        self.record.moves += m
+        if self.referee is not None:
+            self.record.true_path.append(list(self.referee.true_pose()))
+        self.notify("WATCHDOG=1")
+
+    # ------------------------------------------------------------------ faults
+    def _fault(self, err: Exception) -> None:
+        part = next(p for t, p in FAULT_PARTS if isinstance(err, t))
+        self._halt_motors()
+        self._in_a_row += 1
+        self.record.faults.append({"cycle": self._cycle, "part": part, "error": str(err)})
+        self._fault_part = part
+        self._go("fault", f"{part}: {type(err).__name__}: {err}")
+        if part == "camera" and self.camera is not None:
+            try:
+                self.camera.close()
+            finally:
+                self.camera = None
+        if self.sup.max_faults and self._in_a_row > self.sup.max_faults:
+            raise GiveUp(f"{self._in_a_row} faults in a row (supervisor.max_faults {self.sup.max_faults}); "
+                         f"last: {part}: {err}")
+
+    def _retrying(self):
+        wait = self._backoff
+        self._backoff = min(max(self._backoff * 2, 0.01), self.sup.fault_backoff_max_s)
+        if self.signals is not None:
+            self.signals.requested.wait(wait)
+        else:
+            time.sleep(wait)
+        if self._stop_requested():
+            return "stop", "signal during back-off"
+        self._motion_end = time.monotonic()   # the robot was stopped: perceive only what comes after
+        return RETRY_EVENT[self._fault_part], f"retry {self._fault_part} after {wait:.2f} s"
+
+    def _halt_motors(self) -> None:
+        with self._conn_lock:
+            conn = self.conn
+        if conn is None:
+            return
+        try:
+            conn.robot.stop()
+        except Exception as err:   # noqa: BLE001 - a dead link cannot take VEL 0; the robot's watchdog stops it
+            log.warning("stop after a fault failed: %s (the robot's watchdog stops it)", err)
+
+    # ------------------------------------------------------------------ the end
+    def interrupt(self, signum: int = 0) -> None:
+        """From the signal watcher thread: stop the robot and close the link now (a motion in
+        progress then ends with RobotConnectionError and the loop stops)."""
+        self._halt_motors()
+        self._close_conn()
+
+    def _close_conn(self) -> None:
+        with self._conn_lock:
+            conn, self.conn = self.conn, None
+        if conn is not None:
+            conn.close()   # ENABLE 0, CLOSE, port closed (robot/p2os/driver.py)
+
+    def _shutdown(self) -> None:
+        self.notify("STOPPING=1")
+        self._halt_motors()
+        try:
+            self._close_conn()
+        finally:
+            if self.camera is not None:
+                self.camera.close()
+                self.camera = None
+            for w in self.watchers:
+                w.close()
+            if self.recorder is not None:
+                self.recorder.close()
+
+    def _publish(self, clear: bool = False) -> None:
+        r = self._result if not clear else None
+        segs = () if self._segs is None else tuple(
+            {"w": float(s["w"]), "h": float(s["h"]), "x": float(s["x"]), "y": float(s["y"]), "color": str(s["color"])}
+            for s in self._segs)
+        frame_name = None
+        if self.recorder is not None and self._frame is not None:
+            frame_name = self.recorder.frame(self._cycle, self._frame)
+            self.recorder.cycle(self._cycle, frame_name, segs, self._s0 if self._s0 is not None else [],
+                                r.label if r else None, self.record.moves)
+        if not self.watchers:
+            return
+        st = self.conn.robot.state if self.conn is not None else None
+        crit = self.simulation.criterion
+        snap = CycleSnapshot(
+            state=self.state.value, cycle=self._cycle, label=self._label,
+            trials=r.trials if r else 0, fm_invocations=r.fm_invocations if r else 0,
+            im_invocations=r.im_invocations if r else 0, sequences=r.sequences if r else (),
+            success=bool(r and r.trial_results and r.trial_results[-1].end == 0),
+            condition=str(getattr(self.simulation, "condition", "")),
+            obstacles=np.asarray(self._s0 if self._s0 is not None else np.empty((0, 3)), float),
+            raw=self._frame, segments=segs, step_m=float(crit.step_m), turn_deg=float(crit.turn_deg),
+            moves=self.record.moves,
+            link={"up": bool(st.link_up), "packets_ok": st.packets_ok, "packets_bad": st.packets_bad} if st else {},
+            battery_v=st.battery_v if st else None, timings_ms=dict(self._timings))
+        for w in self.watchers:
+            w.publish(snap)
+
+
+def peak_rss_mb() -> float:
+    """Peak resident set size of this process so far, MB (getrusage: kB on Linux)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def summary(record: RunRecord, referee=None) -> dict:
+    """The run's summary (DESIGN.md ``run --json``): labels, moves, collided, through, true_path, ..."""
+    from collections import Counter
+
+    out = {"labels": list(record.labels), "moves": record.moves, "collided": None, "through": None,
+           "true_path": None, "cycles": record.cycles, "affordances": dict(Counter(record.labels)),
+           "turned_away": record.turned_away, "faults": len(record.faults)}
+    if referee is not None:
+        from robot.supervisor.referee import left_through
+
+        world = referee.world
+        out["collided"] = bool(world.collided)
+        out["min_clearance_m"] = None if math.isinf(world.min_clearance_m) else round(world.min_clearance_m, 3)
+        out["through"] = left_through(world.arrangement, record.true_path)
+        out["true_path"] = [[round(v, 4) for v in p] for p in record.true_path]
+        out["arrangement"] = world.arrangement.name
+    out["peak_rss_mb"] = round(peak_rss_mb(), 1)
+    return out
