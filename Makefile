@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 CONFIG ?= config.yaml
 ARGS   ?=
 
-.PHONY: venv run test bench sim-robot collect-fm models clean
+.PHONY: venv run test bench sim-robot collect-fm models clean install-service
 
 venv: $(STAMP)
 
@@ -16,8 +16,23 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev]'
 	@touch $(STAMP)
 
+# make run: the supervisor on the simulated Pioneer (over its pty) in a straight corridor, recording on;
+# without a trained IM (models/im.npz, make models) the hand-set one (tools/im/hand_im.py) drives
+RUN_WORLD ?= data/arrangements/supervisor/corridor-straight.yaml
+RUN_OUT   ?= runs/make-run
+RUN_IM    ?= $(if $(wildcard models/im.npz),,--im models/im-hand.npz)
 run: $(STAMP)
-	$(PY) -m robot run --config $(CONFIG) $(ARGS)
+	$(PY) -m robot run --config $(CONFIG) --world $(RUN_WORLD) --out $(RUN_OUT) --record $(RUN_IM) $(ARGS)
+
+# make install-service: the systemd unit for the project copied to PREFIX, run by the venv PREFIX/.venv
+PREFIX ?= /opt/pta-robot
+UNIT_DIR ?= /etc/systemd/system
+install-service:
+	@echo "installing pta-robot.service for $(PREFIX), venv $(PREFIX)/.venv/bin/python, into $(UNIT_DIR)"
+	@test -x $(PREFIX)/.venv/bin/python || { echo "no venv at $(PREFIX)/.venv: copy the project to $(PREFIX) and run make -C $(PREFIX) venv"; exit 1; }
+	sed 's#/opt/pta-robot#$(PREFIX)#g' systemd/pta-robot.service > $(UNIT_DIR)/pta-robot.service
+	systemd-analyze verify $(UNIT_DIR)/pta-robot.service
+	-systemctl daemon-reload && systemctl enable pta-robot.service
 
 test: $(STAMP)
 	$(PY) -m pytest $(ARGS)
