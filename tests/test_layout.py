@@ -58,7 +58,7 @@ def test_the_p2os_driver_knows_nothing_of_the_simulator():
 # tests/<folder>/ -> the source folder its tests belong to (tests/README.md)
 TEST_FOLDERS = {"p2os": "robot/p2os", "sim": "robot/sim", "sim/urlhandler": "robot/sim/urlhandler",
                 "commands": "robot/commands", "collect": "robot/collect", "robot": "robot", "pta": "pta",
-                "tools": "tools"}
+                "tools": "tools", "supervisor": "robot/supervisor"}
 WHOLE_PACKAGE = {"tools/test_layout.py"}          # tests of a package as a whole, not of one module
 ALIASES = {"cli": "__main__"}                     # robot/__main__.py is the command line
 

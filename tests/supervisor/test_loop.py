@@ -1,0 +1,211 @@
+"""The supervisor end to end over the simulated Pioneer's pty (robot/supervisor/loop.py).
+
+Each test runs the real loop: the simulated Pioneer on a real pseudo-terminal, the real
+driver through pyserial, the rendered camera, perception and the compiled simulation, with
+the hand-set IM (tools/im/hand_im.py: good for the straight arrangements only -- these tests
+do not check the trained IM).  Outcomes are judged from the world's truth (true pose,
+contact), not from the supervisor's own view.
+"""
+import dataclasses
+import math
+import os
+import socket
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from robot.errors import CameraError
+from robot.sim.faults import Window
+from robot.supervisor.loop import GiveUp, summary
+from tests.helpers.supervisor_rig import CORRIDOR, DEAD_END, fast_config, rig
+
+
+def _poses(link, sup):
+    """A transition listener that notes (state, cause, true pose) at every transition."""
+    seen = []
+
+    def note(rec):
+        seen.append((rec["state"], rec["cause"], link.true_pose()))
+    sup.machine.listeners.append(note)
+    return seen
+
+
+def test_a_straight_corridor_is_driven_through_without_touching():
+    sup, link = rig(fast_config(), CORRIDOR)
+    try:
+        rec = sup.run()
+        s = summary(rec, link)
+    finally:
+        link.close()
+    assert s["labels"] and set(s["labels"]) == {"corridor"}
+    assert s["collided"] is False and link.world.collided is False
+    assert s["through"] is True
+    end = rec.true_path[-1]
+    assert end[1] > 1.7                             # by hand: past the exit edge (the last row, y 1.7)
+    assert abs(end[0]) < 0.3                        # and between the rows (x +-0.6)
+    assert len(rec.true_path) == len(rec.moves) + 1
+    # re-perceived every steps_per_cycle moves: one label per cycle, at most 5 moves per cycle
+    assert len(s["labels"]) >= math.ceil(len(rec.moves) / sup.sup.steps_per_cycle)
+
+
+def test_a_dead_end_is_recognised_and_turned_away_from_without_touching():
+    sup, link = rig(fast_config(), DEAD_END)
+    try:
+        rec = sup.run()
+        s = summary(rec, link)
+    finally:
+        link.close()
+    assert s["labels"][0] == "dead_end"
+    assert rec.moves.startswith("L" * 13)          # 13 x 13.7 deg executed = about 180 deg
+    x0, y0, th0 = rec.true_path[0]
+    x1, y1, th1 = rec.true_path[len("L" * 13)]
+    turned = (th1 - th0) % 360.0
+    assert 150.0 < turned < 210.0                   # the world's heading, not the odometry
+    assert math.hypot(x1 - x0, y1 - y0) < 0.02
+    assert s["collided"] is False and s["through"] is False
+    assert rec.turned_away == 1
+
+
+def test_a_link_cut_while_acting_stops_the_robot_and_the_supervisor_reconnects_and_goes_on():
+    cfg = fast_config(steps_per_cycle=5, reconnect_wait_s=10.0)
+    sup, link = rig(cfg, CORRIDOR, cycles=4)
+    cut = {}
+
+    def cut_when_acting(rec):
+        if rec["state"] == "ACTING" and not cut:
+            with link.lock:
+                r = link.sim_robot
+                t = r._since_open(r.clock())
+                r.faults.spec = dataclasses.replace(r.faults.spec, cuts=(Window(t + 0.5, 15.0),))  # sim s
+            cut["moves_before"] = len(sup.record.moves)
+    sup.machine.listeners.append(cut_when_acting)
+    seen = _poses(link, sup)
+    try:
+        rec = sup.run()
+        stats = link.sim_robot.faults.stats
+    finally:
+        link.close()
+    states = [s for s, _, _ in seen]
+    i_fault = states.index("FAULT")
+    assert "link" in seen[i_fault][1]
+    assert states[i_fault - 1] == "ACTING"
+    assert states[i_fault + 1:i_fault + 3] == ["CONNECTING", "CAPTURING"]
+    assert stats.cut_bytes_out > 0                  # the cut really happened on the line
+    # the robot stood while the link was down (10 sim s: a moving robot would cover metres)
+    p_fault, p_back = seen[i_fault][2], seen[i_fault + 2][2]
+    assert math.hypot(p_back.x - p_fault.x, p_back.y - p_fault.y) < 0.12
+    # and went on: moves after the reconnection, all cycles done, nothing touched
+    assert len(rec.moves) > cut["moves_before"] + 1
+    assert rec.cycles == 4 and link.world.collided is False
+
+
+class _FramesStop:
+    """A camera factory whose cameras deliver ``n`` frames in all, then nothing (CameraError)."""
+
+    def __init__(self, cfg, world, n):
+        from robot.camera import open_camera
+
+        self.inner = open_camera(cfg, world=world)
+        self.left = n
+        self.opened = 0
+
+    def __call__(self):
+        self.opened += 1
+        return self
+
+    def read(self):
+        if self.left <= 0:
+            raise CameraError("test camera: no frame for 2.0 s")
+        self.left -= 1
+        return self.inner.read()
+
+    def close(self):
+        pass
+
+
+def test_frames_that_stop_coming_stop_the_robot():
+    cfg = fast_config(max_faults=3)
+    sup, link = rig(cfg, CORRIDOR)
+    cam = _FramesStop(cfg, link.world, 1)
+    sup._open_camera = cam
+    seen = _poses(link, sup)
+    try:
+        with pytest.raises(GiveUp):
+            sup.run()
+        time.sleep(0.3)                              # 3 sim s: a robot still driving would move on
+        final = link.true_pose()
+        motors_moving = link.sim_robot.drive
+    finally:
+        link.close()
+    assert sup.record.moves == "F" * cfg.supervisor.steps_per_cycle    # only what the one frame allowed
+    faults = [c for s, c, _ in seen if s == "FAULT"]
+    assert len(faults) == 4 and all("camera" in c for c in faults)
+    assert cam.opened >= 4                            # the camera is reopened on each retry
+    after_moves = sup.record.true_path[-1]
+    assert math.hypot(final.x - after_moves[0], final.y - after_moves[1]) < 0.01
+    assert "ACTING" not in [s for s, _, _ in seen[[s for s, _, _ in seen].index("FAULT"):]]
+    del motors_moving
+
+
+@pytest.fixture
+def notify_socket(tmp_path, monkeypatch):
+    path = str(tmp_path / "notify.sock")
+    srv = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+    srv.bind(path)
+    srv.settimeout(0.1)
+    got = []
+    stop = threading.Event()
+
+    def collect():
+        while not stop.is_set():
+            try:
+                got.append((time.monotonic(), srv.recv(4096).decode()))
+            except socket.timeout:
+                pass
+    t = threading.Thread(target=collect, daemon=True)
+    t.start()
+    monkeypatch.setenv("NOTIFY_SOCKET", path)
+    yield got
+    stop.set()
+    t.join(1)
+    srv.close()
+
+
+def test_watchdog_pings_stop_while_the_loop_hangs_and_come_back_after(notify_socket):
+    sup, link = rig(fast_config(), CORRIDOR, cycles=2)
+    inner = sup.simulation
+    hanging, release = threading.Event(), threading.Event()
+
+    class Hangs:
+        criterion, condition = inner.criterion, inner.condition
+        calls = 0
+
+        def run(self, s0, rng):
+            Hangs.calls += 1
+            if Hangs.calls == 2:
+                hanging.set()
+                release.wait(10)
+            return inner.run(s0, rng)
+    sup.simulation = Hangs()
+    th = threading.Thread(target=sup.run, daemon=True)
+    th.start()
+    try:
+        assert hanging.wait(30)
+        t_hang = time.monotonic()
+        time.sleep(1.0)
+        during = [m for t, m in notify_socket if t > t_hang + 0.05 and "WATCHDOG=1" in m]
+        before = [m for t, m in notify_socket if t <= t_hang and "WATCHDOG=1" in m]
+        release.set()
+        th.join(30)
+    finally:
+        release.set()
+        link.close()
+    assert any(m == "READY=1" for _, m in notify_socket)
+    assert len(before) >= 5                          # fed while healthy (transitions and moves)
+    assert during == []                              # nothing while the loop hangs
+    after = [m for t, m in notify_socket if t > t_hang + 1.0 and "WATCHDOG=1" in m]
+    assert after                                     # and back when it goes on
+    assert any(m.startswith("STATUS=") and "corridor" in m for _, m in notify_socket)
+    assert notify_socket[-1][1] == "STOPPING=1" or any(m == "STOPPING=1" for _, m in notify_socket)
