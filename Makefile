@@ -32,7 +32,7 @@ install-service:
 	@test -x $(PREFIX)/.venv/bin/python || { echo "no venv at $(PREFIX)/.venv: copy the project to $(PREFIX) and run make -C $(PREFIX) venv"; exit 1; }
 	sed 's#/opt/pta-robot#$(PREFIX)#g' systemd/pta-robot.service > $(UNIT_DIR)/pta-robot.service
 	systemd-analyze verify $(UNIT_DIR)/pta-robot.service
-	-systemctl daemon-reload && systemctl enable pta-robot.service
+	@if [ '$(UNIT_DIR)' = /etc/systemd/system ]; then systemctl daemon-reload && systemctl enable pta-robot.service && echo 'enabled: systemctl start pta-robot'; fi
 
 test: $(STAMP)
 	$(PY) -m pytest $(ARGS)
