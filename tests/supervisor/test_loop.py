@@ -209,3 +209,27 @@ def test_watchdog_pings_stop_while_the_loop_hangs_and_come_back_after(notify_soc
     assert after                                     # and back when it goes on
     assert any(m.startswith("STATUS=") and "corridor" in m for _, m in notify_socket)
     assert notify_socket[-1][1] == "STOPPING=1" or any(m == "STOPPING=1" for _, m in notify_socket)
+
+
+def test_a_stall_while_acting_stops_the_robot_and_the_next_move_comes_after_a_fresh_perception():
+    sup, link = rig(fast_config(), CORRIDOR, cycles=3)
+    stalled = {}
+
+    def stall_when_acting(rec):
+        if rec["state"] == "ACTING" and not stalled:
+            with link.lock:
+                r = link.sim_robot
+                t = r._since_open(r.clock())
+                r.faults.spec = dataclasses.replace(r.faults.spec, stalls=((0x101, Window(t + 0.3, 1.0)),))
+            stalled["at"] = len(sup.record.moves)
+    sup.machine.listeners.append(stall_when_acting)
+    seen = _poses(link, sup)
+    try:
+        rec = sup.run()
+    finally:
+        link.close()
+    states = [s for s, _, _ in seen]
+    i = states.index("FAULT")
+    assert "motion" in seen[i][1] and "stalled" in seen[i][1]
+    assert states[i + 1:i + 4] == ["CAPTURING", "PERCEIVING", "SIMULATING"]
+    assert len(rec.moves) > stalled["at"] and rec.cycles == 3
