@@ -3,7 +3,7 @@
 Until the ``simulate:`` config section and its one builder (robot/simulation.py, branch
 ``experiment``) are on main, this builds the paper's defaults: the configured FM and IM, the
 condition DET/FORWARD-CONTINUE/PARTIAL, the paper's corridor criterion and limits (tactile
-threshold ``forward.tactile_w``), with the supervisor's extra ``min_progress_m``.  To be
+threshold robot.models.tactile_w_from_config), with the supervisor's extra ``min_progress_m``.  To be
 deleted in favour of that builder.
 """
 from __future__ import annotations
@@ -34,7 +34,7 @@ class Simulation:
 def supervisor_simulation(cfg, im=None) -> Simulation:
     """The simulation the supervisor runs each cycle (``im``: an IM instead of ``im.model``)."""
     from robot.im_model import inverse_model_from_config
-    from robot.models import forward_model_from_config
+    from robot.models import forward_model_from_config, tactile_w_from_config
 
     fm = forward_model_from_config(cfg)
     if im is None:
@@ -42,7 +42,7 @@ def supervisor_simulation(cfg, im=None) -> Simulation:
     crit = CorridorCriterion(step_m=_step_m(fm))
     if cfg.supervisor.min_progress_m is not None:
         crit = dataclasses.replace(crit, min_progress_m=cfg.supervisor.min_progress_m)
-    return Simulation(fm, im, Condition(), crit, Limits(w_max=cfg.forward.tactile_w))
+    return Simulation(fm, im, Condition(), crit, Limits(w_max=tactile_w_from_config(cfg)))
 
 
 def _step_m(fm) -> float:

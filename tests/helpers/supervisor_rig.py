@@ -11,6 +11,7 @@ import numpy as np
 from pta.blob import BlobMapping
 from robot.camera import open_camera
 from robot.config import load_config, with_overrides
+from robot.models import tactile_w_from_config
 from robot.perception import Perception
 from robot.supervisor.loop import Supervisor
 from robot.supervisor.simlink import SimLink, simulated_world
@@ -32,7 +33,7 @@ def fast_config(**supervisor):
 def rig(cfg, world_file=CORRIDOR, seed=0, camera=None, cycles=None, **kw):
     world = simulated_world(cfg, world_file, seed)
     link = SimLink(cfg, world)
-    im = hand_im(BlobMapping(cfg.im.blob_h_of_w, cfg.im.blob_radius_scale), cfg.forward.tactile_w)
+    im = hand_im(BlobMapping(cfg.im.blob_h_of_w, cfg.im.blob_radius_scale), tactile_w_from_config(cfg))
     sim = supervisor_simulation(cfg, im=im)
     cam = camera if camera is not None else (lambda: open_camera(cfg, world=world))
     sup = Supervisor(cfg, link.open, cam, sim, Perception(cfg), np.random.default_rng(seed), cycles=cycles,
