@@ -45,7 +45,9 @@ def test_sigterm_mid_motion_exits_0_within_2_s_with_the_motors_disabled(tmp_path
     write_image(frame, OmniCamera.from_config(cfg).render(arr.obstacles, arr.robot, np.random.default_rng(0)))
     server = serve_pty(cfg.sim, body=world)
     conf = tmp_path / "robot.yaml"
-    conf.write_text(yaml.safe_dump({"robot": {"port": server.path}, "camera": {"source": str(frame)}}))
+    # 1 m steps: a move takes ~4 s, longer than the 2 s allowed, so the motion must be interrupted
+    conf.write_text(yaml.safe_dump({"robot": {"port": server.path, "step_mm": 1000},
+                                    "camera": {"source": str(frame)}}))
     err = []
     proc = subprocess.Popen([sys.executable, "-m", "robot", "run", "--config", str(conf), "--cycles", "0",
                              "--im", str(HAND_IM), "--out", str(tmp_path / "out")], cwd=ROOT,
@@ -56,7 +58,7 @@ def test_sigterm_mid_motion_exits_0_within_2_s_with_the_motors_disabled(tmp_path
         while not any('"state": "ACTING"' in line for _, line in err):
             assert time.monotonic() < end and proc.poll() is None, "".join(line for _, line in err)[-2000:]
             time.sleep(0.05)
-        time.sleep(0.4)                                  # a move takes ~1.5 s: we are in the middle of one
+        time.sleep(0.5)                                  # in the middle of the first move
         with server.lock:
             moving = server.robot.drive
         t0 = time.monotonic()

@@ -233,3 +233,52 @@ def test_a_stall_while_acting_stops_the_robot_and_the_next_move_comes_after_a_fr
     assert "motion" in seen[i][1] and "stalled" in seen[i][1]
     assert states[i + 1:i + 4] == ["CAPTURING", "PERCEIVING", "SIMULATING"]
     assert len(rec.moves) > stalled["at"] and rec.cycles == 3
+
+
+class _BufferedSimCamera:
+    """The rendered camera behind a one-frame buffer, as a capture card: each read after the first
+    hands out the frame rendered at the previous read (stamped then, marked in pixel [0, 0]), then
+    a new one."""
+
+    def __init__(self, cfg, world):
+        from robot.camera import open_camera
+
+        self.inner = open_camera(cfg, world=world)
+        self.buffered = None
+        self.name = "buffered sim camera"
+
+    def __call__(self):
+        return self
+
+    def read(self):
+        if self.buffered is not None:
+            out, self.buffered = self.buffered, None
+            return out
+        frame, ts = self.inner.read()
+        stale = frame.copy()
+        stale[0, 0] = (1, 2, 3)                       # outside the mirror: does not change perception
+        self.buffered = (stale, ts)
+        return frame, ts
+
+    def close(self):
+        pass
+
+
+def test_after_a_move_the_frame_buffered_before_it_is_never_perceived():
+    cfg = fast_config()
+    sup, link = rig(cfg, CORRIDOR, cycles=3)
+    sup._open_camera = _BufferedSimCamera(cfg, link.world)
+    perceived = []
+    inner = sup.perception
+
+    class Spy:
+        def perceive(self, raw, source):
+            perceived.append(tuple(raw[0, 0]))
+            return inner.perceive(raw, source)
+    sup.perception = Spy()
+    try:
+        rec = sup.run()
+    finally:
+        link.close()
+    assert rec.cycles == 3 and len(perceived) == 3
+    assert (1, 2, 3) not in perceived
