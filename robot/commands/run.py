@@ -101,8 +101,8 @@ def run(args, cfg) -> int:
             from robot.supervisor.birdseye import save_run_picture
 
             world = link.world
-            title = (f"{world.arrangement.name}: {' '.join(record.labels) or '-'}; collided {summ['collided']}, "
-                     f"through {summ['through']}")
+            counts = ", ".join(f"{n} {k}" for k, n in summ["affordances"].items()) or "no affordance"
+            title = f"{world.arrangement.name}: {counts}; collided {summ['collided']}, through {summ['through']}"
             pic = save_run_picture(out / f"birdseye-{world.arrangement.name}.png", world.arrangement,
                                    record.true_path, cfg.world, title, cfg.supervisor.birdseye_px_per_m)
             summ["birdseye"] = str(pic)

@@ -22,7 +22,9 @@ def draw_run(arr, path, world_cfg, title: str, px_per_m: float = 120.0, margin_m
     """(H, W, 3) uint8 BGR picture of ``path`` ((k, 3) x m, y m, theta deg) in arrangement ``arr``."""
     pts = np.array([(o.x, o.y) for o in arr.obstacles] + [tuple(p[:2]) for p in path], float).reshape(-1, 2)
     lo, hi = pts.min(axis=0) - margin_m, pts.max(axis=0) + margin_m
-    w = int(math.ceil((hi[0] - lo[0]) * px_per_m))
+    w = max(int(math.ceil((hi[0] - lo[0]) * px_per_m)), 8 * len(title) + 8)   # room for the title
+    lo[0] = (lo[0] + hi[0]) / 2 - w / px_per_m / 2
+    hi[0] = lo[0] + w / px_per_m
     h = int(math.ceil((hi[1] - lo[1]) * px_per_m)) + 24
     img = np.full((h, w, 3), 255, np.uint8)
 
