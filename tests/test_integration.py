@@ -39,19 +39,17 @@ def test_collision_in_the_world_shows_up_as_stall_bits_at_the_driver(world_robot
         assert 400 < st.x_mm < 520
 
 
-def test_make_run_drives_the_simulated_pioneer_and_prints_odometry():
-    r = subprocess.run([sys.executable, "-m", "robot", "run", "--cycles", "3"],
-                       capture_output=True, text=True, timeout=120)
+def test_run_drives_the_simulated_pioneer_with_the_supervisor(tmp_path):
+    # the supervisor (robot/supervisor/) replaced the scripted drive; its own tests: tests/supervisor,
+    # tests/commands/test_run.py.  Here: the command as make run calls it, 3 cycles, judged by the world
+    r = subprocess.run([sys.executable, "-m", "robot", "run", "--cycles", "3", "--im", "models/im-hand.npz",
+                        "--world", "data/arrangements/supervisor/corridor-straight.yaml", "--out", str(tmp_path),
+                        "--json"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
-    rows = [ln.split() for ln in r.stdout.splitlines() if ln[:4].strip().isdigit()]
-    assert [row[1] for row in rows] == ["F", "F", "L"]
-    # odometry after two 100 mm steps and a 15 deg left turn (robot frame starts at 0, 0, 0)
-    x, y, th = (float(v) for v in rows[2][3:6])
-    assert x == pytest.approx(200, abs=12) and abs(y) < 12 and th == pytest.approx(15, abs=2.5)
-    # the true pose moved 0.77 of that, facing 90 + 13.7 deg
-    tx, ty, tth = (float(v) for v in rows[2][7:10])
-    assert ty == pytest.approx(0.154, abs=0.02) and tth == pytest.approx(103.7, abs=1.5)
-    assert "final odometry" in r.stdout
+    s = json.loads(r.stdout.splitlines()[-1])
+    assert s["labels"] == ["corridor"] * 3 and len(s["moves"]) == 15 and s["collided"] is False
+    # the true pose moved 0.77 of the odometry: 15 steps of 100 mm -> about 1.16 m ahead
+    assert s["true_path"][-1][1] == pytest.approx(15 * 0.077, abs=0.1)
 
 
 def drive_sim_json(tmp_path, config_text: str, move_mm: int) -> dict:
@@ -77,7 +75,7 @@ def test_drive_on_a_faster_than_real_time_sim_url_keeps_the_watchdog_quiet(tmp_p
     assert out["x_mm"] == pytest.approx(1000, abs=10)
 
 
-@pytest.mark.parametrize("command", [["drive", "--move", "10"], ["run", "--cycles", "1"]])
+@pytest.mark.parametrize("command", [["drive", "--move", "10"], ["run", "--cycles", "1", "--im", "models/im-hand.npz"]])
 def test_the_port_flag_is_the_port_the_command_opens(command):
     """--port replaces robot.port: nothing listens on 127.0.0.1:1, so the command fails there (exit 1)."""
     r = subprocess.run([sys.executable, "-m", "robot", *command, "--port", "socket://127.0.0.1:1"],

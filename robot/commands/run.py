@@ -10,7 +10,9 @@ world, whether the body touched an obstacle and whether it got through (the worl
 truth), the peak memory and the path of a bird's-eye picture of the run.  ``--json``: the
 summary as one JSON object on the last line (DESIGN.md).
 
-Transitions are logged to stderr as one JSON line each.  Anything written at run time goes
+Transitions are logged to stdout as one JSON line each (stderr carries only an error's one
+line); a robot that does not answer at start-up is exit 1 (systemd restarts the service with
+its rate limit), a fault later is retried with back-off.  Anything written at run time goes
 under the data folder: ``--out DIR``, else systemd's ``$STATE_DIRECTORY``, else
 ``supervisor.data_dir``.
 """
@@ -52,7 +54,7 @@ def data_folder(args, cfg) -> Path:
 def _logging() -> None:
     root = logging.getLogger()
     if not root.handlers:
-        h = logging.StreamHandler(sys.stderr)
+        h = logging.StreamHandler(sys.stdout)     # stderr is for the one line of an error (DESIGN.md)
         h.setFormatter(logging.Formatter("%(message)s"))
         root.addHandler(h)
         root.setLevel(logging.INFO)

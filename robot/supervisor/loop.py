@@ -154,6 +154,8 @@ class Supervisor:
                         RobotTimeoutError) as err:
                     if self._stop_requested():
                         continue
+                    if self.state is State.CONNECTING and not self._ready_sent:
+                        raise            # no robot at start-up: exit 1, systemd restarts with its rate limit
                     self._fault(err)
                     continue
                 self._go(event, cause)

@@ -51,8 +51,8 @@ def test_sigterm_mid_motion_exits_0_within_2_s_with_the_motors_disabled(tmp_path
     err = []
     proc = subprocess.Popen([sys.executable, "-m", "robot", "run", "--config", str(conf), "--cycles", "0",
                              "--im", str(HAND_IM), "--out", str(tmp_path / "out")], cwd=ROOT,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    threading.Thread(target=_lines, args=(proc.stderr, err), daemon=True).start()
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    threading.Thread(target=_lines, args=(proc.stdout, err), daemon=True).start()
     try:
         end = time.monotonic() + 60
         while not any('"state": "ACTING"' in line for _, line in err):
