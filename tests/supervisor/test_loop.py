@@ -282,3 +282,42 @@ def test_after_a_move_the_frame_buffered_before_it_is_never_perceived():
         link.close()
     assert rec.cycles == 3 and len(perceived) == 3
     assert (1, 2, 3) not in perceived
+
+
+def test_watchers_get_one_snapshot_per_cycle_and_an_estop_is_a_fault_not_a_crash():
+    from robot.snapshot import Watcher
+
+    class Keep(Watcher):
+        def __init__(self):
+            self.snaps, self.closed = [], False
+
+        def publish(self, snap):
+            self.snaps.append(snap)
+
+        def close(self):
+            self.closed = True
+    keep = Keep()
+    sup, link = rig(fast_config(), CORRIDOR, cycles=3, watchers=[keep])
+    pressed = {}
+
+    def estop_when_acting(rec):
+        if rec["state"] == "ACTING" and rec["cycle"] == 2 and not pressed:
+            with link.lock:
+                r = link.sim_robot
+                t = r._since_open(r.clock())
+                r.faults.spec = dataclasses.replace(r.faults.spec, estops=(Window(t + 0.2, 1.0),))
+            pressed["at"] = len(sup.record.moves)
+    sup.machine.listeners.append(estop_when_acting)
+    seen = _poses(link, sup)
+    try:
+        rec = sup.run()
+    finally:
+        link.close()
+    faults = [c for s, c, _ in seen if s == "FAULT"]
+    assert faults and "motion" in faults[0] and "e-stop" in faults[0]
+    assert rec.cycles == 3 and keep.closed
+    cycles = [s.cycle for s in keep.snaps]
+    assert cycles == sorted(set(cycles)) and cycles[0] == 1 and cycles[-1] == 3
+    last = keep.snaps[-1]
+    assert last.label == "corridor" and last.moves == rec.moves and last.raw is not None
+    assert last.obstacles.shape[1] == 3 and last.link["up"] is True and last.trials >= 1
