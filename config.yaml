@@ -116,6 +116,7 @@ supervisor:  # the supervisor (run)
   turn_away_deg: 180.0  # dead end: turn away by about this much (executed turns of simulate's dead-reckoned turn), then report
   stop_when_clear: true  # a finite run ends when no obstacle is perceived within clear_ahead_deg of straight ahead (the arrangement is behind the robot)
   clear_ahead_deg: 100.0  # 'ahead' for stop_when_clear, deg either side of straight ahead
+  idle_s: 1.0  # an endless run (cycles 0) with no obstacle ahead does not drive: it waits this long and looks again (the camera sees only the obstacles, not the lab's walls)
   min_progress_m: 1.0  # the supervisor's extra corridor criterion: a met trial must make this much dead-reckoned headway (m) before the robot drives it (null: the simulate section's criterion alone)
   drop_after_move: 0  # frames always dropped after a move (a capture card's buffer depth; 0 for the simulated camera)
   fresh_frame_tries: 5  # after a move, frames grabbed at most until one is newer than the end of the motion (then a camera fault)

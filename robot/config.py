@@ -256,6 +256,8 @@ class SupervisorConfig:
                                      "straight ahead (the arrangement is behind the robot)")
     clear_ahead_deg: float = _f(100.0, "'ahead' for stop_when_clear, deg either side of straight ahead", lo=0.0,
                                 hi=180.0)
+    idle_s: float = _f(1.0, "an endless run (cycles 0) with no obstacle ahead does not drive: it waits this long "
+                            "and looks again (the camera sees only the obstacles, not the lab's walls)", lo=0.0, hi=600.0)
     min_progress_m: float | None = _f(1.0, "the supervisor's extra corridor criterion: a met trial must make "
                                            "this much dead-reckoned headway (m) before the robot drives it "
                                            "(null: the simulate section's criterion alone)", lo=-100.0, hi=100.0)

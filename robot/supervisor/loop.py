@@ -207,11 +207,15 @@ class Supervisor:
         self._segs, self._s0 = self.perception.perceive(self._frame, "camera frame")
         self._timings["perceive"] = (time.monotonic() - t0) * 1000
         n = len(self._segs)
-        if self.sup.stop_when_clear and self.cycles > 0:
-            ahead = np.abs(self._segs["x"]) <= self._ahead_px
-            if not ahead.any():
-                self._publish(clear=True)
+        ahead = np.abs(self._segs["x"]) <= self._ahead_px
+        if not ahead.any():
+            self._publish(clear=True)
+            if self.sup.stop_when_clear and self.cycles > 0:
                 return "clear", f"no obstacle within {self.sup.clear_ahead_deg:g} deg of ahead: arrangement behind"
+            if self.cycles == 0:
+                self.record.cycles = self._cycle
+                self._wait(self.sup.idle_s)
+                return "idle", f"no obstacle within {self.sup.clear_ahead_deg:g} deg of ahead: waiting"
         return "perceived", f"{n} obstacle(s)"
 
     def _simulating(self):
@@ -293,13 +297,17 @@ class Supervisor:
             raise GiveUp(f"{self._in_a_row} faults in a row (supervisor.max_faults {self.sup.max_faults}); "
                          f"last: {part}: {err}")
 
+    def _wait(self, seconds: float) -> None:
+        """Sleep, woken early by a stop request."""
+        if self.signals is not None:
+            self.signals.requested.wait(seconds)
+        else:
+            time.sleep(seconds)
+
     def _retrying(self):
         wait = self._backoff
         self._backoff = min(max(self._backoff * 2, 0.01), self.sup.fault_backoff_max_s)
-        if self.signals is not None:
-            self.signals.requested.wait(wait)
-        else:
-            time.sleep(wait)
+        self._wait(wait)
         if self._stop_requested():
             return "stop", "signal during back-off"
         self._motion_end = time.monotonic()   # the robot was stopped: perceive only what comes after

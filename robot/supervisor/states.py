@@ -3,6 +3,7 @@
     STARTING --started--> CONNECTING --connected--> CAPTURING --frame--> PERCEIVING
     PERCEIVING --perceived--> SIMULATING --simulated--> ACTING --acted--> CAPTURING ...
     PERCEIVING --clear--> STOPPING (a finite run whose arrangement is behind the robot)
+    PERCEIVING --idle--> CAPTURING (nothing ahead in an endless run: wait, look again, never drive)
     any working state --fault--> FAULT (motors stopped) --retry_link--> CONNECTING
                                        FAULT --retry--> CAPTURING (camera, motion faults)
     any state --stop--> STOPPING (signal, cycles done, too many faults)
@@ -50,6 +51,7 @@ TRANSITIONS: dict[tuple[State, str], State] = {
     (_S.CAPTURING, "frame"): _S.PERCEIVING,
     (_S.PERCEIVING, "perceived"): _S.SIMULATING,
     (_S.PERCEIVING, "clear"): _S.STOPPING,
+    (_S.PERCEIVING, "idle"): _S.CAPTURING,
     (_S.SIMULATING, "simulated"): _S.ACTING,
     (_S.ACTING, "acted"): _S.CAPTURING,
     (_S.FAULT, "retry_link"): _S.CONNECTING,

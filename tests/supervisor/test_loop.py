@@ -321,3 +321,31 @@ def test_watchers_get_one_snapshot_per_cycle_and_an_estop_is_a_fault_not_a_crash
     last = keep.snaps[-1]
     assert last.label == "corridor" and last.moves == rec.moves and last.raw is not None
     assert last.obstacles.shape[1] == 3 and last.link["up"] is True and last.trials >= 1
+
+
+def test_an_endless_run_with_nothing_ahead_never_drives_and_stops_on_a_signal(tmp_path):
+    import signal as _signal
+
+    from robot.supervisor.signals import SignalQueue
+
+    behind = tmp_path / "behind.yaml"
+    behind.write_text("name: behind\nrobot: {x: 0.0, y: 0.0, theta_deg: 90.0}\nobstacles:\n"
+                      "  - {x: -0.5, y: -1.0, color: red}\n  - {x: 0.5, y: -1.0, color: green}\n")
+    q = SignalQueue(deadline_s=30.0, exit_fn=lambda code: None)
+    sup, link = rig(fast_config(idle_s=0.1), behind, cycles=0, signals=q)
+    seen = _poses(link, sup)
+    q.install()
+    sup.signals.on_request = sup.interrupt
+    timer = threading.Timer(1.5, q.request, args=(_signal.SIGTERM,))
+    timer.start()
+    try:
+        rec = sup.run()
+    finally:
+        q.finished()
+        timer.cancel()
+        link.close()
+    states = [s for s, _, _ in seen]
+    assert rec.moves == "" and rec.labels == []
+    assert states.count("CAPTURING") >= 3 and "SIMULATING" not in states and "ACTING" not in states
+    assert states[-1] == "STOPPING"
+    assert math.hypot(link.true_pose().x, link.true_pose().y) == 0.0
