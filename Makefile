@@ -18,7 +18,7 @@ $(STAMP): pyproject.toml
 
 # make run: the supervisor on the simulated Pioneer (over its pty) in a straight corridor, recording on;
 # without a trained IM (models/im.npz, make models) the hand-set one (tools/im/hand_im.py) drives
-RUN_WORLD ?= data/arrangements/supervisor/corridor-straight.yaml
+RUN_WORLD ?= data/supervisor/corridor-straight.yaml
 RUN_OUT   ?= runs/make-run
 RUN_IM    ?= $(if $(wildcard models/im.npz),,--im models/im-hand.npz)
 run: $(STAMP)

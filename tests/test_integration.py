@@ -43,7 +43,7 @@ def test_run_drives_the_simulated_pioneer_with_the_supervisor(tmp_path):
     # the supervisor (robot/supervisor/) replaced the scripted drive; its own tests: tests/supervisor,
     # tests/commands/test_run.py.  Here: the command as make run calls it, 3 cycles, judged by the world
     r = subprocess.run([sys.executable, "-m", "robot", "run", "--cycles", "3", "--im", "models/im-hand.npz",
-                        "--world", "data/arrangements/supervisor/corridor-straight.yaml", "--out", str(tmp_path),
+                        "--world", "data/supervisor/corridor-straight.yaml", "--out", str(tmp_path),
                         "--json"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout.splitlines()[-1])

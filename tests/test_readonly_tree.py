@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PARTS = ["robot", "pta", "tools", "models", "data/arrangements/supervisor", "config.yaml", "pyproject.toml"]
+PARTS = ["robot", "pta", "tools", "models", "data/supervisor", "config.yaml", "pyproject.toml"]
 
 
 def _listing(tree: Path) -> dict:
@@ -57,7 +57,7 @@ def test_run_writes_nothing_into_a_read_only_project_tree(open_tmp):
     code = ("import sys, robot; print('robot from', robot.__file__, file=sys.stderr); "
             "from robot.__main__ import main; sys.exit(main(sys.argv[1:]))")
     cmd = [sys.executable, "-c", code, "run", "--cycles", "1", "--im", "models/im-hand.npz",
-           "--world", "data/arrangements/supervisor/corridor-straight.yaml", "--record", "--out", str(out)]
+           "--world", "data/supervisor/corridor-straight.yaml", "--record", "--out", str(out)]
     as_nobody = os.geteuid() == 0 and shutil.which("setpriv") is not None
     if as_nobody:
         for d in (out, cache, tmp_path):

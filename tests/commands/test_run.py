@@ -28,7 +28,7 @@ from robot.sim.transports import serve_pty
 from robot.sim.world import World
 
 ROOT = Path(__file__).resolve().parents[2]
-CORRIDOR = ROOT / "data/arrangements/supervisor/corridor-straight.yaml"
+CORRIDOR = ROOT / "data/supervisor/corridor-straight.yaml"
 HAND_IM = ROOT / "models/im-hand.npz"
 
 

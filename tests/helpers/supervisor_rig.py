@@ -2,7 +2,7 @@
 
 ``rig(cfg, world_file, ...)`` -> (Supervisor, SimLink); the caller runs ``sup.run()`` and
 closes the link.  The IM is the hand-set one of tools/im/hand_im.py (good for the straight
-arrangements in data/arrangements/supervisor only; the trained IM is not used here).
+arrangements in data/supervisor only; the trained IM is not used here).
 """
 from pathlib import Path
 
@@ -19,8 +19,8 @@ from robot.supervisor.simulation import supervisor_simulation
 from tools.im.hand_im import hand_im
 
 ROOT = Path(__file__).resolve().parents[2]
-CORRIDOR = ROOT / "data/arrangements/supervisor/corridor-straight.yaml"
-DEAD_END = ROOT / "data/arrangements/supervisor/dead_end-straight.yaml"
+CORRIDOR = ROOT / "data/supervisor/corridor-straight.yaml"
+DEAD_END = ROOT / "data/supervisor/dead_end-straight.yaml"
 
 
 def fast_config(**supervisor):

@@ -11,7 +11,7 @@ tools/im/train_im.py from collect-im data) exists.  The rule, in blob-image pixe
 * q-hat(L, R) = 0.5 + (right-half pixels - left-half pixels) / ``pixels_to_side``: turn away
   from the side the obstacle ahead is on (x > 0 is the robot's right, DESIGN.md), ties left.
 
-It is good for a straight corridor and a straight dead end (data/arrangements/supervisor),
+It is good for a straight corridor and a straight dead end (data/supervisor),
 nothing more; the experiment uses the trained IM.
 """
 from __future__ import annotations
