@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 CONFIG ?= config.yaml
 ARGS   ?=
 
-.PHONY: venv run test bench sim-robot collect-fm models clean install-service
+.PHONY: venv run test browser bench sim-robot collect-fm models clean install-service
 
 venv: $(STAMP)
 
@@ -34,8 +34,16 @@ install-service:
 	systemd-analyze verify $(UNIT_DIR)/pta-robot.service
 	@if [ '$(UNIT_DIR)' = /etc/systemd/system ]; then systemctl daemon-reload && systemctl enable pta-robot.service && echo 'enabled: systemctl start pta-robot'; fi
 
-test: $(STAMP)
+test: $(STAMP) browser
 	$(PY) -m pytest $(ARGS)
+
+# The live view's browser test drives Debian's chromium + chromium-driver: installed here when
+# missing and the machine allows it (root, apt-get); where it cannot, that test fails saying how.
+browser:
+	@command -v chromium >/dev/null 2>&1 && command -v chromedriver >/dev/null 2>&1 || \
+	  { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1 && \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver) \
+	    >/dev/null 2>&1 || echo "make: could not install chromium chromium-driver (needs root and apt-get)"; }
 
 bench: $(STAMP)
 	$(PY) -m tools.bench $(ARGS)
