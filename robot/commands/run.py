@@ -97,6 +97,12 @@ def run(args, cfg) -> int:
         sup = Supervisor(cfg, connect, camera, simulation, Perception(cfg), np.random.default_rng(args.seed),
                          cycles=cycles, referee=link, signals=signals, recorder=recorder)
         signals.on_request = sup.interrupt
+        if cfg.liveview.enabled:
+            from robot.liveview import LiveView
+
+            view = LiveView.from_config(cfg, on_estop=sup.e_stop)
+            print(f"live view: {view.start()}", flush=True)
+            sup.watchers.append(view)
         record = sup.run()
         summ = summary(record, link)
         if link is not None:

@@ -106,6 +106,7 @@ class Supervisor:
         self._backoff = self.sup.fault_backoff_initial_s
         self._in_a_row = 0
         self._conn_lock = threading.Lock()
+        self._estop = threading.Event()
         self._cycle = 0
         self._timings: dict = {}
         self._frame = None
@@ -128,7 +129,7 @@ class Supervisor:
         return self.machine.state
 
     def _stop_requested(self) -> bool:
-        return self.signals is not None and self.signals.requested.is_set()
+        return self._estop.is_set() or (self.signals is not None and self.signals.requested.is_set())
 
     def _go(self, event: str, cause: str = "") -> None:
         st = self.machine.go(event, cause, self._cycle, self._timings)
@@ -144,7 +145,7 @@ class Supervisor:
         try:
             while self.state is not State.STOPPING:
                 if self._stop_requested():
-                    self._go("stop", f"signal {self.signals.signum}")
+                    self._go("stop", "operator e-stop" if self._estop.is_set() else f"signal {self.signals.signum}")
                     break
                 try:
                     event, cause = self._handlers[self.state]()
@@ -324,6 +325,19 @@ class Supervisor:
             log.warning("stop after a fault failed: %s (the robot's watchdog stops it)", err)
 
     # ------------------------------------------------------------------ the end
+    def e_stop(self) -> None:
+        """The operator's e-stop (the live view's button, another thread): E_STOP now, then the run
+        ends as on SIGTERM (motors disabled, link closed); the robot stays put until restarted."""
+        self._estop.set()
+        with self._conn_lock:
+            conn = self.conn
+        if conn is not None:
+            try:
+                conn.robot.e_stop()
+            except Exception as err:   # noqa: BLE001 - the close below still stops it
+                log.warning("E_STOP failed: %s", err)
+        self.interrupt()
+
     def interrupt(self, signum: int = 0) -> None:
         """From the signal watcher thread: stop the robot and close the link now (a motion in
         progress then ends with RobotConnectionError and the loop stops)."""

@@ -349,3 +349,26 @@ def test_an_endless_run_with_nothing_ahead_never_drives_and_stops_on_a_signal(tm
     assert states.count("CAPTURING") >= 3 and "SIMULATING" not in states and "ACTING" not in states
     assert states[-1] == "STOPPING"
     assert math.hypot(link.true_pose().x, link.true_pose().y) == 0.0
+
+
+def test_the_operators_e_stop_from_another_thread_stops_the_robot_and_ends_the_run():
+    sup, link = rig(fast_config(), CORRIDOR, cycles=0)
+    hit = {}
+
+    def press_when_acting(rec):
+        if rec["state"] == "ACTING" and not hit:
+            hit["t"] = threading.Timer(0.05, sup.e_stop)
+            hit["t"].start()
+    sup.machine.listeners.append(press_when_acting)
+    seen = _poses(link, sup)
+    try:
+        rec = sup.run()
+        time.sleep(0.3)
+        with link.lock:
+            motors = link.sim_robot.motors
+        p_end, p_later = seen[-1][2], link.true_pose()
+    finally:
+        link.close()
+    assert seen[-1][0] == "STOPPING" and "e-stop" in seen[-1][1]
+    assert len(rec.moves) < 5 and motors is False
+    assert math.hypot(p_later.x - p_end.x, p_later.y - p_end.y) < 0.01
