@@ -6,14 +6,14 @@ STAMP  := $(VENV)/.installed
 CONFIG ?= config.yaml
 ARGS   ?=
 
-.PHONY: venv run test browser bench sim-robot collect-fm models clean install-service
+.PHONY: venv run test browser bench sim-robot collect-fm collect-im models experiment clean install-service
 
 venv: $(STAMP)
 
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "pta-robot needs Python >= 3.11, found " + sys.version.split()[0])'
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev]'
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,dask]'
 	@touch $(STAMP)
 
 # make run: the supervisor on the simulated Pioneer (over its pty) in a straight corridor, recording on;
@@ -54,8 +54,14 @@ sim-robot: $(STAMP)
 collect-fm: $(STAMP)
 	$(PY) -m robot collect-fm --config $(CONFIG) $(ARGS)
 
+collect-im: $(STAMP)
+	$(PY) -m robot collect-im --config $(CONFIG) $(ARGS)
+
 models: $(STAMP)
 	$(PY) -m tools.make_models --config $(CONFIG) $(ARGS)
+
+experiment: $(STAMP)
+	$(PY) -m tools.experiment --config $(CONFIG) $(ARGS)
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis

@@ -101,6 +101,22 @@ collect_fm:  # forward-model training collection
   ahead_deg: 90.0  # 'ahead' for that check: within this angle of straight ahead (the body, 0.25 m radius, can graze a close obstacle up to ~75 deg aside)
   empty_steps: 3  # end a sequence after this many perceptions in a row without an obstacle
   time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-fm --time-scale)
+collect_im:  # inverse-model training collection
+  set_ups: data/arrangements/im  # folder of set-up YAML files (paper: 6 arrangements of about 10 obstacles), used in sorted order (relative to the project root)
+  headings: 8  # viewing directions per set-up: the start heading turned in 360/headings deg steps (paper: 8)
+  start_fraction: 1.0  # where the robot stands: this fraction of the way from the set-up's start position to the centroid of its obstacles (1 = the centroid)
+  steps: 100  # real moves per start, a search before each (paper: 100)
+  p_forward: 0.5  # random move: probability of F; L and R share the rest
+  ring_margin_px: 35.0  # back off at the bumper ring: no F while an obstacle ahead is wider than the tactile threshold minus this (151 px, about 0.68 m, with the FM file's 186.3 px; 180 px with the paper's 215; one step near contact adds 20-30 px)
+  ahead_deg: 90.0  # 'ahead' for backing off: within this angle of straight ahead
+  seek_w_px: 200.0  # bias towards obstacles: while no obstacle is wider than this (about 0.52 m away), the move heads for the widest one with probability p_seek (above the back-off width: it keeps the robot facing obstacles at the ring)
+  p_seek: 0.35  # probability of heading for the widest obstacle when none is that near (else a random move)
+  depth: 7  # short-term search: moves per simulated sequence (paper: 7)
+  cost_forward: 0.0  # short-term search: cost of F (paper: 0)
+  cost_rotation: 20.0  # short-term search: cost of L or R (paper: 20)
+  cost_switch: 10.0  # short-term search: switching between translation and rotation (paper: 10)
+  cost_reversal: 1000.0  # short-term search: switching between the rotations (paper: 1000)
+  time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-im --time-scale)
 im:  # inverse model
   model: models/im.npz  # IM file (relative to the project root), with its YAML sidecar models/im.yaml
   strict_tactile: false  # refuse an IM trained for another forward.tactile_w (false: warn)
@@ -129,6 +145,25 @@ supervisor:  # the supervisor (run)
   sim_link: pty  # how run reaches a sim:// robot: pty = the simulated Pioneer on a real pseudo-terminal through pyserial and the driver, inprocess = the sim:// URL
   sim_time_scale: 4.0  # sim.time_scale of a run in the simulated world
   birdseye_px_per_m: 120.0  # scale of the run's bird's-eye picture
+simulate:  # internal simulation and the experiment
+  condition: DET/FORWARD-CONTINUE/PARTIAL  # task condition IM/ANTI-OSCILLATION/RESTART (paper Sect. 4.1): IM DET, PROB, RANDOM; NONE, CONTINUE, FORWARD, FORWARD-CONTINUE; FULL, PARTIAL
+  max_trials: 30  # simulation trials per run (paper Sect. 3.4: 30)
+  max_steps: 60  # moves of a complete trial (paper Sect. 3.4: 60)
+  max_im_invocations: 300  # IM invocations after which a trial stops (paper Sect. 4.1.2: 300)
+  max_turns: 20  # corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)
+  max_turn_imbalance: 10  # corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)
+  max_w_px: null  # extra criterion, clearance: largest predicted w along the path, px (null: off)
+  min_progress_m: null  # extra criterion: dead-reckoned progress along the initial heading of a complete trial, m, at least this (null: off)
+  max_net_rotation_deg: null  # extra criterion: |net rotation| of a complete trial, deg, at most this (null: off)
+  trials_to_agree: 1  # a run is a corridor when this many trials met the criterion (paper: 1)
+  step_m: null  # dead reckoning: executed forward step, m (null: the FM file's forward.step_m)
+  turn_deg: null  # dead reckoning: executed rotation, deg (null: from the FM file's left rotation dx / K, K = pan_w / 2 pi)
+  fast: true  # run the compiled twin (pta/simulate_fast.py, identical runs) instead of the scalar reference
+  seed: 0  # seed of the simulation runs (and of the experiment's frames)
+  arrangements: data/arrangements/experiment  # the experiment's arrangements (relative to the project root; paper Sect. 4.2: 60)
+  repetitions: 10  # experiment: runs per arrangement and condition, each from its own rendered frame (paper Sect. 4.2: 10)
+  frames: per_repetition  # experiment: render and perceive each arrangement's start frame once per repetition (its own camera noise) or once for all repetitions
+  jobs: -1  # experiment: joblib n_jobs (-1: all cores)
 liveview:  # the live view (web page)
   enabled: false  # serve the live view while the supervisor runs (off on the robot by default)
   host: 127.0.0.1  # address to bind; anything but 127.0.0.1 / ::1 / localhost needs liveview.token

@@ -225,6 +225,39 @@ class CollectFmConfig:
 
 
 @dataclass(frozen=True)
+class CollectImConfig:
+    """The inverse-model training collection, ``collect-im`` (paper Sect. 3.3.2; robot/collect/im.py)."""
+
+    set_ups: str = _f("data/arrangements/im", "folder of set-up YAML files (paper: 6 arrangements of about 10 "
+                                              "obstacles), used in sorted order (relative to the project root)")
+    headings: int = _f(8, "viewing directions per set-up: the start heading turned in 360/headings deg steps "
+                          "(paper: 8)", lo=1, hi=360)
+    start_fraction: float = _f(1.0, "where the robot stands: this fraction of the way from the set-up's start "
+                                    "position to the centroid of its obstacles (1 = the centroid)", lo=0.0, hi=1.0)
+    steps: int = _f(100, "real moves per start, a search before each (paper: 100)", lo=1, hi=10000)
+    p_forward: float = _f(0.5, "random move: probability of F; L and R share the rest", lo=0.0, hi=1.0)
+    ring_margin_px: float = _f(35.0, "back off at the bumper ring: no F while an obstacle ahead is wider than "
+                                     "the tactile threshold minus this (151 px, about 0.68 m, with the FM file's "
+                                     "186.3 px; 180 px with the paper's 215; one step near contact adds 20-30 px)", lo=0.0, hi=1000.0)
+    ahead_deg: float = _f(90.0, "'ahead' for backing off: within this angle of straight ahead", lo=0.0, hi=180.0)
+    seek_w_px: float = _f(200.0, "bias towards obstacles: while no obstacle is wider than this (about 0.52 m "
+                                 "away), the move heads for the widest one with probability p_seek (above the "
+                                 "back-off width: it keeps the robot facing obstacles at the ring)", lo=0.0,
+                          hi=2000.0)
+    p_seek: float = _f(0.35, "probability of heading for the widest obstacle when none is that near (else a "
+                             "random move)", lo=0.0, hi=1.0)
+    depth: int = _f(7, "short-term search: moves per simulated sequence (paper: 7)", lo=1, hi=12)
+    cost_forward: float = _f(0.0, "short-term search: cost of F (paper: 0)", lo=0.0, hi=1e6)
+    cost_rotation: float = _f(20.0, "short-term search: cost of L or R (paper: 20)", lo=0.0, hi=1e6)
+    cost_switch: float = _f(10.0, "short-term search: switching between translation and rotation (paper: 10)",
+                            lo=0.0, hi=1e6)
+    cost_reversal: float = _f(1000.0, "short-term search: switching between the rotations (paper: 1000)",
+                              lo=0.0, hi=1e6)
+    time_scale: float = _f(20.0, "sim.time_scale of a collection in the simulated world (collect-im --time-scale)",
+                           lo=0.1, hi=100.0)
+
+
+@dataclass(frozen=True)
 class InverseConfig:
     """The inverse model (paper Sect. 3.3): its file, its blob image, its training (tools/im/train_im.py)."""
 
@@ -285,6 +318,44 @@ class SupervisorConfig:
 
 
 @dataclass(frozen=True)
+class SimulateConfig:
+    """Long-term internal simulation and the experiment (paper Sects. 3.4, 4; robot/simulation.py)."""
+
+    condition: str = _f("DET/FORWARD-CONTINUE/PARTIAL", "task condition IM/ANTI-OSCILLATION/RESTART (paper Sect. 4.1): "
+                        "IM DET, PROB, RANDOM; NONE, CONTINUE, FORWARD, FORWARD-CONTINUE; FULL, PARTIAL")
+    max_trials: int = _f(30, "simulation trials per run (paper Sect. 3.4: 30)", lo=1, hi=10000)
+    max_steps: int = _f(60, "moves of a complete trial (paper Sect. 3.4: 60)", lo=1, hi=10000)
+    max_im_invocations: int = _f(300, "IM invocations after which a trial stops (paper Sect. 4.1.2: 300)", lo=1,
+                                 hi=1000000)
+    max_turns: int = _f(20, "corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)", lo=0,
+                        hi=10000)
+    max_turn_imbalance: int = _f(10, "corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)",
+                                 lo=0, hi=10000)
+    max_w_px: float | None = _f(None, "extra criterion, clearance: largest predicted w along the path, px (null: off)",
+                                lo=1.0, hi=2000.0)
+    min_progress_m: float | None = _f(None, "extra criterion: dead-reckoned progress along the initial heading of a "
+                                            "complete trial, m, at least this (null: off)", lo=-100.0, hi=100.0)
+    max_net_rotation_deg: float | None = _f(None, "extra criterion: |net rotation| of a complete trial, deg, at most "
+                                                  "this (null: off)", lo=0.0, hi=100000.0)
+    trials_to_agree: int = _f(1, "a run is a corridor when this many trials met the criterion (paper: 1)", lo=1,
+                              hi=10000)
+    step_m: float | None = _f(None, "dead reckoning: executed forward step, m (null: the FM file's forward.step_m)",
+                              lo=0.001, hi=10.0)
+    turn_deg: float | None = _f(None, "dead reckoning: executed rotation, deg (null: from the FM file's left rotation "
+                                      "dx / K, K = pan_w / 2 pi)", lo=0.01, hi=180.0)
+    fast: bool = _f(True, "run the compiled twin (pta/simulate_fast.py, identical runs) instead of the scalar reference")
+    seed: int = _f(0, "seed of the simulation runs (and of the experiment's frames)", lo=0)
+    arrangements: str = _f("data/arrangements/experiment", "the experiment's arrangements (relative to the project "
+                                                          "root; paper Sect. 4.2: 60)")
+    repetitions: int = _f(10, "experiment: runs per arrangement and condition, each from its own rendered frame "
+                              "(paper Sect. 4.2: 10)", lo=1, hi=10000)
+    frames: str = _f("per_repetition", "experiment: render and perceive each arrangement's start frame once per "
+                                       "repetition (its own camera noise) or once for all repetitions",
+                     choices=("per_repetition", "once"))
+    jobs: int = _f(-1, "experiment: joblib n_jobs (-1: all cores)", lo=-64, hi=1024)
+
+
+@dataclass(frozen=True)
 class LiveViewConfig:
     """The live view (robot/liveview): a read-only web page of what the robot perceives and imagines."""
 
@@ -313,8 +384,10 @@ class Config:
     correction: CorrectionConfig = _fd(CorrectionConfig, "correction of sensory states")
     forward: ForwardConfig = _fd(ForwardConfig, "forward models")
     collect_fm: CollectFmConfig = _fd(CollectFmConfig, "forward-model training collection")
+    collect_im: CollectImConfig = _fd(CollectImConfig, "inverse-model training collection")
     im: InverseConfig = _fd(InverseConfig, "inverse model")
     supervisor: SupervisorConfig = _fd(SupervisorConfig, "the supervisor (run)")
+    simulate: SimulateConfig = _fd(SimulateConfig, "internal simulation and the experiment")
     liveview: LiveViewConfig = _fd(LiveViewConfig, "the live view (web page)")
 
 
@@ -412,6 +485,14 @@ def from_dict(data: dict | None, source: str = "<config>") -> Config:
 
 
 def _cross_check(cfg: Config, source: str) -> None:
+    from pta.simulate import Condition
+
+    try:
+        Condition.parse(cfg.simulate.condition)
+    except ValueError as err:
+        raise ConfigError(f"{source}: simulate.condition: {err}") from None
+    if cfg.simulate.jobs == 0:
+        raise ConfigError(f"{source}: simulate.jobs: 0 is not a number of jobs (-1: all cores, n > 0: n)")
     cal = cfg.camera.calibration
     if cal.r_in >= cal.r_out:
         raise ConfigError(f"{source}: camera.calibration.r_in: {cal.r_in} must be below r_out {cal.r_out}")

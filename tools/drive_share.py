@@ -23,7 +23,7 @@ def drive_one(cfg, path: Path, im, seed: int, cycles: int) -> dict:
     from robot.perception import Perception
     from robot.supervisor.loop import Supervisor, summary
     from robot.supervisor.simlink import SimLink, simulated_world
-    from robot.supervisor.simulation import supervisor_simulation
+    from robot.supervisor.loop import supervisor_simulation
 
     world = simulated_world(cfg, path, seed)
     link = SimLink(cfg, world)

@@ -67,7 +67,7 @@ def run(args, cfg) -> int:
     from robot.supervisor.loop import Supervisor, summary
     from robot.supervisor.recorder import Recorder
     from robot.supervisor.signals import SignalQueue
-    from robot.supervisor.simulation import supervisor_simulation
+    from robot.supervisor.loop import supervisor_simulation
 
     cycles = cfg.supervisor.cycles if args.cycles is None else args.cycles
     if cycles < 0:

@@ -6,6 +6,7 @@
 * :mod:`robot.supervisor.signals` -- signal handlers that only queue, and the shutdown deadline;
 * :mod:`robot.supervisor.simlink` -- the simulated Pioneer behind a real pty (or sim://) with its world;
 * :mod:`robot.supervisor.referee` -- the world's truth over a run: collided, through, the true path;
-* :mod:`robot.supervisor.recorder`, :mod:`robot.supervisor.birdseye` -- what a run leaves on disk;
-* :mod:`robot.supervisor.simulation` -- (fm, im, condition, criterion, limits) from the config.
+* :mod:`robot.supervisor.recorder`, :mod:`robot.supervisor.birdseye` -- what a run leaves on disk.
+
+The simulation each cycle runs is robot/simulation.py's (the ``simulate`` section).
 """

@@ -393,6 +393,21 @@ class Supervisor:
             w.publish(snap)
 
 
+def supervisor_simulation(cfg, im=None):
+    """The one builder's simulation (robot/simulation.py: the ``simulate`` section, the configured FM
+    and IM, ``im`` instead of the IM file when given), with the supervisor's extra corridor
+    criterion ``supervisor.min_progress_m`` when it is set."""
+    import dataclasses
+
+    from robot.simulation import simulation_from_config
+
+    sim = simulation_from_config(cfg, im=im)
+    if cfg.supervisor.min_progress_m is not None:
+        sim = dataclasses.replace(sim, criterion=dataclasses.replace(sim.criterion,
+                                                                     min_progress_m=cfg.supervisor.min_progress_m))
+    return sim
+
+
 def peak_rss_mb() -> float:
     """Peak resident set size of this process so far, MB (getrusage: kB on Linux)."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0

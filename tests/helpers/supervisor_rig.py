@@ -15,7 +15,7 @@ from robot.models import tactile_w_from_config
 from robot.perception import Perception
 from robot.supervisor.loop import Supervisor
 from robot.supervisor.simlink import SimLink, simulated_world
-from robot.supervisor.simulation import supervisor_simulation
+from robot.supervisor.loop import supervisor_simulation
 from tools.im.hand_im import hand_im
 
 ROOT = Path(__file__).resolve().parents[2]
