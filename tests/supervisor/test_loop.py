@@ -1,0 +1,374 @@
+"""The supervisor end to end over the simulated Pioneer's pty (robot/supervisor/loop.py).
+
+Each test runs the real loop: the simulated Pioneer on a real pseudo-terminal, the real
+driver through pyserial, the rendered camera, perception and the compiled simulation, with
+the hand-set IM (tools/im/hand_im.py: good for the straight arrangements only -- these tests
+do not check the trained IM).  Outcomes are judged from the world's truth (true pose,
+contact), not from the supervisor's own view.
+"""
+import dataclasses
+import math
+import os
+import socket
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from robot.errors import CameraError
+from robot.sim.faults import Window
+from robot.supervisor.loop import GiveUp, summary
+from tests.helpers.supervisor_rig import CORRIDOR, DEAD_END, fast_config, rig
+
+
+def _poses(link, sup):
+    """A transition listener that notes (state, cause, true pose) at every transition."""
+    seen = []
+
+    def note(rec):
+        seen.append((rec["state"], rec["cause"], link.true_pose()))
+    sup.machine.listeners.append(note)
+    return seen
+
+
+def test_a_straight_corridor_is_driven_through_without_touching():
+    sup, link = rig(fast_config(), CORRIDOR)
+    try:
+        rec = sup.run()
+        s = summary(rec, link)
+    finally:
+        link.close()
+    assert s["labels"] and set(s["labels"]) == {"corridor"}
+    assert s["collided"] is False and link.world.collided is False
+    assert s["through"] is True
+    end = rec.true_path[-1]
+    assert end[1] > 1.7                             # by hand: past the exit edge (the last row, y 1.7)
+    assert abs(end[0]) < 0.3                        # and between the rows (x +-0.6)
+    assert len(rec.true_path) == len(rec.moves) + 1
+    # re-perceived every steps_per_cycle moves: one label per cycle, at most 5 moves per cycle
+    assert len(s["labels"]) >= math.ceil(len(rec.moves) / sup.sup.steps_per_cycle)
+
+
+def test_a_dead_end_is_recognised_and_turned_away_from_without_touching():
+    sup, link = rig(fast_config(), DEAD_END)
+    try:
+        rec = sup.run()
+        s = summary(rec, link)
+    finally:
+        link.close()
+    assert s["labels"][0] == "dead_end"
+    assert rec.moves.startswith("L" * 13)          # 13 x 13.7 deg executed = about 180 deg
+    x0, y0, th0 = rec.true_path[0]
+    x1, y1, th1 = rec.true_path[len("L" * 13)]
+    turned = (th1 - th0) % 360.0
+    assert 150.0 < turned < 210.0                   # the world's heading, not the odometry
+    assert math.hypot(x1 - x0, y1 - y0) < 0.02
+    assert s["collided"] is False and s["through"] is False
+    assert rec.turned_away == 1
+
+
+def test_a_link_cut_while_acting_stops_the_robot_and_the_supervisor_reconnects_and_goes_on():
+    cfg = fast_config(steps_per_cycle=5, reconnect_wait_s=10.0)
+    sup, link = rig(cfg, CORRIDOR, cycles=4)
+    cut = {}
+
+    def cut_when_acting(rec):
+        if rec["state"] == "ACTING" and not cut:
+            with link.lock:
+                r = link.sim_robot
+                t = r._since_open(r.clock())
+                r.faults.spec = dataclasses.replace(r.faults.spec, cuts=(Window(t + 0.5, 15.0),))  # sim s
+            cut["moves_before"] = len(sup.record.moves)
+    sup.machine.listeners.append(cut_when_acting)
+    seen = _poses(link, sup)
+    try:
+        rec = sup.run()
+        stats = link.sim_robot.faults.stats
+    finally:
+        link.close()
+    states = [s for s, _, _ in seen]
+    i_fault = states.index("FAULT")
+    assert "link" in seen[i_fault][1]
+    assert states[i_fault - 1] == "ACTING"
+    assert states[i_fault + 1:i_fault + 3] == ["CONNECTING", "CAPTURING"]
+    assert stats.cut_bytes_out > 0                  # the cut really happened on the line
+    # the robot stood while the link was down (10 sim s: a moving robot would cover metres)
+    p_fault, p_back = seen[i_fault][2], seen[i_fault + 2][2]
+    assert math.hypot(p_back.x - p_fault.x, p_back.y - p_fault.y) < 0.12
+    # and went on: moves after the reconnection, all cycles done, nothing touched
+    assert len(rec.moves) > cut["moves_before"] + 1
+    assert rec.cycles >= 4 and "cycle(s) done" in seen[-1][1] and link.world.collided is False
+
+
+class _FramesStop:
+    """A camera factory whose cameras deliver ``n`` frames in all, then nothing (CameraError)."""
+
+    def __init__(self, cfg, world, n):
+        from robot.camera import open_camera
+
+        self.inner = open_camera(cfg, world=world)
+        self.left = n
+        self.opened = 0
+
+    def __call__(self):
+        self.opened += 1
+        return self
+
+    def read(self):
+        if self.left <= 0:
+            raise CameraError("test camera: no frame for 2.0 s")
+        self.left -= 1
+        return self.inner.read()
+
+    def close(self):
+        pass
+
+
+def test_frames_that_stop_coming_stop_the_robot():
+    cfg = fast_config(max_faults=3)
+    sup, link = rig(cfg, CORRIDOR)
+    cam = _FramesStop(cfg, link.world, 1)
+    sup._open_camera = cam
+    seen = _poses(link, sup)
+    try:
+        with pytest.raises(GiveUp):
+            sup.run()
+        time.sleep(0.3)                              # 3 sim s: a robot still driving would move on
+        final = link.true_pose()
+        motors_moving = link.sim_robot.drive
+    finally:
+        link.close()
+    assert sup.record.moves == "F" * cfg.supervisor.steps_per_cycle    # only what the one frame allowed
+    faults = [c for s, c, _ in seen if s == "FAULT"]
+    assert len(faults) == 4 and all("camera" in c for c in faults)
+    assert cam.opened >= 4                            # the camera is reopened on each retry
+    after_moves = sup.record.true_path[-1]
+    assert math.hypot(final.x - after_moves[0], final.y - after_moves[1]) < 0.01
+    assert "ACTING" not in [s for s, _, _ in seen[[s for s, _, _ in seen].index("FAULT"):]]
+    del motors_moving
+
+
+@pytest.fixture
+def notify_socket(tmp_path, monkeypatch):
+    path = str(tmp_path / "notify.sock")
+    srv = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+    srv.bind(path)
+    srv.settimeout(0.1)
+    got = []
+    stop = threading.Event()
+
+    def collect():
+        while not stop.is_set():
+            try:
+                got.append((time.monotonic(), srv.recv(4096).decode()))
+            except socket.timeout:
+                pass
+    t = threading.Thread(target=collect, daemon=True)
+    t.start()
+    monkeypatch.setenv("NOTIFY_SOCKET", path)
+    yield got
+    stop.set()
+    t.join(1)
+    srv.close()
+
+
+def test_watchdog_pings_stop_while_the_loop_hangs_and_come_back_after(notify_socket):
+    sup, link = rig(fast_config(), CORRIDOR, cycles=2)
+    inner = sup.simulation
+    hanging, release = threading.Event(), threading.Event()
+
+    class Hangs:
+        criterion, condition = inner.criterion, inner.condition
+        calls = 0
+
+        def run(self, s0, rng):
+            Hangs.calls += 1
+            if Hangs.calls == 2:
+                hanging.set()
+                release.wait(10)
+            return inner.run(s0, rng)
+    sup.simulation = Hangs()
+    th = threading.Thread(target=sup.run, daemon=True)
+    th.start()
+    try:
+        assert hanging.wait(30)
+        t_hang = time.monotonic()
+        time.sleep(1.0)
+        during = [m for t, m in notify_socket if t > t_hang + 0.05 and "WATCHDOG=1" in m]
+        before = [m for t, m in notify_socket if t <= t_hang and "WATCHDOG=1" in m]
+        release.set()
+        th.join(30)
+    finally:
+        release.set()
+        link.close()
+    assert any(m == "READY=1" for _, m in notify_socket)
+    assert len(before) >= 5                          # fed while healthy (transitions and moves)
+    assert during == []                              # nothing while the loop hangs
+    after = [m for t, m in notify_socket if t > t_hang + 1.0 and "WATCHDOG=1" in m]
+    assert after                                     # and back when it goes on
+    assert any(m.startswith("STATUS=") and "corridor" in m for _, m in notify_socket)
+    assert notify_socket[-1][1] == "STOPPING=1" or any(m == "STOPPING=1" for _, m in notify_socket)
+
+
+def test_a_stall_while_acting_stops_the_robot_and_the_next_move_comes_after_a_fresh_perception():
+    sup, link = rig(fast_config(), CORRIDOR, cycles=3)
+    stalled = {}
+
+    def stall_when_acting(rec):
+        if rec["state"] == "ACTING" and not stalled:
+            with link.lock:
+                r = link.sim_robot
+                t = r._since_open(r.clock())
+                r.faults.spec = dataclasses.replace(r.faults.spec, stalls=((0x101, Window(t + 0.3, 1.0)),))
+            stalled["at"] = len(sup.record.moves)
+    sup.machine.listeners.append(stall_when_acting)
+    seen = _poses(link, sup)
+    try:
+        rec = sup.run()
+    finally:
+        link.close()
+    states = [s for s, _, _ in seen]
+    i = states.index("FAULT")
+    assert "motion" in seen[i][1] and "stalled" in seen[i][1]
+    assert states[i + 1:i + 4] == ["CAPTURING", "PERCEIVING", "SIMULATING"]
+    assert len(rec.moves) > stalled["at"] and rec.cycles >= 3 and "cycle(s) done" in seen[-1][1]
+
+
+class _BufferedSimCamera:
+    """The rendered camera behind a one-frame buffer, as a capture card: each read after the first
+    hands out the frame rendered at the previous read (stamped then, marked in pixel [0, 0]), then
+    a new one."""
+
+    def __init__(self, cfg, world):
+        from robot.camera import open_camera
+
+        self.inner = open_camera(cfg, world=world)
+        self.buffered = None
+        self.name = "buffered sim camera"
+
+    def __call__(self):
+        return self
+
+    def read(self):
+        if self.buffered is not None:
+            out, self.buffered = self.buffered, None
+            return out
+        frame, ts = self.inner.read()
+        stale = frame.copy()
+        stale[0, 0] = (1, 2, 3)                       # outside the mirror: does not change perception
+        self.buffered = (stale, ts)
+        return frame, ts
+
+    def close(self):
+        pass
+
+
+def test_after_a_move_the_frame_buffered_before_it_is_never_perceived():
+    cfg = fast_config()
+    sup, link = rig(cfg, CORRIDOR, cycles=3)
+    sup._open_camera = _BufferedSimCamera(cfg, link.world)
+    perceived = []
+    inner = sup.perception
+
+    class Spy:
+        def perceive(self, raw, source):
+            perceived.append(tuple(raw[0, 0]))
+            return inner.perceive(raw, source)
+    sup.perception = Spy()
+    try:
+        rec = sup.run()
+    finally:
+        link.close()
+    assert rec.cycles == 3 and len(perceived) == 3
+    assert (1, 2, 3) not in perceived
+
+
+def test_watchers_get_one_snapshot_per_cycle_and_an_estop_is_a_fault_not_a_crash():
+    from robot.snapshot import Watcher
+
+    class Keep(Watcher):
+        def __init__(self):
+            self.snaps, self.closed = [], False
+
+        def publish(self, snap):
+            self.snaps.append(snap)
+
+        def close(self):
+            self.closed = True
+    keep = Keep()
+    sup, link = rig(fast_config(), CORRIDOR, cycles=3, watchers=[keep])
+    pressed = {}
+
+    def estop_when_acting(rec):
+        if rec["state"] == "ACTING" and rec["cycle"] == 2 and not pressed:
+            with link.lock:
+                r = link.sim_robot
+                t = r._since_open(r.clock())
+                r.faults.spec = dataclasses.replace(r.faults.spec, estops=(Window(t + 0.2, 1.0),))
+            pressed["at"] = len(sup.record.moves)
+    sup.machine.listeners.append(estop_when_acting)
+    seen = _poses(link, sup)
+    try:
+        rec = sup.run()
+    finally:
+        link.close()
+    faults = [c for s, c, _ in seen if s == "FAULT"]
+    assert faults and "motion" in faults[0] and "e-stop" in faults[0]
+    assert rec.cycles >= 3 and keep.closed           # a faulted cycle counts as one
+    cycles = [s.cycle for s in keep.snaps]
+    assert cycles == sorted(set(cycles)) and cycles[0] == 1 and cycles[-1] == rec.cycles
+    last = keep.snaps[-1]
+    assert last.label == "corridor" and last.moves == rec.moves and last.raw is not None
+    assert last.obstacles.shape[1] == 3 and last.link["up"] is True and last.trials >= 1
+
+
+def test_an_endless_run_with_nothing_ahead_never_drives_and_stops_on_a_signal(tmp_path):
+    import signal as _signal
+
+    from robot.supervisor.signals import SignalQueue
+
+    behind = tmp_path / "behind.yaml"
+    behind.write_text("name: behind\nrobot: {x: 0.0, y: 0.0, theta_deg: 90.0}\nobstacles:\n"
+                      "  - {x: -0.5, y: -1.0, color: red}\n  - {x: 0.5, y: -1.0, color: green}\n")
+    q = SignalQueue(deadline_s=30.0, exit_fn=lambda code: None)
+    sup, link = rig(fast_config(idle_s=0.1), behind, cycles=0, signals=q)
+    seen = _poses(link, sup)
+    q.install()
+    sup.signals.on_request = sup.interrupt
+    timer = threading.Timer(1.5, q.request, args=(_signal.SIGTERM,))
+    timer.start()
+    try:
+        rec = sup.run()
+    finally:
+        q.finished()
+        timer.cancel()
+        link.close()
+    states = [s for s, _, _ in seen]
+    assert rec.moves == "" and rec.labels == []
+    assert states.count("CAPTURING") >= 3 and "SIMULATING" not in states and "ACTING" not in states
+    assert states[-1] == "STOPPING"
+    assert math.hypot(link.true_pose().x, link.true_pose().y) == 0.0
+
+
+def test_the_operators_e_stop_from_another_thread_stops_the_robot_and_ends_the_run():
+    sup, link = rig(fast_config(), CORRIDOR, cycles=0)
+    hit = {}
+
+    def press_when_acting(rec):
+        if rec["state"] == "ACTING" and not hit:
+            hit["t"] = threading.Timer(0.05, sup.e_stop)
+            hit["t"].start()
+    sup.machine.listeners.append(press_when_acting)
+    seen = _poses(link, sup)
+    try:
+        rec = sup.run()
+        time.sleep(0.3)
+        with link.lock:
+            motors = link.sim_robot.motors
+        p_end, p_later = seen[-1][2], link.true_pose()
+    finally:
+        link.close()
+    assert seen[-1][0] == "STOPPING" and "e-stop" in seen[-1][1]
+    assert len(rec.moves) < 5 and motors is False
+    assert math.hypot(p_later.x - p_end.x, p_later.y - p_end.y) < 0.01
