@@ -28,7 +28,7 @@ from robot.sim.arrangement import load_arrangement
 from robot.sim.world import World
 from tests.helpers.kill_resume import assert_untouched, kill_when_written, sequence_files
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 FM = ROOT / "data" / "arrangements" / "fm"
 PAN_W = 1571
 SET_UPS = ("fm-002.yaml", "fm-040.yaml", "fm-077.yaml", "fm-100.yaml")   # sorted, as collect_fm cycles them

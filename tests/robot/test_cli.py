@@ -10,7 +10,7 @@ import pytest
 
 import robot.__main__ as cli
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_every_listed_command_has_its_module_and_is_in_the_help():
