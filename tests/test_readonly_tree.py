@@ -58,11 +58,21 @@ def test_run_writes_nothing_into_a_read_only_project_tree(open_tmp):
             "from robot.__main__ import main; sys.exit(main(sys.argv[1:]))")
     cmd = [sys.executable, "-c", code, "run", "--cycles", "1", "--im", "models/im-hand.npz",
            "--world", "data/supervisor/corridor-straight.yaml", "--record", "--out", str(out)]
+    nobody = ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups"]
     as_nobody = os.geteuid() == 0 and shutil.which("setpriv") is not None
+    if as_nobody:
+        # nobody must reach the venv's packages: a checkout under a 0700 dir (mktemp -d) hides them;
+        # then the run stays root and the unchanged listing below is what proves nothing was written
+        probe = subprocess.run([*nobody, sys.executable, "-c", "import numpy, cv2, yaml, serial"],
+                               capture_output=True, text=True, timeout=60)
+        as_nobody = probe.returncode == 0
+        if not as_nobody:
+            print(f"read-only tree: the venv of {sys.executable} is not readable by nobody; "
+                  "running as root, judged by the unchanged listing")
     if as_nobody:
         for d in (out, cache, tmp_path):
             d.chmod(0o777)
-        cmd = ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", *cmd]
+        cmd = [*nobody, *cmd]
         env["HOME"] = str(out)
     try:
         p = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True, timeout=180)
