@@ -314,6 +314,21 @@ def _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px):
 
 
 @njit(cache=True)
+def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, w_max, max_turns, max_imb,
+            max_w_px):
+    """Append ``move`` at step t: predict it, count its turn, check the running criteria.
+    Returns (t + 1, n_l, n_r, end); the caller counts the FM invocation."""
+    _predict(states[t], states[t + 1], n, move, kind, coef, rot, pan_w, corr)
+    moves[t] = move
+    t += 1
+    if move == 1:
+        n_l += 1
+    elif move == 2:
+        n_r += 1
+    return t, n_l, n_r, _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
+
+
+@njit(cache=True)
 def _end(moves, t, min_prog, max_rot, step_m, turn_deg):
     """The end criteria of a complete sequence: end code, or 0 (met)."""
     if min_prog == min_prog:
@@ -376,15 +391,9 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
         for _ in range(n_forced):                          # the PARTIAL restart's rotations
             if t >= max_steps:
                 break
-            _predict(states[t], states[t + 1], n, forced, kind, coef, rot, pan_w, corr)
+            t, n_l, n_r, end = _append(states, moves, t, n, forced, kind, coef, rot, pan_w, corr, n_l, n_r,
+                                       w_max, max_turns, max_imb, max_w_px)
             fm += 1
-            moves[t] = forced
-            t += 1
-            if forced == 1:
-                n_l += 1
-            else:
-                n_r += 1
-            end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
             if end >= 0:
                 break
         while end < 0 and t < max_steps:
@@ -418,27 +427,15 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
                         for _ in range(2):
                             if t >= max_steps:
                                 break
-                            _predict(states[t], states[t + 1], n, prev, kind, coef, rot, pan_w, corr)
+                            t, n_l, n_r, end = _append(states, moves, t, n, prev, kind, coef, rot, pan_w, corr,
+                                                       n_l, n_r, w_max, max_turns, max_imb, max_w_px)
                             fm += 1
-                            moves[t] = prev
-                            t += 1
-                            if prev == 1:
-                                n_l += 1
-                            else:
-                                n_r += 1
-                            end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
                             if end >= 0:
                                 break
                     continue
-            _predict(states[t], states[t + 1], n, m, kind, coef, rot, pan_w, corr)
+            t, n_l, n_r, end = _append(states, moves, t, n, m, kind, coef, rot, pan_w, corr, n_l, n_r,
+                                       w_max, max_turns, max_imb, max_w_px)
             fm += 1
-            moves[t] = m
-            t += 1
-            if m == 1:
-                n_l += 1
-            elif m == 2:
-                n_r += 1
-            end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
         if end < 0:
             end = _end(moves, t, min_prog, max_rot, step_m, turn_deg)
         out_moves[trials, :t] = moves[:t]
