@@ -6,6 +6,7 @@ strings of letters in logs and JSON (``"FFLFR"``).
 """
 from __future__ import annotations
 
+import math
 from enum import IntEnum
 
 import numpy as np
@@ -58,3 +59,32 @@ def format_moves(moves) -> str:
     except ValueError:
         bad = [int(m) for m in np.asarray(moves).ravel() if int(m) not in (0, 1, 2)]
         raise ValueError(f"not a move value: {bad[0]} (expected 0, 1 or 2)") from None
+
+
+def dead_reckon(moves, step_m: float, turn_deg: float) -> np.ndarray:
+    """The dead-reckoned path of a move sequence, from the moves alone.
+
+    moves : a string of letters ('FFLF') or an iterable of Move values.
+    step_m : executed forward step, m; turn_deg : executed rotation, deg (L +, R -).
+    Returns (len(moves) + 1, 2) float: the position after each prefix in the start's robot
+    frame, m, [0] ahead and [1] to the left (pta.geometry.robot_frame_xy's frame); row 0 is the
+    start.  The heading after k net left turns is k * turn_deg exactly (no summed rounding).
+    """
+    seq = parse_moves(moves) if isinstance(moves, str) else np.asarray(list(moves), np.intp)
+    out = np.zeros((len(seq) + 1, 2))
+    ahead = left = 0.0
+    k = 0                                              # net left turns so far
+    for i, m in enumerate(seq):
+        m = int(m)
+        if m == Move.FORWARD:
+            h = math.radians(k * turn_deg)
+            ahead += step_m * math.cos(h)
+            left += step_m * math.sin(h)
+        elif m == Move.LEFT:
+            k += 1
+        elif m == Move.RIGHT:
+            k -= 1
+        else:
+            raise ValueError(f"not a move value: {m} (expected 0, 1 or 2)")
+        out[i + 1] = ahead, left
+    return out

@@ -68,7 +68,7 @@ import numpy as np
 
 from pta.forward import ForwardModel, tactile_one
 from pta.inverse import decide_det_one, decide_prob_one, decide_random_one
-from pta.moves import Move, format_moves
+from pta.moves import Move, dead_reckon, format_moves
 
 __all__ = ["IMType", "AntiOscillation", "Restart", "Condition", "CONDITIONS", "CorridorCriterion",
            "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
@@ -267,14 +267,7 @@ def progress_m(moves, step_m: float, turn_deg: float) -> float:
     Rotations turn on the spot by ``turn_deg`` (L +, R -); each forward move advances
     ``step_m`` along the current heading: progress = sum over F of step_m cos(heading).
     """
-    heading, p = 0, 0.0
-    for m in moves:
-        m = int(m)
-        if m == F:
-            p += step_m * math.cos(math.radians(heading * turn_deg))
-        else:
-            heading += 1 if m == L else -1
-    return p
+    return float(dead_reckon(moves, step_m, turn_deg)[-1, 0])
 
 
 def net_rotation_deg(moves, turn_deg: float) -> float:

@@ -5,13 +5,13 @@ loop.  Every function reads a :class:`robot.snapshot.CycleSnapshot` and writes a
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
 
 from pta.geometry import robot_frame_xy
+from pta.moves import dead_reckon as reckon_moves
 
 BGR = {"red": (40, 40, 220), "green": (60, 170, 60), "yellow": (30, 200, 230)}
 GREY = (150, 150, 150)
@@ -62,25 +62,12 @@ def blob_image(blob: np.ndarray) -> np.ndarray:
 
 
 def dead_reckon(moves: str, step_m: float, turn_deg: float) -> np.ndarray:
-    """The path of a move string from the robot's pose: (len(moves) + 1, 2) m, [0] ahead, [1] left.
-
-    F steps ``step_m`` along the heading, L turns ``turn_deg`` counter-clockwise (to the left),
-    R clockwise; the heading starts straight ahead (the robot frame of pta.geometry.robot_frame_xy).
-    """
-    pts = np.zeros((len(moves) + 1, 2))
-    ahead = left = heading = 0.0
-    for i, m in enumerate(moves):
-        if m == "F":
-            ahead += step_m * math.cos(heading)
-            left += step_m * math.sin(heading)
-        elif m == "L":
-            heading += math.radians(turn_deg)
-        elif m == "R":
-            heading -= math.radians(turn_deg)
-        else:
-            raise ValueError(f"move string {moves!r}: {m!r} is not F, L or R")
-        pts[i + 1] = ahead, left
-    return pts
+    """The path of a move string from the robot's pose (pta.moves.dead_reckon): (len(moves) + 1, 2) m,
+    [0] ahead, [1] left; a letter other than F, L, R is named in the error."""
+    bad = next((m for m in moves if m not in "FLR"), None)
+    if bad is not None:
+        raise ValueError(f"move string {moves!r}: {bad!r} is not F, L or R")
+    return reckon_moves(moves, step_m, turn_deg)
 
 
 def birdseye(snap, radius_m: float, pan_w: int, w_offset: float = 0.0, side_px: int = 480,

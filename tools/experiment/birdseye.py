@@ -19,6 +19,7 @@ import cv2
 import numpy as np
 
 from pta.geometry import robot_frame_xy
+from pta.moves import dead_reckon
 
 COLORS = {"red": (40, 40, 220), "green": (40, 160, 40), "yellow": (0, 200, 230)}  # BGR
 FAINT = (215, 215, 215)
@@ -60,14 +61,8 @@ def true_xy(arrangement) -> np.ndarray:
 
 def path_xy(sequence: str, step_m: float, turn_deg: float) -> np.ndarray:
     """(len(F moves) + 1, 2) (ahead, left) m: the dead-reckoned positions after each forward move."""
-    heading, p = 0.0, [(0.0, 0.0)]
-    for m in sequence:
-        if m == "F":
-            a, l = p[-1]
-            p.append((a + step_m * math.cos(heading), l + step_m * math.sin(heading)))
-        else:
-            heading += math.radians(turn_deg) * (1 if m == "L" else -1)
-    return np.array(p)
+    path = dead_reckon(sequence, step_m, turn_deg)
+    return path[[0] + [i + 1 for i, m in enumerate(sequence) if m == "F"]]
 
 
 def fit_view(points: np.ndarray, scale: float = 120.0, margin_m: float = 0.6) -> View:
