@@ -140,6 +140,11 @@ def load_im(path: str | Path, expect_tactile_w: float | None = None,
     return model, meta
 
 
+def blob_mapping_from_config(cfg) -> BlobMapping:
+    """The blob mapping the config's ``im`` section calibrates for the configured panorama."""
+    return BlobMapping(cfg.im.blob_h_of_w, cfg.im.blob_radius_scale, cfg.perception.pan_w, cfg.perception.pan_h)
+
+
 def inverse_model_from_config(cfg, path: str | Path | None = None) -> tuple[InverseModel, dict]:
     """The IM the config names (``im.model``), checked against the configured tactile threshold
     (robot.models.tactile_w_from_config: ``forward.tactile_w``, else the FM file's)."""

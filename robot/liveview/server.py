@@ -64,12 +64,12 @@ class LiveView(Watcher):
         """From the whole Config: liveview section, world.obstacle_diameter_m, perception (pan_w, the
         unfolding of snapshots that carry no panorama) and the blob image of those that carry none
         (``blob_mapping``: the IM's pta.blob.BlobMapping; default: the one ``im`` configures)."""
-        from pta.blob import BlobMapping, draw
+        from pta.blob import draw
+        from robot.im_model import blob_mapping_from_config
         from robot.perception import Perception
 
         if blob_mapping is None:
-            blob_mapping = BlobMapping(cfg.im.blob_h_of_w, cfg.im.blob_radius_scale, cfg.perception.pan_w,
-                                       cfg.perception.pan_h)
+            blob_mapping = blob_mapping_from_config(cfg)
         return cls(cfg.liveview, cfg.world.obstacle_diameter_m / 2.0, cfg.perception.pan_w, w_offset, on_estop,
                    unfold=Perception(cfg).panorama, blob_of=partial(draw, mapping=blob_mapping))
 

@@ -179,3 +179,16 @@ def test_save_replaces_atomically_and_leaves_no_temporary(tmp_path):
     save_im(p, make_model(tactile_w=190.0), META)
     assert load_im(p)[0].tactile_w == 190.0
     assert sorted(f.name for f in tmp_path.iterdir()) == ["im.npz", "im.yaml"]
+
+
+def test_blob_mapping_from_config_takes_the_im_and_panorama_sections():
+    import dataclasses
+
+    from robot.config import Config
+    from robot.im_model import blob_mapping_from_config
+
+    cfg = Config()
+    cfg = dataclasses.replace(cfg, im=dataclasses.replace(cfg.im, blob_h_of_w=(1.0, 0.5, 0.0), blob_radius_scale=0.9),
+                              perception=dataclasses.replace(cfg.perception, pan_w=1200, pan_h=160))
+    m = blob_mapping_from_config(cfg)
+    assert (tuple(m.h_of_w), m.radius_scale, m.pan_w, m.pan_h) == ((1.0, 0.5, 0.0), 0.9, 1200, 160)

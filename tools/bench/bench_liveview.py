@@ -30,9 +30,10 @@ import subprocess
 
 import numpy as np
 
-from pta.blob import BlobMapping, draw
+from pta.blob import draw
 from robot.liveview import LiveView
 from robot.liveview.pictures import render_all
+from robot.im_model import blob_mapping_from_config
 from robot.perception import Perception
 from robot.snapshot import CycleSnapshot
 from tools.bench.core import Bench, run_bench
@@ -76,8 +77,7 @@ class _Cycles:
     def __init__(self, cfg, raw: np.ndarray, mode: str, total: int = N + WARMUP):
         self.cfg, self.raw, self.mode, self.total = cfg, raw, mode, total
         self.perception = Perception(cfg)
-        im = cfg.im
-        self.mapping = BlobMapping(im.blob_h_of_w, im.blob_radius_scale, cfg.perception.pan_w, cfg.perception.pan_h)
+        self.mapping = blob_mapping_from_config(cfg)
         self.calls, self.view, self.poller = 0, None, None
 
     def _start(self):

@@ -49,7 +49,7 @@ def hand_im(blob: BlobMapping, tactile_w: float, half_width: int = 8, pixels_to_
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
-    from robot.im_model import save_im
+    from robot.im_model import blob_mapping_from_config, save_im
     from robot.models import tactile_w_from_config
 
     p = argparse.ArgumentParser(prog="python -m tools.im.hand_im", description=__doc__.splitlines()[0])
@@ -57,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("-o", "--out", default=DEFAULT_OUT)
     args = p.parse_args(argv)
     cfg = load_config(args.config)
-    im = hand_im(BlobMapping(cfg.im.blob_h_of_w, cfg.im.blob_radius_scale), tactile_w_from_config(cfg))
+    im = hand_im(blob_mapping_from_config(cfg), tactile_w_from_config(cfg))
     path = save_im(project_path(args.out), im, {"source": "tools/im/hand_im.py (hand-set, not trained)"})
     print(f"wrote {path}")
     return 0

@@ -288,7 +288,7 @@ def figure6(model: InverseModel, example: np.ndarray, zoom: int = 3) -> np.ndarr
 # --------------------------------------------------------------------------- command line
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
-    from robot.im_model import save_im
+    from robot.im_model import blob_mapping_from_config, save_im
     from robot.models import tactile_w_from_config
 
     ap = argparse.ArgumentParser(prog="python -m tools.im.train_im", description=__doc__.split("\n")[0])
@@ -309,7 +309,7 @@ def main(argv: list[str] | None = None) -> int:
                                  f"number, got {tw!r}")
         if args.max_components is not None and args.max_components < 1:
             raise BadInputError(f"--max-components: {args.max_components} is below 1")
-        blob = BlobMapping(cfg.im.blob_h_of_w, cfg.im.blob_radius_scale, cfg.perception.pan_w, cfg.perception.pan_h)
+        blob = blob_mapping_from_config(cfg)
         max_k = args.max_components or cfg.im.max_components
         try:
             model, scores = train(ex, blob, float(tw), max_k, cfg.im.cv_folds, cfg.im.test_fraction,
