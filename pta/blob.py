@@ -184,6 +184,8 @@ def row_spans(s, mapping: BlobMapping) -> tuple[np.ndarray, np.ndarray]:
     u, v, r = mapping.circles(s)
     lead, n = u.shape[:-1], u.shape[-1]
     bw, bh = mapping.blob_w, mapping.blob_h
+    if n == 0:                                                 # no obstacle: a black image, one unused run
+        return np.zeros(lead + (bh, 1), np.int64), np.full(lead + (bh, 1), -1, np.int64)
     u, v, r = u.reshape(-1), v.reshape(-1), r.reshape(-1)     # circles on the last axis: long inner loops
     ic = (np.arange(bh, dtype=np.float64) + 0.5)[:, None]
     empty_key = bw * 1024

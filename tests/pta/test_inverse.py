@@ -43,6 +43,10 @@ def test_empty_state_gives_half_minus_beta_dot_mean():
     want = 0.5 - np.sum(means * betas, axis=1)
     np.testing.assert_allclose(im.qhat(np.full((2, 3), np.nan)), want, rtol=1e-12)
     np.testing.assert_allclose(im.qhat_drawn(np.full((2, 3), np.nan)), want, rtol=1e-12)
+    # no rows at all (the scalar simulation drops NaN rows, so an empty perception arrives so)
+    np.testing.assert_allclose(im.qhat(np.zeros((0, 3))), want, rtol=1e-12)
+    np.testing.assert_allclose(im.qhat(np.zeros((1, 0, 3))), [want], rtol=1e-12)
+    np.testing.assert_allclose(im.qhat_drawn(np.zeros((0, 3))), want, rtol=1e-12)
 
 
 @pytest.mark.parametrize("seed", [1, 2])
