@@ -155,6 +155,7 @@ simulate:  # internal simulation and the experiment
   max_w_px: null  # extra criterion, clearance: largest predicted w along the path, px (null: off)
   min_progress_m: null  # extra criterion: dead-reckoned progress along the initial heading of a complete trial, m, at least this (null: off)
   max_net_rotation_deg: null  # extra criterion: |net rotation| of a complete trial, deg, at most this (null: off)
+  clear_ahead_deg: null  # through criterion: a trial meets the corridor criterion once every predicted obstacle is more than this many deg from straight ahead (and the end criteria hold); one that only survives max_steps does not (null: off, the paper's rule)
   trials_to_agree: 1  # a run is a corridor when this many trials met the criterion (paper: 1)
   step_m: null  # dead reckoning: executed forward step, m (null: the FM file's forward.step_m)
   turn_deg: null  # dead reckoning: executed rotation, deg (null: from the FM file's left rotation dx / K, K = pan_w / 2 pi)

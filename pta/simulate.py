@@ -17,6 +17,10 @@ Trial (paper Sect. 3.4, as implemented)
     along the path above ``max_w_px``.  The first violation ends the trial (not met).  A trial
     whose sequence reaches ``limits.max_steps`` (60) moves unviolated is then judged by the
     *end* criteria (optional: progress, net rotation); if they pass it meets the criterion.
+    With the optional *through* criterion (``clear_ahead_deg``) a trial instead meets it at
+    the first appended move after which the imagined robot has the whole arrangement behind
+    it (every obstacle's |bearing| > ``clear_ahead_deg``) and the end criteria hold for the
+    sequence so far; one that reaches ``max_steps`` without that has not met it (NOT_CLEAR).
     A trial that has used ``limits.max_im_invocations`` (300) IM invocations stops, not met
     (paper Sect. 4.1.2; the cap is applied in every mode, it can bind only under FORWARD).
 
@@ -67,6 +71,7 @@ from typing import Protocol, Sequence
 import numpy as np
 
 from pta.forward import ForwardModel, tactile_one
+from pta.geometry import x_of_bearing
 from pta.inverse import decide_det_one, decide_prob_one, decide_random_one
 from pta.moves import Move, dead_reckon, format_moves
 
@@ -152,6 +157,13 @@ class CorridorCriterion:
       min_progress_m : the dead-reckoned progress along the initial heading, m, at least this
           (None: off); see :func:`progress_m`.
       max_net_rotation_deg : |final heading - initial heading|, deg, at most this (None: off).
+    Through (None: off, the paper's rule: a trial meets the criterion by surviving max_steps):
+      clear_ahead_deg : the trial meets the criterion as soon as, after a move, every predicted
+          obstacle lies more than this many degrees from straight ahead (the arrangement is
+          behind the imagined robot) and the end criteria hold for the moves so far; reaching
+          max_steps without that is not met (TrialEnd.NOT_CLEAR).  A dead end's inside can be
+          survived for 60 moves (a wide one) but not left ahead; escaping back through the
+          mouth leaves it behind only with negative progress (min_progress_m).
     Run level:
       trials_to_agree : a run is a corridor when this many trials met the criterion (paper: 1).
     Calibrations for the dead reckoning (from the robot, not the method):
@@ -165,6 +177,7 @@ class CorridorCriterion:
     min_progress_m: float | None = None
     max_net_rotation_deg: float | None = None
     trials_to_agree: int = 1
+    clear_ahead_deg: float | None = None
     step_m: float = 0.0767
     turn_deg: float = 13.7
 
@@ -175,10 +188,19 @@ class CorridorCriterion:
                 raise ValueError(f"{name}: expected a non-negative integer, got {v!r}")
         if self.trials_to_agree < 1:
             raise ValueError(f"trials_to_agree: must be at least 1, got {self.trials_to_agree}")
-        for name in ("max_w_px", "min_progress_m", "max_net_rotation_deg", "step_m", "turn_deg"):
+        for name in ("max_w_px", "min_progress_m", "max_net_rotation_deg", "clear_ahead_deg", "step_m",
+                     "turn_deg"):
             v = getattr(self, name)
             if v is not None and not math.isfinite(float(v)):
                 raise ValueError(f"{name}: expected a finite number or None, got {v!r}")
+        if self.clear_ahead_deg is not None and not 0.0 <= self.clear_ahead_deg < 180.0:
+            raise ValueError(f"clear_ahead_deg: expected 0 <= deg < 180 or None, got {self.clear_ahead_deg!r}")
+
+    def clear_px(self, pan_w: int) -> float:
+        """``clear_ahead_deg`` as a panorama offset |x|, px (NaN when off)."""
+        if self.clear_ahead_deg is None:
+            return math.nan
+        return abs(float(x_of_bearing(math.radians(self.clear_ahead_deg), pan_w)))
 
 
 @dataclass(frozen=True)
@@ -216,6 +238,7 @@ class TrialEnd(IntEnum):
     IM_CAP = 5
     PROGRESS = 6
     NET_ROTATION = 7
+    NOT_CLEAR = 8
 
 
 # --------------------------------------------------------------------------- results
@@ -311,6 +334,13 @@ def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits) -> Tria
     return None
 
 
+def _through(tr: _Trial, crit: CorridorCriterion, clear_px: float) -> bool:
+    """The through criterion after the last move: everything behind and the end criteria hold."""
+    if not clear_px == clear_px:                    # off (NaN)
+        return False
+    return all(abs(o[1]) > clear_px for o in tr.states[-1]) and _end_violation(tr, crit) is None
+
+
 def _end_violation(tr: _Trial, crit: CorridorCriterion) -> TrialEnd | None:
     """The end criteria on a complete sequence."""
     if crit.min_progress_m is not None and progress_m(tr.moves, crit.step_m, crit.turn_deg) < crit.min_progress_m:
@@ -335,6 +365,7 @@ def _decide(im, im_type: IMType, s: list[tuple], rng: np.random.Generator) -> in
 def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condition,
            crit: CorridorCriterion, lim: Limits, rng: np.random.Generator) -> TrialEnd:
     """Run one trial on ``tr`` (which may hold a reused prefix) and say why it ended."""
+    clear_px = crit.clear_px(fm.pan_w)
 
     def push(m: int, state=None) -> TrialEnd | None:
         if state is None:
@@ -342,7 +373,10 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
             tr.fm += 1
         tr.moves.append(m)
         tr.states.append(state)
-        return _running_violation(tr, crit, lim)
+        bad = _running_violation(tr, crit, lim)
+        if bad is None and _through(tr, crit, clear_px):
+            return TrialEnd.MET                      # through: the trial ends here
+        return bad
 
     def full() -> bool:
         return len(tr.moves) >= lim.max_steps
@@ -386,6 +420,8 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
         if bad is not None:
             return bad
     bad = _end_violation(tr, crit)
+    if bad is None and crit.clear_ahead_deg is not None:
+        bad = TrialEnd.NOT_CLEAR                     # survived, but never through
     return TrialEnd.MET if bad is None else bad
 
 

@@ -314,10 +314,23 @@ def _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px):
 
 
 @njit(cache=True)
+def _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px, clear_px, min_prog, max_rot,
+             step_m, turn_deg):
+    """After move t - 1: a running violation's code, 0 when through (pta.simulate._through), else -1."""
+    end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
+    if end >= 0 or not clear_px == clear_px:
+        return end
+    for o in range(n):
+        if not abs(states[t, o, 1]) > clear_px:
+            return -1
+    return 0 if _end(moves, t, min_prog, max_rot, step_m, turn_deg) == 0 else -1
+
+
+@njit(cache=True)
 def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, w_max, max_turns, max_imb,
-            max_w_px):
-    """Append ``move`` at step t: predict it, count its turn, check the running criteria.
-    Returns (t + 1, n_l, n_r, end); the caller counts the FM invocation."""
+            max_w_px, clear_px, min_prog, max_rot, step_m, turn_deg):
+    """Append ``move`` at step t: predict it, count its turn, check the running criteria and the
+    through criterion.  Returns (t + 1, n_l, n_r, end); the caller counts the FM invocation."""
     _predict(states[t], states[t + 1], n, move, kind, coef, rot, pan_w, corr)
     moves[t] = move
     t += 1
@@ -325,7 +338,8 @@ def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, w
         n_l += 1
     elif move == 2:
         n_r += 1
-    return t, n_l, n_r, _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
+    return t, n_l, n_r, _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px, clear_px,
+                                 min_prog, max_rot, step_m, turn_deg)
 
 
 @njit(cache=True)
@@ -354,7 +368,7 @@ def _end(moves, t, min_prog, max_rot, step_m, turn_deg):
 
 @njit(cache=True)
 def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, partial,
-         max_turns, max_imb, agree, max_w_px, min_prog, max_rot, step_m, turn_deg,
+         max_turns, max_imb, agree, max_w_px, min_prog, max_rot, clear_px, step_m, turn_deg,
          max_steps, max_trials, max_im, w_max, rng,
          out_moves, out_len, out_end, out_fm, out_im):
     """One run (pta.simulate.simulate_run); fills out_* per trial, returns (trials, met)."""
@@ -392,7 +406,8 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
             if t >= max_steps:
                 break
             t, n_l, n_r, end = _append(states, moves, t, n, forced, kind, coef, rot, pan_w, corr, n_l, n_r,
-                                       w_max, max_turns, max_imb, max_w_px)
+                                       w_max, max_turns, max_imb, max_w_px, clear_px, min_prog, max_rot,
+                                       step_m, turn_deg)
             fm += 1
             if end >= 0:
                 break
@@ -422,22 +437,27 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
                         states[t + 1] = ahead
                         moves[t] = 0
                         t += 1
-                        end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
+                        end = _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px,
+                                       clear_px, min_prog, max_rot, step_m, turn_deg)
                     elif ao == 3:                          # two turns in the first's direction
                         for _ in range(2):
                             if t >= max_steps:
                                 break
                             t, n_l, n_r, end = _append(states, moves, t, n, prev, kind, coef, rot, pan_w, corr,
-                                                       n_l, n_r, w_max, max_turns, max_imb, max_w_px)
+                                                       n_l, n_r, w_max, max_turns, max_imb, max_w_px,
+                                                       clear_px, min_prog, max_rot, step_m, turn_deg)
                             fm += 1
                             if end >= 0:
                                 break
                     continue
             t, n_l, n_r, end = _append(states, moves, t, n, m, kind, coef, rot, pan_w, corr, n_l, n_r,
-                                       w_max, max_turns, max_imb, max_w_px)
+                                       w_max, max_turns, max_imb, max_w_px, clear_px, min_prog, max_rot,
+                                       step_m, turn_deg)
             fm += 1
         if end < 0:
             end = _end(moves, t, min_prog, max_rot, step_m, turn_deg)
+            if end == 0 and clear_px == clear_px:
+                end = 8                                    # survived, but never through
         out_moves[trials, :t] = moves[:t]
         out_len[trials] = t
         out_end[trials] = end
@@ -520,6 +540,7 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
                        _AO_CODE[condition.anti_oscillation], condition.restart == Restart.PARTIAL,
                        int(c.max_turns), int(c.max_turn_imbalance), int(c.trials_to_agree),
                        _off(c.max_w_px), _off(c.min_progress_m), _off(c.max_net_rotation_deg),
+                       float(c.clear_px(fm.pan_w)),
                        float(c.step_m), float(c.turn_deg), int(ms), int(mt),
                        int(limits.max_im_invocations), float(limits.w_max), rng,
                        out_moves, out_len, out_end, out_fm, out_im)

@@ -337,6 +337,10 @@ class SimulateConfig:
                                             "complete trial, m, at least this (null: off)", lo=-100.0, hi=100.0)
     max_net_rotation_deg: float | None = _f(None, "extra criterion: |net rotation| of a complete trial, deg, at most "
                                                   "this (null: off)", lo=0.0, hi=100000.0)
+    clear_ahead_deg: float | None = _f(None, "through criterion: a trial meets the corridor criterion once every "
+                                             "predicted obstacle is more than this many deg from straight ahead "
+                                             "(and the end criteria hold); one that only survives max_steps does "
+                                             "not (null: off, the paper's rule)", lo=0.0, hi=179.9)
     trials_to_agree: int = _f(1, "a run is a corridor when this many trials met the criterion (paper: 1)", lo=1,
                               hi=10000)
     step_m: float | None = _f(None, "dead reckoning: executed forward step, m (null: the FM file's forward.step_m)",

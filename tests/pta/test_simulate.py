@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pta.forward import CorrectionStep, ForwardModel, GeometricFM, PaperFM
-from pta.geometry import width_at
+from pta.geometry import width_at, x_of_bearing
 from pta.moves import Move, format_moves, parse_moves
 from pta.simulate import (CONDITIONS, Condition, CorridorCriterion, Limits, TrialEnd, net_rotation_deg,
                           progress_m, simulate_run)
@@ -183,6 +183,54 @@ def test_net_rotation_and_clearance_criteria():
     assert r1.trial_results[0].end == TrialEnd.CLEARANCE and len(r1.sequence) < len(r0.sequence)
 
 
+def _obstacle(d, bearing_deg, fm):
+    """One obstacle (w, x, y) at distance d m and bearing deg (+ = left) as the geometric FM sees it."""
+    p = fm.params
+    w = float(width_at(d, p.radius_m, p.pan_w, p.w_offset))
+    return [w, float(x_of_bearing(math.radians(bearing_deg), p.pan_w)), 87.0 + 0.265 * w]
+
+
+def test_through_criterion_meets_at_the_first_move_with_the_obstacle_behind():
+    geo = ForwardModel(GeometricFM(), None)
+    step = geo.params.step_m
+    d, a = 1.0, 40.0                                        # 0.766 m ahead, 0.643 m to the left
+    s0 = np.array([_obstacle(d, a, geo)])
+    k_behind = math.floor(d * math.cos(math.radians(a)) / step) + 1    # first k with k step > 0.766: 10
+    r, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo, criterion=CorridorCriterion(clear_ahead_deg=90.0))
+    assert r.trial_results[0].end == TrialEnd.MET and r.sequence == "F" * k_behind
+    # a narrower 'ahead' (60 deg): behind sooner, where tan(bearing) = 0.643 / (0.766 - k step) > tan 60
+    k60 = next(k for k in range(1, 60) if math.degrees(math.atan2(0.6428, 0.7660 - k * step)) > 60.0)
+    r, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo, criterion=CorridorCriterion(clear_ahead_deg=60.0))
+    assert r.sequence == "F" * k60 and k60 < k_behind
+    # through needs the end criteria too: progress 3 steps beyond k_behind's keeps it going 3 moves
+    need = (k_behind + 3) * step - 1e-6
+    r, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo,
+               criterion=CorridorCriterion(clear_ahead_deg=90.0, min_progress_m=need, step_m=step))
+    assert r.trial_results[0].end == TrialEnd.MET and r.sequence == "F" * (k_behind + 3)
+
+
+def test_through_criterion_fails_a_trial_that_only_survives_or_escapes_backwards():
+    geo = ForwardModel(GeometricFM(), None)
+    far = np.array([_obstacle(10.0, 5.0, geo)])             # 10 m ahead: 60 moves never pass it
+    r, _ = run("", "DET/NONE/FULL", s0=far, fm=geo)
+    assert r.label == "corridor"                            # the paper's rule: 60 moves survived
+    r, _ = run("", "DET/NONE/FULL", s0=far, fm=geo, criterion=CorridorCriterion(clear_ahead_deg=90.0))
+    assert (r.label, r.trial_results[0].end, len(r.sequence)) == ("dead_end", TrialEnd.NOT_CLEAR, 60)
+    # turning about (13 x 13.7 deg) puts an obstacle ahead behind at once, with no progress
+    near = np.array([_obstacle(1.5, 0.0, geo)])
+    loose = dict(max_turn_imbalance=20, clear_ahead_deg=90.0)
+    r, _ = run("L" * 13, "DET/NONE/FULL", s0=near, fm=geo, criterion=CorridorCriterion(**loose))
+    assert r.trial_results[0].end == TrialEnd.MET and len(r.sequence) < 13
+    r, _ = run("L" * 13, "DET/NONE/FULL", s0=near, fm=geo,
+               criterion=CorridorCriterion(min_progress_m=0.3, **loose))
+    assert (r.label, r.trial_results[0].end) == ("dead_end", TrialEnd.PROGRESS)   # behind it, going back
+    # nothing perceived: through after the first move
+    r, _ = run("", "DET/NONE/FULL", criterion=CorridorCriterion(clear_ahead_deg=90.0))
+    assert r.trial_results[0].end == TrialEnd.MET and r.sequence == "F"
+    with pytest.raises(ValueError, match="clear_ahead_deg"):
+        CorridorCriterion(clear_ahead_deg=180.0)
+
+
 def test_conditions_parse_and_print():
     assert len(CONDITIONS) == 24 and len(set(CONDITIONS)) == 24
     c = Condition.parse("prob/forward-continue/full")
@@ -282,14 +330,43 @@ def test_fast_equals_reference_in_every_condition(cond):
         assert a == b
 
 
+def _through_equality(cond):
+    """Fast == reference on random states under the through criterion; the trial ends seen."""
+    rng = np.random.default_rng(100 + CONDITIONS.index(cond))
+    im = stub_im()
+    crit = CorridorCriterion(clear_ahead_deg=90.0, min_progress_m=0.3)
+    limits = Limits(max_trials=6, max_steps=90)
+    ends = set()
+    for i, s0 in enumerate(_random_states(rng, 6)):
+        fm = FILE_FM if i % 2 == 0 else PAPER_CORR
+        seed = int(rng.integers(2**31))
+        a = simulate_run(s0, fm, im, cond, np.random.default_rng(seed), crit, limits)
+        b = simulate_run_fast(s0, fm, im, cond, np.random.default_rng(seed), crit, limits)
+        assert a == b
+        ends |= {t.end for t in a.trial_results}
+    return ends
+
+
+@pytest.mark.parametrize("cond", CONDITIONS, ids=str)
+def test_fast_equals_reference_under_the_through_criterion_in_every_condition(cond):
+    _through_equality(cond)
+
+
+def test_the_through_equality_cases_reach_both_new_ends():
+    ends = set().union(*(_through_equality(c) for c in CONDITIONS[:6]))
+    assert {TrialEnd.MET, TrialEnd.NOT_CLEAR} <= ends
+
+
 @pytest.mark.parametrize("cond", ["DET/FORWARD-CONTINUE/PARTIAL", "PROB/FORWARD/FULL", "RANDOM/CONTINUE/PARTIAL"])
 def test_fast_equals_reference_with_the_extra_criteria_and_full_runs(cond):
     cond = Condition.parse(cond)
     rng = np.random.default_rng(7)
     im = stub_im()
     crits = [CorridorCriterion(min_progress_m=0.3), CorridorCriterion(max_net_rotation_deg=60.0, max_w_px=190.0),
-             CorridorCriterion(trials_to_agree=2, max_turns=12)]
-    for i, s0 in enumerate(_random_states(rng, 3)):
+             CorridorCriterion(trials_to_agree=2, max_turns=12),
+             CorridorCriterion(clear_ahead_deg=90.0, min_progress_m=0.3),
+             CorridorCriterion(clear_ahead_deg=45.0, trials_to_agree=2, max_net_rotation_deg=90.0)]
+    for i, s0 in enumerate(_random_states(rng, len(crits))):
         seed = int(rng.integers(2**31))
         crit = crits[i]
         limits = Limits() if i == 0 else Limits(max_trials=8, w_max=200.0, max_im_invocations=45 * i)
