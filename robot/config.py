@@ -324,7 +324,9 @@ class SimulateConfig:
     condition: str = _f("DET/FORWARD-CONTINUE/PARTIAL", "task condition IM/ANTI-OSCILLATION/RESTART (paper Sect. 4.1): "
                         "IM DET, PROB, RANDOM; NONE, CONTINUE, FORWARD, FORWARD-CONTINUE; FULL, PARTIAL")
     max_trials: int = _f(30, "simulation trials per run (paper Sect. 3.4: 30)", lo=1, hi=10000)
-    max_steps: int = _f(60, "moves of a complete trial (paper Sect. 3.4: 60)", lo=1, hi=10000)
+    max_steps: int = _f(90, "moves a trial may take (paper Sect. 3.4: 60, the paper's criterion: surviving them is "
+                            "a corridor; with the through criterion the room to get past a deep arrangement)",
+                        lo=1, hi=10000)
     max_im_invocations: int = _f(300, "IM invocations after which a trial stops (paper Sect. 4.1.2: 300)", lo=1,
                                  hi=1000000)
     max_turns: int = _f(20, "corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)", lo=0,
@@ -333,11 +335,11 @@ class SimulateConfig:
                                  lo=0, hi=10000)
     max_w_px: float | None = _f(None, "extra criterion, clearance: largest predicted w along the path, px (null: off)",
                                 lo=1.0, hi=2000.0)
-    min_progress_m: float | None = _f(None, "extra criterion: dead-reckoned progress along the initial heading of a "
+    min_progress_m: float | None = _f(0.3, "extra criterion: dead-reckoned progress along the initial heading of a "
                                             "complete trial, m, at least this (null: off)", lo=-100.0, hi=100.0)
     max_net_rotation_deg: float | None = _f(None, "extra criterion: |net rotation| of a complete trial, deg, at most "
                                                   "this (null: off)", lo=0.0, hi=100000.0)
-    clear_ahead_deg: float | None = _f(None, "through criterion: a trial meets the corridor criterion once every "
+    clear_ahead_deg: float | None = _f(75.0, "through criterion: a trial meets the corridor criterion once every "
                                              "predicted obstacle is more than this many deg from straight ahead "
                                              "(and the end criteria hold); one that only survives max_steps does "
                                              "not (null: off, the paper's rule)", lo=0.0, hi=179.9)

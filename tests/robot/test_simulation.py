@@ -11,21 +11,32 @@ from robot.errors import BadInputError, ConfigError
 from tests.helpers.sim_im import write_config
 
 
-def test_defaults_are_the_papers_and_the_extras_are_off(tmp_path):
+def test_defaults_are_the_papers_plus_progress_and_through(tmp_path):
     from robot.simulation import simulation_from_config
 
     sim = simulation_from_config(load_config(write_config(tmp_path)))
     assert str(sim.condition) == "DET/FORWARD-CONTINUE/PARTIAL"
     c, lim = sim.criterion, sim.limits
     assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
-    assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg) == (None, None, None)
-    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (60, 30, 300)
+    assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg) == (None, 0.3, None, 75.0)
+    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (90, 30, 300)
     fm_file = yaml.safe_load((Path(__file__).resolve().parents[2] / "models" / "fm.yaml").read_text())
     assert lim.w_max == fm_file["tactile"]["w"]            # forward.tactile_w: null -> the FM file's
     # dead reckoning from models/fm.yaml: step 0.07667 m; left rotation dx 59.789 px = 59.789 / (1571 / 2 pi) rad
     assert c.step_m == pytest.approx(0.0766730776113531)
     assert c.turn_deg == pytest.approx(math.degrees(59.78876898481215 * 2 * math.pi / 1571))
     assert 13.6 < c.turn_deg < 13.8
+
+
+def test_the_papers_criterion_as_printed_stays_available_by_name():
+    from robot.config import project_path
+    from robot.simulation import simulation_from_config
+
+    sim = simulation_from_config(load_config(project_path("data/config-paper.yaml")))
+    c, lim = sim.criterion, sim.limits
+    assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
+    assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg) == (None,) * 4
+    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (60, 30, 300)
 
 
 def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):

@@ -1,0 +1,10 @@
+# The paper's corridor criterion as printed (Sect. 3.4): a trial that survives 60 moves without a
+# collision, with at most 20 turns and |left - right| <= 10, is a corridor.  Everything else
+# (the camera's and the robot's calibrations: correction, forward model, tactile threshold) stays
+# as config.yaml has it; for the paper's calibrations too add
+#   correction: {model: models/correction-paper.yaml}
+# Use: make experiment CONFIG=data/config-paper.yaml ARGS="--out results/paper"
+simulate:
+  max_steps: 60
+  min_progress_m: null
+  clear_ahead_deg: null
