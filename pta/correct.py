@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from pta.geometry import wrap_x
+
 
 def w_hat(y: np.ndarray, h: np.ndarray, far: tuple[float, float, float],
           near: tuple[float, float, float], split_y: float = 135.0) -> np.ndarray:
@@ -45,13 +47,53 @@ def correct(w: np.ndarray, h: np.ndarray, y: np.ndarray, far: tuple[float, float
     return w_t, a * w_t + b
 
 
+def occluded_sides(segments: np.ndarray, pan_w: int, touch_px: float) -> tuple[np.ndarray, np.ndarray]:
+    """Which side of each segment a nearer segment may hide: (left side, right side), (n,) bool each.
+
+    A side is taken as hidden when the bounding box of a nearer segment (a larger top row y:
+    nearer obstacles reach lower in the panorama) ends within ``touch_px`` columns of it, gap
+    or overlap, across the seam too.  segments : (n,) with fields w, y, left (columns
+    left .. left + w - 1, pta.segment.SEGMENT_DTYPE).
+    """
+    left = np.asarray(segments["left"], np.float64)
+    right = left + np.asarray(segments["w"], np.float64) - 1.0
+    y = np.asarray(segments["y"], np.float64)
+    nearer = y[None, :] > y[:, None]                        # [i, j]: j is nearer than i
+
+    def close(a, b):                                        # |a - b - 1| columns apart on the closed panorama
+        g = np.mod(a - b - 1.0, pan_w)
+        return np.minimum(g, pan_w - g) <= touch_px
+
+    hid_left = (nearer & close(left[:, None], right[None, :])).any(axis=1)    # j ends just left of i
+    hid_right = (nearer & close(left[None, :], right[:, None])).any(axis=1)   # j starts just right of i
+    return hid_left, hid_right
+
+
 def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
                     near: tuple[float, float, float], y_from_w: tuple[float, float],
-                    split_y: float = 135.0) -> np.ndarray:
+                    split_y: float = 135.0, touch_px: float | None = None,
+                    pan_w: int = 1571) -> np.ndarray:
     """The corrected initial sensory state s~_0 = (w~, x, y~) of each segment.
 
-    segments : (n,) structured array with fields w, h, x, y (pta.segment.SEGMENT_DTYPE).
+    segments : (n,) structured array with fields w, h, x, y, left (pta.segment.SEGMENT_DTYPE).
+    touch_px : None for the paper's correction of every segment.  Else a segment that one
+        side of a nearer segment touches (:func:`occluded_sides`) and that is narrower than
+        w_hat(y, h) is taken as cut by it: its width is w_hat alone (its top row and height
+        are whole, its width is not), and when one side only is hidden its centre moves so
+        that the free side stays where it was seen; every other segment keeps the paper's.
     Returns (n, 3) float array (w_tilde, x, y_tilde), px.
     """
-    w_t, y_t = correct(segments["w"], segments["h"], segments["y"], far, near, y_from_w, split_y)
-    return np.stack([w_t, np.asarray(segments["x"], np.float64), y_t], axis=-1).reshape(-1, 3)
+    w = np.asarray(segments["w"], np.float64)
+    x = np.asarray(segments["x"], np.float64)
+    w_t, y_t = correct(w, segments["h"], segments["y"], far, near, y_from_w, split_y)
+    if touch_px is not None and w.size:
+        wh = w_hat(segments["y"], segments["h"], far, near, split_y)
+        hid_l, hid_r = occluded_sides(segments, pan_w, touch_px)
+        cut = (hid_l | hid_r) & (wh > w)
+        w_t = np.where(cut, wh, w_t)
+        grow = (wh - w) / 2.0                               # the hidden part's half width
+        x = np.where(cut & hid_l & ~hid_r, x - grow, np.where(cut & hid_r & ~hid_l, x + grow, x))
+        x = wrap_x(x, pan_w)
+        a, b = y_from_w
+        y_t = a * w_t + b
+    return np.stack([w_t, x, y_t], axis=-1).reshape(-1, 3)

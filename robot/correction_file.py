@@ -18,7 +18,7 @@ and the bad value.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -43,12 +43,16 @@ class CorrectionModel:
     near: tuple[float, float, float]
     y_from_w: tuple[float, float]
     split_y: float = 135.0
+    touch_px: float | None = None
+    pan_w: int = 1571
 
     def corrected_state(self, segments: np.ndarray) -> np.ndarray:
-        """(n, 3) corrected initial state (w~, x, y~) of (n,) SEGMENT_DTYPE segments, px."""
+        """(n, 3) corrected initial state (w~, x, y~) of (n,) SEGMENT_DTYPE segments, px; with
+        ``touch_px`` set, segments cut by a nearer one are re-estimated (pta.correct.corrected_state)."""
         from pta.correct import corrected_state
 
-        return corrected_state(segments, self.far, self.near, self.y_from_w, self.split_y)
+        return corrected_state(segments, self.far, self.near, self.y_from_w, self.split_y, self.touch_px,
+                               self.pan_w)
 
 
 def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[CorrectionModel, dict]:
@@ -91,10 +95,12 @@ def save_correction(path: str | Path, model: CorrectionModel, fit: dict | None =
 
 
 def correction_from_config(cfg) -> CorrectionModel:
-    """The correction model the config names (``correction.model``, relative to the project root)."""
+    """The correction model the config names (``correction.model``, relative to the project root),
+    with the config's rule for partly hidden segments (``correction.occlusion_touch_px``)."""
     from robot.config import project_path
 
-    return load_correction(project_path(cfg.correction.model))[0]
+    model = load_correction(project_path(cfg.correction.model))[0]
+    return replace(model, touch_px=cfg.correction.occlusion_touch_px, pan_w=cfg.perception.pan_w)
 
 
 __all__ = ["CorrectionModel", "correction_from_dict", "correction_to_dict", "load_correction",

@@ -55,7 +55,11 @@ def test_both_committed_correction_files_load_and_the_paper_one_is_the_papers():
     ours, meta = load_correction(ROOT / "models/correction.yaml")
     assert ours != paper and meta["provenance"]["seed"] == 0 and meta["provenance"]["n"] == 13000
     assert all(0.9 < meta["fit"][k]["r2"] <= 1.0 for k in ("far", "near", "y_from_w"))
-    assert correction_from_config(load_config()) == ours          # the default is the fitted one
+    from dataclasses import replace
+
+    cfg = load_config()
+    assert correction_from_config(cfg) == replace(ours, touch_px=3.0)   # the default: the fitted one, with
+    assert cfg.correction.occlusion_touch_px == 3.0                       # the rule for partly hidden ones
 
 
 @pytest.mark.parametrize("edit, needle", [

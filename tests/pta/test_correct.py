@@ -1,0 +1,58 @@
+"""The correction of partly hidden segments (pta.correct, touch_px), by hand on built segments;
+on rendered frames against the world's truth: tests/robot/test_correction_rendered.py."""
+import numpy as np
+import pytest
+
+from pta.correct import corrected_state, occluded_sides
+from pta.segment import SEGMENT_DTYPE
+
+FAR, NEAR, YW = (2.12, 1.35, -197.6), (3.53, -0.039, -291.4), (0.265, 87.0)   # the paper's
+PAN_W = 1571
+
+
+def segs(*rows):
+    """rows of (w, h, y, left): x is the bounding box's centre column - pan_w // 2."""
+    return np.array([(w, h, left + (w - 1) / 2 - PAN_W // 2, y, 100, "red", left) for w, h, y, left in rows],
+                    SEGMENT_DTYPE)
+
+
+def test_a_slim_far_segment_beside_a_nearer_one_takes_w_hat_and_keeps_its_free_side():
+    # far: y 100, h 20: w_hat = 2.12 * 100 + 1.35 * 20 - 197.6 = 41.4 > w 30; the nearer one ends
+    # one column left of it (columns 440..499, far one 500..529)
+    s = segs((30, 20, 100, 500), (60, 40, 120, 440))
+    got = corrected_state(s, FAR, NEAR, YW, touch_px=3.0, pan_w=PAN_W)
+    x_far = 500 + 29 / 2 - 785
+    assert got[0, 0] == pytest.approx(41.4)
+    assert got[0, 1] == pytest.approx(x_far - (41.4 - 30) / 2)          # grows to the left: right side stays
+    assert got[0, 1] + got[0, 0] / 2 == pytest.approx(x_far + 30 / 2)
+    assert got[0, 2] == pytest.approx(0.265 * 41.4 + 87.0)
+    paper = corrected_state(s, FAR, NEAR, YW)
+    np.testing.assert_allclose(got[1], paper[1])                        # the nearer one: the paper's
+    assert paper[0, 0] == pytest.approx((30 + 41.4) / 2) and paper[0, 1] == pytest.approx(x_far)
+
+
+def test_which_sides_count_as_hidden():
+    far, near = (30, 20, 100), (60, 40, 120)
+    cases = [
+        (segs((*far, 500), (*near, 440)), (True, False)),              # nearer one ends just left
+        (segs((*far, 500), (*near, 530)), (False, True)),              # nearer one starts just right
+        (segs((*far, 500), (*near, 437)), (True, False)),              # 3-column gap: still touching
+        (segs((*far, 500), (*near, 436)), (False, False)),             # 4 columns: not
+        (segs((*far, 500), (*near, 443)), (True, False)),              # 3 columns overlap
+        (segs((*far, 500), (30, 20, 90, 440)), (False, False)),        # the neighbour is farther
+        (segs((*far, 0), (*near, PAN_W - 60)), (True, False)),         # across the seam
+        (segs((*far, 500), (*near, 440), (*near, 530)), (True, True)),
+    ]
+    for s, want in cases:
+        left, right = occluded_sides(s, PAN_W, 3.0)
+        assert (bool(left[0]), bool(right[0])) == want, s
+
+
+def test_hidden_on_both_sides_keeps_x_and_a_wide_segment_keeps_the_papers_average():
+    s = segs((30, 20, 100, 500), (60, 40, 120, 440), (60, 40, 120, 530))
+    got = corrected_state(s, FAR, NEAR, YW, touch_px=3.0, pan_w=PAN_W)
+    assert got[0, 0] == pytest.approx(41.4) and got[0, 1] == pytest.approx(500 + 29 / 2 - 785)
+    wide = segs((50, 20, 100, 500), (60, 40, 120, 440))                  # w 50 > w_hat 41.4: not cut
+    np.testing.assert_allclose(corrected_state(wide, FAR, NEAR, YW, touch_px=3.0, pan_w=PAN_W),
+                               corrected_state(wide, FAR, NEAR, YW))
+    assert corrected_state(segs()[:0], FAR, NEAR, YW, touch_px=3.0).shape == (0, 3)
