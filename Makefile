@@ -16,13 +16,17 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,dask]'
 	@touch $(STAMP)
 
-# make run: the supervisor on the simulated Pioneer (over its pty) in a straight corridor, recording on;
-# without a trained IM (models/im.npz, make models) the hand-set one (tools/im/hand_im.py) drives
+# make run: the supervisor on the simulated Pioneer (over its pty) in a straight corridor, recording on,
+# the live view on (its address printed before the first cycle; RUN_LIVEVIEW_PORT=0 takes any free port;
+# ARGS='--keep-serving 600' keeps the page up after the run, Ctrl-C ends it); without a trained IM
+# (models/im.npz, make models) the hand-set one (tools/im/hand_im.py) drives
 RUN_WORLD ?= data/supervisor/corridor-straight.yaml
 RUN_OUT   ?= runs/make-run
 RUN_IM    ?= $(if $(wildcard models/im.npz),,--im models/im-hand.npz)
+RUN_LIVEVIEW_PORT ?= 8102
 run: $(STAMP)
-	$(PY) -m robot run --config $(CONFIG) --world $(RUN_WORLD) --out $(RUN_OUT) --record $(RUN_IM) $(ARGS)
+	$(PY) -m robot run --config $(CONFIG) --world $(RUN_WORLD) --out $(RUN_OUT) --record $(RUN_IM) \
+	  --liveview --liveview-port $(RUN_LIVEVIEW_PORT) $(ARGS)
 
 # make install-service: the systemd unit for the project copied to PREFIX, run by the venv PREFIX/.venv
 PREFIX ?= /opt/pta-robot

@@ -165,12 +165,13 @@ simulate:  # internal simulation and the experiment
   frames: per_repetition  # experiment: render and perceive each arrangement's start frame once per repetition (its own camera noise) or once for all repetitions
   jobs: -1  # experiment: joblib n_jobs (-1: all cores)
 liveview:  # the live view (web page)
-  enabled: false  # serve the live view while the supervisor runs (off on the robot by default)
+  enabled: false  # serve the live view while the supervisor runs (run --liveview; off on the robot by default, on for make run)
   host: 127.0.0.1  # address to bind; anything but 127.0.0.1 / ::1 / localhost needs liveview.token
-  port: 8102  # TCP port (0: any free port, printed at start)
+  port: 8102  # TCP port (run --liveview-port; 0: any free port; the address is printed before the first cycle)
   token: ""  # shared secret for clients other than 127.0.0.1 / ::1 and for the e-stop (header X-Liveview-Token or ?token=); empty: loopback only, no e-stop
   max_fps: 2.0  # pictures rendered per second at most (in the live view's own thread)
   idle_s: 5.0  # no picture is rendered when no request came for this long, s
   jpeg_quality: 80  # JPEG quality of the raw frame and the panorama
   birdseye_px: 480  # side of the bird's-eye picture, px
   birdseye_m: 4.0  # side of the square the bird's-eye picture shows, m
+  keep_serving_s: 0.0  # after a finite run ends, keep serving its last cycle this long, s (run --keep-serving; 0: stop with the run; Ctrl-C or SIGTERM ends it sooner)

@@ -359,9 +359,11 @@ class SimulateConfig:
 class LiveViewConfig:
     """The live view (robot/liveview): a read-only web page of what the robot perceives and imagines."""
 
-    enabled: bool = _f(False, "serve the live view while the supervisor runs (off on the robot by default)")
+    enabled: bool = _f(False, "serve the live view while the supervisor runs (run --liveview; off on the robot "
+                              "by default, on for make run)")
     host: str = _f("127.0.0.1", "address to bind; anything but 127.0.0.1 / ::1 / localhost needs liveview.token")
-    port: int = _f(8102, "TCP port (0: any free port, printed at start)", lo=0, hi=65535)
+    port: int = _f(8102, "TCP port (run --liveview-port; 0: any free port; the address is printed before the "
+                         "first cycle)", lo=0, hi=65535)
     token: str = _f("", "shared secret for clients other than 127.0.0.1 / ::1 and for the e-stop "
                         "(header X-Liveview-Token or ?token=); empty: loopback only, no e-stop")
     max_fps: float = _f(2.0, "pictures rendered per second at most (in the live view's own thread)",
@@ -370,6 +372,9 @@ class LiveViewConfig:
     jpeg_quality: int = _f(80, "JPEG quality of the raw frame and the panorama", lo=10, hi=100)
     birdseye_px: int = _f(480, "side of the bird's-eye picture, px", lo=120, hi=2000)
     birdseye_m: float = _f(4.0, "side of the square the bird's-eye picture shows, m", lo=0.5, hi=50.0)
+    keep_serving_s: float = _f(0.0, "after a finite run ends, keep serving its last cycle this long, s "
+                                    "(run --keep-serving; 0: stop with the run; Ctrl-C or SIGTERM ends it sooner)",
+                               lo=0.0, hi=1e7)
 
 
 @dataclass(frozen=True)

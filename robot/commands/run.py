@@ -8,7 +8,9 @@ unfold -> segment -> correct -> simulate -> act for ``--cycles`` cycles (0: unti
 then prints a short summary: the affordances, the executed moves and, in the simulated
 world, whether the body touched an obstacle and whether it got through (the world's ground
 truth), the peak memory and the path of a bird's-eye picture of the run.  ``--json``: the
-summary as one JSON object on the last line (DESIGN.md).
+summary as one JSON object on the last line (DESIGN.md).  ``--liveview`` (``liveview.enabled``)
+serves the live view (robot/liveview/) and prints its address before the first cycle;
+``--keep-serving S`` keeps it up S s after a finite run (the summary printed first).
 
 Transitions are logged to stdout as one JSON line each (stderr carries only an error's one
 line); a robot that does not answer at start-up is exit 1 (systemd restarts the service with
@@ -29,7 +31,8 @@ import numpy as np
 from robot.errors import BadInputError
 
 CONFIG_FLAGS = {"--port": "robot.port", "--im": "im.model", "--act": "supervisor.act",
-                "--record": "supervisor.record"}      # flag -> config key it overrides (robot/__main__.py)
+                "--record": "supervisor.record", "--liveview": "liveview.enabled", "--liveview-port": "liveview.port",
+                "--keep-serving": "liveview.keep_serving_s"}      # flag -> config key it overrides (robot/__main__.py)
 
 
 def add_arguments(p) -> None:
@@ -43,6 +46,11 @@ def add_arguments(p) -> None:
     p.add_argument("--act", default=None, choices=("none", "drive"), help="override supervisor.act")
     p.add_argument("--record", action="store_const", const=True, default=None,
                    help="save every cycle's frame, obstacles, label and moves (supervisor.record)")
+    p.add_argument("--liveview", action="store_const", const=True, default=None,
+                   help="serve the live view (liveview.enabled); its address is printed before the first cycle")
+    p.add_argument("--liveview-port", type=int, default=None, help="override liveview.port (0: any free port)")
+    p.add_argument("--keep-serving", type=float, default=None, metavar="S",
+                   help="keep the live view up S s after the run ends (liveview.keep_serving_s; Ctrl-C ends it)")
 
 
 def data_folder(args, cfg) -> Path:
@@ -74,7 +82,7 @@ def run(args, cfg) -> int:
         raise BadInputError(f"--cycles {cycles}: must be >= 0")
     _logging()
     signals = SignalQueue().install()
-    link = None
+    link = live = None
     try:
         simulated = sim_robot_name(cfg.robot.port) is not None
         if simulated:
@@ -98,11 +106,10 @@ def run(args, cfg) -> int:
                          cycles=cycles, referee=link, signals=signals, recorder=recorder)
         signals.on_request = sup.interrupt
         if cfg.liveview.enabled:
-            from robot.liveview import LiveView
+            from robot.liveview.session import RunView
 
-            view = LiveView.from_config(cfg, on_estop=sup.e_stop)
-            print(f"live view: {view.start()}", flush=True)
-            sup.watchers.append(view)
+            live = RunView(cfg, sup)
+            print(f"live view: {live.url}  (open it in a browser)", flush=True)
         record = sup.run()
         summ = summary(record, link)
         if link is not None:
@@ -114,10 +121,16 @@ def run(args, cfg) -> int:
             pic = save_run_picture(out / f"birdseye-{world.arrangement.name}.png", world.arrangement,
                                    record.true_path, cfg.world, title, cfg.supervisor.birdseye_px_per_m)
             summ["birdseye"] = str(pic)
+    except BaseException:
+        if live is not None:
+            live.close()
+        raise
     finally:
         signals.finished()
         if link is not None:
             link.close()
+    if live is not None and live.linger_note():
+        print(live.linger_note(), flush=True)
     print(f"affordances: {summ['affordances'] or 'none'} ({' '.join(summ['labels']) or '-'})")
     print(f"moves: {summ['moves'] or '-'} ({len(summ['moves'])}); faults: {summ['faults']}")
     if summ["collided"] is not None:
@@ -126,4 +139,6 @@ def run(args, cfg) -> int:
     print(f"peak memory (RSS): {summ['peak_rss_mb']:.0f} MB")
     if args.json:
         print(json.dumps(summ), flush=True)
+    if live is not None:
+        live.serve_on()          # liveview.keep_serving_s, then closed
     return 0

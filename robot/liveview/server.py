@@ -3,8 +3,9 @@
 Routes (GET unless said):
 
   /                  the page (robot/liveview/page.py)
-  /status.json       :meth:`robot.snapshot.CycleSnapshot.status` of the last cycle plus
-                     ``server``: {pictures, renders, render_ms, render_error, estop, watchers}
+  /status.json       :meth:`robot.snapshot.CycleSnapshot.status` of the last cycle, ``state`` the
+                     supervisor's current one (:meth:`LiveView.transition`), plus
+                     ``server``: {pictures, renders, render_ms, render_error, estop}
   /img/<name>        raw.jpg, panorama.jpg (segments boxed), blob.png, birdseye.png
   POST /estop        calls the supervisor's e-stop callback; needs the token, from anywhere
 
@@ -55,6 +56,7 @@ class LiveView(Watcher):
                                          jpeg_quality=cfg.jpeg_quality, side_px=cfg.birdseye_px,
                                          side_m=cfg.birdseye_m, unfold=unfold, blob_of=blob_of),
                                  cfg.max_fps, cfg.idle_s)
+        self._transition: dict | None = None
         self._httpd: ThreadingHTTPServer | None = None
         self._thread: threading.Thread | None = None
 
@@ -77,6 +79,12 @@ class LiveView(Watcher):
     def publish(self, snap) -> None:
         """Called once per cycle by the control loop: stores the reference, wakes the renderer."""
         self.renderer.publish(snap)
+
+    def transition(self, rec: dict) -> None:
+        """A listener of the supervisor's state machine (robot/supervisor/states.py), called by the
+        control loop on every transition: keeps the record (a reference), so the status shows the
+        state the robot is in now, not only the one of the last published cycle."""
+        self._transition = rec
 
     def close(self) -> None:
         if self._httpd is not None:
@@ -108,11 +116,17 @@ class LiveView(Watcher):
         return f"http://{host}:{self.port}/"
 
     def status(self) -> dict:
-        """The JSON of /status.json."""
-        snap = self.renderer.latest
+        """The JSON of /status.json: the last published cycle's :meth:`CycleSnapshot.status`, its
+        ``state`` the state machine's current one when :meth:`transition` listens (``cycle_state``:
+        the state the cycle was published in; ``since``: time.time() of the transition into ``state``)."""
+        snap, rec = self.renderer.latest, self._transition
         out = snap.status() if snap is not None else {"state": None, "cycle": 0, "label": None, "trials": 0,
                                                       "fm_invocations": 0, "link": {}, "battery_v": None,
                                                       "timings_ms": {}}
+        out["cycle_state"] = out["state"]
+        out["since"] = None
+        if rec is not None:                     # the machine publishes in its current state: never older
+            out["state"], out["since"] = rec["state"], rec["t"]
         out["server"] = {"pictures": available(snap, self.unfold is not None, self.blob_of is not None) if snap is not None else [],
                          "renders": self.renderer.renders, "render_ms": round(self.renderer.render_ms, 2),
                          "render_error": self.renderer.error, "estop": self.on_estop is not None}
