@@ -1,7 +1,7 @@
 """Renders the pictures of the last published cycle in its own thread, and only when watched.
 
-The control loop calls :meth:`Renderer.publish`: it stores the reference and sets an event,
-nothing else (no copy, no OpenCV, no lock held while anything renders).  The thread renders the
+The control loop calls :meth:`Renderer.publish`: it stores the reference and, while watched,
+sets an event, nothing else (no copy, no OpenCV, no lock held while anything renders).  The thread renders the
 newest snapshot at most ``max_fps`` times a second, and not at all while nobody has asked for
 anything in the last ``idle_s`` seconds (:meth:`touch` is called by every request).  Snapshots
 published between two renders are dropped: only the newest one counts.
@@ -20,6 +20,7 @@ class Renderer:
     ----------
     renders : how many times ``render`` ran (for tests and the status).
     render_ms : wall time of the last render, ms.
+    wakeups : how many times the thread was woken (a publish while watched, a request, close).
     """
 
     def __init__(self, render: Callable, max_fps: float, idle_s: float, clock: Callable[[], float] = time.monotonic):
@@ -35,16 +36,22 @@ class Renderer:
         self._last_request = -float("inf")
         self._error: str | None = None
         self.renders = 0
+        self.wakeups = 0
         self.render_ms = 0.0
         self._thread = threading.Thread(target=self._loop, name="liveview-render", daemon=True)
         self._thread.start()
 
     # ----------------------------------------------------------------- control-loop side
     def publish(self, snap) -> None:
-        """Store the newest snapshot and wake the thread; returns at once."""
+        """Store the newest snapshot and, while someone watches, wake the thread; returns at once.
+
+        Unwatched, the thread is not woken at all (the next request does it, :meth:`touch`): a
+        wake-up per cycle would hand the GIL to it and back every cycle, which on a busy machine
+        costs the loop far more than the store (tools/bench/bench_liveview.py, mode ``idle``)."""
         prev = self._latest
         self._latest = ((prev[0] if prev else 0) + 1, snap)
-        self._wake.set()
+        if self.watched():
+            self._wake.set()
 
     # ----------------------------------------------------------------- server side
     @property
@@ -87,7 +94,8 @@ class Renderer:
     def _loop(self) -> None:
         next_at = -float("inf")
         while not self._closed.is_set():
-            self._wake.wait(1.0)
+            if self._wake.wait(1.0):
+                self.wakeups += 1
             self._wake.clear()
             item = self._latest
             if self._closed.is_set() or item is None or item[0] <= self._pictures[0] or not self.watched():

@@ -32,6 +32,29 @@ def test_nothing_is_rendered_when_nobody_watches():
         r.close()
 
 
+def test_unwatched_publishes_do_not_even_wake_the_thread():
+    now = [100.0]
+    r = Renderer(Recorder(), max_fps=30, idle_s=5, clock=lambda: now[0])
+    try:
+        for k in range(20):
+            r.publish(k)
+        time.sleep(0.2)
+        assert r.wakeups == 0 and r.latest == 19
+        r.touch()                                        # a request wakes it once; now watched, publishes do
+        for k in range(3):
+            r.publish(k)
+            time.sleep(0.05)
+        assert 2 <= r.wakeups <= 4
+        now[0] = 106.0                                   # nobody asked for 6 s: no more wake-ups
+        woken = r.wakeups
+        for k in range(20):
+            r.publish(k)
+        time.sleep(0.2)
+        assert r.wakeups == woken
+    finally:
+        r.close()
+
+
 def test_publish_never_renders_in_the_callers_thread():
     rec = Recorder()
     r = Renderer(rec, max_fps=30, idle_s=5)

@@ -176,3 +176,41 @@ def test_a_watcher_going_away_prints_no_traceback(lv_cfg, capfd, caplog):
         v.close()
     assert capfd.readouterr().err == ""
     assert [r.levelname for r in caplog.records] == ["WARNING"] and "ValueError: odd" in caplog.text
+
+
+def test_the_state_is_the_machines_current_one(view, feed):
+    view.publish(feed.snapshot(3, "ACTING", "corridor"))
+    s = json.loads(request(view, "/status.json")[2])
+    assert (s["state"], s["cycle_state"], s["since"]) == ("ACTING", "ACTING", None)   # no listener yet
+    view.transition({"state": "CAPTURING", "from": "ACTING", "event": "acted", "cycle": 3, "t": 1234.5})
+    s = json.loads(request(view, "/status.json")[2])
+    assert (s["state"], s["cycle_state"], s["cycle"], s["label"], s["since"]) == \
+        ("CAPTURING", "ACTING", 3, "corridor", 1234.5)     # the state now, the pictures' cycle and its state
+
+
+# every route the server knows, spelled as a client might, and a few it does not
+ROUTES = ("/", "/index.html", "/status.json", "/img/raw.jpg", "/img/blob.png", "/estop", "/estop/", "//estop",
+          "/estop?go=1", "/ESTOP", "/img/../estop", "/%65stop", "/img/estop", "/nothing")
+METHODS = ("GET", "HEAD", "POST", "PUT", "DELETE", "PATCH", "OPTIONS")
+
+
+def test_no_request_without_the_token_moves_the_robot_and_remote_ones_are_refused(view, feed):
+    view.publish(feed.snapshot(1))
+    for source in ("127.0.0.1", "127.0.0.2"):
+        for method in METHODS:
+            for path in ROUTES:
+                for auth in ({}, {"X-Liveview-Token": "wrong"}):
+                    code = request(view, path, method, source=source, headers=auth)[0]
+                    if source != "127.0.0.1":
+                        assert code in (403, 405, 501), (source, method, path, auth, code)   # never an answer
+                        if method in ("GET", "HEAD", "POST"):
+                            assert code == 403, (method, path, code)
+    assert view.estops == []
+    # with the token, exactly POST /estop stops it (http.server folds a leading // to /), once per request
+    hits = []
+    for method in METHODS:
+        for path in ROUTES:
+            n = len(view.estops)
+            request(view, path, method, source="127.0.0.2", headers={"X-Liveview-Token": TOKEN})
+            hits += [(method, path)] * (len(view.estops) - n)
+    assert hits == [("POST", "/estop"), ("POST", "//estop"), ("POST", "/estop?go=1")]
