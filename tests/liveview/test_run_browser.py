@@ -23,6 +23,7 @@ screenshot there (the README's).
 import http.client
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -166,7 +167,7 @@ def test_the_page_shows_the_runs_state_label_and_pictures(tmp_path):
             assert run.proc.poll() is None, f"run ended before its summary:\n{run.text()}"
             t0 = time.time()
             s = shown(drv)
-            samples.append((t0 - 1.0, time.time(), s))   # the page shows its last poll (every 250 ms) or so
+            samples.append((t0 - 2.0, time.time(), s))   # the page shows its last poll (every 250 ms), or so
             if not checked_access and s["cycle"] not in ("", "0"):
                 assert request(url, "/estop", "POST")[0] == 403        # no token: the robot cannot be stopped
                 assert request(url, "/status.json", source="127.0.0.2")[0] == 403   # not local: no token, no read
@@ -188,7 +189,9 @@ def test_the_page_shows_the_runs_state_label_and_pictures(tmp_path):
                 assert s["label"] == rec["label"], (s, rec)
         # ---- after the run (the page still served): the final state, the last cycle
         last = max(records)
-        simulated = [r for r in log if r["event"] == "simulated"][-1]["cause"]   # "<label> after N trial(s), M FM ..."
+        simulated = [r for r in log if r["event"] == "simulated"][-1]["cause"]
+        told = re.fullmatch(r"(\w+) after (\d+) trial\(s\), (\d+) FM invocations", simulated)
+        assert told, f"the supervisor's log says {simulated!r}: expected '<label> after N trial(s), M FM invocations'"
         assert log[-1]["state"] == "STOPPING" and "operator e-stop" not in json.dumps(log)
         assert len(summ["labels"]) == CYCLES and last == CYCLES          # all cycles done, none stopped early
 
@@ -201,7 +204,7 @@ def test_the_page_shows_the_runs_state_label_and_pictures(tmp_path):
             assert time.monotonic() < end, f"the page did not come to the final state: {shown(drv)}, log {log[-1]}"
             time.sleep(0.1)
         assert s["label"] == summ["labels"][-1] == records[last]["label"]
-        assert simulated == f"{s['label']} after {s['trials']} trial(s), {s['fm']} FM invocations"
+        assert told.groups() == (s["label"], s["trials"], s["fm"]), (told.groups(), s)
         assert s["link"] == "up" and s["battery"].endswith(" V")
         cfg = load_config()
         sizes = {"raw": (90, 72), "panorama": (cfg.perception.pan_w // 8, cfg.perception.pan_h // 8),

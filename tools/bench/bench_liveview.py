@@ -18,7 +18,7 @@ Two workloads (:data:`WORKLOADS`): ``stand`` (``--act none``: the robot stays, e
 captures, perceives and simulates; tens of ms, the worst case for a relative cost) and ``drive``
 (``make run``'s: the straight corridor driven 5 moves a cycle at ``supervisor.sim_time_scale``).
 The modes are interleaved, their order rotating from round to round, so that the load of the
-shared machine falls on all alike.  A run's figure is the 10 %-trimmed mean of its cycle times
+shared machine falls on all alike.  A run's figure is the interquartile mean of its cycle times
 (robust to the machine's spikes, and finer than their median: the log's stamps are whole ms,
 a stand cycle a dozen of them); the cost of a mode is, per round, the relative difference of its
 figure to the reference's of the same round, and its cost the median over the rounds (with
@@ -50,9 +50,9 @@ GOAL_PCT = 5.0
 MODES = ("none", "idle", "watched")
 # workload -> (world, cycles, extra run flags, first cycles left out: the simulation's first call
 # compiles, the camera opens)
-WORKLOADS = {"stand": ("data/supervisor/corridor-straight.yaml", 300, ["--act", "none"], 3),
+WORKLOADS = {"stand": ("data/supervisor/corridor-straight.yaml", 200, ["--act", "none"], 3),
              "drive": ("data/supervisor/corridor-straight.yaml", 12, [], 1)}
-ROUNDS = {"stand": 4, "drive": 2}
+ROUNDS = {"stand": 8, "drive": 2}
 
 POLLER = """
 import json, sys, time, urllib.request
@@ -117,7 +117,7 @@ def run_cycles(workload: str, mode: str) -> dict:
     return {"cycle_ms": cycle_ms.tolist(), "compute_ms": compute, "renders": renders}
 
 
-def trimmed_mean(x, cut: float = 0.1) -> float:
+def trimmed_mean(x, cut: float = 0.25) -> float:
     """The mean of ``x`` without its lowest and highest ``cut`` fraction."""
     x = np.sort(np.asarray(x, float))
     k = int(len(x) * cut)
