@@ -199,7 +199,7 @@ def test_no_request_without_the_token_moves_the_robot_and_remote_ones_are_refuse
     for source in ("127.0.0.1", "127.0.0.2"):
         for method in METHODS:
             for path in ROUTES:
-                for auth in ({}, {"X-Liveview-Token": "wrong"}):
+                for auth in ({}, {"X-Liveview-Token": "wrong"}, {"X-Liveview-Token": TOKEN[:-1]}):
                     code = request(view, path, method, source=source, headers=auth)[0]
                     if source != "127.0.0.1":
                         assert code in (403, 405, 501), (source, method, path, auth, code)   # never an answer
