@@ -78,7 +78,7 @@ def run_cycles(workload: str, mode: str) -> dict:
     """One ``run`` of ``workload`` in ``mode``: {"cycle_ms": [...], "compute_ms": [...], "renders": int}.
 
     cycle_ms : the wall times between consecutive CAPTURING transitions, ms (the first few left out).
-    compute_ms : capture + perceive + simulate of the same cycles (their ``timings_ms``), ms.
+    compute_ms : capture + perceive + simulate of each cycle that simulated (its ``timings_ms``), ms.
     renders : the live view's renders as the watcher last saw them (its status), else 0.
     """
     world, cycles, extra, skip = WORKLOADS[workload]
@@ -109,12 +109,21 @@ def run_cycles(workload: str, mode: str) -> dict:
     renders = int(seen.split()[-1]) if seen.split() else 0
     if rc != 0:
         raise RuntimeError(f"bench run ({' '.join(cmd)}) exit {rc}:\n{''.join(lines[-20:])}")
+    cycle_ms, compute = cycle_times(lines, skip)
+    return {"cycle_ms": cycle_ms, "compute_ms": compute, "renders": renders}
+
+
+def cycle_times(lines: list[str], skip: int) -> tuple[list[float], list[float]]:
+    """From ``run``'s stdout lines: each cycle's wall time, ms (one CAPTURING transition to the next:
+    the last cycle, which has no next, is not counted), and capture + perceive + simulate, ms, of each
+    cycle that simulated (the ``timings_ms`` of its "simulated" transition); the first ``skip`` cycles
+    left out of both."""
     recs = [json.loads(x) for x in lines if x.startswith('{"state": ')]
     starts = [r["t"] for r in recs if r["state"] == "CAPTURING"]
     cycle_ms = (np.diff(starts) * 1e3)[skip:]                 # [i]: cycle i + 1, start to next start
     compute = [sum(r["timings_ms"].get(k, 0.0) for k in ("capture", "perceive", "simulate"))
                for r in recs if r["event"] == "simulated"][skip:]
-    return {"cycle_ms": cycle_ms.tolist(), "compute_ms": compute, "renders": renders}
+    return cycle_ms.tolist(), compute
 
 
 def trimmed_mean(x, cut: float = 0.25) -> float:
@@ -148,7 +157,7 @@ def describe(workload: str, per: dict) -> list[str]:
     for m in MODES:
         pooled = np.asarray(per[m]["pooled"])
         line = (f"{workload:5s} {m:8s} cycle median {np.median(pooled):7.1f} ms (p10 {np.percentile(pooled, 10):.1f}, "
-                f"p90 {np.percentile(pooled, 90):.1f}; {len(pooled)} cycles), trimmed mean per round "
+                f"p90 {np.percentile(pooled, 90):.1f}; {len(pooled)} cycles), interquartile mean per round "
                 f"{', '.join(f'{v:.2f}' for v in per[m]['cycle'])} ms; capture+perceive+simulate "
                 f"{np.nanmedian(per[m]['compute']):.2f} ms")
         if m == "watched":
