@@ -15,15 +15,24 @@ Each workload runs in three modes:
                  (OpenCV, PNG/JPEG) in its thread beside the loop, and its HTTP threads answer.
 
 Two workloads (:data:`WORKLOADS`): ``stand`` (``--act none``: the robot stays, every cycle
-captures, perceives and simulates; tens of ms, the worst case for a relative cost) and ``drive``
-(``make run``'s: the straight corridor driven 5 moves a cycle at ``supervisor.sim_time_scale``).
-The modes are interleaved, their order rotating from round to round, so that the load of the
-shared machine falls on all alike.  A run's figure is the interquartile mean of its cycle times
-(robust to the machine's spikes, and finer than their median: the log's stamps are whole ms,
-a stand cycle a dozen of them); the cost of a mode is, per round, the relative difference of its
-figure to the reference's of the same round, and its cost the median over the rounds (with
-their range).  The cycles' median and p10/p90 are printed too.  ``publish`` alone and one full
-render are timed as well.
+captures, perceives and simulates; about a dozen ms, the worst case for a relative cost) and
+``drive`` (``make run``'s: the straight corridor driven 5 moves a cycle at
+``supervisor.sim_time_scale``).  The shared machine's load swings from second to second, so the
+with / without comparison is interleaved twice:
+
+* within one run (:func:`phases_run`, the finest interleave): a stand ``run --liveview`` of
+  :data:`PHASE_CYCLES` cycles whose watcher watches :data:`PHASE_S` s, pauses as long, and so on;
+  each watch phase's cycles against those of the pauses before and after it (``liveview.idle_s``
+  set to 0.5 s for this run, so that the renderer is idle soon after a pause begins);
+* across runs (:func:`interleaved`): each workload in the three modes, their order rotating from
+  round to round; per round each mode against the reference of the same round.
+
+A phase's or a run's figure is the interquartile mean of its cycle times (robust to the
+machine's spikes, and finer than their median: the log's stamps are whole ms, a stand cycle a
+dozen of them); a cost is 100 * (figure / reference's - 1) %, and its summary the median over
+phases or rounds, with their range.  The cycles' median and p10/p90 are printed too, and the
+watcher's renders (it must have made the live view render at ``liveview.max_fps``).
+``publish`` alone and one full render are timed as well.
 
     make bench ARGS=liveview              # within make bench (the figures in the note)
     python -m tools.bench.bench_liveview [--rounds N]   # the same, one line per workload and mode
@@ -37,13 +46,15 @@ import os
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
-from robot.config import project_path
+from robot.config import DEFAULT_CONFIG, project_path
+from robot.errors import ConfigError
+from robot.yamlfile import read_yaml
 from tools.bench.core import Bench
 
 GOAL_PCT = 5.0
@@ -52,7 +63,8 @@ MODES = ("none", "idle", "watched")
 # compiles, the camera opens)
 WORKLOADS = {"stand": ("data/supervisor/corridor-straight.yaml", 200, ["--act", "none"], 3),
              "drive": ("data/supervisor/corridor-straight.yaml", 12, [], 1)}
-ROUNDS = {"stand": 8, "drive": 2}
+ROUNDS = {"stand": 4, "drive": 2}
+PHASE_CYCLES, PHASE_S = 3000, 2.5        # the in-run alternation: ~35 s of stand cycles, 2.5 s phases
 
 POLLER = """
 import json, sys, time, urllib.request
@@ -66,6 +78,28 @@ while True:
         for name in s["server"]["pictures"]:
             get("img/" + name + "?cycle=" + str(shown))
     time.sleep(0.25)
+"""
+
+
+PHASE_POLLER = """
+import json, sys, time, urllib.request
+url, period, shown = sys.argv[1], float(sys.argv[2]), -1
+get = lambda p: urllib.request.urlopen(url + p, timeout=10).read()
+try:
+    while True:
+        print("watch", time.time(), flush=True)
+        end = time.time() + period
+        while time.time() < end:
+            s = json.loads(get("status.json"))
+            if s["cycle"] != shown:
+                shown = s["cycle"]
+                for name in s["server"]["pictures"]:
+                    get("img/" + name + "?cycle=" + str(shown))
+            time.sleep(0.25)
+        print("pause", time.time(), s["server"]["renders"], flush=True)
+        time.sleep(period)
+except Exception:
+    pass
 """
 
 
@@ -124,6 +158,77 @@ def cycle_times(lines: list[str], skip: int) -> tuple[list[float], list[float]]:
     compute = [sum(r["timings_ms"].get(k, 0.0) for k in ("capture", "perceive", "simulate"))
                for r in recs if r["event"] == "simulated"][skip:]
     return cycle_ms.tolist(), compute
+
+
+def phases_run(cycles: int = PHASE_CYCLES, period_s: float = PHASE_S) -> dict:
+    """One stand ``run --liveview`` whose watcher watches ``period_s`` s, pauses ``period_s`` s, and so on.
+
+    ``liveview.idle_s`` is set to its least (0.5 s) so that the renderer stops soon after a pause
+    begins.  Returns {"watched": [[cycle ms, ...] per watch phase], "unwatched": [... per pause],
+    "renders": [renders by the end of each watch phase]}: a watch phase's cycles are those that begin
+    0.3 s after it began (the first pictures asked for) and end before it ends; a pause's, those that
+    begin ``idle_s`` + 0.5 s after it began (the renderer idle) and end before it ends.
+    """
+    world, _, extra, skip = WORKLOADS["stand"]
+    with tempfile.TemporaryDirectory(prefix="bench-liveview-") as out:
+        conf = Path(out) / "config.yaml"
+        data = read_yaml(DEFAULT_CONFIG, "config file", ConfigError)
+        data.setdefault("liveview", {})["idle_s"] = 0.5
+        conf.write_text(yaml.safe_dump(data), encoding="utf-8")
+        cmd = [sys.executable, "-m", "robot", "run", "--config", str(conf), "--world", str(project_path(world)),
+               "--cycles", str(cycles), "--out", out, *_im_flags(), *extra, "--liveview", "--liveview-port", "0"]
+        proc = subprocess.Popen(cmd, cwd=project_path("."), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True)
+        lines, poller = [], None
+        try:
+            for line in iter(proc.stdout.readline, ""):
+                lines.append(line)
+                if poller is None and line.startswith("live view: http"):
+                    poller = subprocess.Popen([sys.executable, "-c", PHASE_POLLER, line.split()[2], str(period_s)],
+                                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+            rc = proc.wait(60)
+        finally:
+            seen = ""
+            if poller is not None:
+                poller.terminate()
+                seen = poller.communicate(timeout=5)[0]
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait(5)
+    if rc != 0:
+        raise RuntimeError(f"bench run ({' '.join(cmd)}) exit {rc}:\n{''.join(lines[-20:])}")
+    return split_phases(lines, seen.splitlines(), skip, idle_s=0.5)
+
+
+def split_phases(run_lines: list[str], poller_lines: list[str], skip: int, idle_s: float) -> dict:
+    """The cycles of ``run_lines`` (its transition log) by the poller's phases ("watch T" / "pause T N")."""
+    recs = [json.loads(x) for x in run_lines if x.startswith('{"state": ')]
+    starts = np.array([r["t"] for r in recs if r["state"] == "CAPTURING"])[skip:]
+    begin, end, ms = starts[:-1], starts[1:], np.diff(starts) * 1e3
+    marks = [(w.split()[0], float(w.split()[1]), w.split()[2:]) for w in poller_lines if w.split()]
+    out: dict = {"watched": [], "unwatched": [], "renders": []}
+    for (kind, t0, extra), nxt in zip(marks, marks[1:] + [("end", float("inf"), [])]):
+        lead = 0.3 if kind == "watch" else idle_s + 0.5
+        sel = (begin >= t0 + lead) & (end <= nxt[1])
+        if kind == "watch" and nxt[0] == "pause":
+            out["watched"].append(ms[sel].tolist())
+            out["renders"].append(int(nxt[2][0]) if nxt[2] else -1)
+        elif kind == "pause" and nxt[0] == "watch":
+            out["unwatched"].append(ms[sel].tolist())
+    return out
+
+
+def phase_costs(ph: dict) -> list[float]:
+    """Per watch phase k: 100 * (its interquartile mean / the mean of the pauses before and after it
+    (those there are) - 1), %; phases with fewer than 20 cycles left out."""
+    w = [trimmed_mean(c) if len(c) >= 20 else float("nan") for c in ph["watched"]]
+    u = [trimmed_mean(c) if len(c) >= 20 else float("nan") for c in ph["unwatched"]]
+    out = []
+    for k, wk in enumerate(w):                       # pause k follows watch k; pause k - 1 precedes it
+        ref = [u[j] for j in (k - 1, k) if 0 <= j < len(u) and not np.isnan(u[j])]
+        if ref and not np.isnan(wk):
+            out.append(100.0 * (wk / float(np.mean(ref)) - 1.0))
+    return out
 
 
 def trimmed_mean(x, cut: float = 0.25) -> float:
@@ -218,17 +323,8 @@ def benchmarks(cfg) -> list[Bench]:
 
     def measure():
         t0 = time.perf_counter()
-        load0 = _load()
-        parts = []
-        for w in WORKLOADS:
-            per = interleaved(w, ROUNDS[w])
-            ref = np.median(per["none"]["cycle"])
-            c = costs(per, "watched")
-            ci = costs(per, "idle")
-            parts.append(f"{w}: cycle {ref:.1f} ms, watched {np.median(c):+.1f} % ({min(c):+.1f}..{max(c):+.1f}), "
-                         f"idle {np.median(ci):+.1f} %")
-        loop.note = (f"{'; '.join(parts)}; goal < {GOAL_PCT:g} %; {time.perf_counter() - t0:.0f} s, "
-                     f"{load0} -> {_load()}; median column: the whole measurement")
+        lines, summary = report()
+        loop.note = f"{summary}; {time.perf_counter() - t0:.0f} s; median column: the whole measurement"
 
     loop.fn = measure
     return [Bench("liveview: publish (store + wake)", publish_only, n=2000, warmup=10,
@@ -238,22 +334,61 @@ def benchmarks(cfg) -> list[Bench]:
             loop]
 
 
+def describe_phases(ph: dict) -> list[str]:
+    w = [trimmed_mean(c) for c in ph["watched"]]
+    u = [trimmed_mean(c) for c in ph["unwatched"]]
+    c = phase_costs(ph)
+    renders = np.diff([0] + ph["renders"]).tolist()
+    pooled_w = np.concatenate([np.asarray(x) for x in ph["watched"]] or [np.empty(0)])
+    pooled_u = np.concatenate([np.asarray(x) for x in ph["unwatched"]] or [np.empty(0)])
+    out = [f"stand in one run, a watcher on and off every {PHASE_S:g} s ({PHASE_CYCLES} cycles):"]
+    for name, pooled, per in (("watched", pooled_w, w), ("unwatched", pooled_u, u)):
+        out.append(f"  {name:9s} cycle median {np.median(pooled):6.1f} ms (p10 {np.percentile(pooled, 10):.1f}, "
+                   f"p90 {np.percentile(pooled, 90):.1f}; {len(pooled)} cycles); interquartile mean per phase "
+                   f"{', '.join(f'{v:.2f}' for v in per)} ms")
+    out.append(f"  renders per watch phase {', '.join(map(str, renders))}; cost per watch phase "
+               f"{', '.join(f'{v:+.1f}' for v in c)} %; median {np.median(c):+.1f} % "
+               f"(range {min(c):+.1f} .. {max(c):+.1f}), goal < {GOAL_PCT:g} %: "
+               f"{'met' if np.median(c) < GOAL_PCT else 'NOT met'}")
+    return out
+
+
+def report(rounds: dict | None = None, workloads=None) -> tuple[list[str], str]:
+    """Every measurement: the stand loop watched / unwatched within one run (the finest interleave),
+    then each workload's three modes across runs.  (printable lines, a one-line summary)."""
+    rounds = {**ROUNDS, **(rounds or {})}
+    lines = [f"machine: {os.cpu_count()} cores; {_load()}"]
+    ph = phases_run()
+    lines += describe_phases(ph)
+    c = phase_costs(ph)
+    summary = [f"stand {np.median(sum(ph['unwatched'], [])):.0f} ms cycle: watched {np.median(c):+.1f} % "
+               f"({min(c):+.1f}..{max(c):+.1f}) in one run"]
+    for w in workloads or WORKLOADS:
+        world, cycles, extra, skip = WORKLOADS[w]
+        lines.append(f"{w} across runs: run --world {world} --cycles {cycles} {' '.join(extra)}, {rounds[w]} rounds "
+                     f"x {len(MODES)} modes, interleaved (first {skip} cycle(s) of each run left out)")
+        per = interleaved(w, rounds[w])
+        lines += describe(w, per)
+        cw, ci = costs(per, "watched"), costs(per, "idle")
+        summary.append(f"{w} {np.median(per['none']['cycle']):.0f} ms: watched {np.median(cw):+.1f} % "
+                       f"({min(cw):+.1f}..{max(cw):+.1f}), idle {np.median(ci):+.1f} % ({min(ci):+.1f}..{max(ci):+.1f})"
+                       f" across runs")
+    lines.append(f"({_load()})")
+    return lines, f"{'; '.join(summary)}; goal < {GOAL_PCT:g} %; {lines[0].split('; ')[1]} -> {_load()}"
+
+
 def main(argv: list[str] | None = None) -> int:
     from tools.bench.core import machine
 
     p = argparse.ArgumentParser(prog="python -m tools.bench.bench_liveview", description=__doc__.splitlines()[0])
-    p.add_argument("--rounds", type=int, default=None, help="rounds per workload (default: stand 5, drive 3)")
-    p.add_argument("--workload", choices=tuple(WORKLOADS), action="append", help="only this workload (repeatable)")
+    p.add_argument("--rounds", type=int, default=None, help="rounds per workload across runs (default: "
+                   + ", ".join(f"{w} {n}" for w, n in ROUNDS.items()) + ")")
+    p.add_argument("--workload", choices=tuple(WORKLOADS), action="append", help="only this workload across runs")
     args = p.parse_args(argv)
-    print(f"machine: {machine()}; {_load()}")
-    for w in args.workload or WORKLOADS:
-        rounds = args.rounds or ROUNDS[w]
-        world, cycles, extra, skip = WORKLOADS[w]
-        print(f"{w}: run --world {world} --cycles {cycles} {' '.join(extra)}, {rounds} rounds x {len(MODES)} modes "
-              f"(first {skip} cycle(s) of each run left out)", flush=True)
-        for line in describe(w, interleaved(w, rounds)):
-            print(line, flush=True)
-        print(f"  ({_load()})", flush=True)
+    print(f"machine: {machine()}", flush=True)
+    lines, summary = report({w: args.rounds for w in WORKLOADS} if args.rounds else None, args.workload)
+    print("\n".join(lines))
+    print(f"summary: {summary}")
     return 0
 
 
