@@ -344,7 +344,8 @@ def describe_phases(ph: dict) -> list[str]:
     out = [f"stand in one run, a watcher on and off every {PHASE_S:g} s ({PHASE_CYCLES} cycles):"]
     for name, pooled, per in (("watched", pooled_w, w), ("unwatched", pooled_u, u)):
         out.append(f"  {name:9s} cycle median {np.median(pooled):6.1f} ms (p10 {np.percentile(pooled, 10):.1f}, "
-                   f"p90 {np.percentile(pooled, 90):.1f}; {len(pooled)} cycles); interquartile mean per phase "
+                   f"p90 {np.percentile(pooled, 90):.1f}; {len(pooled)} cycles; interquartile mean "
+                   f"{trimmed_mean(pooled):.2f} ms); per phase "
                    f"{', '.join(f'{v:.2f}' for v in per)} ms")
     out.append(f"  renders per watch phase {', '.join(map(str, renders))}; cost per watch phase "
                f"{', '.join(f'{v:+.1f}' for v in c)} %; median {np.median(c):+.1f} % "
