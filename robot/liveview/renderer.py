@@ -45,9 +45,9 @@ class Renderer:
     def publish(self, snap) -> None:
         """Store the newest snapshot and, while someone watches, wake the thread; returns at once.
 
-        Unwatched, the thread is not woken at all (the next request does it, :meth:`touch`): a
-        wake-up per cycle would hand the GIL to it and back every cycle, which on a busy machine
-        costs the loop far more than the store (tools/bench/bench_liveview.py, mode ``idle``)."""
+        Unwatched, the thread is not woken at all (it would have nothing to render; the next
+        request wakes it, :meth:`touch`), so an unwatched live view costs the loop no thread
+        switch per cycle."""
         prev = self._latest
         self._latest = ((prev[0] if prev else 0) + 1, snap)
         if self.watched():

@@ -327,7 +327,7 @@ def benchmarks(cfg) -> list[Bench]:
         loop.note = f"{summary}; {time.perf_counter() - t0:.0f} s; median column: the whole measurement"
 
     loop.fn = measure
-    return [Bench("liveview: publish (store + wake)", publish_only, n=2000, warmup=10,
+    return [Bench("liveview: publish (unwatched: a store)", publish_only, n=2000, warmup=10,
                   note="what the control loop pays per cycle"),
             Bench("liveview: render all pictures (its thread)", render_once, n=20, warmup=2,
                   note="raw JPEG, boxed panorama JPEG, blob PNG, bird's-eye PNG of one cycle"),
