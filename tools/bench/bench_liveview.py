@@ -108,6 +108,34 @@ def _im_flags() -> list[str]:
     return [] if project_path("models/im.npz").exists() else ["--im", str(project_path("models/im-hand.npz"))]
 
 
+def _run_watched(cmd: list[str], poller_args) -> tuple[int, list[str], str]:
+    """Run ``cmd`` (a ``run``), start the watcher ``poller_args(url)`` (argv after the interpreter, or
+    None for no watcher) once the live view's address is printed; (exit code, stdout lines, what the
+    watcher printed)."""
+    proc = subprocess.Popen(cmd, cwd=project_path("."), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
+    lines: list[str] = []
+    poller = None
+    seen = ""
+    try:
+        for line in iter(proc.stdout.readline, ""):
+            lines.append(line)
+            if poller is None and line.startswith("live view: http"):
+                argv = poller_args(line.split()[2])
+                if argv is not None:
+                    poller = subprocess.Popen([sys.executable, "-c", *argv], stdout=subprocess.PIPE,
+                                              stderr=subprocess.DEVNULL, text=True)
+        rc = proc.wait(60)
+    finally:
+        if poller is not None:
+            poller.terminate()
+            seen = poller.communicate(timeout=5)[0]
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(5)
+    return rc, lines, seen
+
+
 def run_cycles(workload: str, mode: str) -> dict:
     """One ``run`` of ``workload`` in ``mode``: {"cycle_ms": [...], "compute_ms": [...], "renders": int}.
 
@@ -121,25 +149,7 @@ def run_cycles(workload: str, mode: str) -> dict:
                "--out", out, *_im_flags(), *extra]
         if mode != "none":
             cmd += ["--liveview", "--liveview-port", "0"]
-        proc = subprocess.Popen(cmd, cwd=project_path("."), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                text=True)
-        lines: list[str] = []
-        poller = None
-        try:
-            for line in iter(proc.stdout.readline, ""):
-                lines.append(line)
-                if mode == "watched" and poller is None and line.startswith("live view: http"):
-                    poller = subprocess.Popen([sys.executable, "-c", POLLER, line.split()[2]],
-                                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-            rc = proc.wait(60)
-        finally:
-            seen = ""
-            if poller is not None:
-                poller.terminate()
-                seen = poller.communicate(timeout=5)[0]
-            if proc.poll() is None:
-                proc.kill()
-                proc.wait(5)
+        rc, lines, seen = _run_watched(cmd, lambda url: [POLLER, url] if mode == "watched" else None)
     renders = int(seen.split()[-1]) if seen.split() else 0
     if rc != 0:
         raise RuntimeError(f"bench run ({' '.join(cmd)}) exit {rc}:\n{''.join(lines[-20:])}")
@@ -177,24 +187,7 @@ def phases_run(cycles: int = PHASE_CYCLES, period_s: float = PHASE_S) -> dict:
         conf.write_text(yaml.safe_dump(data), encoding="utf-8")
         cmd = [sys.executable, "-m", "robot", "run", "--config", str(conf), "--world", str(project_path(world)),
                "--cycles", str(cycles), "--out", out, *_im_flags(), *extra, "--liveview", "--liveview-port", "0"]
-        proc = subprocess.Popen(cmd, cwd=project_path("."), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                text=True)
-        lines, poller = [], None
-        try:
-            for line in iter(proc.stdout.readline, ""):
-                lines.append(line)
-                if poller is None and line.startswith("live view: http"):
-                    poller = subprocess.Popen([sys.executable, "-c", PHASE_POLLER, line.split()[2], str(period_s)],
-                                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-            rc = proc.wait(60)
-        finally:
-            seen = ""
-            if poller is not None:
-                poller.terminate()
-                seen = poller.communicate(timeout=5)[0]
-            if proc.poll() is None:
-                proc.kill()
-                proc.wait(5)
+        rc, lines, seen = _run_watched(cmd, lambda url: [PHASE_POLLER, url, str(period_s)])
     if rc != 0:
         raise RuntimeError(f"bench run ({' '.join(cmd)}) exit {rc}:\n{''.join(lines[-20:])}")
     return split_phases(lines, seen.splitlines(), skip, idle_s=0.5)
