@@ -127,13 +127,16 @@ im:  # inverse model
   test_fraction: 0.25  # fraction of arrangements held out for the accuracy report
 supervisor:  # the supervisor (run)
   act: drive  # what the robot does with an affordance: drive (corridor: follow the successful trial; dead end: turn away) or none (perceive and classify only)
-  cycles: 12  # capture-perceive-simulate-act cycles of a run (run --cycles; 0 = until stopped, the service's setting)
+  cycles: 30  # capture-perceive-simulate-act cycles of a run (run --cycles; 0 = until stopped, the service's setting)
   steps_per_cycle: 5  # moves of the successful trial executed before re-perceiving and re-simulating (so forward-model errors do not accumulate)
   turn_away_deg: 180.0  # dead end: turn away by about this much (executed turns of simulate's dead-reckoned turn), then report
   stop_when_clear: true  # a finite run ends when no obstacle is perceived within clear_ahead_deg of straight ahead (the arrangement is behind the robot)
   clear_ahead_deg: 100.0  # 'ahead' for stop_when_clear, deg either side of straight ahead
   idle_s: 1.0  # an endless run (cycles 0) with no obstacle ahead does not drive: it waits this long and looks again (the camera sees only the obstacles, not the lab's walls)
-  min_progress_m: 1.0  # the supervisor's extra corridor criterion: a met trial must make this much dead-reckoned headway (m) before the robot drives it (null: the simulate section's criterion alone)
+  runs_per_cycle: 5  # independent simulation runs per cycle from the same perceived state (robot/supervisor/policy.py; each run up to simulate.max_trials trials)
+  corridor_runs: 1  # a cycle's affordance is corridor when at least this many of its runs found a way on (a met trial that does not end behind the entrance; at most runs_per_cycle)
+  min_headway_m: 0.0  # a met trial is a way on when its dead-reckoned end lies at least this far ahead of the entrance, along the heading the robot had there (the supervisor's own check, on top of the simulate section's criterion)
+  dead_end_cycles: 3  # once the robot has entered (a corridor at the entrance), it turns away only after this many dead-end cycles in a row; until then it drives the best way on or collision-free prefix
   drop_after_move: 0  # frames always dropped after a move (a capture card's buffer depth; 0 for the simulated camera)
   fresh_frame_tries: 5  # after a move, frames grabbed at most until one is newer than the end of the motion (then a camera fault)
   fault_backoff_initial_s: 0.5  # first wait before retrying the failing part after a fault

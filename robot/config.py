@@ -279,7 +279,7 @@ class SupervisorConfig:
 
     act: str = _f("drive", "what the robot does with an affordance: drive (corridor: follow the successful "
                            "trial; dead end: turn away) or none (perceive and classify only)", choices=("none", "drive"))
-    cycles: int = _f(12, "capture-perceive-simulate-act cycles of a run (run --cycles; 0 = until stopped, the "
+    cycles: int = _f(30, "capture-perceive-simulate-act cycles of a run (run --cycles; 0 = until stopped, the "
                          "service's setting)", lo=0, hi=100000000)
     steps_per_cycle: int = _f(5, "moves of the successful trial executed before re-perceiving and re-simulating "
                                  "(so forward-model errors do not accumulate)", lo=1, hi=1000)
@@ -291,9 +291,17 @@ class SupervisorConfig:
                                 hi=180.0)
     idle_s: float = _f(1.0, "an endless run (cycles 0) with no obstacle ahead does not drive: it waits this long "
                             "and looks again (the camera sees only the obstacles, not the lab's walls)", lo=0.0, hi=600.0)
-    min_progress_m: float | None = _f(1.0, "the supervisor's extra corridor criterion: a met trial must make "
-                                           "this much dead-reckoned headway (m) before the robot drives it "
-                                           "(null: the simulate section's criterion alone)", lo=-100.0, hi=100.0)
+    runs_per_cycle: int = _f(5, "independent simulation runs per cycle from the same perceived state (robot/"
+                                "supervisor/policy.py; each run up to simulate.max_trials trials)", lo=1, hi=1000)
+    corridor_runs: int = _f(1, "a cycle's affordance is corridor when at least this many of its runs found a way on "
+                               "(a met trial that does not end behind the entrance; at most runs_per_cycle)",
+                            lo=1, hi=1000)
+    min_headway_m: float = _f(0.0, "a met trial is a way on when its dead-reckoned end lies at least this far ahead "
+                                   "of the entrance, along the heading the robot had there (the supervisor's own "
+                                   "check, on top of the simulate section's criterion)", lo=-100.0, hi=100.0)
+    dead_end_cycles: int = _f(3, "once the robot has entered (a corridor at the entrance), it turns away only after "
+                                 "this many dead-end cycles in a row; until then it drives the best way on or "
+                                 "collision-free prefix", lo=1, hi=1000)
     drop_after_move: int = _f(0, "frames always dropped after a move (a capture card's buffer depth; 0 for the "
                                  "simulated camera)", lo=0, hi=100)
     fresh_frame_tries: int = _f(5, "after a move, frames grabbed at most until one is newer than the end of the "
@@ -500,6 +508,9 @@ def _cross_check(cfg: Config, source: str) -> None:
         raise ConfigError(f"{source}: robot.reconnect_initial_s: {cfg.robot.reconnect_initial_s} "
                           f"is above reconnect_max_s {cfg.robot.reconnect_max_s}")
     sup = cfg.supervisor
+    if sup.corridor_runs > sup.runs_per_cycle:
+        raise ConfigError(f"{source}: supervisor.corridor_runs: {sup.corridor_runs} is above runs_per_cycle "
+                          f"{sup.runs_per_cycle}")
     if sup.fault_backoff_initial_s > sup.fault_backoff_max_s:
         raise ConfigError(f"{source}: supervisor.fault_backoff_initial_s: {sup.fault_backoff_initial_s} "
                           f"is above fault_backoff_max_s {sup.fault_backoff_max_s}")

@@ -4,21 +4,46 @@
 
 For each arrangement YAML in the folder (sorted), the supervisor (robot/supervisor/) runs from
 the arrangement's start over the simulated Pioneer's pty, as ``run --world F`` does, and the
-world's ground truth judges it: a corridor counts when the robot got through (DESIGN.md) and
-never touched an obstacle; a dead end when it turned away (the first affordance dead_end and
-the turn executed) and never touched one.  Prints one line per arrangement and the shares.
+world's ground truth judges it (:func:`judge`): a corridor counts when the robot got through
+(DESIGN.md) and never touched an obstacle; a dead end when it turned away (executed a whole turn
+away), never got through and never touched one -- at the entrance (the first cycle's affordance
+dead_end: the paper's classification) or after it had entered (robot/supervisor/policy.py), the
+two counted apart.  Prints one line per arrangement (labels c/d, plans: e enter, w way on,
+p prefix, - wait, t turn away), the shares, the collisions and the time of the pass.
 A measurement, not a test: minutes, not seconds.
+
+    python -m tools.drive_share --only corridor-04,dead_end-09 --pictures /tmp/pics   # a few, with pictures
 """
 from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
 
-def drive_one(cfg, path: Path, im, seed: int, cycles: int) -> dict:
+PLAN_LETTERS = {"enter": "e", "way_on": "w", "prefix": "p", "wait": "-", "turn_away": "t", "none": "n"}
+
+
+def judge(truth: str, s: dict) -> tuple[bool, str]:
+    """(counts, how) of one run's summary ``s`` (robot.supervisor.loop.summary) in an arrangement
+    whose ground truth is ``truth``: how is 'through', 'entrance' (turned away in cycle 1),
+    'inside' (turned away after entering), or why it does not count."""
+    if s["collided"]:
+        return False, "collided"
+    if truth == "corridor":
+        return (True, "through") if s["through"] else (False, "not through")
+    if s["through"]:
+        return False, "through a dead end"
+    turns = s["turn_away_cycles"]
+    if not turns:
+        return False, "never turned away"
+    return True, "entrance" if turns[0] == 1 else "inside"
+
+
+def drive_one(cfg, path: Path, im, seed: int, cycles: int, picture: Path | None = None) -> dict:
     from robot.camera import open_camera
     from robot.perception import Perception
     from robot.supervisor.loop import Supervisor, summary
@@ -31,7 +56,13 @@ def drive_one(cfg, path: Path, im, seed: int, cycles: int) -> dict:
         sup = Supervisor(cfg, link.open, lambda: open_camera(cfg, world=world), supervisor_simulation(cfg, im=im),
                          Perception(cfg), np.random.default_rng(seed), cycles=cycles, referee=link)
         s = summary(sup.run(), link)
-        s["turned_away_first"] = bool(s["labels"] and s["labels"][0] == "dead_end" and sup.record.turned_away)
+        if picture is not None:
+            from robot.supervisor.birdseye import save_run_picture
+
+            title = (f"{path.stem}: {' '.join(l[0] for l in s['labels'])}; collided {s['collided']}, "
+                     f"through {s['through']}")
+            save_run_picture(picture, world.arrangement, sup.record.true_path, cfg.world, title,
+                             cfg.supervisor.birdseye_px_per_m)
     finally:
         link.close()
     return s
@@ -48,6 +79,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--cycles", type=int, default=None, help="cycles per arrangement (default supervisor.cycles)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--time-scale", type=float, default=10.0, help="supervisor.sim_time_scale for the runs")
+    p.add_argument("--only", default=None, help="comma-separated arrangement names (file stems) to drive, e.g. "
+                                                "corridor-06,dead_end-09 (default: all)")
+    p.add_argument("--limit", type=int, default=None, help="drive only the first N arrangements (sorted)")
+    p.add_argument("--pictures", default=None, help="folder for a bird's-eye picture of each run")
     args = p.parse_args(argv)
     cfg = with_overrides(load_config(args.config), {"supervisor": {"sim_time_scale": args.time_scale}})
     if args.im:
@@ -58,21 +93,45 @@ def main(argv: list[str] | None = None) -> int:
     del load_im
     cycles = cfg.supervisor.cycles if args.cycles is None else args.cycles
     ok = {"corridor": [0, 0], "dead_end": [0, 0]}
-    for path in sorted(Path(args.folder).glob("*.yaml")):
+    hows: dict = {}
+    collisions = 0
+    t0 = time.monotonic()
+    paths = sorted(Path(args.folder).glob("*.yaml"))
+    if args.only:
+        wanted = {n.strip() for n in args.only.split(",") if n.strip()}
+        missing = wanted - {p.stem for p in paths}
+        if missing:
+            print(f"--only: no {', '.join(sorted(missing))} in {args.folder}", file=sys.stderr)
+            return 2
+        paths = [p for p in paths if p.stem in wanted]
+    if args.limit is not None:
+        paths = paths[:max(args.limit, 0)]
+    for path in paths:
         from robot.sim.arrangement import load_arrangement
 
         truth = load_arrangement(path, cfg.world).label
-        s = drive_one(cfg, path, im, args.seed, cycles)
-        good = (not s["collided"]) and (s["through"] if truth == "corridor" else s["turned_away_first"])
+        pic = Path(args.pictures) / f"birdseye-{path.stem}.png" if args.pictures else None
+        s = drive_one(cfg, path, im, args.seed, cycles, pic)
+        good, how = judge(truth, s)
+        hows[how] = hows.get(how, 0) + 1
+        collisions += int(bool(s["collided"]))
         if truth in ok:
-            ok[truth][0] += int(bool(good))
+            ok[truth][0] += int(good)
             ok[truth][1] += 1
-        print(f"{path.stem:16s} {truth:9s} labels {' '.join(l[0] for l in s['labels']):24s} moves {len(s['moves']):3d} "
-              f"collided {s['collided']!s:5s} through {s['through']!s:5s} -> {'ok' if good else 'FAIL'}", flush=True)
-    for k, (g, n) in ok.items():
-        if n:
-            print(f"{k}: {g}/{n} = {100.0 * g / n:.0f} % without a collision"
-                  f"{' (through)' if k == 'corridor' else ' (turned away)'}")
+        plans = "".join(PLAN_LETTERS.get(k, "?") for k in s["plans"])
+        turned = ",".join(str(c) for c in s["turn_away_cycles"]) or "-"
+        print(f"{path.stem:16s} {truth:9s} labels {''.join(l[0] for l in s['labels']):14s} plans {plans:14s} "
+              f"moves {len(s['moves']):3d} turned@{turned:5s} collided {s['collided']!s:5s} "
+              f"through {s['through']!s:5s} -> {'ok' if good else 'FAIL'} ({how})", flush=True)
+    g, n = ok["corridor"]
+    if n:
+        print(f"corridor: {g}/{n} = {100.0 * g / n:.0f} % driven through without a collision")
+    g, n = ok["dead_end"]
+    if n:
+        print(f"dead_end: {g}/{n} = {100.0 * g / n:.0f} % turned away from without a collision "
+              f"({hows.get('entrance', 0)} at the entrance, {hows.get('inside', 0)} after entering)")
+    print(f"collisions: {collisions} of {len(paths)} run(s); {len(paths)} arrangement(s) in "
+          f"{time.monotonic() - t0:.0f} s")
     return 0
 
 

@@ -1,14 +1,15 @@
 """:class:`Supervisor`: the state machine of robot/supervisor/states.py at work.
 
 One cycle: CAPTURING (a fresh frame, robot/supervisor/frames.py) -> PERCEIVING (unfold,
-segment, correct: paper Sect. 2.2) -> SIMULATING (one long-term simulation run: paper
-Sect. 3.4) -> ACTING (``supervisor.act``):
+segment, correct: paper Sect. 2.2) -> SIMULATING (``runs_per_cycle`` long-term simulation runs: paper
+Sect. 3.4, and the plan of robot/supervisor/policy.py) -> ACTING (``supervisor.act``):
 
-* corridor: the successful trial's moves, ``steps_per_cycle`` of them, one by one; then the
-  next cycle perceives and simulates again from where the robot really is, so the forward
-  model's errors do not accumulate along the drive;
-* dead end: turn away (``turn_away_deg``, in the executed turn of one L, about 180 deg),
-  report it, and perceive again.
+* at the entrance, the affordance decides (the paper's classification): a corridor commits the
+  robot and it drives the way on's first ``steps_per_cycle`` moves; a dead end turns it away
+  (``turn_away_deg``, in the executed turn of one L, about 180 deg), reported;
+* once in, each cycle navigates from where the robot really is, so the forward model's errors
+  do not accumulate along the drive: a way on's moves, else the best collision-free prefix;
+  it turns away only after ``dead_end_cycles`` dead-end cycles in a row.
 
 Between any two moves the loop checks for a stop request; a stall, a bumper, the e-stop
 (robot/p2os/driver.py raises RobotMotionError and has stopped the robot) or a lost link
@@ -39,6 +40,7 @@ from robot.errors import CameraError, ProtocolError, RobotConnectionError, Robot
 from robot.sdnotify import notify as sd_notify
 from robot.snapshot import CycleSnapshot
 from robot.supervisor.frames import fresh_frame
+from robot.supervisor.policy import DrivePolicy
 from robot.supervisor.states import Machine, State
 
 log = logging.getLogger("robot.supervisor")
@@ -69,6 +71,8 @@ class RunRecord:
     faults: list = field(default_factory=list)
     cycles: int = 0
     turned_away: int = 0
+    turn_away_cycles: list = field(default_factory=list)
+    plans: list = field(default_factory=list)
 
 
 class Supervisor:
@@ -77,7 +81,8 @@ class Supervisor:
     cfg : robot.config.Config.
     connect : () -> robot.connect.Connection (opens and handshakes the robot).
     open_camera : () -> a frame source (robot/camera.py interface).
-    simulation : has ``run(s0, rng) -> pta.simulate.RunResult`` and ``criterion`` (turn_deg, step_m).
+    simulation : has ``run(s0, rng) -> pta.simulate.RunResult`` and ``criterion`` (turn_deg, step_m);
+        ``supervisor.runs_per_cycle`` runs per cycle.
     perception : robot.perception.Perception.
     rng : numpy.random.Generator of the simulation runs (one run after another, in order).
     cycles : cycles to run (0: until stopped); default ``supervisor.cycles``.
@@ -113,7 +118,10 @@ class Supervisor:
         self._segs = None
         self._s0 = None
         self._result = None
+        self._plan = None
         self._label = None
+        crit = simulation.criterion
+        self.policy = DrivePolicy(self.sup, crit.step_m, crit.turn_deg)
         self._clear = False
         self._handlers = {State.STARTING: lambda: ("started", "supervisor up"),
                           State.CONNECTING: self._connecting, State.CAPTURING: self._capturing,
@@ -221,24 +229,21 @@ class Supervisor:
 
     def _simulating(self):
         t0 = time.monotonic()
-        self._result = self.simulation.run(self._s0, self.rng)
-        self._label = self._result.label
+        runs = [self.simulation.run(self._s0, self.rng) for _ in range(self.sup.runs_per_cycle)]
+        self._plan = plan = self.policy.decide(runs)
+        self._result = runs[max(plan.run, 0)]
+        self._label = plan.label
         self.record.labels.append(self._label)
+        self.record.plans.append(plan.kind)
         self._timings["simulate"] = (time.monotonic() - t0) * 1000
-        r = self._result
-        return "simulated", f"{r.label} after {r.trials} trial(s), {r.fm_invocations} FM invocations"
-
-    def _plan(self) -> str:
-        if self.sup.act == "none":
-            return ""
-        if self._result.corridor:
-            return self._result.sequence[:self.sup.steps_per_cycle]
-        n = int(round(self.sup.turn_away_deg / float(self.simulation.criterion.turn_deg)))
-        return "L" * n
+        trials = sum(r.trials for r in runs)
+        fm = sum(r.fm_invocations for r in runs)
+        return "simulated", (f"{plan.label}: {plan.ways_on} of {len(runs)} run(s) found a way on "
+                             f"({trials} trial(s), {fm} FM invocations); plan {plan.kind} {plan.moves or '-'}")
 
     def _acting(self):
         t0 = time.monotonic()
-        plan = self._plan()
+        plan = self._plan.moves
         done = ""
         try:
             for m in plan:
@@ -247,9 +252,11 @@ class Supervisor:
                 self._execute(m)
                 done += m
         finally:
+            self.policy.executed(done)
             self._timings["act"] = (time.monotonic() - t0) * 1000
-            if plan and not self._result.corridor and done == plan:
+            if self._plan.turn_away and plan and done == plan:
                 self.record.turned_away += 1
+                self.record.turn_away_cycles.append(self._cycle)
                 log.info('{"event": "dead_end", "cycle": %d, "turned_away_deg": %.0f}', self._cycle,
                          len(done) * float(self.simulation.criterion.turn_deg))
             if done or not plan:
@@ -259,7 +266,7 @@ class Supervisor:
         self._backoff = self.sup.fault_backoff_initial_s
         if self.cycles and self._cycle >= self.cycles:
             return "stop", f"{self.cycles} cycle(s) done"
-        what = "drove" if self._result.corridor else "turned away"
+        what = "turned away" if self._plan.turn_away else "drove"
         return "acted", f"{what} {done or '(nothing)'}"
 
     def _execute(self, m: str) -> None:
@@ -394,18 +401,13 @@ class Supervisor:
 
 
 def supervisor_simulation(cfg, im=None):
-    """The one builder's simulation (robot/simulation.py: the ``simulate`` section, the configured FM
-    and IM, ``im`` instead of the IM file when given), with the supervisor's extra corridor
-    criterion ``supervisor.min_progress_m`` when it is set."""
-    import dataclasses
-
+    """The one builder's simulation (robot/simulation.py: the ``simulate`` section as it is, the
+    configured FM and IM, ``im`` instead of the IM file when given).  The supervisor adds no
+    criterion to it: its own check (``supervisor.min_headway_m``, in the entrance frame the
+    simulation does not know of) is the policy's (robot/supervisor/policy.py)."""
     from robot.simulation import simulation_from_config
 
-    sim = simulation_from_config(cfg, im=im)
-    if cfg.supervisor.min_progress_m is not None:
-        sim = dataclasses.replace(sim, criterion=dataclasses.replace(sim.criterion,
-                                                                     min_progress_m=cfg.supervisor.min_progress_m))
-    return sim
+    return simulation_from_config(cfg, im=im)
 
 
 def peak_rss_mb() -> float:
@@ -419,7 +421,8 @@ def summary(record: RunRecord, referee=None) -> dict:
 
     out = {"labels": list(record.labels), "moves": record.moves, "collided": None, "through": None,
            "true_path": None, "cycles": record.cycles, "affordances": dict(Counter(record.labels)),
-           "turned_away": record.turned_away, "faults": len(record.faults)}
+           "turned_away": record.turned_away, "turn_away_cycles": list(record.turn_away_cycles),
+           "plans": list(record.plans), "faults": len(record.faults)}
     if referee is not None:
         from robot.supervisor.referee import left_through
 

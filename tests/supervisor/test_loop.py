@@ -184,7 +184,7 @@ def test_watchdog_pings_stop_while_the_loop_hangs_and_come_back_after(notify_soc
 
         def run(self, s0, rng):
             Hangs.calls += 1
-            if Hangs.calls == 2:
+            if Hangs.calls == sup.sup.runs_per_cycle + 1:     # the first run of the second cycle
                 hanging.set()
                 release.wait(10)
             return inner.run(s0, rng)
@@ -372,3 +372,77 @@ def test_the_operators_e_stop_from_another_thread_stops_the_robot_and_ends_the_r
     assert seen[-1][0] == "STOPPING" and "e-stop" in seen[-1][1]
     assert len(rec.moves) < 5 and motors is False
     assert math.hypot(p_later.x - p_end.x, p_later.y - p_end.y) < 0.01
+
+
+class _Verdicts:
+    """The rig's simulation, with the runs of chosen cycles replaced by dead ends.
+
+    ``stuck(cycle, i)`` says whether run i of a cycle is turned into a dead end; ``blind`` makes
+    that dead end a single trial whose first move is predicted to hit (no collision-free
+    prefix), else the real run's trials are kept and only its verdict is dead_end.
+    """
+
+    def __init__(self, sup, stuck, blind):
+        self.sup, self.inner, self.stuck, self.blind = sup, sup.simulation, stuck, blind
+        self.criterion, self.condition = self.inner.criterion, self.inner.condition
+        self.calls: dict = {}
+
+    def run(self, s0, rng):
+        from pta.simulate import RunResult, TrialEnd, TrialResult
+
+        r = self.inner.run(s0, rng)
+        c = self.sup._cycle
+        i = self.calls.get(c, 0)
+        self.calls[c] = i + 1
+        if not self.stuck(c, i):
+            return r
+        if self.blind:
+            return RunResult("dead_end", 1, 1, 1, "F", (TrialResult("F", TrialEnd.COLLISION, 1, 1),))
+        return dataclasses.replace(r, label="dead_end")
+
+
+def test_one_dead_end_verdict_after_entering_does_not_turn_the_robot_it_drives_on_through():
+    sup, link = rig(fast_config(), CORRIDOR)
+    sim = sup.simulation = _Verdicts(sup, lambda c, i: c == 3, blind=False)
+    try:
+        rec = sup.run()
+        s = summary(rec, link)
+    finally:
+        link.close()
+    assert s["labels"][2] == "dead_end" and s["plans"][2] == "prefix"
+    assert "dead_end" not in s["labels"][3:]
+    assert rec.turned_away == 0 and s["collided"] is False and s["through"] is True
+    assert rec.true_path[-1][1] > 1.7                # by hand: past the exit row (y 1.7)
+    assert set(sim.calls.values()) == {sup.sup.runs_per_cycle}     # every cycle ran them all
+
+
+def test_after_entering_dead_end_cycles_in_a_row_turn_the_robot_away_without_touching():
+    cfg = fast_config(dead_end_cycles=3)
+    sup, link = rig(cfg, CORRIDOR, cycles=5)
+    sup.simulation = _Verdicts(sup, lambda c, i: c >= 3, blind=True)
+    try:
+        rec = sup.run()
+        s = summary(rec, link)
+    finally:
+        link.close()
+    assert s["labels"] == ["corridor", "corridor", "dead_end", "dead_end", "dead_end"]
+    assert s["plans"] == ["enter", "way_on", "wait", "wait", "turn_away"]
+    assert rec.turn_away_cycles == [5] and rec.turned_away == 1
+    n = len(rec.moves) - 13
+    assert rec.moves[n:] == "L" * 13                 # nothing between the second cycle and the turn
+    x0, y0, th0 = rec.true_path[n]
+    x1, y1, th1 = rec.true_path[-1]
+    assert 150.0 < (th1 - th0) % 360.0 < 210.0       # the world's heading: turned about
+    assert math.hypot(x1 - x0, y1 - y0) < 0.02 and s["collided"] is False
+
+
+def test_at_the_entrance_one_run_of_the_cycle_that_finds_a_way_in_is_enough():
+    sup, link = rig(fast_config(corridor_runs=1), CORRIDOR)
+    sup.simulation = _Verdicts(sup, lambda c, i: i != 3, blind=True)     # only the 4th run of each cycle
+    try:
+        rec = sup.run()
+        s = summary(rec, link)
+    finally:
+        link.close()
+    assert s["labels"][0] == "corridor" and s["plans"][0] == "enter"
+    assert s["through"] is True and s["collided"] is False and rec.turned_away == 0

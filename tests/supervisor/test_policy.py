@@ -1,0 +1,158 @@
+"""The entrance decision and the navigation inside (robot/supervisor/policy.py), on hand-made runs.
+
+The runs are pta.simulate.RunResult values written by hand, so every expectation follows from
+the rules and a little trigonometry (turn_deg 15 here: 6 turns are 90 deg exactly).
+"""
+import dataclasses
+import math
+
+import pytest
+
+from pta.simulate import RunResult, TrialEnd, TrialResult
+from robot.config import SupervisorConfig, load_config, with_overrides
+from robot.errors import ConfigError
+from robot.supervisor.policy import DrivePolicy, collision_free_prefix
+
+STEP, TURN = 0.1, 15.0
+
+
+def sup(**kw):
+    base = dict(runs_per_cycle=3, corridor_runs=1, min_headway_m=0.0, dead_end_cycles=3, steps_per_cycle=5,
+                turn_away_deg=180.0, act="drive")
+    return dataclasses.replace(SupervisorConfig(), **{**base, **kw})
+
+
+def met(seq):
+    """A corridor run whose met trial is ``seq``."""
+    return RunResult("corridor", 1, 0, 0, seq, (TrialResult(seq, TrialEnd.MET, 0, 0),))
+
+
+def dead(*trials):
+    """A dead-end run of (sequence, TrialEnd) trials."""
+    tr = tuple(TrialResult(s, e, 0, 0) for s, e in trials) or (TrialResult("F", TrialEnd.COLLISION, 0, 0),)
+    return RunResult("dead_end", len(tr), 0, 0, tr[-1].sequence, tr)
+
+
+def committed(**kw):
+    p = DrivePolicy(sup(**kw), STEP, TURN)
+    plan = p.decide([met("F" * 60)])
+    p.executed(plan.moves)
+    assert p.committed
+    return p
+
+
+def test_the_dead_reckoned_pose_in_the_entrance_frame():
+    p = DrivePolicy(sup(), STEP, TURN)
+    p.executed("F" * 10)
+    assert p.xy == pytest.approx([1.0, 0.0])
+    p.executed("L" * 6 + "F" * 10)                 # a quarter turn left, then 1 m to the left
+    assert p.xy == pytest.approx([1.0, 1.0])
+    assert p.reach() == pytest.approx(math.sqrt(2))
+    # from here, 6 more left turns face back along the entrance heading: 2 m back ends 1 m behind it
+    assert p.ahead("L" * 6 + "F" * 20) == pytest.approx(-1.0)
+
+
+def test_at_the_entrance_a_way_on_commits_and_the_first_steps_are_driven():
+    p = DrivePolicy(sup(), STEP, TURN)
+    plan = p.decide([dead(), met("FFLFFFRFF" + "F" * 51), dead()])
+    assert (plan.label, plan.kind, plan.moves, plan.run) == ("corridor", "enter", "FFLFF", 1)
+    assert p.committed and not plan.turn_away
+
+
+def test_at_the_entrance_a_dead_end_turns_away_about_180_deg_and_the_next_cycle_is_an_entrance_again():
+    p = DrivePolicy(sup(), STEP, TURN)
+    plan = p.decide([dead(), dead(), dead()])
+    assert plan.label == "dead_end" and plan.turn_away and plan.moves == "L" * 12    # 12 x 15 = 180 deg
+    p.executed(plan.moves)
+    assert not p.committed and p.xy == pytest.approx([0.0, 0.0]) and p.k == 0
+    assert p.decide([met("F" * 60)]).kind == "enter"
+
+
+def test_a_met_trial_that_ends_behind_the_entrance_is_no_way_on():
+    # 9 left turns = 135 deg, then 40 steps: 4 m at cos 135 deg = -2.83 m along the entrance heading
+    back = "L" * 9 + "F" * 40
+    p = DrivePolicy(sup(), STEP, TURN)
+    plan = p.decide([met(back)])
+    assert plan.label == "dead_end" and plan.turn_away and plan.ways_on == 0
+    # ... unless the supervisor's check is off (min_headway_m far below)
+    q = DrivePolicy(sup(min_headway_m=-10.0), STEP, TURN)
+    assert q.decide([met(back)]).kind == "enter"
+
+
+def test_the_entrance_frame_is_kept_inside_a_trial_straight_ahead_of_a_robot_facing_back_leads_out():
+    p = committed()
+    p.executed("F" * 10 + "L" * 12)                 # 0.5 + 1 m in, then facing the mouth
+    assert p.ahead("F" * 20) == pytest.approx(-0.5)
+    plan = p.decide([met("F" * 20)])
+    assert plan.label == "dead_end" and plan.kind != "way_on"
+
+
+def test_corridor_runs_is_the_number_of_runs_that_must_find_a_way_on():
+    p = DrivePolicy(sup(corridor_runs=2), STEP, TURN)
+    assert p.decide([met("F" * 60), dead(), dead()]).label == "dead_end"
+    p = DrivePolicy(sup(corridor_runs=2), STEP, TURN)
+    assert p.decide([met("F" * 60), dead(), met("F" * 60)]).label == "corridor"
+
+
+def test_inside_one_dead_end_cycle_does_not_turn_the_robot_it_drives_the_best_collision_free_prefix():
+    p = committed()
+    # trials of a dead-end run: the last move of a collision was predicted to hit; the longest
+    # collision-free way forward is the 8 F before the hit, not the 12 F that end in one
+    runs = [dead(("FFFFFFFFF", TrialEnd.COLLISION), ("LLLLLLF", TrialEnd.TURNS)),
+            dead(("FFF", TrialEnd.COLLISION))]
+    plan = p.decide(runs)
+    assert plan.label == "dead_end" and plan.kind == "prefix" and not plan.turn_away
+    assert plan.moves == "FFFFF" and plan.run == 0
+    assert plan.reach_m == pytest.approx(0.5 + 0.8)  # 5 steps in before, 8 more imagined
+
+
+def test_collision_free_prefix_drops_only_the_move_predicted_to_hit():
+    assert collision_free_prefix(TrialResult("FFLF", TrialEnd.COLLISION, 0, 0)) == "FFL"
+    for end in (TrialEnd.MET, TrialEnd.TURNS, TrialEnd.IMBALANCE, TrialEnd.IM_CAP, TrialEnd.PROGRESS):
+        assert collision_free_prefix(TrialResult("FFLF", end, 0, 0)) == "FFLF"
+
+
+def test_inside_the_robot_turns_away_after_dead_end_cycles_in_a_row_and_a_way_on_resets_the_count():
+    p = committed(dead_end_cycles=3)
+    stuck = [dead(("FF", TrialEnd.COLLISION))]
+    kinds = []
+    for runs in (stuck, stuck, [met("F" * 60)], stuck, stuck, stuck):
+        plan = p.decide(runs)
+        kinds.append(plan.kind)
+        p.executed(plan.moves)
+    assert kinds == ["prefix", "prefix", "way_on", "prefix", "prefix", "turn_away"]
+    assert not p.committed
+
+
+def test_inside_nothing_that_gets_further_from_the_entrance_means_standing_still():
+    p = committed()
+    p.executed("F" * 5)                               # 0.5 + 0.5 m in
+    plan = p.decide([dead(("LLLLLLLLLLLLF", TrialEnd.COLLISION))])   # turns, then the step would hit
+    assert plan.kind == "wait" and plan.moves == ""
+
+
+def test_inside_the_way_on_that_ends_furthest_from_the_entrance_is_taken():
+    p = committed()
+    near, far = "F" * 10 + "L" * 3 + "F" * 5, "F" * 30
+    plan = p.decide([met(near), met(far), dead()])
+    assert plan.kind == "way_on" and plan.run == 1 and plan.ways_on == 2
+
+
+def test_act_none_classifies_and_drives_nothing():
+    p = DrivePolicy(sup(act="none"), STEP, TURN)
+    plan = p.decide([met("F" * 60)])
+    assert plan.label == "corridor" and plan.moves == "" and plan.kind == "none"
+
+
+def test_corridor_runs_above_runs_per_cycle_is_a_config_error():
+    with pytest.raises(ConfigError, match="supervisor.corridor_runs: 4 is above runs_per_cycle 3"):
+        with_overrides(load_config(), {"supervisor": {"runs_per_cycle": 3, "corridor_runs": 4}})
+
+
+def test_in_a_bend_a_way_sideways_counts_it_gets_further_from_the_entrance_point_not_further_ahead():
+    p = committed()
+    p.executed("F" * 5 + "L" * 6)                     # 1 m in, facing left (a bend)
+    plan = p.decide([dead(("F" * 11, TrialEnd.COLLISION))])
+    assert p.ahead("F" * 10) == pytest.approx(1.0)    # no headway along the entrance heading ...
+    assert plan.kind == "prefix" and plan.moves == "FFFFF"
+    assert plan.reach_m == pytest.approx(math.sqrt(2.0))   # ... but 1 m sideways: sqrt(1 + 1) from the mouth
