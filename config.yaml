@@ -136,6 +136,7 @@ supervisor:  # the supervisor (run)
   runs_per_cycle: 5  # independent simulation runs per cycle from the same perceived state (robot/supervisor/policy.py; each run up to simulate.max_trials trials)
   corridor_runs: 1  # a cycle's affordance is corridor when at least this many of its runs found a way on (a met trial that does not end behind the entrance; at most runs_per_cycle)
   min_headway_m: 0.0  # a met trial is a way on when its dead-reckoned end lies at least this far ahead of the entrance, along the heading the robot had there (the supervisor's own check, on top of the simulate section's criterion)
+  mouth_m: 1.0  # the mouth's half-width: a met trial that ends behind the entrance line is still a way on when its path keeps this far from the entrance point (out through a side gap; the way back out of the mouth passes closer). The generated arrangements' mouth obstacles stand 0.6-1.15 m from the start
   dead_end_cycles: 3  # once the robot has entered (a corridor at the entrance), it turns away only after this many dead-end cycles in a row; until then it drives the best way on or collision-free prefix
   drop_after_move: 0  # frames always dropped after a move (a capture card's buffer depth; 0 for the simulated camera)
   fresh_frame_tries: 5  # after a move, frames grabbed at most until one is newer than the end of the motion (then a camera fault)

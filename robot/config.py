@@ -299,6 +299,10 @@ class SupervisorConfig:
     min_headway_m: float = _f(0.0, "a met trial is a way on when its dead-reckoned end lies at least this far ahead "
                                    "of the entrance, along the heading the robot had there (the supervisor's own "
                                    "check, on top of the simulate section's criterion)", lo=-100.0, hi=100.0)
+    mouth_m: float = _f(1.0, "the mouth's half-width: a met trial that ends behind the entrance line is still a way "
+                             "on when its path keeps this far from the entrance point (out through a side gap; the "
+                             "way back out of the mouth passes closer). The generated arrangements' mouth "
+                             "obstacles stand 0.6-1.15 m from the start", lo=0.0, hi=100.0)
     dead_end_cycles: int = _f(3, "once the robot has entered (a corridor at the entrance), it turns away only after "
                                  "this many dead-end cycles in a row; until then it drives the best way on or "
                                  "collision-free prefix", lo=1, hi=1000)

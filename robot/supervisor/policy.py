@@ -8,10 +8,10 @@ moves it executed, and turns a cycle's runs (``supervisor.runs_per_cycle`` indep
 from the same perceived state) into one :class:`Plan`:
 
 * a run's met trial is a *way on* when it met the simulation's corridor criterion (the
-  ``simulate`` section, whatever it is) and its dead-reckoned end, placed at the robot's pose,
-  does not lie behind the entrance: at least ``supervisor.min_headway_m`` (0: the entrance
-  line itself) ahead of it along the entrance heading.  A trial that leads back out of the
-  mouth is no way on.  At the entrance this is the trial's progress along the robot's heading
+  ``simulate`` section, whatever it is) and does not lead back out of the mouth: its
+  dead-reckoned end, placed at the robot's pose, lies at least ``supervisor.min_headway_m``
+  (0: the entrance line itself) ahead of the entrance along the entrance heading, or its path
+  keeps ``supervisor.mouth_m`` away from the entrance point (out through a side gap).  At the entrance this is the trial's progress along the robot's heading
   (pta.simulate.progress_m); inside, it still refers to the entrance, which the simulation
   does not know of -- the supervisor's own check, not a second home of
   ``simulate.min_progress_m`` (which, if set, the simulation applies to every trial from the
@@ -26,8 +26,9 @@ from the same perceived state) into one :class:`Plan`:
   predicted a collision for) of any trial that ends furthest from it, not behind the
   entrance, if that is further than the robot is now (else it stands and looks again).  "Far
   from the entrance point", not "far ahead": in a bend the way on goes sideways.  It turns
-  away only after ``supervisor.dead_end_cycles`` dead-end cycles in a row; after a turn away
-  the next cycle is an entrance again (the pose starts anew).
+  away only after ``supervisor.dead_end_cycles`` dead-end cycles in a row.  After a turn away
+  the pose starts anew where the robot stands; after one at the entrance the next cycle is an
+  entrance again, after one inside the robot stays committed to the way it came.
 """
 from __future__ import annotations
 
@@ -94,27 +95,41 @@ class DrivePolicy:
         self.xy = np.zeros(2)          # m, entrance frame
         self.k = 0                     # net left turns since the entrance
         self.dead_ends = 0             # dead-end cycles in a row while committed
-        self._reset_after = False      # a turn away was planned: its moves end the entrance frame
+        self._reset_after = None       # a turn away was planned: its moves end the frame (value: committed after)
 
     def executed(self, moves: str) -> None:
         """Dead-reckon executed moves ('FLR' letters) onto the pose; after a turn away (all of it or
         the part a fault left), the present pose is a new entrance."""
-        if self._reset_after:
+        if self._reset_after is not None:
+            stay = self._reset_after
             self.reset()
+            self.committed = stay
             return
         if not moves:
             return
         self.xy = self.end_of(moves)
         self.k += moves.count("L") - moves.count("R")
 
-    def end_of(self, moves: str) -> np.ndarray:
-        """(2,) the dead-reckoned end of ``moves`` started at the present pose, entrance frame, m."""
-        if not moves:
-            return self.xy.copy()
-        d = dead_reckon(moves, self.step_m, self.turn_deg)[-1]
+    def path_of(self, moves: str) -> np.ndarray:
+        """(len(moves) + 1, 2) the dead-reckoned path of ``moves`` from the present pose, entrance frame, m."""
+        d = dead_reckon(moves, self.step_m, self.turn_deg)
         h = math.radians(self.k * self.turn_deg)
         c, s = math.cos(h), math.sin(h)
-        return self.xy + np.array([c * d[0] - s * d[1], s * d[0] + c * d[1]])
+        return self.xy + d @ np.array([[c, s], [-s, c]])
+
+    def end_of(self, moves: str) -> np.ndarray:
+        """(2,) the dead-reckoned end of ``moves`` started at the present pose, entrance frame, m."""
+        return self.path_of(moves)[-1] if moves else self.xy.copy()
+
+    def leads_back(self, moves: str) -> bool:
+        """Whether ``moves`` from here lead back out of the mouth: they end less than ``min_headway_m``
+        ahead of the entrance line and their path comes within ``mouth_m`` of the entrance point.
+        A way out through a side gap may end behind the entrance line too after a long trial, but
+        it keeps away from where the robot came in.  At the entrance (the path starts at the
+        entrance point) this is just: the trial ends behind the line."""
+        if self.ahead(moves) >= self.sup.min_headway_m:
+            return False
+        return float(np.min(np.hypot(*self.path_of(moves).T))) < self.sup.mouth_m
 
     def ahead(self, moves: str) -> float:
         """How far ahead of the entrance, along its heading, ``moves`` from here end, m."""
@@ -129,7 +144,7 @@ class DrivePolicy:
         """(reach m, run index, sequence) of every run whose met trial is a way on."""
         out = []
         for i, r in enumerate(runs):
-            if r.corridor and self.ahead(r.sequence) >= self.sup.min_headway_m:
+            if r.corridor and not self.leads_back(r.sequence):
                 out.append((self.reach(r.sequence), i, r.sequence))
         return out
 
@@ -162,7 +177,7 @@ class DrivePolicy:
         for i, r in enumerate(runs):
             for t in r.trial_results:
                 pre = collision_free_prefix(t)
-                if not pre or self.ahead(pre) < self.sup.min_headway_m:
+                if not pre or self.leads_back(pre):
                     continue
                 d = self.reach(pre)
                 if d > best_r:
@@ -172,6 +187,8 @@ class DrivePolicy:
         return Plan(label, "", "wait")
 
     def _turn_away(self, label: str, ways: list) -> Plan:
-        """Turn away; once it is executed the next cycle decides anew (:meth:`executed` resets)."""
-        self._reset_after = True
+        """Turn away; once it is executed the pose starts anew (:meth:`executed`).  At the entrance the
+        next cycle decides anew; inside, the robot stays committed to the way it came (it came that
+        way), so it navigates back rather than turning about again on the next cycle's verdict."""
+        self._reset_after = self.committed
         return Plan(label, self.turn_away_moves(), "turn_away", turn_away=True, ways_on=len(ways))

@@ -17,7 +17,7 @@ STEP, TURN = 0.1, 15.0
 
 
 def sup(**kw):
-    base = dict(runs_per_cycle=3, corridor_runs=1, min_headway_m=0.0, dead_end_cycles=3, steps_per_cycle=5,
+    base = dict(runs_per_cycle=3, corridor_runs=1, min_headway_m=0.0, mouth_m=1.0, dead_end_cycles=3, steps_per_cycle=5,
                 turn_away_deg=180.0, act="drive")
     return dataclasses.replace(SupervisorConfig(), **{**base, **kw})
 
@@ -121,7 +121,10 @@ def test_inside_the_robot_turns_away_after_dead_end_cycles_in_a_row_and_a_way_on
         kinds.append(plan.kind)
         p.executed(plan.moves)
     assert kinds == ["prefix", "prefix", "way_on", "prefix", "prefix", "turn_away"]
-    assert not p.committed
+    # the pose starts anew where it turned, and it stays committed to the way it came: the next
+    # dead-end verdict is navigated (a prefix), not another turn about
+    assert p.committed and p.xy == pytest.approx([0.0, 0.0]) and p.k == 0 and p.dead_ends == 0
+    assert p.decide(stuck).kind == "prefix"
 
 
 def test_inside_nothing_that_gets_further_from_the_entrance_means_standing_still():
@@ -156,3 +159,16 @@ def test_in_a_bend_a_way_sideways_counts_it_gets_further_from_the_entrance_point
     assert p.ahead("F" * 10) == pytest.approx(1.0)    # no headway along the entrance heading ...
     assert plan.kind == "prefix" and plan.moves == "FFFFF"
     assert plan.reach_m == pytest.approx(math.sqrt(2.0))   # ... but 1 m sideways: sqrt(1 + 1) from the mouth
+
+
+def test_a_way_out_through_a_side_gap_may_end_behind_the_entrance_line_if_it_keeps_away_from_the_mouth():
+    # 2 m in, then 135 deg left and 4 m: ends 0.83 m behind the entrance line, 2.83 m to the left;
+    # the straight path passes the entrance point at 2 m * sin 45 deg = 1.41 m at its closest
+    side = "L" * 9 + "F" * 40
+    p = committed(mouth_m=1.0)
+    p.executed("F" * 15)
+    assert p.ahead(side) == pytest.approx(2.0 - 4.0 * math.sqrt(0.5))
+    assert p.decide([met(side)]).kind == "way_on"
+    q = committed(mouth_m=1.5)                        # a wider mouth: that path comes back through it
+    q.executed("F" * 15)
+    assert q.decide([met(side)]).kind != "way_on"
