@@ -11,7 +11,8 @@ from the same perceived state) into one :class:`Plan`:
   ``simulate`` section, whatever it is) and does not lead back out of the mouth: its
   dead-reckoned end, placed at the robot's pose, lies at least ``supervisor.min_headway_m``
   (0: the entrance line itself) ahead of the entrance along the entrance heading, or its path
-  keeps ``supervisor.mouth_m`` away from the entrance point (out through a side gap).  At the entrance this is the trial's progress along the robot's heading
+  keeps ``supervisor.mouth_m`` away from the entrance point (out through a side gap).  At the
+  entrance this is the trial's progress along the robot's heading
   (pta.simulate.progress_m); inside, it still refers to the entrance, which the simulation
   does not know of -- the supervisor's own check, not a second home of
   ``simulate.min_progress_m`` (which, if set, the simulation applies to every trial from the
@@ -29,6 +30,10 @@ from the same perceived state) into one :class:`Plan`:
   away only after ``supervisor.dead_end_cycles`` dead-end cycles in a row.  After a turn away
   the pose starts anew where the robot stands; after one at the entrance the next cycle is an
   entrance again, after one inside the robot stays committed to the way it came.
+
+With the DET IM a run's first trial is a function of the perceived state alone, so the runs of
+a cycle differ only once their first trial failed (the restarts draw from the generator): more
+runs per cycle are more chances where the first trial finds nothing, not independent votes.
 """
 from __future__ import annotations
 

@@ -1,0 +1,29 @@
+"""tools/drive_share.py: how a run is judged, and the arrangement selection (no drive here)."""
+from tools.drive_share import judge, main
+
+
+def summ(**kw):
+    base = {"collided": False, "through": False, "turn_away_cycles": []}
+    return {**base, **kw}
+
+
+def test_a_corridor_counts_only_when_driven_through_without_touching():
+    assert judge("corridor", summ(through=True)) == (True, "through")
+    assert judge("corridor", summ(through=True, collided=True)) == (False, "collided")
+    assert judge("corridor", summ(through=False, turn_away_cycles=[4])) == (False, "not through")
+
+
+def test_a_dead_end_counts_when_turned_away_from_at_the_entrance_or_inside_never_through_never_touching():
+    assert judge("dead_end", summ(turn_away_cycles=[1])) == (True, "entrance")
+    assert judge("dead_end", summ(turn_away_cycles=[5, 9])) == (True, "inside")
+    assert judge("dead_end", summ()) == (False, "never turned away")
+    assert judge("dead_end", summ(turn_away_cycles=[1], collided=True)) == (False, "collided")
+    assert judge("dead_end", summ(turn_away_cycles=[3], through=True)) == (False, "through a dead end")
+
+
+def test_only_names_arrangements_of_the_folder_and_a_missing_one_is_exit_2(tmp_path, capsys):
+    (tmp_path / "corridor-01.yaml").write_text("name: corridor-01\n")
+    assert main(["--folder", str(tmp_path), "--only", "corridor-01,corridor-99"]) == 2
+    assert "--only: no corridor-99 in" in capsys.readouterr().err
+    assert main(["--folder", str(tmp_path), "--limit", "0"]) == 0
+    assert "0 arrangement(s) in" in capsys.readouterr().out
