@@ -238,8 +238,11 @@ class Supervisor:
         self._timings["simulate"] = (time.monotonic() - t0) * 1000
         trials = sum(r.trials for r in runs)
         fm = sum(r.fm_invocations for r in runs)
+        shown = self._result                                   # the run the plan (and the live view) draws on
         return "simulated", (f"{plan.label}: {plan.ways_on} of {len(runs)} run(s) found a way on "
-                             f"({trials} trial(s), {fm} FM invocations); plan {plan.kind} {plan.moves or '-'}")
+                             f"({trials} trial(s), {fm} FM invocations in all); plan {plan.kind} "
+                             f"{plan.moves or '-'}; shown: run {max(plan.run, 0) + 1} after {shown.trials} "
+                             f"trial(s), {shown.fm_invocations} FM invocations")
 
     def _acting(self):
         t0 = time.monotonic()

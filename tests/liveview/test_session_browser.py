@@ -190,8 +190,9 @@ def test_the_page_shows_the_runs_state_label_and_pictures(tmp_path):
         # ---- after the run (the page still served): the final state, the last cycle
         last = max(records)
         simulated = [r for r in log if r["event"] == "simulated"][-1]["cause"]
-        told = re.fullmatch(r"(\w+) after (\d+) trial\(s\), (\d+) FM invocations", simulated)
-        assert told, f"the supervisor's log says {simulated!r}: expected '<label> after N trial(s), M FM invocations'"
+        told = re.fullmatch(r"(\w+): .*; shown: run \d+ after (\d+) trial\(s\), (\d+) FM invocations", simulated)
+        assert told, (f"the supervisor's log says {simulated!r}: expected '<label>: ...; shown: run K after N "
+                      f"trial(s), M FM invocations'")
         assert log[-1]["state"] == "STOPPING" and "operator e-stop" not in json.dumps(log)
         assert len(summ["labels"]) == CYCLES and last == CYCLES          # all cycles done, none stopped early
 
