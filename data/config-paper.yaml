@@ -8,3 +8,4 @@ simulate:
   max_steps: 60
   min_progress_m: null
   clear_ahead_deg: null
+  max_retreat_m: null

@@ -153,6 +153,10 @@ class CorridorCriterion:
       max_turn_imbalance : |left - right| at most this (paper: 10).
       max_w_px : clearance along the imagined path: the largest predicted w of any obstacle,
           px, at most this (None: off).  Collisions (``Limits.w_max``) always count.
+      max_retreat_m : after a forward move, the dead-reckoned position along the initial
+          heading (:func:`progress_m` of the moves so far) at least -this, m: a way through an
+          arrangement does not go back out past its entrance, turned about or sideways
+          (None: off).
     At the end (a sequence that reached ``Limits.max_steps`` moves):
       min_progress_m : the dead-reckoned progress along the initial heading, m, at least this
           (None: off); see :func:`progress_m`.
@@ -174,6 +178,7 @@ class CorridorCriterion:
     max_turns: int = 20
     max_turn_imbalance: int = 10
     max_w_px: float | None = None
+    max_retreat_m: float | None = None
     min_progress_m: float | None = None
     max_net_rotation_deg: float | None = None
     trials_to_agree: int = 1
@@ -188,7 +193,7 @@ class CorridorCriterion:
                 raise ValueError(f"{name}: expected a non-negative integer, got {v!r}")
         if self.trials_to_agree < 1:
             raise ValueError(f"trials_to_agree: must be at least 1, got {self.trials_to_agree}")
-        for name in ("max_w_px", "min_progress_m", "max_net_rotation_deg", "clear_ahead_deg", "step_m",
+        for name in ("max_w_px", "max_retreat_m", "min_progress_m", "max_net_rotation_deg", "clear_ahead_deg", "step_m",
                      "turn_deg"):
             v = getattr(self, name)
             if v is not None and not math.isfinite(float(v)):
@@ -239,6 +244,7 @@ class TrialEnd(IntEnum):
     PROGRESS = 6
     NET_ROTATION = 7
     NOT_CLEAR = 8
+    RETREAT = 9
 
 
 # --------------------------------------------------------------------------- results
@@ -331,6 +337,9 @@ def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits) -> Tria
         return TrialEnd.IMBALANCE
     if crit.max_w_px is not None and any(o[0] > crit.max_w_px for o in s):
         return TrialEnd.CLEARANCE
+    if (crit.max_retreat_m is not None and tr.moves[-1] == F
+            and progress_m(tr.moves, crit.step_m, crit.turn_deg) < -crit.max_retreat_m):
+        return TrialEnd.RETREAT
     return None
 
 

@@ -314,12 +314,16 @@ def _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px):
 
 
 @njit(cache=True)
-def _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px, clear_px, min_prog, max_rot,
-             step_m, turn_deg):
+def _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px, max_back, clear_px, min_prog,
+             max_rot, step_m, turn_deg):
     """After move t - 1: a running violation's code, 0 when through (pta.simulate._through), else -1."""
     end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
-    if end >= 0 or not clear_px == clear_px:
+    if end >= 0:
         return end
+    if max_back == max_back and moves[t - 1] == 0 and _progress(moves, t, step_m, turn_deg) < -max_back:
+        return 9
+    if not clear_px == clear_px:
+        return -1
     for o in range(n):
         if not abs(states[t, o, 1]) > clear_px:
             return -1
@@ -328,7 +332,7 @@ def _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px,
 
 @njit(cache=True)
 def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, w_max, max_turns, max_imb,
-            max_w_px, clear_px, min_prog, max_rot, step_m, turn_deg):
+            max_w_px, max_back, clear_px, min_prog, max_rot, step_m, turn_deg):
     """Append ``move`` at step t: predict it, count its turn, check the running criteria and the
     through criterion.  Returns (t + 1, n_l, n_r, end); the caller counts the FM invocation."""
     _predict(states[t], states[t + 1], n, move, kind, coef, rot, pan_w, corr)
@@ -338,22 +342,27 @@ def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, w
         n_l += 1
     elif move == 2:
         n_r += 1
-    return t, n_l, n_r, _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px, clear_px,
-                                 min_prog, max_rot, step_m, turn_deg)
+    return t, n_l, n_r, _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px, max_back,
+                                 clear_px, min_prog, max_rot, step_m, turn_deg)
+
+
+@njit(cache=True)
+def _progress(moves, t, step_m, turn_deg):
+    """pta.simulate.progress_m of moves[:t], m."""
+    heading, p = 0, 0.0
+    for a in range(t):
+        if moves[a] == 0:
+            p += step_m * math.cos(heading * turn_deg * (math.pi / 180.0))
+        else:
+            heading += 1 if moves[a] == 1 else -1
+    return p
 
 
 @njit(cache=True)
 def _end(moves, t, min_prog, max_rot, step_m, turn_deg):
     """The end criteria of a complete sequence: end code, or 0 (met)."""
-    if min_prog == min_prog:
-        heading, p = 0, 0.0
-        for a in range(t):
-            if moves[a] == 0:
-                p += step_m * math.cos(heading * turn_deg * (math.pi / 180.0))
-            else:
-                heading += 1 if moves[a] == 1 else -1
-        if p < min_prog:
-            return 6
+    if min_prog == min_prog and _progress(moves, t, step_m, turn_deg) < min_prog:
+        return 6
     if max_rot == max_rot:
         n_l, n_r = 0, 0
         for a in range(t):
@@ -368,7 +377,7 @@ def _end(moves, t, min_prog, max_rot, step_m, turn_deg):
 
 @njit(cache=True)
 def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, partial,
-         max_turns, max_imb, agree, max_w_px, min_prog, max_rot, clear_px, step_m, turn_deg,
+         max_turns, max_imb, agree, max_w_px, max_back, min_prog, max_rot, clear_px, step_m, turn_deg,
          max_steps, max_trials, max_im, w_max, rng,
          out_moves, out_len, out_end, out_fm, out_im):
     """One run (pta.simulate.simulate_run); fills out_* per trial, returns (trials, met)."""
@@ -406,8 +415,8 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
             if t >= max_steps:
                 break
             t, n_l, n_r, end = _append(states, moves, t, n, forced, kind, coef, rot, pan_w, corr, n_l, n_r,
-                                       w_max, max_turns, max_imb, max_w_px, clear_px, min_prog, max_rot,
-                                       step_m, turn_deg)
+                                       w_max, max_turns, max_imb, max_w_px, max_back, clear_px, min_prog,
+                                       max_rot, step_m, turn_deg)
             fm += 1
             if end >= 0:
                 break
@@ -438,21 +447,21 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
                         moves[t] = 0
                         t += 1
                         end = _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px,
-                                       clear_px, min_prog, max_rot, step_m, turn_deg)
+                                       max_back, clear_px, min_prog, max_rot, step_m, turn_deg)
                     elif ao == 3:                          # two turns in the first's direction
                         for _ in range(2):
                             if t >= max_steps:
                                 break
                             t, n_l, n_r, end = _append(states, moves, t, n, prev, kind, coef, rot, pan_w, corr,
                                                        n_l, n_r, w_max, max_turns, max_imb, max_w_px,
-                                                       clear_px, min_prog, max_rot, step_m, turn_deg)
+                                                       max_back, clear_px, min_prog, max_rot, step_m, turn_deg)
                             fm += 1
                             if end >= 0:
                                 break
                     continue
             t, n_l, n_r, end = _append(states, moves, t, n, m, kind, coef, rot, pan_w, corr, n_l, n_r,
-                                       w_max, max_turns, max_imb, max_w_px, clear_px, min_prog, max_rot,
-                                       step_m, turn_deg)
+                                       w_max, max_turns, max_imb, max_w_px, max_back, clear_px, min_prog,
+                                       max_rot, step_m, turn_deg)
             fm += 1
         if end < 0:
             end = _end(moves, t, min_prog, max_rot, step_m, turn_deg)
@@ -539,7 +548,7 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
     trials, met = _run(s0, kind, coef, rot, pan_w, corr, _IM_CODE[condition.im], prefix, const, circle,
                        _AO_CODE[condition.anti_oscillation], condition.restart == Restart.PARTIAL,
                        int(c.max_turns), int(c.max_turn_imbalance), int(c.trials_to_agree),
-                       _off(c.max_w_px), _off(c.min_progress_m), _off(c.max_net_rotation_deg),
+                       _off(c.max_w_px), _off(c.max_retreat_m), _off(c.min_progress_m), _off(c.max_net_rotation_deg),
                        float(c.clear_px(fm.pan_w)),
                        float(c.step_m), float(c.turn_deg), int(ms), int(mt),
                        int(limits.max_im_invocations), float(limits.w_max), rng,

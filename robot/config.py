@@ -352,6 +352,10 @@ class SimulateConfig:
                                  lo=0, hi=10000)
     max_w_px: float | None = _f(None, "extra criterion, clearance: largest predicted w along the path, px (null: off)",
                                 lo=1.0, hi=2000.0)
+    max_retreat_m: float | None = _f(0.1, "extra criterion: after a forward move, the dead-reckoned position along "
+                                           "the initial heading at least -this, m (a way through does not go back "
+                                           "out past the entrance, turned about or sideways; null: off)", lo=0.0,
+                                     hi=100.0)
     min_progress_m: float | None = _f(0.3, "extra criterion: dead-reckoned progress along the initial heading of a "
                                             "complete trial, m, at least this (null: off)", lo=-100.0, hi=100.0)
     max_net_rotation_deg: float | None = _f(None, "extra criterion: |net rotation| of a complete trial, deg, at most "

@@ -86,7 +86,7 @@ def criterion_from_config(cfg, fm: ForwardModel) -> CorridorCriterion:
     step, turn = dead_reckoning(cfg, fm)
     try:
         return CorridorCriterion(max_turns=s.max_turns, max_turn_imbalance=s.max_turn_imbalance,
-                                 max_w_px=s.max_w_px, min_progress_m=s.min_progress_m,
+                                 max_w_px=s.max_w_px, max_retreat_m=s.max_retreat_m, min_progress_m=s.min_progress_m,
                                  max_net_rotation_deg=s.max_net_rotation_deg,
                                  trials_to_agree=s.trials_to_agree, clear_ahead_deg=s.clear_ahead_deg,
                                  step_m=step, turn_deg=turn)

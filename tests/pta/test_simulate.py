@@ -231,6 +231,20 @@ def test_through_criterion_fails_a_trial_that_only_survives_or_escapes_backwards
         CorridorCriterion(clear_ahead_deg=180.0)
 
 
+def test_retreat_ends_the_trial_at_the_forward_move_that_goes_back_past_the_start():
+    crit = CorridorCriterion(max_retreat_m=0.1, max_turn_imbalance=20)
+    per_f = 0.0767 * math.cos(math.radians(-7 * 13.7))      # after 7 right turns (95.9 deg): -0.0079 m a move
+    k = math.floor(0.1 / -per_f) + 1                         # forward moves until behind by more than 0.1 m: 13
+    r, _ = run("R" * 7, "DET/NONE/FULL", criterion=crit)
+    assert (r.trial_results[0].end, len(r.sequence)) == (TrialEnd.RETREAT, 7 + k)
+    r, _ = run("R" * 7, "DET/NONE/FULL", criterion=CorridorCriterion(max_turn_imbalance=20))
+    assert r.label == "corridor"                             # the paper's rule: 60 moves survived
+    r, _ = run("L" * 13 + "RL" * 3, "DET/NONE/FULL", criterion=CorridorCriterion(max_retreat_m=0.0, max_turns=40,
+                                                                                  max_turn_imbalance=20))
+    assert len(r.sequence) == 20                             # turning about moves nothing ...
+    assert r.trial_results[0].end == TrialEnd.RETREAT        # ... the first forward move after it does
+
+
 def test_conditions_parse_and_print():
     assert len(CONDITIONS) == 24 and len(set(CONDITIONS)) == 24
     c = Condition.parse("prob/forward-continue/full")
@@ -334,7 +348,7 @@ def _through_equality(cond):
     """Fast == reference on random states under the through criterion; the trial ends seen."""
     rng = np.random.default_rng(100 + CONDITIONS.index(cond))
     im = stub_im()
-    crit = CorridorCriterion(clear_ahead_deg=90.0, min_progress_m=0.3)
+    crit = CorridorCriterion(clear_ahead_deg=90.0, min_progress_m=0.3, max_retreat_m=0.1)
     limits = Limits(max_trials=6, max_steps=90)
     ends = set()
     for i, s0 in enumerate(_random_states(rng, 6)):
@@ -354,7 +368,7 @@ def test_fast_equals_reference_under_the_through_criterion_in_every_condition(co
 
 def test_the_through_equality_cases_reach_both_new_ends():
     ends = set().union(*(_through_equality(c) for c in CONDITIONS[:6]))
-    assert {TrialEnd.MET, TrialEnd.NOT_CLEAR} <= ends
+    assert {TrialEnd.MET, TrialEnd.NOT_CLEAR, TrialEnd.RETREAT} <= ends
 
 
 @pytest.mark.parametrize("cond", ["DET/FORWARD-CONTINUE/PARTIAL", "PROB/FORWARD/FULL", "RANDOM/CONTINUE/PARTIAL"])

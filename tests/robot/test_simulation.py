@@ -19,6 +19,7 @@ def test_defaults_are_the_papers_plus_progress_and_through(tmp_path):
     c, lim = sim.criterion, sim.limits
     assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
     assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg) == (None, 0.3, None, 75.0)
+    assert c.max_retreat_m == 0.1
     assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (90, 30, 300)
     fm_file = yaml.safe_load((Path(__file__).resolve().parents[2] / "models" / "fm.yaml").read_text())
     assert lim.w_max == fm_file["tactile"]["w"]            # forward.tactile_w: null -> the FM file's
@@ -35,7 +36,7 @@ def test_the_papers_criterion_as_printed_stays_available_by_name():
     sim = simulation_from_config(load_config(project_path("data/config-paper.yaml")))
     c, lim = sim.criterion, sim.limits
     assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
-    assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg) == (None,) * 4
+    assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg, c.max_retreat_m) == (None,) * 5
     assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (60, 30, 300)
 
 
