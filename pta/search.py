@@ -29,6 +29,14 @@ move).  Decisions this module makes, and why:
   against 1,100 R, are consistent with a rule like it, but it does not say).
 * **Every sequence collides:** the result has ``feasible=False``, ``first_move=None``,
   ``sequence=()`` and ``cost=inf``; what to do then is the caller's decision.
+* **Each first move's least cost** (``first_costs=True``): the search goes on after the best
+  sequence until every first move has its own least collision-free cost (inf when every
+  sequence starting with it collides), skipping the subtrees of first moves already
+  settled.  Ties between first moves are then visible: the label is the smallest move whose
+  least cost equals the best, and every move with that cost is an equally cheap optimal
+  first move (:attr:`SearchResult.optimal_moves`).  With the paper's costs ties are common:
+  one turn costs 30 at the start (LFFFFFF) or at the end (FFFFFFL), and mirror-image
+  detours cost the same.
 
 The search is A* over the tree of move prefixes, ordered by (g + h, prefix): g is the
 cost so far, h the exact cost-to-go of the collision-free relaxation (a small dynamic
@@ -125,6 +133,8 @@ class SearchResult:
         obstacles after one move = 1).
     start_contact : whether the tactile FM signals contact in s0 itself (s0 is not tested
         for the search; see the module docstring).
+    first_costs : (3,) least cost of a collision-free sequence starting with F, L, R (inf:
+        none), when the search was asked for them (``first_costs=True``), else None.
     """
 
     first_move: Move | None
@@ -133,6 +143,15 @@ class SearchResult:
     feasible: bool
     n_predictions: int
     start_contact: bool
+    first_costs: tuple[float, float, float] | None = None
+
+    @property
+    def optimal_moves(self) -> tuple[Move, ...] | None:
+        """Every first move whose least cost equals the best (the label among them), () when
+        infeasible, None when ``first_costs`` was not asked for."""
+        if self.first_costs is None:
+            return None
+        return tuple(Move(m) for m in _MOVES if self.feasible and self.first_costs[m] == self.cost)
 
     @property
     def letters(self) -> str:
@@ -148,7 +167,7 @@ def _check_state(s0) -> np.ndarray:
 
 
 def short_term_search(s0, fm: ForwardModel, tactile_w: float,
-                      costs: SearchCosts = SearchCosts()) -> SearchResult:
+                      costs: SearchCosts = SearchCosts(), first_costs: bool = False) -> SearchResult:
     """The least-cost collision-free move sequence from s0 (paper Sect. 3.3.2).
 
     s0 : (n_obstacles, 3) float, perceived (w, x, y) px; NaN rows = absent obstacles.
@@ -157,6 +176,7 @@ def short_term_search(s0, fm: ForwardModel, tactile_w: float,
     tactile_w : px; a predicted state with any w above it is a collision (tactile FM,
         Sect. 3.2.3; the paper's camera: 215 px).
     costs : motor costs and depth.
+    first_costs : also find each first move's least cost (module docstring; more predictions).
     Returns a :class:`SearchResult`; ties and the every-sequence-collides case as the module
     docstring says.
     """
@@ -180,21 +200,36 @@ def short_term_search(s0, fm: ForwardModel, tactile_w: float,
 
     push_children((), 0.0, s0)
     n_pred = 0
+    best = None                           # (cost, prefix) of the first complete sequence popped
+    settled = [math.inf, math.inf, math.inf]   # least cost per first move, once popped complete
     while heap:
         _, prefix, g, parent = heapq.heappop(heap)
+        if best is not None and settled[prefix[0]] < math.inf:
+            continue                      # this first move already has its least cost
         state = fm.predict(parent, prefix[-1])
         n_pred += 1
         if tactile(state, tactile_w):
             continue                      # a collision rules out every sequence through it
         if len(prefix) == depth:
-            seq = tuple(Move(m) for m in prefix)
-            return SearchResult(seq[0], seq, g, True, n_pred, bool(tactile(s0, tactile_w)))
+            # f = g here and f never decreases (h consistent): the first complete sequence of a
+            # first move is that move's least cost, the first of all is the best (ties by prefix)
+            settled[prefix[0]] = g
+            if best is None:
+                best = (g, prefix)
+            if not first_costs or all(c < math.inf for c in settled):
+                break
+            continue
         push_children(prefix, g, state)
-    return SearchResult(None, (), math.inf, False, n_pred, bool(tactile(s0, tactile_w)))
+    contact = bool(tactile(s0, tactile_w))
+    fc = tuple(settled) if first_costs else None
+    if best is None:
+        return SearchResult(None, (), math.inf, False, n_pred, contact, fc)
+    seq = tuple(Move(m) for m in best[1])
+    return SearchResult(seq[0], seq, best[0], True, n_pred, contact, fc)
 
 
 def label_many(states, fm: ForwardModel, tactile_w: float,
-               costs: SearchCosts = SearchCosts()) -> list[SearchResult]:
+               costs: SearchCosts = SearchCosts(), first_costs: bool = False) -> list[SearchResult]:
     """:func:`short_term_search` of each state in ``states`` (an iterable of (n_i, 3) arrays;
     obstacle counts may differ)."""
-    return [short_term_search(s, fm, tactile_w, costs) for s in states]
+    return [short_term_search(s, fm, tactile_w, costs, first_costs) for s in states]
