@@ -1,6 +1,6 @@
 """Inverse-model datasets: one file per start of the IM collection, crash-safe and resumable.
 
-The folder follows robot/dataset.py (``manifest.yaml`` with format ``pta-im-dataset/1``, one
+The folder follows robot/dataset.py (``manifest.yaml`` with format ``pta-im-dataset/2``, one
 ``seq-NNNNN.npz`` per start, each written to a temporary name, fsynced, renamed; the files are
 the truth, a rerun resumes after the last complete one) and is what tools/train_im.py reads.
 The manifest's ``meta`` records what the labels depend on: ``tactile_w`` (px), ``fm_model``
@@ -16,6 +16,9 @@ states          (T, K, 3) f8     perceived s = (w, x, y) px, raw (no correction)
 labels          (T,) u1          first move of the least-cost collision-free sequence
                                  (Move: 0 F, 1 L, 2 R); 255 = no label (every sequence collided)
 cost            (T,) f8          its motor cost (inf when none)
+first_costs     (T, 3) f8        least cost of a collision-free sequence starting with F, L, R
+                                 (inf: none); the label is the smallest move of least cost, the
+                                 others of that cost are equally cheap optimal first moves
 feasible        (T,) bool        some sequence was predicted to be collision-free
 start_contact   (T,) bool        the tactile FM fired on the perceived state itself
 best            (T,) unicode     the best sequence ('FFFFFLF'; '' when none)
@@ -29,8 +32,13 @@ arrangement     () i4            set-up index (sorted file order)
 start           () i4            viewing direction index within the set-up
 info_keys       (n,) unicode     free-form description (set-up, seed, end, ...)
 info_values     (n,) unicode
-version         () i4            1
+version         () i4            2
 ==============  ===============  ========================================================
+
+Format 1 (``pta-im-dataset/1``, sequence version 1) had no ``first_costs``: such folders are
+still read, with ``first_costs`` all NaN (unknown; :attr:`ImSequence.has_first_costs` False,
+so tie-aware targets and scores cannot use them), but never resumed: a collection into one
+is refused with one line saying to use a new folder.
 """
 from __future__ import annotations
 
@@ -39,13 +47,15 @@ from pathlib import Path
 
 import numpy as np
 
+from pta.geometry import PAN_W
 from robot.dataset import MANIFEST, DatasetError, DatasetWriter, _complete_indices, _read_manifest, seq_name
 from robot.npzfile import read_npz
 
-FORMAT = "pta-im-dataset/1"
-VERSION = 1
+FORMAT = "pta-im-dataset/2"
+FORMATS_READ = ("pta-im-dataset/1", FORMAT)   # index = sequence file version - 1
+VERSION = 2
 NO_LABEL = 255
-_PER_STEP = {"labels": "u", "cost": "f", "feasible": "b", "start_contact": "b", "best": "U", "n_predictions": "i",
+_PER_STEP = {"labels": "u", "cost": "f", "first_costs": "f", "feasible": "b", "start_contact": "b", "best": "U", "n_predictions": "i",
              "moves": "u"}
 _KEYS = ("states", "heights", "colors", "odom", "true_pose", "arrangement", "start", "info_keys", "info_values",
          "version") + tuple(_PER_STEP)
@@ -70,16 +80,20 @@ class ImSequence:
     arrangement: int
     start: int
     info: dict = field(default_factory=dict)
+    first_costs: np.ndarray | None = None     # (T, 3); None: unknown (format 1), stored as NaN
 
     def __post_init__(self):
         states = np.asarray(self.states, np.float64)
         if states.ndim != 3 or states.shape[2] != 3:
             raise ValueError(f"states: expected (T, K, 3), got {states.shape}")
         t, k = states.shape[:2]
+        if self.first_costs is None:
+            object.__setattr__(self, "first_costs", np.full((t, 3), np.nan))
         conv = {"heights": (np.float64, (t, k)), "colors": (np.int8, (t, k)), "labels": (np.uint8, (t,)),
                 "cost": (np.float64, (t,)), "feasible": (np.bool_, (t,)), "start_contact": (np.bool_, (t,)),
                 "best": (np.str_, (t,)), "n_predictions": (np.int32, (t,)), "moves": (np.uint8, (t,)),
-                "odom": (np.float64, (t, 3)), "true_pose": (np.float64, (t, 3))}
+                "odom": (np.float64, (t, 3)), "true_pose": (np.float64, (t, 3)),
+                "first_costs": (np.float64, (t, 3))}
         object.__setattr__(self, "states", states)
         for name, (dtype, shape) in conv.items():
             a = np.asarray(getattr(self, name)).astype(dtype)
@@ -91,12 +105,45 @@ class ImSequence:
             raise ValueError(f"labels/moves: values must be 0, 1, 2 (labels also {NO_LABEL})")
         if np.any((self.labels == NO_LABEL) == self.feasible):
             raise ValueError(f"labels: {NO_LABEL} exactly where no sequence is feasible")
+        self._check_first_costs()
         seen = ~np.isnan(states[..., 0])
         if np.any(seen != (self.colors >= 0)):
             raise ValueError("colors: -1 exactly where a state row is padding")
         object.__setattr__(self, "arrangement", int(self.arrangement))
         object.__setattr__(self, "start", int(self.start))
         object.__setattr__(self, "info", {str(a): str(b) for a, b in dict(self.info).items()})
+
+    def _check_first_costs(self) -> None:
+        fc = self.first_costs
+        known = ~np.isnan(fc).any(axis=1)
+        if np.isnan(fc).any() and (known.any() or not np.all(np.isnan(fc))):
+            raise ValueError("first_costs: NaN in some entries only (all NaN = unknown, else none)")
+        if not known.any():
+            return
+        if np.any(fc < 0):
+            raise ValueError("first_costs: negative")
+        best = fc.min(axis=1)
+        if np.any(best != self.cost):
+            i = int(np.argmax(best != self.cost))
+            raise ValueError(f"first_costs: step {i}: least {best[i]} is not the cost {self.cost[i]}")
+        lab = np.where(np.isinf(best), NO_LABEL, np.argmin(fc, axis=1))   # argmin: the smallest move of least cost
+        if np.any(lab != self.labels):
+            i = int(np.argmax(lab != self.labels))
+            raise ValueError(f"first_costs: step {i}: label {int(self.labels[i])} is not the smallest move of "
+                             f"least cost {fc[i].tolist()}")
+
+    @property
+    def has_first_costs(self) -> bool:
+        """Whether each first move's least cost was recorded (format 2)."""
+        return not bool(np.isnan(self.first_costs).any())
+
+    def optimal(self) -> np.ndarray:
+        """(T, 3) bool: the equally cheap optimal first moves of each step (none when no label);
+        from the labels alone (one move each) when first_costs is unknown."""
+        if self.has_first_costs:
+            best = self.first_costs.min(axis=1, keepdims=True)
+            return (self.first_costs == best) & np.isfinite(best)
+        return (self.labels[:, None] == np.arange(3)) & (self.labels[:, None] != NO_LABEL)
 
     @property
     def n_steps(self) -> int:
@@ -122,14 +169,19 @@ class ImSequence:
 def load_im_sequence(path: str | Path) -> ImSequence:
     """Read one IM sequence file (allow_pickle=False); anything wrong -> DatasetError naming the file."""
     path = Path(path)
-    a = read_npz(path, _KEYS, "sequence file", "an IM sequence file", DatasetError)
-    if int(a["version"]) != VERSION:
-        raise DatasetError(f"{path}: version: {int(a['version'])} is not {VERSION}")
+    a = read_npz(path, tuple(k for k in _KEYS if k != "first_costs"), "sequence file", "an IM sequence file",
+                 DatasetError, optional=("first_costs",))
+    version = int(a["version"]) if a["version"].shape == () and a["version"].dtype.kind in "iu" else None
+    if version not in (1, VERSION):
+        raise DatasetError(f"{path}: version: {a['version']!r} is not 1 or {VERSION}")
+    if (version == VERSION) != ("first_costs" in a):
+        raise DatasetError(f"{path}: first_costs: " + ("missing in a version 2 file" if version == VERSION
+                                                        else "in a version 1 file"))
     for key, kind in _PER_STEP.items():
-        if a[key].dtype.kind != kind:
+        if key in a and a[key].dtype.kind != kind:
             raise DatasetError(f"{path}: {key}: dtype {a[key].dtype} (expected kind {kind})")
     try:
-        return ImSequence(**{k: a[k] for k in _KEYS if k not in ("info_keys", "info_values", "version")},
+        return ImSequence(**{k: a[k] for k in _KEYS if k not in ("info_keys", "info_values", "version") and k in a},
                           info=dict(zip(a["info_keys"].tolist(), a["info_values"].tolist())))
     except (ValueError, TypeError) as err:
         raise DatasetError(f"{path}: {err}") from None
@@ -148,6 +200,13 @@ class ImDatasetWriter(DatasetWriter):
               "truth; 'sequences' is an index rewritten after every completed start.\n")
     load = staticmethod(load_im_sequence)
     entry = staticmethod(_entry)
+
+    def __init__(self, path, colors, meta=None, pan_w: int = PAN_W):
+        fmt = _manifest_format(Path(path))
+        if fmt is not None and fmt != FORMAT and fmt in FORMATS_READ:
+            raise DatasetError(f"{Path(path) / MANIFEST}: format: {fmt!r} is an older IM dataset (no first_costs); "
+                               f"it can be read and trained on but not resumed: collect into a new folder")
+        super().__init__(path, colors, meta, pan_w)
 
 
 @dataclass(frozen=True)
@@ -171,10 +230,27 @@ def load_im_dataset(path: str | Path) -> ImDataset:
     path = Path(path)
     if not path.is_dir():
         raise DatasetError(f"{path}: not a dataset folder")
-    data = _read_manifest(path, FORMAT)
+    fmt = _manifest_format(path)
+    data = _read_manifest(path, fmt if fmt in FORMATS_READ else FORMAT)
     seqs = tuple((i, load_im_sequence(path / seq_name(i))) for i in _complete_indices(path))
+    want = FORMATS_READ.index(data["format"]) + 1
+    for i, seq in seqs:
+        if (want == VERSION) != seq.has_first_costs:
+            raise DatasetError(f"{path / seq_name(i)}: first_costs " + ("missing in a" if want == VERSION else "in a "
+                               "format 1") + f" dataset ({data['format']})")
     return ImDataset(path=path, colors=tuple(data["colors"]), meta=dict(data.get("meta") or {}), sequences=seqs)
 
 
-__all__ = ["FORMAT", "NO_LABEL", "MANIFEST", "ImSequence", "ImDatasetWriter", "ImDataset", "load_im_sequence",
+def _manifest_format(path: Path):
+    """The ``format`` of ``path``'s manifest, None when there is none or it is not a mapping."""
+    from robot.yamlfile import read_yaml
+
+    mpath = path / MANIFEST
+    if not mpath.is_file():
+        return None
+    data = read_yaml(mpath, "dataset manifest", DatasetError)
+    return data.get("format") if isinstance(data, dict) else None
+
+
+__all__ = ["FORMAT", "FORMATS_READ", "NO_LABEL", "MANIFEST", "ImSequence", "ImDatasetWriter", "ImDataset", "load_im_sequence",
            "load_im_dataset"]

@@ -13,7 +13,8 @@ At each of ``steps`` real steps (paper: 100) the robot perceives (the RAW segmen
 applies no correction to IM training data, Sect. 2.2.2), runs the short-term search
 (pta/search.py) on the perceived state with the configured FM (``forward.model``, its
 correction setting: robot.models.forward_model_from_config) and tactile threshold
-(robot.models.tactile_w_from_config: ``forward.tactile_w``, else the FM file's), stores (state, label, cost, feasible, start_contact, best sequence),
+(robot.models.tactile_w_from_config: ``forward.tactile_w``, else the FM file's), stores (state, label, cost,
+each first move's least cost, feasible, start_contact, best sequence),
 then makes one real move of the IM walk (robot/collect/im_walk.py).  A stall (contact) ends
 the start early.  Stored with robot/im_dataset.py (crash-safe, resumable; robot/collect/
 recorder.py): a rerun skips the complete starts, and start ``i`` draws only from Generators
@@ -165,7 +166,7 @@ def record_start(index, seed, start, stage, perception, color_index, fm, costs, 
             return None
         seg4, col = perceive(stage.camera, perception, color_index)
         s = seg4[:, [0, 2, 3]]
-        res = short_term_search(s, fm, tactile_w, costs)   # paper Sect. 3.3.2: the label of s
+        res = short_term_search(s, fm, tactile_w, costs, first_costs=True)   # paper Sect. 3.3.2: the label of s
         move, why = next_move(move_rng, s, params)
         whys[why] += 1
         rows.append((seg4, col, res, move, odometry(robot), stage.true_pose()))
@@ -185,7 +186,7 @@ def record_start(index, seed, start, stage, perception, color_index, fm, costs, 
             **{f"moves_{w}": str(n) for w, n in whys.items()}}
     return ImSequence(states=seg[..., [0, 2, 3]], heights=seg[..., 1], colors=colors,
                       labels=[NO_LABEL if r.first_move is None else int(r.first_move) for r in res],
-                      cost=[r.cost for r in res], feasible=[r.feasible for r in res],
+                      cost=[r.cost for r in res], first_costs=[r.first_costs for r in res], feasible=[r.feasible for r in res],
                       start_contact=[r.start_contact for r in res], best=[r.letters for r in res],
                       n_predictions=[r.n_predictions for r in res], moves=[r[3] for r in rows],
                       odom=[r[4] for r in rows], true_pose=[r[5] if r[5] is not None else nan3 for r in rows],

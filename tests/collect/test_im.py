@@ -80,12 +80,15 @@ def test_each_stored_label_is_the_search_on_the_stored_state(collection):
         assert seq.n_steps == STEPS
         for t in range(seq.n_steps):
             s = seq.states[t][~np.isnan(seq.states[t, :, 0])]
-            r = short_term_search(s, fm, TACTILE_W, PAPER_COSTS)
+            r = short_term_search(s, fm, TACTILE_W, PAPER_COSTS, first_costs=True)
             want = NO_LABEL if r.first_move is None else int(r.first_move)
             assert seq.labels[t] == want, (seq.info["set_up"], t)
             assert seq.best[t] == r.letters and seq.feasible[t] == r.feasible
             assert seq.cost[t] == r.cost and seq.start_contact[t] == r.start_contact
             assert seq.n_predictions[t] == r.n_predictions
+            assert tuple(seq.first_costs[t]) == r.first_costs           # each first move's least cost
+            # the first costs are each first move's own search: the label's is the least
+            assert seq.first_costs[t].min() == r.cost
             n_turn += int(want in (Move.LEFT, Move.RIGHT))
     assert n_turn > 0     # the check covered turn labels, not only F
 

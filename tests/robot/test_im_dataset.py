@@ -12,7 +12,8 @@ def _seq():
     states[2, 1] = [60.0, -400.0, 110.0]
     colors = np.where(np.isnan(states[..., 0]), -1, 1)
     return ImSequence(states=states, heights=states[..., 0] / 3, colors=colors, labels=[0, 1, 255],
-                      cost=[0.0, 30.0, np.inf], feasible=[True, True, False], start_contact=[False, False, True],
+                      cost=[0.0, 30.0, np.inf], first_costs=[[0.0, 40.0, np.inf], [np.inf, 30.0, 30.0],
+                                                             [np.inf, np.inf, np.inf]], feasible=[True, True, False], start_contact=[False, False, True],
                       best=["FFFFFFF", "LFFFFFF", ""], n_predictions=[7, 12, 40], moves=[0, 1, 2],
                       odom=np.zeros((t, 3)), true_pose=np.full((t, 3), np.nan), arrangement=4, start=6,
                       info={"set_up": "im-05", "end": "length"})
@@ -23,7 +24,8 @@ def test_a_start_round_trips_through_its_file(tmp_path):
     path = tmp_path / "seq-00000.npz"
     np.savez_compressed(path, **seq.arrays())
     back = load_im_sequence(path)
-    for key in ("states", "heights", "colors", "labels", "cost", "feasible", "start_contact", "best", "moves"):
+    for key in ("states", "heights", "colors", "labels", "cost", "first_costs", "feasible", "start_contact", "best",
+                "moves"):
         np.testing.assert_array_equal(getattr(back, key), getattr(seq, key))
     assert (back.arrangement, back.start, back.info) == (4, 6, seq.info)
     assert back.label_counts() == {"F": 1, "L": 1, "R": 0, "none": 1}
@@ -46,3 +48,75 @@ def test_a_corrupt_sequence_file_is_refused_naming_it(tmp_path):
     bad.write_bytes(good.read_bytes()[:200])
     with pytest.raises(DatasetError, match="seq-00000.npz: corrupt"):
         load_im_sequence(bad)
+
+
+def test_optimal_first_moves_are_the_ties_of_least_cost():
+    seq = _seq()
+    assert seq.has_first_costs
+    # step 0: F alone (0 < 40); step 1: L and R both 30 (label L, the smaller); step 2: none
+    np.testing.assert_array_equal(seq.optimal(), [[True, False, False], [False, True, True], [False, False, False]])
+
+
+@pytest.mark.parametrize("fc, word", [([[0.0, 40.0, np.inf], [30.0, 30.0, 30.0], [np.inf] * 3], "label 1 is not"),
+                                      ([[0.0, 40.0, np.inf], [np.inf, 40.0, 40.0], [np.inf] * 3], "least 40.0 is not the cost 30.0"),
+                                      ([[0.0, np.nan, 5.0], [np.inf, 30.0, 30.0], [np.inf] * 3], "NaN"),
+                                      ([[0.0, -1.0, 5.0], [np.inf, 30.0, 30.0], [np.inf] * 3], "negative")])
+def test_first_costs_that_contradict_the_label_or_cost_are_refused(fc, word):
+    with pytest.raises(ValueError, match=word):
+        ImSequence(**{**_seq().__dict__, "first_costs": fc})
+
+
+def _as_version_1(arrays: dict) -> dict:
+    a = {k: v for k, v in arrays.items() if k != "first_costs"}
+    a["version"] = np.array(1, np.int32)
+    return a
+
+
+def test_a_format_1_file_is_read_with_unknown_first_costs(tmp_path):
+    path = tmp_path / "seq-00000.npz"
+    np.savez_compressed(path, **_as_version_1(_seq().arrays()))
+    back = load_im_sequence(path)
+    assert not back.has_first_costs and np.isnan(back.first_costs).all()
+    np.testing.assert_array_equal(back.labels, [0, 1, 255])
+    # without the costs, the optimal moves are the labels alone
+    np.testing.assert_array_equal(back.optimal(), [[True, False, False], [False, True, False], [False, False, False]])
+
+
+def test_version_and_first_costs_must_agree(tmp_path):
+    from robot.dataset import DatasetError
+
+    a = _seq().arrays()
+    np.savez_compressed(tmp_path / "a.npz", **{k: v for k, v in a.items() if k != "first_costs"})
+    with pytest.raises(DatasetError, match="a.npz: first_costs: missing in a version 2 file"):
+        load_im_sequence(tmp_path / "a.npz")
+    np.savez_compressed(tmp_path / "b.npz", **{**a, "version": np.array(1, np.int32)})
+    with pytest.raises(DatasetError, match="b.npz: first_costs: in a version 1 file"):
+        load_im_sequence(tmp_path / "b.npz")
+    np.savez_compressed(tmp_path / "c.npz", **{**a, "version": np.array(3, np.int32)})
+    with pytest.raises(DatasetError, match="c.npz: version"):
+        load_im_sequence(tmp_path / "c.npz")
+
+
+def test_a_format_1_folder_is_read_but_never_resumed(tmp_path):
+    from robot.dataset import DatasetError
+    from robot.im_dataset import ImDatasetWriter, load_im_dataset
+
+    new = tmp_path / "new"
+    w = ImDatasetWriter(new, ["red", "green"], {"seed": 1})
+    w.write(0, _seq())
+    assert load_im_dataset(new).sequences[0][1].has_first_costs
+    old = tmp_path / "old"
+    old.mkdir()
+    np.savez_compressed(old / "seq-00000.npz", **_as_version_1(_seq().arrays()))
+    text = (new / "manifest.yaml").read_text().replace("pta-im-dataset/2", "pta-im-dataset/1")
+    (old / "manifest.yaml").write_text(text)
+    ds = load_im_dataset(old)
+    assert len(ds) == 1 and not ds.sequences[0][1].has_first_costs
+    before = (old / "manifest.yaml").read_bytes()
+    with pytest.raises(DatasetError, match="manifest.yaml: format: 'pta-im-dataset/1' is an older IM dataset"):
+        ImDatasetWriter(old, ["red", "green"], {"seed": 1})
+    assert (old / "manifest.yaml").read_bytes() == before          # nothing touched
+    # a format 2 folder holding a format 1 file (mixed) is refused naming the file
+    np.savez_compressed(new / "seq-00001.npz", **_as_version_1(_seq().arrays()))
+    with pytest.raises(DatasetError, match="seq-00001.npz: first_costs missing"):
+        load_im_dataset(new)
