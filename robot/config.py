@@ -269,6 +269,15 @@ class InverseConfig:
     blob_radius_scale: float = _f(1.0, "blob circle diameter / segment width scaled to the blob image",
                                   lo=0.05, hi=4.0)
     max_components: int = _f(20, "PLS components tried per module by cross-validation", lo=1, hi=200)
+    components: str = _f("min-mse", "components per module from the grouped CV: min-mse (least CV error) or "
+                                     "one-se (smallest k within one standard error of it); chosen by grouped CV of "
+                                     "IM-DET on the training set (data/arrangements/im, 5 folds by arrangement): "
+                                     "min-mse 7/7/7 agreed 87.9 %, one-se 4/4/4 85.8 %", choices=("min-mse", "one-se"))
+    targets: str = _f("labels", "module targets: labels (the paper's: the search's label, its tie-break F < L < R "
+                                "included) or ties (0.5 where both moves of a module are equally cheap optimal first "
+                                "moves; needs an IM dataset of format 2); by the same CV labels agreed 87.9 % with the "
+                                "labels and 91.1 % with any optimal move, ties 85.6 % and 92.3 %",
+                      choices=("labels", "ties"))
     cv_folds: int = _f(5, "cross-validation folds (grouped by arrangement, else by start)", lo=2, hi=50)
     test_fraction: float = _f(0.25, "fraction of arrangements held out for the accuracy report", lo=0.0, hi=0.9)
 

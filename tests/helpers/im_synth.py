@@ -33,16 +33,36 @@ def sequence(rng, steps, max_obs=5):
     return states, labels
 
 
-def make_dataset(folder, rng, n_arrangements=12, starts=3, steps=30, tactile_w=215.0):
+def first_costs(state, label):
+    """(3,) costs for the format 2 ('pta-im-dataset/2'): the rule's move 30 (F: 0), the others
+    dearer, except a tie: when the nearest obstacle ahead is within 40 px of straight ahead,
+    L and R both cost 30 and F none (inf), so the label becomes L (the smaller move)."""
+    if label == 255:
+        return np.full(3, np.inf), 255
+    w, x = state[:, 0], state[:, 1]
+    ahead = ~np.isnan(w) & (np.abs(x) < 250) & (w > 80)
+    if ahead.any() and abs(x[np.nanargmax(np.where(ahead, w, -np.inf))]) < 40:
+        return np.array([np.inf, 30.0, 30.0]), 1
+    fc = np.array([50.0, 60.0, 60.0])
+    fc[label] = 0.0 if label == 0 else 30.0
+    return fc, label
+
+
+def make_dataset(folder, rng, n_arrangements=12, starts=3, steps=30, tactile_w=215.0, costs=False):
+    """A synthetic IM dataset folder; costs: format 2, with first_costs (:func:`first_costs`)."""
     folder.mkdir(parents=True, exist_ok=True)
     i = 0
     for a in range(n_arrangements):
         for s in range(starts):
             st, lab = sequence(rng, steps)
+            extra = {}
+            if costs:
+                fc, lab = zip(*(first_costs(st[t], lab[t]) for t in range(steps)))
+                extra["first_costs"], lab = np.array(fc), np.array(lab, np.uint8)
             np.savez(folder / f"seq-{i:05d}.npz", states=st, labels=lab, arrangement=np.array(a, np.int32),
-                     start=np.array(s, np.int32))
+                     start=np.array(s, np.int32), **extra)
             i += 1
     (folder / "manifest.yaml").write_text(yaml.safe_dump({
-        "format": "pta-im-dataset/1", "meta": {"tactile_w": tactile_w, "fm_model": "models/fm.yaml",
-                                               "mode": "synthetic test"}}))
+        "format": f"pta-im-dataset/{2 if costs else 1}", "meta": {"tactile_w": tactile_w, "fm_model": "models/fm.yaml",
+                                                                "mode": "synthetic test"}}))
     return folder

@@ -49,28 +49,36 @@ def collect(cfg, out: Path, seed: int, set_ups=None, time_scale: float | None = 
 
 def heldout_scores(model, dataset_dir: Path) -> dict:
     """The IM's agreement with the search labels on every labelled frame of an IM dataset:
-    per module (frames labelled with either of its moves, q-hat > 0.5 meaning m1) and IM-DET."""
-    from pta.inverse import PAIRS, decide_det
+    per module (frames labelled with either of its moves, q-hat > 0.5 meaning m1) and IM-DET,
+    strict (``accuracy``, ``accuracy_det``: the search's own label) and, when the dataset records
+    each first move's least cost (format 2), with any equally cheap optimal first move
+    (``any_optimal``, ``any_optimal_det``; tools.im.train_im.agreement, module_agreement)."""
     from robot.im_dataset import NO_LABEL, load_im_dataset
+    from tools.im.train_im import PAIRS, agreement, module_agreement
 
     ds = load_im_dataset(dataset_dir)
     k = max([seq.states.shape[1] for seq in ds] + [1])
-    states, labels = [], []
+    known = all(seq.has_first_costs for seq in ds)
+    states, labels, optimal = [], [], []
     for seq in ds:
         keep = seq.labels != NO_LABEL
         s = np.full((int(keep.sum()), k, 3), np.nan)
         s[:, :seq.states.shape[1]] = seq.states[keep]
         states.append(s)
         labels.append(seq.labels[keep].astype(int))
+        optimal.append(seq.optimal()[keep])
     s, lab = np.concatenate(states), np.concatenate(labels)
+    opt = np.concatenate(optimal) if known else None
     q = model.qhat(s)
+    a = agreement(q, lab, opt)
     out = {"dataset": _relative(dataset_dir), "examples": int(len(lab)), "label_counts": np.bincount(lab, minlength=3)
-           .tolist(), "accuracy_det": float(np.mean(decide_det(q) == lab)), "modules": {}}
+           .tolist(), "accuracy_det": a["accuracy"], "modules": {}}
+    if known:
+        out.update(any_optimal_det=a["any_optimal"], ties=a["ties"])
+    else:
+        out["any_optimal_det"] = "not known: the dataset (format 1) does not record each first move's cost"
     for j, (m1, m2) in enumerate(PAIRS):
-        sel = np.isin(lab, (m1, m2))
-        out["modules"][f"{m1.name.lower()}-{m2.name.lower()}"] = {
-            "examples": int(sel.sum()), "accuracy": float(np.mean((q[sel, j] > 0.5) == (lab[sel] == m1)))
-            if sel.any() else None}
+        out["modules"][f"{m1.name.lower()}-{m2.name.lower()}"] = module_agreement(q, lab, opt, j)
     return out
 
 
@@ -134,7 +142,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
-    from robot.errors import BadInputError
+    from robot.errors import BadInputError, RobotError
     from robot.im_dataset import load_im_dataset
     from robot.im_model import load_im
 
@@ -175,8 +183,11 @@ def main(argv: list[str] | None = None) -> int:
             scores["set_ups"] = str(args.heldout_set)
             extra["heldout_set"] = scores
             for name, m in scores["modules"].items():
-                print(f"held-out set {name:14s} accuracy {m['accuracy']:.3f} ({m['examples']} ex.)")
-            print(f"held-out set IM-DET accuracy {scores['accuracy_det']:.3f} on {scores['examples']} frames")
+                tie = f", any optimal {m['any_optimal']:.3f}" if m.get("any_optimal") is not None else ""
+                print(f"held-out set {name:14s} accuracy {m['accuracy']:.3f}{tie} ({m['examples']} ex.)")
+            tie = (f", with any equally cheap optimal first move {scores['any_optimal_det']:.3f} "
+                   f"({scores['ties']:.1%} of the frames tied)" if "ties" in scores else "")
+            print(f"held-out set IM-DET accuracy {scores['accuracy_det']:.3f}{tie} on {scores['examples']} frames")
         add_provenance(model_path, path, extra)
     except KeyboardInterrupt:
         print("make_im: interrupted; rerun the same command to resume the collection", file=sys.stderr)
@@ -184,6 +195,9 @@ def main(argv: list[str] | None = None) -> int:
     except BadInputError as err:
         print(f"make_im: {err}", file=sys.stderr)
         return 2
+    except RobotError as err:       # e.g. the simulated robot's link lost on a loaded machine
+        print(f"make_im: {err}; the complete starts are kept, rerun the same command to resume", file=sys.stderr)
+        return 1
     print(f"make_im: collection {t_collect:.0f} s, total {time.monotonic() - t0:.0f} s; wrote {model_path}")
     return 0
 

@@ -6,12 +6,14 @@
 DATASET is a folder written by the IM collection (``collect-im``, the short-term searches
 of paper Sect. 3.3.2), following the conventions of robot/dataset.py::
 
-    DATASET/manifest.yaml    format: pta-im-dataset/1
+    DATASET/manifest.yaml    format: pta-im-dataset/2 (or /1: no first_costs)
                              meta: {tactile_w: 215.0, fm_model: models/fm.yaml, ...}  (the search's)
     DATASET/seq-00000.npz    one file per movement sequence (one set-up and start), plain arrays:
       states       (T, K, 3) float64  perceived state s = (w, x, y) px per step, NaN-padded obstacles
       labels       (T,) uint8         first move of the best sequence (Move: 0 F, 1 L, 2 R);
                                       255 = no label (every searched sequence collided)
+      first_costs  (T, 3) float64     format 2: each first move's least cost (inf: none); the
+                                      moves of least cost are the step's optimal first moves
       arrangement  () int             set-up index (optional; default: the file's number)
       start        () int             start index within the set-up (optional; default 0)
 
@@ -20,21 +22,28 @@ Steps:
 1. Examples: every step with a label; its blob image (pta.blob.draw, the config's ``im``
    mapping) flattened to 8274 pixels (0/1).
 2. Held out: ``im.test_fraction`` of the arrangements (drawn with --seed) are kept apart.
-3. Per module (m1, m2) in pta.inverse.PAIRS: the training examples labelled m1 (q = 1) or
-   m2 (q = 0); ``sklearn.cross_decomposition.PLSRegression`` (scale=False: the pixels share
-   one scale).  The number of components, 1..``im.max_components``, is chosen by grouped
+3. Per module (m1, m2) in pta.inverse.PAIRS, its examples and targets (``im.targets``):
+   ``labels`` (the paper's): the training examples labelled m1 (q = 1) or m2 (q = 0);
+   ``ties`` (needs format 2): those where m1 or m2 is an optimal first move, q = 1 when only
+   m1 is, 0 when only m2 is, 0.5 when both are (the search's tie-break between equally cheap
+   first moves is then not imposed on the module).
+   ``sklearn.cross_decomposition.PLSRegression`` (scale=False: the pixels share one scale).
+   The number of components, 1..``im.max_components``, is chosen by grouped
    cross-validation (``sklearn.model_selection.GroupKFold`` over arrangements, or over
    sequences when there are fewer arrangements than folds, so neighbouring frames never sit
-   on both sides): the smallest k whose mean squared error is within one standard error of
-   the best (the one-standard-error rule).  A fit with K components holds every fit with
-   k < K (NIPALS deflates one component at a time), so each fold is fitted once.
+   on both sides), by ``im.components``: ``min-mse``, the k of least mean squared error, or
+   ``one-se``, the smallest k whose error is within one standard error of the least (the
+   one-standard-error rule).  A fit with K components holds every fit with k < K (NIPALS
+   deflates one component at a time), so each fold is fitted once.
 4. Conversion to paper Eq. 4: sklearn predicts q = c + (x - x-mean) . beta with c the mean
    training target (the share of m1), so x-bar = x-mean - (c - 0.5) beta / |beta|^2 gives
    0.5 + beta . (x - x-bar) exactly (:func:`eq4_from_pls`).
 5. Scores: each module's accuracy (q > 0.5 means m1) and the whole IM's (IM-DET, pta.inverse)
-   against the labels on the held-out arrangements; written to the model's YAML sidecar with
-   the chosen components and the CV table.  The model (trained on the training arrangements)
-   is saved with robot/im_model.py.
+   against the labels on the held-out arrangements, strict (``accuracy``: the search's own
+   label) and, with format 2, ``any_optimal`` (the IM's move is one of the equally cheap
+   optimal first moves; for a module: its preferred move is optimal, on the examples where
+   either is); written to the model's YAML sidecar with the chosen components and the CV
+   table.  The model (trained on the training arrangements) is saved with robot/im_model.py.
 6. ``--plots DIR``: DIR/fig6-im.png, the paper's Fig. 6: a blob image, then each module's
    mean image and beta image (positive white, negative black), written with cv2.imwrite.
 
@@ -55,9 +64,11 @@ from pta.blob import BlobMapping, draw
 from pta.inverse import PAIRS, InverseModel, decide_det
 from robot.errors import BadInputError
 from robot.npzfile import read_npz
-from robot.yamlfile import read_format
+from robot.yamlfile import read_yaml
 
-FORMAT = "pta-im-dataset/1"
+FORMATS = ("pta-im-dataset/1", "pta-im-dataset/2")      # 2: with first_costs
+TARGETS = ("labels", "ties")
+COMPONENT_RULES = ("min-mse", "one-se")
 NO_LABEL = 255
 _SEQ_RE = re.compile(r"^seq-(\d{5})\.npz$")
 
@@ -70,7 +81,8 @@ class IMDatasetError(BadInputError):
 @dataclass(frozen=True)
 class Examples:
     """Labelled IM examples: states (N, K, 3) px NaN-padded, labels (N,) Move values,
-    arrangement (N,) and sequence (N,) group ids; meta: the manifest's meta."""
+    arrangement (N,) and sequence (N,) group ids; meta: the manifest's meta; optimal (N, 3)
+    bool, the equally cheap optimal first moves (format 2), or None (format 1: unknown)."""
 
     states: np.ndarray
     labels: np.ndarray
@@ -78,11 +90,16 @@ class Examples:
     sequence: np.ndarray
     meta: dict
     n_unlabelled: int = 0
+    optimal: np.ndarray | None = None
+
+    def optimal_or_labels(self) -> np.ndarray:
+        """(N, 3) bool: :attr:`optimal`, or the labels alone (one move each) when unknown."""
+        return self.optimal if self.optimal is not None else self.labels[:, None] == np.arange(3)
 
 
-def _load_sequence(path: Path, number: int) -> dict:
-    a = read_npz(path, ("states", "labels"), "sequence file", "an IM sequence file", IMDatasetError,
-                 optional=("arrangement", "start"))
+def _load_sequence(path: Path, number: int, costs: bool) -> dict:
+    a = read_npz(path, ("states", "labels") + (("first_costs",) if costs else ()), "sequence file",
+                 "an IM sequence file", IMDatasetError, optional=("arrangement", "start"))
     s, lab = a["states"], a["labels"]
     if s.dtype.kind != "f" or s.ndim != 3 or s.shape[2] != 3:
         raise IMDatasetError(f"{path}: states: expected (T, K, 3) floats, got {s.dtype} {s.shape}")
@@ -100,7 +117,21 @@ def _load_sequence(path: Path, number: int) -> dict:
         if v.shape != () or v.dtype.kind not in "iu":
             raise IMDatasetError(f"{path}: {key}: expected one integer, got {v.dtype} {v.shape}")
         ids[key] = int(v)
-    return {"states": s.astype(np.float64), "labels": lab, **ids}
+    out = {"states": s.astype(np.float64), "labels": lab, **ids}
+    if costs:
+        fc = a["first_costs"]
+        if fc.dtype.kind != "f" or fc.shape != (s.shape[0], 3) or np.isnan(fc).any() or (fc < 0).any():
+            raise IMDatasetError(f"{path}: first_costs: expected ({s.shape[0]}, 3) costs >= 0 (inf: none), got "
+                                 f"{fc.dtype} {fc.shape}" + (" with NaN or negative values" if fc.shape ==
+                                                             (s.shape[0], 3) else ""))
+        best = fc.min(axis=1)
+        want = np.where(np.isinf(best), NO_LABEL, np.argmin(fc, axis=1))
+        if np.any(want != lab):
+            i = int(np.argmax(want != lab))
+            raise IMDatasetError(f"{path}: first_costs: step {i}: label {int(lab[i])} is not the smallest move "
+                                 f"of least cost {fc[i].tolist()}")
+        out["optimal"] = (fc == best[:, None]) & np.isfinite(best)[:, None]
+    return out
 
 
 def load_examples(folder: str | Path) -> Examples:
@@ -109,16 +140,20 @@ def load_examples(folder: str | Path) -> Examples:
     if not folder.is_dir():
         raise IMDatasetError(f"{folder}: not a dataset folder")
     mpath = folder / "manifest.yaml"
-    data = read_format(mpath, f"dataset manifest (is {folder} an IM dataset folder?)", FORMAT, IMDatasetError)
+    data = read_yaml(mpath, f"dataset manifest (is {folder} an IM dataset folder?)", IMDatasetError)
+    if not isinstance(data, dict) or data.get("format") not in FORMATS:
+        got = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise IMDatasetError(f"{mpath}: format: {got!r} is not one of {list(FORMATS)}")
+    costs = data["format"] == FORMATS[1]
     meta = data.get("meta") or {}
     if not isinstance(meta, dict):
         raise IMDatasetError(f"{mpath}: meta: expected a mapping, got {meta!r}")
     files = sorted((int(m.group(1)), p) for p in folder.iterdir() if (m := _SEQ_RE.match(p.name)))
     if not files:
         raise IMDatasetError(f"{folder}: no seq-NNNNN.npz files")
-    seqs = [_load_sequence(p, i) for i, p in files]
+    seqs = [_load_sequence(p, i, costs) for i, p in files]
     k = max(s["states"].shape[1] for s in seqs)
-    states, labels, arr, seq = [], [], [], []
+    states, labels, arr, seq, opt = [], [], [], [], []
     unlabelled = 0
     for (i, _), s in zip(files, seqs):
         keep = s["labels"] != NO_LABEL
@@ -129,8 +164,49 @@ def load_examples(folder: str | Path) -> Examples:
         labels.append(s["labels"][keep].astype(np.int64))
         arr.append(np.full(len(st), s["arrangement"]))
         seq.append(np.full(len(st), i))
+        opt.append(s["optimal"][keep] if costs else None)
     return Examples(np.concatenate(states), np.concatenate(labels), np.concatenate(arr), np.concatenate(seq),
-                    dict(meta), unlabelled)
+                    dict(meta), unlabelled, np.concatenate(opt) if costs else None)
+
+
+def module_targets(ex: Examples, m1: int, m2: int, targets: str = "labels") -> tuple[np.ndarray, np.ndarray]:
+    """(sel (N,) bool, q (N,) float): module (m1, m2)'s examples and targets (module docstring, step 3)."""
+    if targets == "labels":
+        return np.isin(ex.labels, (m1, m2)), (ex.labels == m1).astype(np.float64)
+    if targets != "ties":
+        raise ValueError(f"targets: {targets!r} is not one of {list(TARGETS)}")
+    if ex.optimal is None:
+        raise ValueError("im.targets 'ties' needs each first move's least cost (an IM dataset of format "
+                         "pta-im-dataset/2; this one is format 1): recollect, or set im.targets: labels")
+    a, b = ex.optimal[:, m1], ex.optimal[:, m2]
+    return a | b, np.where(a & b, 0.5, a.astype(np.float64))
+
+
+def agreement(q: np.ndarray, labels: np.ndarray, optimal: np.ndarray | None) -> dict:
+    """IM-DET's agreement with the search on examples with module outputs q (N, 3): ``accuracy``
+    (its move is the label) and, when optimal (N, 3) is known, ``any_optimal`` (its move is one
+    of the equally cheap optimal first moves) and ``ties`` (share of examples with several)."""
+    d = decide_det(q)
+    out = {"accuracy": float(np.mean(d == labels))}
+    if optimal is not None:
+        out["any_optimal"] = float(np.mean(optimal[np.arange(len(d)), d]))
+        out["ties"] = float(np.mean(optimal.sum(axis=1) > 1))
+    return out
+
+
+def module_agreement(q: np.ndarray, labels: np.ndarray, optimal: np.ndarray | None, j: int) -> dict:
+    """Module j's agreement: ``accuracy`` on the examples labelled m1 or m2 (q > 0.5 means m1) and,
+    when optimal is known, ``any_optimal`` on those where m1 or m2 is optimal (its preferred move is)."""
+    m1, m2 = PAIRS[j]
+    sel = np.isin(labels, (m1, m2))
+    out = {"examples": int(sel.sum()),
+           "accuracy": float(np.mean((q[sel, j] > 0.5) == (labels[sel] == m1))) if sel.any() else None}
+    if optimal is not None:
+        sel = optimal[:, m1] | optimal[:, m2]
+        pick = np.where(q[:, j] > 0.5, int(m1), int(m2))
+        out["any_optimal_examples"] = int(sel.sum())
+        out["any_optimal"] = float(np.mean(optimal[np.arange(len(pick)), pick][sel])) if sel.any() else None
+    return out
 
 
 # --------------------------------------------------------------------------- PLS
@@ -160,12 +236,14 @@ def eq4_from_pls(pls, x_mean: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(x_mean, np.float64) - (c - 0.5) * beta / bb, beta
 
 
-def choose_components(X, q, groups, max_k: int, folds: int) -> tuple[int, dict]:
-    """The number of PLS components by grouped K-fold CV and the one-standard-error rule.
+def choose_components(X, q, groups, max_k: int, folds: int, rule: str = "one-se") -> tuple[int, dict]:
+    """The number of PLS components by grouped K-fold CV and ``rule`` (module docstring, step 3).
 
-    X (N, P) images, q (N,) targets 0/1, groups (N,).  Returns (k, table) with table's
-    ``mse``, ``se``, ``accuracy`` lists for k = 1..K.
+    X (N, P) images, q (N,) targets in [0, 1], groups (N,).  Returns (k, table) with table's
+    ``mse``, ``se``, ``accuracy`` lists for k = 1..K, ``best_k`` (least mse) and ``rule``.
     """
+    if rule not in COMPONENT_RULES:
+        raise ValueError(f"rule: {rule!r} is not one of {list(COMPONENT_RULES)}")
     from sklearn.cross_decomposition import PLSRegression
     from sklearn.model_selection import GroupKFold
 
@@ -186,13 +264,13 @@ def choose_components(X, q, groups, max_k: int, folds: int) -> tuple[int, dict]:
     mean = mse.mean(axis=0)
     se = mse.std(axis=0, ddof=1) / np.sqrt(len(splits))     # GroupKFold gives at least 2 folds
     best = int(np.argmin(mean))
-    k = int(np.nonzero(mean <= mean[best] + se[best])[0][0]) + 1
+    k = best + 1 if rule == "min-mse" else int(np.nonzero(mean <= mean[best] + se[best])[0][0]) + 1
     return k, {"folds": len(splits), "mse": mean.tolist(), "se": se.tolist(),
-               "accuracy": acc.mean(axis=0).tolist(), "best_k": best + 1}
+               "accuracy": acc.mean(axis=0).tolist(), "best_k": best + 1, "rule": rule}
 
 
-def fit_module(X, q, groups, max_k: int, folds: int):
-    """One regression module: (x-bar, beta, k, cv table) on images X (N, P), targets q (N,) 0/1.
+def fit_module(X, q, groups, max_k: int, folds: int, rule: str = "one-se"):
+    """One regression module: (x-bar, beta, k, cv table) on images X (N, P), targets q (N,) in [0, 1].
 
     Pixels that never change over these examples (the top rows no circle reaches) are left
     out of the fit: centred, they are zero columns, whose PLS weights and beta are 0 anyway.
@@ -201,7 +279,7 @@ def fit_module(X, q, groups, max_k: int, folds: int):
 
     cols = np.nonzero(X.min(axis=0) != X.max(axis=0))[0]
     Xv = X[:, cols]
-    k, table = choose_components(Xv, q, groups, max_k, folds)
+    k, table = choose_components(Xv, q, groups, max_k, folds, rule)
     pls = PLSRegression(n_components=k, scale=False).fit(Xv, q)
     xbar_v, beta_v = eq4_from_pls(pls, Xv.mean(axis=0))
     xbar, beta = X.mean(axis=0), np.zeros(X.shape[1])
@@ -211,8 +289,10 @@ def fit_module(X, q, groups, max_k: int, folds: int):
 
 
 def train(ex: Examples, blob: BlobMapping, tactile_w: float, max_k: int = 20, folds: int = 5,
-          test_fraction: float = 0.25, rng: np.random.Generator | None = None) -> tuple[InverseModel, dict]:
-    """The IM from labelled examples, and its scores (module docstring, steps 1-5)."""
+          test_fraction: float = 0.25, rng: np.random.Generator | None = None, targets: str = "labels",
+          components: str = "one-se") -> tuple[InverseModel, dict]:
+    """The IM from labelled examples, and its scores (module docstring, steps 1-5); targets and
+    components: ``im.targets`` and ``im.components``."""
     rng = rng if rng is not None else np.random.default_rng(0)
     arrs = np.unique(ex.arrangement)
     n_test = int(round(test_fraction * len(arrs))) if len(arrs) > 1 else 0
@@ -224,32 +304,36 @@ def train(ex: Examples, blob: BlobMapping, tactile_w: float, max_k: int = 20, fo
     cv_groups = ex.arrangement if len(np.unique(ex.arrangement[tr])) >= folds else ex.sequence
     means, betas, ks, tables = [], [], [], {}
     for m1, m2 in PAIRS:
-        sel = tr & np.isin(ex.labels, (m1, m2))
-        n1, n2 = int(np.sum(sel & (ex.labels == m1))), int(np.sum(sel & (ex.labels == m2)))
+        sel, q = module_targets(ex, m1, m2, targets)
+        sel = tr & sel
+        n1, n2 = int(np.sum(sel & (q > 0.5))), int(np.sum(sel & (q < 0.5)))
         name = f"{m1.name.lower()}-{m2.name.lower()}"
         if min(n1, n2) < 2:
             raise ValueError(f"module {name}: needs training examples of both moves, got {n1} {m1.name} "
                              f"and {n2} {m2.name}")
-        xbar, beta, k, table = fit_module(X[sel], (ex.labels[sel] == m1).astype(np.float64), cv_groups[sel],
-                                          max_k, folds)
+        xbar, beta, k, table = fit_module(X[sel], q[sel], cv_groups[sel], max_k, folds, components)
         means.append(xbar)
         betas.append(beta)
         ks.append(k)
-        tables[name] = {"n_examples": [n1, n2], "components": k, **table}
+        tables[name] = {"n_examples": [n1, n2], **({"n_ties": int(np.sum(sel & (q == 0.5)))}
+                                                   if targets == "ties" else {}), "components": k, **table}
     model = InverseModel(np.array(means), np.array(betas), blob, tactile_w, tuple(ks))
-    scores = {"train_examples": int(tr.sum()), "test_examples": int(is_test.sum()),
+    scores = {"targets": targets, "components_rule": components,
+              "train_examples": int(tr.sum()), "test_examples": int(is_test.sum()),
               "test_arrangements": [int(a) for a in test_arr], "cv_groups": "arrangement"
               if cv_groups is ex.arrangement else "sequence", "modules": tables}
     if is_test.any():
         q = model.qhat_images(X[is_test])
         lab = ex.labels[is_test]
+        opt = ex.optimal[is_test] if ex.optimal is not None else None
         for j, (m1, m2) in enumerate(PAIRS):
             name = f"{m1.name.lower()}-{m2.name.lower()}"
-            sel = np.isin(lab, (m1, m2))
-            tables[name]["test_accuracy"] = float(np.mean((q[sel, j] > 0.5) == (lab[sel] == m1))) if sel.any() \
-                else None
-            tables[name]["test_examples"] = int(sel.sum())
-        scores["test_accuracy_det"] = float(np.mean(decide_det(q) == lab))
+            a = module_agreement(q, lab, opt, j)
+            tables[name]["test_accuracy"], tables[name]["test_examples"] = a.pop("accuracy"), a.pop("examples")
+            tables[name].update({f"test_{k}": v for k, v in a.items()})
+        a = agreement(q, lab, opt)
+        scores["test_accuracy_det"] = a.pop("accuracy")
+        scores.update({f"test_{k}_det" if k == "any_optimal" else f"test_{k}": v for k, v in a.items()})
         scores["test_label_counts"] = np.bincount(lab, minlength=3).tolist()
     return model, scores
 
@@ -313,7 +397,7 @@ def main(argv: list[str] | None = None) -> int:
         max_k = args.max_components or cfg.im.max_components
         try:
             model, scores = train(ex, blob, float(tw), max_k, cfg.im.cv_folds, cfg.im.test_fraction,
-                                  np.random.default_rng(args.seed))
+                                  np.random.default_rng(args.seed), cfg.im.targets, cfg.im.components)
         except ValueError as err:
             raise IMDatasetError(f"{args.dataset}: {err}") from None
         out = project_path(args.out if args.out is not None else cfg.im.model)
@@ -322,6 +406,7 @@ def main(argv: list[str] | None = None) -> int:
                                "examples": int(len(ex.labels)), "unlabelled_steps": ex.n_unlabelled,
                                "tactile_w_from": "dataset meta" if "tactile_w" in meta else "config (not in the "
                                "dataset's meta)", "max_components": max_k, "cv_folds": cfg.im.cv_folds,
+                               "targets": cfg.im.targets, "components_rule": cfg.im.components,
                                "date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
                                "dataset_meta": meta}}
         save_im(out, model, side)
@@ -329,13 +414,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {err}", file=sys.stderr)
         return 2
     for name, t in scores["modules"].items():
-        print(f"{name:14s} components {t['components']:2d} (CV best {t['best_k']}, {t['folds']} folds)  "
+        print(f"{name:14s} components {t['components']:2d} ({t['rule']}; CV best {t['best_k']}, {t['folds']} folds)  "
               f"CV mse {t['mse'][t['components'] - 1]:.4f}  CV acc {t['accuracy'][t['components'] - 1]:.3f}  "
               f"held-out acc {t.get('test_accuracy', float('nan')) or float('nan'):.3f} "
               f"({t.get('test_examples', 0)} ex.)")
     if "test_accuracy_det" in scores:
-        print(f"IM-DET held-out accuracy {scores['test_accuracy_det']:.3f} on {scores['test_examples']} examples "
-              f"of arrangements {scores['test_arrangements']}")
+        tie = (f", any optimal first move {scores['test_any_optimal_det']:.3f} ({scores['test_ties']:.1%} of them "
+               f"tied)" if "test_any_optimal_det" in scores else "")
+        print(f"IM-DET held-out accuracy {scores['test_accuracy_det']:.3f}{tie} on {scores['test_examples']} "
+              f"examples of arrangements {scores['test_arrangements']}")
     print(f"wrote {out}")
     if args.plots:
         import cv2

@@ -90,3 +90,32 @@ def test_make_im_trains_on_everything_only_with_a_heldout_set(tmp_path):
     r = subprocess.run([sys.executable, "-m", "tools.im.make_im", "--dataset", str(tmp_path), "--train-all"],
                        cwd=ROOT, capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=60)
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "--train-all" in r.stderr
+
+
+def test_heldout_scores_with_any_optimal_first_move(dataset):
+    ds = load_im_dataset(dataset)
+    assert all(seq.has_first_costs for seq in ds)          # the collection records format 2
+    opt = np.concatenate([seq.optimal()[seq.labels != NO_LABEL] for seq in ds])
+    lab = np.concatenate([seq.labels[seq.labels != NO_LABEL] for seq in ds]).astype(int)
+    assert opt[np.arange(len(lab)), lab].all()
+    s = heldout_scores(_model(None), dataset)              # DET says F; every module its second move
+    assert s["any_optimal_det"] == pytest.approx(np.mean(opt[:, 0]))
+    assert s["ties"] == pytest.approx(np.mean(opt.sum(axis=1) > 1))
+    fl = s["modules"]["forward-left"]                      # says L where F or L is optimal
+    sel = opt[:, 0] | opt[:, 1]
+    assert fl["any_optimal_examples"] == int(sel.sum()) and fl["any_optimal"] == pytest.approx(np.mean(opt[sel, 1]))
+    assert s["any_optimal_det"] >= s["accuracy_det"]
+
+
+def test_a_lost_robot_link_stops_make_im_with_one_line_and_exit_1(tmp_path, monkeypatch, capsys):
+    from robot.errors import RobotConnectionError
+    from tools.im import make_im
+
+    def lost(*a, **k):
+        raise RobotConnectionError("turn(15 deg): the link to the robot on sim:// is down (no SIP for 0.5 s)")
+
+    monkeypatch.setattr(make_im, "collect", lost)
+    assert make_im.main(["--out", str(tmp_path / "im"), "--model", str(tmp_path / "im.npz")]) == 1
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "link to the robot" in err and "rerun the same command to resume" in err
+    assert not (tmp_path / "im.npz").exists()
