@@ -2,8 +2,10 @@
 format: pta-im/1
 tactile_w: 186.2756
 fm_model: models/fm.yaml
-n_components: {forward-left: 3, forward-right: 4, left-right: 4}
+n_components: {forward-left: 6, forward-right: 7, left-right: 7}
 scores:
+  targets: labels
+  components_rule: min-mse
   train_examples: 4627
   test_examples: 0
   test_arrangements: []
@@ -11,7 +13,7 @@ scores:
   modules:
     forward-left:
       n_examples: [1127, 2066]
-      components: 3
+      components: 6
       folds: 5
       mse: [0.1035080926000808, 0.09205569478066744, 0.0857785667016425, 0.08478421069310607, 0.08018484061567235,
         0.07855586018768823, 0.07999859440082256, 0.07991724748054482, 0.08073253262204277, 0.08448038221067856,
@@ -26,10 +28,11 @@ scores:
         0.9162573470699863, 0.9129780459768659, 0.9147142667800855, 0.9085106975538337, 0.9072942824842654,
         0.9078433612481076, 0.9043750700881944, 0.8995342207724534, 0.9035976332861084, 0.9031533695679492]
       best_k: 6
+      rule: min-mse
       varying_pixels: 5038
     forward-right:
       n_examples: [1127, 1434]
-      components: 4
+      components: 7
       folds: 5
       mse: [0.1094516942513386, 0.09663948983730034, 0.09271375885130666, 0.08898344998530393, 0.0831362598413832,
         0.07956474875732081, 0.07853898169929577, 0.08270443277494852, 0.08645621394277969, 0.08817861997148457,
@@ -44,10 +47,11 @@ scores:
         0.9111514621122618, 0.910037805972526, 0.9108570185792546, 0.9135423361594064, 0.9126346800748022,
         0.9049608220422887, 0.9098747998852217, 0.9012265582326483, 0.9005885365034662, 0.9042542284004511]
       best_k: 7
+      rule: min-mse
       varying_pixels: 5042
     left-right:
       n_examples: [2066, 1434]
-      components: 4
+      components: 7
       folds: 5
       mse: [0.08500703151306328, 0.07342505567691046, 0.06825720879651645, 0.06046710178375564, 0.05941311473927968,
         0.05678952920197885, 0.05561282588306986, 0.05808312592763968, 0.05977675968526839, 0.062232117264862954,
@@ -62,6 +66,7 @@ scores:
         0.9481693106029591, 0.9483814706034854, 0.9466749272885979, 0.9436329878619716, 0.9428683691431058,
         0.9417591513977662, 0.94402496363286, 0.9409148070035155, 0.9354383622200402, 0.9379424670512957]
       best_k: 7
+      rule: min-mse
       varying_pixels: 4974
 provenance:
   source: tools.im.train_im
@@ -72,7 +77,9 @@ provenance:
   tactile_w_from: dataset meta
   max_components: 20
   cv_folds: 5
-  date: '2026-12-15T15:21:41+00:00'
+  targets: labels
+  components_rule: min-mse
+  date: '2026-12-15T17:01:47+00:00'
   dataset_meta:
     mode: collect-im
     world: simulated
@@ -104,9 +111,11 @@ heldout_set:
   dataset: runs/models-0/im-heldout
   examples: 4729
   label_counts: [1386, 1811, 1532]
-  accuracy_det: 0.824275745400719
+  accuracy_det: 0.8359061112285896
   modules:
-    forward-left: {examples: 3197, accuracy: 0.8583046606193306}
-    forward-right: {examples: 2918, accuracy: 0.9023303632625086}
-    left-right: {examples: 3343, accuracy: 0.9341908465450195}
+    forward-left: {examples: 3197, accuracy: 0.8708163903659681, any_optimal_examples: 3197, any_optimal: 0.9374413512668126}
+    forward-right: {examples: 2918, accuracy: 0.9112405757368061, any_optimal_examples: 3331, any_optimal: 0.9198438907235065}
+    left-right: {examples: 3343, accuracy: 0.9332934489979061, any_optimal_examples: 3846, any_optimal: 0.9578783151326054}
+  any_optimal_det: 0.9152040600549799
+  ties: 0.19369845633326285
   set_ups: runs/heldout-seed1/im
