@@ -174,6 +174,10 @@ def test_summary_counts_from_the_files(collection):
     text = "\n".join(summary.lines())
     assert "1300" in text and "2400" in text and "1100" in text and f"F: {summary.labels['F']:6d}" in text
     assert summary.stalls == 0
+    # ties: labelled steps whose first costs have the least value more than once, counted from the files
+    fc = np.concatenate([np.load(p, allow_pickle=False)["first_costs"] for p in sorted(out.glob("seq-*.npz"))])
+    tied = int(np.sum((np.sum(fc == fc.min(axis=1, keepdims=True), axis=1) > 1) & (lab != NO_LABEL)))
+    assert summary.tied == tied and f"tied: {tied} of the" in text
 
 
 # ---------------------------------------------------------------------------- resume

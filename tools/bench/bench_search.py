@@ -82,14 +82,20 @@ def run(fm: ForwardModel, tactile_w: float, n: int, seed: int, costs: SearchCost
         area_m: float = 1.5) -> dict:
     """Search every state once (timed) -> per-call ms, predictions, labels."""
     states = perceived_states(np.random.default_rng(seed), fm, n, area_m=area_m)
-    ms, preds, labels = [], [], []
+    ms, preds, labels, ms_fc, preds_fc, ties = [], [], [], [], [], 0
     for s in states:
         t0 = time.perf_counter()
         res = short_term_search(s, fm, tactile_w, costs)
         ms.append((time.perf_counter() - t0) * 1e3)
         preds.append(res.n_predictions)
         labels.append(res.first_move.letter if res.feasible else "-")
-    return {"states": states, "ms": np.array(ms), "predictions": np.array(preds), "labels": labels}
+        t0 = time.perf_counter()
+        res = short_term_search(s, fm, tactile_w, costs, first_costs=True)    # as collect-im searches
+        ms_fc.append((time.perf_counter() - t0) * 1e3)
+        preds_fc.append(res.n_predictions)
+        ties += len(res.optimal_moves) > 1
+    return {"states": states, "ms": np.array(ms), "predictions": np.array(preds), "labels": labels,
+            "ms_first_costs": np.array(ms_fc), "predictions_first_costs": np.array(preds_fc), "ties": ties}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -119,6 +125,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  enumeration: {tree} (prefix tree), {3 ** costs.depth * costs.depth} (per sequence); "
           f"saved {100 * (1 - p.mean() / tree):.1f} % of the tree's predictions on average")
     print(f"labels: F {counts['F']}  L {counts['L']}  R {counts['R']}  infeasible {counts['-']}")
+    pf = r["predictions_first_costs"]
+    print(f"with each first move's least cost (collect-im): ms/call {_spread(r['ms_first_costs'])}; "
+          f"predictions mean {pf.mean():.1f}; {r['ties']} of {args.n} states have tied optimal first moves")
     bn = min(args.brute_n, args.n)
     if bn > 0:
         bf = np.concatenate([_timed(lambda s=s: enumerate_batched(s, fm, tw, costs.depth), 1)

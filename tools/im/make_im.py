@@ -107,7 +107,7 @@ def train(dataset: Path, model: Path, config: str | None, seed: int, plots: str 
     data.setdefault("im", {})["test_fraction"] = float(test_fraction)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "config.yaml"
-        path.write_text(yaml.safe_dump(data), encoding="utf-8")
+        path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
         load_config(path)                       # the same checks as any config
         return subprocess.run(cmd + ["--config", str(path)], cwd=root).returncode
 
