@@ -27,6 +27,7 @@ class ImSummary:
     moves: dict = field(default_factory=lambda: {"F": 0, "L": 0, "R": 0})
     why: dict = field(default_factory=lambda: {"random": 0, "seek": 0, "backoff": 0})
     predictions: int = 0               # FM predictions over all searches
+    tied: int | None = 0               # labelled steps with several equally cheap optimal first moves (None: unknown)
     seconds: float = 0.0
     interrupted: bool = False
 
@@ -45,6 +46,9 @@ class ImSummary:
         out.append(f"  real moves F {self.moves['F']} L {self.moves['L']} R {self.moves['R']}; by the walk: random "
                    f"{self.why['random']}, seek {self.why['seek']}, backoff {self.why['backoff']}; "
                    f"FM predictions {self.predictions} ({self.predictions / max(self.steps, 1):.0f} per search)")
+        if self.tied is not None:
+            out.append(f"  tied: {self.tied} of the {n} labels have another equally cheap optimal first move (the "
+                       f"search's tie-break F < L < R chose)")
         if self.interrupted:
             out.append("  interrupted: rerun the same command to resume")
         return out
@@ -68,4 +72,6 @@ def summarize_im(out_dir: str | Path) -> ImSummary:
         for w in s.why:
             s.why[w] += int(seq.info.get(f"moves_{w}", "0"))
         s.predictions += int(seq.n_predictions.sum())
+        if s.tied is not None:
+            s.tied = s.tied + int(np.sum(seq.optimal().sum(axis=1) > 1)) if seq.has_first_costs else None
     return s
