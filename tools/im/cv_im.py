@@ -23,7 +23,8 @@ import sys
 
 import numpy as np
 
-from tools.im.train_im import COMPONENT_RULES, PAIRS, TARGETS, agreement, module_targets
+from pta.inverse import PAIRS
+from tools.im.examples import COMPONENT_RULES, TARGETS, agreement, module_targets
 
 
 def cv_outputs(X, ex, targets: str, max_k: int, folds: int):
@@ -84,7 +85,7 @@ def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config
     from robot.errors import BadInputError
     from robot.im_model import blob_mapping_from_config
-    from tools.im.train_im import load_examples
+    from tools.im.examples import load_examples
 
     ap = argparse.ArgumentParser(prog="python -m tools.im.cv_im", description=__doc__.splitlines()[0])
     ap.add_argument("dataset")

@@ -52,9 +52,10 @@ def heldout_scores(model, dataset_dir: Path) -> dict:
     per module (frames labelled with either of its moves, q-hat > 0.5 meaning m1) and IM-DET,
     strict (``accuracy``, ``accuracy_det``: the search's own label) and, when the dataset records
     each first move's least cost (format 2), with any equally cheap optimal first move
-    (``any_optimal``, ``any_optimal_det``; tools.im.train_im.agreement, module_agreement)."""
+    (``any_optimal``, ``any_optimal_det``; tools.im.examples.agreement, module_agreement)."""
     from robot.im_dataset import NO_LABEL, load_im_dataset
-    from tools.im.train_im import PAIRS, agreement, module_agreement
+    from pta.inverse import PAIRS
+    from tools.im.examples import agreement, module_agreement
 
     ds = load_im_dataset(dataset_dir)
     k = max([seq.states.shape[1] for seq in ds] + [1])
