@@ -94,7 +94,8 @@ class OmniCamera:
         self.room = build_room(c.room_size_m, c.room_center_m, c.wall_height_m, c.texture_seed)
 
         # --- every pixel's ray (Sect. 3, "raw pixel -> ray"), pixel centres at k + 0.5
-        v, u = np.mgrid[0:self.height, 0:self.width].astype(np.float64) + 0.5
+        v = np.arange(self.height, dtype=np.float64)[:, None] + 0.5   # broadcast: no full-frame copies
+        u = np.arange(self.width, dtype=np.float64)[None, :] + 0.5
         du, dv = u - cal.cx, v - cal.cy
         r = np.hypot(du, dv)
         phi = np.arctan2(du, -dv)                  # image direction, clockwise from up

@@ -88,6 +88,15 @@ def _mottle(rng: np.random.Generator, shape: tuple[int, int], cells: int, amp: f
     return cv2.resize(small.astype(np.float32), (shape[1], shape[0]), interpolation=cv2.INTER_CUBIC)
 
 
+def _add_noise(img: np.ndarray, rng: np.random.Generator, sd: float, chunk: int = 64) -> None:
+    """img (rows, cols, 3) float32 += N(0, sd) per texel (one value for its 3 channels), drawn a
+    block of rows at a time: the same values as one (rows, cols, 1) draw, without its float64 copy
+    of the whole image (the supervisor's peak memory on the simulated robot)."""
+    for i in range(0, img.shape[0], chunk):
+        j = min(i + chunk, img.shape[0])
+        img[i:j] += rng.normal(0.0, sd, (j - i, img.shape[1], 1)).astype(np.float32)
+
+
 def _rect(img: np.ndarray, lab: np.ndarray | None, c0: float, c1: float, r0: float, r1: float,
           bgr, label: int | None = None) -> None:
     """Paint texel columns [c0, c1) x rows [r0, r1) (float texel coordinates, clipped)."""
@@ -145,7 +154,7 @@ def _walls(rng: np.random.Generator, width: float, depth: float, wall_h: float):
     _rect(img, None, col(g0), col(g0 + 0.9), row(2.05), row(0.0) + 1, GREY_DOOR_BGR)
 
     img += _mottle(rng, (rows, cols), 6, 3.0)[..., None]
-    img += rng.normal(0.0, 2.0, (rows, cols, 1)).astype(np.float32)
+    _add_noise(img, rng, 2.0)
     return img, lab
 
 
@@ -155,9 +164,10 @@ def _floor(rng: np.random.Generator, width: float, depth: float):
     img = np.empty((rows, cols, 3), np.float32)
     img[:] = FLOOR_BGR
     tile = 0.5 * FLOOR_PPM                                   # 0.5 m tiles, slightly different shades
-    ti, tj = np.meshgrid(np.arange(rows) // tile, np.arange(cols) // tile, indexing="ij")
+    ti = (np.arange(rows) // tile).astype(int)                # tile row / column of each texel
+    tj = (np.arange(cols) // tile).astype(int)
     shade = rng.normal(0.0, 3.0, (int(ti.max()) + 1, int(tj.max()) + 1)).astype(np.float32)
-    img += shade[ti.astype(int), tj.astype(int)][..., None]
+    img += shade[ti[:, None], tj[None, :]][..., None]
     grout_r = (np.arange(rows) % tile) < 1.5
     grout_c = (np.arange(cols) % tile) < 1.5
     img[grout_r, :] = GROUT_BGR
@@ -167,7 +177,7 @@ def _floor(rng: np.random.Generator, width: float, depth: float):
         centre = (int(rng.uniform(0, cols)), int(rng.uniform(0, rows)))
         axes = (int(rng.uniform(4, 25)), int(rng.uniform(2, 8)))
         cv2.ellipse(img, centre, axes, float(rng.uniform(0, 180)), 0, 360, (118, 124, 130), -1)
-    img += rng.normal(0.0, 3.0, (rows, cols, 1)).astype(np.float32)
+    _add_noise(img, rng, 3.0)
     return cv2.GaussianBlur(img, (0, 0), 0.8)
 
 
@@ -196,4 +206,4 @@ def build_room(size_m: tuple[float, float], center_m: tuple[float, float], wall_
     labels[wall_row0:wall_row0 + walls.shape[0], :walls.shape[1]] = wall_lab
     cx, cy = float(center_m[0]), float(center_m[1])
     return Room(cx - width / 2, cx + width / 2, cy - depth / 2, cy + depth / 2, float(wall_h),
-                np.clip(atlas, 0, 255).astype(np.uint8), labels, wall_row0, floor_row0)
+                np.clip(atlas, 0, 255, out=atlas).astype(np.uint8), labels, wall_row0, floor_row0)
