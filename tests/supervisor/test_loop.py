@@ -32,13 +32,18 @@ def _poses(link, sup):
     return seen
 
 
-def test_a_straight_corridor_is_driven_through_without_touching():
-    sup, link = rig(fast_config(), CORRIDOR)
+
+def run_closing(sup, link):
+    """Run the supervisor to its end; (its record, the run's summary); the link closed either way."""
     try:
         rec = sup.run()
-        s = summary(rec, link)
+        return rec, summary(rec, link)
     finally:
         link.close()
+
+def test_a_straight_corridor_is_driven_through_without_touching():
+    sup, link = rig(fast_config(), CORRIDOR)
+    rec, s = run_closing(sup, link)
     assert s["labels"] and set(s["labels"]) == {"corridor"}
     assert s["collided"] is False and link.world.collided is False
     assert s["through"] is True
@@ -52,11 +57,7 @@ def test_a_straight_corridor_is_driven_through_without_touching():
 
 def test_a_dead_end_is_recognised_and_turned_away_from_without_touching():
     sup, link = rig(fast_config(), DEAD_END)
-    try:
-        rec = sup.run()
-        s = summary(rec, link)
-    finally:
-        link.close()
+    rec, s = run_closing(sup, link)
     assert s["labels"][0] == "dead_end"
     assert rec.moves.startswith("L" * 13)          # 13 x 13.7 deg executed = about 180 deg
     x0, y0, th0 = rec.true_path[0]
@@ -404,11 +405,7 @@ class _Verdicts:
 def test_one_dead_end_verdict_after_entering_does_not_turn_the_robot_it_drives_on_through():
     sup, link = rig(fast_config(), CORRIDOR)
     sim = sup.simulation = _Verdicts(sup, lambda c, i: c == 3, blind=False)
-    try:
-        rec = sup.run()
-        s = summary(rec, link)
-    finally:
-        link.close()
+    rec, s = run_closing(sup, link)
     assert s["labels"][2] == "dead_end" and s["plans"][2] == "prefix"
     assert "dead_end" not in s["labels"][3:]
     assert rec.turned_away == 0 and s["collided"] is False and s["through"] is True
@@ -420,11 +417,7 @@ def test_after_entering_dead_end_cycles_in_a_row_turn_the_robot_away_without_tou
     cfg = fast_config(dead_end_cycles=3)
     sup, link = rig(cfg, CORRIDOR, cycles=5)
     sup.simulation = _Verdicts(sup, lambda c, i: c >= 3, blind=True)
-    try:
-        rec = sup.run()
-        s = summary(rec, link)
-    finally:
-        link.close()
+    rec, s = run_closing(sup, link)
     assert s["labels"] == ["corridor", "corridor", "dead_end", "dead_end", "dead_end"]
     assert s["plans"] == ["enter", "way_on", "wait", "wait", "turn_away"]
     assert rec.turn_away_cycles == [5] and rec.turned_away == 1
@@ -439,10 +432,6 @@ def test_after_entering_dead_end_cycles_in_a_row_turn_the_robot_away_without_tou
 def test_at_the_entrance_one_run_of_the_cycle_that_finds_a_way_in_is_enough():
     sup, link = rig(fast_config(corridor_runs=1), CORRIDOR)
     sup.simulation = _Verdicts(sup, lambda c, i: i != 3, blind=True)     # only the 4th run of each cycle
-    try:
-        rec = sup.run()
-        s = summary(rec, link)
-    finally:
-        link.close()
+    rec, s = run_closing(sup, link)
     assert s["labels"][0] == "corridor" and s["plans"][0] == "enter"
     assert s["through"] is True and s["collided"] is False and rec.turned_away == 0
