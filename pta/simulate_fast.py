@@ -299,40 +299,48 @@ def _decide(im_type, q, rng):
     return _draw(p0 / total, p1 / total, u)
 
 
+# The criterion and the tactile threshold as one float array ``cr`` (NaN: an extra that is off),
+# laid out by :func:`_criterion_array`:
+W_MAX, MAX_TURNS, MAX_IMB, MAX_W, MAX_BACK, CLEAR, MIN_PROG, MAX_ROT, STEP, TURN = range(10)
+
+
 @njit(cache=True)
-def _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px):
-    """The running criteria after move t - 1: end code, or -1."""
-    if _collides(states[t], n, w_max):
+def _turns(moves, t):
+    """(left, right) turns in moves[:t]."""
+    n_l, n_r = 0, 0
+    for a in range(t):
+        if moves[a] == 1:
+            n_l += 1
+        elif moves[a] == 2:
+            n_r += 1
+    return n_l, n_r
+
+
+@njit(cache=True)
+def _checked(states, moves, t, n, n_l, n_r, cr):
+    """After move t - 1: a running violation's code (pta.simulate._running_violation), 0 when
+    through (pta.simulate._through), else -1."""
+    if _collides(states[t], n, cr[W_MAX]):
         return 1
-    if n_l + n_r > max_turns:
+    if n_l + n_r > cr[MAX_TURNS]:
         return 2
-    if abs(n_l - n_r) > max_imb:
+    if abs(n_l - n_r) > cr[MAX_IMB]:
         return 3
-    if max_w_px == max_w_px and _collides(states[t], n, max_w_px):
+    if cr[MAX_W] == cr[MAX_W] and _collides(states[t], n, cr[MAX_W]):
         return 4
-    return -1
-
-
-@njit(cache=True)
-def _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px, max_back, clear_px, min_prog,
-             max_rot, step_m, turn_deg):
-    """After move t - 1: a running violation's code, 0 when through (pta.simulate._through), else -1."""
-    end = _running(states, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px)
-    if end >= 0:
-        return end
-    if max_back == max_back and moves[t - 1] == 0 and _progress(moves, t, step_m, turn_deg) < -max_back:
+    if (cr[MAX_BACK] == cr[MAX_BACK] and moves[t - 1] == 0
+            and _progress(moves, t, cr[STEP], cr[TURN]) < -cr[MAX_BACK]):
         return 9
-    if not clear_px == clear_px:
+    if not cr[CLEAR] == cr[CLEAR]:
         return -1
     for o in range(n):
-        if not abs(states[t, o, 1]) > clear_px:
+        if not abs(states[t, o, 1]) > cr[CLEAR]:
             return -1
-    return 0 if _end(moves, t, min_prog, max_rot, step_m, turn_deg) == 0 else -1
+    return 0 if _end(moves, t, cr) == 0 else -1
 
 
 @njit(cache=True)
-def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, w_max, max_turns, max_imb,
-            max_w_px, max_back, clear_px, min_prog, max_rot, step_m, turn_deg):
+def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, cr):
     """Append ``move`` at step t: predict it, count its turn, check the running criteria and the
     through criterion.  Returns (t + 1, n_l, n_r, end); the caller counts the FM invocation."""
     _predict(states[t], states[t + 1], n, move, kind, coef, rot, pan_w, corr)
@@ -342,8 +350,7 @@ def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, w
         n_l += 1
     elif move == 2:
         n_r += 1
-    return t, n_l, n_r, _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px, max_back,
-                                 clear_px, min_prog, max_rot, step_m, turn_deg)
+    return t, n_l, n_r, _checked(states, moves, t, n, n_l, n_r, cr)
 
 
 @njit(cache=True)
@@ -359,26 +366,20 @@ def _progress(moves, t, step_m, turn_deg):
 
 
 @njit(cache=True)
-def _end(moves, t, min_prog, max_rot, step_m, turn_deg):
+def _end(moves, t, cr):
     """The end criteria of a complete sequence: end code, or 0 (met)."""
-    if min_prog == min_prog and _progress(moves, t, step_m, turn_deg) < min_prog:
+    if cr[MIN_PROG] == cr[MIN_PROG] and _progress(moves, t, cr[STEP], cr[TURN]) < cr[MIN_PROG]:
         return 6
-    if max_rot == max_rot:
-        n_l, n_r = 0, 0
-        for a in range(t):
-            if moves[a] == 1:
-                n_l += 1
-            elif moves[a] == 2:
-                n_r += 1
-        if abs((n_l - n_r) * turn_deg) > max_rot:
+    if cr[MAX_ROT] == cr[MAX_ROT]:
+        n_l, n_r = _turns(moves, t)
+        if abs((n_l - n_r) * cr[TURN]) > cr[MAX_ROT]:
             return 7
     return 0
 
 
 @njit(cache=True)
 def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, partial,
-         max_turns, max_imb, agree, max_w_px, max_back, min_prog, max_rot, clear_px, step_m, turn_deg,
-         max_steps, max_trials, max_im, w_max, rng,
+         cr, agree, max_steps, max_trials, max_im, rng,
          out_moves, out_len, out_end, out_fm, out_im):
     """One run (pta.simulate.simulate_run); fills out_* per trial, returns (trials, met)."""
     n = s0.shape[0]
@@ -403,20 +404,13 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
         else:
             t = 0
             states[0] = s0                                 # FORWARD may have re-predicted it
-        n_l, n_r = 0, 0
-        for a in range(t):
-            if moves[a] == 1:
-                n_l += 1
-            elif moves[a] == 2:
-                n_r += 1
+        n_l, n_r = _turns(moves, t)
         fm, im = 0, 0
         end = -1
         for _ in range(n_forced):                          # the PARTIAL restart's rotations
             if t >= max_steps:
                 break
-            t, n_l, n_r, end = _append(states, moves, t, n, forced, kind, coef, rot, pan_w, corr, n_l, n_r,
-                                       w_max, max_turns, max_imb, max_w_px, max_back, clear_px, min_prog,
-                                       max_rot, step_m, turn_deg)
+            t, n_l, n_r, end = _append(states, moves, t, n, forced, kind, coef, rot, pan_w, corr, n_l, n_r, cr)
             fm += 1
             if end >= 0:
                 break
@@ -442,30 +436,26 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
                     fm += 1
                     _predict(states[t], ahead, n, 0, kind, coef, rot, pan_w, corr)
                     fm += 1
-                    if not _collides(ahead, n, w_max):     # a forward move instead
+                    if not _collides(ahead, n, cr[W_MAX]):  # a forward move instead
                         states[t + 1] = ahead
                         moves[t] = 0
                         t += 1
-                        end = _checked(states, moves, t, n, n_l, n_r, w_max, max_turns, max_imb, max_w_px,
-                                       max_back, clear_px, min_prog, max_rot, step_m, turn_deg)
+                        end = _checked(states, moves, t, n, n_l, n_r, cr)
                     elif ao == 3:                          # two turns in the first's direction
                         for _ in range(2):
                             if t >= max_steps:
                                 break
                             t, n_l, n_r, end = _append(states, moves, t, n, prev, kind, coef, rot, pan_w, corr,
-                                                       n_l, n_r, w_max, max_turns, max_imb, max_w_px,
-                                                       max_back, clear_px, min_prog, max_rot, step_m, turn_deg)
+                                                       n_l, n_r, cr)
                             fm += 1
                             if end >= 0:
                                 break
                     continue
-            t, n_l, n_r, end = _append(states, moves, t, n, m, kind, coef, rot, pan_w, corr, n_l, n_r,
-                                       w_max, max_turns, max_imb, max_w_px, max_back, clear_px, min_prog,
-                                       max_rot, step_m, turn_deg)
+            t, n_l, n_r, end = _append(states, moves, t, n, m, kind, coef, rot, pan_w, corr, n_l, n_r, cr)
             fm += 1
         if end < 0:
-            end = _end(moves, t, min_prog, max_rot, step_m, turn_deg)
-            if end == 0 and clear_px == clear_px:
+            end = _end(moves, t, cr)
+            if end == 0 and cr[CLEAR] == cr[CLEAR]:
                 end = 8                                    # survived, but never through
         out_moves[trials, :t] = moves[:t]
         out_len[trials] = t
@@ -503,6 +493,16 @@ def _fm_arrays(fm: ForwardModel):
 
 def _off(v) -> float:
     return math.nan if v is None else float(v)
+
+
+def _criterion_array(c: CorridorCriterion, limits: Limits, pan_w: int) -> np.ndarray:
+    """The ``cr`` array of the compiled checks (layout: W_MAX ... TURN above)."""
+    cr = np.empty(10)
+    cr[W_MAX], cr[MAX_TURNS], cr[MAX_IMB] = float(limits.w_max), c.max_turns, c.max_turn_imbalance
+    cr[MAX_W], cr[MAX_BACK] = _off(c.max_w_px), _off(c.max_retreat_m)
+    cr[CLEAR], cr[MIN_PROG], cr[MAX_ROT] = c.clear_px(pan_w), _off(c.min_progress_m), _off(c.max_net_rotation_deg)
+    cr[STEP], cr[TURN] = c.step_m, c.turn_deg
+    return cr
 
 
 _NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0, 1571, 214, 1, 1]))
@@ -547,12 +547,8 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
     c = criterion
     trials, met = _run(s0, kind, coef, rot, pan_w, corr, _IM_CODE[condition.im], prefix, const, circle,
                        _AO_CODE[condition.anti_oscillation], condition.restart == Restart.PARTIAL,
-                       int(c.max_turns), int(c.max_turn_imbalance), int(c.trials_to_agree),
-                       _off(c.max_w_px), _off(c.max_retreat_m), _off(c.min_progress_m), _off(c.max_net_rotation_deg),
-                       float(c.clear_px(fm.pan_w)),
-                       float(c.step_m), float(c.turn_deg), int(ms), int(mt),
-                       int(limits.max_im_invocations), float(limits.w_max), rng,
-                       out_moves, out_len, out_end, out_fm, out_im)
+                       _criterion_array(c, limits, fm.pan_w), int(c.trials_to_agree), int(ms), int(mt),
+                       int(limits.max_im_invocations), rng, out_moves, out_len, out_end, out_fm, out_im)
     results = tuple(TrialResult(format_moves(out_moves[i, :out_len[i]]), TrialEnd(int(out_end[i])),
                                 int(out_fm[i]), int(out_im[i])) for i in range(trials))
     return RunResult(label=run_label(met >= c.trials_to_agree), trials=int(trials),
