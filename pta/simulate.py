@@ -142,6 +142,14 @@ CONDITIONS: tuple[Condition, ...] = tuple(Condition(i, a, r) for i in IMType for
 
 
 # --------------------------------------------------------------------------- criteria, limits
+def _check_counts(obj, names: tuple[str, ...], least: int, what: str) -> None:
+    """Each of obj's fields ``names`` an integer (not a bool) of at least ``least``, else ValueError."""
+    for name in names:
+        v = getattr(obj, name)
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < least:
+            raise ValueError(f"{name}: expected a {what} integer, got {v!r}")
+
+
 @dataclass(frozen=True)
 class CorridorCriterion:
     """When a trial shows a passage, from motor data (paper Sect. 3.4) plus optional extras.
@@ -187,10 +195,7 @@ class CorridorCriterion:
     turn_deg: float = 13.7
 
     def __post_init__(self):
-        for name in ("max_turns", "max_turn_imbalance", "trials_to_agree"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
-                raise ValueError(f"{name}: expected a non-negative integer, got {v!r}")
+        _check_counts(self, ("max_turns", "max_turn_imbalance", "trials_to_agree"), 0, "non-negative")
         if self.trials_to_agree < 1:
             raise ValueError(f"trials_to_agree: must be at least 1, got {self.trials_to_agree}")
         for name in ("max_w_px", "max_retreat_m", "min_progress_m", "max_net_rotation_deg", "clear_ahead_deg", "step_m",
@@ -224,10 +229,7 @@ class Limits:
     w_max: float = 215.0
 
     def __post_init__(self):
-        for name in ("max_steps", "max_trials", "max_im_invocations"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-                raise ValueError(f"{name}: expected a positive integer, got {v!r}")
+        _check_counts(self, ("max_steps", "max_trials", "max_im_invocations"), 1, "positive")
         if not math.isfinite(float(self.w_max)):
             raise ValueError(f"w_max: expected a finite number, got {self.w_max!r}")
 
