@@ -14,7 +14,7 @@ import argparse
 import importlib
 import sys
 
-from robot.errors import BadInputError, PtaError
+from robot.errors import PtaError, report_error
 
 # command name -> (module under robot.commands, one-line help).  Only commands that exist are
 # listed (add the line with the module); a listed command whose module does not import is a
@@ -96,12 +96,8 @@ def main(argv: list[str] | None = None) -> int:
         overrides, names = config_overrides(modules[args.command], args)
         cfg = load_config(args.config, overrides, names)
         return int(modules[args.command].run(args, cfg) or 0)
-    except BadInputError as err:
-        print(f"pta-robot {args.command}: {err}", file=sys.stderr)
-        return 2
     except PtaError as err:
-        print(f"pta-robot {args.command}: {type(err).__name__}: {err}", file=sys.stderr)
-        return 1
+        return report_error(f"pta-robot {args.command}", err)
     except KeyboardInterrupt:
         print(f"pta-robot {args.command}: interrupted", file=sys.stderr)
         return 130

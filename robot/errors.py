@@ -48,3 +48,15 @@ class RobotMotionError(RobotError):
 
 class CameraError(RobotError):
     """A frame source stopped delivering frames or cannot be opened."""
+
+
+def report_error(prog: str, err: PtaError) -> int:
+    """One line on stderr for an error that ends a command, and its exit code: ``prog: message``
+    for bad input (2), ``prog: ErrorType: message`` for any other pta-robot error (1)."""
+    import sys
+
+    if isinstance(err, BadInputError):
+        print(f"{prog}: {err}", file=sys.stderr)
+        return 2
+    print(f"{prog}: {type(err).__name__}: {err}", file=sys.stderr)
+    return 1

@@ -17,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-from robot.errors import BadInputError, PtaError
+from robot.errors import PtaError, report_error
 
 TABLE_FILES = {"success": "table1-success.md", "trials": "table2-trials.md", "fm": "table3-fm.md"}
 
@@ -87,12 +87,8 @@ def main(argv) -> int:
         seconds = time.perf_counter() - t0
         command = "python -m tools.experiment " + shlex.join(argv)
         aggs = write_results(Path(args.out), records, provenance(command.strip(), cfg, len(records), seconds))
-    except BadInputError as err:
-        print(f"experiment: {err}", file=sys.stderr)
-        return 2
     except PtaError as err:
-        print(f"experiment: {type(err).__name__}: {err}", file=sys.stderr)
-        return 1
+        return report_error("experiment", err)
     for cond in [str(c) for c in conditions]:
         print(summary_line(cond, aggs[cond]))
     print(f"{len(records)} runs in {seconds:.1f} s; tables and runs.csv in {args.out}/")

@@ -15,8 +15,6 @@ import sys
 
 import numpy as np
 
-from robot.errors import BadInputError
-
 
 def picture(cfg, world: str, condition: str | None, seed: int, frame_seed: int | None = None):
     """(image, view, start, result, sim) of one run, as the command draws it."""
@@ -42,7 +40,7 @@ def picture(cfg, world: str, condition: str | None, seed: int, frame_seed: int |
 
 def main(argv) -> int:
     from robot.config import load_config
-    from robot.errors import PtaError
+    from robot.errors import PtaError, report_error
     from robot.imagefile import write_image
 
     ap = argparse.ArgumentParser(prog="python -m tools.experiment.fig7", description=__doc__.splitlines()[0])
@@ -57,12 +55,8 @@ def main(argv) -> int:
         img, _, _, result, _ = picture(load_config(args.config), args.world, args.condition, args.seed,
                                        args.frame_seed)
         write_image(args.out, img)
-    except BadInputError as err:
-        print(f"fig7: {err}", file=sys.stderr)
-        return 2
     except PtaError as err:
-        print(f"fig7: {type(err).__name__}: {err}", file=sys.stderr)
-        return 1
+        return report_error("fig7", err)
     print(f"{args.out}: {result.label}, {result.trials} trial(s), {result.fm_invocations} FM invocations")
     return 0
 

@@ -22,7 +22,7 @@ from tools.fm.fitting import _provenance, fit_dataset, print_table
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
-    from robot.errors import BadInputError
+    from robot.errors import BadInputError, report_error
     from robot.models import save_model
 
     ap = argparse.ArgumentParser(prog="python -m tools.fm.fit_fm", description=__doc__.splitlines()[0])
@@ -38,8 +38,7 @@ def main(argv: list[str] | None = None) -> int:
         ds_ = load_dataset(args.dataset)
         fit = fit_dataset(ds_, radius_m=cfg.world.obstacle_diameter_m / 2)
     except BadInputError as err:
-        print(f"fit_fm: {err}", file=sys.stderr)
-        return 2
+        return report_error("fit_fm", err)
     except ValueError as err:
         print(f"fit_fm: {args.dataset}: {err}", file=sys.stderr)
         return 2
@@ -62,8 +61,7 @@ def main(argv: list[str] | None = None) -> int:
             for p in fig5(s, m, ds, models, project_path(args.plots), pan_w=ds_.pan_w):
                 print(f"wrote {p}")
     except BadInputError as err:
-        print(f"fit_fm: {err}", file=sys.stderr)
-        return 2
+        return report_error("fit_fm", err)
     return 0
 
 

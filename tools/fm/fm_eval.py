@@ -28,7 +28,7 @@ from tools.fm.evaluation import HORIZON, _label, default_models, report
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import DEFAULT_CONFIG, load_config
-    from robot.errors import BadInputError
+    from robot.errors import BadInputError, report_error
     from robot.models import load_model
 
     ap = argparse.ArgumentParser(prog="python -m tools.fm.fm_eval", description=__doc__.splitlines()[0])
@@ -58,8 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"fm_eval: {err}", file=sys.stderr)
         return 2
     except BadInputError as err:
-        print(f"fm_eval: {err}", file=sys.stderr)
-        return 2
+        return report_error("fm_eval", err)
     correction = CorrectionStep(w_from_y=cfg.forward.w_from_y, y_from_w=cfg.forward.y_from_w)
     report(models, Camera.from_config(cfg), correction, dataset, distances,
            step_m=cfg.robot.step_mm / 1000 * cfg.sim.forward_fraction, w_max=args.contact_w,

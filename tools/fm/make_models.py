@@ -317,7 +317,7 @@ def print_notes(cfg, out_models: str, chosen: Candidate) -> None:
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
     from robot.dataset import load_dataset
-    from robot.errors import BadInputError
+    from robot.errors import BadInputError, report_error
     from tools.fm.fitting import fit_dataset, print_table
 
     args = build_parser().parse_args(argv)
@@ -342,8 +342,7 @@ def main(argv: list[str] | None = None) -> int:
         print("make_models: interrupted; rerun the same command to resume the collection", file=sys.stderr)
         return 1
     except BadInputError as err:
-        print(f"make_models: {err}", file=sys.stderr)
-        return 2
+        return report_error("make_models", err)
     except ValueError as err:
         print(f"make_models: {args.dataset or args.out or 'dataset'}: {err}", file=sys.stderr)
         return 2

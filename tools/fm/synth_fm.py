@@ -21,7 +21,7 @@ from tools.fm.synth import write_dataset
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config
-    from robot.errors import BadInputError
+    from robot.errors import BadInputError, report_error
 
     ap = argparse.ArgumentParser(prog="python -m tools.fm.synth_fm", description=__doc__.splitlines()[0])
     ap.add_argument("--out", required=True, help="dataset folder (resumed if it exists)")
@@ -35,8 +35,7 @@ def main(argv: list[str] | None = None) -> int:
         cam = Camera.from_config(load_config(args.config))
         w = write_dataset(args.out, args.sequences, args.seed, cam, step_m=args.step, noise_sd=args.noise)
     except BadInputError as err:
-        print(f"synth_fm: {err}", file=sys.stderr)
-        return 2
+        return report_error("synth_fm", err)
     print(f"{args.out}: {len(w.completed)} sequences")
     return 0
 

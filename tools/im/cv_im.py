@@ -83,7 +83,7 @@ def report(ex, X, max_k: int, folds: int) -> dict:
 def main(argv: list[str] | None = None) -> int:
     from pta.blob import draw
     from robot.config import load_config
-    from robot.errors import BadInputError
+    from robot.errors import BadInputError, report_error
     from robot.im_model import blob_mapping_from_config
     from tools.im.examples import load_examples
 
@@ -109,8 +109,7 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as err:
             raise BadInputError(f"{args.dataset}: {err}") from None
     except BadInputError as err:
-        print(f"cv_im: {err}", file=sys.stderr)
-        return 2
+        return report_error("cv_im", err)
     print(f"{args.dataset}: {len(ex.labels)} frames, {n_arr} arrangements, {folds} folds by arrangement"
           + (f"; {np.mean(ex.optimal.sum(axis=1) > 1):.1%} of the frames have tied first moves"
              if ex.optimal is not None else "; first costs not recorded (format 1)"))

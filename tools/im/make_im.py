@@ -143,7 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
-    from robot.errors import BadInputError, RobotError
+    from robot.errors import BadInputError, RobotError, report_error
     from robot.im_dataset import load_im_dataset
     from robot.im_model import load_im
 
@@ -194,8 +194,7 @@ def main(argv: list[str] | None = None) -> int:
         print("make_im: interrupted; rerun the same command to resume the collection", file=sys.stderr)
         return 1
     except BadInputError as err:
-        print(f"make_im: {err}", file=sys.stderr)
-        return 2
+        return report_error("make_im", err)
     except RobotError as err:       # e.g. the simulated robot's link lost on a loaded machine
         print(f"make_im: {err}; the complete starts are kept, rerun the same command to resume", file=sys.stderr)
         return 1

@@ -205,13 +205,12 @@ def print_report(rows: list[tuple[str, str, str]], tally: Tally) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from robot.errors import BadInputError
+    from robot.errors import BadInputError, report_error
 
     try:
         return _main(argv)
     except BadInputError as err:
-        print(f"measure_perception: {err}", file=sys.stderr)
-        return 2
+        return report_error("measure_perception", err)
 
 
 def _main(argv: list[str] | None) -> int:
