@@ -245,6 +245,20 @@ def test_retreat_ends_the_trial_at_the_forward_move_that_goes_back_past_the_star
     assert r.trial_results[0].end == TrialEnd.RETREAT        # ... the first forward move after it does
 
 
+def test_retreat_exactly_at_the_limit_is_allowed_in_both_implementations():
+    """Headings 0 or 180 deg and 0.125 m steps keep every progress exact: a trial may stand exactly
+    0.25 m behind its start; the RETREAT comes at the first forward move past it (-0.375 m)."""
+    crit = CorridorCriterion(max_retreat_m=0.25, step_m=0.125, turn_deg=180.0, max_turns=60, max_turn_imbalance=60)
+    cond, back = Condition.parse("RANDOM/NONE/FULL"), []
+    for seed in range(40):
+        a = simulate_run(EMPTY, PAPER, None, cond, np.random.default_rng(seed), crit, Limits(max_trials=5))
+        b = simulate_run_fast(EMPTY, PAPER, None, cond, np.random.default_rng(seed), crit, Limits(max_trials=5))
+        assert a == b
+        back += [progress_m(parse_moves(t.sequence), 0.125, 180.0) for t in a.trial_results
+                 if t.end == TrialEnd.RETREAT]
+    assert len(back) > 20 and set(back) == {-0.375}
+
+
 def test_conditions_parse_and_print():
     assert len(CONDITIONS) == 24 and len(set(CONDITIONS)) == 24
     c = Condition.parse("prob/forward-continue/full")
