@@ -117,6 +117,7 @@ collect_im:  # inverse-model training collection
   cost_rotation: 20.0  # short-term search: cost of L or R (paper: 20)
   cost_switch: 10.0  # short-term search: switching between translation and rotation (paper: 10)
   cost_reversal: 1000.0  # short-term search: switching between the rotations (paper: 1000)
+  tie_break: clearance  # short-term search: of equally cheap sequences take the one farthest from the obstacles (clearance: least sum of the nearest obstacle's w over its states) or the first in letter order F < L < R (prefix); pta/search.py
   time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-im --time-scale)
 im:  # inverse model
   model: models/im.npz  # IM file (relative to the project root), with its YAML sidecar models/im.yaml

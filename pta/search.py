@@ -20,13 +20,25 @@ move).  Decisions this module makes, and why:
   keep w (the paper's, ours) a contact ahead stays a contact after turning, so such states
   usually come out infeasible anyway.  :attr:`SearchResult.start_contact` says whether s0
   was in contact, so the caller (the collection) can keep or drop such examples.
-* **Ties** (equal cost, which integer costs make common) go to the lexicographically
-  smallest sequence with F < L < R.  That prefers the sequence whose first turn comes
-  latest (the longest straight run from now: the paper's "stay at a straight track as long
-  as possible"), so the label is F whenever an optimal sequence starts with F; between
-  mirror-image detours of equal cost it prefers L.  The L-before-R part is arbitrary and
-  biases labels to the left in symmetric scenes (the paper's own counts, ca. 2,400 L
-  against 1,100 R, are consistent with a rule like it, but it does not say).
+* **Ties** (equal cost, which integer costs make common) are broken by
+  ``SearchCosts.tie_break``:
+
+  - ``"clearance"`` (the configured default, ``collect_im.tie_break``): the sequence that
+    keeps farther from the obstacles, i.e. of least *clearance cost*, the sum over its
+    predicted states s_1 .. s_D of the largest w in each (px; the nearest obstacle; a state
+    with none counts 0); equal clearance then as ``"prefix"``.  Of LFFFFFF and FFFFFFL (30
+    each) it takes the one that moves away from the nearest obstacle, and of mirror-image
+    detours the one on the open side.  The label then follows from the picture (where the
+    nearest obstacles are), which a linear IM can learn, instead of from the letter order:
+    on held-out frames the IM agreed 88.6 % with labels made this way and 83.6 % with
+    ``"prefix"`` labels (the README gives the comparison).
+  - ``"prefix"``: the lexicographically smallest sequence with F < L < R.  That prefers the
+    sequence whose first turn comes latest (the paper's "stay at a straight track as long
+    as possible"), so the label is F whenever an optimal sequence starts with F; between
+    mirror-image detours of equal cost it prefers L.  The L-before-R part is arbitrary and
+    biases labels to the left in symmetric scenes.
+
+  The paper does not say how it broke ties.
 * **Every sequence collides:** the result has ``feasible=False``, ``first_move=None``,
   ``sequence=()`` and ``cost=inf``; what to do then is the caller's decision.
 * **Each first move's least cost** (``first_costs=True``): the search goes on after the best
@@ -38,15 +50,17 @@ move).  Decisions this module makes, and why:
   one turn costs 30 at the start (LFFFFFF) or at the end (FFFFFFL), and mirror-image
   detours cost the same.
 
-The search is A* over the tree of move prefixes, ordered by (g + h, prefix): g is the
-cost so far, h the exact cost-to-go of the collision-free relaxation (a small dynamic
-programme over (moves left, last move)), so h is consistent and the first complete
-sequence taken off the queue is optimal and, with the prefix as the tie key, the
-lexicographically smallest optimal one.  A prefix's state is predicted only when it is
-taken off the queue, and a colliding prefix cuts its whole subtree: a free run costs
-``depth`` predictions, against 3 + 9 + ... + 3^7 = 3279 for enumerating the prefix tree
-(2187 * 7 = 15309 sequence by sequence).  The result equals enumeration of all 3^D
-sequences (tests/test_search.py holds it to one).
+The search is A* over the tree of move prefixes, ordered by (g + h, clearance so far,
+prefix) (clearance only under ``"clearance"``): g is the cost so far, h the exact
+cost-to-go of the collision-free relaxation (a small dynamic programme over (moves left,
+last move)), so h is consistent; clearance only grows along a prefix (every increment is
+>= 0), so each key is a lexicographic lower bound on every completion of its prefix, and the
+first complete sequence taken off the queue is the optimum of (cost, clearance, prefix).  A
+prefix's state is predicted only when it is taken off the queue (under ``"clearance"`` a
+complete sequence goes back on the queue once with its full clearance), and a colliding
+prefix cuts its whole subtree: a free run costs ``depth`` predictions, against 3 + 9 + ... +
+3^7 = 3279 for enumerating the prefix tree (2187 * 7 = 15309 sequence by sequence).  The
+result equals enumeration of all 3^D sequences (tests/pta/test_search.py holds it to one).
 """
 from __future__ import annotations
 
@@ -59,11 +73,12 @@ import numpy as np
 from pta.forward import ForwardModel, tactile
 from pta.moves import Move
 
-__all__ = ["SearchCosts", "SearchResult", "short_term_search", "label_many"]
+__all__ = ["SearchCosts", "SearchResult", "TIE_BREAKS", "clearance_cost", "short_term_search", "label_many"]
 
 _F, _L, _R = int(Move.FORWARD), int(Move.LEFT), int(Move.RIGHT)
 _START = 3  # "no previous move" row of the transition table
 _MOVES = (_F, _L, _R)  # expansion order; the heap key decides the order of search
+TIE_BREAKS = ("clearance", "prefix")   # SearchCosts.tie_break (module docstring)
 
 
 @dataclass(frozen=True)
@@ -74,6 +89,8 @@ class SearchCosts:
     switch : cost when F follows a turn or a turn follows F.
     reversal : cost when L follows R or R follows L.
     depth : moves per simulated sequence (paper: 7), 1 .. 12 (3^12 sequences is already far past use).
+    tie_break : how sequences of equal cost are ranked, one of :data:`TIE_BREAKS` (module
+        docstring); the default is the paper-neutral letter order, the config's is clearance.
     All costs finite and >= 0 (the search's bound needs non-negative costs).
     """
 
@@ -82,6 +99,7 @@ class SearchCosts:
     switch: float = 10.0
     reversal: float = 1000.0
     depth: int = 7
+    tie_break: str = "prefix"
 
     def __post_init__(self):
         for name in ("forward", "rotation", "switch", "reversal"):
@@ -94,6 +112,8 @@ class SearchCosts:
         if isinstance(d, bool) or not isinstance(d, (int, np.integer)) or not 1 <= int(d) <= 12:
             raise ValueError(f"SearchCosts.depth: expected an integer in [1, 12], got {d!r}")
         object.__setattr__(self, "depth", int(d))
+        if self.tie_break not in TIE_BREAKS:
+            raise ValueError(f"SearchCosts.tie_break: expected one of {list(TIE_BREAKS)}, got {self.tie_break!r}")
 
     def move_costs(self) -> np.ndarray:
         """(3,) cost of each move, indexed by Move value."""
@@ -135,6 +155,8 @@ class SearchResult:
         for the search; see the module docstring).
     first_costs : (3,) least cost of a collision-free sequence starting with F, L, R (inf:
         none), when the search was asked for them (``first_costs=True``), else None.
+    clearance : the best sequence's clearance cost (:func:`clearance_cost`), px; inf when
+        infeasible.
     """
 
     first_move: Move | None
@@ -144,6 +166,7 @@ class SearchResult:
     n_predictions: int
     start_contact: bool
     first_costs: tuple[float, float, float] | None = None
+    clearance: float = math.inf
 
     @property
     def optimal_moves(self) -> tuple[Move, ...] | None:
@@ -166,6 +189,14 @@ def _check_state(s0) -> np.ndarray:
     return s
 
 
+def clearance_cost(state: np.ndarray) -> float:
+    """One predicted state's share of a sequence's clearance cost: its largest w, px (0 when no
+    obstacle is present or every w is negative), so that the sum over a sequence never falls."""
+    w = state[:, 0]
+    w = w[~np.isnan(w)]
+    return max(0.0, float(w.max())) if len(w) else 0.0
+
+
 def short_term_search(s0, fm: ForwardModel, tactile_w: float,
                       costs: SearchCosts = SearchCosts(), first_costs: bool = False) -> SearchResult:
     """The least-cost collision-free move sequence from s0 (paper Sect. 3.3.2).
@@ -175,7 +206,7 @@ def short_term_search(s0, fm: ForwardModel, tactile_w: float,
         every step is ``fm.predict`` of the previous predicted state.
     tactile_w : px; a predicted state with any w above it is a collision (tactile FM,
         Sect. 3.2.3; the paper's camera: 215 px).
-    costs : motor costs and depth.
+    costs : motor costs, depth and tie-break.
     first_costs : also find each first move's least cost (module docstring; more predictions).
     Returns a :class:`SearchResult`; ties and the every-sequence-collides case as the module
     docstring says.
@@ -187,45 +218,57 @@ def short_term_search(s0, fm: ForwardModel, tactile_w: float,
     depth = costs.depth
     move, trans, h = costs.move_costs().tolist(), costs.transition_costs().tolist(), costs.cost_to_go().tolist()
 
-    # Queue entries (f, prefix, g, parent state): the prefix's own state is predicted when it
-    # is popped.  Prefixes are unique, so comparisons never reach g or the arrays.
+    # Queue entries (f, c, prefix, done, g, state): f = g + h; c the clearance cost so far when
+    # tie_break is "clearance" (else 0, so the order is (f, prefix)); done 0 for a prefix whose
+    # own state is predicted when it is popped (state = its parent's), 1 for a complete sequence
+    # back on the queue with its full clearance.  (f, c, prefix, done) is unique, so comparisons
+    # never reach g or the arrays.
+    by_clearance = costs.tie_break == "clearance"
     heap: list = []
 
-    def push_children(prefix: tuple, g: float, state: np.ndarray) -> None:
+    def push_children(prefix: tuple, g: float, c: float, state: np.ndarray) -> None:
         last = prefix[-1] if prefix else _START
         left = depth - len(prefix) - 1  # moves after the child
         for m in _MOVES:
             g2 = g + trans[last][m] + move[m]
-            heapq.heappush(heap, (g2 + h[left][m], prefix + (m,), g2, state))
+            heapq.heappush(heap, (g2 + h[left][m], c, prefix + (m,), 0, g2, state))
 
-    push_children((), 0.0, s0)
+    push_children((), 0.0, 0.0, s0)
     n_pred = 0
-    best = None                           # (cost, prefix) of the first complete sequence popped
+    best = None                           # (cost, clearance, prefix) of the first complete sequence popped
     settled = [math.inf, math.inf, math.inf]   # least cost per first move, once popped complete
+    clear_of = {}                         # clearance cost of each popped prefix (for the result)
     while heap:
-        _, prefix, g, parent = heapq.heappop(heap)
+        f, c, prefix, done, g, parent = heapq.heappop(heap)
         if best is not None and settled[prefix[0]] < math.inf:
             continue                      # this first move already has its least cost
-        state = fm.predict(parent, prefix[-1])
-        n_pred += 1
-        if tactile(state, tactile_w):
-            continue                      # a collision rules out every sequence through it
-        if len(prefix) == depth:
-            # f = g here and f never decreases (h consistent): the first complete sequence of a
-            # first move is that move's least cost, the first of all is the best (ties by prefix)
-            settled[prefix[0]] = g
-            if best is None:
-                best = (g, prefix)
-            if not first_costs or all(c < math.inf for c in settled):
-                break
-            continue
-        push_children(prefix, g, state)
+        if not done:
+            state = fm.predict(parent, prefix[-1])
+            n_pred += 1
+            if tactile(state, tactile_w):
+                continue                  # a collision rules out every sequence through it
+            c_here = clear_of.get(prefix[:-1], 0.0) + clearance_cost(state)
+            clear_of[prefix] = c_here
+            if len(prefix) < depth:
+                push_children(prefix, g, c_here if by_clearance else 0.0, state)
+                continue
+            if by_clearance:
+                heapq.heappush(heap, (f, c_here, prefix, 1, g, None))
+                continue
+        # A complete sequence: f = g here and keys never decrease (h consistent, clearance
+        # increments >= 0), so the first complete sequence of a first move is that move's
+        # least cost, and the first of all is the best (ties as tie_break says).
+        settled[prefix[0]] = g
+        if best is None:
+            best = (g, clear_of[prefix], prefix)
+        if not first_costs or all(v < math.inf for v in settled):
+            break
     contact = bool(tactile(s0, tactile_w))
     fc = tuple(settled) if first_costs else None
     if best is None:
         return SearchResult(None, (), math.inf, False, n_pred, contact, fc)
-    seq = tuple(Move(m) for m in best[1])
-    return SearchResult(seq[0], seq, best[0], True, n_pred, contact, fc)
+    seq = tuple(Move(m) for m in best[2])
+    return SearchResult(seq[0], seq, best[0], True, n_pred, contact, fc, best[1])
 
 
 def label_many(states, fm: ForwardModel, tactile_w: float,

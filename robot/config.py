@@ -258,6 +258,10 @@ class CollectImConfig:
                             lo=0.0, hi=1e6)
     cost_reversal: float = _f(1000.0, "short-term search: switching between the rotations (paper: 1000)",
                               lo=0.0, hi=1e6)
+    tie_break: str = _f("clearance", "short-term search: of equally cheap sequences take the one farthest from "
+                                     "the obstacles (clearance: least sum of the nearest obstacle's w over its "
+                                     "states) or the first in letter order F < L < R (prefix); pta/search.py",
+                        choices=("clearance", "prefix"))
     time_scale: float = _f(20.0, "sim.time_scale of a collection in the simulated world (collect-im --time-scale)",
                            lo=0.1, hi=100.0)
 

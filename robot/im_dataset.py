@@ -17,8 +17,9 @@ labels          (T,) u1          first move of the least-cost collision-free seq
                                  (Move: 0 F, 1 L, 2 R); 255 = no label (every sequence collided)
 cost            (T,) f8          its motor cost (inf when none)
 first_costs     (T, 3) f8        least cost of a collision-free sequence starting with F, L, R
-                                 (inf: none); the label is the smallest move of least cost, the
-                                 others of that cost are equally cheap optimal first moves
+                                 (inf: none); the label is a move of least cost (which one: the
+                                 search's tie-break, meta ``search.tie_break``; ``prefix`` when
+                                 absent), the others of that cost are equally cheap optimal first moves
 feasible        (T,) bool        some sequence was predicted to be collision-free
 start_contact   (T,) bool        the tactile FM fired on the perceived state itself
 best            (T,) unicode     the best sequence ('FFFFFLF'; '' when none)
@@ -59,6 +60,19 @@ _PER_STEP = {"labels": "u", "cost": "f", "first_costs": "f", "feasible": "b", "s
              "moves": "u"}
 _KEYS = ("states", "heights", "colors", "odom", "true_pose", "arrangement", "start", "info_keys", "info_values",
          "version") + tuple(_PER_STEP)
+
+
+def label_not_optimal(first_costs: np.ndarray, labels: np.ndarray) -> int | None:
+    """The first step whose label is not a move of least cost (NO_LABEL exactly where every
+    first cost is inf), or None.  Which least-cost move the label is depends on the search's
+    tie-break, which the manifest records, so any of them is accepted here."""
+    best = first_costs.min(axis=1)
+    none = np.isinf(best)
+    lab = np.asarray(labels)
+    ok = np.where(none, lab == NO_LABEL, False)
+    fine = ~none & (lab <= 2)
+    ok[fine] = first_costs[np.flatnonzero(fine), lab[fine].astype(int)] == best[fine]
+    return None if ok.all() else int(np.argmin(ok))
 
 
 @dataclass(frozen=True)
@@ -126,11 +140,10 @@ class ImSequence:
         if np.any(best != self.cost):
             i = int(np.argmax(best != self.cost))
             raise ValueError(f"first_costs: step {i}: least {best[i]} is not the cost {self.cost[i]}")
-        lab = np.where(np.isinf(best), NO_LABEL, np.argmin(fc, axis=1))   # argmin: the smallest move of least cost
-        if np.any(lab != self.labels):
-            i = int(np.argmax(lab != self.labels))
-            raise ValueError(f"first_costs: step {i}: label {int(self.labels[i])} is not the smallest move of "
-                             f"least cost {fc[i].tolist()}")
+        bad = label_not_optimal(fc, self.labels)
+        if bad is not None:
+            raise ValueError(f"first_costs: step {bad}: label {int(self.labels[bad])} is not a move of least cost "
+                             f"{fc[bad].tolist()}")
 
     @property
     def has_first_costs(self) -> bool:

@@ -44,10 +44,10 @@ from robot.models import tactile_w_from_config
 
 
 def search_costs(cfg: Config) -> SearchCosts:
-    """The short-term search's costs and depth from ``collect_im``."""
+    """The short-term search's costs, depth and tie-break from ``collect_im``."""
     c = cfg.collect_im
     return SearchCosts(forward=c.cost_forward, rotation=c.cost_rotation, switch=c.cost_switch,
-                       reversal=c.cost_reversal, depth=c.depth)
+                       reversal=c.cost_reversal, depth=c.depth, tie_break=c.tie_break)
 
 
 def start_pose(arr, k: int, headings: int, fraction: float):

@@ -68,7 +68,8 @@ def _fm_as_configured():
     return ForwardModel(params, step if on else None), on
 
 
-PAPER_COSTS = SearchCosts(forward=0.0, rotation=20.0, switch=10.0, reversal=1000.0, depth=7)
+# the paper's costs and the configured tie-break (clearance: config.yaml's collect_im.tie_break)
+CONFIG_COSTS = SearchCosts(forward=0.0, rotation=20.0, switch=10.0, reversal=1000.0, depth=7, tie_break="clearance")
 
 
 # ---------------------------------------------------------------------------- labels
@@ -80,7 +81,7 @@ def test_each_stored_label_is_the_search_on_the_stored_state(collection):
         assert seq.n_steps == STEPS
         for t in range(seq.n_steps):
             s = seq.states[t][~np.isnan(seq.states[t, :, 0])]
-            r = short_term_search(s, fm, TACTILE_W, PAPER_COSTS, first_costs=True)
+            r = short_term_search(s, fm, TACTILE_W, CONFIG_COSTS, first_costs=True)
             want = NO_LABEL if r.first_move is None else int(r.first_move)
             assert seq.labels[t] == want, (seq.info["set_up"], t)
             assert seq.best[t] == r.letters and seq.feasible[t] == r.feasible
@@ -101,7 +102,8 @@ def test_the_dataset_records_the_threshold_and_the_fm_file_it_used(collection):
     assert m["tactile_w"] == TACTILE_W and m["fm_model"] == cfg.forward.model
     assert m["fm_sha256"] == hashlib.sha256((ROOT / cfg.forward.model).read_bytes()).hexdigest()
     assert m["fm_correction"] is on
-    assert m["search"] == {"forward": 0.0, "rotation": 20.0, "switch": 10.0, "reversal": 1000.0, "depth": 7}
+    assert m["search"] == {"forward": 0.0, "rotation": 20.0, "switch": 10.0, "reversal": 1000.0, "depth": 7,
+                           "tie_break": "clearance"}
 
 
 def test_stored_states_are_the_raw_segments_of_the_frames_the_camera_saw(collection):

@@ -31,24 +31,28 @@ def motor_cost(seq, forward=0, rotation=20, switch=10, reversal=1000) -> float:
     return c
 
 
-def enumerate_all(s0, fm, w_max, depth=7, **costs) -> dict:
+def enumerate_all(s0, fm, w_max, depth=7, clearance=None, **costs) -> dict:
     """Every collision-free sequence of ``depth`` moves -> its motor cost, by enumeration of
     all 3^depth rollouts through the scalar FM (walked as a tree so that shared prefixes are
     predicted once).  s0 is not tested (the module's documented decision); absent (NaN)
-    obstacles are left out."""
+    obstacles are left out.  ``clearance`` (a dict), if given, gets each free sequence's
+    clearance: the sum over its predicted states of the nearest obstacle's w (0 if none)."""
     rows = [tuple(float(v) for v in r) for r in np.asarray(s0, float) if not np.isnan(r).all()]
     free = {}
 
-    def visit(prefix, rows, hit):
+    def visit(prefix, rows, hit, near):
         if len(prefix) == depth:
             if not hit:
                 free[prefix] = motor_cost(prefix, **costs)
+                if clearance is not None:
+                    clearance[prefix] = near
             return
         for m in (F, L, R):
             nxt = [fm.predict_one(r, m) for r in rows]
-            visit(prefix + (m,), nxt, hit or tactile_one([r[0] for r in nxt], w_max))
+            widths = [r[0] for r in nxt]
+            visit(prefix + (m,), nxt, hit or tactile_one(widths, w_max), near + max(widths + [0.0]))
 
-    visit((), rows, False)
+    visit((), rows, False, 0.0)
     assert len(free) <= 3 ** depth
     return free
 
@@ -106,17 +110,49 @@ class GateFM:
         return (-10.0 if self._open(x, y) else 10.0, 0.0, 0.0)
 
 
+@dataclass(frozen=True)
+class StepFM:
+    """A table FM where a forward move's effect depends on how many came before it: y counts
+    moves (+10 per F, +1 per turn), a turn adds 1 px to w and 60 px to x (L) or -60 (R); F
+    takes 5 px off w straight ahead (x = 0) at the start (y < 110), adds 2 off ahead, and
+    adds 50 once one F has been made (y >= 110)."""
+
+    left: tuple = (1.0, 60.0, 1.0)
+    right: tuple = (1.0, -60.0, 1.0)
+    pan_w: int = 1571
+    kind: str = field(default="step", init=False)
+
+    @staticmethod
+    def _dw(x, y):
+        return 50.0 if y >= 110.0 else (-5.0 if abs(x) < 1.0 else 2.0)
+
+    def forward_delta(self, w, x, y):
+        dw = np.vectorize(self._dw, otypes=[float])(x, y)
+        return np.stack([dw, np.zeros_like(dw), np.full_like(dw, 10.0)], axis=-1)
+
+    def forward_delta_one(self, w, x, y):
+        return (self._dw(x, y), 0.0, 10.0)
+
+
 def check_against_enumeration(s0, fm, w_max=T, costs=SearchCosts()) -> tuple[SearchResult, dict]:
+    """The search's result equals the best enumerated sequence: of least cost, then (tie_break
+    "clearance") least clearance, then lexicographically smallest."""
     res = short_term_search(s0, fm, w_max, costs)
-    free = enumerate_all(s0, fm, w_max, costs.depth, forward=costs.forward, rotation=costs.rotation,
+    near = {}
+    free = enumerate_all(s0, fm, w_max, costs.depth, near, forward=costs.forward, rotation=costs.rotation,
                          switch=costs.switch, reversal=costs.reversal)
-    best = best_of(free)
+    if costs.tie_break == "clearance":
+        best = min(((c, near[s], s) for s, c in free.items()), default=None)
+    else:
+        best = best_of(free)
     if best is None:
         assert (res.feasible, res.first_move, res.sequence, res.cost) == (False, None, (), math.inf)
+        assert res.clearance == math.inf
     else:
         assert res.feasible
-        assert (format_moves(res.sequence), res.cost) == (format_moves(best[1]), best[0])
-        assert res.first_move == Move(best[1][0])
+        assert (format_moves(res.sequence), res.cost) == (format_moves(best[-1]), best[0])
+        assert res.first_move == Move(best[-1][0])
+        assert res.clearance == pytest.approx(near[best[-1]], rel=1e-12)
     return res, free
 
 
@@ -223,6 +259,43 @@ def test_mirror_ties_prefer_left():
     assert res.first_move == Move.LEFT
 
 
+CLEAR = SearchCosts(tie_break="clearance")
+
+
+def _six_free_scene(fm, x):
+    """One obstacle at x px, w chosen so that six forward steps stay below T and the seventh does not."""
+    y = 130.0
+    d6 = _ahead_growth(fm, (0.0, 0.0, y), 6)
+    d7 = _ahead_growth(fm, (0.0, 0.0, y), 7)
+    return np.array([[T - (d6 + d7) / 2, x, y]])
+
+
+@pytest.mark.parametrize("name", ["paper", "paper+corr"])
+def test_clearance_ties_turn_away_first(name):
+    # The scene of test_ties_prefer_forward_then_left: of the four sequences of cost 30,
+    # turning first and then driving at an angle keeps the obstacle smaller than driving at
+    # it first, so the label is a turn; the scene is its own mirror image, so L (letter order).
+    fm = FMS[name]
+    s0 = _six_free_scene(fm, 0.0)
+    res, free = check_against_enumeration(s0, fm, costs=CLEAR)
+    assert best_starting_with(free, F) == best_starting_with(free, L) == best_starting_with(free, R) == 30
+    assert res.letters == "LFFFFFF" and res.cost == 30
+    assert short_term_search(s0, fm, T).letters == "FFFFFFL"     # the letter order's answer differs
+
+
+@pytest.mark.parametrize("name", ["paper", "paper+corr"])
+@pytest.mark.parametrize("x, away", [(4.0, L), (-4.0, R)])
+def test_clearance_ties_turn_away_from_the_obstacle(name, x, away):
+    # The same obstacle a little right (x > 0) or left of ahead: still three moves of equal
+    # least cost, and the turn away from it is the label (the letter order says F either way).
+    fm = FMS[name]
+    s0 = _six_free_scene(fm, x)
+    res, free = check_against_enumeration(s0, fm, costs=CLEAR)
+    assert best_starting_with(free, F) == best_starting_with(free, L) == best_starting_with(free, R)
+    assert res.first_move == Move(away) and res.letters == Move(away).letter + "FFFFFF"
+    assert short_term_search(s0, fm, T).first_move == Move.FORWARD
+
+
 # --------------------------------------------------------------------------- random scenes
 def perceived_scene(rng, fm, n_max=4, n_rows=5):
     """1..n_max obstacles as a camera would see them (w from the distance, y from w, a little
@@ -255,8 +328,39 @@ def test_equals_enumeration_on_random_scenes(name):
     assert any(10 < c < math.inf for c in costs)
 
 
+def test_clearance_counts_the_last_state_too():
+    # StepFM, every move free of cost, two moves: F first gives the smallest obstacle after one
+    # move (95 against 101 after a turn), but a second F then adds 50.  Sums of the nearest w:
+    # FF 95 + 145 = 240, FL = FR 95 + 96 = 191, LF 101 + 103 = 204, LL = LR 101 + 102 = 203.
+    # A search that ranked complete sequences by the clearance before their last state would
+    # take FF (95 is the least); the answer is FL (191; FR ties and loses on the letter order).
+    costs = SearchCosts(forward=0, rotation=0, switch=0, reversal=0, depth=2, tie_break="clearance")
+    res, free = check_against_enumeration(np.array([[100.0, 0.0, 100.0]]), ForwardModel(StepFM()), T, costs)
+    assert len(free) == 9
+    assert res.letters == "FL" and res.clearance == 191.0 and res.cost == 0
+
+
+@pytest.mark.parametrize("name", list(FMS))
+def test_equals_enumeration_on_random_scenes_clearance(name):
+    fm = FMS[name]
+    rng = np.random.default_rng(20261216)
+    labels, differ = [], 0
+    for _ in range(40):            # x 4 models: 160 scenes
+        s0 = perceived_scene(rng, fm)
+        w_max = rng.uniform(205.0, 225.0)
+        res, _ = check_against_enumeration(s0, fm, w_max, CLEAR)
+        plain = short_term_search(s0, fm, w_max)
+        assert res.cost == plain.cost            # the tie-break never changes the least cost
+        labels.append(res.first_move)
+        differ += res.first_move != plain.first_move
+    assert {Move.FORWARD, Move.LEFT, Move.RIGHT, None} <= set(labels), labels
+    assert differ > 0                            # the scenes have ties the two rules break differently
+
+
 @pytest.mark.parametrize("costs", [SearchCosts(forward=5, rotation=3, switch=7, reversal=4, depth=4),
-                                   SearchCosts(forward=2, rotation=0, switch=1, reversal=30, depth=5)])
+                                   SearchCosts(forward=2, rotation=0, switch=1, reversal=30, depth=5),
+                                   SearchCosts(forward=2, rotation=0, switch=1, reversal=30, depth=5,
+                                               tie_break="clearance")])
 def test_equals_enumeration_with_other_costs(costs):
     # Costs where F is not free, reversals are cheap or turning costs nothing: the bound must hold.
     rng = np.random.default_rng(7)
@@ -275,7 +379,7 @@ def test_label_many_and_empty_scene():
 # --------------------------------------------------------------------------- bad input
 @pytest.mark.parametrize("kwargs, word", [({"rotation": -1}, "rotation"), ({"reversal": math.inf}, "reversal"),
                                           ({"depth": 0}, "depth"), ({"depth": 2.5}, "depth"),
-                                          ({"switch": True}, "switch")])
+                                          ({"switch": True}, "switch"), ({"tie_break": "left"}, "tie_break")])
 def test_bad_costs(kwargs, word):
     with pytest.raises(ValueError, match=word):
         SearchCosts(**kwargs)
@@ -283,7 +387,7 @@ def test_bad_costs(kwargs, word):
 
 def test_paper_defaults_and_bad_state():
     c = SearchCosts()
-    assert (c.forward, c.rotation, c.switch, c.reversal, c.depth) == (0, 20, 10, 1000, 7)
+    assert (c.forward, c.rotation, c.switch, c.reversal, c.depth, c.tie_break) == (0, 20, 10, 1000, 7, "prefix")
     with pytest.raises(ValueError, match="s0"):
         short_term_search(np.zeros((4, 2)), FMS["paper"], T)
     with pytest.raises(ValueError, match="tactile_w"):

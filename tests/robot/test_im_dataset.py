@@ -57,13 +57,23 @@ def test_optimal_first_moves_are_the_ties_of_least_cost():
     np.testing.assert_array_equal(seq.optimal(), [[True, False, False], [False, True, True], [False, False, False]])
 
 
-@pytest.mark.parametrize("fc, word", [([[0.0, 40.0, np.inf], [30.0, 30.0, 30.0], [np.inf] * 3], "label 1 is not"),
+@pytest.mark.parametrize("fc, word", [([[0.0, 40.0, np.inf], [np.inf, 40.0, 30.0], [np.inf] * 3], "label 1 is not"),
                                       ([[0.0, 40.0, np.inf], [np.inf, 40.0, 40.0], [np.inf] * 3], "least 40.0 is not the cost 30.0"),
                                       ([[0.0, np.nan, 5.0], [np.inf, 30.0, 30.0], [np.inf] * 3], "NaN"),
                                       ([[0.0, -1.0, 5.0], [np.inf, 30.0, 30.0], [np.inf] * 3], "negative")])
 def test_first_costs_that_contradict_the_label_or_cost_are_refused(fc, word):
     with pytest.raises(ValueError, match=word):
         ImSequence(**{**_seq().__dict__, "first_costs": fc})
+
+
+def test_any_move_of_least_cost_may_be_the_label():
+    # Step 1 ties L and R at 30: R is as good a label as L (the clearance tie-break may pick
+    # it), F at 40 is not, and step 0's F (0 < 40) may not be replaced by L.
+    base = _seq().__dict__
+    assert ImSequence(**{**base, "labels": [0, 2, 255]}).labels[1] == 2
+    for labels, step in (([0, 0, 255], 1), ([1, 1, 255], 0), ([0, 1, 0], 2)):
+        with pytest.raises(ValueError, match=f"step {step}: label"):
+            ImSequence(**{**base, "labels": labels, **({"feasible": [True, True, True]} if step == 2 else {})})
 
 
 def _as_version_1(arrays: dict) -> dict:

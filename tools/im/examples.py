@@ -16,13 +16,14 @@ import numpy as np
 
 from pta.inverse import PAIRS, decide_det
 from robot.errors import BadInputError
+from robot.im_dataset import NO_LABEL, label_not_optimal
 from robot.npzfile import read_npz
 from robot.yamlfile import read_yaml
 
 FORMATS = ("pta-im-dataset/1", "pta-im-dataset/2")      # 2: with first_costs
 TARGETS = ("labels", "ties")
 COMPONENT_RULES = ("min-mse", "one-se")
-NO_LABEL = 255
+
 _SEQ_RE = re.compile(r"^seq-(\d{5})\.npz$")
 
 
@@ -78,11 +79,10 @@ def _load_sequence(path: Path, number: int, costs: bool) -> dict:
                                  f"{fc.dtype} {fc.shape}" + (" with NaN or negative values" if fc.shape ==
                                                              (s.shape[0], 3) else ""))
         best = fc.min(axis=1)
-        want = np.where(np.isinf(best), NO_LABEL, np.argmin(fc, axis=1))
-        if np.any(want != lab):
-            i = int(np.argmax(want != lab))
-            raise IMDatasetError(f"{path}: first_costs: step {i}: label {int(lab[i])} is not the smallest move "
-                                 f"of least cost {fc[i].tolist()}")
+        i = label_not_optimal(fc, lab)
+        if i is not None:
+            raise IMDatasetError(f"{path}: first_costs: step {i}: label {int(lab[i])} is not a move of least "
+                                 f"cost {fc[i].tolist()}")
         out["optimal"] = (fc == best[:, None]) & np.isfinite(best)[:, None]
     return out
 
