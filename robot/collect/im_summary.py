@@ -28,6 +28,7 @@ class ImSummary:
     why: dict = field(default_factory=lambda: {"random": 0, "seek": 0, "backoff": 0})
     predictions: int = 0               # FM predictions over all searches
     tied: int | None = 0               # labelled steps with several equally cheap optimal first moves (None: unknown)
+    tie_break: str = "prefix"          # the search's tie-break (manifest meta search.tie_break; absent: prefix)
     seconds: float = 0.0
     interrupted: bool = False
 
@@ -47,8 +48,9 @@ class ImSummary:
                    f"{self.why['random']}, seek {self.why['seek']}, backoff {self.why['backoff']}; "
                    f"FM predictions {self.predictions} ({self.predictions / max(self.steps, 1):.0f} per search)")
         if self.tied is not None:
+            rule = "least clearance cost" if self.tie_break == "clearance" else "F < L < R"
             out.append(f"  tied: {self.tied} of the {n} labels have another equally cheap optimal first move (the "
-                       f"search's tie-break F < L < R chose)")
+                       f"search's tie-break, {rule}, chose)")
         if self.interrupted:
             out.append("  interrupted: rerun the same command to resume")
         return out
@@ -57,7 +59,8 @@ class ImSummary:
 def summarize_im(out_dir: str | Path) -> ImSummary:
     """Count an IM dataset's labels, infeasible steps, stalls and moves from its files."""
     ds = load_im_dataset(out_dir)
-    s = ImSummary(out_dir=Path(out_dir), starts=len(ds))
+    s = ImSummary(out_dir=Path(out_dir), starts=len(ds),
+                  tie_break=str(((ds.meta or {}).get("search") or {}).get("tie_break", "prefix")))
     for seq in ds:
         c = seq.label_counts()
         for m in ("F", "L", "R"):

@@ -180,6 +180,7 @@ def test_summary_counts_from_the_files(collection):
     fc = np.concatenate([np.load(p, allow_pickle=False)["first_costs"] for p in sorted(out.glob("seq-*.npz"))])
     tied = int(np.sum((np.sum(fc == fc.min(axis=1, keepdims=True), axis=1) > 1) & (lab != NO_LABEL)))
     assert summary.tied == tied and f"tied: {tied} of the" in text
+    assert summary.tie_break == "clearance" and "least clearance cost, chose" in text   # the configured rule
 
 
 # ---------------------------------------------------------------------------- resume
