@@ -158,6 +158,7 @@ simulate:  # internal simulation and the experiment
   max_trials: 30  # simulation trials per run (paper Sect. 3.4: 30)
   max_steps: 90  # moves a trial may take (paper Sect. 3.4: 60, the paper's criterion: surviving them is a corridor; with the through criterion the room to get past a deep arrangement)
   max_im_invocations: 300  # IM invocations after which a trial stops (paper Sect. 4.1.2: 300)
+  collision_veto: true  # a forward move the FMs predict to collide is replaced by a turn (the last turn's direction, else the one the IM prefers) instead of ending the trial (false: the paper); pta/simulate.py, README 'Collision veto'
   max_turns: 20  # corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)
   max_turn_imbalance: 10  # corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)
   max_w_px: null  # extra criterion, clearance: largest predicted w along the path, px (null: off)

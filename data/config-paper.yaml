@@ -1,5 +1,6 @@
 # The paper's corridor criterion as printed (Sect. 3.4): a trial that survives 60 moves without a
-# collision, with at most 20 turns and |left - right| <= 10, is a corridor.  Everything else
+# collision, with at most 20 turns and |left - right| <= 10, is a corridor, and the first predicted
+# collision ends a trial (no collision veto).  Everything else
 # (the camera's and the robot's calibrations: correction, forward model, tactile threshold) stays
 # as config.yaml has it; for the paper's calibrations too add
 #   correction: {model: models/correction-paper.yaml}
@@ -9,3 +10,4 @@ simulate:
   min_progress_m: null
   clear_ahead_deg: null
   max_retreat_m: null
+  collision_veto: false

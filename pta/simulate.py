@@ -37,6 +37,17 @@ Anti-oscillation (paper Sect. 4.1.2)
     turn are appended (each predicted and checked as any move).  Moves appended by these
     rules and by the PARTIAL restart are not IM decisions and are never edited themselves.
 
+Collision veto (``limits.collision_veto``; off is the paper)
+    The paper's trial ends at the first move the tactile FM says collides, although the same
+    FMs could have said so before the move was made.  With the veto, a forward move the IM
+    decides on (after anti-oscillation) is first predicted and tested; if it collides it is
+    not made and a turn is appended instead: the last move's direction if that was a turn
+    (never a reversal), else the turn the IM prefers, L when g(L) >= g(R) (goodness, paper
+    Eq. 5; IM-RANDOM: one draw, u < 0.5 left).  The tested forward is an FM invocation
+    whether it is kept or not (it is the appended move's prediction when kept).  Only a turn
+    can then collide (the FMs' turns keep w, so rarely), and a trial that meets no way on
+    ends by the turn limits instead, so the veto finds no passage where the FMs see none.
+
 Restart (paper Sect. 4.1.3)
     FULL: every trial starts from s0 with an empty sequence.  PARTIAL (trials 2, 3, ...): with
     n the length of the previous trial's final sequence, a branch step k is drawn uniformly in
@@ -57,7 +68,9 @@ Random stream (one ``numpy.random.Generator`` per run, consumed only through
 ``rng.random()``, in simulation order)
     * each IM-PROB / IM-RANDOM decision: one value (:func:`pta.inverse.draw_one`); DET: none;
     * at each PARTIAL restart, before the trial's first move: one value for the branch step
-      (k = floor(u (floor(2 n / 3) + 1))), then one for the direction (u < 0.5: left).
+      (k = floor(u (floor(2 n / 3) + 1))), then one for the direction (u < 0.5: left);
+    * IM-RANDOM with the collision veto: one value for each vetoed forward move after a
+      forward move (the turn's direction).
     Nothing else draws, so the same seed gives the same run, and runs side by side each
     need their own generator (e.g. spawned from one ``numpy.random.SeedSequence``).
 """
@@ -72,7 +85,7 @@ import numpy as np
 
 from pta.forward import ForwardModel, tactile_one
 from pta.geometry import x_of_bearing
-from pta.inverse import decide_det_one, decide_prob_one, decide_random_one
+from pta.inverse import decide_det_one, decide_prob_one, decide_random_one, goodness_one
 from pta.moves import Move, dead_reckon, format_moves
 
 __all__ = ["IMType", "AntiOscillation", "Restart", "Condition", "CONDITIONS", "CorridorCriterion",
@@ -221,17 +234,22 @@ class Limits:
     max_trials : trials per run (30).
     max_im_invocations : IM invocations after which a trial stops, not met (300).
     w_max : tactile FM threshold, px: a predicted w above it is a collision (paper: 215).
+    collision_veto : a forward move the FMs predict to collide is replaced by a turn (module
+        docstring, "Collision veto"); False: the paper (the collision ends the trial).
     """
 
     max_steps: int = 60
     max_trials: int = 30
     max_im_invocations: int = 300
     w_max: float = 215.0
+    collision_veto: bool = False
 
     def __post_init__(self):
         _check_counts(self, ("max_steps", "max_trials", "max_im_invocations"), 1, "positive")
         if not math.isfinite(float(self.w_max)):
             raise ValueError(f"w_max: expected a finite number, got {self.w_max!r}")
+        if not isinstance(self.collision_veto, (bool, np.bool_)):
+            raise ValueError(f"collision_veto: expected true or false, got {self.collision_veto!r}")
 
 
 class TrialEnd(IntEnum):
@@ -366,11 +384,22 @@ def _predict(fm: ForwardModel, s: list[tuple], move: int) -> list[tuple]:
     return [fm.predict_one(o, move) for o in s]
 
 
-def _decide(im, im_type: IMType, s: list[tuple], rng: np.random.Generator) -> int:
+def _decide(im, im_type: IMType, s: list[tuple], rng: np.random.Generator) -> tuple[int, np.ndarray | None]:
+    """(the IM's move, its module outputs q; None for RANDOM)."""
     if im_type == IMType.RANDOM:
-        return int(decide_random_one(rng))
+        return int(decide_random_one(rng)), None
     q = np.asarray(im.qhat(np.asarray(s, np.float64).reshape(1, len(s), 3)), np.float64).reshape(3)
-    return int(decide_det_one(q) if im_type == IMType.DET else decide_prob_one(q, rng))
+    return int(decide_det_one(q) if im_type == IMType.DET else decide_prob_one(q, rng)), q
+
+
+def _veto_turn(prev: int, q: np.ndarray | None, rng: np.random.Generator) -> int:
+    """The turn that replaces a vetoed forward move (module docstring, "Collision veto")."""
+    if prev != F:
+        return prev
+    if q is None:                                    # IM-RANDOM
+        return L if rng.random() < 0.5 else R
+    _, g_l, g_r = goodness_one(q)
+    return R if g_r > g_l else L
 
 
 def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condition,
@@ -402,7 +431,7 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
     while not full():
         if tr.im >= lim.max_im_invocations:          # paper Sect. 4.1.2: stop after 300
             return TrialEnd.IM_CAP
-        m = _decide(im, cond.im, tr.states[-1], rng)
+        m, q = _decide(im, cond.im, tr.states[-1], rng)
         tr.im += 1
         prev = tr.moves[-1] if tr.moves else F
         if m != F and prev != F and m != prev:       # the decision cancels the last turn
@@ -427,7 +456,15 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
                         if bad is not None:
                             return bad
                 continue                             # FORWARD on a collision: the IM again
-        bad = push(m)
+        if m == F and lim.collision_veto:
+            ahead = _predict(fm, tr.states[-1], F)   # tested before it is made
+            tr.fm += 1
+            if tactile_one([o[0] for o in ahead], lim.w_max):
+                bad = push(_veto_turn(prev, q, rng))
+            else:
+                bad = push(F, ahead)
+        else:
+            bad = push(m)
         if bad is not None:
             return bad
     bad = _end_violation(tr, crit)

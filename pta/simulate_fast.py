@@ -3,7 +3,7 @@
 :func:`simulate_run_fast` takes the same arguments as :func:`pta.simulate.simulate_run` and
 returns the same :class:`~pta.simulate.RunResult` (sequences, labels, counts, trial ends); the
 tests hold it to the reference on random states in all 24 conditions.  The whole run (IM,
-visual and tactile FM, anti-oscillation, restart, criteria) is one compiled call; under
+visual and tactile FM, anti-oscillation, collision veto, restart, criteria) is one compiled call; under
 PARTIAL the new trial's prefix states are the previous trial's, left in place in one state
 buffer (nothing recomputed, nothing copied).  Draws come from the run's own
 ``numpy.random.Generator``, which numba advances in place (``rng.random()``, as the reference).
@@ -299,9 +299,21 @@ def _decide(im_type, q, rng):
     return _draw(p0 / total, p1 / total, u)
 
 
-# The criterion and the tactile threshold as one float array ``cr`` (NaN: an extra that is off),
-# laid out by :func:`_criterion_array`:
-W_MAX, MAX_TURNS, MAX_IMB, MAX_W, MAX_BACK, CLEAR, MIN_PROG, MAX_ROT, STEP, TURN = range(10)
+# The criterion, the tactile threshold and the collision veto (1.0 on, 0.0 off) as one float
+# array ``cr`` (NaN: an extra that is off), laid out by :func:`_criterion_array`:
+W_MAX, MAX_TURNS, MAX_IMB, MAX_W, MAX_BACK, CLEAR, MIN_PROG, MAX_ROT, STEP, TURN, VETO = range(11)
+
+
+@njit(cache=True)
+def _veto_turn(prev, im_type, q, rng):
+    """pta.simulate._veto_turn: the last turn's direction, else the IM's preferred turn."""
+    if prev != 0:
+        return prev
+    if im_type == 2:
+        return 1 if rng.random() < 0.5 else 2
+    g1 = min(1.0 - q[0], q[2])
+    g2 = min(1.0 - q[1], 1.0 - q[2])
+    return 2 if g2 > g1 else 1
 
 
 @njit(cache=True)
@@ -451,6 +463,16 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
                             if end >= 0:
                                 break
                     continue
+            if m == 0 and cr[VETO] != 0.0:                 # the collision veto: test F first
+                _predict(states[t], ahead, n, 0, kind, coef, rot, pan_w, corr)
+                fm += 1
+                if not _collides(ahead, n, cr[W_MAX]):
+                    states[t + 1] = ahead
+                    moves[t] = 0
+                    t += 1
+                    end = _checked(states, moves, t, n, n_l, n_r, cr)
+                    continue
+                m = _veto_turn(prev, im_type, q, rng)
             t, n_l, n_r, end = _append(states, moves, t, n, m, kind, coef, rot, pan_w, corr, n_l, n_r, cr)
             fm += 1
         if end < 0:
@@ -496,12 +518,13 @@ def _off(v) -> float:
 
 
 def _criterion_array(c: CorridorCriterion, limits: Limits, pan_w: int) -> np.ndarray:
-    """The ``cr`` array of the compiled checks (layout: W_MAX ... TURN above)."""
-    cr = np.empty(10)
+    """The ``cr`` array of the compiled checks (layout: W_MAX ... VETO above)."""
+    cr = np.empty(11)
     cr[W_MAX], cr[MAX_TURNS], cr[MAX_IMB] = float(limits.w_max), c.max_turns, c.max_turn_imbalance
     cr[MAX_W], cr[MAX_BACK] = _off(c.max_w_px), _off(c.max_retreat_m)
     cr[CLEAR], cr[MIN_PROG], cr[MAX_ROT] = c.clear_px(pan_w), _off(c.min_progress_m), _off(c.max_net_rotation_deg)
     cr[STEP], cr[TURN] = c.step_m, c.turn_deg
+    cr[VETO] = 1.0 if limits.collision_veto else 0.0
     return cr
 
 

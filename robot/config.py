@@ -359,6 +359,9 @@ class SimulateConfig:
                         lo=1, hi=10000)
     max_im_invocations: int = _f(300, "IM invocations after which a trial stops (paper Sect. 4.1.2: 300)", lo=1,
                                  hi=1000000)
+    collision_veto: bool = _f(True, "a forward move the FMs predict to collide is replaced by a turn (the last "
+                                    "turn's direction, else the one the IM prefers) instead of ending the trial "
+                                    "(false: the paper); pta/simulate.py, README 'Collision veto'")
     max_turns: int = _f(20, "corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)", lo=0,
                         hi=10000)
     max_turn_imbalance: int = _f(10, "corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)",

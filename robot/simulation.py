@@ -95,13 +95,13 @@ def criterion_from_config(cfg, fm: ForwardModel) -> CorridorCriterion:
 
 
 def limits_from_config(cfg) -> Limits:
-    """Trial and run sizes of ``simulate``; the tactile threshold as every reader takes it
+    """Trial and run sizes and the collision veto of ``simulate``; the tactile threshold as every reader takes it
     (``forward.tactile_w``, else the FM file's ``tactile.w``: :func:`robot.models.tactile_w_from_config`)."""
     from robot.models import tactile_w_from_config
 
     s = cfg.simulate
     return Limits(max_steps=s.max_steps, max_trials=s.max_trials, max_im_invocations=s.max_im_invocations,
-                  w_max=tactile_w_from_config(cfg))
+                  w_max=tactile_w_from_config(cfg), collision_veto=s.collision_veto)
 
 
 def load_im_for(cfg):

@@ -475,3 +475,127 @@ def test_det_full_repeats_the_same_trial_even_when_rotations_do_not_cancel():
         t = r.trial_results[0]
         deleted_early += t.im_invocations > len(t.sequence)
     assert deleted_early > 0                                # the case the test is about did occur
+
+
+# --------------------------------------------------------------------------- collision veto
+VETO = Limits(max_trials=1, collision_veto=True)
+
+
+class QListIM:
+    """Gives the listed module outputs in turn, then the last for ever."""
+
+    def __init__(self, *qs):
+        self.qs = [np.asarray(q, float) for q in qs]
+
+    def qhat(self, s):
+        return np.array([self.qs.pop(0) if len(self.qs) > 1 else self.qs[0]])
+
+
+def test_veto_off_a_predicted_collision_ends_the_trial_as_in_the_paper():
+    r, _ = run("", "DET/NONE/FULL", s0=BLOCK)
+    assert r.sequence == "F" and r.trial_results[0].end == TrialEnd.COLLISION
+
+
+@pytest.mark.parametrize("q, turn", [((1.0, 1.0, 0.5), Move.LEFT),        # g(L) = g(R) = 0: L
+                                     ((0.95, 0.8, 0.2), Move.RIGHT),      # g(R) = 0.2 > g(L) = 0.05
+                                     ((0.8, 0.95, 0.8), Move.LEFT)])      # g(L) = 0.2 > g(R) = 0.05
+def test_veto_turns_the_way_the_im_prefers_and_continues_a_turn(q, turn):
+    # IM-DET says F throughout (g(F) is the largest in each q); BLOCK is straight ahead, so
+    # forwards collide until it has turned aside.  The expected sequence is replayed here with
+    # the scalar FM: a forward that would collide becomes the last move's turn, or after a
+    # forward (or at the start) the IM's preferred turn.
+    s, moves, vetoed = tuple(BLOCK[0]), [], 0
+    for _ in range(60):
+        m = Move.FORWARD
+        if PAPER.predict_one(s, m)[0] > 215.0:
+            vetoed += 1
+            m = moves[-1] if moves and moves[-1] != Move.FORWARD else turn
+        s = PAPER.predict_one(s, m)
+        moves.append(m)
+    want = format_moves(moves)
+    assert want.startswith(Move(turn).letter * 2) and "F" + Move(turn).letter in want   # both rules used
+    for impl in (simulate_run, simulate_run_fast):
+        im = QListIM(q) if impl is simulate_run else CircleSpanIM(np.zeros((3, 42, 197)), q)
+        r = impl(BLOCK, PAPER, im, Condition.parse("DET/NONE/FULL"), np.random.default_rng(0), limits=VETO)
+        t = r.trial_results[0]
+        assert t.sequence == want and t.end == TrialEnd.MET
+        # IM: 60 decisions; FM: 60 appended moves + the tested forwards that were not made
+        assert (t.im_invocations, t.fm_invocations) == (60, 60 + vetoed)
+
+
+def test_veto_after_a_turn_continues_that_turn_whatever_the_im_prefers():
+    # The IM turns L once, then says F and prefers R (g(R) > g(L)): every vetoed forward right
+    # after the L becomes another L, never the reversal R; the first vetoed forward after a
+    # forward takes the IM's R.
+    im = QListIM(Q_FOR[Move.LEFT], (0.95, 0.8, 0.2))
+    r = simulate_run(BLOCK, PAPER, im, Condition.parse("DET/NONE/FULL"), np.random.default_rng(0), limits=VETO)
+    head, rest = r.sequence.split("F", 1)
+    assert len(head) >= 2 and set(head) == {"L"}
+    assert rest.lstrip("F")[0] == "R"
+
+
+def test_veto_leaves_a_free_forward_alone_and_counts_it_once():
+    r_on = simulate_run(EMPTY, PAPER, ScriptIM("FLF"), Condition.parse("DET/NONE/FULL"), np.random.default_rng(0),
+                        limits=VETO)
+    r_off, _ = run("FLF", "DET/NONE/FULL")
+    assert r_on == r_off                                    # nothing collides: the same run, the same counts
+
+
+def test_veto_with_im_random_draws_the_turn_once_per_vetoed_forward_after_a_forward():
+    # RANDOM/NONE/FULL on BLOCK: replay the stream by hand.  Each decision draws one value
+    # (F below 2/3); a vetoed F after an F (or at the start) draws one more for its turn.
+    seed = 3
+    r = simulate_run(BLOCK, PAPER, None, Condition.parse("RANDOM/NONE/FULL"), np.random.default_rng(seed),
+                     limits=VETO)
+    rng = np.random.default_rng(seed)
+    s, moves = tuple(BLOCK[0]), []
+    for _ in range(60):
+        u = rng.random()
+        m = Move.FORWARD if u < 2 / 3 else (Move.LEFT if u < 5 / 6 else Move.RIGHT)
+        prev = moves[-1] if moves else Move.FORWARD
+        if m != Move.FORWARD and prev != Move.FORWARD and m != prev:
+            pass                                            # NONE: a reversal is kept
+        if m == Move.FORWARD and PAPER.predict_one(s, m)[0] > 215.0:
+            m = prev if prev != Move.FORWARD else (Move.LEFT if rng.random() < 0.5 else Move.RIGHT)
+        s = PAPER.predict_one(s, m)
+        moves.append(m)
+        if len([x for x in moves if x != Move.FORWARD]) > 20 or abs(moves.count(Move.LEFT) - moves.count(Move.RIGHT)) > 10:
+            break
+    assert r.sequence == format_moves(moves)
+    assert r == simulate_run_fast(BLOCK, PAPER, None, Condition.parse("RANDOM/NONE/FULL"),
+                                  np.random.default_rng(seed), limits=VETO)
+
+
+def test_veto_must_be_a_boolean():
+    with pytest.raises(ValueError, match="collision_veto"):
+        Limits(collision_veto="yes")
+
+
+def _veto_equality(cond) -> int:
+    """Fast == reference with the veto on random states; how many runs the veto changed."""
+    rng = np.random.default_rng(300 + CONDITIONS.index(cond))
+    im = CircleSpanIM(rng.normal(0, 2e-3, (3, 42, 197)), [0.7, 0.7, 0.5])   # often F, whatever is ahead
+    crit = CorridorCriterion(clear_ahead_deg=75.0, min_progress_m=0.3, max_retreat_m=0.1)
+    on, off = (Limits(max_trials=5, max_steps=90, w_max=200.0, collision_veto=v) for v in (True, False))
+    changed = 0
+    for i, s0 in enumerate(_random_states(rng, 6)):
+        w = rng.uniform(150, 195)                           # and one near, about ahead: forwards collide
+        s0 = np.vstack([s0, [w, rng.uniform(-60, 60), 87 + 0.3 * w]])
+        fm = FILE_FM if i % 2 == 0 else PAPER_CORR
+        seed = int(rng.integers(2**31))
+        a = simulate_run(s0, fm, im, cond, np.random.default_rng(seed), crit, on)
+        b = simulate_run_fast(s0, fm, im, cond, np.random.default_rng(seed), crit, on)
+        assert a == b
+        changed += simulate_run_fast(s0, fm, im, cond, np.random.default_rng(seed), crit, off) != a
+    return changed
+
+
+@pytest.mark.parametrize("cond", CONDITIONS, ids=str)
+def test_fast_equals_reference_with_the_veto_in_every_condition(cond):
+    _veto_equality(cond)
+
+
+def test_the_veto_equality_cases_are_changed_by_the_veto():
+    changed = [_veto_equality(Condition.parse(c)) for c in ("DET/NONE/FULL", "PROB/FORWARD/PARTIAL",
+                                                            "RANDOM/CONTINUE/FULL", "DET/FORWARD-CONTINUE/PARTIAL")]
+    assert all(c > 0 for c in changed), changed

@@ -37,7 +37,7 @@ def test_the_papers_criterion_as_printed_stays_available_by_name():
     c, lim = sim.criterion, sim.limits
     assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
     assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg, c.max_retreat_m) == (None,) * 5
-    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (60, 30, 300)
+    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations, lim.collision_veto) == (60, 30, 300, False)
 
 
 def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):
@@ -45,8 +45,9 @@ def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):
 
     extra = ("simulate:\n  condition: prob/forward/full\n  max_turns: 7\n  max_turn_imbalance: 3\n"
              "  min_progress_m: 0.3\n  max_trials: 4\n  max_steps: 12\n  step_m: 0.1\n  turn_deg: 15.0\n"
-             "forward:\n  tactile_w: 190.0\n")
+             "  collision_veto: false\nforward:\n  tactile_w: 190.0\n")
     sim = simulation_from_config(load_config(write_config(tmp_path, extra=extra)))
+    assert sim.limits.collision_veto is False and simulation_from_config(load_config()).limits.collision_veto
     assert str(sim.condition) == "PROB/FORWARD/FULL"
     assert (sim.criterion.max_turns, sim.criterion.max_turn_imbalance, sim.criterion.min_progress_m) == (7, 3, 0.3)
     assert (sim.criterion.step_m, sim.criterion.turn_deg) == (0.1, 15.0)
@@ -60,6 +61,7 @@ def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):
     ("simulate:\n  jobs: 0\n", ["simulate.jobs"]),
     ("simulate:\n  max_turns: -1\n", ["simulate.max_turns", "-1"]),
     ("simulate:\n  min_progress_m: fast\n", ["simulate.min_progress_m", "fast"]),
+    ("simulate:\n  collision_veto: sometimes\n", ["simulate.collision_veto", "sometimes"]),
 ])
 def test_bad_simulate_values_are_one_line_naming_the_key(tmp_path, text, words):
     p = tmp_path / "c.yaml"
