@@ -125,8 +125,8 @@ im:  # inverse model
   blob_h_of_w: [-2.239, 0.6501, -0.001803]  # blob circle centre row: h-hat(w) = a + b w + c w^2 px, a camera calibration (pta/blob.py: 2000 obstacles rendered by robot/sim/omnicam.py, d 0.42-4 m, seed 0, rms 0.98 px)
   blob_radius_scale: 1.0  # blob circle diameter / segment width scaled to the blob image
   max_components: 20  # PLS components tried per module by cross-validation
-  components: min-mse  # components per module from the grouped CV: min-mse (least CV error) or one-se (smallest k within one standard error of it); chosen by grouped CV of IM-DET on the training set (data/arrangements/im, 5 folds by arrangement): min-mse 7/7/7 agreed 87.9 %, one-se 4/4/4 85.8 %
-  targets: labels  # module targets: labels (the paper's: the search's label, its tie-break F < L < R included) or ties (0.5 where both moves of a module are equally cheap optimal first moves; needs an IM dataset of format 2); by the same CV labels agreed 87.9 % with the labels and 91.1 % with any optimal move, ties 85.6 % and 92.3 %
+  components: min-mse  # components per module from the grouped CV: min-mse (least CV error) or one-se (smallest k within one standard error of it); chosen by grouped CV of IM-DET on the training set (data/arrangements/im, 5 folds by arrangement): min-mse 7/7/7 agreed 87.9 %, one-se 4/4/4 85.8 % (letter-order labels)
+  targets: labels  # module targets: labels (the paper's: the search's label, its tie-break included) or ties (0.5 where both moves of a module are equally cheap optimal first moves; needs an IM dataset of format 2); by the same CV labels agreed 87.9 % with the labels and 91.1 % with any optimal move, ties 85.6 % and 92.3 % (letter-order labels)
   cv_folds: 5  # cross-validation folds (grouped by arrangement, else by start)
   test_fraction: 0.25  # fraction of arrangements held out for the accuracy report
 supervisor:  # the supervisor (run)

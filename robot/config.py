@@ -281,11 +281,12 @@ class InverseConfig:
     components: str = _f("min-mse", "components per module from the grouped CV: min-mse (least CV error) or "
                                      "one-se (smallest k within one standard error of it); chosen by grouped CV of "
                                      "IM-DET on the training set (data/arrangements/im, 5 folds by arrangement): "
-                                     "min-mse 7/7/7 agreed 87.9 %, one-se 4/4/4 85.8 %", choices=("min-mse", "one-se"))
-    targets: str = _f("labels", "module targets: labels (the paper's: the search's label, its tie-break F < L < R "
+                                     "min-mse 7/7/7 agreed 87.9 %, one-se 4/4/4 85.8 % (letter-order labels)",
+                         choices=("min-mse", "one-se"))
+    targets: str = _f("labels", "module targets: labels (the paper's: the search's label, its tie-break "
                                 "included) or ties (0.5 where both moves of a module are equally cheap optimal first "
                                 "moves; needs an IM dataset of format 2); by the same CV labels agreed 87.9 % with the "
-                                "labels and 91.1 % with any optimal move, ties 85.6 % and 92.3 %",
+                                "labels and 91.1 % with any optimal move, ties 85.6 % and 92.3 % (letter-order labels)",
                       choices=("labels", "ties"))
     cv_folds: int = _f(5, "cross-validation folds (grouped by arrangement, else by start)", lo=2, hi=50)
     test_fraction: float = _f(0.25, "fraction of arrangements held out for the accuracy report", lo=0.0, hi=0.9)

@@ -110,15 +110,17 @@ def main(argv: list[str] | None = None) -> int:
                     help="obstacles within this many m of the robot (x and y), default 1.5: dense, mostly turns")
     ap.add_argument("--brute-n", type=int, default=20, help="states for the batched-enumeration timing")
     args = ap.parse_args(argv)
+    from robot.collect.im import search_costs
+
     cfg = load_config(None)
     fm = forward_model_from_config(cfg, args.model)
     tw = tactile_w_from_config(cfg, args.model)
-    costs = SearchCosts()
+    costs = search_costs(cfg)                   # the costs, depth and tie-break collect-im searches with
     r = run(fm, tw, args.n, args.seed, costs, args.area)
     tree = tree_predictions(costs.depth)
     p = r["predictions"]
     counts = {k: r["labels"].count(k) for k in "FLR-"}
-    print(f"FM {fm.kind}, correction {'on' if fm.correction else 'off'}, tactile_w {tw} px, "
+    print(f"FM {fm.kind}, correction {'on' if fm.correction else 'off'}, tactile_w {tw} px, tie-break {costs.tie_break}, "
           f"{args.n} states x 10 obstacles within {args.area} m, seed {args.seed}")
     print(f"search ms/call:       {_spread(r['ms'])}")
     print(f"FM predictions/call:  {_spread(p)}  mean {p.mean():.1f}")
@@ -138,14 +140,19 @@ def main(argv: list[str] | None = None) -> int:
 
 # --------------------------------------------------------------------------- make bench
 def benchmarks(cfg) -> list:
+    from robot.collect.im import search_costs
     from robot.models import forward_model_from_config, tactile_w_from_config
 
     fm = forward_model_from_config(cfg)
     tw = tactile_w_from_config(cfg)
+    costs = search_costs(cfg)
     states = perceived_states(np.random.default_rng(0), fm, 200)
     it = itertools.cycle(states)
-    return [Bench("IM short-term search, 10 obstacles", lambda: short_term_search(next(it), fm, tw), n=200,
-                   note="random perceived-like states, one per call")]
+    return [Bench("IM short-term search, 10 obstacles", lambda: short_term_search(next(it), fm, tw, costs), n=200,
+                   note=f"random perceived-like states, one per call, tie-break {costs.tie_break}"),
+            Bench("IM short-term search, each first move's cost", lambda: short_term_search(next(it), fm, tw, costs,
+                                                                                          first_costs=True),
+                  n=200, note="as collect-im searches")]
 
 
 if __name__ == "__main__":
