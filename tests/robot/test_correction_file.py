@@ -219,10 +219,11 @@ def test_search_im_check_and_training_use_the_same_threshold(tmp_path, monkeypat
     cfg_file.write_text(yaml.safe_dump({"forward": {"model": str(fm)}, "im": {"strict_tactile": True}}))
     # the search (make bench's IM short-term search)
     seen = []
-    monkeypatch.setattr(bench_search, "short_term_search", lambda s, f, tw, *a: seen.append(tw))
-    (b,) = bench_search.benchmarks(cfg)
-    b.fn()
-    assert seen == [190.5]
+    monkeypatch.setattr(bench_search, "short_term_search", lambda s, f, tw, *a, **k: seen.append(tw))
+    benches = bench_search.benchmarks(cfg)          # the search, and the search with each first move's cost
+    for b in benches:
+        b.fn()
+    assert len(benches) == 2 and seen == [190.5, 190.5]
     # the IM file check: an IM searched at 190.5 loads under strict, one at 215 is refused naming both
     blob = BlobMapping(cfg.im.blob_h_of_w)
     z = np.zeros((3, 197 * 42))
