@@ -218,11 +218,12 @@ def short_term_search(s0, fm: ForwardModel, tactile_w: float,
     depth = costs.depth
     move, trans, h = costs.move_costs().tolist(), costs.transition_costs().tolist(), costs.cost_to_go().tolist()
 
-    # Queue entries (f, c, prefix, done, g, state): f = g + h; c the clearance cost so far when
-    # tie_break is "clearance" (else 0, so the order is (f, prefix)); done 0 for a prefix whose
-    # own state is predicted when it is popped (state = its parent's), 1 for a complete sequence
-    # back on the queue with its full clearance.  (f, c, prefix, done) is unique, so comparisons
-    # never reach g or the arrays.
+    # Queue entries (f, key_c, prefix, done, g, c, state): f = g + h; c the clearance cost so far
+    # (of the parent for done 0, of the sequence for done 1), key_c = c when tie_break is
+    # "clearance" (else 0, so the order is (f, prefix)); done 0 for a prefix whose own state is
+    # predicted when it is popped (state = its parent's), 1 for a complete sequence back on the
+    # queue with its full clearance.  (f, key_c, prefix, done) is unique, so comparisons never
+    # reach g or the arrays.
     by_clearance = costs.tie_break == "clearance"
     heap: list = []
 
@@ -231,15 +232,14 @@ def short_term_search(s0, fm: ForwardModel, tactile_w: float,
         left = depth - len(prefix) - 1  # moves after the child
         for m in _MOVES:
             g2 = g + trans[last][m] + move[m]
-            heapq.heappush(heap, (g2 + h[left][m], c, prefix + (m,), 0, g2, state))
+            heapq.heappush(heap, (g2 + h[left][m], c if by_clearance else 0.0, prefix + (m,), 0, g2, c, state))
 
     push_children((), 0.0, 0.0, s0)
     n_pred = 0
     best = None                           # (cost, clearance, prefix) of the first complete sequence popped
     settled = [math.inf, math.inf, math.inf]   # least cost per first move, once popped complete
-    clear_of = {}                         # clearance cost of each popped prefix (for the result)
     while heap:
-        f, c, prefix, done, g, parent = heapq.heappop(heap)
+        f, _, prefix, done, g, c, parent = heapq.heappop(heap)
         if best is not None and settled[prefix[0]] < math.inf:
             continue                      # this first move already has its least cost
         if not done:
@@ -247,20 +247,19 @@ def short_term_search(s0, fm: ForwardModel, tactile_w: float,
             n_pred += 1
             if tactile(state, tactile_w):
                 continue                  # a collision rules out every sequence through it
-            c_here = clear_of.get(prefix[:-1], 0.0) + clearance_cost(state)
-            clear_of[prefix] = c_here
+            c += clearance_cost(state)
             if len(prefix) < depth:
-                push_children(prefix, g, c_here if by_clearance else 0.0, state)
+                push_children(prefix, g, c, state)
                 continue
             if by_clearance:
-                heapq.heappush(heap, (f, c_here, prefix, 1, g, None))
+                heapq.heappush(heap, (f, c, prefix, 1, g, c, None))
                 continue
         # A complete sequence: f = g here and keys never decrease (h consistent, clearance
         # increments >= 0), so the first complete sequence of a first move is that move's
         # least cost, and the first of all is the best (ties as tie_break says).
         settled[prefix[0]] = g
         if best is None:
-            best = (g, clear_of[prefix], prefix)
+            best = (g, c, prefix)
         if not first_costs or all(v < math.inf for v in settled):
             break
     contact = bool(tactile(s0, tactile_w))

@@ -421,6 +421,12 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
     def full() -> bool:
         return len(tr.moves) >= lim.max_steps
 
+    def tested_forward():
+        """A forward move tested with the FMs (one FM invocation): its state, or None if it collides."""
+        ahead = _predict(fm, tr.states[-1], F)
+        tr.fm += 1
+        return None if tactile_one([o[0] for o in ahead], lim.w_max) else ahead
+
     for m in forced:                                 # the PARTIAL restart's 3 rotations
         if full():
             break
@@ -442,9 +448,8 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
                 after_first = tr.states.pop()
                 tr.states[-1] = _predict(fm, after_first, m)  # ... the FM runs for the second
                 tr.fm += 1
-                ahead = _predict(fm, tr.states[-1], F)         # test a forward move
-                tr.fm += 1
-                if not tactile_one([o[0] for o in ahead], lim.w_max):
+                ahead = tested_forward()
+                if ahead is not None:
                     bad = push(F, ahead)
                     if bad is not None:
                         return bad
@@ -457,12 +462,8 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
                             return bad
                 continue                             # FORWARD on a collision: the IM again
         if m == F and lim.collision_veto:
-            ahead = _predict(fm, tr.states[-1], F)   # tested before it is made
-            tr.fm += 1
-            if tactile_one([o[0] for o in ahead], lim.w_max):
-                bad = push(_veto_turn(prev, q, rng))
-            else:
-                bad = push(F, ahead)
+            ahead = tested_forward()                 # tested before it is made
+            bad = push(F, ahead) if ahead is not None else push(_veto_turn(prev, q, rng))
         else:
             bad = push(m)
         if bad is not None:

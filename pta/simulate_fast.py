@@ -271,15 +271,19 @@ def _draw(p0, p1, u):
 
 
 @njit(cache=True)
+def _goodness(q):
+    """pta.inverse.goodness_one: g(F), g(L), g(R) (paper Eq. 5)."""
+    return min(q[0], q[1]), min(1.0 - q[0], q[2]), min(1.0 - q[1], 1.0 - q[2])
+
+
+@njit(cache=True)
 def _decide(im_type, q, rng):
     """pta.inverse.decide_det_one / decide_prob_one / decide_random_one."""
     if im_type == 2:
         return _draw(2.0 / 3.0, 1.0 / 6.0, rng.random())
     q_fl, q_fr, q_lr = q[0], q[1], q[2]
     if im_type == 0:                                       # goodness, paper Eq. 5; ties to F, L
-        g0 = min(q_fl, q_fr)
-        g1 = min(1.0 - q_fl, q_lr)
-        g2 = min(1.0 - q_fr, 1.0 - q_lr)
+        g0, g1, g2 = _goodness(q)
         best, best_g = 0, -np.inf
         if g0 == g0 and g0 > best_g:
             best, best_g = 0, g0
@@ -311,8 +315,7 @@ def _veto_turn(prev, im_type, q, rng):
         return prev
     if im_type == 2:
         return 1 if rng.random() < 0.5 else 2
-    g1 = min(1.0 - q[0], q[2])
-    g2 = min(1.0 - q[1], 1.0 - q[2])
+    _, g1, g2 = _goodness(q)
     return 2 if g2 > g1 else 1
 
 
@@ -363,6 +366,23 @@ def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, c
     elif move == 2:
         n_r += 1
     return t, n_l, n_r, _checked(states, moves, t, n, n_l, n_r, cr)
+
+
+@njit(cache=True)
+def _forward_free(states, ahead, t, n, kind, coef, rot, pan_w, corr, cr):
+    """A forward move from step t tested with the FMs into ``ahead`` (the caller counts the FM
+    invocation): whether it is collision-free."""
+    _predict(states[t], ahead, n, 0, kind, coef, rot, pan_w, corr)
+    return not _collides(ahead, n, cr[W_MAX])
+
+
+@njit(cache=True)
+def _append_forward(states, moves, t, n, ahead, n_l, n_r, cr):
+    """Append a tested forward move with its state ``ahead``; returns (t + 1, end)."""
+    states[t + 1] = ahead
+    moves[t] = 0
+    t += 1
+    return t, _checked(states, moves, t, n, n_l, n_r, cr)
 
 
 @njit(cache=True)
@@ -446,13 +466,9 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
                         n_r -= 1
                     _predict(states[t + 1], states[t], n, m, kind, coef, rot, pan_w, corr)
                     fm += 1
-                    _predict(states[t], ahead, n, 0, kind, coef, rot, pan_w, corr)
-                    fm += 1
-                    if not _collides(ahead, n, cr[W_MAX]):  # a forward move instead
-                        states[t + 1] = ahead
-                        moves[t] = 0
-                        t += 1
-                        end = _checked(states, moves, t, n, n_l, n_r, cr)
+                    fm += 1                                # the tested forward
+                    if _forward_free(states, ahead, t, n, kind, coef, rot, pan_w, corr, cr):  # a forward instead
+                        t, end = _append_forward(states, moves, t, n, ahead, n_l, n_r, cr)
                     elif ao == 3:                          # two turns in the first's direction
                         for _ in range(2):
                             if t >= max_steps:
@@ -464,13 +480,9 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
                                 break
                     continue
             if m == 0 and cr[VETO] != 0.0:                 # the collision veto: test F first
-                _predict(states[t], ahead, n, 0, kind, coef, rot, pan_w, corr)
                 fm += 1
-                if not _collides(ahead, n, cr[W_MAX]):
-                    states[t + 1] = ahead
-                    moves[t] = 0
-                    t += 1
-                    end = _checked(states, moves, t, n, n_l, n_r, cr)
+                if _forward_free(states, ahead, t, n, kind, coef, rot, pan_w, corr, cr):
+                    t, end = _append_forward(states, moves, t, n, ahead, n_l, n_r, cr)
                     continue
                 m = _veto_turn(prev, im_type, q, rng)
             t, n_l, n_r, end = _append(states, moves, t, n, m, kind, coef, rot, pan_w, corr, n_l, n_r, cr)
