@@ -53,23 +53,12 @@ def heldout_scores(model, dataset_dir: Path) -> dict:
     strict (``accuracy``, ``accuracy_det``: the search's own label) and, when the dataset records
     each first move's least cost (format 2), with any equally cheap optimal first move
     (``any_optimal``, ``any_optimal_det``; tools.im.examples.agreement, module_agreement)."""
-    from robot.im_dataset import NO_LABEL, load_im_dataset
     from pta.inverse import PAIRS
-    from tools.im.examples import agreement, module_agreement
+    from tools.im.examples import agreement, load_examples, module_agreement
 
-    ds = load_im_dataset(dataset_dir)
-    k = max([seq.states.shape[1] for seq in ds] + [1])
-    known = all(seq.has_first_costs for seq in ds)
-    states, labels, optimal = [], [], []
-    for seq in ds:
-        keep = seq.labels != NO_LABEL
-        s = np.full((int(keep.sum()), k, 3), np.nan)
-        s[:, :seq.states.shape[1]] = seq.states[keep]
-        states.append(s)
-        labels.append(seq.labels[keep].astype(int))
-        optimal.append(seq.optimal()[keep])
-    s, lab = np.concatenate(states), np.concatenate(labels)
-    opt = np.concatenate(optimal) if known else None
+    ex = load_examples(dataset_dir)
+    s, lab, opt = ex.states, ex.labels, ex.optimal
+    known = opt is not None
     q = model.qhat(s)
     a = agreement(q, lab, opt)
     out = {"dataset": _relative(dataset_dir), "examples": int(len(lab)), "label_counts": np.bincount(lab, minlength=3)
