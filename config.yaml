@@ -129,6 +129,9 @@ im:  # inverse model
   targets: labels  # module targets: labels (the paper's: the search's label, its tie-break included) or ties (0.5 where both moves of a module are equally cheap optimal first moves; needs an IM dataset of format 2); by the same CV labels agreed 87.9 % with the labels and 91.1 % with any optimal move, ties 85.6 % and 92.3 % (letter-order labels)
   cv_folds: 5  # cross-validation folds (grouped by arrangement, else by start)
   test_fraction: 0.25  # fraction of arrangements held out for the accuracy report
+  augment_mirror: true  # training also on each training example's mirror image (x -> -x), labelled by the dataset's own search (tools/im/augment.py; held-out IM-DET agreement 88.6 -> 89.7 %)
+  augment_turns: 1  # training also on this many copies of every training example (and mirror image) turned in place by a random angle within +-augment_turn_deg, labelled by the search (with the mirror images: 1 copy 90.4 %, 2 copies 90.3 %)
+  augment_turn_deg: 7.5  # largest turn of those copies, deg (half the robot's 15 deg turn)
 supervisor:  # the supervisor (run)
   act: drive  # what the robot does with an affordance: drive (corridor: follow the successful trial; dead end: turn away) or none (perceive and classify only)
   cycles: 30  # capture-perceive-simulate-act cycles of a run (run --cycles; 0 = until stopped, the service's setting)

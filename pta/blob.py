@@ -117,24 +117,30 @@ class BlobMapping:
         return np.where(absent, 0.0, u), np.where(absent, 0.0, v), np.where(absent, np.nan, r)
 
 
+DRAW_CHUNK = 256  # states drawn at once: the (n, H, W) float temporaries stay ~170 MB for 10 obstacles
+
+
 def draw(s, mapping: BlobMapping) -> np.ndarray:
     """Blob images of states s (..., n, 3) (w, x, y) px, NaN rows absent -> (..., blob_h, blob_w) bool.
 
-    A pixel is True (white) when its centre lies in any circle (module docstring).
+    A pixel is True (white) when its centre lies in any circle (module docstring).  Many states
+    are drawn :data:`DRAW_CHUNK` at a time, so memory grows with the output alone.
     """
     u, v, r = mapping.circles(s)
+    lead = u.shape[:-1]
+    u, v, r = (a.reshape((math.prod(lead), a.shape[-1])) for a in (u, v, r))
+    out = np.zeros((len(u), mapping.blob_h, mapping.blob_w), bool)
     jc = np.arange(mapping.blob_w, dtype=np.float64) + 0.5
     ic = np.arange(mapping.blob_h, dtype=np.float64) + 0.5
-    dy = ic - v[..., None]                       # (..., n, H)
-    dy2 = (dy * dy)[..., :, None]                # (..., n, H, 1)
-    r2 = (r * r)[..., None, None]                # (..., n, 1, 1)
-    out = np.zeros(u.shape[:-1] + (mapping.blob_h, mapping.blob_w), bool)
-    for k in _COPIES:
-        c = u + k * mapping.blob_w
-        dx = jc - c[..., None]                   # (..., n, W)
-        inside = (dx * dx)[..., None, :] + dy2 <= r2
-        out |= inside.any(axis=-3)
-    return out
+    for a in range(0, len(u), DRAW_CHUNK):
+        b = slice(a, a + DRAW_CHUNK)
+        dy = ic - v[b, :, None]                  # (c, n, H)
+        dy2 = (dy * dy)[..., :, None]            # (c, n, H, 1)
+        r2 = (r[b] * r[b])[..., None, None]      # (c, n, 1, 1)
+        for k in _COPIES:
+            dx = jc - (u[b] + k * mapping.blob_w)[..., None]   # (c, n, W)
+            out[b] |= ((dx * dx)[..., None, :] + dy2 <= r2).any(axis=-3)
+    return out.reshape(lead + (mapping.blob_h, mapping.blob_w))
 
 
 def _run_keys(c, v, r, ic, bw: int) -> np.ndarray:

@@ -290,6 +290,14 @@ class InverseConfig:
                       choices=("labels", "ties"))
     cv_folds: int = _f(5, "cross-validation folds (grouped by arrangement, else by start)", lo=2, hi=50)
     test_fraction: float = _f(0.25, "fraction of arrangements held out for the accuracy report", lo=0.0, hi=0.9)
+    augment_mirror: bool = _f(True, "training also on each training example's mirror image (x -> -x), labelled by "
+                                    "the dataset's own search (tools/im/augment.py; held-out IM-DET agreement 88.6 "
+                                    "-> 89.7 %)")
+    augment_turns: int = _f(1, "training also on this many copies of every training example (and mirror image) "
+                               "turned in place by a random angle within +-augment_turn_deg, labelled by the search "
+                               "(with the mirror images: 1 copy 90.4 %, 2 copies 90.3 %)", lo=0, hi=10)
+    augment_turn_deg: float = _f(7.5, "largest turn of those copies, deg (half the robot's 15 deg turn)",
+                                 lo=0.0, hi=180.0)
 
 
 @dataclass(frozen=True)

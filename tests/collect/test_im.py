@@ -106,6 +106,38 @@ def test_the_dataset_records_the_threshold_and_the_fm_file_it_used(collection):
                            "tie_break": "clearance"}
 
 
+def test_the_training_augmentation_relabels_with_the_search_the_dataset_names(collection, tmp_path):
+    # tools/im/augment.py's labeller, built from the manifest alone, gives the stored labels and
+    # optimal first moves back on the stored states (threshold 212, not the default: from the meta)
+    import yaml
+
+    from tools.im.augment import search_labeller
+    from tools.im.examples import IMDatasetError, load_examples
+
+    out, _, _ = collection
+    ex = load_examples(out)
+    label = search_labeller(ex.meta, "manifest", ex.meta["tactile_w"])
+    lab, opt = label(ex.states)
+    np.testing.assert_array_equal(lab, ex.labels)
+    np.testing.assert_array_equal(opt, ex.optimal)
+    # a mirror image is searched, not copied: with the FM the collection used, as the search gives it
+    fm, _ = _fm_as_configured()
+    m = ex.states[:5].copy()
+    m[..., 1] = np.where(-m[..., 1] >= PAN_W / 2, -m[..., 1] - PAN_W, -m[..., 1])
+    want = [short_term_search(s[~np.isnan(s[:, 0])], fm, TACTILE_W, CONFIG_COSTS).first_move for s in m]
+    assert label(m)[0].tolist() == [NO_LABEL if w is None else int(w) for w in want]
+    # the FM file is no longer the one that labelled the dataset, or the meta lacks the search: refused, one line
+    for change, needle in ((lambda meta: meta.update(fm_sha256="0" * 64), "meta.fm_sha256: .* has changed"),
+                           (lambda meta: meta.pop("search"), "meta.search: missing"),
+                           (lambda meta: meta["search"].update(depth=0), "meta.search: SearchCosts.depth"),
+                           (lambda meta: meta.update(fm_model="models/none.yaml"), "meta.fm_model: .* does not exist")):
+        meta = yaml.safe_load(yaml.safe_dump(ex.meta))
+        change(meta)
+        with pytest.raises(IMDatasetError, match=needle) as err:
+            search_labeller(meta, "manifest", 212.0)
+        assert "\n" not in str(err.value) and str(err.value).startswith("manifest: ")
+
+
 def test_stored_states_are_the_raw_segments_of_the_frames_the_camera_saw(collection):
     """Each frame re-rendered here from the stored true pose with the start's own camera
     Generator (sequence_rngs(seed, i)[2]) and segmented gives exactly the stored (w, x, y)

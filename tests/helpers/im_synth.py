@@ -66,3 +66,16 @@ def make_dataset(folder, rng, n_arrangements=12, starts=3, steps=30, tactile_w=2
         "format": f"pta-im-dataset/{2 if costs else 1}", "meta": {"tactile_w": tactile_w, "fm_model": "models/fm.yaml",
                                                                 "mode": "synthetic test"}}))
     return folder
+
+
+def rule_config(tmp_path, **im) -> str:
+    """A config file for training on a synthetic dataset: the defaults, ``im`` overrides, and no
+    augmentation (its labels come from :func:`rule`, not from a search that could relabel copies)."""
+    from robot.config import DEFAULT_CONFIG
+
+    data = yaml.safe_load(DEFAULT_CONFIG.read_text())
+    data["im"].update({"augment_mirror": False, "augment_turns": 0, **im})
+    path = tmp_path / "rule-config.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+

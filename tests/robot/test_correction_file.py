@@ -216,7 +216,8 @@ def test_search_im_check_and_training_use_the_same_threshold(tmp_path, monkeypat
     fm = _fm_with_tactile(tmp_path, 190.5)
     cfg = _with(load_config(), forward={"model": str(fm)}, im={"strict_tactile": True})
     cfg_file = tmp_path / "config.yaml"
-    cfg_file.write_text(yaml.safe_dump({"forward": {"model": str(fm)}, "im": {"strict_tactile": True}}))
+    cfg_file.write_text(yaml.safe_dump({"forward": {"model": str(fm)},       # the dataset below is a rule's
+                                        "im": {"strict_tactile": True, "augment_mirror": False, "augment_turns": 0}}))
     # the search (make bench's IM short-term search)
     seen = []
     monkeypatch.setattr(bench_search, "short_term_search", lambda s, f, tw, *a, **k: seen.append(tw))

@@ -1,6 +1,6 @@
 """Grouped cross-validation of the whole IM on a training set: how the training choices agree.
 
-    python -m tools.im.cv_im DATASET [--config F] [--max-components K] [--folds N]
+    python -m tools.im.cv_im DATASET [--config F] [--max-components K] [--folds N] [--seed S]
 
 For each choice of module targets (``im.targets``: labels, and ties when the dataset records
 each first move's least cost) the examples of DATASET (tools/im/train_im.py's format) are split
@@ -12,7 +12,8 @@ of these folds) and for k = 1..K in every module: IM-DET's agreement with the se
 validation frames, strict (its move is the label) and with any equally cheap optimal first
 move (format 2).  This is how ``im.targets`` and ``im.components`` were chosen: on the training
 set only, never on the held-out arrangements; the rules' figures share the folds they choose
-on, so they flatter both rules alike.
+on, so they flatter both rules alike.  With the config's augmentation (tools/im/augment.py) the
+copies train in their originals' folds and only collected frames are validated, as train_im does.
 
 Exit 0, 2 on bad input (one line).
 """
@@ -27,9 +28,11 @@ from pta.inverse import PAIRS
 from tools.im.examples import COMPONENT_RULES, TARGETS, agreement, module_targets
 
 
-def cv_outputs(X, ex, targets: str, max_k: int, folds: int):
+def cv_outputs(X, ex, targets: str, max_k: int, folds: int, collected=None):
     """Module outputs of every example when validated: q (N, 3, K) for k = 1..K, and each
-    module's CV squared error (n_folds, 3, K) on its own examples and targets."""
+    module's CV squared error (n_folds, 3, K) on its own examples and targets.  collected :
+    None, or (N,) bool: the examples validated on (the others, augmented copies, only train;
+    they share their originals' arrangement, hence their fold); q is NaN for the others."""
     from sklearn.cross_decomposition import PLSRegression
     from sklearn.model_selection import GroupKFold
 
@@ -37,6 +40,7 @@ def cv_outputs(X, ex, targets: str, max_k: int, folds: int):
     q_all = np.full((len(X), 3, max_k), np.nan)
     err = np.zeros((len(splits), 3, max_k))
     for f, (tr, va) in enumerate(splits):
+        va = va if collected is None else va[collected[va]]
         for j, (m1, m2) in enumerate(PAIRS):
             sel, q = module_targets(ex, m1, m2, targets)
             t_idx = tr[sel[tr]]
@@ -63,19 +67,22 @@ def rule_components(err: np.ndarray, rule: str) -> list[int]:
     return [int(np.nonzero(mean[j] <= mean[j, best[j]] + se[j, best[j]])[0][0]) + 1 for j in range(3)]
 
 
-def report(ex, X, max_k: int, folds: int) -> dict:
-    """{targets: {"rules": {rule: {components, accuracy, any_optimal}}, "common": [per k ...]}}."""
+def report(ex, X, max_k: int, folds: int, collected=None) -> dict:
+    """{targets: {"rules": {rule: {components, accuracy, any_optimal}}, "common": [per k ...]}};
+    collected as :func:`cv_outputs` (the agreement is measured on those alone)."""
     out = {}
+    val = ex if collected is None else ex.take(collected)
     for targets in TARGETS:
         if targets == "ties" and ex.optimal is None:
             continue
-        q, err = cv_outputs(X, ex, targets, max_k, folds)
+        q, err = cv_outputs(X, ex, targets, max_k, folds, collected)
+        q = q if collected is None else q[collected]
         res = {"rules": {}, "common": []}
         for rule in COMPONENT_RULES:
             ks = rule_components(err, rule)
             qk = np.stack([q[:, j, ks[j] - 1] for j in range(3)], axis=-1)
-            res["rules"][rule] = {"components": ks, **agreement(qk, ex.labels, ex.optimal)}
-        res["common"] = [agreement(q[:, :, k], ex.labels, ex.optimal) for k in range(max_k)]
+            res["rules"][rule] = {"components": ks, **agreement(qk, val.labels, val.optimal)}
+        res["common"] = [agreement(q[:, :, k], val.labels, val.optimal) for k in range(max_k)]
         out[targets] = res
     return out
 
@@ -85,6 +92,8 @@ def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config
     from robot.errors import BadInputError, report_error
     from robot.im_model import blob_mapping_from_config
+    from robot.models import tactile_w_from_config
+    from tools.im.augment import augmenter
     from tools.im.examples import load_examples
 
     ap = argparse.ArgumentParser(prog="python -m tools.im.cv_im", description=__doc__.splitlines()[0])
@@ -92,6 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--config", default=None)
     ap.add_argument("--max-components", type=int, default=None, help="default im.max_components")
     ap.add_argument("--folds", type=int, default=None, help="default im.cv_folds")
+    ap.add_argument("--seed", type=int, default=0, help="seed of the augmentation's turns (as train_im --seed)")
     args = ap.parse_args(argv)
     try:
         cfg = load_config(args.config)
@@ -103,13 +113,22 @@ def main(argv: list[str] | None = None) -> int:
             raise BadInputError(f"--folds: {folds} folds need 2..{n_arr} (the dataset's arrangements)")
         if max_k < 1:
             raise BadInputError(f"--max-components: {max_k} is below 1")
+        tw = ex.meta["tactile_w"] if "tactile_w" in ex.meta else tactile_w_from_config(cfg)
+        augment_fn = augmenter(cfg, ex.meta, f"{args.dataset}/manifest.yaml", float(tw), args.seed, progress=True)
+        collected = None
+        if augment_fn is not None:       # as train_im trains: copies in training folds, validated on collected frames
+            n = len(ex.labels)
+            ex, _ = augment_fn(ex)
+            collected = np.arange(len(ex.labels)) < n
+            print(f"augmentation: {n} examples -> {len(ex.labels)} (validated on the {n} collected)")
         X = draw(ex.states, blob_mapping_from_config(cfg)).reshape(len(ex.states), -1).astype(np.float64)
         try:
-            rep = report(ex, X, max_k, folds)
+            rep = report(ex, X, max_k, folds, collected)
         except ValueError as err:
             raise BadInputError(f"{args.dataset}: {err}") from None
     except BadInputError as err:
         return report_error("cv_im", err)
+    ex = ex if collected is None else ex.take(collected)
     print(f"{args.dataset}: {len(ex.labels)} frames, {n_arr} arrangements, {folds} folds by arrangement"
           + (f"; {np.mean(ex.optimal.sum(axis=1) > 1):.1%} of the frames have tied first moves"
              if ex.optimal is not None else "; first costs not recorded (format 1)"))

@@ -46,6 +46,11 @@ class Examples:
     n_unlabelled: int = 0
     optimal: np.ndarray | None = None
 
+    def take(self, idx) -> "Examples":
+        """The examples ``idx`` (a boolean mask or indices) picks, with the same meta."""
+        return Examples(self.states[idx], self.labels[idx], self.arrangement[idx], self.sequence[idx], self.meta,
+                        self.n_unlabelled, self.optimal[idx] if self.optimal is not None else None)
+
     def optimal_or_labels(self) -> np.ndarray:
         """(N, 3) bool: :attr:`optimal`, or the labels alone (one move each) when unknown."""
         return self.optimal if self.optimal is not None else self.labels[:, None] == np.arange(3)

@@ -22,6 +22,11 @@ Steps:
 1. Examples: every step with a label; its blob image (pta.blob.draw, the config's ``im``
    mapping) flattened to 8274 pixels (0/1).
 2. Held out: ``im.test_fraction`` of the arrangements (drawn with --seed) are kept apart.
+2b. Augmentation (tools/im/augment.py; ``im.augment_mirror``, ``im.augment_turns``,
+   ``im.augment_turn_deg``): the training examples' mirror images and turned copies (random
+   turns drawn with --seed), each labelled by the dataset's own short-term search (the FM file
+   its manifest names, unchanged since: its sha256 is checked), are trained on beside them;
+   held-out scores are on collected frames alone.
 3. Per module (m1, m2) in pta.inverse.PAIRS, its examples and targets (``im.targets``):
    ``labels`` (the paper's): the training examples labelled m1 (q = 1) or m2 (q = 0);
    ``ties`` (needs format 2): those where m1 or m2 is an optimal first move, q = 1 when only
@@ -52,6 +57,7 @@ Exit 0 on success, 2 on bad input (one line naming the file), 1 on a run-time fa
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import datetime as _dt
 import sys
 from pathlib import Path
@@ -61,6 +67,7 @@ import numpy as np
 from pta.blob import BlobMapping, draw
 from pta.inverse import PAIRS, InverseModel
 from robot.errors import BadInputError
+from tools.im.augment import Augmentation, augmenter
 from tools.im.examples import (COMPONENT_RULES, FORMATS, NO_LABEL, TARGETS, Examples, IMDatasetError,  # noqa: F401
                                agreement, load_examples, module_agreement, module_targets)
 
@@ -146,22 +153,25 @@ def fit_module(X, q, groups, max_k: int, folds: int, rule: str = "one-se"):
 
 def train(ex: Examples, blob: BlobMapping, tactile_w: float, max_k: int = 20, folds: int = 5,
           test_fraction: float = 0.25, rng: np.random.Generator | None = None, targets: str = "labels",
-          components: str = "one-se") -> tuple[InverseModel, dict]:
+          components: str = "one-se", augment=None) -> tuple[InverseModel, dict]:
     """The IM from labelled examples, and its scores (module docstring, steps 1-5); targets and
-    components: ``im.targets`` and ``im.components``."""
+    components: ``im.targets`` and ``im.components``.  augment : None, or a function of the
+    training examples returning (examples to train on, its summary) (step 2b)."""
     rng = rng if rng is not None else np.random.default_rng(0)
     arrs = np.unique(ex.arrangement)
     n_test = int(round(test_fraction * len(arrs))) if len(arrs) > 1 else 0
     n_test = min(max(n_test, 1 if test_fraction > 0 and len(arrs) > 1 else 0), len(arrs) - 1)
     test_arr = np.sort(rng.permutation(arrs)[:n_test])
     is_test = np.isin(ex.arrangement, test_arr)
-    X = draw(ex.states, blob).reshape(len(ex.states), -1).astype(np.float64)
-    tr = ~is_test
-    cv_groups = ex.arrangement if len(np.unique(ex.arrangement[tr])) >= folds else ex.sequence
+    fit = ex.take(~is_test)
+    aug_info = None
+    if augment is not None:
+        fit, aug_info = augment(fit)
+    X = draw(fit.states, blob).reshape(len(fit.states), -1).astype(np.float64)
+    cv_groups = fit.arrangement if len(np.unique(fit.arrangement)) >= folds else fit.sequence
     means, betas, ks, tables = [], [], [], {}
     for m1, m2 in PAIRS:
-        sel, q = module_targets(ex, m1, m2, targets)
-        sel = tr & sel
+        sel, q = module_targets(fit, m1, m2, targets)
         n1, n2 = int(np.sum(sel & (q > 0.5))), int(np.sum(sel & (q < 0.5)))
         name = f"{m1.name.lower()}-{m2.name.lower()}"
         if min(n1, n2) < 2:
@@ -173,13 +183,18 @@ def train(ex: Examples, blob: BlobMapping, tactile_w: float, max_k: int = 20, fo
         ks.append(k)
         tables[name] = {"n_examples": [n1, n2], **({"n_ties": int(np.sum(sel & (q == 0.5)))}
                                                    if targets == "ties" else {}), "components": k, **table}
+    del X
     model = InverseModel(np.array(means), np.array(betas), blob, tactile_w, tuple(ks))
     scores = {"targets": targets, "components_rule": components,
-              "train_examples": int(tr.sum()), "test_examples": int(is_test.sum()),
+              "train_examples": int((~is_test).sum()), "test_examples": int(is_test.sum()),
               "test_arrangements": [int(a) for a in test_arr], "cv_groups": "arrangement"
-              if cv_groups is ex.arrangement else "sequence", "modules": tables}
+              if cv_groups is fit.arrangement else "sequence", "modules": tables}
+    if aug_info is not None:
+        scores["augmentation"] = aug_info
     if is_test.any():
-        q = model.qhat_images(X[is_test])
+        X = draw(ex.states[is_test], blob).reshape(int(is_test.sum()), -1).astype(np.float64)
+    if is_test.any():
+        q = model.qhat_images(X)
         lab = ex.labels[is_test]
         opt = ex.optimal[is_test] if ex.optimal is not None else None
         for j, (m1, m2) in enumerate(PAIRS):
@@ -238,6 +253,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0, help="seed of the held-out arrangement draw")
     ap.add_argument("--max-components", type=int, default=None, help="override im.max_components")
     ap.add_argument("--plots", default=None, metavar="DIR", help="write DIR/fig6-im.png (paper Fig. 6)")
+    ap.add_argument("--no-progress", action="store_true", help="no progress bar for the augmentation's searches")
     args = ap.parse_args(argv)
     try:
         cfg = load_config(args.config)
@@ -251,9 +267,11 @@ def main(argv: list[str] | None = None) -> int:
             raise BadInputError(f"--max-components: {args.max_components} is below 1")
         blob = blob_mapping_from_config(cfg)
         max_k = args.max_components or cfg.im.max_components
+        augment_fn = augmenter(cfg, meta, str(Path(args.dataset) / "manifest.yaml"), float(tw), args.seed,
+                               progress=not args.no_progress)
         try:
             model, scores = train(ex, blob, float(tw), max_k, cfg.im.cv_folds, cfg.im.test_fraction,
-                                  np.random.default_rng(args.seed), cfg.im.targets, cfg.im.components)
+                                  np.random.default_rng(args.seed), cfg.im.targets, cfg.im.components, augment_fn)
         except ValueError as err:
             raise IMDatasetError(f"{args.dataset}: {err}") from None
         out = project_path(args.out if args.out is not None else cfg.im.model)
@@ -263,12 +281,22 @@ def main(argv: list[str] | None = None) -> int:
                                "tactile_w_from": "dataset meta" if "tactile_w" in meta else "config (not in the "
                                "dataset's meta)", "max_components": max_k, "cv_folds": cfg.im.cv_folds,
                                "targets": cfg.im.targets, "components_rule": cfg.im.components,
+                               "augmentation": dataclasses.asdict(Augmentation.from_config(cfg)),
                                "date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
                                "dataset_meta": meta}}
         save_im(out, model, side)
     except BadInputError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    if "augmentation" in scores:
+        a = scores["augmentation"]
+        kinds = ", ".join(f"{k.replace('_', ' ')} +{v['added']}" + (f" ({v['no_label']} without a label)"
+                                                                      if v["no_label"] else "")
+                          for k, v in a.items() if k != "examples")
+        swap = a.get("mirror", {}).get("swapped_label")
+        print(f"augmentation: {a['examples']['collected']} training examples -> {a['examples']['trained_on']} "
+              f"({kinds})" + (f"; {swap:.1%} of the mirror images have the L/R-swapped label" if swap is not None
+                              else ""))
     for name, t in scores["modules"].items():
         print(f"{name:14s} components {t['components']:2d} ({t['rule']}; CV best {t['best_k']}, {t['folds']} folds)  "
               f"CV mse {t['mse'][t['components'] - 1]:.4f}  CV acc {t['accuracy'][t['components'] - 1]:.3f}  "

@@ -7,7 +7,7 @@ from sklearn.cross_decomposition import PLSRegression
 from pta.blob import BlobMapping, draw
 from pta.inverse import InverseModel
 from robot.im_model import load_im, sidecar
-from tests.helpers.im_synth import make_dataset, rule
+from tests.helpers.im_synth import make_dataset, rule, rule_config
 from tools.im import train_im
 
 MAP = BlobMapping((-2.239, 0.6501, -0.001803))
@@ -79,7 +79,7 @@ def test_training_on_a_synthetic_dataset_by_the_command_line(tmp_path, capsys):
     assert all(rule(s) == lab for s, lab in zip(ex.states[:100], ex.labels[:100]))
     out = tmp_path / "models" / "im.npz"
     rc = train_im.main([str(ds), "--out", str(out), "--max-components", "10", "--plots", str(tmp_path / "plots"),
-                        "--seed", "0"])
+                        "--seed", "0", "--config", rule_config(tmp_path)])
     assert rc == 0
     text = capsys.readouterr().out
     assert "IM-DET held-out accuracy" in text
@@ -136,6 +136,6 @@ def test_a_module_without_both_moves_is_bad_input(tmp_path, capsys):
             a = dict(z)
         a["labels"] = np.where(a["labels"] == 2, 1, a["labels"]).astype(np.uint8)   # no right turns at all
         np.savez(p, **a)
-    assert train_im.main([str(ds), "--out", str(tmp_path / "im.npz")]) == 2
+    assert train_im.main([str(ds), "--out", str(tmp_path / "im.npz"), "--config", rule_config(tmp_path)]) == 2
     assert "forward-right: needs training examples of both moves" in capsys.readouterr().err
     assert not sidecar(tmp_path / "im.npz").exists()

@@ -3,11 +3,9 @@ agreement with the label and with any equally cheap optimal first move, worked b
 the component rules; format 2 datasets read, checked and trained on."""
 import numpy as np
 import pytest
-import yaml
 
 from pta.blob import BlobMapping
-from robot.config import DEFAULT_CONFIG
-from tests.helpers.im_synth import make_dataset
+from tests.helpers.im_synth import make_dataset, rule_config
 from tools.im import train_im
 
 MAP = BlobMapping((-2.239, 0.6501, -0.001803))
@@ -107,14 +105,6 @@ def test_first_costs_that_contradict_a_label_are_refused_in_one_line(tmp_path, c
     assert "\n" not in err and "seq-00001.npz" in err and "first_costs" in err
 
 
-def _config(tmp_path, **im):
-    data = yaml.safe_load(DEFAULT_CONFIG.read_text())
-    data["im"].update(im)
-    path = tmp_path / "config.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return str(path)
-
-
 def test_training_with_tie_targets(tmp_path, capsys):
     ds = make_dataset(tmp_path / "ds", np.random.default_rng(7), n_arrangements=16, starts=2, steps=15, costs=True)
     ex = train_im.load_examples(ds)
@@ -131,9 +121,10 @@ def test_training_with_tie_targets(tmp_path, capsys):
     assert 0 < sc["test_ties"] < 1
     # the command line reads im.targets from the config; format 1 with ties: one line, exit 2
     out = tmp_path / "im.npz"
-    assert train_im.main([str(ds), "--out", str(out), "--config", _config(tmp_path, targets="ties")]) == 0
+    assert train_im.main([str(ds), "--out", str(out), "--config", rule_config(tmp_path, targets="ties")]) == 0
     assert "any optimal first move" in capsys.readouterr().out
     old = make_dataset(tmp_path / "old", np.random.default_rng(7), n_arrangements=4, starts=1, steps=10)
-    assert train_im.main([str(old), "--out", str(tmp_path / "x.npz"), "--config", _config(tmp_path, targets="ties")]) == 2
+    assert train_im.main([str(old), "--out", str(tmp_path / "x.npz"),
+                          "--config", rule_config(tmp_path, targets="ties")]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "pta-im-dataset/2" in err and not (tmp_path / "x.npz").exists()
