@@ -99,6 +99,10 @@ def draw(perceived: np.ndarray, colors, true: np.ndarray, paths: list[np.ndarray
     cv2.circle(img, (int(o[0]), int(o[1])), max(int(round(robot_r * scale)), 1), ROBOT, 1, cv2.LINE_AA)
     tip = pt(np.array([[robot_r, 0.0]]))[0]
     cv2.line(img, (int(o[0]), int(o[1])), (int(tip[0]), int(tip[1])), ROBOT, 2, cv2.LINE_AA)
-    for k, line in enumerate(title.splitlines()):
+    lines = title.splitlines()
+    need = max((cv2.getTextSize(line, cv2.FONT_HERSHEY_SIMPLEX, 0.45, 1)[0][0] + 16 for line in lines), default=0)
+    if need > img.shape[1]:                      # a narrow arrangement: widen to the right so the title fits
+        img = cv2.copyMakeBorder(img, 0, 0, 0, need - img.shape[1], cv2.BORDER_CONSTANT, value=(255, 255, 255))
+    for k, line in enumerate(lines):
         cv2.putText(img, line, (8, 18 + 18 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.45, ROBOT, 1, cv2.LINE_AA)
     return img, view

@@ -85,3 +85,20 @@ def test_the_successful_trial_is_drawn_along_its_dead_reckoned_moves(drawn):
         else:
             h += turn if m == "L" else -turn
     assert total > 20 and hits >= 0.9 * total
+
+
+def test_a_title_wider_than_a_narrow_arrangement_widens_the_picture_not_the_view():
+    import cv2
+
+    from tools.experiment.birdseye import draw
+
+    pts = np.array([[1.0, 0.3], [1.5, -0.3]])              # a narrow arrangement: a narrow picture
+    narrow, view = draw(pts, ["red", "green"], pts, [], None, 0.2, 0.25)
+    title = "corridor-05 (corridor): corridor\nDET/FORWARD-CONTINUE/PARTIAL, 11 trial(s), seed 2137811047"
+    img, view2 = draw(pts, ["red", "green"], pts, [], None, 0.2, 0.25, title)
+    text_w = cv2.getTextSize(title.splitlines()[1], cv2.FONT_HERSHEY_SIMPLEX, 0.45, 1)[0][0]
+    assert narrow.shape[1] < 8 + text_w <= img.shape[1]
+    assert view2 == view and img.shape[0] == narrow.shape[0]
+    # the drawing itself is where it was; the title's last letters are on the added part (dark pixels)
+    np.testing.assert_array_equal(img[60:, :narrow.shape[1]], narrow[60:])
+    assert (img[:40, narrow.shape[1]:] < 128).any()
