@@ -51,21 +51,27 @@ def occluded_sides(segments: np.ndarray, pan_w: int, touch_px: float) -> tuple[n
     """Which side of each segment a nearer segment may hide: (left side, right side), (n,) bool each.
 
     A side is taken as hidden when the bounding box of a nearer segment (a larger top row y:
-    nearer obstacles reach lower in the panorama) ends within ``touch_px`` columns of it, gap
-    or overlap, across the seam too.  segments : (n,) with fields w, y, left (columns
-    left .. left + w - 1, pta.segment.SEGMENT_DTYPE).
+    nearer obstacles reach lower in the panorama) lying on that side (its centre column beyond
+    the segment's) ends at most ``touch_px`` columns short of it or reaches into it, across the
+    seam too.  segments : (n,) with fields w, y, left (columns left .. left + w - 1,
+    pta.segment.SEGMENT_DTYPE).
     """
+    w = np.asarray(segments["w"], np.float64)
     left = np.asarray(segments["left"], np.float64)
-    right = left + np.asarray(segments["w"], np.float64) - 1.0
+    right = left + w - 1.0
     y = np.asarray(segments["y"], np.float64)
     nearer = y[None, :] > y[:, None]                        # [i, j]: j is nearer than i
+    half = pan_w / 2.0
 
-    def close(a, b):                                        # |a - b - 1| columns apart on the closed panorama
-        g = np.mod(a - b - 1.0, pan_w)
-        return np.minimum(g, pan_w - g) <= touch_px
+    def ahead(a, b):                                        # columns from b to a on the closed panorama, (-half, half]
+        return half - np.mod(half - (a - b), pan_w)
 
-    hid_left = (nearer & close(left[:, None], right[None, :])).any(axis=1)    # j ends just left of i
-    hid_right = (nearer & close(left[None, :], right[:, None])).any(axis=1)   # j starts just right of i
+    centre = left + (w - 1.0) / 2.0
+    side = ahead(centre[None, :], centre[:, None])          # [i, j] > 0: j's centre right of i's
+    gap_l = ahead(left[:, None], right[None, :]) - 1.0      # free columns between j's right end and i's left end
+    gap_r = ahead(left[None, :], right[:, None]) - 1.0      # ... between i's right end and j's left end
+    hid_left = (nearer & (side < 0) & (gap_l <= touch_px)).any(axis=1)
+    hid_right = (nearer & (side > 0) & (gap_r <= touch_px)).any(axis=1)
     return hid_left, hid_right
 
 

@@ -176,8 +176,9 @@ class CorrectionConfig:
     model: str = _f("models/correction.yaml", "correction-model file (relative to the project root; robot/"
                                               "correction_file.py): correction.yaml is what make models fitted on "
                                               "our camera, correction-paper.yaml the paper's (fitted on its camera)")
-    occlusion_touch_px: float | None = _f(3.0, "partly hidden segments: one whose side lies within this many columns "
-                                               "of a nearer segment (larger top row) and that is narrower than "
+    occlusion_touch_px: float | None = _f(3.0, "partly hidden segments: one whose side a nearer segment (larger top "
+                                               "row) on that side ends within this many columns of, or reaches "
+                                               "into, and that is narrower than "
                                                "w-hat(y, h) is cut by it: its width is w-hat alone and its free side "
                                                "stays (null: the paper's average w~ = (w + w-hat) / 2 for every "
                                                "segment)", lo=0.0, hi=100.0)

@@ -39,6 +39,13 @@ def test_which_sides_count_as_hidden():
         (segs((*far, 500), (*near, 437)), (True, False)),              # 3-column gap: still touching
         (segs((*far, 500), (*near, 436)), (False, False)),             # 4 columns: not
         (segs((*far, 500), (*near, 443)), (True, False)),              # 3 columns overlap
+        (segs((*far, 500), (*near, 448)), (True, False)),              # 8 columns overlap: in front of its left part
+        (segs((*far, 500), (*near, 465)), (True, False)),              # 25 of its 30 columns behind the nearer one
+        (segs((*far, 500), (*near, 522)), (False, True)),              # 8 columns overlap on the right
+        (segs((*far, 500), (20, 40, 120, 514)), (False, True)),        # inside its right half, centre right of its
+        (segs((*far, 500), (20, 40, 120, 496)), (True, False)),        # ... left half
+        (segs((*far, 500), (30, 20, 90, 490)), (False, False)),        # overlapping, but farther
+        (segs((*far, 5), (*near, PAN_W - 50)), (True, False)),         # overlap across the seam
         (segs((*far, 500), (30, 20, 90, 440)), (False, False)),        # the neighbour is farther
         (segs((*far, 0), (*near, PAN_W - 60)), (True, False)),         # across the seam
         (segs((*far, 500), (*near, 440), (*near, 530)), (True, True)),

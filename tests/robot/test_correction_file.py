@@ -32,10 +32,10 @@ def _with(cfg, **sections):
 
 
 def _segments(rows):
-    """(n,) SEGMENT_DTYPE from (w, h, x, y) rows."""
+    """(n,) SEGMENT_DTYPE from (w, h, x, y) rows (their boxes where x and w put them: apart, none hides another)."""
     segs = np.zeros(len(rows), SEGMENT_DTYPE)
     for s, (w, h, x, y) in zip(segs, rows):
-        s["w"], s["h"], s["x"], s["y"] = w, h, x, y
+        s["w"], s["h"], s["x"], s["y"], s["left"] = w, h, x, y, round(x + 785 - (w - 1) / 2)
     return segs
 
 
@@ -110,16 +110,16 @@ def test_perception_corrects_with_the_files_coefficients(tmp_path):
     p = tmp_path / "corr.yaml"
     p.write_text(yaml.safe_dump(GOOD))
     cfg = _with(load_config(), correction={"model": str(p)})
-    segs = _segments([(100, 20, 5.0, 120), (180, 30, -7.0, 150)])
+    segs = _segments([(100, 20, 5.0, 120), (180, 30, -400.0, 150)])
     got = Perception(cfg).correct(segs)
     # far (y = 120 <= 135): w^ = 1*120 + 2*20 + 3 = 163, w~ = (100 + 163)/2 = 131.5, y~ = 0.5*131.5 + 10 = 75.75
     # near (y = 150): w^ = 4*150 - 0.5*30 - 300 = 285, w~ = (180 + 285)/2 = 232.5, y~ = 126.25
-    np.testing.assert_allclose(got, [[131.5, 5.0, 75.75], [232.5, -7.0, 126.25]])
+    np.testing.assert_allclose(got, [[131.5, 5.0, 75.75], [232.5, -400.0, 126.25]])
     # change the file: the corrected state follows (split moved above y = 150: both far now)
     p.write_text(yaml.safe_dump({**GOOD, "split_y": 160.0, "y_from_w": [0.25, 80.0]}))
     got = Perception(cfg).correct(segs)
     # second: w^ = 150 + 60 + 3 = 213, w~ = 196.5, y~ = 0.25*196.5 + 80 = 129.125
-    np.testing.assert_allclose(got, [[131.5, 5.0, 0.25 * 131.5 + 80.0], [196.5, -7.0, 129.125]])
+    np.testing.assert_allclose(got, [[131.5, 5.0, 0.25 * 131.5 + 80.0], [196.5, -400.0, 129.125]])
 
 
 # --------------------------------------------------------------------------- the fit

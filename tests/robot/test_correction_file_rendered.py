@@ -45,4 +45,8 @@ def test_on_rendered_frames_partly_hidden_obstacles_are_placed_nearer_the_truth(
     part, full = vis < 0.98, vis >= 0.98
     assert part.sum() >= 30 and full.sum() >= 100
     assert np.percentile(err(w_on)[part], 90) < 0.6 * np.percentile(err(w_off)[part], 90)
+    # the false gaps of dead ends: no partly hidden obstacle placed 10 % too far (a nearer one
+    # reaching into its box hides it as much as one ending just beside it; 2 of 46 when that was missed)
+    too_far = (geometry.distance_at(w_on, radius, PAN_W) - d) / d
+    assert too_far[part].max() < 0.10
     assert np.median(err(w_on)[full]) <= np.median(err(w_off)[full]) + 0.005

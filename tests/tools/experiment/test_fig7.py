@@ -51,13 +51,20 @@ def test_true_obstacles_are_drawn_faintly_where_the_arrangement_has_them(drawn):
     cfg, (img, view, start, result, sim) = drawn
     r = start.arrangement.robot
     assert (r.x, r.y, r.theta_deg) == (0.0, 0.0, 90.0)      # facing +y: ahead = y, left = -x
-    seen = 0
     for o in start.arrangement.obstacles:
         c, rr = px(view, o.y, -o.x)
         pix = tuple(img[rr, c])
         assert pix == FAINT or pix in COLORS.values()        # a perceived one may lie on top
-        seen += pix == FAINT
-    assert seen >= 1
+    # the solid faint areas (3 x 3 blocks: not the anti-aliased grey of a path) are the true discs
+    # the perceived ones leave uncovered: some, and none away from a true centre
+    import cv2
+
+    solid = cv2.erode(np.all(img == FAINT, axis=-1).astype(np.uint8), np.ones((3, 3), np.uint8))
+    faint = np.argwhere(solid > 0)
+    assert len(faint) >= 10
+    centres = np.array([px(view, o.y, -o.x)[::-1] for o in start.arrangement.obstacles])
+    near = np.hypot(*(faint[:, None, :] - centres[None]).transpose(2, 0, 1)).min(axis=1)
+    assert near.max() <= cfg.world.obstacle_diameter_m / 2 * view.scale + 1.5
     # alone (no perceived obstacles, no paths) every true centre is faint
     from tools.experiment.birdseye import draw, true_xy
     alone, v = draw(np.zeros((0, 2)), [], true_xy(start.arrangement), [], None, 0.2, 0.25)
