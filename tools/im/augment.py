@@ -30,17 +30,17 @@ from typing import Callable
 
 import numpy as np
 
+from pta import geometry
 from robot.im_dataset import NO_LABEL
 from tools.im.examples import Examples, IMDatasetError
 
 
 def wrap_x(x: np.ndarray, pan_w: float) -> np.ndarray:
-    """x px wrapped into [-pan_w / 2, pan_w / 2) (NaN stays NaN; values inside are left exactly as they are)."""
+    """x px wrapped into [-pan_w / 2, pan_w / 2) by pta.geometry.wrap_x, values already inside left
+    bit for bit as they are (so a mirror image of a mirror image is the original); NaN stays NaN."""
     half = pan_w / 2.0
     x = np.asarray(x, np.float64)
-    out = np.mod(x + half, pan_w) - half
-    out = np.where(out >= half, -half, out)         # np.mod may round a tiny negative up to pan_w
-    return np.where((x >= -half) & (x < half), x, out)
+    return np.where((x >= -half) & (x < half), x, geometry.wrap_x(x, pan_w))
 
 
 def mirrored(states: np.ndarray, pan_w: float) -> np.ndarray:
