@@ -61,15 +61,10 @@ def occluded_sides(segments: np.ndarray, pan_w: int, touch_px: float) -> tuple[n
     right = left + w - 1.0
     y = np.asarray(segments["y"], np.float64)
     nearer = y[None, :] > y[:, None]                        # [i, j]: j is nearer than i
-    half = pan_w / 2.0
-
-    def ahead(a, b):                                        # columns from b to a on the closed panorama, (-half, half]
-        return half - np.mod(half - (a - b), pan_w)
-
     centre = left + (w - 1.0) / 2.0
-    side = ahead(centre[None, :], centre[:, None])          # [i, j] > 0: j's centre right of i's
-    gap_l = ahead(left[:, None], right[None, :]) - 1.0      # free columns between j's right end and i's left end
-    gap_r = ahead(left[None, :], right[:, None]) - 1.0      # ... between i's right end and j's left end
+    side = wrap_x(centre[None, :] - centre[:, None], pan_w)  # [i, j] > 0: j's centre right of i's
+    gap_l = wrap_x(left[:, None] - right[None, :], pan_w) - 1.0   # free columns between j's right end and i's left
+    gap_r = wrap_x(left[None, :] - right[:, None], pan_w) - 1.0   # ... between i's right end and j's left end
     hid_left = (nearer & (side < 0) & (gap_l <= touch_px)).any(axis=1)
     hid_right = (nearer & (side > 0) & (gap_r <= touch_px)).any(axis=1)
     return hid_left, hid_right

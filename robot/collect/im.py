@@ -76,7 +76,8 @@ def starts(set_ups: list, cfg: Config) -> list:
     return out
 
 
-def _sha256(path: Path) -> str:
+def file_sha256(path: Path) -> str:
+    """The sha256 of a file's bytes, hex (the manifest's fm_sha256)."""
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
@@ -89,7 +90,7 @@ def collection_meta(cfg: Config, fm, seed: int, set_up_dir, n_set_ups: int, para
             "seed": int(seed), "set_ups": str(set_up_dir), "set_up_count": n_set_ups, "headings": c.headings,
             "start_fraction": c.start_fraction, "steps": c.steps,
             "tactile_w": tactile_w_from_config(cfg), "fm_model": str(cfg.forward.model),
-            "fm_sha256": _sha256(project_path(cfg.forward.model)), "fm_correction": fm.correction is not None,
+            "fm_sha256": file_sha256(project_path(cfg.forward.model)), "fm_correction": fm.correction is not None,
             "search": dataclasses.asdict(search_costs(cfg)),
             "walk": {"p_forward": params.p_forward, "near_w": params.near_w, "ahead_px": round(params.ahead_px, 3),
                      "seek_w": params.seek_w, "p_seek": params.p_seek, "aim_px": round(params.aim_px, 3)},
@@ -193,4 +194,4 @@ def record_start(index, seed, start, stage, perception, color_index, fm, costs, 
                       arrangement=a, start=k, info=info)
 
 
-__all__ = ["collect_im", "record_start", "search_costs", "start_pose", "starts"]
+__all__ = ["collect_im", "file_sha256", "record_start", "search_costs", "start_pose", "starts"]

@@ -22,7 +22,6 @@ example and mirror image (7.5 deg), 90.3 % with two.
 """
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -82,11 +81,13 @@ def search_labeller(meta: dict, where: str, tactile_w: float, cfg=None) -> Label
     (labels (N,) uint8, NO_LABEL where every sequence collides; optimal (N, 3) bool).
 
     meta : the dataset manifest's meta (collect-im writes fm_model, fm_sha256, fm_correction and
-    search).  tactile_w : the threshold the training uses (the meta's, else the config's).  cfg :
-    the config whose forward section gives the correction step's coefficients (default: the default config).  IMDatasetError, naming ``where``, when it lacks one of them or
-    the FM file is no longer the one that labelled the dataset (its sha256 differs).
+    search).  tactile_w : the threshold the training uses (:func:`tools.im.examples.dataset_tactile_w`).
+    cfg : the config whose forward section gives the correction step's coefficients (default: the
+    default config).  IMDatasetError, naming ``where``, when the meta lacks one of them or the FM
+    file is no longer the one that labelled the dataset (its sha256 differs).
     """
-    from pta.search import SearchCosts, short_term_search
+    from pta.search import SearchCosts, label_many
+    from robot.collect.im import file_sha256
     from robot.config import load_config, project_path
     from robot.models import forward_model_from_config
 
@@ -106,8 +107,7 @@ def search_labeller(meta: dict, where: str, tactile_w: float, cfg=None) -> Label
     path = project_path(str(meta["fm_model"]))
     if not path.is_file():
         raise IMDatasetError(f"{where}: meta.fm_model: {path} does not exist{off}")
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    if "fm_sha256" in meta and meta["fm_sha256"] != digest:
+    if "fm_sha256" in meta and meta["fm_sha256"] != file_sha256(path):
         raise IMDatasetError(f"{where}: meta.fm_sha256: {path} has changed since the dataset was labelled "
                              f"(recollect with make collect-im{off})")
     fm = forward_model_from_config(cfg if cfg is not None else load_config(None), path,
@@ -115,13 +115,9 @@ def search_labeller(meta: dict, where: str, tactile_w: float, cfg=None) -> Label
     tw = float(tactile_w)
 
     def label(states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        labels = np.full(len(states), NO_LABEL, np.uint8)
-        optimal = np.zeros((len(states), 3), bool)
-        for i, s in enumerate(states):
-            r = short_term_search(s[~np.isnan(s).any(axis=1)], fm, tw, costs, first_costs=True)
-            if r.first_move is not None:
-                labels[i] = int(r.first_move)
-                optimal[i, [int(m) for m in r.optimal_moves]] = True
+        results = label_many((s[~np.isnan(s).any(axis=1)] for s in states), fm, tw, costs, first_costs=True)
+        labels = np.array([NO_LABEL if r.first_move is None else int(r.first_move) for r in results], np.uint8)
+        optimal = np.array([[m in r.optimal_moves for m in range(3)] for r in results], bool).reshape(-1, 3)
         return labels, optimal
 
     return label

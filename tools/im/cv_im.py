@@ -92,9 +92,8 @@ def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config
     from robot.errors import BadInputError, report_error
     from robot.im_model import blob_mapping_from_config
-    from robot.models import tactile_w_from_config
     from tools.im.augment import augmenter
-    from tools.im.examples import load_examples
+    from tools.im.examples import dataset_tactile_w, load_examples
 
     ap = argparse.ArgumentParser(prog="python -m tools.im.cv_im", description=__doc__.splitlines()[0])
     ap.add_argument("dataset")
@@ -113,8 +112,8 @@ def main(argv: list[str] | None = None) -> int:
             raise BadInputError(f"--folds: {folds} folds need 2..{n_arr} (the dataset's arrangements)")
         if max_k < 1:
             raise BadInputError(f"--max-components: {max_k} is below 1")
-        tw = ex.meta["tactile_w"] if "tactile_w" in ex.meta else tactile_w_from_config(cfg)
-        augment_fn = augmenter(cfg, ex.meta, f"{args.dataset}/manifest.yaml", float(tw), args.seed, progress=True)
+        where = f"{args.dataset}/manifest.yaml"
+        augment_fn = augmenter(cfg, ex.meta, where, dataset_tactile_w(ex, cfg, where), args.seed, progress=True)
         collected = None
         if augment_fn is not None:       # as train_im trains: copies in training folds, validated on collected frames
             n = len(ex.labels)

@@ -127,6 +127,17 @@ def load_examples(folder: str | Path) -> Examples:
                     dict(meta), unlabelled, np.concatenate(opt) if costs else None)
 
 
+def dataset_tactile_w(ex: Examples, cfg, where: str) -> float:
+    """The threshold the dataset's labels were searched with: its meta's ``tactile_w``, else the
+    config's (robot.models.tactile_w_from_config); IMDatasetError naming ``where`` when not a positive number."""
+    from robot.models import tactile_w_from_config
+
+    tw = ex.meta["tactile_w"] if "tactile_w" in ex.meta else tactile_w_from_config(cfg)
+    if isinstance(tw, bool) or not isinstance(tw, (int, float)) or not tw > 0:
+        raise IMDatasetError(f"{where}: meta.tactile_w: expected a positive number, got {tw!r}")
+    return float(tw)
+
+
 def module_targets(ex: Examples, m1: int, m2: int, targets: str = "labels") -> tuple[np.ndarray, np.ndarray]:
     """(sel (N,) bool, q (N,) float): module (m1, m2)'s examples and targets (module docstring, step 3)."""
     if targets == "labels":

@@ -69,7 +69,7 @@ from pta.inverse import PAIRS, InverseModel
 from robot.errors import BadInputError
 from tools.im.augment import Augmentation, augmenter
 from tools.im.examples import (COMPONENT_RULES, FORMATS, NO_LABEL, TARGETS, Examples, IMDatasetError,  # noqa: F401
-                               agreement, load_examples, module_agreement, module_targets)
+                               agreement, dataset_tactile_w, load_examples, module_agreement, module_targets)
 
 
 # --------------------------------------------------------------------------- PLS
@@ -244,7 +244,6 @@ def figure6(model: InverseModel, example: np.ndarray, zoom: int = 3) -> np.ndarr
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
     from robot.im_model import blob_mapping_from_config, save_im
-    from robot.models import tactile_w_from_config
 
     ap = argparse.ArgumentParser(prog="python -m tools.im.train_im", description=__doc__.split("\n")[0])
     ap.add_argument("dataset", help="IM dataset folder (collect-im)")
@@ -259,18 +258,16 @@ def main(argv: list[str] | None = None) -> int:
         cfg = load_config(args.config)
         ex = load_examples(args.dataset)
         meta = ex.meta
-        tw = meta["tactile_w"] if "tactile_w" in meta else tactile_w_from_config(cfg)
-        if isinstance(tw, bool) or not isinstance(tw, (int, float)) or not tw > 0:
-            raise IMDatasetError(f"{Path(args.dataset) / 'manifest.yaml'}: meta.tactile_w: expected a positive "
-                                 f"number, got {tw!r}")
+        where = str(Path(args.dataset) / "manifest.yaml")
+        tw = dataset_tactile_w(ex, cfg, where)
         if args.max_components is not None and args.max_components < 1:
             raise BadInputError(f"--max-components: {args.max_components} is below 1")
         blob = blob_mapping_from_config(cfg)
         max_k = args.max_components or cfg.im.max_components
-        augment_fn = augmenter(cfg, meta, str(Path(args.dataset) / "manifest.yaml"), float(tw), args.seed,
+        augment_fn = augmenter(cfg, meta, where, tw, args.seed,
                                progress=not args.no_progress)
         try:
-            model, scores = train(ex, blob, float(tw), max_k, cfg.im.cv_folds, cfg.im.test_fraction,
+            model, scores = train(ex, blob, tw, max_k, cfg.im.cv_folds, cfg.im.test_fraction,
                                   np.random.default_rng(args.seed), cfg.im.targets, cfg.im.components, augment_fn)
         except ValueError as err:
             raise IMDatasetError(f"{args.dataset}: {err}") from None
