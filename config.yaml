@@ -162,6 +162,10 @@ simulate:  # internal simulation and the experiment
   max_steps: 90  # moves a trial may take (paper Sect. 3.4: 60, the paper's criterion: surviving them is a corridor; with the through criterion the room to get past a deep arrangement)
   max_im_invocations: 300  # IM invocations after which a trial stops (paper Sect. 4.1.2: 300)
   collision_veto: true  # a forward move the FMs predict to collide is replaced by a turn (the last turn's direction, else the one the IM prefers) instead of ending the trial (false: the paper); pta/simulate.py, README 'Collision veto'
+  partial_from: first  # PARTIAL restart: branch from the run's first trial, whose prefix is the way in (previous: from the previous trial, the paper Sect. 4.1.3)
+  partial_turns: alternate  # PARTIAL restart: direction of the rotations, drawn at the first restart and the other way at each later one (random: drawn at every restart, the paper)
+  partial_rotations_min: 3  # PARTIAL restart: fewest rotations, drawn uniformly up to partial_rotations_max (paper Sect. 4.1.3: 3 and 3)
+  partial_rotations_max: 7  # PARTIAL restart: most rotations (7 x 13.7 deg = 96 deg, about the right angle a side exit beside the entrance needs)
   max_turns: 20  # corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)
   max_turn_imbalance: 10  # corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)
   max_w_px: null  # extra criterion, clearance: largest predicted w along the path, px (null: off)

@@ -54,7 +54,11 @@ Restart (paper Sect. 4.1.3)
     {0, ..., floor(2 n / 3)}; the new trial keeps the previous ``moves[:k]`` and
     ``states[:k + 1]`` (reused, not recomputed: no FM invocations), then appends 3 rotations,
     all left or all right (equal chance), each predicted and checked as any move, then
-    follows the IM again.
+    follows the IM again.  Three settings in :class:`Limits` vary it (their defaults are the
+    paper's): ``partial_from`` FIRST branches from the run's first trial instead of the
+    previous one (n is then the first trial's length); ``partial_turns`` ALTERNATE draws the
+    direction at the first restart only and turns the other way at each later one;
+    ``partial_rotations`` (lo, hi) draws the number of rotations uniformly in {lo, ..., hi}.
 
 Counting (compare paper Table 3)
     One *FM invocation* = one prediction of one trial's whole state (all obstacles, visual
@@ -68,7 +72,9 @@ Random stream (one ``numpy.random.Generator`` per run, consumed only through
 ``rng.random()``, in simulation order)
     * each IM-PROB / IM-RANDOM decision: one value (:func:`pta.inverse.draw_one`); DET: none;
     * at each PARTIAL restart, before the trial's first move: one value for the branch step
-      (k = floor(u (floor(2 n / 3) + 1))), then one for the direction (u < 0.5: left);
+      (k = floor(u (floor(2 n / 3) + 1))), then one for the direction (u < 0.5: left; under
+      ALTERNATE only at the first restart), then, when lo < hi, one for the number of
+      rotations (lo + floor(u (hi - lo + 1)));
     * IM-RANDOM with the collision veto: one value for each vetoed forward move after a
       forward move (the turn's direction).
     Nothing else draws, so the same seed gives the same run, and runs side by side each
@@ -88,7 +94,7 @@ from pta.geometry import x_of_bearing
 from pta.inverse import decide_det_one, decide_prob_one, decide_random_one, goodness_one
 from pta.moves import Move, dead_reckon, format_moves
 
-__all__ = ["IMType", "AntiOscillation", "Restart", "Condition", "CONDITIONS", "CorridorCriterion",
+__all__ = ["IMType", "AntiOscillation", "Restart", "PartialFrom", "PartialTurns", "Condition", "CONDITIONS", "CorridorCriterion",
            "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
            "net_rotation_deg", "simulate_run", "run_label"]
 
@@ -118,6 +124,20 @@ class Restart(str, Enum):
 
     FULL = "FULL"
     PARTIAL = "PARTIAL"
+
+
+class PartialFrom(str, Enum):
+    """Which trial a PARTIAL restart branches from (the paper: the previous one)."""
+
+    PREVIOUS = "previous"
+    FIRST = "first"
+
+
+class PartialTurns(str, Enum):
+    """The direction of a PARTIAL restart's rotations (the paper: random at every restart)."""
+
+    RANDOM = "random"
+    ALTERNATE = "alternate"
 
 
 @dataclass(frozen=True)
@@ -236,6 +256,9 @@ class Limits:
     w_max : tactile FM threshold, px: a predicted w above it is a collision (paper: 215).
     collision_veto : a forward move the FMs predict to collide is replaced by a turn (module
         docstring, "Collision veto"); False: the paper (the collision ends the trial).
+    partial_from, partial_turns, partial_rotations : the PARTIAL restart's branch source,
+        direction rule and (lo, hi) number of rotations (module docstring, "Restart"); the
+        defaults are the paper's (previous trial, random, 3).
     """
 
     max_steps: int = 60
@@ -243,9 +266,24 @@ class Limits:
     max_im_invocations: int = 300
     w_max: float = 215.0
     collision_veto: bool = False
+    partial_from: PartialFrom = PartialFrom.PREVIOUS
+    partial_turns: PartialTurns = PartialTurns.RANDOM
+    partial_rotations: tuple[int, int] = (3, 3)
 
     def __post_init__(self):
         _check_counts(self, ("max_steps", "max_trials", "max_im_invocations"), 1, "positive")
+        for name, kind in (("partial_from", PartialFrom), ("partial_turns", PartialTurns)):
+            try:
+                object.__setattr__(self, name, kind(getattr(self, name)))
+            except ValueError:
+                raise ValueError(f"{name}: expected one of {', '.join(k.value for k in kind)}, "
+                                 f"got {getattr(self, name)!r}") from None
+        rot = self.partial_rotations
+        if (not isinstance(rot, (tuple, list)) or len(rot) != 2
+                or any(isinstance(v, bool) or not isinstance(v, (int, np.integer)) for v in rot)
+                or not 1 <= rot[0] <= rot[1]):
+            raise ValueError(f"partial_rotations: expected (lo, hi) integers with 1 <= lo <= hi, got {rot!r}")
+        object.__setattr__(self, "partial_rotations", (int(rot[0]), int(rot[1])))
         if not math.isfinite(float(self.w_max)):
             raise ValueError(f"w_max: expected a finite number, got {self.w_max!r}")
         if not isinstance(self.collision_veto, (bool, np.bool_)):
@@ -427,7 +465,7 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
         tr.fm += 1
         return None if tactile_one([o[0] for o in ahead], lim.w_max) else ahead
 
-    for m in forced:                                 # the PARTIAL restart's 3 rotations
+    for m in forced:                                 # the PARTIAL restart's rotations
         if full():
             break
         bad = push(m)
@@ -488,20 +526,27 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
     s0 = np.asarray(s0, np.float64).reshape(-1, 3)
     start = [tuple(float(v) for v in row) for row in s0 if not np.isnan(row).any()]
     trials: list[TrialResult] = []
-    prev: _Trial | None = None
+    prev: _Trial | None = None                      # the trial the next PARTIAL restart branches from
+    turn = F                                        # the last PARTIAL restart's direction
+    lo, hi = limits.partial_rotations
     met = 0
     while len(trials) < limits.max_trials:
         forced: list[int] = []
         if condition.restart == Restart.PARTIAL and prev is not None:
             n = len(prev.moves)
             k = int(rng.random() * (2 * n // 3 + 1))        # branch step in {0, ..., floor(2n/3)}
-            forced = [L if rng.random() < 0.5 else R] * 3
+            if limits.partial_turns == PartialTurns.ALTERNATE and turn != F:
+                turn = R if turn == L else L
+            else:
+                turn = L if rng.random() < 0.5 else R
+            forced = [turn] * (lo + int(rng.random() * (hi - lo + 1)) if lo < hi else lo)
             tr = _Trial(prev.moves[:k], prev.states[:k + 1])
         else:
             tr = _Trial([], [start])
         end = _trial(tr, forced, fm, im, condition, criterion, limits, rng)
         trials.append(TrialResult(format_moves(tr.moves), end, tr.fm, tr.im))
-        prev = tr
+        if prev is None or limits.partial_from == PartialFrom.PREVIOUS:
+            prev = tr
         if end == TrialEnd.MET:
             met += 1
             if met >= criterion.trials_to_agree:

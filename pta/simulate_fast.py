@@ -5,7 +5,8 @@ returns the same :class:`~pta.simulate.RunResult` (sequences, labels, counts, tr
 tests hold it to the reference on random states in all 24 conditions.  The whole run (IM,
 visual and tactile FM, anti-oscillation, collision veto, restart, criteria) is one compiled call; under
 PARTIAL the new trial's prefix states are the previous trial's, left in place in one state
-buffer (nothing recomputed, nothing copied).  Draws come from the run's own
+buffer (nothing recomputed, nothing copied), or, when it branches from the first trial, copied
+back from a second buffer that keeps the first trial's sequence and states.  Draws come from the run's own
 ``numpy.random.Generator``, which numba advances in place (``rng.random()``, as the reference).
 
 The IM is evaluated inside the compiled code when it is a *circle-span IM*: each module is
@@ -39,8 +40,8 @@ from numba import njit
 
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.moves import format_moves
-from pta.simulate import (AntiOscillation, Condition, CorridorCriterion, IMType, Limits, Restart,
-                          RunResult, TrialEnd, TrialResult, run_label, simulate_run)
+from pta.simulate import (AntiOscillation, Condition, CorridorCriterion, IMType, Limits, PartialFrom, PartialTurns,
+                          Restart, RunResult, TrialEnd, TrialResult, run_label, simulate_run)
 
 __all__ = ["CircleSpanIM", "span_arrays_of", "simulate_run_fast", "simulate_runs", "spawn_generators"]
 
@@ -411,6 +412,7 @@ def _end(moves, t, cr):
 
 @njit(cache=True)
 def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, partial,
+         from_first, alternate, rot_lo, rot_hi,
          cr, agree, max_steps, max_trials, max_im, rng,
          out_moves, out_len, out_end, out_fm, out_im):
     """One run (pta.simulate.simulate_run); fills out_* per trial, returns (trials, met)."""
@@ -419,6 +421,10 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
     states[0] = s0
     ahead = np.empty((n, 3))
     moves = np.zeros(max_steps, np.int64)
+    first_states = np.empty((max_steps + 1, n, 3) if from_first else (0, n, 3))
+    first_moves = np.zeros(max_steps if from_first else 0, np.int64)
+    first_t = 0
+    turn = 0                                               # the last restart's direction
     q = np.empty(3)
     ps = np.empty((prefix.shape[1], 3 * n + 1), np.int64)
     pe = np.empty((prefix.shape[1], 3 * n + 1), np.int64)
@@ -429,10 +435,19 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
     while trials < max_trials:
         n_forced, forced = 0, 0
         if partial and trials > 0:
+            if from_first:
+                t = first_t
             k = int(rng.random() * (2 * t // 3 + 1))       # branch step in {0, ..., floor(2n/3)}
-            forced = 1 if rng.random() < 0.5 else 2
-            n_forced = 3
-            t = k                                          # the prefix states stay in place
+            if alternate and turn != 0:
+                turn = 2 if turn == 1 else 1
+            else:
+                turn = 1 if rng.random() < 0.5 else 2
+            forced = turn
+            n_forced = rot_lo + int(rng.random() * (rot_hi - rot_lo + 1)) if rot_lo < rot_hi else rot_lo
+            if from_first:                                 # the first trial's prefix, copied back
+                states[:k + 1] = first_states[:k + 1]
+                moves[:k] = first_moves[:k]
+            t = k                                          # else the prefix states stay in place
         else:
             t = 0
             states[0] = s0                                 # FORWARD may have re-predicted it
@@ -493,6 +508,10 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
                 end = 8                                    # survived, but never through
         out_moves[trials, :t] = moves[:t]
         out_len[trials] = t
+        if from_first and trials == 0:
+            first_states[:t + 1] = states[:t + 1]
+            first_moves[:t] = moves[:t]
+            first_t = t
         out_end[trials] = end
         out_fm[trials] = fm
         out_im[trials] = im
@@ -582,6 +601,8 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
     c = criterion
     trials, met = _run(s0, kind, coef, rot, pan_w, corr, _IM_CODE[condition.im], prefix, const, circle,
                        _AO_CODE[condition.anti_oscillation], condition.restart == Restart.PARTIAL,
+                       limits.partial_from == PartialFrom.FIRST, limits.partial_turns == PartialTurns.ALTERNATE,
+                       int(limits.partial_rotations[0]), int(limits.partial_rotations[1]),
                        _criterion_array(c, limits, fm.pan_w), int(c.trials_to_agree), int(ms), int(mt),
                        int(limits.max_im_invocations), rng, out_moves, out_len, out_end, out_fm, out_im)
     results = tuple(TrialResult(format_moves(out_moves[i, :out_len[i]]), TrialEnd(int(out_end[i])),

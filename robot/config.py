@@ -372,6 +372,16 @@ class SimulateConfig:
     collision_veto: bool = _f(True, "a forward move the FMs predict to collide is replaced by a turn (the last "
                                     "turn's direction, else the one the IM prefers) instead of ending the trial "
                                     "(false: the paper); pta/simulate.py, README 'Collision veto'")
+    partial_from: str = _f("first", "PARTIAL restart: branch from the run's first trial, whose prefix is the way in "
+                                    "(previous: from the previous trial, the paper Sect. 4.1.3)",
+                           choices=("first", "previous"))
+    partial_turns: str = _f("alternate", "PARTIAL restart: direction of the rotations, drawn at the first restart "
+                                         "and the other way at each later one (random: drawn at every restart, the "
+                                         "paper)", choices=("alternate", "random"))
+    partial_rotations_min: int = _f(3, "PARTIAL restart: fewest rotations, drawn uniformly up to "
+                                       "partial_rotations_max (paper Sect. 4.1.3: 3 and 3)", lo=1, hi=1000)
+    partial_rotations_max: int = _f(7, "PARTIAL restart: most rotations (7 x 13.7 deg = 96 deg, about the right "
+                                       "angle a side exit beside the entrance needs)", lo=1, hi=1000)
     max_turns: int = _f(20, "corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)", lo=0,
                         hi=10000)
     max_turn_imbalance: int = _f(10, "corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)",

@@ -95,13 +95,21 @@ def criterion_from_config(cfg, fm: ForwardModel) -> CorridorCriterion:
 
 
 def limits_from_config(cfg) -> Limits:
-    """Trial and run sizes and the collision veto of ``simulate``; the tactile threshold as every reader takes it
+    """Trial and run sizes, the collision veto and the PARTIAL settings of ``simulate``; the tactile threshold as every reader takes it
     (``forward.tactile_w``, else the FM file's ``tactile.w``: :func:`robot.models.tactile_w_from_config`)."""
     from robot.models import tactile_w_from_config
 
     s = cfg.simulate
-    return Limits(max_steps=s.max_steps, max_trials=s.max_trials, max_im_invocations=s.max_im_invocations,
-                  w_max=tactile_w_from_config(cfg), collision_veto=s.collision_veto)
+    if s.partial_rotations_min > s.partial_rotations_max:
+        raise BadInputError(f"simulate.partial_rotations_min: {s.partial_rotations_min} is more than "
+                            f"simulate.partial_rotations_max: {s.partial_rotations_max}")
+    try:
+        return Limits(max_steps=s.max_steps, max_trials=s.max_trials, max_im_invocations=s.max_im_invocations,
+                      w_max=tactile_w_from_config(cfg), collision_veto=s.collision_veto,
+                      partial_from=s.partial_from, partial_turns=s.partial_turns,
+                      partial_rotations=(s.partial_rotations_min, s.partial_rotations_max))
+    except ValueError as err:
+        raise BadInputError(f"simulate: {err}") from None
 
 
 def load_im_for(cfg):

@@ -8,8 +8,8 @@ import pytest
 from pta.forward import CorrectionStep, ForwardModel, GeometricFM, PaperFM
 from pta.geometry import width_at, x_of_bearing
 from pta.moves import Move, format_moves, parse_moves
-from pta.simulate import (CONDITIONS, Condition, CorridorCriterion, Limits, TrialEnd, net_rotation_deg,
-                          progress_m, simulate_run)
+from pta.simulate import (CONDITIONS, Condition, CorridorCriterion, Limits, PartialFrom, PartialTurns, TrialEnd,
+                          net_rotation_deg, progress_m, simulate_run)
 from pta.simulate_fast import CircleSpanIM, simulate_run_fast, simulate_runs, spawn_generators
 from robot.models import load_model
 
@@ -123,6 +123,84 @@ def test_partial_keeps_a_prefix_within_two_thirds_then_three_equal_rotations():
         ks.add(k)
         dirs.add(turn)
     assert dirs == {"L", "R"} and len(ks) >= 4
+
+
+def _ring(d=1.5, n=16):
+    """n obstacles d m away all round: every all-forward trial collides, whatever its heading."""
+    w = float(width_at(d, 0.2))
+    return np.array([[w, x, 87.0 + 0.265 * w] for x in np.arange(n) * 1571 / n - 785.0])
+
+
+def _partial_runs(limits, seeds=range(30)):
+    """(first trial, later trials, the run's raw stream) of DET/NONE/PARTIAL runs on the ring."""
+    geo = ForwardModel(GeometricFM(), None)
+    for seed in seeds:
+        r = simulate_run(_ring(), geo, ScriptIM("", "F"), Condition.parse("DET/NONE/PARTIAL"),
+                         np.random.default_rng(seed), CorridorCriterion(max_turns=99, max_turn_imbalance=99), limits)
+        assert r.trials == limits.max_trials and all(t.end == TrialEnd.COLLISION for t in r.trial_results)
+        yield r.trial_results[0], r.trial_results[1:], iter(np.random.default_rng(seed).random(40))
+
+
+def test_partial_from_the_first_trial_branches_every_restart_off_the_first_sequence():
+    other = 0
+    for first, later, u in _partial_runs(Limits(max_trials=4, partial_from=PartialFrom.FIRST)):
+        n = len(first.sequence)                              # k's range is the first trial's, not the last's
+        for t in later:
+            k = int(next(u) * (2 * n // 3 + 1))
+            turn = "L" if next(u) < 0.5 else "R"
+            assert t.sequence.startswith(first.sequence[:k] + turn * 3 + "F")
+            assert t.fm_invocations == len(t.sequence) - k   # the prefix is reused, not recomputed
+        other += sum(2 * len(t.sequence) // 3 != 2 * n // 3 for t in later[:-1])
+    assert other > 10                                        # branching off the previous would draw otherwise
+
+
+def test_partial_from_the_previous_trial_is_the_paper_default():
+    assert Limits().partial_from == PartialFrom.PREVIOUS and Limits().partial_turns == PartialTurns.RANDOM
+    assert Limits().partial_rotations == (3, 3)
+    for first, later, u in _partial_runs(Limits(max_trials=3)):
+        prev = first.sequence
+        for t in later:
+            k = int(next(u) * (2 * len(prev) // 3 + 1))
+            turn = "L" if next(u) < 0.5 else "R"
+            assert t.sequence.startswith(prev[:k] + turn * 3 + "F")
+            prev = t.sequence
+
+
+def test_partial_alternate_draws_the_first_direction_then_turns_the_other_way_each_restart():
+    firsts = set()
+    for first, later, u in _partial_runs(Limits(max_trials=5, partial_turns=PartialTurns.ALTERNATE)):
+        prev, turn = first.sequence, None
+        for t in later:
+            k = int(next(u) * (2 * len(prev) // 3 + 1))
+            turn = ("L" if next(u) < 0.5 else "R") if turn is None else {"L": "R", "R": "L"}[turn]
+            firsts.add(turn) if t is later[0] else None
+            assert t.sequence.startswith(prev[:k] + turn * 3 + "F")
+            prev = t.sequence
+    assert firsts == {"L", "R"}
+
+
+@pytest.mark.parametrize("lo, hi", [(2, 6), (3, 4)])
+def test_partial_rotations_drawn_in_their_range(lo, hi):
+    seen = set()
+    for first, later, u in _partial_runs(Limits(max_trials=4, partial_rotations=(lo, hi))):
+        prev = first.sequence
+        for t in later:
+            k = int(next(u) * (2 * len(prev) // 3 + 1))
+            turn = "L" if next(u) < 0.5 else "R"
+            r = lo + int(next(u) * (hi - lo + 1))
+            assert t.sequence.startswith(prev[:k] + turn * r + "F")
+            seen.add(r)
+            prev = t.sequence
+    assert seen == set(range(lo, hi + 1))
+
+
+@pytest.mark.parametrize("kw, what", [
+    ({"partial_from": "last"}, "partial_from"), ({"partial_turns": "both"}, "partial_turns"),
+    ({"partial_rotations": (4, 3)}, "partial_rotations"), ({"partial_rotations": (0, 3)}, "partial_rotations"),
+    ({"partial_rotations": 3}, "partial_rotations"), ({"partial_rotations": (3, 4.5)}, "partial_rotations")])
+def test_partial_settings_refuse_bad_values(kw, what):
+    with pytest.raises(ValueError, match=what):
+        Limits(**kw)
 
 
 # --------------------------------------------------------------------------- the criterion
@@ -593,6 +671,31 @@ def _veto_equality(cond) -> int:
 @pytest.mark.parametrize("cond", CONDITIONS, ids=str)
 def test_fast_equals_reference_with_the_veto_in_every_condition(cond):
     _veto_equality(cond)
+
+
+OURS_PARTIAL = dict(partial_from=PartialFrom.FIRST, partial_turns=PartialTurns.ALTERNATE, partial_rotations=(3, 7))
+
+
+@pytest.mark.parametrize("cond", CONDITIONS, ids=str)
+def test_fast_equals_reference_with_the_partial_settings_in_every_condition(cond):
+    """Branching from the first trial copies its states back; FORWARD may re-predict prefix states."""
+    rng = np.random.default_rng(500 + CONDITIONS.index(cond))
+    im = CircleSpanIM(rng.normal(0, 2e-3, (3, 42, 197)), [0.6, 0.6, 0.5])
+    crit = CorridorCriterion(clear_ahead_deg=75.0, min_progress_m=0.3, max_retreat_m=0.1)
+    variants = [Limits(max_trials=8, max_steps=90, w_max=200.0, collision_veto=True, **OURS_PARTIAL),
+                Limits(max_trials=8, w_max=200.0, partial_from=PartialFrom.FIRST),
+                Limits(max_trials=8, w_max=200.0, partial_turns=PartialTurns.ALTERNATE, partial_rotations=(1, 9))]
+    for i, s0 in enumerate(_random_states(rng, 6)):
+        w = rng.uniform(150, 195)
+        s0 = np.vstack([s0, [w, rng.uniform(-60, 60), 87 + 0.3 * w]])
+        fm = FILE_FM if i % 2 == 0 else PAPER_CORR
+        seed = int(rng.integers(2**31))
+        lim = variants[i % 3]
+        a = simulate_run(s0, fm, im, cond, np.random.default_rng(seed), crit if i % 3 == 0 else CorridorCriterion(),
+                         lim)
+        b = simulate_run_fast(s0, fm, im, cond, np.random.default_rng(seed),
+                              crit if i % 3 == 0 else CorridorCriterion(), lim)
+        assert a == b
 
 
 def test_the_veto_equality_cases_are_changed_by_the_veto():

@@ -7,6 +7,7 @@ import pytest
 import yaml
 
 from robot.config import load_config
+from pta.simulate import Limits, PartialFrom, PartialTurns, simulate_run
 from robot.errors import BadInputError, ConfigError
 from tests.helpers.sim_im import write_config
 
@@ -21,6 +22,7 @@ def test_defaults_are_the_papers_plus_progress_and_through(tmp_path):
     assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg) == (None, 0.3, None, 75.0)
     assert c.max_retreat_m == 0.1
     assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (90, 30, 300)
+    assert (lim.partial_from.value, lim.partial_turns.value, lim.partial_rotations) == ("first", "alternate", (3, 7))
     fm_file = yaml.safe_load((Path(__file__).resolve().parents[2] / "models" / "fm.yaml").read_text())
     assert lim.w_max == fm_file["tactile"]["w"]            # forward.tactile_w: null -> the FM file's
     # dead reckoning from models/fm.yaml: step 0.07667 m; left rotation dx 59.789 px = 59.789 / (1571 / 2 pi) rad
@@ -38,6 +40,8 @@ def test_the_papers_criterion_as_printed_stays_available_by_name():
     assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
     assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg, c.max_retreat_m) == (None,) * 5
     assert (lim.max_steps, lim.max_trials, lim.max_im_invocations, lim.collision_veto) == (60, 30, 300, False)
+    assert lim.partial_from == Limits().partial_from and lim.partial_turns == Limits().partial_turns
+    assert lim.partial_rotations == Limits().partial_rotations == (3, 3)     # the paper's PARTIAL (Sect. 4.1.3)
 
 
 def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):
@@ -62,6 +66,9 @@ def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):
     ("simulate:\n  max_turns: -1\n", ["simulate.max_turns", "-1"]),
     ("simulate:\n  min_progress_m: fast\n", ["simulate.min_progress_m", "fast"]),
     ("simulate:\n  collision_veto: sometimes\n", ["simulate.collision_veto", "sometimes"]),
+    ("simulate:\n  partial_from: last\n", ["simulate.partial_from", "last"]),
+    ("simulate:\n  partial_turns: both\n", ["simulate.partial_turns", "both"]),
+    ("simulate:\n  partial_rotations_min: 0\n", ["simulate.partial_rotations_min", "0"]),
 ])
 def test_bad_simulate_values_are_one_line_naming_the_key(tmp_path, text, words):
     p = tmp_path / "c.yaml"
@@ -83,3 +90,31 @@ def test_a_missing_im_says_run_make_models_and_random_needs_none(tmp_path):
     assert sim.im is None and sim.run(np.zeros((0, 3)), np.random.default_rng(0)).label in ("corridor", "dead_end")
     with pytest.raises(BadInputError):
         sim.with_condition(sim.condition.parse("DET/NONE/FULL"))
+
+
+def test_partial_rotations_min_above_max_is_one_line_naming_both(tmp_path):
+    from robot.simulation import simulation_from_config
+
+    p = tmp_path / "c.yaml"
+    p.write_text("simulate:\n  partial_rotations_min: 5\n  partial_rotations_max: 4\n")
+    with pytest.raises(BadInputError, match=r"^simulate.partial_rotations_min: 5 is more than "
+                                            r"simulate.partial_rotations_max: 4$"):
+        simulation_from_config(load_config(p))
+
+
+def test_config_partial_settings_reach_the_runs(tmp_path):
+    """The config's PARTIAL settings are the ones the run uses: the same run as the Limits spelled out."""
+    from robot.simulation import simulation_from_config
+
+    extra = ("simulate:\n  condition: RANDOM/NONE/PARTIAL\n  partial_from: previous\n  partial_turns: alternate\n"
+             "  partial_rotations_min: 2\n  partial_rotations_max: 5\n  max_trials: 6\n")
+    sim = simulation_from_config(load_config(write_config(tmp_path, extra=extra)))
+    assert (sim.limits.partial_from, sim.limits.partial_turns) == (PartialFrom.PREVIOUS, PartialTurns.ALTERNATE)
+    assert sim.limits.partial_rotations == (2, 5)
+    s0 = np.array([[60.0, 0.0, 100.0], [50.0, 300.0, 100.0]])
+    spelled = Limits(max_steps=sim.limits.max_steps, max_trials=6, w_max=sim.limits.w_max,
+                     collision_veto=sim.limits.collision_veto, partial_from=PartialFrom.PREVIOUS,
+                     partial_turns=PartialTurns.ALTERNATE, partial_rotations=(2, 5))
+    for seed in range(5):
+        assert sim.run(s0, np.random.default_rng(seed)) == simulate_run(
+            s0, sim.fm, None, sim.condition, np.random.default_rng(seed), sim.criterion, spelled)
