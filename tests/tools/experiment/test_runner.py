@@ -138,6 +138,8 @@ def test_a_criterion_override_reaches_the_runs(setup, tmp_path):
 @pytest.mark.parametrize("argv, words", [
     (["--criterion", "max_turns=-1"], ["--criterion max_turns", "-1"]),
     (["--criterion", "sideways=1"], ["sideways"]),
+    (["--criterion", "partial_from=sideways"], ["--criterion partial_from", "sideways"]),
+    (["--criterion", "partial_rotations_min=9"], ["partial_rotations_min: 9", "partial_rotations_max: 7"]),
     (["--conditions", "DET/FORWARD/HALF"], ["HALF"]),
     (["--arrangements", "/no/such/folder"], ["/no/such/folder"]),
 ])
