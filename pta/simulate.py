@@ -94,8 +94,8 @@ from pta.geometry import x_of_bearing
 from pta.inverse import decide_det_one, decide_prob_one, decide_random_one, goodness_one
 from pta.moves import Move, dead_reckon, format_moves
 
-__all__ = ["IMType", "AntiOscillation", "Restart", "PartialFrom", "PartialTurns", "Condition", "CONDITIONS", "CorridorCriterion",
-           "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
+__all__ = ["IMType", "AntiOscillation", "Restart", "PartialFrom", "PartialTurns", "Condition", "CONDITIONS",
+           "CorridorCriterion", "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
            "net_rotation_deg", "simulate_run", "run_label"]
 
 F, L, R = int(Move.FORWARD), int(Move.LEFT), int(Move.RIGHT)

@@ -95,8 +95,9 @@ def criterion_from_config(cfg, fm: ForwardModel) -> CorridorCriterion:
 
 
 def limits_from_config(cfg) -> Limits:
-    """Trial and run sizes, the collision veto and the PARTIAL settings of ``simulate``; the tactile threshold as every reader takes it
-    (``forward.tactile_w``, else the FM file's ``tactile.w``: :func:`robot.models.tactile_w_from_config`)."""
+    """Trial and run sizes, the collision veto and the PARTIAL settings of ``simulate``; the tactile
+    threshold as every reader takes it (``forward.tactile_w``, else the FM file's ``tactile.w``:
+    :func:`robot.models.tactile_w_from_config`)."""
     from robot.models import tactile_w_from_config
 
     s = cfg.simulate
