@@ -559,6 +559,10 @@ def _cross_check(cfg: Config, source: str) -> None:
         Condition.parse(cfg.simulate.condition)
     except ValueError as err:
         raise ConfigError(f"{source}: simulate.condition: {err}") from None
+    sim = cfg.simulate
+    if sim.partial_rotations_min > sim.partial_rotations_max:
+        raise ConfigError(f"{source}: simulate.partial_rotations_min: {sim.partial_rotations_min} is more than "
+                          f"simulate.partial_rotations_max: {sim.partial_rotations_max}")
     if cfg.simulate.jobs == 0:
         raise ConfigError(f"{source}: simulate.jobs: 0 is not a number of jobs (-1: all cores, n > 0: n)")
     cal = cfg.camera.calibration

@@ -101,9 +101,6 @@ def limits_from_config(cfg) -> Limits:
     from robot.models import tactile_w_from_config
 
     s = cfg.simulate
-    if s.partial_rotations_min > s.partial_rotations_max:
-        raise BadInputError(f"simulate.partial_rotations_min: {s.partial_rotations_min} is more than "
-                            f"simulate.partial_rotations_max: {s.partial_rotations_max}")
     try:
         return Limits(max_steps=s.max_steps, max_trials=s.max_trials, max_im_invocations=s.max_im_invocations,
                       w_max=tactile_w_from_config(cfg), collision_veto=s.collision_veto,

@@ -172,8 +172,11 @@ def test_partial_alternate_draws_the_first_direction_then_turns_the_other_way_ea
         prev, turn = first.sequence, None
         for t in later:
             k = int(next(u) * (2 * len(prev) // 3 + 1))
-            turn = ("L" if next(u) < 0.5 else "R") if turn is None else {"L": "R", "R": "L"}[turn]
-            firsts.add(turn) if t is later[0] else None
+            if turn is None:
+                turn = "L" if next(u) < 0.5 else "R"
+                firsts.add(turn)
+            else:
+                turn = {"L": "R", "R": "L"}[turn]
             assert t.sequence.startswith(prev[:k] + turn * 3 + "F")
             prev = t.sequence
     assert firsts == {"L", "R"}

@@ -93,13 +93,12 @@ def test_a_missing_im_says_run_make_models_and_random_needs_none(tmp_path):
 
 
 def test_partial_rotations_min_above_max_is_one_line_naming_both(tmp_path):
-    from robot.simulation import simulation_from_config
-
     p = tmp_path / "c.yaml"
     p.write_text("simulate:\n  partial_rotations_min: 5\n  partial_rotations_max: 4\n")
-    with pytest.raises(BadInputError, match=r"^simulate.partial_rotations_min: 5 is more than "
-                                            r"simulate.partial_rotations_max: 4$"):
-        simulation_from_config(load_config(p))
+    with pytest.raises(ConfigError) as err:
+        load_config(p)
+    assert str(err.value) == (f"{p}: simulate.partial_rotations_min: 5 is more than "
+                              f"simulate.partial_rotations_max: 4")
 
 
 def test_config_partial_settings_reach_the_runs(tmp_path):
