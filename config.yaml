@@ -166,6 +166,7 @@ simulate:  # internal simulation and the experiment
   partial_turns: alternate  # PARTIAL restart: direction of the rotations, drawn at the first restart and the other way at each later one (random: drawn at every restart, the paper)
   partial_rotations_min: 3  # PARTIAL restart: fewest rotations, drawn uniformly up to partial_rotations_max (paper Sect. 4.1.3: 3 and 3)
   partial_rotations_max: 7  # PARTIAL restart: most rotations (7 x 13.7 deg = 96 deg, about the right angle a side exit beside the entrance needs)
+  partial_schedule: [[0.4, 6], [0.9, 6], [0.1, 6], [0.65, 6]]  # PARTIAL restart: [branch fraction 0-1 of the branch range, rotations] fixing the first restarts pair by pair (one to each side under alternate; 6 x 13.7 deg = 82 deg); the restarts after it draw ([]: every restart draws, the paper)
   max_turns: 20  # corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)
   max_turn_imbalance: 10  # corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)
   max_w_px: null  # extra criterion, clearance: largest predicted w along the path, px (null: off)

@@ -15,3 +15,4 @@ simulate:
   partial_from: previous
   partial_turns: random
   partial_rotations_max: 3
+  partial_schedule: []

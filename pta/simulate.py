@@ -58,7 +58,11 @@ Restart (paper Sect. 4.1.3)
     paper's): ``partial_from`` FIRST branches from the run's first trial instead of the
     previous one (n is then the first trial's length); ``partial_turns`` ALTERNATE draws the
     direction at the first restart only and turns the other way at each later one;
-    ``partial_rotations`` (lo, hi) draws the number of rotations uniformly in {lo, ..., hi}.
+    ``partial_rotations`` (lo, hi) draws the number of rotations uniformly in {lo, ..., hi};
+    ``partial_schedule`` ((f1, r1), (f2, r2), ...) fixes the branch step and the rotations of
+    the first restarts, pair by pair: restarts 2i - 1 and 2i (i = 1, 2, ...; one to each side
+    under ALTERNATE) branch at k = min(floor(fi (floor(2 n / 3) + 1)), floor(2 n / 3)) with ri
+    rotations; the restarts after the schedule draw k and the rotations as above.
 
 Counting (compare paper Table 3)
     One *FM invocation* = one prediction of one trial's whole state (all obstacles, visual
@@ -74,7 +78,8 @@ Random stream (one ``numpy.random.Generator`` per run, consumed only through
     * at each PARTIAL restart, before the trial's first move: one value for the branch step
       (k = floor(u (floor(2 n / 3) + 1))), then one for the direction (u < 0.5: left; under
       ALTERNATE only at the first restart), then, when lo < hi, one for the number of
-      rotations (lo + floor(u (hi - lo + 1)));
+      rotations (lo + floor(u (hi - lo + 1))); a restart the schedule fixes draws only the
+      direction (under ALTERNATE: only at the first restart);
     * IM-RANDOM with the collision veto: one value for each vetoed forward move after a
       forward move (the turn's direction).
     Nothing else draws, so the same seed gives the same run, and runs side by side each
@@ -259,6 +264,9 @@ class Limits:
     partial_from, partial_turns, partial_rotations : the PARTIAL restart's branch source,
         direction rule and (lo, hi) number of rotations (module docstring, "Restart"); the
         defaults are the paper's (previous trial, random, 3).
+    partial_schedule : ((fraction, rotations), ...) for the first pairs of PARTIAL restarts,
+        fraction in [0, 1] of the branch range, rotations >= 1 (module docstring, "Restart");
+        empty (the paper): every restart draws.
     """
 
     max_steps: int = 60
@@ -269,6 +277,7 @@ class Limits:
     partial_from: PartialFrom = PartialFrom.PREVIOUS
     partial_turns: PartialTurns = PartialTurns.RANDOM
     partial_rotations: tuple[int, int] = (3, 3)
+    partial_schedule: tuple[tuple[float, int], ...] = ()
 
     def __post_init__(self):
         _check_counts(self, ("max_steps", "max_trials", "max_im_invocations"), 1, "positive")
@@ -284,10 +293,29 @@ class Limits:
                 or not 1 <= rot[0] <= rot[1]):
             raise ValueError(f"partial_rotations: expected (lo, hi) integers with 1 <= lo <= hi, got {rot!r}")
         object.__setattr__(self, "partial_rotations", (int(rot[0]), int(rot[1])))
+        object.__setattr__(self, "partial_schedule", _schedule(self.partial_schedule))
         if not math.isfinite(float(self.w_max)):
             raise ValueError(f"w_max: expected a finite number, got {self.w_max!r}")
         if not isinstance(self.collision_veto, (bool, np.bool_)):
             raise ValueError(f"collision_veto: expected true or false, got {self.collision_veto!r}")
+
+
+def _schedule(sch) -> tuple[tuple[float, int], ...]:
+    """``Limits.partial_schedule`` checked and normalised to ((float, int), ...), else ValueError."""
+    bad = ValueError(f"partial_schedule: expected a list of (fraction in [0, 1], rotations >= 1) pairs, got {sch!r}")
+    if not isinstance(sch, (tuple, list)):
+        raise bad
+    out = []
+    for st in sch:
+        if not isinstance(st, (tuple, list)) or len(st) != 2:
+            raise bad
+        f, r = st
+        if (isinstance(f, bool) or not isinstance(f, (int, float, np.integer, np.floating))
+                or not 0.0 <= float(f) <= 1.0 or isinstance(r, bool)
+                or not isinstance(r, (int, np.integer)) or r < 1):
+            raise bad
+        out.append((float(f), int(r)))
+    return tuple(out)
 
 
 class TrialEnd(IntEnum):
@@ -534,12 +562,20 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
         forced: list[int] = []
         if condition.restart == Restart.PARTIAL and prev is not None:
             n = len(prev.moves)
-            k = int(rng.random() * (2 * n // 3 + 1))        # branch step in {0, ..., floor(2n/3)}
+            stage = (len(trials) - 1) // 2                 # restarts 1, 2 -> stage 0; 3, 4 -> 1; ...
+            fixed = stage < len(limits.partial_schedule)
+            if fixed:
+                frac, n_rot = limits.partial_schedule[stage]
+                k = min(int(frac * (2 * n // 3 + 1)), 2 * n // 3)
+            else:
+                k = int(rng.random() * (2 * n // 3 + 1))    # branch step in {0, ..., floor(2n/3)}
             if limits.partial_turns == PartialTurns.ALTERNATE and turn != F:
                 turn = R if turn == L else L
             else:
                 turn = L if rng.random() < 0.5 else R
-            forced = [turn] * (lo + int(rng.random() * (hi - lo + 1)) if lo < hi else lo)
+            if not fixed:
+                n_rot = lo + int(rng.random() * (hi - lo + 1)) if lo < hi else lo
+            forced = [turn] * n_rot
             tr = _Trial(prev.moves[:k], prev.states[:k + 1])
         else:
             tr = _Trial([], [start])

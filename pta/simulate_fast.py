@@ -412,7 +412,7 @@ def _end(moves, t, cr):
 
 @njit(cache=True)
 def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, partial,
-         from_first, alternate, rot_lo, rot_hi,
+         from_first, alternate, rot_lo, rot_hi, sched_f, sched_r,
          cr, agree, max_steps, max_trials, max_im, rng,
          out_moves, out_len, out_end, out_fm, out_im):
     """One run (pta.simulate.simulate_run); fills out_* per trial, returns (trials, met)."""
@@ -437,13 +437,21 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
         if partial and trials > 0:
             if from_first:
                 t = first_t
-            k = int(rng.random() * (2 * t // 3 + 1))       # branch step in {0, ..., floor(2n/3)}
+            stage = (trials - 1) // 2                      # the schedule's pair of restarts
+            fixed = stage < sched_f.shape[0]
+            if fixed:
+                k = min(int(sched_f[stage] * (2 * t // 3 + 1)), 2 * t // 3)
+            else:
+                k = int(rng.random() * (2 * t // 3 + 1))   # branch step in {0, ..., floor(2n/3)}
             if alternate and turn != 0:
                 turn = 2 if turn == 1 else 1
             else:
                 turn = 1 if rng.random() < 0.5 else 2
             forced = turn
-            n_forced = rot_lo + int(rng.random() * (rot_hi - rot_lo + 1)) if rot_lo < rot_hi else rot_lo
+            if fixed:
+                n_forced = sched_r[stage]
+            else:
+                n_forced = rot_lo + int(rng.random() * (rot_hi - rot_lo + 1)) if rot_lo < rot_hi else rot_lo
             if from_first:                                 # the first trial's prefix, copied back
                 states[:k + 1] = first_states[:k + 1]
                 moves[:k] = first_moves[:k]
@@ -603,6 +611,8 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
                        _AO_CODE[condition.anti_oscillation], condition.restart == Restart.PARTIAL,
                        limits.partial_from == PartialFrom.FIRST, limits.partial_turns == PartialTurns.ALTERNATE,
                        int(limits.partial_rotations[0]), int(limits.partial_rotations[1]),
+                       np.array([f for f, _ in limits.partial_schedule], np.float64),
+                       np.array([r for _, r in limits.partial_schedule], np.int64),
                        _criterion_array(c, limits, fm.pan_w), int(c.trials_to_agree), int(ms), int(mt),
                        int(limits.max_im_invocations), rng, out_moves, out_len, out_end, out_fm, out_im)
     results = tuple(TrialResult(format_moves(out_moves[i, :out_len[i]]), TrialEnd(int(out_end[i])),

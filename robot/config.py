@@ -382,6 +382,11 @@ class SimulateConfig:
                                        "partial_rotations_max (paper Sect. 4.1.3: 3 and 3)", lo=1, hi=1000)
     partial_rotations_max: int = _f(7, "PARTIAL restart: most rotations (7 x 13.7 deg = 96 deg, about the right "
                                        "angle a side exit beside the entrance needs)", lo=1, hi=1000)
+    partial_schedule: tuple[tuple[float, int], ...] = _f(
+        ((0.4, 6), (0.9, 6), (0.1, 6), (0.65, 6)),
+        "PARTIAL restart: [branch fraction 0-1 of the branch range, rotations] fixing the first restarts pair by "
+        "pair (one to each side under alternate; 6 x 13.7 deg = 82 deg); the restarts after it draw ([]: every "
+        "restart draws, the paper)")
     max_turns: int = _f(20, "corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)", lo=0,
                         hi=10000)
     max_turn_imbalance: int = _f(10, "corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)",
@@ -563,6 +568,10 @@ def _cross_check(cfg: Config, source: str) -> None:
     if sim.partial_rotations_min > sim.partial_rotations_max:
         raise ConfigError(f"{source}: simulate.partial_rotations_min: {sim.partial_rotations_min} is more than "
                           f"simulate.partial_rotations_max: {sim.partial_rotations_max}")
+    for i, (frac, n_rot) in enumerate(sim.partial_schedule):
+        if not 0.0 <= frac <= 1.0 or n_rot < 1:
+            raise ConfigError(f"{source}: simulate.partial_schedule[{i}]: {[frac, n_rot]} is not a branch fraction "
+                              f"in [0, 1] and at least 1 rotation")
     if cfg.simulate.jobs == 0:
         raise ConfigError(f"{source}: simulate.jobs: 0 is not a number of jobs (-1: all cores, n > 0: n)")
     cal = cfg.camera.calibration

@@ -105,7 +105,8 @@ def limits_from_config(cfg) -> Limits:
         return Limits(max_steps=s.max_steps, max_trials=s.max_trials, max_im_invocations=s.max_im_invocations,
                       w_max=tactile_w_from_config(cfg), collision_veto=s.collision_veto,
                       partial_from=s.partial_from, partial_turns=s.partial_turns,
-                      partial_rotations=(s.partial_rotations_min, s.partial_rotations_max))
+                      partial_rotations=(s.partial_rotations_min, s.partial_rotations_max),
+                      partial_schedule=s.partial_schedule)
     except ValueError as err:
         raise BadInputError(f"simulate: {err}") from None
 

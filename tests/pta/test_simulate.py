@@ -197,6 +197,45 @@ def test_partial_rotations_drawn_in_their_range(lo, hi):
     assert seen == set(range(lo, hi + 1))
 
 
+def test_partial_schedule_fixes_the_first_restarts_pair_by_pair_then_draws():
+    # stage 1 (restarts 1, 2): 40 % of the branch range, 6 rotations; stage 2 (3, 4): the top
+    # of the range (the fraction 1.0 clipped to floor(2n/3)), 1 rotation; restarts 5, 6 draw
+    # k and the rotations.  Only the first restart draws its direction (ALTERNATE).
+    sch = ((0.4, 6), (1.0, 1))
+    lim = Limits(max_trials=7, partial_from=PartialFrom.FIRST, partial_turns=PartialTurns.ALTERNATE,
+                 partial_rotations=(3, 7), partial_schedule=sch)
+    assert Limits().partial_schedule == ()                  # the paper: every restart draws
+    firsts = set()
+    for first, later, u in _partial_runs(lim):
+        n = len(first.sequence)
+        top = 2 * n // 3
+        turn = None
+        for j, t in enumerate(later, start=1):
+            if j <= 4:
+                frac, r = sch[(j - 1) // 2]
+                k = min(int(frac * (top + 1)), top)
+            else:
+                k = int(next(u) * (top + 1))
+            if turn is None:
+                turn = "L" if next(u) < 0.5 else "R"
+                firsts.add(turn)
+            else:
+                turn = {"L": "R", "R": "L"}[turn]
+            if j > 4:
+                r = 3 + int(next(u) * 5)
+            assert t.sequence.startswith(first.sequence[:k] + turn * r + "F"), (j, t.sequence)
+            assert t.fm_invocations == len(t.sequence) - k
+        assert later[2].sequence.startswith(first.sequence[:top] + later[2].sequence[top] + "F")
+    assert firsts == {"L", "R"}
+
+
+@pytest.mark.parametrize("sch", [((1.2, 3),), ((-0.1, 3),), ((0.5, 0),), ((0.5,),), (0.5, 3), ((True, 3),),
+                                 ((0.5, 2.5),), ((0.5, True),), "0.5"])
+def test_partial_schedule_refuses_bad_values(sch):
+    with pytest.raises(ValueError, match="partial_schedule"):
+        Limits(partial_schedule=sch)
+
+
 @pytest.mark.parametrize("kw, what", [
     ({"partial_from": "last"}, "partial_from"), ({"partial_turns": "both"}, "partial_turns"),
     ({"partial_rotations": (4, 3)}, "partial_rotations"), ({"partial_rotations": (0, 3)}, "partial_rotations"),
@@ -687,17 +726,18 @@ def test_fast_equals_reference_with_the_partial_settings_in_every_condition(cond
     crit = CorridorCriterion(clear_ahead_deg=75.0, min_progress_m=0.3, max_retreat_m=0.1)
     variants = [Limits(max_trials=8, max_steps=90, w_max=200.0, collision_veto=True, **OURS_PARTIAL),
                 Limits(max_trials=8, w_max=200.0, partial_from=PartialFrom.FIRST),
-                Limits(max_trials=8, w_max=200.0, partial_turns=PartialTurns.ALTERNATE, partial_rotations=(1, 9))]
-    for i, s0 in enumerate(_random_states(rng, 6)):
+                Limits(max_trials=8, w_max=200.0, partial_turns=PartialTurns.ALTERNATE, partial_rotations=(1, 9)),
+                Limits(max_trials=8, max_steps=90, w_max=200.0, collision_veto=True,
+                       partial_schedule=((0.4, 6), (1.0, 2), (0.0, 1)), **OURS_PARTIAL)]
+    for i, s0 in enumerate(_random_states(rng, 8)):
         w = rng.uniform(150, 195)
         s0 = np.vstack([s0, [w, rng.uniform(-60, 60), 87 + 0.3 * w]])
         fm = FILE_FM if i % 2 == 0 else PAPER_CORR
         seed = int(rng.integers(2**31))
-        lim = variants[i % 3]
-        a = simulate_run(s0, fm, im, cond, np.random.default_rng(seed), crit if i % 3 == 0 else CorridorCriterion(),
-                         lim)
-        b = simulate_run_fast(s0, fm, im, cond, np.random.default_rng(seed),
-                              crit if i % 3 == 0 else CorridorCriterion(), lim)
+        lim = variants[i % 4]
+        c = crit if i % 4 in (0, 3) else CorridorCriterion()
+        a = simulate_run(s0, fm, im, cond, np.random.default_rng(seed), c, lim)
+        b = simulate_run_fast(s0, fm, im, cond, np.random.default_rng(seed), c, lim)
         assert a == b
 
 

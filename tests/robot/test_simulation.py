@@ -23,6 +23,7 @@ def test_defaults_are_the_papers_plus_progress_and_through(tmp_path):
     assert c.max_retreat_m == 0.1
     assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (90, 30, 300)
     assert (lim.partial_from.value, lim.partial_turns.value, lim.partial_rotations) == ("first", "alternate", (3, 7))
+    assert lim.partial_schedule == ((0.4, 6), (0.9, 6), (0.1, 6), (0.65, 6))
     fm_file = yaml.safe_load((Path(__file__).resolve().parents[2] / "models" / "fm.yaml").read_text())
     assert lim.w_max == fm_file["tactile"]["w"]            # forward.tactile_w: null -> the FM file's
     # dead reckoning from models/fm.yaml: step 0.07667 m; left rotation dx 59.789 px = 59.789 / (1571 / 2 pi) rad
@@ -42,6 +43,7 @@ def test_the_papers_criterion_as_printed_stays_available_by_name():
     assert (lim.max_steps, lim.max_trials, lim.max_im_invocations, lim.collision_veto) == (60, 30, 300, False)
     assert lim.partial_from == Limits().partial_from and lim.partial_turns == Limits().partial_turns
     assert lim.partial_rotations == Limits().partial_rotations == (3, 3)     # the paper's PARTIAL (Sect. 4.1.3)
+    assert lim.partial_schedule == Limits().partial_schedule == ()
 
 
 def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):
@@ -69,6 +71,11 @@ def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):
     ("simulate:\n  partial_from: last\n", ["simulate.partial_from", "last"]),
     ("simulate:\n  partial_turns: both\n", ["simulate.partial_turns", "both"]),
     ("simulate:\n  partial_rotations_min: 0\n", ["simulate.partial_rotations_min", "0"]),
+    ("simulate:\n  partial_schedule: [[1.5, 6]]\n", ["simulate.partial_schedule[0]", "1.5"]),
+    ("simulate:\n  partial_schedule: [[0.4, 6], [0.9, 0]]\n", ["simulate.partial_schedule[1]", "0.9, 0"]),
+    ("simulate:\n  partial_schedule: [[0.4]]\n", ["simulate.partial_schedule[0]", "0.4"]),
+    ("simulate:\n  partial_schedule: [0.4, 6]\n", ["simulate.partial_schedule[0]", "0.4"]),
+    ("simulate:\n  partial_schedule: [[0.4, 6.5]]\n", ["simulate.partial_schedule[0][1]", "6.5"]),
 ])
 def test_bad_simulate_values_are_one_line_naming_the_key(tmp_path, text, words):
     p = tmp_path / "c.yaml"
@@ -106,14 +113,16 @@ def test_config_partial_settings_reach_the_runs(tmp_path):
     from robot.simulation import simulation_from_config
 
     extra = ("simulate:\n  condition: RANDOM/NONE/PARTIAL\n  partial_from: previous\n  partial_turns: alternate\n"
-             "  partial_rotations_min: 2\n  partial_rotations_max: 5\n  max_trials: 6\n")
+             "  partial_rotations_min: 2\n  partial_rotations_max: 5\n  max_trials: 6\n"
+             "  partial_schedule: [[0.25, 4], [1, 1]]\n")
     sim = simulation_from_config(load_config(write_config(tmp_path, extra=extra)))
     assert (sim.limits.partial_from, sim.limits.partial_turns) == (PartialFrom.PREVIOUS, PartialTurns.ALTERNATE)
-    assert sim.limits.partial_rotations == (2, 5)
+    assert sim.limits.partial_rotations == (2, 5) and sim.limits.partial_schedule == ((0.25, 4), (1.0, 1))
     s0 = np.array([[60.0, 0.0, 100.0], [50.0, 300.0, 100.0]])
     spelled = Limits(max_steps=sim.limits.max_steps, max_trials=6, w_max=sim.limits.w_max,
                      collision_veto=sim.limits.collision_veto, partial_from=PartialFrom.PREVIOUS,
-                     partial_turns=PartialTurns.ALTERNATE, partial_rotations=(2, 5))
+                     partial_turns=PartialTurns.ALTERNATE, partial_rotations=(2, 5),
+                     partial_schedule=((0.25, 4), (1.0, 1)))
     for seed in range(5):
         assert sim.run(s0, np.random.default_rng(seed)) == simulate_run(
             s0, sim.fm, None, sim.condition, np.random.default_rng(seed), sim.criterion, spelled)

@@ -22,7 +22,8 @@ ROOT = Path(__file__).resolve().parents[2]
 CRITERION_KEYS = ("max_turns", "max_turn_imbalance", "max_w_px", "min_progress_m", "max_net_rotation_deg",
                   "clear_ahead_deg", "max_retreat_m",
                   "trials_to_agree", "step_m", "turn_deg", "max_steps", "max_trials", "max_im_invocations",
-                  "collision_veto", "partial_from", "partial_turns", "partial_rotations_min", "partial_rotations_max")
+                  "collision_veto", "partial_from", "partial_turns", "partial_rotations_min", "partial_rotations_max",
+                  "partial_schedule")
 
 
 def criterion_overrides(items: list[str]) -> tuple[dict, dict[str, str]]:
