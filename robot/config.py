@@ -334,6 +334,9 @@ class SupervisorConfig:
     dead_end_cycles: int = _f(3, "once the robot has entered (a corridor at the entrance), it turns away only after "
                                  "this many dead-end cycles in a row; until then it drives the best way on or "
                                  "collision-free prefix", lo=1, hi=1000)
+    schedule_inside: bool = _f(False, "keep simulate.partial_schedule after entering (false: once the robot has "
+                                      "entered, every PARTIAL restart draws; the schedule is chosen for the view "
+                                      "from the entrance, and inside a cycle's runs must differ to find a way on)")
     drop_after_move: int = _f(0, "frames always dropped after a move (a capture card's buffer depth; 0 for the "
                                  "simulated camera)", lo=0, hi=100)
     fresh_frame_tries: int = _f(5, "after a move, frames grabbed at most until one is newer than the end of the "

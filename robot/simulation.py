@@ -64,6 +64,12 @@ class Simulation:
             raise BadInputError(f"condition {condition}: needs an IM, none loaded")
         return replace(self, condition=condition)
 
+    def drawn_restarts(self) -> "Simulation":
+        """The same without ``limits.partial_schedule``: every PARTIAL restart draws (used by the
+        supervisor once the robot has entered: ``supervisor.schedule_inside``)."""
+        return self if not self.limits.partial_schedule else replace(self, limits=replace(self.limits,
+                                                                                           partial_schedule=()))
+
 
 def dead_reckoning(cfg, fm: ForwardModel) -> tuple[float, float]:
     """(step_m, turn_deg) of one executed forward move and one rotation: the config's

@@ -27,6 +27,7 @@ stops the pings and systemd's watchdog restarts the service.
 """
 from __future__ import annotations
 
+
 import logging
 import math
 import resource
@@ -229,7 +230,10 @@ class Supervisor:
 
     def _simulating(self):
         t0 = time.monotonic()
-        runs = [self.simulation.run(self._s0, self.rng) for _ in range(self.sup.runs_per_cycle)]
+        sim = self.simulation                           # inside, every restart draws (supervisor.schedule_inside)
+        if self.policy.committed and not self.sup.schedule_inside:
+            sim = sim.drawn_restarts()
+        runs = [sim.run(self._s0, self.rng) for _ in range(self.sup.runs_per_cycle)]
         self._plan = plan = self.policy.decide(runs)
         self._result = runs[max(plan.run, 0)]
         self._label = plan.label

@@ -189,6 +189,9 @@ def test_watchdog_pings_stop_while_the_loop_hangs_and_come_back_after(notify_soc
                 hanging.set()
                 release.wait(10)
             return inner.run(s0, rng)
+
+        def drawn_restarts(self):
+            return self
     sup.simulation = Hangs()
     th = threading.Thread(target=sup.run, daemon=True)
     th.start()
@@ -388,6 +391,10 @@ class _Verdicts:
         self.criterion, self.condition = self.inner.criterion, self.inner.condition
         self.calls: dict = {}
 
+    def drawn_restarts(self):
+        self.inner = self.inner.drawn_restarts()
+        return self
+
     def run(self, s0, rng):
         from pta.simulate import RunResult, TrialEnd, TrialResult
 
@@ -435,3 +442,32 @@ def test_at_the_entrance_one_run_of_the_cycle_that_finds_a_way_in_is_enough():
     rec, s = run_closing(sup, link)
     assert s["labels"][0] == "corridor" and s["plans"][0] == "enter"
     assert s["through"] is True and s["collided"] is False and rec.turned_away == 0
+
+
+class _Schedules:
+    """The rig's simulation, noting the PARTIAL schedule each cycle's runs were made with."""
+
+    def __init__(self, sup, inner, seen):
+        self.sup, self.inner, self.seen = sup, inner, seen
+        self.criterion, self.condition = inner.criterion, inner.condition
+
+    def drawn_restarts(self):
+        return _Schedules(self.sup, self.inner.drawn_restarts(), self.seen)
+
+    def run(self, s0, rng):
+        self.seen.setdefault(self.sup._cycle, set()).add(self.inner.limits.partial_schedule)
+        return self.inner.run(s0, rng)
+
+
+@pytest.mark.parametrize("inside", [False, True])
+def test_the_restart_schedule_decides_at_the_entrance_and_inside_only_if_asked(inside):
+    cfg = fast_config(schedule_inside=inside)
+    sup, link = rig(cfg, CORRIDOR, cycles=3)
+    sched = cfg.simulate.partial_schedule
+    assert sched and sup.simulation.limits.partial_schedule == sched
+    seen: dict = {}
+    sup.simulation = _Schedules(sup, sup.simulation, seen)
+    rec, s = run_closing(sup, link)
+    assert s["plans"][0] == "enter" and len(s["plans"]) == 3
+    assert seen[1] == {sched}                                 # the entrance: the schedule
+    assert seen[2] == seen[3] == ({sched} if inside else {()})   # inside: every restart draws
