@@ -27,7 +27,6 @@ stops the pings and systemd's watchdog restarts the service.
 """
 from __future__ import annotations
 
-
 import logging
 import math
 import resource

@@ -140,6 +140,8 @@ def test_a_criterion_override_reaches_the_runs(setup, tmp_path):
     (["--criterion", "sideways=1"], ["sideways"]),
     (["--criterion", "partial_from=sideways"], ["--criterion partial_from", "sideways"]),
     (["--criterion", "partial_rotations_min=9"], ["partial_rotations_min: 9", "partial_rotations_max: 7"]),
+    (["--criterion", "partial_schedule=[[1.5, 6]]"], ["partial_schedule[0]", "1.5"]),
+    (["--criterion", "partial_schedule=[[0.4]]"], ["partial_schedule[0]", "0.4"]),
     (["--conditions", "DET/FORWARD/HALF"], ["HALF"]),
     (["--arrangements", "/no/such/folder"], ["/no/such/folder"]),
 ])
