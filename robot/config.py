@@ -561,7 +561,7 @@ def from_dict(data: dict | None, source: str = "<config>") -> Config:
 
 
 def _cross_check(cfg: Config, source: str) -> None:
-    from pta.simulate import Condition
+    from pta.simulate import Condition, Limits
 
     try:
         Condition.parse(cfg.simulate.condition)
@@ -571,10 +571,12 @@ def _cross_check(cfg: Config, source: str) -> None:
     if sim.partial_rotations_min > sim.partial_rotations_max:
         raise ConfigError(f"{source}: simulate.partial_rotations_min: {sim.partial_rotations_min} is more than "
                           f"simulate.partial_rotations_max: {sim.partial_rotations_max}")
-    for i, (frac, n_rot) in enumerate(sim.partial_schedule):
-        if not 0.0 <= frac <= 1.0 or n_rot < 1:
-            raise ConfigError(f"{source}: simulate.partial_schedule[{i}]: {[frac, n_rot]} is not a branch fraction "
-                              f"in [0, 1] and at least 1 rotation")
+    for i, stage in enumerate(sim.partial_schedule):     # the rule is Limits'; the message names the stage
+        try:
+            Limits(partial_schedule=(stage,))
+        except ValueError:
+            raise ConfigError(f"{source}: simulate.partial_schedule[{i}]: {list(stage)} is not a branch fraction "
+                              f"in [0, 1] and at least 1 rotation") from None
     if cfg.simulate.jobs == 0:
         raise ConfigError(f"{source}: simulate.jobs: 0 is not a number of jobs (-1: all cores, n > 0: n)")
     cal = cfg.camera.calibration
