@@ -3,7 +3,10 @@
 A partly hidden rear obstacle can lose its upper rows in segmentation and look far too
 slim, i.e. too far away (paper Fig. 3).  Since w, y and h all encode the distance, the
 width is re-estimated from y and h by two linear models (split at y = 135), averaged with
-the measured width, and y is then moved onto the combined w-y line (paper Eq. 1).
+the measured width, and y is then moved onto the combined w-y line (paper Eq. 1).  The y and
+h that w-hat reads are the bounding box's (the paper) or, with models fitted on them, the
+sub-pixel edges of :func:`pta.segment.edge_rows` (``edges``), whose whole-row steps do not
+cost w-hat 1.5-2 px at range.
 
 The paper applies this only to the initial state of a long-term simulation, neither to
 forward-model training data nor to the inverse model's short-term searches: callers
@@ -73,7 +76,7 @@ def occluded_sides(segments: np.ndarray, pan_w: int, touch_px: float) -> tuple[n
 def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
                     near: tuple[float, float, float], y_from_w: tuple[float, float],
                     split_y: float = 135.0, touch_px: float | None = None,
-                    pan_w: int = 1571) -> np.ndarray:
+                    pan_w: int = 1571, edges: np.ndarray | None = None) -> np.ndarray:
     """The corrected initial sensory state s~_0 = (w~, x, y~) of each segment.
 
     segments : (n,) structured array with fields w, h, x, y, left (pta.segment.SEGMENT_DTYPE).
@@ -82,13 +85,23 @@ def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
         w_hat(y, h) is taken as cut by it: its width is w_hat alone (its top row and height
         are whole, its width is not), and when one side only is hidden its centre moves so
         that the free side stays where it was seen; every other segment keeps the paper's.
+    edges : None for w-hat from the bounding box's y and h (the paper).  Else (n, 2) (top,
+        height) of each segment's sub-pixel edges (:func:`pta.segment.edge_rows`), which w-hat
+        reads instead (with models fitted on them); y-tilde stays on the bbox's scale.
     Returns (n, 3) float array (w_tilde, x, y_tilde), px.
     """
     w = np.asarray(segments["w"], np.float64)
     x = np.asarray(segments["x"], np.float64)
-    w_t, y_t = correct(w, segments["h"], segments["y"], far, near, y_from_w, split_y)
+    if edges is None:
+        y_m, h_m = segments["y"], segments["h"]
+    else:
+        edges = np.asarray(edges, np.float64).reshape(-1, 2)
+        if len(edges) != len(w):
+            raise ValueError(f"edges: {len(edges)} rows for {len(w)} segments")
+        y_m, h_m = edges[:, 0], edges[:, 1]
+    w_t, y_t = correct(w, h_m, y_m, far, near, y_from_w, split_y)
     if touch_px is not None and w.size:
-        wh = w_hat(segments["y"], segments["h"], far, near, split_y)
+        wh = w_hat(y_m, h_m, far, near, split_y)
         hid_l, hid_r = occluded_sides(segments, pan_w, touch_px)
         cut = (hid_l | hid_r) & (wh > w)
         w_t = np.where(cut, wh, w_t)

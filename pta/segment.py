@@ -225,3 +225,46 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
             rows.append((wd, ht, x, tp, ar, name, lft))
     out = np.array(rows, SEGMENT_DTYPE) if rows else np.zeros(0, SEGMENT_DTYPE)
     return np.sort(out, order="x")
+
+
+def edge_rows(sat: np.ndarray, segs: np.ndarray, saturation_min: float, row0: int = 0) -> np.ndarray:
+    """Sub-pixel top and bottom edges of segments, from the panorama's saturation.
+
+    A bounding box's top row ``y`` and height ``h`` are whole rows, and at range a row is a
+    large part of an obstacle's height (a 0.4 m cylinder 3 m away spans some 25 rows).  The
+    edge between background and obstacle is blurred over a row or two by the optics, so the
+    mean saturation of the segment's columns rises through ``saturation_min`` (the
+    segmentation's own threshold) between two rows; linear interpolation between them
+    places the edge to a fraction of a row.  Only the central half of the segment's columns
+    is averaged, where the cylinder's top and bottom are nearly level.
+
+    sat : (rows, pan_w) saturation panorama (uint8 or float) whose first row is panorama
+        row ``row0``; segs : (n,) :data:`SEGMENT_DTYPE` found in it.
+    Returns (n, 2) float (top, height): the top edge as a (fractional) panorama row and the
+    distance between the two edges, in the segments' own units.  Row r spans [r, r + 1) and
+    its value is taken at its centre r + 0.5, so a sharp edge gives the bbox's y and h back to
+    within half a row.  Where the mean profile does not reach the threshold inside the box
+    (a segment of scattered pixels), the bbox's y and h are kept.
+    """
+    sat = np.asarray(sat)
+    rows, pan_w = sat.shape
+    out = np.zeros((len(segs), 2), np.float64)
+    for i, s in enumerate(segs):
+        left, w, y, h = int(s["left"]), int(s["w"]), int(s["y"]) - row0, int(s["h"])
+        out[i] = s["y"], s["h"]
+        if y < 0 or y + h > rows or h < 1:
+            continue
+        c0 = left + w // 4
+        cols = np.arange(c0, c0 + max(1, w // 2)) % pan_w
+        prof = sat[:, cols].astype(np.float64).mean(axis=1)
+        inside = np.flatnonzero(prof[y:y + h] >= saturation_min)
+        if inside.size == 0:
+            continue
+        t, b = y + inside[0], y + inside[-1]                   # first and last row reaching it
+        top, bottom = float(t), float(b) + 1.0                 # whole-row edges ...
+        if t > 0 and prof[t - 1] < saturation_min:             # ... unless the profile crosses in between
+            top = t - 0.5 + (saturation_min - prof[t - 1]) / (prof[t] - prof[t - 1])
+        if b + 1 < rows and prof[b + 1] < saturation_min:
+            bottom = b + 0.5 + (prof[b] - saturation_min) / (prof[b] - prof[b + 1])
+        out[i] = top + row0, bottom - top
+    return out

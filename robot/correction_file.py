@@ -10,8 +10,14 @@ the default) beside the paper's own (models/correction-paper.yaml).  Format::
     far: [2.12, 1.35, -197.6]        # w-hat = a y + b h + c, y <= split_y
     near: [3.53, -0.039, -291.4]     # w-hat = a y + b h + c, y > split_y
     y_from_w: [0.265, 87.0]          # y-tilde = a w-tilde + b (paper Eq. 1)
+    features: bbox                   # optional, default bbox: the y and h w-hat reads (below)
     fit: {...}                       # optional: R^2, n, rms per model
     provenance: {...}                # optional: command, seed, n, ...
+
+``features`` says which y and h the far and near models were fitted on, and so must be fed:
+``bbox`` the segment's bounding box, whole rows (the paper); ``edges`` the sub-pixel top and
+bottom edges that :func:`pta.segment.edge_rows` finds in the saturation, which
+:meth:`robot.perception.Perception.perceive` measures when the model asks for them.
 
 Every error is a :class:`robot.models.ModelFileError` whose one line names the file, the key
 and the bad value.
@@ -28,7 +34,8 @@ from robot.models import ModelFileError, _mapping, _num, _nums, _plain
 from robot.yamlfile import read_yaml, write_yaml
 
 _KEYS = {"split_y": None, "far": 3, "near": 3, "y_from_w": 2}
-_TOP_KEYS = set(_KEYS) | {"fit", "provenance"}
+_TOP_KEYS = set(_KEYS) | {"features", "fit", "provenance"}
+FEATURES = ("bbox", "edges")
 
 
 @dataclass(frozen=True)
@@ -37,22 +44,37 @@ class CorrectionModel:
 
     far, near : (a, b, c) of w-hat = a y + b h + c for y <= split_y and y > split_y.
     y_from_w : (a, b) of y-tilde = a w-tilde + b (paper Eq. 1).
+    features : "bbox" (w-hat from the bounding box's y and h) or "edges" (from the sub-pixel
+        edges, :func:`pta.segment.edge_rows`).
     """
 
     far: tuple[float, float, float]
     near: tuple[float, float, float]
     y_from_w: tuple[float, float]
     split_y: float = 135.0
+    features: str = "bbox"
     touch_px: float | None = None
     pan_w: int = 1571
 
-    def corrected_state(self, segments: np.ndarray) -> np.ndarray:
+    @property
+    def needs_edges(self) -> bool:
+        """Whether :meth:`corrected_state` needs the segments' sub-pixel edges."""
+        return self.features == "edges"
+
+    def corrected_state(self, segments: np.ndarray, edges: np.ndarray | None = None) -> np.ndarray:
         """(n, 3) corrected initial state (w~, x, y~) of (n,) SEGMENT_DTYPE segments, px; with
-        ``touch_px`` set, segments cut by a nearer one are re-estimated (pta.correct.corrected_state)."""
+        ``touch_px`` set, segments cut by a nearer one are re-estimated (pta.correct.corrected_state).
+
+        edges : (n, 2) sub-pixel (top, height) of the segments (pta.segment.edge_rows); required
+        by an ``edges`` model (ValueError without), ignored by a ``bbox`` one.
+        """
         from pta.correct import corrected_state
 
+        if self.needs_edges and edges is None:
+            raise ValueError("this correction model reads sub-pixel edges (features: edges): pass the "
+                             "segments' edges (robot.perception.Perception.perceive measures them)")
         return corrected_state(segments, self.far, self.near, self.y_from_w, self.split_y, self.touch_px,
-                               self.pan_w)
+                               self.pan_w, edges if self.needs_edges else None)
 
 
 def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[CorrectionModel, dict]:
@@ -68,6 +90,10 @@ def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[Corre
             raise ModelFileError(f"{source}: {key}: missing")
         where = f"{source}: {key}"
         kwargs[key] = _num(data[key], where) if n is None else _nums(data[key], n, where)
+    features = data.get("features", "bbox")
+    if features not in FEATURES:
+        raise ModelFileError(f"{source}: features: {features!r} is not one of {', '.join(FEATURES)}")
+    kwargs["features"] = features
     meta = {k: _plain(_mapping(data.get(k) or {}, f"{source}: {k}"), f"{source}: {k}") for k in ("fit", "provenance")}
     return CorrectionModel(**kwargs), meta
 
@@ -75,7 +101,8 @@ def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[Corre
 def correction_to_dict(model: CorrectionModel, fit: dict | None = None, provenance: dict | None = None) -> dict:
     """The YAML mapping of ``model`` (inverse of :func:`correction_from_dict`)."""
     out: dict[str, Any] = {"split_y": float(model.split_y), "far": [float(v) for v in model.far],
-                           "near": [float(v) for v in model.near], "y_from_w": [float(v) for v in model.y_from_w]}
+                           "near": [float(v) for v in model.near], "y_from_w": [float(v) for v in model.y_from_w],
+                           "features": model.features}
     if fit:
         out["fit"] = _plain(fit, "fit")
     if provenance:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pta.segment import SegmentParams, color_labels, crop_row, hue_lut, segment_labels
+from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hue_lut, segment_labels
 from pta.unfold import crop_maps, unfold, unfold_labels, unfold_maps
 from robot.config import Config
 from robot.correction_file import CorrectionModel, correction_from_config
@@ -81,9 +81,21 @@ class Perception:
             lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val)
         return segment_labels(lab, self._names, self.params, self.row0)
 
-    def correct(self, segs: np.ndarray) -> np.ndarray:
-        """Corrected initial state (w~, x, y~) of segments, (n, 3) px (paper Sect. 2.2.2)."""
-        return self.correction.corrected_state(segs)
+    def edges(self, raw: np.ndarray, segs: np.ndarray, source: str = "frame") -> np.ndarray:
+        """Sub-pixel (top, height) of segments of this raw frame, (n, 2) px (:func:`pta.segment.edge_rows`),
+        from the saturation of panorama rows row0.. unfolded as the segmentation unfolds."""
+        import cv2
+
+        x0, y0, x1, y1 = self.box
+        crop = self._check(raw, source)[y0:y1, x0:x1]
+        pan = unfold(crop, self._box_maps, self.denoise_ksize, self.nearest)
+        sat = cv2.cvtColor(pan, cv2.COLOR_BGR2HSV)[:, :, 1]
+        return edge_rows(sat, segs, self.params.saturation_min, self.row0)
+
+    def correct(self, segs: np.ndarray, edges: np.ndarray | None = None) -> np.ndarray:
+        """Corrected initial state (w~, x, y~) of segments, (n, 3) px (paper Sect. 2.2.2); ``edges``
+        (:meth:`edges`) is required when the correction model reads them (``features: edges``)."""
+        return self.correction.corrected_state(segs, edges)
 
     def perceive(self, raw: np.ndarray, source: str = "frame") -> tuple[np.ndarray, np.ndarray]:
         """Segments and corrected initial state of one raw (H, W, 3) uint8 BGR frame.
@@ -93,7 +105,8 @@ class Perception:
         (paper Sect. 2.2.2); callers that need raw measurements use ``segments``.
         """
         segs = self.segments(raw, source)
-        return segs, self.correct(segs)
+        edges = self.edges(raw, segs, source) if self.correction.needs_edges else None
+        return segs, self.correct(segs, edges)
 
 
 def annotate(pan: np.ndarray, segs: np.ndarray, corrected: np.ndarray | None = None) -> np.ndarray:

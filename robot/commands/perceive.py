@@ -34,13 +34,16 @@ def render_world(path: str, cfg, rng: np.random.Generator) -> np.ndarray:
     return OmniCamera.from_config(cfg).render(arr.obstacles, arr.robot, rng)
 
 
-def as_json(segs: np.ndarray, corrected: np.ndarray) -> dict:
-    """DESIGN.md's perceive object."""
-    return {
-        "obstacles": [{"w": int(s["w"]), "h": int(s["h"]), "x": float(s["x"]), "y": int(s["y"]),
-                       "color": str(s["color"])} for s in segs],
-        "corrected": [[round(float(w), 3), float(x), round(float(y), 3)] for w, x, y in corrected],
-    }
+def as_json(segs: np.ndarray, corrected: np.ndarray, edges: np.ndarray | None = None) -> dict:
+    """DESIGN.md's perceive object; with ``edges`` (the correction model reads them) each obstacle
+    also carries its sub-pixel top edge and height, ``y_edge`` and ``h_edge``."""
+    obstacles = [{"w": int(s["w"]), "h": int(s["h"]), "x": float(s["x"]), "y": int(s["y"]),
+                  "color": str(s["color"])} for s in segs]
+    if edges is not None:
+        for ob, (top, height) in zip(obstacles, edges):
+            ob["y_edge"], ob["h_edge"] = round(float(top), 3), round(float(height), 3)
+    return {"obstacles": obstacles,
+            "corrected": [[round(float(w), 3), float(x), round(float(y), 3)] for w, x, y in corrected]}
 
 
 def run(args, cfg) -> int:
@@ -52,12 +55,15 @@ def run(args, cfg) -> int:
     segs, corrected = perception.perceive(raw, source)
     if args.png:
         write_image(args.png, annotate(perception.panorama(raw, source), segs, corrected))
+    edges = perception.edges(raw, segs, source) if perception.correction.needs_edges else None
     if args.json:
-        print(json.dumps(as_json(segs, corrected)))
+        print(json.dumps(as_json(segs, corrected, edges)))
         return 0
     print(f"{source}: {len(segs)} obstacle(s)")
-    print(f"{'color':8s} {'w':>5s} {'h':>4s} {'x':>7s} {'y':>4s} {'area':>6s} | {'w~':>7s} {'y~':>7s}")
-    for s, c in zip(segs, corrected):
+    sub = "" if edges is None else f" {'y edge':>7s} {'h edge':>7s}"
+    print(f"{'color':8s} {'w':>5s} {'h':>4s} {'x':>7s} {'y':>4s} {'area':>6s}{sub} | {'w~':>7s} {'y~':>7s}")
+    for i, (s, c) in enumerate(zip(segs, corrected)):
+        sub = "" if edges is None else f" {edges[i, 0]:7.2f} {edges[i, 1]:7.2f}"
         print(f"{s['color']:8s} {int(s['w']):5d} {int(s['h']):4d} {s['x']:7.1f} {int(s['y']):4d} "
-              f"{int(s['area']):6d} | {c[0]:7.1f} {c[2]:7.1f}")
+              f"{int(s['area']):6d}{sub} | {c[0]:7.1f} {c[2]:7.1f}")
     return 0

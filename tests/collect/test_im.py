@@ -154,13 +154,14 @@ def test_stored_states_are_the_raw_segments_of_the_frames_the_camera_saw(collect
         arr = load_arrangement(IM / seq.info["set_up_file"], cfg.world)
         rng = sequence_rngs(SEED, index)[2]
         for t in range(seq.n_steps):
-            segs = perception.segments(cam.render(arr.obstacles, Pose(*seq.true_pose[t]), rng))
+            raw = cam.render(arr.obstacles, Pose(*seq.true_pose[t]), rng)
+            segs = perception.segments(raw)
             n = len(segs)
             want = np.stack([segs["w"], segs["x"], segs["y"]], axis=-1).astype(float)
             np.testing.assert_array_equal(seq.states[t, :n], want)
             np.testing.assert_array_equal(seq.heights[t, :n], segs["h"].astype(float))
             assert np.isnan(seq.states[t, n:]).all()
-            corrected_differs += int(not np.allclose(perception.correct(segs), want))
+            corrected_differs += int(not np.allclose(perception.perceive(raw)[1], want))
     assert corrected_differs > 0
 
 

@@ -47,6 +47,10 @@ def test_correction_file_round_trips(tmp_path):
     assert got == m and meta["fit"]["far"] == {"r2": 0.99, "n": 10} and meta["provenance"] == {"seed": 3}
     assert p.read_text().startswith("# hello\n")
     assert not (tmp_path / "c.yaml.tmp").exists()
+    e = dataclasses.replace(m, features="edges")
+    assert load_correction(save_correction(tmp_path / "e.yaml", e))[0] == e
+    (tmp_path / "old.yaml").write_text(yaml.safe_dump(GOOD))   # a file without the key: the paper's bbox
+    assert load_correction(tmp_path / "old.yaml")[0].features == "bbox"
 
 
 def test_both_committed_correction_files_load_and_the_paper_one_is_the_papers():
@@ -67,8 +71,9 @@ def test_both_committed_correction_files_load_and_the_paper_one_is_the_papers():
     (lambda d: d.update(far=[1.0, 2.0]), r"far: expected a list of 3 numbers, got \[1.0, 2.0\]$"),
     (lambda d: d.update(y_from_w=[0.5, "x"]), r"y_from_w\[1\]: expected a finite number, got 'x'$"),
     (lambda d: d.update(split_y=float("nan")), r"split_y: expected a finite number, got nan$"),
-    (lambda d: d.update(bogus=1), r"bogus: unknown key \(known: far, fit, near, provenance, split_y, y_from_w\)$"),
+    (lambda d: d.update(bogus=1), r"bogus: unknown key \(known: far, features, fit, near, provenance, split_y, y_from_w\)$"),
     (lambda d: d.update(fit=[1]), r"fit: expected a mapping, got \[1\]$"),
+    (lambda d: d.update(features="sobel"), r"features: 'sobel' is not one of bbox, edges$"),
 ])
 def test_bad_correction_files_are_refused_with_one_line_naming_file_and_key(tmp_path, edit, needle):
     data = yaml.safe_load(yaml.safe_dump(GOOD))
@@ -120,6 +125,22 @@ def test_perception_corrects_with_the_files_coefficients(tmp_path):
     got = Perception(cfg).correct(segs)
     # second: w^ = 150 + 60 + 3 = 213, w~ = 196.5, y~ = 0.25*196.5 + 80 = 129.125
     np.testing.assert_allclose(got, [[131.5, 5.0, 0.25 * 131.5 + 80.0], [196.5, -400.0, 129.125]])
+
+
+def test_an_edges_model_reads_the_sub_pixel_edges_and_refuses_to_go_without():
+    segs = _segments([(100, 20, 5.0, 120), (180, 30, -400.0, 150)])
+    edges = np.array([[119.25, 21.5], [150.5, 28.0]])
+    bbox = CorrectionModel(far=tuple(GOOD["far"]), near=tuple(GOOD["near"]), y_from_w=tuple(GOOD["y_from_w"]))
+    sub = dataclasses.replace(bbox, features="edges")
+    # far: w^ = 119.25 + 2 * 21.5 + 3 = 165.25, w~ = (100 + 165.25) / 2; y~ from w~ as always
+    # near: w^ = 4 * 150.5 - 0.5 * 28 - 300 = 288, w~ = 234
+    np.testing.assert_allclose(sub.corrected_state(segs, edges),
+                               [[132.625, 5.0, 0.5 * 132.625 + 10], [234.0, -400.0, 127.0]])
+    np.testing.assert_allclose(bbox.corrected_state(segs, edges), bbox.corrected_state(segs))
+    with pytest.raises(ValueError, match="sub-pixel edges"):
+        sub.corrected_state(segs)
+    with pytest.raises(ValueError, match="1 rows for 2 segments"):
+        sub.corrected_state(segs, edges[:1])
 
 
 # --------------------------------------------------------------------------- the fit

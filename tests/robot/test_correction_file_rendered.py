@@ -28,15 +28,18 @@ def test_on_rendered_frames_partly_hidden_obstacles_are_placed_nearer_the_truth(
     for f in sorted(glob.glob("data/arrangements/experiment/*.yaml"))[::2]:
         arr = load_arrangement(f, cfg.world)
         pose = arr.robot
-        s = per.segments(cam.render(arr.obstacles, pose, rng), f)
+        raw = cam.render(arr.obstacles, pose, rng)
+        s, edges = per.segments(raw, f), None
+        if model.needs_edges:
+            edges = per.edges(raw, s)
         dx = np.array([o.x - pose.x for o in arr.obstacles])
         dy = np.array([o.y - pose.y for o in arr.obstacles])
         d = np.hypot(dx, dy)
         vis = geometry.unoccluded_fraction(d, np.arctan2(dy, dx), radius)
         truth = [truth_of(float(a), float(b), pose.theta_deg, o.color, radius, PAN_W)
                  for o, a, b in zip(arr.obstacles, dx, dy)]
-        on = per.correct(s)                                  # as configured: occlusion_touch_px 3
-        off = corrected_state(s, model.far, model.near, model.y_from_w, model.split_y)
+        on = per.correct(s, edges)                           # as configured: occlusion_touch_px 3
+        off = corrected_state(s, model.far, model.near, model.y_from_w, model.split_y, edges=edges)
         for t, i in match(s, truth, PAN_W)[0]:
             if d[t] <= 3.0:
                 rows += [(vis[t], d[t], on[i, 0], off[i, 0])]
@@ -50,3 +53,47 @@ def test_on_rendered_frames_partly_hidden_obstacles_are_placed_nearer_the_truth(
     too_far = (geometry.distance_at(w_on, radius, PAN_W) - d) / d
     assert too_far[part].max() < 0.10
     assert np.median(err(w_on)[full]) <= np.median(err(w_off)[full]) + 0.005
+
+
+def test_sub_pixel_edges_estimate_the_width_at_range_better_than_the_box():
+    """The far model of w-hat fitted as make models fits it (fully visible obstacles over the
+    paper's whole range, 0.42-4 m) on one half of rendered obstacles, judged on the other half's
+    obstacles 1.5-4 m away against the true width K * 2 asin(R / d): from the sub-pixel edges its
+    rms error is well under that from the bbox's whole rows (0.6 against 1.5 px when measured);
+    whole rows are too coarse for one line to hold over the range."""
+    from pta import geometry
+    from robot.config import load_config
+    from tools.perception.matching import collect, linfit
+
+    cfg = load_config()
+    c = collect(cfg, 1200, np.random.default_rng(8))
+    true_w = geometry.width_at(c.d, cfg.world.obstacle_diameter_m / 2, PAN_W)
+    half = np.arange(len(c.d)) % 2 == 0
+    rms = {}
+    for kind in ("bbox", "edges"):
+        y, h = c.features(kind)
+        fit, judge = half & (y <= 135), ~half & (y <= 135) & (c.d >= 1.5)
+        coef, _ = linfit([y[fit], h[fit]], c.w[fit])
+        pred = coef[0] * y + coef[1] * h + coef[2]
+        rms[kind] = float(np.sqrt(np.mean((pred - true_w)[judge] ** 2)))
+    assert rms["edges"] < 0.6 * rms["bbox"], rms
+    assert rms["edges"] < 1.0, rms
+
+
+def test_perceive_corrects_with_the_edges_the_model_asks_for():
+    """The default model reads sub-pixel edges: perceive measures them on the frame it segments."""
+    from robot.config import load_config
+    from robot.perception import Perception
+    from robot.sim.arrangement import load_arrangement
+    from robot.sim.omnicam import OmniCamera
+
+    cfg = load_config()
+    cam, per = OmniCamera.from_config(cfg), Perception(cfg)
+    assert per.correction.needs_edges
+    arr = load_arrangement("data/arrangements/experiment/dead_end-03.yaml", cfg.world)
+    raw = cam.render(arr.obstacles, arr.robot, np.random.default_rng(2))
+    segs, s0 = per.perceive(raw)
+    edges = per.edges(raw, segs)
+    np.testing.assert_array_equal(s0, per.correct(segs, edges))
+    assert np.abs(edges - np.column_stack([segs["y"], segs["h"]])).max() > 0.05   # not the box again
+    assert not np.allclose(s0, per.correct(segs, np.column_stack([segs["y"], segs["h"]])))

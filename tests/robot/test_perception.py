@@ -261,7 +261,7 @@ def test_perceive_json_contract(cfg, tmp_path, capsys):
     assert main(["perceive", "--world", str(world), "--json", "--png", str(png), "--seed", "1"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == {"obstacles", "corrected"}
-    assert len(out["obstacles"]) == 1 and set(out["obstacles"][0]) == {"w", "h", "x", "y", "color"}
+    assert len(out["obstacles"]) == 1 and set(out["obstacles"][0]) == {"w", "h", "x", "y", "color", "y_edge", "h_edge"}
     ob = out["obstacles"][0]
     assert ob["color"] == "yellow" and abs(ob["x"]) <= 1.0
     assert len(out["corrected"]) == 1 and len(out["corrected"][0]) == 3
@@ -269,11 +269,27 @@ def test_perceive_json_contract(cfg, tmp_path, capsys):
     # coefficients of the configured correction-model file (read here as plain YAML)
     import yaml
     c = yaml.safe_load((DEFAULT_CONFIG.parent / cfg.correction.model).read_text())
-    w, h, y = ob["w"], ob["h"], ob["y"]
+    assert c["features"] == "edges"                      # the default model reads the sub-pixel edges
+    w, h, y = ob["w"], ob["h_edge"], ob["y_edge"]
+    assert abs(y - ob["y"]) <= 1.5 and abs(h - ob["h"]) <= 3 and (y, h) != (ob["y"], ob["h"])
     a, b, k = c["far"] if y <= c["split_y"] else c["near"]
     w_t = (w + a * y + b * h + k) / 2
     assert out["corrected"][0] == pytest.approx([w_t, ob["x"], c["y_from_w"][0] * w_t + c["y_from_w"][1]], abs=1e-3)
     assert cv2.imread(str(png)) is not None
+
+
+def test_perceive_json_with_a_bbox_model_keeps_the_boxes_alone(tmp_path, capsys):
+    """The paper's correction file reads the bbox: no edges are measured or printed."""
+    from robot.__main__ import main
+
+    world = tmp_path / "w.yaml"
+    world.write_text("name: t\nrobot: {x: 0.0, y: 0.0, theta_deg: 90.0}\n"
+                     "obstacles:\n  - {x: 0.0, y: 1.5, color: yellow}\n", encoding="utf-8")
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("correction: {model: models/correction-paper.yaml}\n", encoding="utf-8")
+    assert main(["perceive", "--config", str(cfg), "--world", str(world), "--json", "--seed", "1"]) == 0
+    ob = json.loads(capsys.readouterr().out)["obstacles"][0]
+    assert set(ob) == {"w", "h", "x", "y", "color"}
 
 
 def test_perceive_bad_image_is_exit_2_naming_the_file(tmp_path, capsys):

@@ -262,7 +262,7 @@ def make_correction(cfg, out_dir: Path, seed: int, n: int, command: str) -> Path
     for key in ("far", "near", "y_from_w"):
         coef = getattr(model, key)
         print(f"correction {key:8s}: {', '.join(f'{v:.4g}' for v in coef)}  R2 {rec[key]['r2']:.3f} "
-              f"(paper {rec[key]['paper_r2']:.2f}), n {rec[key]['n']}")
+              f"(paper {rec[key]['paper_r2']:.2f}), n {rec[key]['n']}" + (f", on {model.features}" if key != "y_from_w" else ""))
     return path
 
 

@@ -4,7 +4,9 @@
 
 The data are the paper's kind: fully visible obstacles, distance uniform in [0.42, 4.0] m, bearing
 uniform, rendered by the simulated camera and segmented by the robot's own perception
-(tools/perception/matching.py ``collect``).  Deterministic: one Generator from ``seed``, and no
+(tools/perception/matching.py ``collect``).  The far and near models of w-hat are fitted on the
+segments' sub-pixel edges by default (``features: edges``, pta/segment.py ``edge_rows``): at range a
+bounding box's whole rows cost w-hat 1.5-2 px rms, the edges 0.6 px.  Deterministic: one Generator from ``seed``, and no
 date in the file, so the same seed and n give the same file byte for byte.
 """
 from __future__ import annotations
@@ -17,9 +19,10 @@ from robot.correction_file import CorrectionModel, save_correction
 from tools.perception.matching import PAPER, collect, fit_all, paper_rms
 
 SPLIT_Y = 135.0   # px: the paper's split between far (fully visible) and near (partly hidden by the chassis)
+FEATURES = "edges"  # what make models fits w-hat on (robot/correction_file.py: bbox | edges)
 
 
-def fitted_model(fits: dict, split_y: float = SPLIT_Y) -> CorrectionModel:
+def fitted_model(fits: dict, split_y: float = SPLIT_Y, features: str = "bbox") -> CorrectionModel:
     """A :class:`CorrectionModel` of :func:`tools.perception.matching.fit_all`'s fits; ValueError when a
     model could not be fitted (fewer than 4 segments on one side of the split)."""
     for key in ("far", "near", "y_from_w"):
@@ -28,7 +31,8 @@ def fitted_model(fits: dict, split_y: float = SPLIT_Y) -> CorrectionModel:
                              f"(raise the number of obstacles)")
     r = lambda v: round(float(v), 6)  # noqa: E731 - short, keeps the file readable and stable
     return CorrectionModel(far=tuple(map(r, fits["far"][0])), near=tuple(map(r, fits["near"][0])),
-                           y_from_w=tuple(map(r, fits["y_from_w"][0])), split_y=float(split_y))
+                           y_from_w=tuple(map(r, fits["y_from_w"][0])), split_y=float(split_y),
+                           features=features)
 
 
 def fit_record(fits: dict, rms_paper: dict) -> dict:
@@ -42,21 +46,25 @@ def fit_record(fits: dict, rms_paper: dict) -> dict:
 
 
 def fit_correction_file(cfg, path: str | Path, n: int, seed: int, per_frame: int = 4, split_y: float = SPLIT_Y,
-                        command: str = "", collected=None) -> tuple[Path, CorrectionModel, dict]:
+                        command: str = "", collected=None,
+                        features: str = FEATURES) -> tuple[Path, CorrectionModel, dict]:
     """Render n obstacles (a Generator from ``seed``), fit the correction models, write ``path``.
 
     collected : the :class:`tools.perception.matching.Collected` of exactly that rendering, when the
     caller has it already (fit_correction prints and plots the same data).
+    features : the (y, h) w-hat is fitted on, ``edges`` (default) or ``bbox`` (the paper's).
     Returns (path written, model, fit record).  ValueError when a model cannot be fitted.
     """
     c = collected if collected is not None else collect(cfg, n, np.random.default_rng(seed), per_frame)
-    fits = fit_all(c, split_y)
-    model = fitted_model(fits, split_y)
+    fits = fit_all(c, split_y, features)
+    model = fitted_model(fits, split_y, features)
     fit = fit_record(fits, paper_rms(c, split_y))
     prov = {"source": "tools.perception.correction_fit", "command": command, "seed": int(seed), "n": int(n),
             "per_frame": int(per_frame), "segments_matched": int(len(c.w)), "obstacles_missed": int(c.n_missed),
             "camera": "robot/sim/omnicam.py (config camera.sim), segmented by robot/perception.py",
-            "data": "fully visible obstacles, d uniform in [0.42, 4.0] m, bearing uniform (paper Sect. 2.2.2)"}
+            "data": "fully visible obstacles, d uniform in [0.42, 4.0] m, bearing uniform (paper Sect. 2.2.2)",
+            "features": {"bbox": "bounding-box y and h (the paper)",
+                         "edges": "sub-pixel top and bottom edges (pta/segment.py edge_rows)"}[features]}
     header = ("Correction of the initial sensory state (paper Sect. 2.2.2) fitted on OUR camera (provenance.command:\n"
               "make models, or the same fit by tools.perception.fit_correction --write); the paper's coefficients\n"
               "(its camera) are in correction-paper.yaml. Format: robot/correction_file.py.")

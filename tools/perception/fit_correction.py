@@ -1,14 +1,15 @@
 """Refit the correction models of paper Sect. 2.2.2 on segments of the simulated camera.
 
     python -m tools.perception.fit_correction [--n 13000] [--seed 0] [--out out/fig4] [--config F]
-                                              [--write models/correction.yaml]
+                                              [--features edges|bbox] [--write models/correction.yaml]
 
 Collects segments of fully visible obstacles as the paper did (13,000 obstacles, distance
 d uniform in [0.42, 4.0] m, bearing uniform), rendered by the simulated camera and put
 through the robot's own perception (unfold, segment).  Several obstacles share a frame,
 spaced in bearing so that none hides another.  Fits
 
-    w = a y + b h + c     for y <= 135 and for y > 135   (paper: R^2 0.97 and 0.80)
+    w = a y + b h + c     for y <= 135 and for y > 135   (paper: R^2 0.97 and 0.80;
+                          y, h of the sub-pixel edges, or of the bbox with --features bbox)
     y = a w + b           all segments                   (paper Eq. 1: 0.265, 87.0, R^2 0.98)
     w = a y + b           all segments                   (paper Fig. 4: 3.68, -316.2)
 
@@ -27,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from robot.config import load_config, project_path
-from tools.perception.correction_fit import SPLIT_Y, fit_correction_file
+from tools.perception.correction_fit import FEATURES, SPLIT_Y, fit_correction_file
 from tools.perception.matching import PAPER, collect, figures, fit_all, paper_rms
 from tools.plot import hstack, save_png
 
@@ -39,6 +40,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="out/fig4", help="PNG prefix (writes PREFIX.png and PREFIX-*.png)")
     ap.add_argument("--split-y", type=float, default=SPLIT_Y, help="far/near split, px (paper: 135)")
+    ap.add_argument("--features", choices=("edges", "bbox"), default=FEATURES,
+                    help="y and h of w-hat's models: sub-pixel edges (default) or the bbox (the paper)")
     ap.add_argument("--write", default=None, metavar="FILE",
                     help="write the fitted correction-model file (e.g. models/correction.yaml)")
     args = ap.parse_args(argv)
@@ -48,14 +51,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.write:
         cmd = "python -m tools.perception.fit_correction " + " ".join(sys.argv[1:] if argv is None else argv)
         path, _, _ = fit_correction_file(cfg, project_path(args.write), args.n, args.seed, args.per_frame,
-                                         args.split_y, command=cmd, collected=c)
+                                         args.split_y, command=cmd, collected=c, features=args.features)
         print(f"wrote {path}")
     split = args.split_y
-    fits, rms = fit_all(c, split), paper_rms(c, split)
+    fits, rms = fit_all(c, split, args.features), paper_rms(c, split)
     print(f"obstacles rendered {c.n_placed}, segments matched {len(c.w)}, missed {c.n_missed}, "
           f"unmatched segments {c.n_extra} (seed {args.seed})")
     print(f"{'relation':30s} | {'paper':32s} | {'this camera':40s} | n     | paper formula rms")
-    names = {"far": f"w = a y + b h + c, y <= {split:g}", "near": f"w = a y + b h + c, y > {split:g}",
+    on = "" if args.features == "bbox" else " [edges]"
+    names = {"far": f"w = a y + b h + c, y <= {split:g}{on}", "near": f"w = a y + b h + c, y > {split:g}{on}",
              "y_from_w": "y = a w + b (all)", "w_from_y": "w = a y + b (all)"}
     for key in ("far", "near", "y_from_w", "w_from_y"):
         coef, r2, n = fits[key]

@@ -40,6 +40,16 @@ class Collected:
     n_placed: int          # obstacles rendered
     n_missed: int          # obstacles without a matching segment
     n_extra: int           # segments matching no obstacle
+    y_edge: np.ndarray | None = None   # sub-pixel top edge [px] (pta.segment.edge_rows)
+    h_edge: np.ndarray | None = None   # height between the sub-pixel edges [px]
+
+    def features(self, kind: str = "bbox") -> tuple[np.ndarray, np.ndarray]:
+        """(y, h) that the w-hat models read: the bbox's (``bbox``) or the sub-pixel edges' (``edges``)."""
+        if kind == "bbox":
+            return self.y, self.h
+        if kind != "edges" or self.y_edge is None or self.h_edge is None:
+            raise ValueError(f"features: {kind!r}: not collected (bbox, or edges when collected)")
+        return self.y_edge, self.h_edge
 
 
 def place(rng: np.random.Generator, k: int, d_range=(0.42, 4.0), radius=0.2, gap_deg=4.0, tries=200):
@@ -112,16 +122,18 @@ def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(
             obs.append(Obstacle(ox, oy, col))
             truth.append(truth_of(ox - pose.x, oy - pose.y, pose.theta_deg, col, radius, pan_w))
             dist.append(d)
-        segs = perception.segments(cam.render(obs, pose, rng))
+        raw = cam.render(obs, pose, rng)
+        segs = perception.segments(raw)
+        edges = perception.edges(raw, segs)
         pairs, miss, ext = match(segs, truth, pan_w)
         placed += len(obs)
         missed += len(miss)
         extra += len(ext)
         for t, s in pairs:
             sg = segs[s]
-            rows.append((dist[t], truth[t][1], sg["w"], sg["h"], sg["x"], sg["y"]))
-    a = np.array(rows, float).reshape(-1, 6)
-    return Collected(*a.T, n_placed=placed, n_missed=missed, n_extra=extra)
+            rows.append((dist[t], truth[t][1], sg["w"], sg["h"], sg["x"], sg["y"], *edges[s]))
+    a = np.array(rows, float).reshape(-1, 8)
+    return Collected(*a.T[:6], n_placed=placed, n_missed=missed, n_extra=extra, y_edge=a[:, 6], h_edge=a[:, 7])
 
 
 def linfit(cols: list[np.ndarray], target: np.ndarray) -> tuple[np.ndarray, float]:
@@ -133,12 +145,17 @@ def linfit(cols: list[np.ndarray], target: np.ndarray) -> tuple[np.ndarray, floa
     return coef, (1.0 - ss_res / ss_tot) if ss_tot > 0 else float("nan")
 
 
-def fit_all(c: Collected, split_y: float = 135.0) -> dict:
-    """The paper's four relations on collected segments: name -> (coef, R^2, n)."""
-    far = c.y <= split_y
+def fit_all(c: Collected, split_y: float = 135.0, features: str = "bbox") -> dict:
+    """The paper's four relations on collected segments: name -> (coef, R^2, n).
+
+    features : the (y, h) that the far and near w-hat models are fitted on and split by
+    (:meth:`Collected.features`); y = a w + b and w = a y + b stay on the bbox's y.
+    """
+    y, h = c.features(features)
+    far = y <= split_y
     out = {}
     for name, m in (("far", far), ("near", ~far)):
-        out[name] = (*linfit([c.y[m], c.h[m]], c.w[m]), int(m.sum())) if m.sum() >= 4 else \
+        out[name] = (*linfit([y[m], h[m]], c.w[m]), int(m.sum())) if m.sum() >= 4 else \
             (np.full(3, np.nan), float("nan"), int(m.sum()))
     out["y_from_w"] = (*linfit([c.w], c.y), len(c.y))
     out["w_from_y"] = (*linfit([c.y], c.w), len(c.y))

@@ -184,7 +184,7 @@ def collected_rows(m: Measured, c, split_y: float) -> list[tuple[str, str, str]]
         wr, _ = correct(m.w, m.h, m.y, tuple(fits["far"][0]), tuple(fits["near"][0]), tuple(fits["y_from_w"][0]),
                         split_y)
         rel_r = m.rel(wr)
-        rows.append(("with correction models refit on those segments:", "", ""))
+        rows.append(("with correction models refit on those segments (bbox y, h):", "", ""))
         rows.append(("  distance <= 3 m, fully visible: median rel. error, w~",
                      f"{100 * _median(rel_r[det & full & near3]):.1f} %", "<= 10 %"))
         rows.append(("  distance <= 3 m, partly hidden: median rel. error, w~",
