@@ -85,6 +85,7 @@ perception:  # unfolding and segmentation
 correction:  # correction of sensory states
   model: models/correction.yaml  # correction-model file (relative to the project root; robot/correction_file.py): correction.yaml is what make models fitted on our camera, correction-paper.yaml the paper's (fitted on its camera)
   occlusion_touch_px: 3.0  # partly hidden segments: one whose side a nearer segment (larger top row) on that side ends within this many columns of, or reaches into, and that is narrower than w-hat(y, h) is cut by it: its width is w-hat alone and its free side stays (null: the paper's average w~ = (w + w-hat) / 2 for every segment)
+  merged_ratio: 1.25  # merged segments: one wider than this times w-hat(y, h) is two obstacles of one colour overlapping in view: its width is w-hat alone (null: the paper's average)
 forward:  # forward models
   model: models/fm.yaml  # visual FM model file (relative to the project root): fm.yaml is what make models chose by the 50-step and range tests, fm-paper.yaml the paper's
   correction_step: null  # correction step in long-term simulation (paper Sect. 3.2): null = as the model file says (make models measured it: off for fm.yaml, where it raised the 50-step errors; on in fm-paper.yaml), true/false overrides

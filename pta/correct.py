@@ -76,7 +76,8 @@ def occluded_sides(segments: np.ndarray, pan_w: int, touch_px: float) -> tuple[n
 def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
                     near: tuple[float, float, float], y_from_w: tuple[float, float],
                     split_y: float = 135.0, touch_px: float | None = None,
-                    pan_w: int = 1571, edges: np.ndarray | None = None) -> np.ndarray:
+                    pan_w: int = 1571, edges: np.ndarray | None = None,
+                    merged_ratio: float | None = None) -> np.ndarray:
     """The corrected initial sensory state s~_0 = (w~, x, y~) of each segment.
 
     segments : (n,) structured array with fields w, h, x, y, left (pta.segment.SEGMENT_DTYPE).
@@ -85,6 +86,10 @@ def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
         w_hat(y, h) is taken as cut by it: its width is w_hat alone (its top row and height
         are whole, its width is not), and when one side only is hidden its centre moves so
         that the free side stays where it was seen; every other segment keeps the paper's.
+    merged_ratio : None for the paper's average.  Else a segment wider than ``merged_ratio``
+        times w-hat is taken as two obstacles of one colour that overlap in view, one segment:
+        its width is no obstacle's, and its w~ is w-hat alone (of the nearer one, whose rows
+        the edges are; the average with the merged width would place it far too near).
     edges : None for w-hat from the bounding box's y and h (the paper).  Else (n, 2) (top,
         height) of each segment's sub-pixel edges (:func:`pta.segment.edge_rows`), which w-hat
         reads instead (with models fitted on them); y-tilde stays on the bbox's scale.
@@ -108,6 +113,11 @@ def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
         grow = (wh - w) / 2.0                               # the hidden part's half width
         x = np.where(cut & hid_l & ~hid_r, x - grow, np.where(cut & hid_r & ~hid_l, x + grow, x))
         x = wrap_x(x, pan_w)
+        a, b = y_from_w
+        y_t = a * w_t + b
+    if merged_ratio is not None and w.size:
+        wh = w_hat(y_m, h_m, far, near, split_y)
+        w_t = np.where(w > merged_ratio * wh, wh, w_t)
         a, b = y_from_w
         y_t = a * w_t + b
     return np.stack([w_t, x, y_t], axis=-1).reshape(-1, 3)

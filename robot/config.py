@@ -182,6 +182,9 @@ class CorrectionConfig:
                                                "w-hat(y, h) is cut by it: its width is w-hat alone and its free side "
                                                "stays (null: the paper's average w~ = (w + w-hat) / 2 for every "
                                                "segment)", lo=0.0, hi=100.0)
+    merged_ratio: float | None = _f(1.25, "merged segments: one wider than this times w-hat(y, h) is two obstacles "
+                                          "of one colour overlapping in view: its width is w-hat alone (null: the "
+                                          "paper's average)", lo=1.0, hi=10.0)
 
 
 @dataclass(frozen=True)

@@ -54,6 +54,7 @@ class CorrectionModel:
     split_y: float = 135.0
     features: str = "bbox"
     touch_px: float | None = None
+    merged_ratio: float | None = None
     pan_w: int = 1571
 
     @property
@@ -74,7 +75,7 @@ class CorrectionModel:
             raise ValueError("this correction model reads sub-pixel edges (features: edges): pass the "
                              "segments' edges (robot.perception.Perception.perceive measures them)")
         return corrected_state(segments, self.far, self.near, self.y_from_w, self.split_y, self.touch_px,
-                               self.pan_w, edges if self.needs_edges else None)
+                               self.pan_w, edges if self.needs_edges else None, self.merged_ratio)
 
 
 def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[CorrectionModel, dict]:
@@ -123,11 +124,13 @@ def save_correction(path: str | Path, model: CorrectionModel, fit: dict | None =
 
 def correction_from_config(cfg) -> CorrectionModel:
     """The correction model the config names (``correction.model``, relative to the project root),
-    with the config's rule for partly hidden segments (``correction.occlusion_touch_px``)."""
+    with the config's rules for partly hidden segments (``correction.occlusion_touch_px``) and for
+    merged ones (``correction.merged_ratio``)."""
     from robot.config import project_path
 
     model = load_correction(project_path(cfg.correction.model))[0]
-    return replace(model, touch_px=cfg.correction.occlusion_touch_px, pan_w=cfg.perception.pan_w)
+    return replace(model, touch_px=cfg.correction.occlusion_touch_px, merged_ratio=cfg.correction.merged_ratio,
+                   pan_w=cfg.perception.pan_w)
 
 
 __all__ = ["CorrectionModel", "correction_from_dict", "correction_to_dict", "load_correction",

@@ -89,7 +89,7 @@ class Perception:
         x0, y0, x1, y1 = self.box
         crop = self._check(raw, source)[y0:y1, x0:x1]
         pan = unfold(crop, self._box_maps, self.denoise_ksize, self.nearest)
-        sat = cv2.cvtColor(pan, cv2.COLOR_BGR2HSV)[:, :, 1]
+        sat = cv2.extractChannel(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), 1)
         return edge_rows(sat, segs, self.params.saturation_min, self.row0)
 
     def correct(self, segs: np.ndarray, edges: np.ndarray | None = None) -> np.ndarray:

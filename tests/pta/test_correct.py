@@ -63,3 +63,18 @@ def test_hidden_on_both_sides_keeps_x_and_a_wide_segment_keeps_the_papers_averag
     np.testing.assert_allclose(corrected_state(wide, FAR, NEAR, YW, touch_px=3.0, pan_w=PAN_W),
                                corrected_state(wide, FAR, NEAR, YW))
     assert corrected_state(segs()[:0], FAR, NEAR, YW, touch_px=3.0).shape == (0, 3)
+
+
+def test_a_segment_much_wider_than_w_hat_is_two_merged_obstacles_and_takes_w_hat():
+    # y 100, h 20: w_hat = 41.4; w 60 > 1.25 * 41.4 = 51.75: w~ = 41.4, not the average 50.7
+    s = segs((60, 20, 100, 500), (50, 20, 100, 800))
+    got = corrected_state(s, FAR, NEAR, YW, merged_ratio=1.25)
+    assert got[0, 0] == pytest.approx(41.4) and got[0, 2] == pytest.approx(0.265 * 41.4 + 87.0)
+    assert got[0, 1] == pytest.approx(s["x"][0])                         # its centre stays
+    # w 50 <= 51.75: one obstacle, the paper's average; and without the rule both are averaged
+    assert got[1, 0] == pytest.approx((50 + 41.4) / 2)
+    np.testing.assert_allclose(corrected_state(s, FAR, NEAR, YW)[:, 0], [(60 + 41.4) / 2, (50 + 41.4) / 2])
+    # with sub-pixel edges the rule compares with the edges' w-hat: (98, 20) gives 37.16, 50 > 46.45
+    edges = np.array([[100.0, 20.0], [98.0, 20.0]])
+    got = corrected_state(s, FAR, NEAR, YW, edges=edges, merged_ratio=1.25)
+    assert got[1, 0] == pytest.approx(2.12 * 98 + 1.35 * 20 - 197.6)

@@ -33,7 +33,7 @@ def test_every_key_in_file_has_a_comment():
     ({"robot": {"keepalive_s": "fast"}}, "robot.keepalive_s: expected a number, got 'fast'"),
     ({"robot": {"sync_tries": 0}}, "robot.sync_tries: 0 is below the minimum 1"),
     ({"camera": {"calibration": {"r_out": 5000}}}, "camera.calibration.r_out: 5000.0 is above the maximum"),
-    ({"correction": {"far": [1, 2, 3]}}, "correction.far: unknown key (known: model, occlusion_touch_px)"),
+    ({"correction": {"far": [1, 2, 3]}}, "correction.far: unknown key (known: model, occlusion_touch_px, merged_ratio)"),
     ({"forward": {"y_from_w": [1, 2, 3]}}, "forward.y_from_w: expected 2 numbers"),
     ({"forward": {"tactile_w": 0.5}}, "forward.tactile_w: 0.5 is below the minimum 1.0"),
     ({"forward": {"correction_step": "yes"}}, "forward.correction_step: expected true or false"),

@@ -62,8 +62,9 @@ def test_both_committed_correction_files_load_and_the_paper_one_is_the_papers():
     from dataclasses import replace
 
     cfg = load_config()
-    assert correction_from_config(cfg) == replace(ours, touch_px=3.0)   # the default: the fitted one, with
-    assert cfg.correction.occlusion_touch_px == 3.0                       # the rule for partly hidden ones
+    assert correction_from_config(cfg) == replace(ours, touch_px=3.0, merged_ratio=1.25)   # the default: the
+    assert cfg.correction.occlusion_touch_px == 3.0        # fitted one, with the rules for partly hidden ones
+    assert cfg.correction.merged_ratio == 1.25             # and for merged ones
 
 
 @pytest.mark.parametrize("edit, needle", [
@@ -141,6 +142,12 @@ def test_an_edges_model_reads_the_sub_pixel_edges_and_refuses_to_go_without():
         sub.corrected_state(segs)
     with pytest.raises(ValueError, match="1 rows for 2 segments"):
         sub.corrected_state(segs, edges[:1])
+    # a rear segment cut on its right by a nearer one (1 free column between): w~ is w-hat of its
+    # edges alone, 99.5 + 2 * 21 + 3 = 144.5, and its centre moves right by (144.5 - 20) / 2
+    cut = _segments([(20, 20, 0.0, 100), (60, 40, 41.5, 120)])
+    assert cut["left"].tolist() == [776, 797]
+    got = dataclasses.replace(sub, touch_px=3.0).corrected_state(cut, np.array([[99.5, 21.0], [120.0, 40.0]]))
+    np.testing.assert_allclose(got[0], [144.5, 62.25, 0.5 * 144.5 + 10])
 
 
 # --------------------------------------------------------------------------- the fit

@@ -97,3 +97,36 @@ def test_perceive_corrects_with_the_edges_the_model_asks_for():
     np.testing.assert_array_equal(s0, per.correct(segs, edges))
     assert np.abs(edges - np.column_stack([segs["y"], segs["h"]])).max() > 0.05   # not the box again
     assert not np.allclose(s0, per.correct(segs, np.column_stack([segs["y"], segs["h"]])))
+
+
+def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
+    """Inside corridor-05 the two green obstacles on the right overlap in view and make one segment
+    (247 px wide).  The paper's average with that width puts it 0.12 m nearer than the nearer of
+    the two, inside the tactile distance; w-hat alone (correction.merged_ratio) puts it there."""
+    import dataclasses
+    import math
+
+    from pta import geometry
+    from robot.config import load_config
+    from robot.perception import Perception
+    from robot.sim.arrangement import Pose, load_arrangement
+    from robot.sim.omnicam import OmniCamera
+
+    cfg = load_config()
+    cam, per = OmniCamera.from_config(cfg), Perception(cfg)
+    arr = load_arrangement("data/arrangements/experiment/corridor-05.yaml", cfg.world)
+    pose = Pose(0.2123, 1.0573, 49.229)                     # where the supervisor stood after 20 moves
+    raw = cam.render(arr.obstacles, pose, np.random.default_rng(1))
+    segs, s0 = per.perceive(raw)
+    edges = per.edges(raw, segs)
+    greens = [o for o in arr.obstacles if o.color == "green"]
+    nearest = min(math.hypot(o.x - pose.x, o.y - pose.y) for o in greens)
+    k = int(np.argmax(segs["w"]))
+    assert segs[k]["color"] == "green" and segs[k]["w"] > 200
+    radius = cfg.world.obstacle_diameter_m / 2
+    d_rule = float(geometry.distance_at(s0[k, 0], radius, PAN_W))
+    average = dataclasses.replace(per.correction, merged_ratio=None).corrected_state(segs, edges)
+    d_avg = float(geometry.distance_at(average[k, 0], radius, PAN_W))
+    assert abs(d_rule - nearest) < 0.03, (d_rule, nearest)
+    assert d_avg < nearest - 0.08, (d_avg, nearest)
+    np.testing.assert_array_equal(np.delete(average, k, 0), np.delete(s0, k, 0))   # the others: as before
