@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hue_lut, segment_labels
-from pta.unfold import crop_maps, unfold, unfold_labels, unfold_maps
+from pta.unfold import crop_maps, denoise, unfold, unfold_labels, unfold_maps
 from robot.config import Config
 from robot.correction_file import CorrectionModel, correction_from_config
 from robot.errors import BadInputError
@@ -88,8 +88,12 @@ class Perception:
 
         x0, y0, x1, y1 = self.box
         crop = self._check(raw, source)[y0:y1, x0:x1]
-        pan = unfold(crop, self._box_maps, self.denoise_ksize, self.nearest)
-        sat = cv2.extractChannel(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), 1)
+        if self.nearest:        # nearest sampling commutes with the colour conversion: convert the box only
+            sat = unfold(cv2.extractChannel(cv2.cvtColor(denoise(crop, self.denoise_ksize), cv2.COLOR_BGR2HSV), 1),
+                         self._box_maps, 1, nearest=True)
+        else:
+            pan = unfold(crop, self._box_maps, self.denoise_ksize, nearest=False)
+            sat = cv2.extractChannel(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), 1)
         return edge_rows(sat, segs, self.params.saturation_min, self.row0)
 
     def correct(self, segs: np.ndarray, edges: np.ndarray | None = None) -> np.ndarray:

@@ -171,6 +171,26 @@ def test_the_fit_recovers_known_coefficients_on_synthetic_segments():
         fitted_model(fit_all(few, 135.0), 135.0)
 
 
+def test_the_fit_on_edges_reads_the_edges_and_splits_by_them():
+    rng = np.random.default_rng(5)
+    n = 4000
+    ye = rng.uniform(90, 180, n)
+    he = rng.uniform(5, 60, n)
+    w = np.where(ye <= 135, 2.5 * ye + 1.2 * he - 200.0, 3.2 * ye - 0.1 * he - 280.0)
+    y, h = np.floor(ye), np.ceil(he)                         # the boxes' whole rows
+    c = Collected(d=np.ones(n), x_true=np.zeros(n), w=w, h=h, x=np.zeros(n), y=y, n_placed=n, n_missed=0,
+                  n_extra=0, y_edge=ye, h_edge=he)
+    m = fitted_model(fit_all(c, 135.0, "edges"), 135.0, "edges")
+    np.testing.assert_allclose(m.far, (2.5, 1.2, -200.0), atol=1e-4)
+    np.testing.assert_allclose(m.near, (3.2, -0.1, -280.0), atol=1e-4)
+    assert m.features == "edges"
+    bbox = fitted_model(fit_all(c, 135.0), 135.0)
+    assert bbox.features == "bbox" and not np.allclose(bbox.far, m.far, atol=1e-3)
+    with pytest.raises(ValueError, match="edges"):          # a collection without edges cannot fit them
+        fit_all(Collected(d=c.d, x_true=c.x_true, w=w, h=h, x=c.x, y=y, n_placed=n, n_missed=0, n_extra=0),
+                135.0, "edges")
+
+
 # --------------------------------------------------------------------------- the tactile threshold
 def test_tactile_threshold_from_the_geometry_by_hand():
     cfg = _with(load_config(), forward={"tactile_clearance_m": 0.35}, world={"obstacle_diameter_m": 0.4})

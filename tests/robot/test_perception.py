@@ -325,3 +325,23 @@ def test_linear_path_on_the_cropped_box_equals_unfold_then_segment(cfg):
     assert not p.nearest
     plain = segment(unfold(raw, p.maps, lin.perception.denoise_ksize, nearest=False), p.params)
     assert len(plain) == 3 and np.array_equal(plain, p.segments(raw))
+
+
+def test_edges_from_the_converted_box_equal_those_of_the_unfolded_colour_panorama(cfg):
+    """Nearest unfolding converts only the raw box to HSV and unfolds its saturation: the same
+    edges as converting the unfolded colour panorama (nearest sampling commutes with it)."""
+    import cv2
+
+    from pta.segment import edge_rows
+    from pta.unfold import unfold
+    from robot.perception import Perception
+
+    per = Perception(cfg)
+    assert per.nearest
+    raw = _render(cfg, [(1.2, 1.5, "red"), (-0.9, 2.6, "green"), (0.3, 4.2, "yellow"), (0.8, 0.9, "green")])
+    segs = per.segments(raw)
+    x0, y0, x1, y1 = per.box
+    pan = unfold(raw[y0:y1, x0:x1], per._box_maps, per.denoise_ksize, nearest=True)
+    want = edge_rows(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV)[:, :, 1], segs, per.params.saturation_min, per.row0)
+    assert len(segs) == 4
+    np.testing.assert_array_equal(per.edges(raw, segs), want)
