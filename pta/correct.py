@@ -88,8 +88,8 @@ def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
         that the free side stays where it was seen; every other segment keeps the paper's.
     merged_ratio : None for the paper's average.  Else a segment wider than ``merged_ratio``
         times w-hat is taken as two obstacles of one colour that overlap in view, one segment:
-        its width is no obstacle's, and its w~ is w-hat alone (of the nearer one, whose rows
-        the edges are; the average with the merged width would place it far too near).
+        its width is no obstacle's, and its w~ is w-hat alone (the average with the merged
+        width would place it far too near).
     edges : None for w-hat from the bounding box's y and h (the paper).  Else (n, 2) (top,
         height) of each segment's sub-pixel edges (:func:`pta.segment.edge_rows`), which w-hat
         reads instead (with models fitted on them); y-tilde stays on the bbox's scale.

@@ -261,8 +261,9 @@ def make_correction(cfg, out_dir: Path, seed: int, n: int, command: str) -> Path
     path, model, rec = fit_correction_file(cfg, Path(out_dir) / "correction.yaml", n, seed, command=command)
     for key in ("far", "near", "y_from_w"):
         coef = getattr(model, key)
+        on = f", on {model.features}" if key != "y_from_w" else ""
         print(f"correction {key:8s}: {', '.join(f'{v:.4g}' for v in coef)}  R2 {rec[key]['r2']:.3f} "
-              f"(paper {rec[key]['paper_r2']:.2f}), n {rec[key]['n']}" + (f", on {model.features}" if key != "y_from_w" else ""))
+              f"(paper {rec[key]['paper_r2']:.2f}), n {rec[key]['n']}{on}")
     return path
 
 
