@@ -105,19 +105,17 @@ def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
             raise ValueError(f"edges: {len(edges)} rows for {len(w)} segments")
         y_m, h_m = edges[:, 0], edges[:, 1]
     w_t, y_t = correct(w, h_m, y_m, far, near, y_from_w, split_y)
-    if touch_px is not None and w.size:
+    if (touch_px is not None or merged_ratio is not None) and w.size:
         wh = w_hat(y_m, h_m, far, near, split_y)
-        hid_l, hid_r = occluded_sides(segments, pan_w, touch_px)
-        cut = (hid_l | hid_r) & (wh > w)
-        w_t = np.where(cut, wh, w_t)
-        grow = (wh - w) / 2.0                               # the hidden part's half width
-        x = np.where(cut & hid_l & ~hid_r, x - grow, np.where(cut & hid_r & ~hid_l, x + grow, x))
-        x = wrap_x(x, pan_w)
-        a, b = y_from_w
-        y_t = a * w_t + b
-    if merged_ratio is not None and w.size:
-        wh = w_hat(y_m, h_m, far, near, split_y)
-        w_t = np.where(w > merged_ratio * wh, wh, w_t)
+        if touch_px is not None:
+            hid_l, hid_r = occluded_sides(segments, pan_w, touch_px)
+            cut = (hid_l | hid_r) & (wh > w)
+            w_t = np.where(cut, wh, w_t)
+            grow = (wh - w) / 2.0                           # the hidden part's half width
+            x = np.where(cut & hid_l & ~hid_r, x - grow, np.where(cut & hid_r & ~hid_l, x + grow, x))
+            x = wrap_x(x, pan_w)
+        if merged_ratio is not None:                        # two obstacles of one colour: no obstacle's width
+            w_t = np.where(w > merged_ratio * wh, wh, w_t)
         a, b = y_from_w
         y_t = a * w_t + b
     return np.stack([w_t, x, y_t], axis=-1).reshape(-1, 3)

@@ -571,9 +571,11 @@ def _cross_check(cfg: Config, source: str) -> None:
     except ValueError as err:
         raise ConfigError(f"{source}: simulate.condition: {err}") from None
     sim = cfg.simulate
-    if sim.partial_rotations_min > sim.partial_rotations_max:
+    try:                                                 # the rule is Limits'; the message names both keys
+        Limits(partial_rotations=(sim.partial_rotations_min, sim.partial_rotations_max))
+    except ValueError:
         raise ConfigError(f"{source}: simulate.partial_rotations_min: {sim.partial_rotations_min} is more than "
-                          f"simulate.partial_rotations_max: {sim.partial_rotations_max}")
+                          f"simulate.partial_rotations_max: {sim.partial_rotations_max}") from None
     for i, stage in enumerate(sim.partial_schedule):     # the rule is Limits'; the message names the stage
         try:
             Limits(partial_schedule=(stage,))

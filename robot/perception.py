@@ -108,9 +108,15 @@ class Perception:
         The correction belongs to the initial state of a long-term simulation only
         (paper Sect. 2.2.2); callers that need raw measurements use ``segments``.
         """
+        segs, _, corrected = self.measure(raw, source)
+        return segs, corrected
+
+    def measure(self, raw: np.ndarray, source: str = "frame") -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+        """As :meth:`perceive`, with the sub-pixel edges it measured for the correction between:
+        (segments, edges (n, 2) or None when the model reads the bbox, corrected (n, 3))."""
         segs = self.segments(raw, source)
         edges = self.edges(raw, segs, source) if self.correction.needs_edges else None
-        return segs, self.correct(segs, edges)
+        return segs, edges, self.correct(segs, edges)
 
 
 def annotate(pan: np.ndarray, segs: np.ndarray, corrected: np.ndarray | None = None) -> np.ndarray:

@@ -52,10 +52,9 @@ def run(args, cfg) -> int:
     else:
         raw, source = render_world(args.world, cfg, np.random.default_rng(args.seed)), args.world
     perception = Perception(cfg)
-    segs, corrected = perception.perceive(raw, source)
+    segs, edges, corrected = perception.measure(raw, source)
     if args.png:
         write_image(args.png, annotate(perception.panorama(raw, source), segs, corrected))
-    edges = perception.edges(raw, segs, source) if perception.correction.needs_edges else None
     if args.json:
         print(json.dumps(as_json(segs, corrected, edges)))
         return 0
