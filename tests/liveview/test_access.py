@@ -30,6 +30,9 @@ def test_binding_loopback_needs_no_token(host):
 def test_tokens():
     assert access.token_ok("s3cret", "s3cret")
     assert not access.token_ok("s3cre", "s3cret")
+    assert not access.token_ok("s3cret0", "s3cret")     # a longer token is another token, not this one
+    assert not access.token_ok("s3cret ", "s3cret")
+    assert not access.token_ok("S3CRET", "s3cret")
     assert not access.token_ok(None, "s3cret")
     assert not access.token_ok("", "")                  # no token configured opens nothing
     assert not access.may_act("", "")

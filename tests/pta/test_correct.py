@@ -78,3 +78,12 @@ def test_a_segment_much_wider_than_w_hat_is_two_merged_obstacles_and_takes_w_hat
     edges = np.array([[100.0, 20.0], [98.0, 20.0]])
     got = corrected_state(s, FAR, NEAR, YW, edges=edges, merged_ratio=1.25)
     assert got[1, 0] == pytest.approx(2.12 * 98 + 1.35 * 20 - 197.6)
+
+
+def test_the_merged_rule_takes_only_segments_strictly_wider_than_the_ratio():
+    # coefficients with exact sums: w_hat = 2 * 100 + 1 * 20 - 160 = 60, 1.25 * 60 = 75 exactly;
+    # a segment of w 75 is one obstacle ("wider than"): the average (75 + 60) / 2; w 76 is two: w_hat
+    far = (2.0, 1.0, -160.0)
+    s = segs((75, 20, 100, 500), (76, 20, 100, 800))
+    got = corrected_state(s, far, NEAR, YW, merged_ratio=1.25)
+    assert got[0, 0] == 67.5 and got[1, 0] == 60.0
