@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import logging
 import time
+from collections import deque
 from enum import Enum
 from typing import Callable
 
@@ -71,12 +72,18 @@ class Machine:
 
     listeners : callables ``fn(record: dict)`` called after each transition with the logged record
         (``{"state", "from", "event", "cause", "cycle", "timings_ms", "t"}``).
+    history_len : how many of the newest records :attr:`history` keeps (an endless run makes
+        transitions for ever; every record is logged and handed to the listeners all the same).
     """
 
-    def __init__(self, listeners: list[Callable[[dict], None]] | None = None):
+    HISTORY_LEN = 256
+
+    def __init__(self, listeners: list[Callable[[dict], None]] | None = None, history_len: int = HISTORY_LEN):
+        if history_len < 1:
+            raise ValueError(f"history_len: expected >= 1, got {history_len}")
         self.state = State.STARTING
         self.listeners = list(listeners or [])
-        self.history: list[dict] = []
+        self.history: deque[dict] = deque(maxlen=history_len)
 
     def go(self, event: str, cause: str = "", cycle: int = 0, timings_ms: dict | None = None) -> State:
         to = TRANSITIONS.get((self.state, event))

@@ -49,7 +49,7 @@ def test_an_illegal_transition_raises_naming_state_and_event():
     m = Machine()
     with pytest.raises(IllegalTransition, match="STARTING.*'acted'"):
         m.go("acted", "bug")
-    assert m.state is State.STARTING and m.history == []
+    assert m.state is State.STARTING and list(m.history) == []
 
 
 def test_each_transition_is_one_structured_log_line(caplog):
@@ -63,4 +63,19 @@ def test_each_transition_is_one_structured_log_line(caplog):
     assert len(lines) == 3
     assert lines[-1] == {**lines[-1], "state": "FAULT", "from": "CAPTURING", "event": "fault",
                          "cause": "link: lost", "cycle": 3, "timings_ms": {"capture": 1.2}}
-    assert got == m.history and [g["state"] for g in got] == ["CONNECTING", "CAPTURING", "FAULT"]
+    assert got == list(m.history) and [g["state"] for g in got] == ["CONNECTING", "CAPTURING", "FAULT"]
+
+
+def test_the_history_keeps_only_the_newest_records_while_listeners_get_every_one():
+    got = []
+    m = Machine([got.append], history_len=5)
+    m.go("started", "up")
+    m.go("connected", "robot")
+    for cycle in range(1, 1001):                        # an endless run: capture, then idle, for ever
+        m.go("frame", "camera", cycle=cycle)
+        m.go("idle", "nothing ahead", cycle=cycle)
+    assert len(got) == 2002 and len(m.history) == 5
+    assert list(m.history) == got[-5:] and m.history[-1]["cycle"] == 1000
+    assert Machine().history.maxlen == Machine.HISTORY_LEN
+    with pytest.raises(ValueError, match="history_len"):
+        Machine(history_len=0)
