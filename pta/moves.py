@@ -31,8 +31,8 @@ class Move(IntEnum):
         """'F'/'L'/'R' (case-insensitive) -> Move; anything else raises ValueError."""
         try:
             return _BY_LETTER[letter.upper()]
-        except (KeyError, AttributeError):
-            raise ValueError(f"not a move letter: {letter!r} (expected F, L or R)") from None
+        except (KeyError, AttributeError) as err:
+            raise ValueError(f"not a move letter: {letter!r} (expected F, L or R)") from err
 
 
 _LETTERS = {Move.FORWARD: "F", Move.LEFT: "L", Move.RIGHT: "R"}
@@ -47,8 +47,8 @@ def parse_moves(text: str) -> np.ndarray:
     for i, c in enumerate(letters):
         try:
             out[i] = Move.from_letter(c)
-        except ValueError:
-            raise ValueError(f"not a move letter at position {i}: {c!r} (expected F, L or R)") from None
+        except ValueError as err:
+            raise ValueError(f"not a move letter at position {i}: {c!r} (expected F, L or R)") from err
     return out
 
 
@@ -56,9 +56,9 @@ def format_moves(moves) -> str:
     """An iterable of moves (ints or Move) -> 'FFLR'.  Values other than 0, 1, 2 raise ValueError."""
     try:
         return "".join(_LETTERS[Move(int(m))] for m in np.asarray(moves).ravel())
-    except ValueError:
+    except ValueError as err:
         bad = [int(m) for m in np.asarray(moves).ravel() if int(m) not in (0, 1, 2)]
-        raise ValueError(f"not a move value: {bad[0]} (expected 0, 1 or 2)") from None
+        raise ValueError(f"not a move value: {bad[0]} (expected 0, 1 or 2)") from err
 
 
 def dead_reckon(moves, step_m: float, turn_deg: float) -> np.ndarray:

@@ -284,9 +284,9 @@ class Limits:
         for name, kind in (("partial_from", PartialFrom), ("partial_turns", PartialTurns)):
             try:
                 object.__setattr__(self, name, kind(getattr(self, name)))
-            except ValueError:
+            except ValueError as err:
                 raise ValueError(f"{name}: expected one of {', '.join(k.value for k in kind)}, "
-                                 f"got {getattr(self, name)!r}") from None
+                                 f"got {getattr(self, name)!r}") from err
         rot = self.partial_rotations
         if (not isinstance(rot, (tuple, list)) or len(rot) != 2
                 or any(isinstance(v, bool) or not isinstance(v, (int, np.integer)) for v in rot)

@@ -558,7 +558,7 @@ def from_dict(data: dict | None, source: str = "<config>") -> Config:
     try:
         cfg = _build(Config, data, "")
     except ConfigError as err:
-        raise ConfigError(f"{source}: {err}") from None
+        raise ConfigError(f"{source}: {err}") from err
     _cross_check(cfg, source)
     return cfg
 
@@ -569,19 +569,19 @@ def _cross_check(cfg: Config, source: str) -> None:
     try:
         Condition.parse(cfg.simulate.condition)
     except ValueError as err:
-        raise ConfigError(f"{source}: simulate.condition: {err}") from None
+        raise ConfigError(f"{source}: simulate.condition: {err}") from err
     sim = cfg.simulate
     try:                                                 # the rule is Limits'; the message names both keys
         Limits(partial_rotations=(sim.partial_rotations_min, sim.partial_rotations_max))
-    except ValueError:
+    except ValueError as err:
         raise ConfigError(f"{source}: simulate.partial_rotations_min: {sim.partial_rotations_min} is more than "
-                          f"simulate.partial_rotations_max: {sim.partial_rotations_max}") from None
+                          f"simulate.partial_rotations_max: {sim.partial_rotations_max}") from err
     for i, stage in enumerate(sim.partial_schedule):     # the rule is Limits'; the message names the stage
         try:
             Limits(partial_schedule=(stage,))
-        except ValueError:
+        except ValueError as err:
             raise ConfigError(f"{source}: simulate.partial_schedule[{i}]: {list(stage)} is not a branch fraction "
-                              f"in [0, 1] and at least 1 rotation") from None
+                              f"in [0, 1] and at least 1 rotation") from err
     if cfg.simulate.jobs == 0:
         raise ConfigError(f"{source}: simulate.jobs: 0 is not a number of jobs (-1: all cores, n > 0: n)")
     cal = cfg.camera.calibration

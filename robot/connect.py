@@ -33,7 +33,7 @@ def sim_robot_name(port: str) -> str | None:
     try:
         return robot_name(port)
     except ValueError as err:
-        raise BadInputError(f"robot.port: {err}") from None
+        raise BadInputError(f"robot.port: {err}") from err
 
 
 def register_sim_scheme() -> None:

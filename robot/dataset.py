@@ -230,7 +230,7 @@ def load_sequence(path: str | Path) -> Sequence:
                         odom=a["odom"], true_pose=a["true_pose"],
                         info=dict(zip(a["info_keys"].tolist(), a["info_values"].tolist())))
     except ValueError as err:
-        raise DatasetError(f"{path}: {err}") from None
+        raise DatasetError(f"{path}: {err}") from err
 
 
 def _read_manifest(path: Path, fmt: str = FORMAT) -> dict:

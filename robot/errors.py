@@ -50,11 +50,26 @@ class CameraError(RobotError):
     """A frame source stopped delivering frames or cannot be opened."""
 
 
+def cause_chain(err: BaseException) -> str:
+    """The errors beneath ``err`` (``raise ... from cause``), innermost last, as one line:
+    ``"; caused by OSError: [Errno 5] Input/output error"``; "" when it wraps nothing."""
+    parts, seen, cause = [], {id(err)}, err.__cause__
+    while cause is not None and id(cause) not in seen:
+        seen.add(id(cause))
+        parts.append(f"{type(cause).__name__}: {cause}".splitlines()[0] if str(cause) else type(cause).__name__)
+        cause = cause.__cause__
+    return "".join(f"; caused by {p}" for p in parts)
+
+
 def report_error(prog: str, err: PtaError) -> int:
     """One line on stderr for an error that ends a command, and its exit code: ``prog: message``
-    for bad input (2), ``prog: ErrorType: message`` for any other pta-robot error (1)."""
+    for bad input (2), ``prog: ErrorType: message`` for any other pta-robot error (1).  The
+    errors it wraps go to the log (logger ``robot``, DEBUG) with their tracebacks."""
+    import logging
     import sys
 
+    if err.__cause__ is not None:
+        logging.getLogger("robot").debug("%s: %s%s", prog, err, cause_chain(err), exc_info=err)
     if isinstance(err, BadInputError):
         print(f"{prog}: {err}", file=sys.stderr)
         return 2

@@ -197,7 +197,7 @@ def load_im_sequence(path: str | Path) -> ImSequence:
         return ImSequence(**{k: a[k] for k in _KEYS if k not in ("info_keys", "info_values", "version") and k in a},
                           info=dict(zip(a["info_keys"].tolist(), a["info_values"].tolist())))
     except (ValueError, TypeError) as err:
-        raise DatasetError(f"{path}: {err}") from None
+        raise DatasetError(f"{path}: {err}") from err
 
 
 def _entry(index: int, seq: ImSequence) -> dict:

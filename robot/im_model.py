@@ -91,7 +91,7 @@ def _check_arrays(path: Path, a: dict[str, np.ndarray]) -> InverseModel:
     try:
         blob = BlobMapping.from_array(a["blob"])
     except ValueError as err:
-        raise IMFileError(f"{path}: blob: {err}") from None
+        raise IMFileError(f"{path}: blob: {err}") from err
     want = (3, blob.n_pixels)
     for key in ("means", "betas"):
         if a[key].shape != want:

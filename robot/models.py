@@ -129,7 +129,7 @@ def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]
     try:
         params = KINDS[kind](pan_w=pan_w, **kwargs)
     except ValueError as err:  # the dataclass's own range checks (e.g. radius_m > 0)
-        raise ModelFileError(f"{source}: forward.{err}") from None
+        raise ModelFileError(f"{source}: forward.{err}") from err
     corr = data.get("correction_step")
     if corr is not None and not isinstance(corr, bool):
         raise ModelFileError(f"{source}: correction_step: expected true or false, got {corr!r}")

@@ -33,10 +33,10 @@ def read_npz(path: str | Path, keys: Iterable[str], what: str, hint: str,
     try:
         with open(path, "rb") as fh:
             head = fh.read(6)
-    except FileNotFoundError:
-        raise error(f"{path}: {what} not found") from None
+    except FileNotFoundError as err:
+        raise error(f"{path}: {what} not found") from err
     except OSError as err:
-        raise error(f"{path}: cannot read {what} ({err})") from None
+        raise error(f"{path}: cannot read {what} ({err})") from err
     if not head.startswith(b"PK"):
         kind = ("a pickle, which is never loaded" if head[:1] == b"\x80" else
                 "a single .npy array" if head == b"\x93NUMPY" else f"starts with {head!r}")
@@ -49,11 +49,11 @@ def read_npz(path: str | Path, keys: Iterable[str], what: str, hint: str,
             return {k: z[k] for k in keys + tuple(k for k in optional if k in z.files)}
     except error:
         raise
-    except FileNotFoundError:
-        raise error(f"{path}: {what} not found") from None
+    except FileNotFoundError as err:
+        raise error(f"{path}: {what} not found") from err
     except ValueError as err:
         if "pickle" in str(err).lower() or "object" in str(err).lower():
-            raise error(f"{path}: holds a pickled (object) array; {what}s are plain arrays only") from None
-        raise error(f"{path}: corrupt or unreadable {what} ({type(err).__name__}: {err})") from None
+            raise error(f"{path}: holds a pickled (object) array; {what}s are plain arrays only") from err
+        raise error(f"{path}: corrupt or unreadable {what} ({type(err).__name__}: {err})") from err
     except (zipfile.BadZipFile, zlib.error, OSError, EOFError, KeyError) as err:
-        raise error(f"{path}: corrupt or truncated {what} ({type(err).__name__}: {err})") from None
+        raise error(f"{path}: corrupt or truncated {what} ({type(err).__name__}: {err})") from err

@@ -30,7 +30,7 @@ def parse_condition(text: str) -> Condition:
     try:
         return Condition.parse(text)
     except ValueError as err:
-        raise BadInputError(str(err)) from None
+        raise BadInputError(str(err)) from err
 
 
 @dataclass(frozen=True)
@@ -97,7 +97,7 @@ def criterion_from_config(cfg, fm: ForwardModel) -> CorridorCriterion:
                                  trials_to_agree=s.trials_to_agree, clear_ahead_deg=s.clear_ahead_deg,
                                  step_m=step, turn_deg=turn)
     except ValueError as err:
-        raise BadInputError(f"simulate: {err}") from None
+        raise BadInputError(f"simulate: {err}") from err
 
 
 def limits_from_config(cfg) -> Limits:
@@ -114,7 +114,7 @@ def limits_from_config(cfg) -> Limits:
                       partial_rotations=(s.partial_rotations_min, s.partial_rotations_max),
                       partial_schedule=s.partial_schedule)
     except ValueError as err:
-        raise BadInputError(f"simulate: {err}") from None
+        raise BadInputError(f"simulate: {err}") from err
 
 
 def load_im_for(cfg):

@@ -24,16 +24,16 @@ def read_yaml(path: str | Path, what: str, error: type[BadInputError] = BadInput
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise error(f"{path}: {what} not found") from None
+    except FileNotFoundError as err:
+        raise error(f"{path}: {what} not found") from err
     except (OSError, UnicodeDecodeError) as err:
-        raise error(f"{path}: cannot read {what} ({err})") from None
+        raise error(f"{path}: cannot read {what} ({err})") from err
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise error(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+        raise error(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from err
 
 
 def read_format(path: str | Path, what: str, fmt: str, error: type[BadInputError] = BadInputError) -> dict:

@@ -29,8 +29,8 @@ def parse_pose(text: str):
     parts = text.split(",")
     try:
         x, y, th = (float(p) for p in parts)
-    except ValueError:
-        raise BadInputError(f"--pose: {text!r} is not X,Y,THETA (three numbers, e.g. 0,0.5,90)") from None
+    except ValueError as err:
+        raise BadInputError(f"--pose: {text!r} is not X,Y,THETA (three numbers, e.g. 0,0.5,90)") from err
     if not all(np.isfinite((x, y, th))):
         raise BadInputError(f"--pose: {text!r} has a value that is not finite")
     return Pose(x, y, th)

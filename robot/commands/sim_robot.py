@@ -49,7 +49,7 @@ def build_body(world_file: str | None, cfg, sim_cfg):
         from robot.sim.arrangement import load_arrangement
         from robot.sim.world import World
     except ImportError as err:  # pragma: no cover - the world module is part of the package
-        raise BadInputError(f"--world: the simulated world is not available ({err})") from None
+        raise BadInputError(f"--world: the simulated world is not available ({err})") from err
     arr = load_arrangement(world_file, cfg.world)
     world_rng = np.random.default_rng(np.random.SeedSequence(sim_cfg.seed).spawn(1)[0])
     return World(arr, cfg.world, sim_cfg, world_rng)
@@ -71,7 +71,7 @@ def run(args, cfg) -> int:
         try:
             server = serve_tcp(sim_cfg, host, port, body=body)
         except OSError as err:
-            raise BadInputError(f"--tcp: cannot listen on {host}:{port} ({err.strerror or err})") from None
+            raise BadInputError(f"--tcp: cannot listen on {host}:{port} ({err.strerror or err})") from err
         where = server.url
     print(where, flush=True)
     faults = f", faults {sim_cfg.faults!r} seed {sim_cfg.seed}" if spec else ""

@@ -101,7 +101,7 @@ class LiveView(Watcher):
             self._httpd = server_cls((self.cfg.host, self.cfg.port), partial(_Handler, self))
         except OSError as err:
             self.renderer.close()
-            raise ConfigError(f"liveview.port: cannot bind {self.cfg.host}:{self.cfg.port} ({err.strerror})") from None
+            raise ConfigError(f"liveview.port: cannot bind {self.cfg.host}:{self.cfg.port} ({err.strerror})") from err
         self._thread = threading.Thread(target=self._httpd.serve_forever, name="liveview-http", daemon=True)
         self._thread.start()
         return self.url

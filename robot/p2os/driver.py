@@ -235,7 +235,7 @@ class Pioneer:
             conv = subtype_params(ident.subtype)
         except KeyError as err:
             raise ProtocolError(f"robot {ident.name!r} on {self.url} is of unknown subtype {ident.subtype!r} "
-                                f"({err.args[0]}); add its row to robot/p2os/subtypes.py") from None
+                                f"({err.args[0]}); add its row to robot/p2os/subtypes.py") from err
         self.identity = ident
         time.sleep(SIP_CYCLE_S)
         self._config_seen.clear()

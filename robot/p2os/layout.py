@@ -103,7 +103,7 @@ class Layout:
                 try:
                     parts.append(one.pack(v))
                 except struct.error as err:
-                    raise ValueError(f"field {name!r}: value {v!r} does not fit ({err})") from None
+                    raise ValueError(f"field {name!r}: value {v!r} does not fit ({err})") from err
             break                                          # the run was cut at ``upto``
         return b"".join(parts)
 
@@ -111,5 +111,5 @@ class Layout:
 def _value(values: Mapping, name: str):
     try:
         return values[name]
-    except KeyError:
-        raise ValueError(f"field {name!r} has no value to encode") from None
+    except KeyError as err:
+        raise ValueError(f"field {name!r} has no value to encode") from err

@@ -36,5 +36,5 @@ def subtype_params(subtype: str) -> Subtype:
     """The row of a SYNC2 subtype (case-insensitive, as ARIA lower-cases it); KeyError names the known ones."""
     try:
         return SUBTYPES[subtype.lower()]
-    except KeyError:
-        raise KeyError(f"unknown robot subtype {subtype!r} (known: {', '.join(SUBTYPES)})") from None
+    except KeyError as err:
+        raise KeyError(f"unknown robot subtype {subtype!r} (known: {', '.join(SUBTYPES)})") from err

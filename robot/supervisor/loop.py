@@ -36,7 +36,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robot.errors import CameraError, ProtocolError, RobotConnectionError, RobotMotionError, RobotTimeoutError
+from robot.errors import (CameraError, ProtocolError, RobotConnectionError, RobotMotionError, RobotTimeoutError,
+                          cause_chain)
 from robot.sdnotify import notify as sd_notify
 from robot.snapshot import CycleSnapshot
 from robot.supervisor.frames import fresh_frame
@@ -301,7 +302,7 @@ class Supervisor:
         self._in_a_row += 1
         self.record.faults.append({"cycle": self._cycle, "part": part, "error": str(err)})
         self._fault_part = part
-        self._go("fault", f"{part}: {type(err).__name__}: {err}")
+        self._go("fault", f"{part}: {type(err).__name__}: {err}{cause_chain(err)}")
         if part == "camera" and self.camera is not None:
             try:
                 self.camera.close()

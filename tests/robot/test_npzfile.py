@@ -39,6 +39,8 @@ def test_bad_files_are_named_in_one_line(tmp_path, content, needle):
     with pytest.raises(MyError) as err:
         read(p)
     assert str(err.value).startswith(f"{p}: ") and needle in str(err.value) and "\n" not in str(err.value)
+    if content.startswith(b"PK"):                 # the reader's own error is kept as the cause, for the log
+        assert err.value.__cause__ is not None and not isinstance(err.value.__cause__, BadInputError)
 
 
 def test_an_object_array_is_refused_not_unpickled(tmp_path):

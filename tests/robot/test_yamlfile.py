@@ -3,7 +3,9 @@ import numpy as np
 import pytest
 
 from robot.errors import BadInputError
-from robot.yamlfile import plain, read_format, write_yaml
+import yaml
+
+from robot.yamlfile import plain, read_format, read_yaml, write_yaml
 
 
 class MyError(BadInputError):
@@ -36,3 +38,15 @@ def test_plain_gives_python_values():
     out = plain({1: (np.int64(2), np.float32(0.5)), "a": np.array([1, 2]), "p": thing})
     assert out == {"1": [2, 0.5], "a": [1, 2], "p": str(thing)}
     assert type(out["1"][0]) is int and type(out["1"][1]) is float and type(out["a"][0]) is int
+
+
+def test_a_file_that_is_not_yaml_is_one_line_that_keeps_the_parsers_error_as_its_cause(tmp_path):
+    p = tmp_path / "bad.yaml"
+    p.write_text("a: [1, 2\nb: 3\n")
+    with pytest.raises(MyError) as err:
+        read_yaml(p, "thing", MyError)
+    assert str(err.value).startswith(f"{p}: not valid YAML") and "\n" not in str(err.value)
+    assert isinstance(err.value.__cause__, yaml.YAMLError)
+    with pytest.raises(MyError) as err:
+        read_yaml(tmp_path / "none.yaml", "thing", MyError)
+    assert isinstance(err.value.__cause__, FileNotFoundError)

@@ -118,7 +118,10 @@ class _FramesStop:
 
     def read(self):
         if self.left <= 0:
-            raise CameraError("test camera: no frame for 2.0 s")
+            try:
+                raise OSError(5, "Input/output error")
+            except OSError as err:                   # as a capture card's read fails: the cause kept
+                raise CameraError("test camera: no frame for 2.0 s") from err
         self.left -= 1
         return self.inner.read()
 
@@ -143,6 +146,7 @@ def test_frames_that_stop_coming_stop_the_robot():
     assert sup.record.moves == "F" * cfg.supervisor.steps_per_cycle    # only what the one frame allowed
     faults = [c for s, c, _ in seen if s == "FAULT"]
     assert len(faults) == 4 and all("camera" in c for c in faults)
+    assert all(c.endswith("no frame for 2.0 s; caused by OSError: [Errno 5] Input/output error") for c in faults)
     assert cam.opened >= 4                            # the camera is reopened on each retry
     after_moves = sup.record.true_path[-1]
     assert math.hypot(final.x - after_moves[0], final.y - after_moves[1]) < 0.01

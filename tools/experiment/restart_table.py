@@ -133,13 +133,13 @@ def main(argv) -> int:
             try:
                 schedule = replace(lim, partial_schedule=yaml.safe_load(args.schedule)).partial_schedule
             except (yaml.YAMLError, ValueError, TypeError) as err:
-                raise BadInputError(f"--schedule: {args.schedule!r}: {err}".splitlines()[0]) from None
+                raise BadInputError(f"--schedule: {args.schedule!r}: {err}".splitlines()[0]) from err
         if args.max_rotations < max([lim.partial_rotations[1]] + [r for _, r in schedule]):
             raise BadInputError(f"--max-rotations: {args.max_rotations} is below the rotations the rules use")
         try:
             check_tabled(sim)
         except ValueError as err:
-            raise BadInputError(str(err)) from None
+            raise BadInputError(str(err)) from err
         folder = args.arrangements or str(project_path(cfg.simulate.arrangements))
         per = Perception(cfg)
         tables = []

@@ -36,8 +36,8 @@ def criterion_overrides(items: list[str]) -> tuple[dict, dict[str, str]]:
             raise BadInputError(f"--criterion {item!r}: expected KEY=VALUE with KEY one of {', '.join(CRITERION_KEYS)}")
         try:
             over[key] = yaml.safe_load(text)
-        except yaml.YAMLError:
-            raise BadInputError(f"--criterion {item!r}: {text!r} is not a value") from None
+        except yaml.YAMLError as err:
+            raise BadInputError(f"--criterion {item!r}: {text!r} is not a value") from err
         names[f"simulate.{key}"] = f"--criterion {key}"
     return ({"simulate": over} if over else {}), names
 
@@ -54,11 +54,11 @@ def backend(name: str, scheduler: str | None):
         import joblib
         from distributed import Client
     except ImportError as err:
-        raise BadInputError(f"--backend dask: {err.name} is not installed (pip install -e '.[dask]')") from None
+        raise BadInputError(f"--backend dask: {err.name} is not installed (pip install -e '.[dask]')") from err
     try:
         client = Client(scheduler, timeout=10)
     except (OSError, TimeoutError, ValueError) as err:
-        raise BadInputError(f"--scheduler {scheduler}: no Dask scheduler there ({type(err).__name__}: {err})") from None
+        raise BadInputError(f"--scheduler {scheduler}: no Dask scheduler there ({type(err).__name__}: {err})") from err
     try:
         with joblib.parallel_config(backend="dask"):
             yield

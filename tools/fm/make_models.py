@@ -293,8 +293,8 @@ def checked_distances(args) -> tuple[float, ...]:
 
     try:
         distances = tuple(float(v) for v in args.distances.split(","))
-    except ValueError:
-        raise BadInputError(f"--distances: {args.distances!r} is not a comma-separated list of metres") from None
+    except ValueError as err:
+        raise BadInputError(f"--distances: {args.distances!r} is not a comma-separated list of metres") from err
     if not 0.0 <= args.range_tolerance <= 1.0:
         raise BadInputError(f"--range-tolerance: {args.range_tolerance} is outside 0..1")
     if args.correction_n < 0:

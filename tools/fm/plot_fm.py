@@ -36,7 +36,7 @@ def save_png(path: str | Path, img: np.ndarray) -> Path:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(buf.tobytes())
     except OSError as err:
-        raise BadInputError(f"{path}: cannot write the image ({err})") from None
+        raise BadInputError(f"{path}: cannot write the image ({err})") from err
     return path
 
 

@@ -103,7 +103,7 @@ def search_labeller(meta: dict, where: str, tactile_w: float, cfg=None) -> Label
     try:
         costs = SearchCosts(**search)
     except (TypeError, ValueError) as err:
-        raise IMDatasetError(f"{where}: meta.search: {err}") from None
+        raise IMDatasetError(f"{where}: meta.search: {err}") from err
     path = project_path(str(meta["fm_model"]))
     if not path.is_file():
         raise IMDatasetError(f"{where}: meta.fm_model: {path} does not exist{off}")

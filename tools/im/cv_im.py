@@ -124,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             rep = report(ex, X, max_k, folds, collected)
         except ValueError as err:
-            raise BadInputError(f"{args.dataset}: {err}") from None
+            raise BadInputError(f"{args.dataset}: {err}") from err
     except BadInputError as err:
         return report_error("cv_im", err)
     ex = ex if collected is None else ex.take(collected)

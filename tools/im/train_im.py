@@ -270,7 +270,7 @@ def main(argv: list[str] | None = None) -> int:
             model, scores = train(ex, blob, tw, max_k, cfg.im.cv_folds, cfg.im.test_fraction,
                                   np.random.default_rng(args.seed), cfg.im.targets, cfg.im.components, augment_fn)
         except ValueError as err:
-            raise IMDatasetError(f"{args.dataset}: {err}") from None
+            raise IMDatasetError(f"{args.dataset}: {err}") from err
         out = project_path(args.out if args.out is not None else cfg.im.model)
         side = {"fm_model": meta.get("fm_model", cfg.forward.model), "scores": scores,
                 "provenance": {"source": "tools.im.train_im", "dataset": str(args.dataset), "seed": args.seed,

@@ -61,9 +61,9 @@ class Serial(SerialBase):
         robot = transports.lookup(name)
         try:
             robot.connect(self)
-        except OSError:
+        except OSError as err:
             raise SerialException(f"could not open port {self.portstr}: sim robot {name!r} is "
-                                  f"already open in this process (close the other port first)") from None
+                                  f"already open in this process (close the other port first)") from err
         self._robot = robot
         self.is_open = True
         self._cancel = False
@@ -81,7 +81,7 @@ class Serial(SerialBase):
         try:
             name = robot_name(url)
         except ValueError as err:
-            raise SerialException(str(err)) from None
+            raise SerialException(str(err)) from err
         if name is None:
             raise SerialException(f"expected a string in the form 'sim://[NAME]', not {url!r}")
         return name
