@@ -1,6 +1,6 @@
 """`make models` = ``python -m tools.make_models``: the forward models, then the inverse model.
 
-    python -m tools.make_models [--config F] [--seed N] [--skip-fm] [--skip-im]
+    python -m tools.make_models [--config F] [--seed N] [--skip-fm] [--skip-im] [--plots DIR | --no-plots]
                                 [--im-dataset DIR] [--heldout-seed N | --no-heldout] [FM options...]
 
 1. ``python -m tools.fm.make_models`` with every option not listed here (collect-fm into
@@ -13,6 +13,10 @@
    never used for training or tuning) are collected the same way, the IM is trained on
    every arrangement of its own data and checked there (``--no-heldout``: train_im's own
    split of the 6 arrangements instead).  ``--skip-im`` stops after step 1.
+
+The paper's figures of the models go to ``--plots DIR`` (default ``docs/``): Fig. 5 (the visual
+FM's data and fitted surfaces: fig5-surfaces.png, fig5-slices.png) from step 1, Fig. 6 (the IM's
+blob image, each module's mean and beta image: fig6-im.png) from step 2; ``--no-plots`` draws none.
 
 Each step is a command line of its own and runs as one; the first that fails ends the run
 with its exit code (2 bad input, 1 interrupted or failed).
@@ -36,10 +40,14 @@ def main(argv: list[str] | None = None) -> int:
                     help="IM check on 6 set-ups made by python -m tools.gen_arrangements --seed N (default 1; "
                          "never trained or tuned on), the IM trained on every arrangement of its own data")
     ap.add_argument("--no-heldout", action="store_true", help="no extra held-out set: train_im's own split only")
+    ap.add_argument("--plots", default="docs", metavar="DIR",
+                    help="write the paper's Fig. 5 (FM) and Fig. 6 (IM) PNGs into DIR (default docs)")
+    ap.add_argument("--no-plots", action="store_true", help="draw no figures")
     args, fm_args = ap.parse_known_args(argv)
     common = ["--seed", str(args.seed)] + (["--config", args.config] if args.config else [])
+    plots = [] if args.no_plots else ["--plots", args.plots]
     if not args.skip_fm:
-        rc = subprocess.run([sys.executable, "-m", "tools.fm.make_models", *common, *fm_args]).returncode
+        rc = subprocess.run([sys.executable, "-m", "tools.fm.make_models", *common, *plots, *fm_args]).returncode
         if rc != 0:
             return rc
     elif fm_args:
@@ -47,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if args.skip_im:
         return 0
-    im = common + (["--dataset", args.im_dataset] if args.im_dataset else [])
+    im = common + plots + (["--dataset", args.im_dataset] if args.im_dataset else [])
     if not args.no_heldout:
         if args.heldout_seed == 0:
             print("make_models: --heldout-seed: 0 makes the committed set-ups, not held-out ones", file=sys.stderr)

@@ -20,3 +20,22 @@ def test_make_models_options(argv, code, needle):
     assert r.returncode == code, r.stderr
     if needle:
         assert len(r.stderr.strip().splitlines()) == 1 and needle in r.stderr
+
+
+@pytest.mark.parametrize("argv, plots", [
+    ([], ["--plots", "docs"]),                          # make models draws Fig. 5 and Fig. 6 into docs/
+    (["--plots", "out/figs"], ["--plots", "out/figs"]),
+    (["--no-plots"], []),
+])
+def test_each_step_gets_the_figures_folder(monkeypatch, argv, plots):
+    from tools import pipeline
+
+    calls = []
+    monkeypatch.setattr(pipeline.subprocess, "run",
+                        lambda cmd, **kw: calls.append(cmd) or subprocess.CompletedProcess(cmd, 0))
+    assert pipeline.main(argv + ["--no-heldout"]) == 0
+    fm, im = calls
+    assert fm[1:3] == ["-m", "tools.fm.make_models"] and im[1:3] == ["-m", "tools.im.make_im"]
+    for cmd in (fm, im):
+        got = cmd[cmd.index("--plots"):cmd.index("--plots") + 2] if "--plots" in cmd else []
+        assert got == plots, cmd
