@@ -43,7 +43,7 @@ world:  # the simulated world
   obstacle_diameter_m: 0.4  # obstacle cylinder diameter (paper Sect. 2.1)
   obstacle_height_m: 0.3  # obstacle cylinder height (paper Sect. 2.1)
   robot_radius_m: 0.25  # Pioneer body radius for collisions
-  passage_disc_m: 0.7  # disc that must fit through a gap for 'corridor' (DESIGN.md)
+  passage_disc_m: 0.7  # disc that must fit through a gap for 'corridor' (docs/design.md, Files)
 camera:  # the camera
   source: sim  # sim, a capture device (0, /dev/video0), an image, a folder of images or a video file
   width: 720  # frame width (PAL)
@@ -163,7 +163,7 @@ simulate:  # internal simulation and the experiment
   max_trials: 30  # simulation trials per run (paper Sect. 3.4: 30)
   max_steps: 90  # moves a trial may take (paper Sect. 3.4: 60, the paper's criterion: surviving them is a corridor; with the through criterion the room to get past a deep arrangement)
   max_im_invocations: 300  # IM invocations after which a trial stops (paper Sect. 4.1.2: 300)
-  collision_veto: true  # a forward move the FMs predict to collide is replaced by a turn (the last turn's direction, else the one the IM prefers) instead of ending the trial (false: the paper); pta/simulate.py, README 'Collision veto'
+  collision_veto: true  # a forward move the FMs predict to collide is replaced by a turn (the last turn's direction, else the one the IM prefers) instead of ending the trial (false: the paper); pta/simulate.py, docs/method.md 'Collision veto'
   partial_from: first  # PARTIAL restart: branch from the run's first trial, whose prefix is the way in (previous: from the previous trial, the paper Sect. 4.1.3)
   partial_turns: alternate  # PARTIAL restart: direction of the rotations, drawn at the first restart and the other way at each later one (random: drawn at every restart, the paper)
   partial_rotations_min: 3  # PARTIAL restart: fewest rotations, drawn uniformly up to partial_rotations_max (paper Sect. 4.1.3: 3 and 3)

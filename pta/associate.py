@@ -34,7 +34,7 @@ def associate(prev: np.ndarray, prev_color: np.ndarray, curr: np.ndarray, curr_c
 
     Parameters
     ----------
-    prev, curr : (n, 3) and (k, 3) float -- (w, x, y) in panorama px (DESIGN.md conventions)
+    prev, curr : (n, 3) and (k, 3) float -- (w, x, y) in panorama px (docs/design.md, Conventions)
     prev_color, curr_color : (n,) and (k,) int -- colour indices
     move : int -- the move between the two perceptions (0 forward, 1 left, 2 right)
 

@@ -1,6 +1,6 @@
 """Blob images, the inverse model's input (paper Sects. 3.1 and 3.3.1), and their per-row spans.
 
-Every obstacle of a sensory state s = (w, x, y) (panorama px, DESIGN.md) becomes a white
+Every obstacle of a sensory state s = (w, x, y) (panorama px, docs/design.md) becomes a white
 filled circle on a black ``blob_w x blob_h`` = 197 x 42 px image, whatever its colour.  The
 image is the panorama (``pan_w x pan_h`` = 1571 x 214 px) scaled by sx = 197 / 1571 = 0.1254
 horizontally and sy = 42 / 214 = 0.1963 vertically, so that a real segment's circle covers

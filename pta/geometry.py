@@ -8,7 +8,7 @@ blob images of the inverse model, the bird's-eye views):
   so its segment is w = w0 + 2K asin(R / d) px wide (w0: the camera's width offset from
   pixel sampling and blur, 0 for the ideal camera) and, inversely, d = R / sin((w - w0) / 2K);
 * a direction alpha rad counter-clockwise from straight ahead (+ = the robot's left) lies at
-  panorama offset x = -K alpha px (DESIGN.md: x positive to the robot's right), wrapped to
+  panorama offset x = -K alpha px (docs/design.md: x positive to the robot's right), wrapped to
   [-iw/2, iw/2).
 
 Pure functions on numpy arrays or floats; no IO.  Distances in metres, angles in radians
@@ -83,7 +83,7 @@ def bearing_of_x(x, pan_w: int = PAN_W):
 def x_of_world(dx, dy, theta_deg, pan_w: int = PAN_W):
     """Panorama x, px (+ = right), of the world direction (dx, dy) m seen from heading theta_deg.
 
-    World frame as DESIGN.md: x to the right, y ahead, theta counter-clockwise from +x.
+    World frame as docs/design.md: x to the right, y ahead, theta counter-clockwise from +x.
     """
     alpha = np.arctan2(dy, dx) - np.radians(theta_deg)
     return x_of_bearing(alpha, pan_w)

@@ -31,7 +31,7 @@ move).  Decisions this module makes, and why:
     detours the one on the open side.  The label then follows from the picture (where the
     nearest obstacles are), which a linear IM can learn, instead of from the letter order:
     on held-out frames the IM agreed 88.6 % with labels made this way and 83.6 % with
-    ``"prefix"`` labels (the README gives the comparison).
+    ``"prefix"`` labels (docs/method.md gives the comparison).
   - ``"prefix"``: the lexicographically smallest sequence with F < L < R.  That prefers the
     sequence whose first turn comes latest (the paper's "stay at a straight track as long
     as possible"), so the label is F whenever an optimal sequence starts with F; between

@@ -7,7 +7,7 @@ left and right borders are neighbours, so a segment straddling the seam behind t
 is ONE segment); the paper's filters: below the horizon (top row >= horizon_row), fill
 ratio > min_fill, area >= min_area.
 
-A segment (one row of the structured array :data:`SEGMENT_DTYPE`), in DESIGN.md's
+A segment (one row of the structured array :data:`SEGMENT_DTYPE`), in docs/design.md's
 conventions, all in panorama px:
 
 * ``w`` bounding-box width in columns (seam-aware), ``h`` height in rows,

@@ -8,7 +8,7 @@ Coordinates: raw pixels are continuous coordinates, pixel k spanning [k, k+1).  
 row i samples the raw radius ``r = r_out - (i + 0.5) (r_out - r_in) / pan_h`` (outer rim at
 the top, row 0).  Column ``pan_w // 2`` (785) looks straight ahead; azimuth
 ``alpha = -2 pi (j - 785) / pan_w`` is positive to the robot's LEFT, so panorama x is
-positive to the robot's right (DESIGN.md).
+positive to the robot's right (docs/design.md).
 """
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ Each command lives in ``robot/commands/<name>.py`` with two functions:
 ``CONFIG_FLAGS = {"--flag": "section.key"}`` of flags that replace config values: this file
 hands those given to :func:`robot.config.load_config` as overrides, so a bad value gets the
 config's own checks and one-line error naming the flag.  It dispatches and turns errors into
-exit codes (DESIGN.md): 0 success, 2 bad input (one line on stderr naming the file, key or
+exit codes (docs/design.md): 0 success, 2 bad input (one line on stderr naming the file, key or
 value), 1 run-time failure.
 """
 from __future__ import annotations

@@ -99,7 +99,7 @@ class WorldConfig:
     obstacle_diameter_m: float = _f(0.40, "obstacle cylinder diameter (paper Sect. 2.1)", lo=0.05, hi=2.0)
     obstacle_height_m: float = _f(0.30, "obstacle cylinder height (paper Sect. 2.1)", lo=0.05, hi=2.0)
     robot_radius_m: float = _f(0.25, "Pioneer body radius for collisions", lo=0.05, hi=1.0)
-    passage_disc_m: float = _f(0.70, "disc that must fit through a gap for 'corridor' (DESIGN.md)", lo=0.1, hi=3.0)
+    passage_disc_m: float = _f(0.70, "disc that must fit through a gap for 'corridor' (docs/design.md, Files)", lo=0.1, hi=3.0)
 
 
 @dataclass(frozen=True)
@@ -377,7 +377,7 @@ class SimulateConfig:
                                  hi=1000000)
     collision_veto: bool = _f(True, "a forward move the FMs predict to collide is replaced by a turn (the last "
                                     "turn's direction, else the one the IM prefers) instead of ending the trial "
-                                    "(false: the paper); pta/simulate.py, README 'Collision veto'")
+                                    "(false: the paper); pta/simulate.py, docs/method.md 'Collision veto'")
     partial_from: str = _f("first", "PARTIAL restart: branch from the run's first trial, whose prefix is the way in "
                                     "(previous: from the previous trial, the paper Sect. 4.1.3)",
                            choices=("first", "previous"))

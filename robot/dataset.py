@@ -1,6 +1,6 @@
 """Forward-model datasets: a folder of movement sequences, crash-safe and resumable.
 
-Layout (DESIGN.md "Datasets")::
+Layout (docs/design.md "Datasets")::
 
     DIR/manifest.yaml        format, pan_w, colour names, collection parameters (meta),
                              and an index of the completed sequences

@@ -1,6 +1,6 @@
 """The exception tree of pta-robot.
 
-Two families, because the command line treats them differently (DESIGN.md):
+Two families, because the command line treats them differently (docs/design.md):
 
 * :class:`BadInputError` -- something the user handed us is wrong (a config key, a YAML
   file, a model file, an image).  Exit code 2, one line naming the file, key and value.

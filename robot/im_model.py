@@ -1,6 +1,6 @@
 """Inverse-model files: ``im.npz`` of plain arrays and its YAML sidecar ``im.yaml``.
 
-Format (DESIGN.md "Models")::
+Format (docs/design.md "Models")::
 
     im.npz  (np.load(..., allow_pickle=False); every array plain numbers)
       version       () int32        1

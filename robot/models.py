@@ -1,6 +1,6 @@
 """Visual forward-model files (YAML): load with strict validation, save with provenance.
 
-Format (DESIGN.md "Models")::
+Format (docs/design.md "Models")::
 
     kind: paper                      # paper | geometric  (pta.forward.KINDS)
     pan_w: 1571                      # panorama width the coefficients belong to, px

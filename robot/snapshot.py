@@ -27,7 +27,7 @@ class CycleSnapshot:
     obstacles : (n, 3) float, the corrected initial state (w, x, y) px of the last run.
     raw : (H, W, 3) uint8 BGR raw camera frame, or None.
     panorama : (pan_h, pan_w, 3) uint8 BGR unfolded panorama, or None.
-    segments : list of dicts {"w", "h", "x", "y", "color"} (px, x as DESIGN.md), raw segments.
+    segments : list of dicts {"w", "h", "x", "y", "color"} (px, x as docs/design.md), raw segments.
     blob : (42, 197) bool/uint8 blob image of the initial state (the IM's input), or None.
     step_m, turn_deg : the executed forward step (m) and turn (deg) used to dead-reckon the
         imagined paths for a bird's-eye view.

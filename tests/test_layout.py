@@ -1,4 +1,4 @@
-"""The dependency rule of DESIGN.md, checked on the source: pta imports nothing from robot or
+"""The dependency rule of docs/design.md, checked on the source: pta imports nothing from robot or
 tools (pure maths, no IO), and robot/sim imports nothing from pta (the world does not know the
 robot's mind)."""
 import ast

@@ -5,7 +5,7 @@
 For each arrangement YAML in the folder (sorted), the supervisor (robot/supervisor/) runs from
 the arrangement's start over the simulated Pioneer's pty, as ``run --world F`` does, and the
 world's ground truth judges it (:func:`judge`): a corridor counts when the robot got through
-(DESIGN.md) and never touched an obstacle; a dead end when it turned away (executed a whole turn
+(docs/design.md) and never touched an obstacle; a dead end when it turned away (executed a whole turn
 away), never got through and never touched one -- at the entrance (the first cycle's affordance
 dead_end: the paper's classification) or after it had entered (robot/supervisor/policy.py), the
 two counted apart.  Prints one line per arrangement (labels c/d, plans: e enter, w way on,

@@ -4,7 +4,7 @@ One simulation run per input (paper Sect. 3.4): perceive the start frame (a raw 
 or with ``--world`` the arrangement's start frame rendered by the simulated camera), correct
 it into the initial state s0, simulate, and say corridor or dead end.  Files and folders
 (a folder: its ``*.yaml`` for ``--world``, its images for ``--image``, sorted) may be mixed;
-one line per input, in order.  ``--json`` prints DESIGN.md's object per input: ``label``,
+one line per input, in order.  ``--json`` prints docs/design.md's object per input: ``label``,
 ``input``, ``trials``, ``fm_invocations``, ``im_invocations``, ``sequence`` (the last trial's
 moves), ``obstacles`` (the corrected s0), ``condition``, ``seconds`` (simulation only,
 perception excluded), and ``seed``, ``frame_seed``, ``truth`` (the arrangement's label, or null).
@@ -40,7 +40,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--seed", type=int, default=None, help="seed of the run (default simulate.seed)")
     parser.add_argument("--frame-seed", type=int, default=None,
                         help="seed of a rendered frame's noise (--world; default: --seed)")
-    parser.add_argument("--json", action="store_true", help="one JSON object per input (DESIGN.md)")
+    parser.add_argument("--json", action="store_true", help="one JSON object per input (docs/design.md)")
 
 
 def expand_inputs(items: list[str], world: bool) -> list[Path]:
@@ -64,7 +64,7 @@ def expand_inputs(items: list[str], world: bool) -> list[Path]:
 
 def record(source: str, s0: np.ndarray, result, condition, seconds: float, seed: int,
            frame_seed: int | None, truth: str | None) -> dict:
-    """DESIGN.md's classify object for one input."""
+    """docs/design.md's classify object for one input."""
     return {"label": result.label, "input": source, "trials": result.trials,
             "fm_invocations": result.fm_invocations, "im_invocations": result.im_invocations,
             "sequence": result.sequence,

@@ -1,6 +1,6 @@
 """`python -m robot drive --port URL [--move MM] [--turn DEG] [--json]`: connect, move, then turn, print the final state.
 
-``--json`` prints exactly one JSON object (DESIGN.md): ``{"x_mm", "y_mm", "theta_deg",
+``--json`` prints exactly one JSON object (docs/design.md): ``{"x_mm", "y_mm", "theta_deg",
 "battery_v", "motors_enabled", "packets_ok", "packets_bad"}``, the odometry as the driver
 holds it at the end of the motions.  A connection error exits 1 with one line on stderr
 (robot/__main__.py turns the RobotError into that line).
@@ -28,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def summary(s: RobotState) -> dict:
-    """The DESIGN.md drive --json object: pose rounded to 0.1 mm / 0.01 deg."""
+    """The docs/design.md drive --json object: pose rounded to 0.1 mm / 0.01 deg."""
     return {"x_mm": round(s.x_mm, 1), "y_mm": round(s.y_mm, 1), "theta_deg": round(s.theta_deg, 2),
             "battery_v": round(s.battery_v, 1), "motors_enabled": bool(s.motors_enabled),
             "packets_ok": int(s.packets_ok), "packets_bad": int(s.packets_bad)}

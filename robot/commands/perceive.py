@@ -2,7 +2,7 @@
 
 Unfold, segment and correct one raw frame (paper Sect. 2.2) and print the obstacles.  With
 ``--world`` the frame is rendered by the simulated camera at the arrangement's start pose
-(noise drawn from ``--seed``).  ``--json`` prints DESIGN.md's object
+(noise drawn from ``--seed``).  ``--json`` prints docs/design.md's object
 ``{"obstacles": [{"w", "h", "x", "y", "color"}, ...], "corrected": [[w, x, y], ...]}``;
 ``--png`` writes the panorama with each segment's box and (w, x, y).
 """
@@ -20,7 +20,7 @@ def add_arguments(parser) -> None:
     src = parser.add_mutually_exclusive_group(required=True)
     src.add_argument("--image", help="a raw camera frame (PNG, JPEG, ...)")
     src.add_argument("--world", help="an arrangement YAML: render its start frame with the simulated camera")
-    parser.add_argument("--json", action="store_true", help="print one JSON object (DESIGN.md)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object (docs/design.md)")
     parser.add_argument("--png", metavar="OUT", help="write the annotated panorama to this PNG")
     parser.add_argument("--seed", type=int, default=0, help="seed of the rendered frame's noise (--world)")
 
@@ -35,7 +35,7 @@ def render_world(path: str, cfg, rng: np.random.Generator) -> np.ndarray:
 
 
 def as_json(segs: np.ndarray, corrected: np.ndarray, edges: np.ndarray | None = None) -> dict:
-    """DESIGN.md's perceive object; with ``edges`` (the correction model reads them) each obstacle
+    """docs/design.md's perceive object; with ``edges`` (the correction model reads them) each obstacle
     also carries its sub-pixel top edge and height, ``y_edge`` and ``h_edge``."""
     obstacles = [{"w": int(s["w"]), "h": int(s["h"]), "x": float(s["x"]), "y": int(s["y"]),
                   "color": str(s["color"])} for s in segs]

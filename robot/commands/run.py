@@ -8,7 +8,7 @@ unfold -> segment -> correct -> simulate -> act for ``--cycles`` cycles (0: unti
 then prints a short summary: the affordances, the executed moves and, in the simulated
 world, whether the body touched an obstacle and whether it got through (the world's ground
 truth), the peak memory and the path of a bird's-eye picture of the run.  ``--json``: the
-summary as one JSON object on the last line (DESIGN.md).  ``--liveview`` (``liveview.enabled``)
+summary as one JSON object on the last line (docs/design.md).  ``--liveview`` (``liveview.enabled``)
 serves the live view (robot/liveview/) and prints its address before the first cycle;
 ``--keep-serving S`` keeps it up S s after a finite run (the summary printed first).
 
@@ -62,7 +62,7 @@ def data_folder(args, cfg) -> Path:
 def _logging() -> None:
     root = logging.getLogger()
     if not root.handlers:
-        h = logging.StreamHandler(sys.stdout)     # stderr is for the one line of an error (DESIGN.md)
+        h = logging.StreamHandler(sys.stdout)     # stderr is for the one line of an error (docs/design.md)
         h.setFormatter(logging.Formatter("%(message)s"))
         root.addHandler(h)
         root.setLevel(logging.INFO)

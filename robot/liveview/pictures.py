@@ -38,7 +38,7 @@ def encode(img: np.ndarray, ext: str, jpeg_quality: int = 80) -> Picture:
 def panorama_boxes(pan: np.ndarray, segments) -> np.ndarray:
     """A copy of the panorama (pan_h, pan_w, 3) with each segment's box drawn in its colour.
 
-    segments : dicts {"w", "h", "x", "y", "color"} px, x as DESIGN.md (centre column - pan_w // 2,
+    segments : dicts {"w", "h", "x", "y", "color"} px, x as docs/design.md (centre column - pan_w // 2,
     positive to the right).  A box crossing the seam is drawn in two parts.  Same size as ``pan``.
     """
     out = np.ascontiguousarray(pan).copy()

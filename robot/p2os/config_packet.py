@@ -1,5 +1,5 @@
 """The CONFIG packet (type 0x20): its field order as one table, read by the driver and written
-by the simulated robot (p2os-protocol.md sect. 11).
+by the simulated robot (docs/p2os.md sect. 11).
 
 Like ARIA, a packet that ends early gives None for the missing fields instead of failing
 (AMRISim's ends at ChargeThreshold); the simulated robot ends there too.

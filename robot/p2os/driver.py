@@ -1,4 +1,4 @@
-"""`Pioneer`: the P2OS client driver of a Pioneer 3-DX (p2os-protocol.md sect. 5, 6, 8).
+"""`Pioneer`: the P2OS client driver of a Pioneer 3-DX (docs/p2os.md sect. 5, 6, 8).
 
     with Pioneer(cfg.robot, port="socket://127.0.0.1:8101") as robot:
         robot.move(100)     # mm; returns when within tolerance and stopped for 3 SIP cycles

@@ -1,4 +1,4 @@
-"""The client side of the SYNC0/1/2 handshake with ARIA's recoveries (p2os-protocol.md sect. 5).
+"""The client side of the SYNC0/1/2 handshake with ARIA's recoveries (docs/p2os.md sect. 5).
 
 :func:`synchronise` only talks through two callables, ``send(cmd)`` and ``recv(timeout_s)
 -> Packet | None``, so it is independent of the port and of threads.

@@ -1,4 +1,4 @@
-"""A packet layout as a table, compiled once, that both encodes and decodes (p2os-protocol.md sect. 3).
+"""A packet layout as a table, compiled once, that both encodes and decodes (docs/p2os.md sect. 3).
 
 A layout is a tuple of ``(name, kind)`` in wire order; kind is a little-endian :mod:`struct`
 code (``B b H h I i``) or ``"s"`` for a NUL-terminated string.  :class:`Layout` compiles the

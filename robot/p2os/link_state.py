@@ -19,7 +19,7 @@ log = logging.getLogger(__name__)
 
 
 class LinkState(Enum):
-    """Where the driver's link to the robot is (p2os-protocol.md sect. 5)."""
+    """Where the driver's link to the robot is (docs/p2os.md sect. 5)."""
 
     IDLE = "idle"          # not connected: before connect(), after close() or a failed first connection
     SYNC = "sync"          # SYNC0/1/2 handshake: packets go to the handshake, not the state

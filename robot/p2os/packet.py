@@ -1,4 +1,4 @@
-"""P2OS packet codec and a pure streaming parser (p2os-protocol.md, sections 1-4).
+"""P2OS packet codec and a pure streaming parser (docs/p2os.md, sections 1-4).
 
 Frame: ``FA FB N <type/command> <data...> <checksum hi> <checksum lo>`` where N counts the
 bytes after itself (type + data + 2).  The checksum is the 16-bit sum of big-endian byte

@@ -1,4 +1,4 @@
-"""The robot state the driver decodes from SIPs, as immutable snapshots (p2os-protocol.md sect. 9, 10).
+"""The robot state the driver decodes from SIPs, as immutable snapshots (docs/p2os.md sect. 9, 10).
 
 :class:`RobotState` is what callers see: pose in mm and degrees (continuous odometry), wheel
 and body velocities, battery volts, stall and bumper bits, the motors-enabled and e-stop

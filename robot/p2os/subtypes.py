@@ -1,4 +1,4 @@
-"""The robot subtypes we know, as one table: conversion factors and limits (p2os-protocol.md sect. 9).
+"""The robot subtypes we know, as one table: conversion factors and limits (docs/p2os.md sect. 9).
 
 The SYNC2 reply's subtype picks the row; the driver converts SIPs with it and the simulated
 robot reports in its units, so both read the same numbers.  To support another subtype, add

@@ -1,12 +1,12 @@
 """The arrangement file format: obstacles, the robot's start pose, an optional label.
 
-World frame (DESIGN.md): metres, x to the right, y ahead, heading theta in degrees
+World frame (docs/design.md): metres, x to the right, y ahead, heading theta in degrees
 counter-clockwise from +x; arrangements start the robot at (0, 0, 90) unless they say otherwise.
 Obstacles are upright cylinders of diameter ``world.obstacle_diameter_m`` (0.40 m); a file is
 checked against that diameter and the robot's radius ``world.robot_radius_m``, so
 :func:`load_arrangement` takes the config's ``world`` section (no silent built-in sizes).
 
-Arrangement YAML (DESIGN.md, Files)::
+Arrangement YAML (docs/design.md, Files)::
 
     name: corridor-07
     label: corridor            # optional: corridor | dead_end

@@ -1,4 +1,4 @@
-"""The passability referee: is an arrangement a corridor or a dead end? (DESIGN.md, Files)
+"""The passability referee: is an arrangement a corridor or a dead end? (docs/design.md, Files)
 
 Definition: a disc of ``disc_d`` (0.70 m: the paper's 0.60 m bumper ring plus a margin) can
 move from the robot's start, inside the convex hull of the start and the obstacle centres,

@@ -1,11 +1,11 @@
-"""The simulated Pioneer: the robot side of P2OS, byte in, byte out (p2os-protocol.md sect. 5-13).
+"""The simulated Pioneer: the robot side of P2OS, byte in, byte out (docs/p2os.md sect. 5-13).
 
 :class:`SimPioneer` is transport-free.  A transport feeds the bytes it reads to
 :meth:`SimPioneer.receive`, calls :meth:`SimPioneer.tick` regularly, and writes what
 :meth:`SimPioneer.pop_output` returns.  Time comes from ``clock`` (``time.monotonic`` by
 default; tests inject a stepped clock and never sleep).
 
-What it does, point by point of the reference's section 13:
+What it does, point by point of docs/p2os.md sect. 13:
 
 * handshake: SYNC0 -> ``FA FB 03 00 00 00``, SYNC1 -> ``FA FB 03 01 00 01``, SYNC2 -> type 2 with
   ``name\\0 Pioneer\\0 subtype\\0``; any out-of-order SYNC restarts it (a SYNC0 is echoed at any

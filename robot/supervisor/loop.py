@@ -63,7 +63,7 @@ class GiveUp(RobotConnectionError):
 
 @dataclass
 class RunRecord:
-    """What a run did: the summary's material (DESIGN.md, ``run --json``)."""
+    """What a run did: the summary's material (docs/design.md, ``run --json``)."""
 
     labels: list = field(default_factory=list)
     moves: str = ""
@@ -422,7 +422,7 @@ def peak_rss_mb() -> float:
 
 
 def summary(record: RunRecord, referee=None) -> dict:
-    """The run's summary (DESIGN.md ``run --json``): labels, moves, collided, through, true_path, ..."""
+    """The run's summary (docs/design.md ``run --json``): labels, moves, collided, through, true_path, ..."""
     from collections import Counter
 
     out = {"labels": list(record.labels), "moves": record.moves, "collided": None, "through": None,

@@ -3,7 +3,7 @@
 :class:`RefereeWorld` is the simulated world (robot/sim/world.py) that also remembers whether
 the robot's body was ever blocked by contact (the world stops a translation AT contact, so
 "blocked" is "touched"; turning a disc never touches) and its closest approach.
-:func:`left_through` judges a true path by the ground truth of DESIGN.md: the robot left the
+:func:`left_through` judges a true path by the ground truth of docs/design.md: the robot left the
 arrangement through a non-entrance side when its centre crossed, from inside the convex hull
 of the start and the obstacle centres to outside, a hull edge that is not the entrance
 (robot/sim/groundtruth.py :func:`hull_and_entrance`).

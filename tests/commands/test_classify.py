@@ -1,4 +1,4 @@
-"""`python -m robot classify`: bad input is one line and exit 2; --json gives DESIGN.md's fields,
+"""`python -m robot classify`: bad input is one line and exit 2; --json gives docs/design.md's fields,
 one line per input of a folder, the perceived corrected state and the run the scalar reference
 gives for it; the same seed gives the same output."""
 import json

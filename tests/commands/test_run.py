@@ -3,7 +3,7 @@
 * SIGTERM in the middle of a motion: exit 0 within 2 s, and the robot -- a simulated Pioneer
   served on a pty by THIS process, so its state is seen from outside the supervisor -- has
   its motors disabled and its session closed (ENABLE 0, CLOSE).
-* ``run --json`` over the simulated Pioneer's pty: the last line is DESIGN.md's summary, and
+* ``run --json`` over the simulated Pioneer's pty: the last line is docs/design.md's summary, and
   scikit-learn was never imported.
 """
 import json

@@ -1,5 +1,5 @@
 """A small P2OS codec for the tests, written from sections 1-3 and 9-11 of the protocol
-reference (p2os-protocol.md); it imports nothing from ``robot``, so a bug shared by
+reference (docs/p2os.md); it imports nothing from ``robot``, so a bug shared by
 robot/p2os's codec and the simulated robot cannot hide behind it."""
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """The CONFIG packet table (robot/p2os/config_packet.py) both ways, against a packet built by
-hand in the field order of p2os-protocol.md sect. 11 with AMRISim's values (sect. 14)."""
+hand in the field order of docs/p2os.md sect. 11 with AMRISim's values (sect. 14)."""
 import struct
 
 import pytest

@@ -1,7 +1,7 @@
 """The P2OS driver against the simulated Pioneer over a real pseudo-terminal and over TCP.
 
 The simulator (robot/sim) is the independent side: every expectation is read from ITS state
-(odometry, motors, session, fault counters) or from p2os-protocol.md, never from the driver.
+(odometry, motors, session, fault counters) or from docs/p2os.md, never from the driver.
 Waits are bounded polls for a condition (``wait_until``); no assertion is about speed.
 """
 import dataclasses

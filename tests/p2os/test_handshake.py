@@ -1,5 +1,5 @@
 """The SYNC handshake (robot/p2os/handshake.py) against scripted robots.  Expected values come
-from p2os-protocol.md (sections 5, 13)."""
+from docs/p2os.md (sections 5, 13)."""
 import collections
 import time
 

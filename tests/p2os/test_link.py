@@ -1,5 +1,5 @@
 """The byte link (robot/p2os/link.py) on a real pty pair: the test holds the master end and plays
-the robot with bytes typed from p2os-protocol.md sect. 2 (not from our encoder); the link opens
+the robot with bytes typed from docs/p2os.md sect. 2 (not from our encoder); the link opens
 the slave through pyserial.  Sent commands arrive byte-exact; good packets are delivered, split
 or not; a partial packet silent for longer than the mid-packet timeout (100 ms, sect. 4) is
 dropped; a packet hidden behind a bogus header is still delivered once the header expires."""

@@ -1,5 +1,5 @@
 """The P2OS packet codec and stream parser (robot/p2os/packet.py) against the byte vectors of
-p2os-protocol.md section 2, and fuzzed."""
+docs/p2os.md section 2, and fuzzed."""
 import pytest
 from hypothesis import given, settings, strategies as st
 

@@ -1,5 +1,5 @@
 """The SIP layout (robot/p2os/sip.py) both ways and the odometry it feeds, against bytes built from
-the tables of p2os-protocol.md sections 9 and 10."""
+the tables of docs/p2os.md sections 9 and 10."""
 import math
 import struct
 

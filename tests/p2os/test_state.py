@@ -1,5 +1,5 @@
 """The state tracker (robot/p2os/state.py): SIP bits, velocities, battery, the pose across a
-controller reset.  Expected values come from p2os-protocol.md (sections 9, 10)."""
+controller reset.  Expected values come from docs/p2os.md (sections 9, 10)."""
 import math
 
 import pytest

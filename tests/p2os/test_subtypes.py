@@ -1,4 +1,4 @@
-"""The subtype table (robot/p2os/subtypes.py) against the factors of p2os-protocol.md sect. 9."""
+"""The subtype table (robot/p2os/subtypes.py) against the factors of docs/p2os.md sect. 9."""
 import math
 
 import pytest

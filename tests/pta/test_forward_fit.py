@@ -1,5 +1,5 @@
 """Fitting the forward models (pta/forward_fit.py, paper Sect. 3.2): known coefficients come back
-from synthetic examples, and the executed step from the sim-camera geometry."""
+from synthetic examples, and the executed step from the simulated camera's geometry (docs/simulated-world.md)."""
 import math
 
 import numpy as np
@@ -53,7 +53,7 @@ def test_fit_y_of_w_falls_back_to_a_line_when_the_parabola_falls():
 
 
 def test_fit_on_the_camera_geometry_finds_the_executed_step(tmp_path):
-    """End to end: a noise-free synthetic dataset from the sim-camera geometry (executed step
+    """End to end: a noise-free synthetic dataset from the simulated camera's geometry (executed step
     0.077 m) -> learning examples -> fit: the step comes back."""
     from robot.dataset import learning_examples, load_dataset, observed_segments
     from tools.fm.synth import write_dataset

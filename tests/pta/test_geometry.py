@@ -33,7 +33,7 @@ def test_width_saturates_inside_the_body_and_distance_clips():
 
 
 def test_bearing_sign_convention():
-    # DESIGN.md: x positive to the robot's right; alpha positive to its left
+    # docs/design.md: x positive to the robot's right; alpha positive to its left
     assert g.x_of_bearing(math.pi / 2) == pytest.approx(-K * math.pi / 2)      # left
     assert g.x_of_bearing(-math.pi / 2) == pytest.approx(K * math.pi / 2)      # right
     assert g.bearing_of_x(100.0) == pytest.approx(-100.0 / K)

@@ -1,6 +1,6 @@
 """Perception (paper Sect. 2.2): unfolding, segmentation, correction, mirror calibration.
 
-Expected values are computed by hand from the geometry (panorama conventions in DESIGN.md,
+Expected values are computed by hand from the geometry (panorama conventions in docs/design.md,
 docs/simulated-world.md Sect. 4) and the paper's equations, never taken from the code's output.
 """
 from __future__ import annotations

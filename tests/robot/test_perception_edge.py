@@ -1,5 +1,5 @@
 """robot/perception.py against things built independently of it: a raw frame painted
-sector by sector from the unfolding geometry (sim-camera.md Sect. 4: panorama row i samples
+sector by sector from the unfolding geometry (docs/simulated-world.md Sect. 4: panorama row i samples
 raw radius r_out - (i + 0.5)(r_out - r_in) / pan_h, column j looks at alpha = -2 pi (j - 785)
 / 1571, forward up, the robot's left on the raw right), the config's values reaching the
 segmenter and the correction, and frames of the wrong size refused."""

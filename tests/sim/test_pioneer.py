@@ -1,5 +1,5 @@
 """The simulated Pioneer (robot/sim/pioneer.py) against the protocol reference
-(p2os-protocol.md), not against itself.
+(docs/p2os.md), not against itself.
 
 Every packet here is built and read by tests/helpers/p2os_wire.py, written from sections 1-3
 and 10-11 of the reference (it imports nothing from robot.p2os), so a bug shared by the codec

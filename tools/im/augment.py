@@ -16,7 +16,7 @@ threshold, costs and tie-break its manifest names, pta/search.py) labels them af
 A copy the search finds no collision-free sequence for is left out, as collect-im leaves out
 such steps.  Only training examples are augmented; every accuracy is measured on perceived
 frames alone.  Measured on the held-out set-ups of ``tools.gen_arrangements --seed 1`` (4729
-frames never trained on; README, 'Inverse model'): IM-DET agreed 88.6 % with the search without
+frames never trained on; docs/method.md, 'Inverse model'): IM-DET agreed 88.6 % with the search without
 augmentation, 89.7 % with mirror images, 90.4 % with mirror images and one turned copy of every
 example and mirror image (7.5 deg), 90.3 % with two.
 """

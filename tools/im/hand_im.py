@@ -9,7 +9,7 @@ tools/im/train_im.py from collect-im data) exists.  The rule, in blob-image pixe
   x 0.1;  q-hat(F, L) = q-hat(F, R) = 0.6 - d: forward until an obstacle ahead covers about
   ``pixels_to_turn`` pixels of that window (about 0.8 m away for a 0.40 m cylinder);
 * q-hat(L, R) = 0.5 + (right-half pixels - left-half pixels) / ``pixels_to_side``: turn away
-  from the side the obstacle ahead is on (x > 0 is the robot's right, DESIGN.md), ties left.
+  from the side the obstacle ahead is on (x > 0 is the robot's right, docs/design.md), ties left.
 
 It is good for a straight corridor and a straight dead end (data/supervisor),
 nothing more; the experiment uses the trained IM.
