@@ -3,8 +3,8 @@
 Expected radii come from Sect. 3, r(delta) = f cos(delta) / (xi + sin(delta)), evaluated
 here, and expected angles from the bearing; the segment boxes are pinned to a pixel-exact
 model (Sect. 6), checked here by a ray cast of every panorama pixel centre written from the
-document; where the external reference script ../shared/reference/sim_camera_check.py is
-present the pins are also checked against it (an extra: it is not part of the project).
+document; where the team's external reference script (outside the project: ``REFERENCE`` below)
+is present the pins are also checked against it (an extra: it is not part of the project).
 """
 import dataclasses
 import math
