@@ -83,7 +83,7 @@ perception:  # unfolding and segmentation
   min_fill: 0.4  # minimum fill ratio, coloured pixels / bounding box (paper: 0.4)
   min_area: 150  # minimum segment area in px (paper: 150)
 correction:  # correction of sensory states
-  model: models/correction.yaml  # correction-model file (relative to the project root; robot/correction_file.py): correction.yaml is what make models fitted on our camera, correction-paper.yaml the paper's (fitted on its camera)
+  model: models/correction.yaml  # correction-model file (relative to the project root; robot/modelfiles/correction.py): correction.yaml is what make models fitted on our camera, correction-paper.yaml the paper's (fitted on its camera)
   occlusion_touch_px: 3.0  # partly hidden segments: one whose side a nearer segment (larger top row) on that side ends within this many columns of, or reaches into, and that is narrower than w-hat(y, h) is cut by it: its width is w-hat alone and its free side stays (null: the paper's average w~ = (w + w-hat) / 2 for every segment)
   merged_ratio: 1.25  # merged segments: one wider than this times w-hat(y, h) is two obstacles of one colour overlapping in view: its width is w-hat alone (null: the paper's average)
 forward:  # forward models

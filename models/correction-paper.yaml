@@ -1,6 +1,6 @@
 # The paper's correction of the initial sensory state (Schenck, Hasenbein, Moeller, Sect. 2.2.2),
 # fitted on 13,000 segments of ITS camera. Written by hand from the paper, not by make models;
-# format: robot/correction_file.py. Use it with config correction.model: models/correction-paper.yaml.
+# format: robot/modelfiles/correction.py. Use it with config correction.model: models/correction-paper.yaml.
 split_y: 135.0
 far: [2.12, 1.35, -197.6]
 near: [3.53, -0.039, -291.4]

@@ -1,6 +1,6 @@
 # Correction of the initial sensory state (paper Sect. 2.2.2) fitted on OUR camera (provenance.command:
 # make models, or the same fit by tools.perception.fit_correction --write); the paper's coefficients
-# (its camera) are in correction-paper.yaml. Format: robot/correction_file.py.
+# (its camera) are in correction-paper.yaml. Format: robot/modelfiles/correction.py.
 split_y: 135.0
 far: [2.671141, 0.235814, -226.157356]
 near: [2.779964, -0.042169, -227.171989]

@@ -1,5 +1,5 @@
 # The paper's visual forward model (Schenck, Hasenbein, Moeller, Sect. 3.2.1).
-# Written by hand from the paper, not by make models; format: robot/models.py.
+# Written by hand from the paper, not by make models; format: robot/modelfiles/fm.py.
 kind: paper
 pan_w: 1571
 forward:

@@ -1,4 +1,4 @@
-# pta-robot inverse model (robot/im_model.py); the arrays are in im-hand.npz
+# pta-robot inverse model (robot/modelfiles/im.py); the arrays are in im-hand.npz
 format: pta-im/1
 tactile_w: 186.2756
 fm_model: null

@@ -1,7 +1,7 @@
 """Fitting the visual forward models to learning examples (paper Sect. 3.2.1).
 
 A learning example is [(s_t, m_t) -> ds] with ds = s_{t+1} - s_t (dx wrapped), as
-``robot.dataset.learning_examples`` returns them.  Both fits are ordinary least squares:
+``robot.datasets.fm.learning_examples`` returns them.  Both fits are ordinary least squares:
 
 * :func:`fit_paper`: the paper's nine coefficients -- for each forward component the
   pair (a, b) of trig(2 pi x / iw)(a y^2 + b y), linear in (a, b); for each rotation the

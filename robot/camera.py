@@ -27,7 +27,7 @@ import cv2
 import numpy as np
 
 from robot.errors import BadInputError, CameraError
-from robot.imagefile import read_image
+from robot.files.imagefile import read_image
 
 IMAGE_EXTENSIONS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".ppm", ".pgm", ".webp")
 

@@ -20,7 +20,7 @@ from typing import Any, Union
 import yaml
 
 from robot.errors import ConfigError
-from robot.yamlfile import read_yaml
+from robot.files.yamlfile import read_yaml
 
 DEFAULT_CONFIG = Path(__file__).resolve().parent.parent / "config.yaml"
 

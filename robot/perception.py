@@ -2,7 +2,7 @@
 
 Holds the unfolding maps (computed once from ``camera.calibration``) and the segmentation
 parameters (``perception``) and the correction model (the file ``correction.model`` names, a
-camera calibration: robot/correction_file.py); the maths is
+camera calibration: robot/modelfiles/correction.py); the maths is
 in :mod:`pta.unfold`, :mod:`pta.segment` and :mod:`pta.correct` (paper Sect. 2.2).
 """
 from __future__ import annotations
@@ -12,7 +12,7 @@ import numpy as np
 from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hue_lut, segment_labels
 from pta.unfold import crop_maps, denoise, unfold, unfold_labels, unfold_maps
 from robot.config import Config
-from robot.correction_file import CorrectionModel, correction_from_config
+from robot.modelfiles.correction import CorrectionModel, correction_from_config
 from robot.errors import BadInputError
 
 
@@ -26,7 +26,7 @@ class Perception:
         that passes the horizon filter); :meth:`perceive` unfolds only rows row0.. .
     box : (x0, y0, x1, y1), the part of the raw frame those rows sample; only it is
         denoised and classified.
-    correction : the correction model of the initial state (robot/correction_file.py).
+    correction : the correction model of the initial state (robot/modelfiles/correction.py).
 
     With nearest-pixel unfolding the raw box is classified first and the colour labels are
     unfolded (:func:`pta.unfold.unfold_labels`, identical segments at a third of the cost);

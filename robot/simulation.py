@@ -103,8 +103,8 @@ def criterion_from_config(cfg, fm: ForwardModel) -> CorridorCriterion:
 def limits_from_config(cfg) -> Limits:
     """Trial and run sizes, the collision veto and the PARTIAL settings of ``simulate``; the tactile
     threshold as every reader takes it (``forward.tactile_w``, else the FM file's ``tactile.w``:
-    :func:`robot.models.tactile_w_from_config`)."""
-    from robot.models import tactile_w_from_config
+    :func:`robot.modelfiles.fm.tactile_w_from_config`)."""
+    from robot.modelfiles.fm import tactile_w_from_config
 
     s = cfg.simulate
     try:
@@ -120,7 +120,7 @@ def limits_from_config(cfg) -> Limits:
 def load_im_for(cfg):
     """The configured IM (``im.model``); a missing file is one line that says what to do."""
     from robot.config import project_path
-    from robot.im_model import inverse_model_from_config
+    from robot.modelfiles.im import inverse_model_from_config
 
     path = project_path(cfg.im.model)
     if not path.is_file():
@@ -139,7 +139,7 @@ def simulation_from_config(cfg, condition: Condition | str | None = None, im=Non
     need_im : load the IM file even for IM-RANDOM (the experiment needs it for DET and PROB);
         default: only when the condition needs it.
     """
-    from robot.models import forward_model_from_config
+    from robot.modelfiles.fm import forward_model_from_config
 
     if condition is None:
         condition = cfg.simulate.condition

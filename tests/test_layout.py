@@ -58,7 +58,8 @@ def test_the_p2os_driver_knows_nothing_of_the_simulator():
 # tests/<folder>/ -> the source folder its tests belong to (tests/README.md)
 TEST_FOLDERS = {"p2os": "robot/p2os", "sim": "robot/sim", "sim/urlhandler": "robot/sim/urlhandler",
                 "commands": "robot/commands", "collect": "robot/collect", "robot": "robot", "pta": "pta",
-                "tools": "tools", "supervisor": "robot/supervisor", "liveview": "robot/liveview"}
+                "tools": "tools", "supervisor": "robot/supervisor", "liveview": "robot/liveview",
+                "files": "robot/files", "modelfiles": "robot/modelfiles", "datasets": "robot/datasets"}
 WHOLE_PACKAGE = {"tools/test_layout.py"}          # tests of a package as a whole, not of one module
 ALIASES = {"cli": "__main__"}                     # robot/__main__.py is the command line
 
@@ -90,3 +91,42 @@ def test_test_files_mirror_the_source():
         if not (path.parent / "__init__.py").is_file():
             bad.append(f"tests/{rel.parent}/ has no __init__.py")
     assert not bad, "; ".join(bad)
+
+
+def private_names_used_across_modules(path: Path, root: Path = ROOT) -> list[str]:
+    """``from robot.x import _y`` and ``mod._y`` (``mod`` a project module this file imported) in
+    ``path``, in line order, each as ``"where: imports|uses name"`` (``where`` relative to ``root``)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
+    project = ("robot", "pta", "tools")
+    modules, out = set(), []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module \
+                and node.module.split(".")[0] in project:
+            for a in node.names:
+                if a.name.startswith("_") and not a.name.startswith("__"):
+                    out.append((node.lineno, f"{path.relative_to(root)}:{node.lineno} imports {node.module}.{a.name}"))
+                else:
+                    modules.add(a.asname or a.name)     # may be a module (from robot.sim import transports)
+        elif isinstance(node, ast.Import):
+            modules |= {a.asname or a.name.split(".")[0] for a in node.names if a.name.split(".")[0] in project}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id in modules \
+                and node.attr.startswith("_") and not node.attr.startswith("__"):
+            out.append((node.lineno, f"{path.relative_to(root)}:{node.lineno} uses {node.value.id}.{node.attr}"))
+    return [text for _, text in sorted(out)]
+
+
+def test_no_private_name_crosses_a_module():
+    """A name with a leading underscore is its module's own: another module that needs it gets a
+    public one (robot/modelfiles/fields.py, robot/datasets/folder.py hold what several share)."""
+    bad = [hit for top in ("robot", "pta", "tools") for p in sorted((ROOT / top).rglob("*.py"))
+           for hit in private_names_used_across_modules(p)]
+    assert bad == []
+
+
+def test_the_private_name_check_sees_both_forms(tmp_path):
+    p = tmp_path / "probe.py"
+    p.write_text("from robot.datasets.fm import _entry\nfrom robot.sim import transports\n"
+                 "transports._secret()\nimport pta.simulate\npta._x\nimport os\nos._exit(0)\n")
+    assert private_names_used_across_modules(p, tmp_path) == [
+        "probe.py:1 imports robot.datasets.fm._entry", "probe.py:3 uses transports._secret", "probe.py:5 uses pta._x"]

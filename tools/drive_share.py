@@ -70,7 +70,7 @@ def drive_one(cfg, path: Path, im, seed: int, cycles: int, picture: Path | None 
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, with_overrides
-    from robot.im_model import load_im
+    from robot.modelfiles.im import load_im
 
     p = argparse.ArgumentParser(prog="python -m tools.drive_share", description=__doc__.splitlines()[0])
     p.add_argument("--config", default=None)
@@ -87,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
     cfg = with_overrides(load_config(args.config), {"supervisor": {"sim_time_scale": args.time_scale}})
     if args.im:
         cfg = with_overrides(cfg, {"im": {"model": args.im}})
-    from robot.im_model import inverse_model_from_config
+    from robot.modelfiles.im import inverse_model_from_config
 
     im, _ = inverse_model_from_config(cfg)
     del load_im

@@ -17,7 +17,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from robot.imagefile import write_image
+from robot.files.imagefile import write_image
 
 # BGR colours
 BLACK = (0, 0, 0)

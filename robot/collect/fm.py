@@ -5,7 +5,7 @@ For each movement sequence the robot is put in front of a set-up of one or two o
 systematically between sequences; robot/collect/stage.py), then executes a random motor
 sequence (robot/collect/walk.py), perceiving after every step.  Each obstacle is associated
 between perception t and t+1 (robot/collect/tracker.py), and the sequence is stored with
-robot.dataset (crash-safe, resumable; robot/collect/recorder.py): raw segments per track --
+robot.datasets.fm (crash-safe, resumable; robot/collect/recorder.py): raw segments per track --
 the paper applies no correction (Sect. 2.2.2) to the FM's training data --, moves, dropped
 counts, odometry from the driver and, in the simulated world, the true pose.
 
@@ -28,7 +28,7 @@ from robot.collect.summary import FmSummary, summarize
 from robot.collect.tracker import Tracker
 from robot.collect.walk import WalkParams, draw_plan, execute_or_stall, safe_move
 from robot.config import Config, with_overrides
-from robot.dataset import DatasetWriter, SequenceBuilder
+from robot.datasets.fm import DatasetWriter, SequenceBuilder
 from robot.errors import BadInputError
 
 
@@ -42,7 +42,7 @@ def collect_fm(cfg: Config, out_dir: str | Path, n_sequences: int | None = None,
     ----------
     cfg : the configuration (robot.port decides simulated world vs real robot; collect_fm section).
     n_sequences : sequences the dataset must hold (default collect_fm.sequences); those already
-        complete in ``out_dir`` are skipped (robot.dataset: the files are the truth).
+        complete in ``out_dir`` are skipped (robot.datasets.fm: the files are the truth).
     seed : seeds every sequence's draws (motor sequence, execution and camera noise) with (seed, index).
     world : a robot.sim.world.World to drive in (simulated port only; default: one built here,
         whose execution noise is then reseeded per sequence).
@@ -100,7 +100,7 @@ def collect_fm(cfg: Config, out_dir: str | Path, n_sequences: int | None = None,
 
 
 def record_sequence(index, seed, path, arr, stage, perception, color_index, params, cfg, stop):
-    """One FM movement sequence in set-up ``arr`` (a robot.dataset.Sequence), or None when ``stop`` was set."""
+    """One FM movement sequence in set-up ``arr`` (a robot.datasets.fm.Sequence), or None when ``stop`` was set."""
     move_rng, world_rng, camera_rng = sequence_rngs(seed, index)
     plan = draw_plan(move_rng, params)
     stage.place(arr, index, world_rng, camera_rng)

@@ -12,11 +12,11 @@ when the set-ups are loaded (one line naming the file).
 At each of ``steps`` real steps (paper: 100) the robot perceives (the RAW segments: the paper
 applies no correction to IM training data, Sect. 2.2.2), runs the short-term search
 (pta/search.py) on the perceived state with the configured FM (``forward.model``, its
-correction setting: robot.models.forward_model_from_config) and tactile threshold
-(robot.models.tactile_w_from_config: ``forward.tactile_w``, else the FM file's), stores (state, label, cost,
+correction setting: robot.modelfiles.fm.forward_model_from_config) and tactile threshold
+(robot.modelfiles.fm.tactile_w_from_config: ``forward.tactile_w``, else the FM file's), stores (state, label, cost,
 each first move's least cost, feasible, start_contact, best sequence),
 then makes one real move of the IM walk (robot/collect/im_walk.py).  A stall (contact) ends
-the start early.  Stored with robot/im_dataset.py (crash-safe, resumable; robot/collect/
+the start early.  Stored with robot/datasets/im.py (crash-safe, resumable; robot/collect/
 recorder.py): a rerun skips the complete starts, and start ``i`` draws only from Generators
 seeded by (seed, i), so a resumed collection records what an uninterrupted one would.
 """
@@ -39,8 +39,8 @@ from robot.collect.stage import load_set_ups, open_stage
 from robot.collect.walk import execute_or_stall
 from robot.config import Config, project_path, with_overrides
 from robot.errors import BadInputError
-from robot.im_dataset import NO_LABEL, ImDatasetWriter, ImSequence
-from robot.models import tactile_w_from_config
+from robot.datasets.im import NO_LABEL, ImDatasetWriter, ImSequence
+from robot.modelfiles.fm import tactile_w_from_config
 
 
 def search_costs(cfg: Config) -> SearchCosts:
@@ -112,7 +112,7 @@ def collect_im(cfg: Config, out_dir: str | Path, n_starts: int | None = None, se
     set_ups : folder of set-up files (default collect_im.set_ups).
     steps, time_scale : this run's collect_im.steps and collect_im.time_scale (checked as the config checks them).
     """
-    from robot.models import forward_model_from_config
+    from robot.modelfiles.fm import forward_model_from_config
     from robot.perception import Perception
 
     t_start = time.monotonic()

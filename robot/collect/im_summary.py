@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.im_dataset import load_im_dataset
+from robot.datasets.im import load_im_dataset
 
 PAPER_LABELS = {"F": 1300, "L": 2400, "R": 1100}      # paper Sect. 3.3.2, "ca."
 PAPER_STARTS, PAPER_STEPS = 48, 100

@@ -35,7 +35,7 @@ import numpy as np
 from pta.moves import Move
 from robot.collect.walk import safe_move
 from robot.config import Config
-from robot.models import tactile_w_from_config
+from robot.modelfiles.fm import tactile_w_from_config
 
 WHY = ("random", "seek", "backoff")
 

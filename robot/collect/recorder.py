@@ -1,6 +1,6 @@
 """The dataset loop every collection mode shares: seeded Generators per sequence, perceive, record.
 
-A collection records sequences 0..n-1 into a robot.dataset folder; those already complete
+A collection records sequences 0..n-1 into a robot.datasets.fm folder; those already complete
 are skipped (the files are the truth), so a rerun resumes.  Sequence ``index`` draws from
 Generators seeded by (seed, index) only, so a resumed collection records what an
 uninterrupted one would.
@@ -37,7 +37,7 @@ def odometry(robot) -> tuple[float, float, float]:
 def record_all(writer, todo: list[int], n_total: int, record_one: Callable, desc: str,
                progress: bool = True, stop: threading.Event | None = None) -> tuple[int, bool]:
     """Record each sequence of ``todo`` with ``record_one(index, stop) -> (sequence or None, note)``
-    and write it (robot.dataset.DatasetWriter, crash-safe); a progress bar on stderr.
+    and write it (robot.datasets.fm.DatasetWriter, crash-safe); a progress bar on stderr.
 
     Returns (sequences recorded, interrupted): ``record_one`` returns None when ``stop`` was set.
     """

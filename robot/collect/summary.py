@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from pta.moves import Move
-from robot.dataset import load_dataset
+from robot.datasets.fm import load_dataset
 
 PAPER_EXAMPLES = {"F": 6300, "L": 3100, "R": 3600}     # paper Sect. 3.2.1
 PAPER_SEQUENCES = 120

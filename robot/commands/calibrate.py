@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pta.mirror import find_mirror
 from robot.errors import BadInputError
-from robot.imagefile import read_image
+from robot.files.imagefile import read_image
 
 
 def add_arguments(parser) -> None:

@@ -74,7 +74,7 @@ def record(source: str, s0: np.ndarray, result, condition, seconds: float, seed:
 
 
 def run(args, cfg) -> int:
-    from robot.imagefile import read_image
+    from robot.files.imagefile import read_image
     from robot.perception import Perception
     from robot.simulation import parse_condition, perceive_start, simulation_from_config
 

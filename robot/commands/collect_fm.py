@@ -2,7 +2,7 @@
 
 The forward-model training collection (paper Sect. 3.2.1, robot/collect/fm.py): random motor
 sequences in front of the FM set-ups, perceived after every step, written as a dataset
-(robot/dataset.py) into ``--out`` (default runs/fm).  With the default config (robot.port
+(robot/datasets/fm.py) into ``--out`` (default runs/fm).  With the default config (robot.port
 ``sim://``) the in-process simulated Pioneer drives in the simulated world, ``--time-scale``
 times faster than real time; with a real port the operator is told where to put the
 obstacles before each sequence and presses Enter.

@@ -3,7 +3,7 @@
 The inverse-model training collection (paper Sect. 3.3.2, robot/collect/im.py): from every
 start (set-up x viewing direction) a walk of ``--steps`` real moves, with a short-term search
 on the raw perceived state before each; (state, label, what the search said) written as an
-IM dataset (robot/im_dataset.py) into ``--out`` (default runs/im).  With the default config
+IM dataset (robot/datasets/im.py) into ``--out`` (default runs/im).  With the default config
 (robot.port ``sim://``) the in-process simulated Pioneer drives in the simulated world,
 ``--time-scale`` times faster than real time; with a real port the operator is told where to
 put the obstacles (and where the robot stands, facing where) before each start and presses

@@ -12,7 +12,7 @@ import json
 
 import numpy as np
 
-from robot.imagefile import read_image, write_image
+from robot.files.imagefile import read_image, write_image
 from robot.perception import Perception, annotate
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from robot.errors import BadInputError
-from robot.imagefile import write_image
+from robot.files.imagefile import write_image
 
 CONFIG_FLAGS = {"--seed": "camera.sim.seed"}   # flag -> config key it overrides (robot/__main__.py)
 

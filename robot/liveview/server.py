@@ -67,7 +67,7 @@ class LiveView(Watcher):
         unfolding of snapshots that carry no panorama) and the blob image of those that carry none
         (``blob_mapping``: the IM's pta.blob.BlobMapping; default: the one ``im`` configures)."""
         from pta.blob import draw
-        from robot.im_model import blob_mapping_from_config
+        from robot.modelfiles.im import blob_mapping_from_config
         from robot.perception import Perception
 
         if blob_mapping is None:

@@ -24,7 +24,7 @@ from typing import NamedTuple
 import numpy as np
 
 from robot.errors import BadInputError
-from robot.yamlfile import read_yaml
+from robot.files.yamlfile import read_yaml
 
 COLORS = ("red", "green", "yellow")
 LABELS = ("corridor", "dead_end")

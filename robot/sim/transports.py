@@ -266,10 +266,10 @@ class InProcessRobot(_Server):
             if self.port is not None:
                 raise OSError(errno.EBUSY, "already open")
             self.port = port
-            port._rxbuf = bytearray()
+            self._rxbuf = bytearray()             # the port reads it, the robot thread appends to it
         with self.lock:                           # (never inside rx: the robot thread takes them in turn)
             self.robot.new_client()
-        return port._rxbuf
+        return self._rxbuf
 
     def disconnect(self, port) -> None:
         with self.rx:
@@ -293,7 +293,7 @@ class InProcessRobot(_Server):
         if out:
             with self.rx:
                 if self.port is not None:
-                    self.port._rxbuf += out
+                    self._rxbuf += out
                     self.rx.notify_all()
 
     def _close(self) -> None:

@@ -12,7 +12,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from robot.imagefile import write_image
+from robot.files.imagefile import write_image
 
 _COLORS = {"red": (40, 40, 220), "green": (40, 160, 40), "yellow": (0, 200, 230)}
 _FONT = cv2.FONT_HERSHEY_SIMPLEX

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.imagefile import write_image
+from robot.files.imagefile import write_image
 
 
 class Recorder:

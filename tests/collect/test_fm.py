@@ -23,7 +23,7 @@ from pta.moves import Move, parse_moves
 from robot.collect import (WalkParams, collect_fm, draw_plan, operator_instructions, safe_move,
                            sequence_rngs)
 from robot.config import load_config
-from robot.dataset import load_dataset
+from robot.datasets.fm import load_dataset
 from robot.sim.arrangement import load_arrangement
 from robot.sim.world import World
 from tests.helpers.kill_resume import assert_untouched, kill_when_written, sequence_files
@@ -403,7 +403,7 @@ def test_operator_is_told_distance_and_bearing_of_each_obstacle():
 
 
 def test_real_robot_path_asks_the_operator_before_each_sequence(tmp_path, set_up_dir):
-    from robot.imagefile import write_image
+    from robot.files.imagefile import write_image
     from robot.sim.omnicam import OmniCamera
     from robot.sim.transports import serve_tcp
 

@@ -24,8 +24,8 @@ from robot.collect.im import collect_im, start_pose
 from robot.collect.im_walk import ImWalkParams, next_move
 from robot.collect.recorder import sequence_rngs
 from robot.config import load_config
-from robot.im_dataset import NO_LABEL, load_im_dataset
-from robot.models import load_model
+from robot.datasets.im import NO_LABEL, load_im_dataset
+from robot.modelfiles.fm import load_model
 from robot.sim.arrangement import load_arrangement
 from tests.helpers.kill_resume import assert_untouched, kill_when_written, sequence_files
 
@@ -288,7 +288,7 @@ def test_real_robot_path_asks_the_operator_before_each_start(tmp_path, set_up_di
     """A real port (TCP to a simulated Pioneer) and an image-file camera: the operator is told,
     before each start, where each obstacle goes relative to the robot as that start faces
     (the centroid start, heading turned by 45 deg per direction); no true pose is recorded."""
-    from robot.imagefile import write_image
+    from robot.files.imagefile import write_image
     from robot.sim.omnicam import OmniCamera
     from robot.sim.transports import serve_tcp
     from robot.sim.world import World

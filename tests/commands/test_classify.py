@@ -106,7 +106,7 @@ def test_json_one_line_per_input_of_a_folder_equal_to_perception_and_the_referen
     assert [r["input"] for r in recs] == [str(folder / n) for n in sorted(names)]
     cfg = load_config(cfg_file)
     cam, perception = OmniCamera.from_config(cfg), Perception(cfg)
-    from robot.models import forward_model_from_config
+    from robot.modelfiles.fm import forward_model_from_config
     fm = forward_model_from_config(cfg)
     for r, n in zip(recs, sorted(names)):
         assert {"label", "input", "trials", "fm_invocations", "im_invocations", "sequence", "obstacles",

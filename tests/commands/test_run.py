@@ -20,7 +20,7 @@ import pytest
 import yaml
 
 from robot.config import load_config
-from robot.imagefile import write_image
+from robot.files.imagefile import write_image
 from robot.sim.arrangement import load_arrangement
 from robot.sim.omnicam import OmniCamera
 from robot.sim.pioneer import Session

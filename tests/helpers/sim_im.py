@@ -30,7 +30,7 @@ def hand_im(tactile_w: float = 215.0) -> InverseModel:
 
 def write_config(folder: Path, im_path: Path | None = None, extra: str = "") -> Path:
     """A config file whose IM is ``im_path`` (a hand IM written there if it does not exist)."""
-    from robot.im_model import save_im
+    from robot.modelfiles.im import save_im
 
     folder = Path(folder)
     im_path = Path(im_path) if im_path is not None else folder / "im.npz"

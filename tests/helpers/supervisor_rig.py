@@ -11,7 +11,7 @@ import numpy as np
 from pta.blob import BlobMapping
 from robot.camera import open_camera
 from robot.config import load_config, with_overrides
-from robot.models import tactile_w_from_config
+from robot.modelfiles.fm import tactile_w_from_config
 from robot.perception import Perception
 from robot.supervisor.loop import Supervisor
 from robot.supervisor.simlink import SimLink, simulated_world

@@ -37,8 +37,8 @@ import numpy as np
 import pytest
 
 from pta.blob import draw
-from robot.im_model import blob_mapping_from_config
-from robot.imagefile import read_image
+from robot.modelfiles.im import blob_mapping_from_config
+from robot.files.imagefile import read_image
 from robot.config import load_config
 from robot.perception import Perception
 

@@ -1,5 +1,5 @@
 """The correction of partly hidden segments (pta.correct, touch_px), by hand on built segments;
-on rendered frames against the world's truth: tests/robot/test_correction_file_rendered.py."""
+on rendered frames against the world's truth: tests/modelfiles/test_correction_rendered.py."""
 import numpy as np
 import pytest
 

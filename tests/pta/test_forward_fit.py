@@ -55,7 +55,7 @@ def test_fit_y_of_w_falls_back_to_a_line_when_the_parabola_falls():
 def test_fit_on_the_camera_geometry_finds_the_executed_step(tmp_path):
     """End to end: a noise-free synthetic dataset from the simulated camera's geometry (executed step
     0.077 m) -> learning examples -> fit: the step comes back."""
-    from robot.dataset import learning_examples, load_dataset, observed_segments
+    from robot.datasets.fm import learning_examples, load_dataset, observed_segments
     from tools.fm.synth import write_dataset
 
     write_dataset(tmp_path / "ds", 16, seed=3, noise_sd=0.0, motion_noise=0.0, step_m=0.077)

@@ -14,7 +14,7 @@ from pta.geometry import width_at, x_of_bearing
 from pta.moves import Move, format_moves, parse_moves
 from pta.search import SearchCosts, SearchResult, label_many, short_term_search
 from robot.config import project_path
-from robot.models import load_model
+from robot.modelfiles.fm import load_model
 
 F, L, R = int(Move.FORWARD), int(Move.LEFT), int(Move.RIGHT)
 T = 215.0                      # the paper's tactile threshold, px

@@ -11,7 +11,7 @@ from pta.moves import Move, format_moves, parse_moves
 from pta.simulate import (CONDITIONS, Condition, CorridorCriterion, Limits, PartialFrom, PartialTurns, TrialEnd,
                           net_rotation_deg, progress_m, simulate_run)
 from pta.simulate_fast import CircleSpanIM, simulate_run_fast, simulate_runs, spawn_generators
-from robot.models import load_model
+from robot.modelfiles.fm import load_model
 
 PAPER = ForwardModel(PaperFM(), None)                     # rotations exactly (0, +-60, 0)
 ONE = Limits(max_trials=1)

@@ -9,7 +9,7 @@ import dataclasses
 
 import numpy as np
 
-from robot.correction_file import CorrectionModel, save_correction
+from robot.modelfiles.correction import CorrectionModel, save_correction
 import pytest
 
 from robot.config import load_config

@@ -54,7 +54,7 @@ import yaml
 
 from robot.config import DEFAULT_CONFIG, project_path
 from robot.errors import ConfigError
-from robot.yamlfile import read_yaml
+from robot.files.yamlfile import read_yaml
 from tools.bench.core import Bench
 
 GOAL_PCT = 5.0
@@ -272,7 +272,7 @@ def _snapshot(cfg):
     """A snapshot as the supervisor publishes one, of a rendered frame of corridor-01 (with its panorama)."""
     from pta.blob import draw
     from robot.commands.perceive import render_world
-    from robot.im_model import blob_mapping_from_config
+    from robot.modelfiles.im import blob_mapping_from_config
     from robot.perception import Perception
     from robot.snapshot import CycleSnapshot
 

@@ -100,7 +100,7 @@ def run(fm: ForwardModel, tactile_w: float, n: int, seed: int, costs: SearchCost
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config
-    from robot.models import forward_model_from_config, tactile_w_from_config
+    from robot.modelfiles.fm import forward_model_from_config, tactile_w_from_config
 
     ap = argparse.ArgumentParser(prog="python -m tools.bench.bench_search", description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=200, help="random states (calls), default 200")
@@ -141,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
 # --------------------------------------------------------------------------- make bench
 def benchmarks(cfg) -> list:
     from robot.collect.im import search_costs
-    from robot.models import forward_model_from_config, tactile_w_from_config
+    from robot.modelfiles.fm import forward_model_from_config, tactile_w_from_config
 
     fm = forward_model_from_config(cfg)
     tw = tactile_w_from_config(cfg)

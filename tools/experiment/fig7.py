@@ -41,7 +41,7 @@ def picture(cfg, world: str, condition: str | None, seed: int, frame_seed: int |
 def main(argv) -> int:
     from robot.config import load_config
     from robot.errors import PtaError, report_error
-    from robot.imagefile import write_image
+    from robot.files.imagefile import write_image
 
     ap = argparse.ArgumentParser(prog="python -m tools.experiment.fig7", description=__doc__.splitlines()[0])
     ap.add_argument("--world", required=True, help="arrangement YAML")

@@ -92,7 +92,7 @@ def git_commit() -> str:
 
 def provenance(command: str, cfg, n_runs: int, seconds: float) -> str:
     """The header of every results file: command, commit, models, criterion, size, time."""
-    from robot.models import tactile_w_from_config
+    from robot.modelfiles.fm import tactile_w_from_config
 
     crit = {k: getattr(cfg.simulate, k) for k in CRITERION_KEYS}
     return "\n".join([

@@ -87,7 +87,7 @@ def range_test(model: ForwardModel, cam: Camera, distances=(2.0, 3.0, 4.0), step
 
 
 # --------------------------------------------------------------------------- the report
-def _label(path: Path | None, model: ForwardModel) -> str:
+def model_label(path: Path | None, model: ForwardModel) -> str:
     return f"{path.name} ({model.kind})" if path is not None else f"built-in {model.kind} (assumed)"
 
 

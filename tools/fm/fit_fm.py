@@ -16,14 +16,14 @@ import argparse
 import sys
 
 from pta.forward import ForwardModel
-from robot.dataset import load_dataset
-from tools.fm.fitting import _provenance, fit_dataset, print_table
+from robot.datasets.fm import load_dataset
+from tools.fm.fitting import fit_dataset, print_table, provenance
 
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
     from robot.errors import BadInputError, report_error
-    from robot.models import save_model
+    from robot.modelfiles.fm import save_model
 
     ap = argparse.ArgumentParser(prog="python -m tools.fm.fit_fm", description=__doc__.splitlines()[0])
     ap.add_argument("--dataset", required=True, help="dataset folder (collect-fm output)")
@@ -47,10 +47,10 @@ def main(argv: list[str] | None = None) -> int:
     s, m, ds = fit.examples
     n = fit.n_examples
     try:
-        p1 = save_model(project_path(args.out), paper, pstats, _provenance(ds_, n, "tools.fit_fm (paper forms)"),
+        p1 = save_model(project_path(args.out), paper, pstats, provenance(ds_, n, "tools.fit_fm (paper forms)"),
                         header="Visual FM, the paper's forms (Sect. 3.2.1), fitted by tools/fm/fit_fm.py.")
         p2 = save_model(project_path(args.out_geometric), geo, gstats,
-                        _provenance(ds_, n, "tools.fit_fm (geometric)"),
+                        provenance(ds_, n, "tools.fit_fm (geometric)"),
                         header="Visual FM, range-correct geometric model (pta/forward.py), "
                                "fitted by tools/fm/fit_fm.py.")
         print(f"wrote {p1}\nwrote {p2}")

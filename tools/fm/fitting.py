@@ -10,7 +10,7 @@ import numpy as np
 
 from pta.forward import GeometricFM, PaperFM
 from pta.forward_fit import fit_geometric, fit_paper
-from robot.dataset import learning_examples, observed_segments
+from robot.datasets.fm import learning_examples, observed_segments
 
 PAPER = PaperFM()
 
@@ -25,7 +25,7 @@ class FitResult:
     geometric_stats: dict
     wy_lin: tuple[float, float, float, float]   # y = a1 w + b1 and w = a2 y + b2 of the data
     n_examples: int
-    examples: tuple                             # (s, m, ds) as robot.dataset.learning_examples
+    examples: tuple                             # (s, m, ds) as robot.datasets.fm.learning_examples
 
 
 def fit_dataset(dataset, radius_m: float) -> FitResult:
@@ -41,7 +41,7 @@ def fit_dataset(dataset, radius_m: float) -> FitResult:
     return FitResult(paper, pstats, geo, gstats, (float(a1), float(b1), float(a2), float(b2)), len(s), (s, m, ds))
 
 
-def _provenance(dataset, n: int, what: str) -> dict:
+def provenance(dataset, n: int, what: str) -> dict:
     return {"source": what, "dataset": str(dataset.path), "dataset_meta": dataset.meta,
             "sequences": len(dataset), "date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
             "n_examples": n}

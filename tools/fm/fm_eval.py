@@ -21,15 +21,15 @@ import sys
 from pathlib import Path
 
 from pta.forward import CorrectionStep, ForwardModel, GeometricFM
-from robot.dataset import load_dataset
+from robot.datasets.fm import load_dataset
 from tools.fm.camera import Camera
-from tools.fm.evaluation import HORIZON, _label, default_models, report
+from tools.fm.evaluation import HORIZON, default_models, model_label, report
 
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import DEFAULT_CONFIG, load_config
     from robot.errors import BadInputError, report_error
-    from robot.models import load_model
+    from robot.modelfiles.fm import load_model
 
     ap = argparse.ArgumentParser(prog="python -m tools.fm.fm_eval", description=__doc__.splitlines()[0])
     ap.add_argument("--dataset", default=None, help="dataset folder for the 50-step test (omit: range test only)")
@@ -47,7 +47,7 @@ def main(argv: list[str] | None = None) -> int:
         models = []
         for p in paths:
             model = ForwardModel(load_model(p)[0])
-            models.append((_label(p, model), model))
+            models.append((model_label(p, model), model))
         if not any(m.kind == "geometric" for _, m in models):
             models.append(("built-in geometric (assumed)", ForwardModel(GeometricFM(
                 radius_m=cfg.world.obstacle_diameter_m / 2,

@@ -26,7 +26,7 @@
    forms), fm-geometric.yaml (the geometric model) and fm.yaml (the chosen one), each with
    its fit statistics, its 50-step and range results and provenance (dataset, seed, date,
    examples), and ``correction_step``: the chosen setting in fm.yaml, and for a sibling
-   the better of its own two by the same rule (robot.models.forward_model_from_config uses
+   the better of its own two by the same rule (robot.modelfiles.fm.forward_model_from_config uses
    it unless the config's forward.correction_step overrides it); fm.yaml also records the
    choice and its rule.  Each also gets a ``tactile`` block, the tactile threshold for our
    camera (:func:`make_tactile`, tools/fm/tactile.py: the width of an obstacle at the
@@ -165,7 +165,7 @@ def evaluate(fit, cfg, dataset, distances, tolerance: float, min_steps: int, out
 
     contact_w : px, where the range test's drive ends (the paper's 215 px by default: fixed, so the
     choice of the FM does not depend on the tactile threshold that is derived from it)."""
-    from robot.models import load_model
+    from robot.modelfiles.fm import load_model
     from robot.config import project_path
     from tools.fm.evaluation import report
     from tools.fm.camera import Camera
@@ -212,7 +212,7 @@ def write_models(out_dir: Path, fit, dataset, cands: dict, chosen: Candidate, re
                  min_steps: int, tactile: dict | None = None) -> list[Path]:
     """fm-paperfit.yaml, fm-geometric.yaml and fm.yaml (the chosen one) with provenance, and each
     with the ``tactile`` block (:func:`make_tactile`) when given."""
-    from robot.models import save_model
+    from robot.modelfiles.fm import save_model
 
     date = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
     base = {"source": "tools.make_models", "dataset": _relative(dataset.path), "seed": seed,
@@ -317,7 +317,7 @@ def print_notes(cfg, out_models: str, chosen: Candidate) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
-    from robot.dataset import load_dataset
+    from robot.datasets.fm import load_dataset
     from robot.errors import BadInputError, report_error
     from tools.fm.fitting import fit_dataset, print_table
 

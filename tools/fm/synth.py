@@ -8,7 +8,7 @@ import numpy as np
 
 from pta import geometry
 from pta.moves import Move
-from robot.dataset import DatasetWriter, SequenceBuilder
+from robot.datasets.fm import DatasetWriter, SequenceBuilder
 from tools.fm.camera import Camera
 
 COLORS = ("red", "green", "yellow")

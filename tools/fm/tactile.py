@@ -6,7 +6,7 @@ imagined robot touches an obstacle when its centre is d = r_clear + R away (r_cl
 ``forward.tactile_clearance_m``, R = half of ``world.obstacle_diameter_m``), and an obstacle
 there is w = w0 + 2K asin(R / d) px wide (pta.geometry.width_at; w0 = the camera's width
 offset, the geometric FM fit's ``w_offset``).  ``make models`` writes the result as the
-``tactile`` block of the FM files (robot.models.tactile_w_from_config reads it).
+``tactile`` block of the FM files (robot.modelfiles.fm.tactile_w_from_config reads it).
 """
 from __future__ import annotations
 

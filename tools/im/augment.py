@@ -30,7 +30,7 @@ from typing import Callable
 import numpy as np
 
 from pta import geometry
-from robot.im_dataset import NO_LABEL
+from robot.datasets.im import NO_LABEL
 from tools.im.examples import Examples, IMDatasetError
 
 
@@ -89,7 +89,7 @@ def search_labeller(meta: dict, where: str, tactile_w: float, cfg=None) -> Label
     from pta.search import SearchCosts, label_many
     from robot.collect.im import file_sha256
     from robot.config import load_config, project_path
-    from robot.models import forward_model_from_config
+    from robot.modelfiles.fm import forward_model_from_config
 
     off = "; or set im.augment_mirror: false and im.augment_turns: 0"
     for key in ("fm_model", "fm_correction", "search"):

@@ -91,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     from pta.blob import draw
     from robot.config import load_config
     from robot.errors import BadInputError, report_error
-    from robot.im_model import blob_mapping_from_config
+    from robot.modelfiles.im import blob_mapping_from_config
     from tools.im.augment import augmenter
     from tools.im.examples import dataset_tactile_w, load_examples
 

@@ -1,6 +1,6 @@
 """The IM training examples and agreement scores, shared by the IM tools (train_im, cv_im, make_im).
 
-An IM dataset folder (tools/im/train_im.py's docstring gives the format; robot/im_dataset.py
+An IM dataset folder (tools/im/train_im.py's docstring gives the format; robot/datasets/im.py
 writes it) read as labelled examples (:func:`load_examples`), each module's examples and
 targets (:func:`module_targets`: ``im.targets`` labels or ties), and IM-DET's and each
 module's agreement with the search, strict and with any equally cheap optimal first move
@@ -8,7 +8,6 @@ module's agreement with the search, strict and with any equally cheap optimal fi
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,16 +15,14 @@ import numpy as np
 
 from pta.inverse import PAIRS, decide_det
 from robot.errors import BadInputError
-from robot.im_dataset import NO_LABEL, label_not_optimal
-from robot.npzfile import read_npz
-from robot.yamlfile import read_yaml
+from robot.datasets.folder import complete_indices, seq_name
+from robot.datasets.im import NO_LABEL, label_not_optimal
+from robot.files.npzfile import read_npz
+from robot.files.yamlfile import read_yaml
 
 FORMATS = ("pta-im-dataset/1", "pta-im-dataset/2")      # 2: with first_costs
 TARGETS = ("labels", "ties")
 COMPONENT_RULES = ("min-mse", "one-se")
-
-_SEQ_RE = re.compile(r"^seq-(\d{5})\.npz$")
-
 
 class IMDatasetError(BadInputError):
     """An IM dataset folder, manifest or sequence file that cannot be used."""
@@ -106,7 +103,7 @@ def load_examples(folder: str | Path) -> Examples:
     meta = data.get("meta") or {}
     if not isinstance(meta, dict):
         raise IMDatasetError(f"{mpath}: meta: expected a mapping, got {meta!r}")
-    files = sorted((int(m.group(1)), p) for p in folder.iterdir() if (m := _SEQ_RE.match(p.name)))
+    files = [(i, folder / seq_name(i)) for i in complete_indices(folder)]
     if not files:
         raise IMDatasetError(f"{folder}: no seq-NNNNN.npz files")
     seqs = [_load_sequence(p, i, costs) for i, p in files]
@@ -129,8 +126,8 @@ def load_examples(folder: str | Path) -> Examples:
 
 def dataset_tactile_w(ex: Examples, cfg, where: str) -> float:
     """The threshold the dataset's labels were searched with: its meta's ``tactile_w``, else the
-    config's (robot.models.tactile_w_from_config); IMDatasetError naming ``where`` when not a positive number."""
-    from robot.models import tactile_w_from_config
+    config's (robot.modelfiles.fm.tactile_w_from_config); IMDatasetError naming ``where`` when not a positive number."""
+    from robot.modelfiles.fm import tactile_w_from_config
 
     tw = ex.meta["tactile_w"] if "tactile_w" in ex.meta else tactile_w_from_config(cfg)
     if isinstance(tw, bool) or not isinstance(tw, (int, float)) or not tw > 0:

@@ -49,8 +49,8 @@ def hand_im(blob: BlobMapping, tactile_w: float, half_width: int = 8, pixels_to_
 
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
-    from robot.im_model import blob_mapping_from_config, save_im
-    from robot.models import tactile_w_from_config
+    from robot.modelfiles.im import blob_mapping_from_config, save_im
+    from robot.modelfiles.fm import tactile_w_from_config
 
     p = argparse.ArgumentParser(prog="python -m tools.im.hand_im", description=__doc__.splitlines()[0])
     p.add_argument("--config", default=None)

@@ -84,7 +84,7 @@ def train(dataset: Path, model: Path, config: str | None, seed: int, plots: str 
     import yaml
 
     from robot.config import DEFAULT_CONFIG, load_config
-    from robot.yamlfile import read_yaml
+    from robot.files.yamlfile import read_yaml
 
     root = DEFAULT_CONFIG.parent        # run from the project root: the provenance names the dataset relative to it
     cmd = [sys.executable, "-m", TRAIN_MODULE, _relative(dataset), "--out", str(Path(model).resolve()),
@@ -104,7 +104,7 @@ def train(dataset: Path, model: Path, config: str | None, seed: int, plots: str 
 
 def add_provenance(model_path: Path, dataset: Path, extra: dict) -> None:
     """Rewrite the sidecar with the collection's provenance (and held-out scores) added."""
-    from robot.im_model import load_im, save_im
+    from robot.modelfiles.im import load_im, save_im
 
     model, meta = load_im(model_path)
     meta = {k: v for k, v in meta.items() if k not in ("format", "tactile_w", "n_components")}
@@ -133,8 +133,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
     from robot.errors import BadInputError, RobotError, report_error
-    from robot.im_dataset import load_im_dataset
-    from robot.im_model import load_im
+    from robot.datasets.im import load_im_dataset
+    from robot.modelfiles.im import load_im
 
     args = build_parser().parse_args(argv)
     t0 = time.monotonic()

@@ -4,7 +4,7 @@
                              [--max-components K] [--plots DIR]
 
 DATASET is a folder written by the IM collection (``collect-im``, the short-term searches
-of paper Sect. 3.3.2), following the conventions of robot/dataset.py::
+of paper Sect. 3.3.2), following the conventions of robot/datasets/fm.py::
 
     DATASET/manifest.yaml    format: pta-im-dataset/2 (or /1: no first_costs)
                              meta: {tactile_w: 215.0, fm_model: models/fm.yaml, ...}  (the search's)
@@ -48,7 +48,7 @@ Steps:
    label) and, with format 2, ``any_optimal`` (the IM's move is one of the equally cheap
    optimal first moves; for a module: its preferred move is optimal, on the examples where
    either is); written to the model's YAML sidecar with the chosen components and the CV
-   table.  The model (trained on the training arrangements) is saved with robot/im_model.py.
+   table.  The model (trained on the training arrangements) is saved with robot/modelfiles/im.py.
 6. ``--plots DIR``: DIR/fig6-im.png, the paper's Fig. 6: a blob image, then each module's
    mean image and beta image (positive white, negative black), written with cv2.imwrite.
 
@@ -243,7 +243,7 @@ def figure6(model: InverseModel, example: np.ndarray, zoom: int = 3) -> np.ndarr
 # --------------------------------------------------------------------------- command line
 def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, project_path
-    from robot.im_model import blob_mapping_from_config, save_im
+    from robot.modelfiles.im import blob_mapping_from_config, save_im
 
     ap = argparse.ArgumentParser(prog="python -m tools.im.train_im", description=__doc__.split("\n")[0])
     ap.add_argument("dataset", help="IM dataset folder (collect-im)")

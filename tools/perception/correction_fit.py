@@ -1,5 +1,5 @@
 """The correction model of paper Sect. 2.2.2 fitted on our camera and written as a model file
-(models/correction.yaml, format robot/correction_file.py); used by ``make models``
+(models/correction.yaml, format robot/modelfiles/correction.py); used by ``make models``
 (tools/fm/make_models.py) and by ``python -m tools.perception.fit_correction --write``.
 
 The data are the paper's kind: fully visible obstacles, distance uniform in [0.42, 4.0] m, bearing
@@ -16,11 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.correction_file import CorrectionModel, save_correction
+from robot.modelfiles.correction import CorrectionModel, save_correction
 from tools.perception.matching import PAPER, collect, fit_all, paper_rms
 
 SPLIT_Y = 135.0   # px: the paper's split between far (fully visible) and near (partly hidden by the chassis)
-FEATURES = "edges"  # what make models fits w-hat on (robot/correction_file.py: bbox | edges)
+FEATURES = "edges"  # what make models fits w-hat on (robot/modelfiles/correction.py: bbox | edges)
 
 
 def fitted_model(fits: dict, split_y: float = SPLIT_Y, features: str = "bbox") -> CorrectionModel:
@@ -68,5 +68,5 @@ def fit_correction_file(cfg, path: str | Path, n: int, seed: int, per_frame: int
                          "edges": "sub-pixel top and bottom edges (pta/segment.py edge_rows)"}[features]}
     header = ("Correction of the initial sensory state (paper Sect. 2.2.2) fitted on OUR camera (provenance.command:\n"
               "make models, or the same fit by tools.perception.fit_correction --write); the paper's coefficients\n"
-              "(its camera) are in correction-paper.yaml. Format: robot/correction_file.py.")
+              "(its camera) are in correction-paper.yaml. Format: robot/modelfiles/correction.py.")
     return save_correction(path, model, fit, prov, header), model, fit

@@ -60,7 +60,7 @@ class Serial(SerialBase):
 
         robot = transports.lookup(name)
         try:
-            robot.connect(self)
+            self._rxbuf = robot.connect(self)     # shared with the robot, guarded by robot.rx
         except OSError as err:
             raise SerialException(f"could not open port {self.portstr}: sim robot {name!r} is "
                                   f"already open in this process (close the other port first)") from err

@@ -104,7 +104,7 @@ def test_every_record_replays_through_perception_and_the_scalar_reference(setup,
     from pta.simulate import Condition, simulate_run
     from robot.config import load_config
     from robot.simulation import criterion_from_config, limits_from_config, perceive_start
-    from robot.models import forward_model_from_config
+    from robot.modelfiles.fm import forward_model_from_config
 
     d, cfg_file, arr = setup
     cfg = load_config(cfg_file)

@@ -7,7 +7,7 @@ import pytest
 
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.moves import Move
-from robot.dataset import Sequence
+from robot.datasets.fm import Sequence
 
 
 def _paper_step_by_hand(s, m, aw=0.0045, bw=-0.42):

@@ -1,6 +1,6 @@
 """The fit-fm and fm-eval command lines (tools/fm/fit_fm.py, tools/fm/fm_eval.py) on a small
 synthetic dataset: model files written, figures printed, bad input exit 2."""
-from robot.models import load_model
+from robot.modelfiles.fm import load_model
 
 
 def test_fit_and_eval_commands_on_a_small_synthetic_dataset(tmp_path, capsys):

@@ -6,8 +6,8 @@ import re
 import pytest
 
 from pta.forward import ForwardModel
-from robot.dataset import load_dataset
-from robot.models import load_model
+from robot.datasets.fm import load_dataset
+from robot.modelfiles.fm import load_model
 from tools.fm import make_models
 from tools.fm.evaluation import RangeResult, fifty_step_error, fifty_step_pairs
 from tools.fm.make_models import Candidate, choose, range_ok, relative_error
@@ -150,7 +150,7 @@ def _run(ds, out, *extra):
 
 
 def test_make_models_writes_the_correction_file_deterministically_and_the_tactile_block(synth, tmp_path, capsys):
-    from robot.correction_file import load_correction
+    from robot.modelfiles.correction import load_correction
 
     out = tmp_path / "m"
     assert _run(synth / "ds", out, "--correction-n", "200", "--seed", "3") == 0

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from pta.blob import BlobMapping, draw
-from robot.im_dataset import NO_LABEL
+from robot.datasets.im import NO_LABEL
 from tests.helpers.im_synth import make_dataset
 from tools.im import train_im
 from tools.im.augment import Augmentation, augment, mirrored, turned, wrap_x

@@ -14,8 +14,8 @@ from pta.blob import BlobMapping
 from pta.inverse import InverseModel
 from robot.collect.im import collect_im
 from robot.config import load_config
-from robot.im_dataset import NO_LABEL, load_im_dataset
-from robot.models import load_model
+from robot.datasets.im import NO_LABEL, load_im_dataset
+from robot.modelfiles.fm import load_model
 from tools.im.make_im import heldout_scores
 
 ROOT = Path(__file__).resolve().parents[3]

@@ -6,7 +6,7 @@ from sklearn.cross_decomposition import PLSRegression
 
 from pta.blob import BlobMapping, draw
 from pta.inverse import InverseModel
-from robot.im_model import load_im, sidecar
+from robot.modelfiles.im import load_im, sidecar
 from tests.helpers.im_synth import make_dataset, rule, rule_config
 from tools.im import train_im
 

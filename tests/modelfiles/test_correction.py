@@ -1,7 +1,7 @@
 """Calibrations of our camera and robot as model files (issue 10, items 9 and 10): the correction
-model of paper Sect. 2.2.2 (robot/correction_file.py, models/correction*.yaml) and the tactile
+model of paper Sect. 2.2.2 (robot/modelfiles/correction.py, models/correction*.yaml) and the tactile
 threshold of Sect. 3.2.3 derived from the clearance and the camera geometry (tools/fm/tactile.py,
-the FM files' ``tactile`` block, robot.models.tactile_w_from_config)."""
+the FM files' ``tactile`` block, robot.modelfiles.fm.tactile_w_from_config)."""
 import dataclasses
 import math
 import re
@@ -15,9 +15,9 @@ import yaml
 
 from pta.segment import SEGMENT_DTYPE
 from robot.config import DEFAULT_CONFIG, load_config, project_path
-from robot.correction_file import (CorrectionModel, correction_from_config, load_correction,
+from robot.modelfiles.correction import (CorrectionModel, correction_from_config, load_correction,
                                    save_correction)
-from robot.models import ModelFileError, load_model, tactile_w_from_config
+from robot.modelfiles.fm import ModelFileError, load_model, tactile_w_from_config
 from robot.perception import Perception
 from tools.fm.tactile import tactile_record
 from tools.perception.correction_fit import fitted_model
@@ -241,14 +241,14 @@ def test_an_fm_file_without_or_with_a_bad_tactile_block(tmp_path):
 
 
 def test_no_reader_bypasses_tactile_w_from_config():
-    """Every reader of the threshold goes through robot.models.tactile_w_from_config: nothing else
+    """Every reader of the threshold goes through robot.modelfiles.fm.tactile_w_from_config: nothing else
     reads the config value itself (a new reader that did would see null, or a stale number)."""
     offenders = []
     for py in list((ROOT / "robot").rglob("*.py")) + list((ROOT / "tools").rglob("*.py")) + \
             list((ROOT / "pta").rglob("*.py")):
         for i, line in enumerate(py.read_text().splitlines(), 1):
             # attribute access (cfg.forward.tactile_w, self.cfg.forward.tactile_w), not prose
-            if re.search(r"[\w)\]]\.forward\.tactile_w\b", line) and py.name != "models.py":
+            if re.search(r"[\w)\]]\.forward\.tactile_w\b", line) and py != ROOT / "robot" / "modelfiles" / "fm.py":
                 offenders.append(f"{py.relative_to(ROOT)}:{i}: {line.strip()}")
     assert offenders == []
 
@@ -256,7 +256,7 @@ def test_no_reader_bypasses_tactile_w_from_config():
 def test_search_im_check_and_training_use_the_same_threshold(tmp_path, monkeypatch):
     from pta.inverse import InverseModel
     from pta.blob import BlobMapping
-    from robot.im_model import IMFileError, inverse_model_from_config, load_im, save_im
+    from robot.modelfiles.im import IMFileError, inverse_model_from_config, load_im, save_im
     from tests.helpers.im_synth import make_dataset
     from tools.bench import bench_search
     from tools.im import train_im

@@ -1,6 +1,6 @@
 """Inverse-model datasets: one file per start of the IM collection, crash-safe and resumable.
 
-The folder follows robot/dataset.py (``manifest.yaml`` with format ``pta-im-dataset/2``, one
+The folder follows robot/datasets/fm.py (``manifest.yaml`` with format ``pta-im-dataset/2``, one
 ``seq-NNNNN.npz`` per start, each written to a temporary name, fsynced, renamed; the files are
 the truth, a rerun resumes after the last complete one) and is what tools/train_im.py reads.
 The manifest's ``meta`` records what the labels depend on: ``tactile_w`` (px), ``fm_model``
@@ -49,8 +49,8 @@ from pathlib import Path
 import numpy as np
 
 from pta.geometry import PAN_W
-from robot.dataset import MANIFEST, DatasetError, DatasetWriter, _complete_indices, _read_manifest, seq_name
-from robot.npzfile import read_npz
+from robot.datasets.folder import MANIFEST, DatasetError, FolderWriter, complete_indices, read_manifest, seq_name
+from robot.files.npzfile import read_npz
 
 FORMAT = "pta-im-dataset/2"
 FORMATS_READ = ("pta-im-dataset/1", FORMAT)   # index = sequence file version - 1
@@ -205,11 +205,11 @@ def _entry(index: int, seq: ImSequence) -> dict:
             "steps": seq.n_steps, "labels": seq.label_counts()}
 
 
-class ImDatasetWriter(DatasetWriter):
-    """Create or resume an IM dataset folder (robot.dataset.DatasetWriter's rules: meta must match)."""
+class ImDatasetWriter(FolderWriter):
+    """Create or resume an IM dataset folder (robot.datasets.folder.FolderWriter's rules: meta must match)."""
 
     FORMAT = FORMAT
-    HEADER = ("pta-robot inverse-model dataset (robot/im_dataset.py, collect-im). The seq-*.npz files are the\n"
+    HEADER = ("pta-robot inverse-model dataset (robot/datasets/im.py, collect-im). The seq-*.npz files are the\n"
               "truth; 'sequences' is an index rewritten after every completed start.\n")
     load = staticmethod(load_im_sequence)
     entry = staticmethod(_entry)
@@ -244,8 +244,8 @@ def load_im_dataset(path: str | Path) -> ImDataset:
     if not path.is_dir():
         raise DatasetError(f"{path}: not a dataset folder")
     fmt = _manifest_format(path)
-    data = _read_manifest(path, fmt if fmt in FORMATS_READ else FORMAT)
-    seqs = tuple((i, load_im_sequence(path / seq_name(i))) for i in _complete_indices(path))
+    data = read_manifest(path, fmt if fmt in FORMATS_READ else FORMAT)
+    seqs = tuple((i, load_im_sequence(path / seq_name(i))) for i in complete_indices(path))
     want = FORMATS_READ.index(data["format"]) + 1
     for i, seq in seqs:
         if (want == VERSION) != seq.has_first_costs:
@@ -256,7 +256,7 @@ def load_im_dataset(path: str | Path) -> ImDataset:
 
 def _manifest_format(path: Path):
     """The ``format`` of ``path``'s manifest, None when there is none or it is not a mapping."""
-    from robot.yamlfile import read_yaml
+    from robot.files.yamlfile import read_yaml
 
     mpath = path / MANIFEST
     if not mpath.is_file():

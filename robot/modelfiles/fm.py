@@ -29,61 +29,19 @@ the key and the bad value.
 """
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 
 from pta.forward import KINDS, CorrectionStep, FMParams, ForwardModel, GeometricFM, PaperFM
-from robot.errors import BadInputError
-from robot.yamlfile import read_yaml, write_yaml
+from robot.files.yamlfile import read_yaml, write_yaml
+from robot.modelfiles.fields import ModelFileError, mapping, num, nums, plain_stats
 
 _FORWARD_KEYS = {
     "paper": {"dw": 2, "dx": 2, "dy": 2},
     "geometric": {"radius_m": None, "step_m": None, "w_offset": None, "y_of_w": 3},
 }
 _TOP_KEYS = {"kind", "pan_w", "forward", "rotation", "correction_step", "tactile", "fit", "provenance"}
-
-
-class ModelFileError(BadInputError):
-    """A model file (visual FM, correction model) that cannot be used."""
-
-
-def _num(v: Any, where: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
-        raise ModelFileError(f"{where}: expected a finite number, got {v!r}")
-    return float(v)
-
-
-def _nums(v: Any, n: int, where: str) -> tuple[float, ...]:
-    if not isinstance(v, (list, tuple)) or len(v) != n:
-        raise ModelFileError(f"{where}: expected a list of {n} numbers, got {v!r}")
-    return tuple(_num(a, f"{where}[{i}]") for i, a in enumerate(v))
-
-
-def _mapping(v: Any, where: str) -> dict:
-    if not isinstance(v, dict):
-        raise ModelFileError(f"{where}: expected a mapping, got {v!r}")
-    return v
-
-
-def _plain(v: Any, where: str) -> Any:
-    """Fit statistics and provenance: scalars, lists and mappings of them (no tags, no objects);
-    numpy scalars become Python numbers."""
-    if v is None or isinstance(v, (bool, str)):
-        return v
-    if isinstance(v, (np.bool_,)):
-        return bool(v)
-    if isinstance(v, (int, np.integer)):
-        return int(v)
-    if isinstance(v, (float, np.floating)):
-        return float(v)
-    if isinstance(v, (list, tuple)):
-        return [_plain(a, f"{where}[{i}]") for i, a in enumerate(v)]
-    if isinstance(v, dict):
-        return {str(k): _plain(a, f"{where}.{k}") for k, a in v.items()}
-    raise ModelFileError(f"{where}: expected a number, string, list or mapping, got {v!r}")
 
 
 def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]:
@@ -106,7 +64,7 @@ def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]
     pan_w = data.get("pan_w", 1571)
     if isinstance(pan_w, bool) or not isinstance(pan_w, int) or pan_w < 2:
         raise ModelFileError(f"{source}: pan_w: expected an integer >= 2, got {pan_w!r}")
-    fwd = _mapping(data["forward"], f"{source}: forward")
+    fwd = mapping(data["forward"], f"{source}: forward")
     spec = _FORWARD_KEYS[kind]
     for key in fwd:
         if key not in spec:
@@ -117,15 +75,15 @@ def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]
         if key not in fwd:
             raise ModelFileError(f"{source}: forward.{key}: missing (kind {kind})")
         where = f"{source}: forward.{key}"
-        kwargs[key] = _num(fwd[key], where) if n is None else _nums(fwd[key], n, where)
-    rot = _mapping(data["rotation"], f"{source}: rotation")
+        kwargs[key] = num(fwd[key], where) if n is None else nums(fwd[key], n, where)
+    rot = mapping(data["rotation"], f"{source}: rotation")
     for key in rot:
         if key not in ("left", "right"):
             raise ModelFileError(f"{source}: rotation.{key}: unknown key (known: left, right)")
     for key in ("left", "right"):
         if key not in rot:
             raise ModelFileError(f"{source}: rotation.{key}: missing")
-        kwargs[key] = _nums(rot[key], 3, f"{source}: rotation.{key}")
+        kwargs[key] = nums(rot[key], 3, f"{source}: rotation.{key}")
     try:
         params = KINDS[kind](pan_w=pan_w, **kwargs)
     except ValueError as err:  # the dataclass's own range checks (e.g. radius_m > 0)
@@ -135,16 +93,16 @@ def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]
         raise ModelFileError(f"{source}: correction_step: expected true or false, got {corr!r}")
     tactile = data.get("tactile")
     if tactile is not None:
-        tactile = _plain(_mapping(tactile, f"{source}: tactile"), f"{source}: tactile")
+        tactile = plain_stats(mapping(tactile, f"{source}: tactile"), f"{source}: tactile")
         if "w" not in tactile:
             raise ModelFileError(f"{source}: tactile.w: missing")
-        tw = _num(tactile["w"], f"{source}: tactile.w")
+        tw = num(tactile["w"], f"{source}: tactile.w")
         if tw <= 0:
             raise ModelFileError(f"{source}: tactile.w: expected a positive width in px, got {tactile['w']!r}")
         tactile["w"] = tw
     meta = {"correction_step": corr, "tactile": tactile,
-            "fit": _plain(_mapping(data.get("fit") or {}, f"{source}: fit"), f"{source}: fit"),
-            "provenance": _plain(_mapping(data.get("provenance") or {}, f"{source}: provenance"),
+            "fit": plain_stats(mapping(data.get("fit") or {}, f"{source}: fit"), f"{source}: fit"),
+            "provenance": plain_stats(mapping(data.get("provenance") or {}, f"{source}: provenance"),
                                  f"{source}: provenance")}
     return params, meta
 
@@ -164,11 +122,11 @@ def model_to_dict(params: FMParams, fit: dict | None = None, provenance: dict | 
     if correction_step is not None:
         out["correction_step"] = bool(correction_step)
     if fit:
-        out["fit"] = _plain(fit, "fit")
+        out["fit"] = plain_stats(fit, "fit")
     if provenance:
-        out["provenance"] = _plain(provenance, "provenance")
+        out["provenance"] = plain_stats(provenance, "provenance")
     if tactile:
-        out["tactile"] = _plain(tactile, "tactile")     # last: the FM's own lines stay as they were
+        out["tactile"] = plain_stats(tactile, "tactile")     # last: the FM's own lines stay as they were
     return out
 
 

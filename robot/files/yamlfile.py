@@ -5,7 +5,7 @@ Config files, arrangements, model files and dataset manifests all come through h
 a missing, unreadable or malformed file is reported the same way everywhere: the path, what
 the file was meant to be, and for a syntax error the line and column.  Model files, their
 sidecars and dataset manifests are written by :func:`write_yaml` (``yaml.safe_dump``, key
-order kept, a comment header, crash-safe through robot/atomicfile.py).
+order kept, a comment header, crash-safe through robot/files/atomic.py).
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from robot.atomicfile import write_atomic
+from robot.files.atomic import write_atomic
 from robot.errors import BadInputError
 
 

@@ -1,4 +1,4 @@
-"""FM datasets (robot/dataset.py): sequences, crash safety and resume, errors that name the file
+"""FM datasets (robot/datasets/fm.py): sequences, crash safety and resume, errors that name the file
 and key, learning examples against hand-computed differences."""
 import os
 
@@ -8,9 +8,9 @@ import yaml
 
 from pta.forward import PaperFM
 from pta.moves import Move
-from robot.dataset import (DatasetError, DatasetWriter, Sequence, SequenceBuilder, learning_examples,
+from robot.datasets.fm import (DatasetError, DatasetWriter, Sequence, SequenceBuilder, learning_examples,
                            load_dataset, load_sequence, observed_segments)
-from robot.models import load_model, save_model
+from robot.modelfiles.fm import load_model, save_model
 
 
 # --------------------------------------------------------------------------- sequences
@@ -73,7 +73,7 @@ def test_crash_during_a_sequence_loses_only_that_sequence_and_resume_starts_ther
     for i in range(3):
         w.write(i, _tiny_sequence())
 
-    import robot.atomicfile as dsmod
+    import robot.files.atomic as dsmod
 
     real_replace = os.replace
 

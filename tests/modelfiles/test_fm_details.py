@@ -1,9 +1,9 @@
-"""Model-file defaults (robot/models.py), by hand: the correction step built from the config's
+"""Model-file defaults (robot/modelfiles/fm.py), by hand: the correction step built from the config's
 constants, a model file without pan_w is the paper's panorama."""
 import yaml
 
 from robot.config import Config, ForwardConfig
-from robot.models import forward_model_from_config, load_model, save_model
+from robot.modelfiles.fm import forward_model_from_config, load_model, save_model
 from pta.forward import PaperFM
 
 

@@ -19,7 +19,7 @@ the default) beside the paper's own (models/correction-paper.yaml).  Format::
 bottom edges that :func:`pta.segment.edge_rows` finds in the saturation, which
 :meth:`robot.perception.Perception.perceive` measures when the model asks for them.
 
-Every error is a :class:`robot.models.ModelFileError` whose one line names the file, the key
+Every error is a :class:`robot.modelfiles.fm.ModelFileError` whose one line names the file, the key
 and the bad value.
 """
 from __future__ import annotations
@@ -30,8 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from robot.models import ModelFileError, _mapping, _num, _nums, _plain
-from robot.yamlfile import read_yaml, write_yaml
+from robot.modelfiles.fields import ModelFileError, mapping, num, nums, plain_stats
+from robot.files.yamlfile import read_yaml, write_yaml
 
 _KEYS = {"split_y": None, "far": 3, "near": 3, "y_from_w": 2}
 _TOP_KEYS = set(_KEYS) | {"features", "fit", "provenance"}
@@ -90,12 +90,12 @@ def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[Corre
         if key not in data:
             raise ModelFileError(f"{source}: {key}: missing")
         where = f"{source}: {key}"
-        kwargs[key] = _num(data[key], where) if n is None else _nums(data[key], n, where)
+        kwargs[key] = num(data[key], where) if n is None else nums(data[key], n, where)
     features = data.get("features", "bbox")
     if features not in FEATURES:
         raise ModelFileError(f"{source}: features: {features!r} is not one of {', '.join(FEATURES)}")
     kwargs["features"] = features
-    meta = {k: _plain(_mapping(data.get(k) or {}, f"{source}: {k}"), f"{source}: {k}") for k in ("fit", "provenance")}
+    meta = {k: plain_stats(mapping(data.get(k) or {}, f"{source}: {k}"), f"{source}: {k}") for k in ("fit", "provenance")}
     return CorrectionModel(**kwargs), meta
 
 
@@ -105,9 +105,9 @@ def correction_to_dict(model: CorrectionModel, fit: dict | None = None, provenan
                            "near": [float(v) for v in model.near], "y_from_w": [float(v) for v in model.y_from_w],
                            "features": model.features}
     if fit:
-        out["fit"] = _plain(fit, "fit")
+        out["fit"] = plain_stats(fit, "fit")
     if provenance:
-        out["provenance"] = _plain(provenance, "provenance")
+        out["provenance"] = plain_stats(provenance, "provenance")
     return out
 
 

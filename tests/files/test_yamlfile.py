@@ -1,11 +1,11 @@
-"""robot/yamlfile.py: reading a YAML file with its format named, writing one atomically."""
+"""robot/files/yamlfile.py: reading a YAML file with its format named, writing one atomically."""
 import numpy as np
 import pytest
 
 from robot.errors import BadInputError
 import yaml
 
-from robot.yamlfile import plain, read_format, read_yaml, write_yaml
+from robot.files.yamlfile import plain, read_format, read_yaml, write_yaml
 
 
 class MyError(BadInputError):

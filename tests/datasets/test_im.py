@@ -1,8 +1,8 @@
-"""IM dataset files (robot/im_dataset.py): round trip of a collected start, bad files refused naming them."""
+"""IM dataset files (robot/datasets/im.py): round trip of a collected start, bad files refused naming them."""
 import numpy as np
 import pytest
 
-from robot.im_dataset import ImSequence, load_im_sequence
+from robot.datasets.im import ImSequence, load_im_sequence
 
 
 def _seq():
@@ -40,7 +40,7 @@ def test_a_label_without_a_feasible_search_or_padding_with_a_colour_is_refused()
 
 
 def test_a_corrupt_sequence_file_is_refused_naming_it(tmp_path):
-    from robot.dataset import DatasetError
+    from robot.datasets.fm import DatasetError
 
     good = tmp_path / "good.npz"
     np.savez_compressed(good, **_seq().arrays())
@@ -93,7 +93,7 @@ def test_a_format_1_file_is_read_with_unknown_first_costs(tmp_path):
 
 
 def test_version_and_first_costs_must_agree(tmp_path):
-    from robot.dataset import DatasetError
+    from robot.datasets.fm import DatasetError
 
     a = _seq().arrays()
     np.savez_compressed(tmp_path / "a.npz", **{k: v for k, v in a.items() if k != "first_costs"})
@@ -108,8 +108,8 @@ def test_version_and_first_costs_must_agree(tmp_path):
 
 
 def test_a_format_1_folder_is_read_but_never_resumed(tmp_path):
-    from robot.dataset import DatasetError
-    from robot.im_dataset import ImDatasetWriter, load_im_dataset
+    from robot.datasets.fm import DatasetError
+    from robot.datasets.im import ImDatasetWriter, load_im_dataset
 
     new = tmp_path / "new"
     w = ImDatasetWriter(new, ["red", "green"], {"seed": 1})

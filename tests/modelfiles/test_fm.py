@@ -1,4 +1,4 @@
-"""Forward-model files (robot/models.py): the shipped model's coefficients, the config's choice,
+"""Forward-model files (robot/modelfiles/fm.py): the shipped model's coefficients, the config's choice,
 round trips, errors that name the file and key."""
 import pytest
 import yaml
@@ -6,7 +6,7 @@ import yaml
 from pta.forward import GeometricFM, PaperFM
 from robot.config import DEFAULT_CONFIG, Config, ForwardConfig
 from robot.errors import BadInputError
-from robot.models import forward_model_from_config, load_model, save_model
+from robot.modelfiles.fm import forward_model_from_config, load_model, save_model
 
 
 MODELS = DEFAULT_CONFIG.parent / "models"

@@ -1,6 +1,6 @@
 """Reading an ``.npz`` archive the one safe way: ``allow_pickle=False``, every failure as one line.
 
-Dataset sequence files (robot/dataset.py, robot/im_dataset.py) and IM files (robot/im_model.py)
+Dataset sequence files (robot/datasets/fm.py, robot/datasets/im.py) and IM files (robot/modelfiles/im.py)
 come through here, so a missing, truncated, corrupt or pickled file is refused the same way
 everywhere: the path, what the file was meant to be, and what is wrong with it.  Nothing is
 ever unpickled: a pickle, or an archive holding an object array, is named as such.

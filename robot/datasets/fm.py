@@ -39,34 +39,19 @@ associated starts a new track.
 """
 from __future__ import annotations
 
-import datetime as _dt
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
-import yaml
 
 from pta.geometry import PAN_W, wrap_x
-from robot.atomicfile import write_atomic
-from robot.errors import BadInputError
-from robot.npzfile import read_npz
-from robot.yamlfile import plain, read_format, write_yaml
+from robot.files.atomic import write_atomic
+from robot.files.npzfile import read_npz
+from robot.datasets.folder import DatasetError, FolderWriter, complete_indices, read_manifest, seq_name
 
 FORMAT = "pta-fm-dataset/1"
 VERSION = 1
-MANIFEST = "manifest.yaml"
-_SEQ_RE = re.compile(r"^seq-(\d{5})\.npz$")
 _KEYS = ("moves", "tracks", "colors", "dropped", "odom", "true_pose", "info_keys", "info_values", "version")
-
-
-class DatasetError(BadInputError):
-    """A dataset folder, manifest or sequence file that cannot be used."""
-
-
-def seq_name(index: int) -> str:
-    return f"seq-{index:05d}.npz"
 
 
 # --------------------------------------------------------------------------- one sequence
@@ -233,113 +218,20 @@ def load_sequence(path: str | Path) -> Sequence:
         raise DatasetError(f"{path}: {err}") from err
 
 
-def _read_manifest(path: Path, fmt: str = FORMAT) -> dict:
-    mpath = path / MANIFEST
-    data = read_format(mpath, f"dataset manifest (is {path} a dataset folder?)", fmt, DatasetError)
-    pan_w = data.get("pan_w")
-    if isinstance(pan_w, bool) or not isinstance(pan_w, int) or pan_w < 2:
-        raise DatasetError(f"{mpath}: pan_w: expected an integer >= 2, got {pan_w!r}")
-    colors = data.get("colors")
-    if not isinstance(colors, list) or not all(isinstance(c, str) for c in colors):
-        raise DatasetError(f"{mpath}: colors: expected a list of colour names, got {colors!r}")
-    if not isinstance(data.get("meta", {}), dict):
-        raise DatasetError(f"{mpath}: meta: expected a mapping, got {data.get('meta')!r}")
-    if not isinstance(data.get("sequences", []) or [], list):
-        raise DatasetError(f"{mpath}: sequences: expected a list, got {data.get('sequences')!r}")
-    return data
-
-
 def _entry(index: int, seq: Sequence) -> dict:
     return {"index": index, "file": seq_name(index), "steps": seq.n_steps, "tracks": seq.n_tracks,
             "examples": seq.n_examples()}
 
 
-def _complete_indices(path: Path) -> list[int]:
-    out = []
-    for p in path.iterdir():
-        m = _SEQ_RE.match(p.name)
-        if m and p.is_file():
-            out.append(int(m.group(1)))
-    return sorted(out)
-
-
 # --------------------------------------------------------------------------- writing
-class DatasetWriter:
-    """Create a dataset folder, or reopen one to resume collecting into it.
-
-    path : the folder.  colors : colour names (index = the value stored in ``colors``).
-    meta : collection parameters (seed, planned sequences, set-ups, step...); when the
-        folder exists, ``meta``, ``colors`` and ``pan_w`` must equal what its manifest
-        says, else DatasetError (resuming with other parameters would mix two collections).
-
-    Another kind of dataset (robot/im_dataset.py) subclasses it with its own ``FORMAT``,
-    ``HEADER`` (the manifest's comment lines, without ``#``), ``load`` (a sequence file -> its
-    object) and ``entry`` (its manifest line).
-    """
+class DatasetWriter(FolderWriter):
+    """Create or resume a forward-model dataset folder (robot.datasets.folder.FolderWriter's rules)."""
 
     FORMAT = FORMAT
-    HEADER = ("pta-robot forward-model dataset (robot/dataset.py). The seq-*.npz files are the truth;\n"
+    HEADER = ("pta-robot forward-model dataset (robot/datasets/fm.py). The seq-*.npz files are the truth;\n"
               "'sequences' is an index rewritten after every completed sequence.\n")
     load = staticmethod(lambda path: load_sequence(path))
     entry = staticmethod(lambda index, seq: _entry(index, seq))
-
-    def __init__(self, path: str | Path, colors: Iterable[str], meta: dict | None = None, pan_w: int = PAN_W):
-        self.path = Path(path)
-        self.colors = [str(c) for c in colors]
-        self.meta = plain(dict(meta or {}))
-        self.pan_w = int(pan_w)
-        if (self.path / MANIFEST).exists():
-            data = _read_manifest(self.path, self.FORMAT)
-            mpath = self.path / MANIFEST
-            for key, mine in (("colors", self.colors), ("pan_w", self.pan_w), ("meta", self._plain_meta())):
-                if data.get(key, {} if key == "meta" else None) != mine:
-                    raise DatasetError(f"{mpath}: {key}: {data.get(key)!r} differs from this collection's "
-                                       f"{mine!r} (use a new output folder, or the same parameters to resume)")
-            self.created = str(data.get("created", ""))
-            for tmp in self.path.glob("seq-*.npz.tmp"):  # a sequence interrupted by a crash
-                tmp.unlink()
-            # the files are the truth: (re)build the index from them, checking each one
-            self._index = {i: self.entry(i, self.load(self.path / seq_name(i)))
-                           for i in _complete_indices(self.path)}
-            self._write_manifest()
-        else:
-            if self.path.exists() and any(self.path.iterdir()):
-                raise DatasetError(f"{self.path}: folder exists, is not empty and has no {MANIFEST}")
-            self.path.mkdir(parents=True, exist_ok=True)
-            self.created = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-            self._index = {}
-            self._write_manifest()
-
-    def _plain_meta(self) -> dict:
-        return yaml.safe_load(yaml.safe_dump(self.meta))  # as it round-trips through the manifest
-
-    @property
-    def completed(self) -> list[int]:
-        """Sequence numbers whose file is complete (the files are the truth)."""
-        return _complete_indices(self.path)
-
-    def pending(self, n: int) -> list[int]:
-        """Sequence numbers in range(n) still to collect."""
-        done = set(self.completed)
-        return [i for i in range(n) if i not in done]
-
-    def write(self, index: int, seq: Sequence) -> Path:
-        """Store sequence ``index`` crash-safely, then refresh the manifest's index."""
-        if index < 0 or index > 99999:
-            raise ValueError(f"sequence index out of range: {index}")
-        if seq.colors.size and (seq.colors.min() < -1 or seq.colors.max() >= len(self.colors)):
-            raise ValueError(f"colour index out of range for {self.colors}: {seq.colors.tolist()}")
-        out = self.path / seq_name(index)
-        write_atomic(out, lambda fh: np.savez_compressed(fh, **seq.arrays()))
-        self._index[index] = self.entry(index, seq)
-        self._write_manifest()
-        return out
-
-    def _write_manifest(self) -> None:
-        index = [self._index[i] for i in sorted(self._index)]
-        data = {"format": self.FORMAT, "created": self.created, "pan_w": self.pan_w, "colors": self.colors,
-                "meta": self.meta, "sequences": index}
-        write_yaml(self.path / MANIFEST, data, self.HEADER)
 
 
 # --------------------------------------------------------------------------- reading
@@ -366,8 +258,8 @@ def load_dataset(path: str | Path) -> Dataset:
     path = Path(path)
     if not path.is_dir():
         raise DatasetError(f"{path}: not a dataset folder")
-    data = _read_manifest(path)
-    idx = _complete_indices(path)
+    data = read_manifest(path, FORMAT)
+    idx = complete_indices(path)
     seqs = tuple((i, load_sequence(path / seq_name(i))) for i in idx)
     listed = {e.get("index") for e in (data.get("sequences") or []) if isinstance(e, dict)}
     missing = tuple(sorted(i for i in listed if isinstance(i, int) and i not in set(idx)))

@@ -1,4 +1,4 @@
-"""IM files (robot/im_model.py): round trip, and one clear line for every kind of bad file."""
+"""IM files (robot/modelfiles/im.py): round trip, and one clear line for every kind of bad file."""
 import logging
 import pickle
 
@@ -9,7 +9,7 @@ import yaml
 from pta.blob import BlobMapping
 from pta.inverse import InverseModel
 from robot.errors import BadInputError
-from robot.im_model import IMFileError, load_im, save_im, sidecar
+from robot.modelfiles.im import IMFileError, load_im, save_im, sidecar
 
 MAP = BlobMapping((-2.239, 0.6501, -0.001803), radius_scale=1.1)
 
@@ -160,13 +160,13 @@ def test_sidecar_missing_or_disagreeing(tmp_path):
 
 def test_other_tactile_threshold_warns_or_refuses(tmp_path, caplog):
     p = saved(tmp_path, make_model(tactile_w=200.0))
-    with caplog.at_level(logging.WARNING, logger="robot.im_model"):
+    with caplog.at_level(logging.WARNING, logger="robot.modelfiles.im"):
         model, _ = load_im(p, expect_tactile_w=215.0)
     assert model.tactile_w == 200.0
     lines = [r.getMessage() for r in caplog.records]
     assert len(lines) == 1 and "200" in lines[0] and "215" in lines[0] and str(p) in lines[0]
     caplog.clear()
-    with caplog.at_level(logging.WARNING, logger="robot.im_model"):
+    with caplog.at_level(logging.WARNING, logger="robot.modelfiles.im"):
         load_im(p, expect_tactile_w=200.0)
         load_im(p)
     assert not caplog.records
@@ -185,7 +185,7 @@ def test_blob_mapping_from_config_takes_the_im_and_panorama_sections():
     import dataclasses
 
     from robot.config import Config
-    from robot.im_model import blob_mapping_from_config
+    from robot.modelfiles.im import blob_mapping_from_config
 
     cfg = Config()
     cfg = dataclasses.replace(cfg, im=dataclasses.replace(cfg.im, blob_h_of_w=(1.0, 0.5, 0.0), blob_radius_scale=0.9),

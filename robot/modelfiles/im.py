@@ -34,10 +34,10 @@ import numpy as np
 
 from pta.blob import BlobMapping
 from pta.inverse import PAIRS, InverseModel
-from robot.atomicfile import write_atomic
+from robot.files.atomic import write_atomic
 from robot.errors import BadInputError
-from robot.npzfile import read_npz
-from robot.yamlfile import plain, read_format, write_yaml
+from robot.files.npzfile import read_npz
+from robot.files.yamlfile import plain, read_format, write_yaml
 
 FORMAT = "pta-im/1"
 VERSION = 1
@@ -73,7 +73,7 @@ def save_im(path: str | Path, model: InverseModel, meta: dict | None = None) -> 
     side.update(meta)
     write_atomic(path, lambda fh: np.savez_compressed(fh, **arrays))
     write_yaml(sidecar(path), plain(side),
-               f"pta-robot inverse model (robot/im_model.py); the arrays are in {path.name}")
+               f"pta-robot inverse model (robot/modelfiles/im.py); the arrays are in {path.name}")
     return path
 
 
@@ -147,9 +147,9 @@ def blob_mapping_from_config(cfg) -> BlobMapping:
 
 def inverse_model_from_config(cfg, path: str | Path | None = None) -> tuple[InverseModel, dict]:
     """The IM the config names (``im.model``), checked against the configured tactile threshold
-    (robot.models.tactile_w_from_config: ``forward.tactile_w``, else the FM file's)."""
+    (robot.modelfiles.fm.tactile_w_from_config: ``forward.tactile_w``, else the FM file's)."""
     from robot.config import project_path
-    from robot.models import tactile_w_from_config
+    from robot.modelfiles.fm import tactile_w_from_config
 
     return load_im(project_path(path if path is not None else cfg.im.model),
                    expect_tactile_w=tactile_w_from_config(cfg), strict=cfg.im.strict_tactile)

@@ -1,11 +1,11 @@
-"""robot/npzfile.py: one .npz reader, never unpickling, naming the file in every failure."""
+"""robot/files/npzfile.py: one .npz reader, never unpickling, naming the file in every failure."""
 import pickle
 
 import numpy as np
 import pytest
 
 from robot.errors import BadInputError
-from robot.npzfile import read_npz
+from robot.files.npzfile import read_npz
 
 
 class MyError(BadInputError):

@@ -1,4 +1,4 @@
-"""FM dataset details (robot/dataset.py), each against values worked out by hand: examples only
+"""FM dataset details (robot/datasets/fm.py), each against values worked out by hand: examples only
 where a track is seen at t AND t+1, index and colour limits, duplicate track ids, partly-NaN
 segments, a foreign version, a listed sequence whose file is gone, segments of every sequence
 (model-file defaults: test_models_details.py)."""
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pta.moves import Move
-from robot.dataset import (DatasetError, DatasetWriter, Sequence, SequenceBuilder, learning_examples,
+from robot.datasets.fm import (DatasetError, DatasetWriter, Sequence, SequenceBuilder, learning_examples,
                            load_dataset, observed_segments)
 
 COLORS = ("red", "green", "yellow")
