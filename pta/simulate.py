@@ -54,9 +54,9 @@ Restart (paper Sect. 4.1.3)
     {0, ..., floor(2 n / 3)}; the new trial keeps the previous ``moves[:k]`` and
     ``states[:k + 1]`` (reused, not recomputed: no FM invocations), then appends 3 rotations,
     all left or all right (equal chance), each predicted and checked as any move, then
-    follows the IM again.  Three settings in :class:`Limits` vary it (their defaults are the
-    paper's): ``partial_from`` FIRST branches from the run's first trial instead of the
-    previous one (n is then the first trial's length); ``partial_turns`` ALTERNATE draws the
+    follows the IM again.  Settings in :class:`Limits` vary it (the paper's values: previous,
+    random, (3, 3), no schedule): ``partial_from`` FIRST branches from the run's first trial
+    instead of the previous one (n is then the first trial's length); ``partial_turns`` ALTERNATE draws the
     direction at the first restart only and turns the other way at each later one;
     ``partial_rotations`` (lo, hi) draws the number of rotations uniformly in {lo, ..., hi};
     ``partial_schedule`` ((f1, r1), (f2, r2), ...) fixes the branch step and the rotations of
@@ -98,6 +98,7 @@ from pta.forward import ForwardModel, tactile_one
 from pta.geometry import x_of_bearing
 from pta.inverse import decide_det_one, decide_prob_one, decide_random_one, goodness_one
 from pta.moves import Move, dead_reckon, format_moves
+from pta.simulate_settings import CRITERION, LIMITS, table_fields
 
 __all__ = ["IMType", "AntiOscillation", "Restart", "PartialFrom", "PartialTurns", "Condition", "CONDITIONS",
            "CorridorCriterion", "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
@@ -189,10 +190,13 @@ def _check_counts(obj, names: tuple[str, ...], least: int, what: str) -> None:
 
 
 @dataclass(frozen=True)
+@table_fields(CRITERION)
 class CorridorCriterion:
     """When a trial shows a passage, from motor data (paper Sect. 3.4) plus optional extras.
 
-    The defaults are the paper's criterion; every extra is off (None) by default.
+    The fields and their defaults (ours, the values config.yaml holds) come from the table
+    :data:`pta.simulate_settings.SETTINGS`; the paper's criterion is the profile
+    data/config-paper.yaml (paper values quoted below).
 
     Running (checked after every appended move; the first violation ends the trial):
       max_turns : at most this many turns in the sequence (paper: 20).
@@ -221,17 +225,6 @@ class CorridorCriterion:
       turn_deg : executed rotation, deg (paper 13.7; ours 59.8 px / K = 13.7).
     """
 
-    max_turns: int = 20
-    max_turn_imbalance: int = 10
-    max_w_px: float | None = None
-    max_retreat_m: float | None = None
-    min_progress_m: float | None = None
-    max_net_rotation_deg: float | None = None
-    trials_to_agree: int = 1
-    clear_ahead_deg: float | None = None
-    step_m: float = 0.0767
-    turn_deg: float = 13.7
-
     def __post_init__(self):
         _check_counts(self, ("max_turns", "max_turn_imbalance", "trials_to_agree"), 0, "non-negative")
         if self.trials_to_agree < 1:
@@ -252,32 +245,31 @@ class CorridorCriterion:
 
 
 @dataclass(frozen=True)
+@table_fields(LIMITS)
 class Limits:
     """Sizes of trials and runs (paper Sects. 3.2.3, 3.4, 4.1.2).
 
-    max_steps : moves in a complete trial (60).
+    The fields and their defaults (ours, the values config.yaml holds) come from the table
+    :data:`pta.simulate_settings.SETTINGS`, all but ``w_max``; the paper's values (quoted in
+    parentheses) are the profile data/config-paper.yaml.
+
+    max_steps : moves in a complete trial (paper: 60).
     max_trials : trials per run (30).
     max_im_invocations : IM invocations after which a trial stops, not met (300).
-    w_max : tactile FM threshold, px: a predicted w above it is a collision (paper: 215).
+    w_max : tactile FM threshold, px: a predicted w above it is a collision (paper: 215; the
+        config sets it from forward.tactile_w, else the FM file's tactile.w).
     collision_veto : a forward move the FMs predict to collide is replaced by a turn (module
         docstring, "Collision veto"); False: the paper (the collision ends the trial).
     partial_from, partial_turns, partial_rotations : the PARTIAL restart's branch source,
         direction rule and (lo, hi) number of rotations (module docstring, "Restart"); the
-        defaults are the paper's (previous trial, random, 3).
+        paper's: previous trial, random, (3, 3).
     partial_schedule : ((fraction, rotations), ...) for the first pairs of PARTIAL restarts,
         fraction in [0, 1] of the branch range, rotations >= 1 (module docstring, "Restart");
         empty (the paper): every restart draws.
+    The config's keys partial_rotations_min and partial_rotations_max make ``partial_rotations``.
     """
 
-    max_steps: int = 60
-    max_trials: int = 30
-    max_im_invocations: int = 300
-    w_max: float = 215.0
-    collision_veto: bool = False
-    partial_from: PartialFrom = PartialFrom.PREVIOUS
-    partial_turns: PartialTurns = PartialTurns.RANDOM
-    partial_rotations: tuple[int, int] = (3, 3)
-    partial_schedule: tuple[tuple[float, int], ...] = ()
+    w_max: float = 215.0    # not a simulate key: the config's forward.tactile_w or the FM file's sets it
 
     def __post_init__(self):
         _check_counts(self, ("max_steps", "max_trials", "max_im_invocations"), 1, "positive")

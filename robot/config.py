@@ -1,9 +1,10 @@
 """config.yaml -> frozen, validated dataclasses.
 
-Every parameter lives in one section dataclass below, with the paper's value as its
-default.  :func:`load_config` reads a YAML file with ``yaml.safe_load`` and refuses, with
-one line naming the file, the key path and the bad value, any unknown key, any value of
-the wrong type and any value out of range.
+Every parameter lives in one section dataclass below, with its default; the ``simulate``
+section's criterion and limits keys come from the table in pta/simulate_settings.py (our
+values; the paper's are the profile data/config-paper.yaml).  :func:`load_config` reads a
+YAML file with ``yaml.safe_load`` and refuses, with one line naming the file, the key path
+and the bad value, any unknown key, any value of the wrong type and any value out of range.
 
 A field's range and its one-line description are kept in ``field(metadata=...)``:
 ``_f(default, "what it is", lo=..., hi=..., choices=...)``.
@@ -19,6 +20,7 @@ from typing import Any, Union
 
 import yaml
 
+from pta.simulate_settings import SETTINGS as SIMULATE_SETTINGS
 from robot.errors import ConfigError
 from robot.yamlfile import read_yaml
 
@@ -363,70 +365,36 @@ class SupervisorConfig:
     birdseye_px_per_m: float = _f(120.0, "scale of the run's bird's-eye picture", lo=10.0, hi=2000.0)
 
 
-@dataclass(frozen=True)
-class SimulateConfig:
-    """Long-term internal simulation and the experiment (paper Sects. 3.4, 4; robot/simulation.py)."""
+def simulate_section(table=SIMULATE_SETTINGS) -> type:
+    """The ``simulate`` section's dataclass: ``condition``, then one field per setting of the
+    table (:data:`pta.simulate_settings.SETTINGS`: type, default, range, doc), then the
+    experiment's own settings (which do not reach the criterion)."""
+    own_first = [("condition", str, _f("DET/FORWARD-CONTINUE/PARTIAL", "task condition IM/ANTI-OSCILLATION/RESTART "
+                                       "(paper Sect. 4.1): IM DET, PROB, RANDOM; NONE, CONTINUE, FORWARD, "
+                                       "FORWARD-CONTINUE; FULL, PARTIAL"))]
+    from_table = [(st.key, st.type, _f(st.default, st.doc, lo=st.lo, hi=st.hi, choices=st.choices))
+                  for st in table]
+    own_last = [
+        ("fast", bool, _f(True, "run the compiled twin (pta/simulate_fast.py, identical runs) instead of the scalar "
+                                "reference")),
+        ("seed", int, _f(0, "seed of the simulation runs (and of the experiment's frames)", lo=0)),
+        ("arrangements", str, _f("data/arrangements/experiment", "the experiment's arrangements (relative to the "
+                                                                 "project root; paper Sect. 4.2: 60)")),
+        ("repetitions", int, _f(10, "experiment: runs per arrangement and condition, each from its own rendered "
+                                    "frame (paper Sect. 4.2: 10)", lo=1, hi=10000)),
+        ("frames", str, _f("per_repetition", "experiment: render and perceive each arrangement's start frame once per "
+                                             "repetition (its own camera noise) or once for all repetitions",
+                           choices=("per_repetition", "once"))),
+        ("jobs", int, _f(-1, "experiment: joblib n_jobs (-1: all cores)", lo=-64, hi=1024)),
+    ]
+    cls = dataclasses.make_dataclass("SimulateConfig", own_first + from_table + own_last, frozen=True)
+    cls.__module__, cls.__qualname__ = __name__, "SimulateConfig"
+    cls.__doc__ = ("Long-term internal simulation and the experiment (paper Sects. 3.4, 4; robot/simulation.py); "
+                   "the criterion's and the limits' keys from pta/simulate_settings.py.")
+    return cls
 
-    condition: str = _f("DET/FORWARD-CONTINUE/PARTIAL", "task condition IM/ANTI-OSCILLATION/RESTART (paper Sect. 4.1): "
-                        "IM DET, PROB, RANDOM; NONE, CONTINUE, FORWARD, FORWARD-CONTINUE; FULL, PARTIAL")
-    max_trials: int = _f(30, "simulation trials per run (paper Sect. 3.4: 30)", lo=1, hi=10000)
-    max_steps: int = _f(90, "moves a trial may take (paper Sect. 3.4: 60, the paper's criterion: surviving them is "
-                            "a corridor; with the through criterion the room to get past a deep arrangement)",
-                        lo=1, hi=10000)
-    max_im_invocations: int = _f(300, "IM invocations after which a trial stops (paper Sect. 4.1.2: 300)", lo=1,
-                                 hi=1000000)
-    collision_veto: bool = _f(True, "a forward move the FMs predict to collide is replaced by a turn (the last "
-                                    "turn's direction, else the one the IM prefers) instead of ending the trial "
-                                    "(false: the paper); pta/simulate.py, README 'Collision veto'")
-    partial_from: str = _f("first", "PARTIAL restart: branch from the run's first trial, whose prefix is the way in "
-                                    "(previous: from the previous trial, the paper Sect. 4.1.3)",
-                           choices=("first", "previous"))
-    partial_turns: str = _f("alternate", "PARTIAL restart: direction of the rotations, drawn at the first restart "
-                                         "and the other way at each later one (random: drawn at every restart, the "
-                                         "paper)", choices=("alternate", "random"))
-    partial_rotations_min: int = _f(3, "PARTIAL restart: fewest rotations, drawn uniformly up to "
-                                       "partial_rotations_max (paper Sect. 4.1.3: 3 and 3)", lo=1, hi=1000)
-    partial_rotations_max: int = _f(7, "PARTIAL restart: most rotations (7 x 13.7 deg = 96 deg, about the right "
-                                       "angle a side exit beside the entrance needs)", lo=1, hi=1000)
-    partial_schedule: tuple[tuple[float, int], ...] = _f(
-        ((0.4, 6), (0.9, 6), (0.1, 6), (0.65, 6)),
-        "PARTIAL restart: [branch fraction 0-1 of the branch range, rotations] fixing the first restarts pair by "
-        "pair (one to each side under alternate; 6 x 13.7 deg = 82 deg); the restarts after it draw ([]: every "
-        "restart draws, the paper)")
-    max_turns: int = _f(20, "corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)", lo=0,
-                        hi=10000)
-    max_turn_imbalance: int = _f(10, "corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)",
-                                 lo=0, hi=10000)
-    max_w_px: float | None = _f(None, "extra criterion, clearance: largest predicted w along the path, px (null: off)",
-                                lo=1.0, hi=2000.0)
-    max_retreat_m: float | None = _f(0.1, "extra criterion: after a forward move, the dead-reckoned position along "
-                                           "the initial heading at least -this, m (a way through does not go back "
-                                           "out past the entrance, turned about or sideways; null: off)", lo=0.0,
-                                     hi=100.0)
-    min_progress_m: float | None = _f(0.3, "extra criterion: dead-reckoned progress along the initial heading of a "
-                                            "complete trial, m, at least this (null: off)", lo=-100.0, hi=100.0)
-    max_net_rotation_deg: float | None = _f(None, "extra criterion: |net rotation| of a complete trial, deg, at most "
-                                                  "this (null: off)", lo=0.0, hi=100000.0)
-    clear_ahead_deg: float | None = _f(75.0, "through criterion: a trial meets the corridor criterion once every "
-                                             "predicted obstacle is more than this many deg from straight ahead "
-                                             "(and the end criteria hold); one that only survives max_steps does "
-                                             "not (null: off, the paper's rule)", lo=0.0, hi=179.9)
-    trials_to_agree: int = _f(1, "a run is a corridor when this many trials met the criterion (paper: 1)", lo=1,
-                              hi=10000)
-    step_m: float | None = _f(None, "dead reckoning: executed forward step, m (null: the FM file's forward.step_m)",
-                              lo=0.001, hi=10.0)
-    turn_deg: float | None = _f(None, "dead reckoning: executed rotation, deg (null: from the FM file's left rotation "
-                                      "dx / K, K = pan_w / 2 pi)", lo=0.01, hi=180.0)
-    fast: bool = _f(True, "run the compiled twin (pta/simulate_fast.py, identical runs) instead of the scalar reference")
-    seed: int = _f(0, "seed of the simulation runs (and of the experiment's frames)", lo=0)
-    arrangements: str = _f("data/arrangements/experiment", "the experiment's arrangements (relative to the project "
-                                                          "root; paper Sect. 4.2: 60)")
-    repetitions: int = _f(10, "experiment: runs per arrangement and condition, each from its own rendered frame "
-                              "(paper Sect. 4.2: 10)", lo=1, hi=10000)
-    frames: str = _f("per_repetition", "experiment: render and perceive each arrangement's start frame once per "
-                                       "repetition (its own camera noise) or once for all repetitions",
-                     choices=("per_repetition", "once"))
-    jobs: int = _f(-1, "experiment: joblib n_jobs (-1: all cores)", lo=-64, hi=1024)
+
+SimulateConfig = simulate_section()
 
 
 @dataclass(frozen=True)

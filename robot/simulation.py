@@ -19,6 +19,7 @@ import numpy as np
 from pta.forward import ForwardModel, GeometricFM
 from pta.geometry import px_per_rad
 from pta.simulate import (Condition, CorridorCriterion, IMType, Limits, RunResult, simulate_run)
+from pta.simulate_settings import fields_of, split_values
 from robot.errors import BadInputError
 
 __all__ = ["Simulation", "parse_condition", "simulation_from_config", "criterion_from_config",
@@ -74,7 +75,8 @@ class Simulation:
 def dead_reckoning(cfg, fm: ForwardModel) -> tuple[float, float]:
     """(step_m, turn_deg) of one executed forward move and one rotation: the config's
     ``simulate.step_m`` / ``turn_deg`` if set, else from the FM file (forward step; the left
-    rotation's dx / K, K = pan_w / 2 pi px per rad), else :class:`CorridorCriterion`'s defaults."""
+    rotation's dx / K, K = pan_w / 2 pi px per rad), else :class:`CorridorCriterion`'s defaults
+    (the settings table's ``unset`` values)."""
     s = cfg.simulate
     default = CorridorCriterion()
     p = fm.params
@@ -87,34 +89,27 @@ def dead_reckoning(cfg, fm: ForwardModel) -> tuple[float, float]:
 
 
 def criterion_from_config(cfg, fm: ForwardModel) -> CorridorCriterion:
-    """The corridor criterion of ``simulate`` (paper Sect. 3.4 plus the optional extras)."""
-    s = cfg.simulate
-    step, turn = dead_reckoning(cfg, fm)
+    """The corridor criterion of ``simulate`` (paper Sect. 3.4 plus the optional extras): every
+    criterion key of the settings table, the dead reckoning resolved by :func:`dead_reckoning`."""
+    kwargs, _ = split_values(fields_of(cfg.simulate))
+    kwargs["step_m"], kwargs["turn_deg"] = dead_reckoning(cfg, fm)
     try:
-        return CorridorCriterion(max_turns=s.max_turns, max_turn_imbalance=s.max_turn_imbalance,
-                                 max_w_px=s.max_w_px, max_retreat_m=s.max_retreat_m, min_progress_m=s.min_progress_m,
-                                 max_net_rotation_deg=s.max_net_rotation_deg,
-                                 trials_to_agree=s.trials_to_agree, clear_ahead_deg=s.clear_ahead_deg,
-                                 step_m=step, turn_deg=turn)
+        return CorridorCriterion(**kwargs)
     except ValueError as err:
-        raise BadInputError(f"simulate: {err}") from None
+        raise BadInputError(f"simulate: {err}") from err
 
 
 def limits_from_config(cfg) -> Limits:
-    """Trial and run sizes, the collision veto and the PARTIAL settings of ``simulate``; the tactile
-    threshold as every reader takes it (``forward.tactile_w``, else the FM file's ``tactile.w``:
-    :func:`robot.models.tactile_w_from_config`)."""
+    """Trial and run sizes, the collision veto and the PARTIAL settings of ``simulate`` (every
+    limits key of the settings table); the tactile threshold as every reader takes it
+    (``forward.tactile_w``, else the FM file's ``tactile.w``: :func:`robot.models.tactile_w_from_config`)."""
     from robot.models import tactile_w_from_config
 
-    s = cfg.simulate
+    _, kwargs = split_values(fields_of(cfg.simulate))
     try:
-        return Limits(max_steps=s.max_steps, max_trials=s.max_trials, max_im_invocations=s.max_im_invocations,
-                      w_max=tactile_w_from_config(cfg), collision_veto=s.collision_veto,
-                      partial_from=s.partial_from, partial_turns=s.partial_turns,
-                      partial_rotations=(s.partial_rotations_min, s.partial_rotations_max),
-                      partial_schedule=s.partial_schedule)
+        return Limits(w_max=tactile_w_from_config(cfg), **kwargs)
     except ValueError as err:
-        raise BadInputError(f"simulate: {err}") from None
+        raise BadInputError(f"simulate: {err}") from err
 
 
 def load_im_for(cfg):

@@ -1,5 +1,8 @@
 """Long-term internal simulation (paper Sects. 3.4, 4.1): modes and criteria on hand-built cases,
-invocation counts traced by hand, and the compiled twin held to the scalar reference."""
+invocation counts traced by hand, and the compiled twin held to the scalar reference.
+
+The cases start from the paper's criterion and limits (data/config-paper.yaml: paper_criterion,
+paper_limits) and change what each one varies; the code's own defaults are ours."""
 import math
 
 import numpy as np
@@ -8,13 +11,32 @@ import pytest
 from pta.forward import CorrectionStep, ForwardModel, GeometricFM, PaperFM
 from pta.geometry import width_at, x_of_bearing
 from pta.moves import Move, format_moves, parse_moves
-from pta.simulate import (CONDITIONS, Condition, CorridorCriterion, Limits, PartialFrom, PartialTurns, TrialEnd,
-                          net_rotation_deg, progress_m, simulate_run)
-from pta.simulate_fast import CircleSpanIM, simulate_run_fast, simulate_runs, spawn_generators
+import pta.simulate
+import pta.simulate_fast
+from pta.simulate import CONDITIONS, Condition, PartialFrom, PartialTurns, TrialEnd, net_rotation_deg, progress_m
+from pta.simulate_fast import CircleSpanIM, spawn_generators
 from robot.models import load_model
+from tests.helpers.paper_profile import paper_criterion, paper_limits
+
+
+# The reference, its compiled twin and the batch, with the paper's criterion and limits where a case gives none
+def simulate_run(s0, fm, im, condition, rng, criterion=None, limits=None):
+    return pta.simulate.simulate_run(s0, fm, im, condition, rng, criterion or paper_criterion(),
+                                     limits or paper_limits())
+
+
+def simulate_run_fast(s0, fm, im, condition, rng, criterion=None, limits=None):
+    return pta.simulate_fast.simulate_run_fast(s0, fm, im, condition, rng, criterion or paper_criterion(),
+                                               limits or paper_limits())
+
+
+def simulate_runs(s0_batch, fm, im, condition, rngs, criterion=None, limits=None):
+    return pta.simulate_fast.simulate_runs(s0_batch, fm, im, condition, rngs, criterion or paper_criterion(),
+                                           limits or paper_limits())
+
 
 PAPER = ForwardModel(PaperFM(), None)                     # rotations exactly (0, +-60, 0)
-ONE = Limits(max_trials=1)
+ONE = paper_limits(max_trials=1)
 EMPTY = np.empty((0, 3))
 BLOCK = np.array([[200.0, 0.0, 150.0]])                   # straight ahead: every forward collides (w + 40)
 # Module outputs (F-L, F-R, L-R) for which IM-DET picks each move (goodness 1 vs 0, paper Eq. 5)
@@ -36,7 +58,7 @@ class ScriptIM:
         return np.array([Q_FOR[Move(int(m))]])
 
 
-def run(script, cond, s0=EMPTY, then="F", fm=PAPER, criterion=CorridorCriterion(), limits=ONE, seed=0):
+def run(script, cond, s0=EMPTY, then="F", fm=PAPER, criterion=paper_criterion(), limits=ONE, seed=0):
     im = ScriptIM(script, then)
     return simulate_run(s0, fm, im, Condition.parse(cond), np.random.default_rng(seed), criterion, limits), im
 
@@ -97,7 +119,7 @@ def test_the_300_invocation_cap_ends_an_im_det_deadlock_under_forward():
     assert t.im_invocations == 300 and t.sequence == ""     # the 300th decision was an R, deleted
     assert t.fm_invocations == 150 * 3                      # per L, R: the L, the R-run, the tested F
     r = simulate_run(BLOCK, PAPER, DeadlockIM(), Condition.parse("DET/FORWARD/FULL"),
-                     np.random.default_rng(0), limits=Limits(max_trials=1, max_im_invocations=7))
+                     np.random.default_rng(0), limits=paper_limits(max_trials=1, max_im_invocations=7))
     assert r.im_invocations == 7 and r.sequence == "L"
 
 
@@ -110,7 +132,7 @@ def test_partial_keeps_a_prefix_within_two_thirds_then_three_equal_rotations():
     for seed in range(40):
         im = ScriptIM("", "F")
         r = simulate_run(s0, geo, im, Condition.parse("DET/NONE/PARTIAL"), np.random.default_rng(seed),
-                         limits=Limits(max_trials=2))
+                         limits=paper_limits(max_trials=2))
         first, second = r.trial_results
         n = len(first.sequence)
         assert first.sequence == "F" * n and first.end == TrialEnd.COLLISION and n > 6
@@ -136,14 +158,14 @@ def _partial_runs(limits, seeds=range(30)):
     geo = ForwardModel(GeometricFM(), None)
     for seed in seeds:
         r = simulate_run(_ring(), geo, ScriptIM("", "F"), Condition.parse("DET/NONE/PARTIAL"),
-                         np.random.default_rng(seed), CorridorCriterion(max_turns=99, max_turn_imbalance=99), limits)
+                         np.random.default_rng(seed), paper_criterion(max_turns=99, max_turn_imbalance=99), limits)
         assert r.trials == limits.max_trials and all(t.end == TrialEnd.COLLISION for t in r.trial_results)
         yield r.trial_results[0], r.trial_results[1:], iter(np.random.default_rng(seed).random(40))
 
 
 def test_partial_from_the_first_trial_branches_every_restart_off_the_first_sequence():
     other = 0
-    for first, later, u in _partial_runs(Limits(max_trials=4, partial_from=PartialFrom.FIRST)):
+    for first, later, u in _partial_runs(paper_limits(max_trials=4, partial_from=PartialFrom.FIRST)):
         n = len(first.sequence)                              # k's range is the first trial's, not the last's
         for t in later:
             k = int(next(u) * (2 * n // 3 + 1))
@@ -155,9 +177,9 @@ def test_partial_from_the_first_trial_branches_every_restart_off_the_first_seque
 
 
 def test_partial_from_the_previous_trial_is_the_paper_default():
-    assert Limits().partial_from == PartialFrom.PREVIOUS and Limits().partial_turns == PartialTurns.RANDOM
-    assert Limits().partial_rotations == (3, 3)
-    for first, later, u in _partial_runs(Limits(max_trials=3)):
+    assert paper_limits().partial_from == PartialFrom.PREVIOUS and paper_limits().partial_turns == PartialTurns.RANDOM
+    assert paper_limits().partial_rotations == (3, 3)
+    for first, later, u in _partial_runs(paper_limits(max_trials=3)):
         prev = first.sequence
         for t in later:
             k = int(next(u) * (2 * len(prev) // 3 + 1))
@@ -168,7 +190,7 @@ def test_partial_from_the_previous_trial_is_the_paper_default():
 
 def test_partial_alternate_draws_the_first_direction_then_turns_the_other_way_each_restart():
     firsts = set()
-    for first, later, u in _partial_runs(Limits(max_trials=5, partial_turns=PartialTurns.ALTERNATE)):
+    for first, later, u in _partial_runs(paper_limits(max_trials=5, partial_turns=PartialTurns.ALTERNATE)):
         prev, turn = first.sequence, None
         for t in later:
             k = int(next(u) * (2 * len(prev) // 3 + 1))
@@ -185,7 +207,7 @@ def test_partial_alternate_draws_the_first_direction_then_turns_the_other_way_ea
 @pytest.mark.parametrize("lo, hi", [(2, 6), (3, 4)])
 def test_partial_rotations_drawn_in_their_range(lo, hi):
     seen = set()
-    for first, later, u in _partial_runs(Limits(max_trials=4, partial_rotations=(lo, hi))):
+    for first, later, u in _partial_runs(paper_limits(max_trials=4, partial_rotations=(lo, hi))):
         prev = first.sequence
         for t in later:
             k = int(next(u) * (2 * len(prev) // 3 + 1))
@@ -202,9 +224,9 @@ def test_partial_schedule_fixes_the_first_restarts_pair_by_pair_then_draws():
     # of the range (the fraction 1.0 clipped to floor(2n/3)), 1 rotation; restarts 5, 6 draw
     # k and the rotations.  Only the first restart draws its direction (ALTERNATE).
     sch = ((0.4, 6), (1.0, 1))
-    lim = Limits(max_trials=7, partial_from=PartialFrom.FIRST, partial_turns=PartialTurns.ALTERNATE,
+    lim = paper_limits(max_trials=7, partial_from=PartialFrom.FIRST, partial_turns=PartialTurns.ALTERNATE,
                  partial_rotations=(3, 7), partial_schedule=sch)
-    assert Limits().partial_schedule == ()                  # the paper: every restart draws
+    assert paper_limits().partial_schedule == ()                  # the paper: every restart draws
     firsts = set()
     for first, later, u in _partial_runs(lim):
         n = len(first.sequence)
@@ -233,7 +255,7 @@ def test_partial_schedule_fixes_the_first_restarts_pair_by_pair_then_draws():
                                  ((0.5, 2.5),), ((0.5, True),), "0.5"])
 def test_partial_schedule_refuses_bad_values(sch):
     with pytest.raises(ValueError, match="partial_schedule"):
-        Limits(partial_schedule=sch)
+        paper_limits(partial_schedule=sch)
 
 
 @pytest.mark.parametrize("kw, what", [
@@ -242,7 +264,7 @@ def test_partial_schedule_refuses_bad_values(sch):
     ({"partial_rotations": 3}, "partial_rotations"), ({"partial_rotations": (3, 4.5)}, "partial_rotations")])
 def test_partial_settings_refuse_bad_values(kw, what):
     with pytest.raises(ValueError, match=what):
-        Limits(**kw)
+        paper_limits(**kw)
 
 
 # --------------------------------------------------------------------------- the criterion
@@ -261,7 +283,7 @@ def test_corridor_criterion_at_its_edges(script, end, length):
 
 
 def test_a_run_stops_at_the_first_trial_that_meets_the_criterion_and_counts_all_trials():
-    r, _ = run("", "RANDOM/NONE/FULL", limits=Limits())     # no obstacles: the walk must only keep the turns
+    r, _ = run("", "RANDOM/NONE/FULL", limits=paper_limits())     # no obstacles: the walk must only keep the turns
     assert r.label == "corridor" and r.trial_results[-1].end == TrialEnd.MET
     assert all(t.end != TrialEnd.MET for t in r.trial_results[:-1])
     assert r.fm_invocations == sum(len(t.sequence) for t in r.trial_results)   # NONE: one FM per move
@@ -280,16 +302,16 @@ def test_progress_criterion_on_a_hand_built_trial():
     script = "F" * 20 + "L" * 5
     hand = 20 * 0.0767 + 35 * 0.0767 * math.cos(math.radians(5 * 13.7))    # 2.518 m
     for need, end in ((hand - 0.01, TrialEnd.MET), (hand + 0.01, TrialEnd.PROGRESS)):
-        r, _ = run(script, "DET/NONE/FULL", criterion=CorridorCriterion(min_progress_m=need))
+        r, _ = run(script, "DET/NONE/FULL", criterion=paper_criterion(min_progress_m=need))
         assert r.trial_results[0].end == end and len(r.sequence) == 60
     r, _ = run("L" * 10, "DET/NONE/FULL")                   # the mouth escape: turns about, 'corridor'
     assert r.label == "corridor"
-    r, _ = run("L" * 10, "DET/NONE/FULL", criterion=CorridorCriterion(min_progress_m=0.3))
+    r, _ = run("L" * 10, "DET/NONE/FULL", criterion=paper_criterion(min_progress_m=0.3))
     assert r.trial_results[0].end == TrialEnd.PROGRESS      # 50 x 0.0767 cos 137 deg < 0
 
 
 def test_net_rotation_and_clearance_criteria():
-    crit = CorridorCriterion(max_net_rotation_deg=90.0)
+    crit = paper_criterion(max_net_rotation_deg=90.0)
     r, _ = run("L" * 6, "DET/NONE/FULL", criterion=crit)    # 82.2 deg
     assert r.trial_results[0].end == TrialEnd.MET
     r, _ = run("L" * 7, "DET/NONE/FULL", criterion=crit)    # 95.9 deg
@@ -298,7 +320,7 @@ def test_net_rotation_and_clearance_criteria():
     w = float(width_at(1.0, 0.2))
     s0 = np.array([[w, 0.0, 87.0 + 0.265 * w]])
     r0, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo)
-    r1, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo, criterion=CorridorCriterion(max_w_px=150.0))
+    r1, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo, criterion=paper_criterion(max_w_px=150.0))
     assert r0.trial_results[0].end == TrialEnd.COLLISION
     assert r1.trial_results[0].end == TrialEnd.CLEARANCE and len(r1.sequence) < len(r0.sequence)
 
@@ -316,16 +338,16 @@ def test_through_criterion_meets_at_the_first_move_with_the_obstacle_behind():
     d, a = 1.0, 40.0                                        # 0.766 m ahead, 0.643 m to the left
     s0 = np.array([_obstacle(d, a, geo)])
     k_behind = math.floor(d * math.cos(math.radians(a)) / step) + 1    # first k with k step > 0.766: 10
-    r, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo, criterion=CorridorCriterion(clear_ahead_deg=90.0))
+    r, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo, criterion=paper_criterion(clear_ahead_deg=90.0))
     assert r.trial_results[0].end == TrialEnd.MET and r.sequence == "F" * k_behind
     # a narrower 'ahead' (60 deg): behind sooner, where tan(bearing) = 0.643 / (0.766 - k step) > tan 60
     k60 = next(k for k in range(1, 60) if math.degrees(math.atan2(0.6428, 0.7660 - k * step)) > 60.0)
-    r, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo, criterion=CorridorCriterion(clear_ahead_deg=60.0))
+    r, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo, criterion=paper_criterion(clear_ahead_deg=60.0))
     assert r.sequence == "F" * k60 and k60 < k_behind
     # through needs the end criteria too: progress 3 steps beyond k_behind's keeps it going 3 moves
     need = (k_behind + 3) * step - 1e-6
     r, _ = run("", "DET/NONE/FULL", s0=s0, fm=geo,
-               criterion=CorridorCriterion(clear_ahead_deg=90.0, min_progress_m=need, step_m=step))
+               criterion=paper_criterion(clear_ahead_deg=90.0, min_progress_m=need, step_m=step))
     assert r.trial_results[0].end == TrialEnd.MET and r.sequence == "F" * (k_behind + 3)
 
 
@@ -334,32 +356,32 @@ def test_through_criterion_fails_a_trial_that_only_survives_or_escapes_backwards
     far = np.array([_obstacle(10.0, 5.0, geo)])             # 10 m ahead: 60 moves never pass it
     r, _ = run("", "DET/NONE/FULL", s0=far, fm=geo)
     assert r.label == "corridor"                            # the paper's rule: 60 moves survived
-    r, _ = run("", "DET/NONE/FULL", s0=far, fm=geo, criterion=CorridorCriterion(clear_ahead_deg=90.0))
+    r, _ = run("", "DET/NONE/FULL", s0=far, fm=geo, criterion=paper_criterion(clear_ahead_deg=90.0))
     assert (r.label, r.trial_results[0].end, len(r.sequence)) == ("dead_end", TrialEnd.NOT_CLEAR, 60)
     # turning about (13 x 13.7 deg) puts an obstacle ahead behind at once, with no progress
     near = np.array([_obstacle(1.5, 0.0, geo)])
     loose = dict(max_turn_imbalance=20, clear_ahead_deg=90.0)
-    r, _ = run("L" * 13, "DET/NONE/FULL", s0=near, fm=geo, criterion=CorridorCriterion(**loose))
+    r, _ = run("L" * 13, "DET/NONE/FULL", s0=near, fm=geo, criterion=paper_criterion(**loose))
     assert r.trial_results[0].end == TrialEnd.MET and len(r.sequence) < 13
     r, _ = run("L" * 13, "DET/NONE/FULL", s0=near, fm=geo,
-               criterion=CorridorCriterion(min_progress_m=0.3, **loose))
+               criterion=paper_criterion(min_progress_m=0.3, **loose))
     assert (r.label, r.trial_results[0].end) == ("dead_end", TrialEnd.PROGRESS)   # behind it, going back
     # nothing perceived: through after the first move
-    r, _ = run("", "DET/NONE/FULL", criterion=CorridorCriterion(clear_ahead_deg=90.0))
+    r, _ = run("", "DET/NONE/FULL", criterion=paper_criterion(clear_ahead_deg=90.0))
     assert r.trial_results[0].end == TrialEnd.MET and r.sequence == "F"
     with pytest.raises(ValueError, match="clear_ahead_deg"):
-        CorridorCriterion(clear_ahead_deg=180.0)
+        paper_criterion(clear_ahead_deg=180.0)
 
 
 def test_retreat_ends_the_trial_at_the_forward_move_that_goes_back_past_the_start():
-    crit = CorridorCriterion(max_retreat_m=0.1, max_turn_imbalance=20)
+    crit = paper_criterion(max_retreat_m=0.1, max_turn_imbalance=20)
     per_f = 0.0767 * math.cos(math.radians(-7 * 13.7))      # after 7 right turns (95.9 deg): -0.0079 m a move
     k = math.floor(0.1 / -per_f) + 1                         # forward moves until behind by more than 0.1 m: 13
     r, _ = run("R" * 7, "DET/NONE/FULL", criterion=crit)
     assert (r.trial_results[0].end, len(r.sequence)) == (TrialEnd.RETREAT, 7 + k)
-    r, _ = run("R" * 7, "DET/NONE/FULL", criterion=CorridorCriterion(max_turn_imbalance=20))
+    r, _ = run("R" * 7, "DET/NONE/FULL", criterion=paper_criterion(max_turn_imbalance=20))
     assert r.label == "corridor"                             # the paper's rule: 60 moves survived
-    r, _ = run("L" * 13 + "RL" * 3, "DET/NONE/FULL", criterion=CorridorCriterion(max_retreat_m=0.0, max_turns=40,
+    r, _ = run("L" * 13 + "RL" * 3, "DET/NONE/FULL", criterion=paper_criterion(max_retreat_m=0.0, max_turns=40,
                                                                                   max_turn_imbalance=20))
     assert len(r.sequence) == 20                             # turning about moves nothing ...
     assert r.trial_results[0].end == TrialEnd.RETREAT        # ... the first forward move after it does
@@ -368,11 +390,11 @@ def test_retreat_ends_the_trial_at_the_forward_move_that_goes_back_past_the_star
 def test_retreat_exactly_at_the_limit_is_allowed_in_both_implementations():
     """Headings 0 or 180 deg and 0.125 m steps keep every progress exact: a trial may stand exactly
     0.25 m behind its start; the RETREAT comes at the first forward move past it (-0.375 m)."""
-    crit = CorridorCriterion(max_retreat_m=0.25, step_m=0.125, turn_deg=180.0, max_turns=60, max_turn_imbalance=60)
+    crit = paper_criterion(max_retreat_m=0.25, step_m=0.125, turn_deg=180.0, max_turns=60, max_turn_imbalance=60)
     cond, back = Condition.parse("RANDOM/NONE/FULL"), []
     for seed in range(40):
-        a = simulate_run(EMPTY, PAPER, None, cond, np.random.default_rng(seed), crit, Limits(max_trials=5))
-        b = simulate_run_fast(EMPTY, PAPER, None, cond, np.random.default_rng(seed), crit, Limits(max_trials=5))
+        a = simulate_run(EMPTY, PAPER, None, cond, np.random.default_rng(seed), crit, paper_limits(max_trials=5))
+        b = simulate_run_fast(EMPTY, PAPER, None, cond, np.random.default_rng(seed), crit, paper_limits(max_trials=5))
         assert a == b
         back += [progress_m(parse_moves(t.sequence), 0.125, 180.0) for t in a.trial_results
                  if t.end == TrialEnd.RETREAT]
@@ -469,7 +491,7 @@ PAPER_CORR = ForwardModel(PaperFM(), CorrectionStep())
 def test_fast_equals_reference_in_every_condition(cond):
     rng = np.random.default_rng(CONDITIONS.index(cond))
     im = stub_im()
-    limits = Limits(max_trials=5)
+    limits = paper_limits(max_trials=5)
     for i, s0 in enumerate(_random_states(rng, 6)):
         fm = FILE_FM if i % 2 == 0 else PAPER_CORR
         seed = int(rng.integers(2**31))
@@ -482,8 +504,8 @@ def _through_equality(cond):
     """Fast == reference on random states under the through criterion; the trial ends seen."""
     rng = np.random.default_rng(100 + CONDITIONS.index(cond))
     im = stub_im()
-    crit = CorridorCriterion(clear_ahead_deg=90.0, min_progress_m=0.3, max_retreat_m=0.1)
-    limits = Limits(max_trials=6, max_steps=90)
+    crit = paper_criterion(clear_ahead_deg=90.0, min_progress_m=0.3, max_retreat_m=0.1)
+    limits = paper_limits(max_trials=6, max_steps=90)
     ends = set()
     for i, s0 in enumerate(_random_states(rng, 6)):
         fm = FILE_FM if i % 2 == 0 else PAPER_CORR
@@ -510,14 +532,14 @@ def test_fast_equals_reference_with_the_extra_criteria_and_full_runs(cond):
     cond = Condition.parse(cond)
     rng = np.random.default_rng(7)
     im = stub_im()
-    crits = [CorridorCriterion(min_progress_m=0.3), CorridorCriterion(max_net_rotation_deg=60.0, max_w_px=190.0),
-             CorridorCriterion(trials_to_agree=2, max_turns=12),
-             CorridorCriterion(clear_ahead_deg=90.0, min_progress_m=0.3),
-             CorridorCriterion(clear_ahead_deg=45.0, trials_to_agree=2, max_net_rotation_deg=90.0)]
+    crits = [paper_criterion(min_progress_m=0.3), paper_criterion(max_net_rotation_deg=60.0, max_w_px=190.0),
+             paper_criterion(trials_to_agree=2, max_turns=12),
+             paper_criterion(clear_ahead_deg=90.0, min_progress_m=0.3),
+             paper_criterion(clear_ahead_deg=45.0, trials_to_agree=2, max_net_rotation_deg=90.0)]
     for i, s0 in enumerate(_random_states(rng, len(crits))):
         seed = int(rng.integers(2**31))
         crit = crits[i]
-        limits = Limits() if i == 0 else Limits(max_trials=8, w_max=200.0, max_im_invocations=45 * i)
+        limits = paper_limits() if i == 0 else paper_limits(max_trials=8, w_max=200.0, max_im_invocations=45 * i)
         a = simulate_run(s0, FILE_FM, im, cond, np.random.default_rng(seed), crit, limits)
         b = simulate_run_fast(s0, FILE_FM, im, cond, np.random.default_rng(seed), crit, limits)
         assert a == b
@@ -534,9 +556,9 @@ def test_same_seed_same_run_and_the_seed_matters():
         others = [simulate_run_fast(s0, FILE_FM, im, cond, np.random.default_rng(s)) for s in range(12, 16)]
         assert any(o.sequences != a.sequences for o in others)
     a = simulate_run(s0, FILE_FM, im, Condition.parse("PROB/NONE/FULL"), np.random.default_rng(5),
-                     limits=Limits(max_trials=3))
+                     limits=paper_limits(max_trials=3))
     b = simulate_run(s0, FILE_FM, im, Condition.parse("PROB/NONE/FULL"), np.random.default_rng(5),
-                     limits=Limits(max_trials=3))
+                     limits=paper_limits(max_trials=3))
     assert a == b
 
 
@@ -570,7 +592,7 @@ def test_clearance_ends_the_trial_at_the_first_move_past_it_in_both_implementati
         s = geo.predict_one(s, Move.FORWARD)
         ws.append(s[0])
     always_f = CircleSpanIM(np.zeros((3, 42, 197)), [1.0, 1.0, 0.5])
-    crit = CorridorCriterion(max_w_px=ws[5] - 1e-9)        # the 6th forward is the first past it
+    crit = paper_criterion(max_w_px=ws[5] - 1e-9)        # the 6th forward is the first past it
     for impl in (simulate_run, simulate_run_fast):
         r = impl(s0, geo, always_f, Condition.parse("DET/NONE/FULL"), np.random.default_rng(0), crit, ONE)
         assert r.sequence == "F" * 6 and r.trial_results[0].end == TrialEnd.CLEARANCE
@@ -588,9 +610,9 @@ def test_det_full_repeats_the_same_trial_even_when_rotations_do_not_cancel():
     for s0 in _random_states(rng, 40):
         ahead = [rng.uniform(120, 180), rng.uniform(-100, 100), 0.0]   # an obstacle ahead: turn at once
         s0 = np.vstack([s0, [ahead[0], ahead[1], 87 + 0.3 * ahead[0]]])
-        r = simulate_run_fast(s0, skew, im, cond, np.random.default_rng(0), limits=Limits(max_trials=3))
+        r = simulate_run_fast(s0, skew, im, cond, np.random.default_rng(0), limits=paper_limits(max_trials=3))
         assert len(set(r.trial_results)) == 1
-        ref = simulate_run(s0, skew, im, cond, np.random.default_rng(0), limits=Limits(max_trials=3))
+        ref = simulate_run(s0, skew, im, cond, np.random.default_rng(0), limits=paper_limits(max_trials=3))
         assert ref == r
         t = r.trial_results[0]
         deleted_early += t.im_invocations > len(t.sequence)
@@ -598,7 +620,7 @@ def test_det_full_repeats_the_same_trial_even_when_rotations_do_not_cancel():
 
 
 # --------------------------------------------------------------------------- collision veto
-VETO = Limits(max_trials=1, collision_veto=True)
+VETO = paper_limits(max_trials=1, collision_veto=True)
 
 
 class QListIM:
@@ -688,15 +710,15 @@ def test_veto_with_im_random_draws_the_turn_once_per_vetoed_forward_after_a_forw
 
 def test_veto_must_be_a_boolean():
     with pytest.raises(ValueError, match="collision_veto"):
-        Limits(collision_veto="yes")
+        paper_limits(collision_veto="yes")
 
 
 def _veto_equality(cond) -> int:
     """Fast == reference with the veto on random states; how many runs the veto changed."""
     rng = np.random.default_rng(300 + CONDITIONS.index(cond))
     im = CircleSpanIM(rng.normal(0, 2e-3, (3, 42, 197)), [0.7, 0.7, 0.5])   # often F, whatever is ahead
-    crit = CorridorCriterion(clear_ahead_deg=75.0, min_progress_m=0.3, max_retreat_m=0.1)
-    on, off = (Limits(max_trials=5, max_steps=90, w_max=200.0, collision_veto=v) for v in (True, False))
+    crit = paper_criterion(clear_ahead_deg=75.0, min_progress_m=0.3, max_retreat_m=0.1)
+    on, off = (paper_limits(max_trials=5, max_steps=90, w_max=200.0, collision_veto=v) for v in (True, False))
     changed = 0
     for i, s0 in enumerate(_random_states(rng, 6)):
         w = rng.uniform(150, 195)                           # and one near, about ahead: forwards collide
@@ -723,11 +745,11 @@ def test_fast_equals_reference_with_the_partial_settings_in_every_condition(cond
     """Branching from the first trial copies its states back; FORWARD may re-predict prefix states."""
     rng = np.random.default_rng(500 + CONDITIONS.index(cond))
     im = CircleSpanIM(rng.normal(0, 2e-3, (3, 42, 197)), [0.6, 0.6, 0.5])
-    crit = CorridorCriterion(clear_ahead_deg=75.0, min_progress_m=0.3, max_retreat_m=0.1)
-    variants = [Limits(max_trials=8, max_steps=90, w_max=200.0, collision_veto=True, **OURS_PARTIAL),
-                Limits(max_trials=8, w_max=200.0, partial_from=PartialFrom.FIRST),
-                Limits(max_trials=8, w_max=200.0, partial_turns=PartialTurns.ALTERNATE, partial_rotations=(1, 9)),
-                Limits(max_trials=8, max_steps=90, w_max=200.0, collision_veto=True,
+    crit = paper_criterion(clear_ahead_deg=75.0, min_progress_m=0.3, max_retreat_m=0.1)
+    variants = [paper_limits(max_trials=8, max_steps=90, w_max=200.0, collision_veto=True, **OURS_PARTIAL),
+                paper_limits(max_trials=8, w_max=200.0, partial_from=PartialFrom.FIRST),
+                paper_limits(max_trials=8, w_max=200.0, partial_turns=PartialTurns.ALTERNATE, partial_rotations=(1, 9)),
+                paper_limits(max_trials=8, max_steps=90, w_max=200.0, collision_veto=True,
                        partial_schedule=((0.4, 6), (1.0, 2), (0.0, 1)), **OURS_PARTIAL)]
     for i, s0 in enumerate(_random_states(rng, 8)):
         w = rng.uniform(150, 195)
@@ -735,7 +757,7 @@ def test_fast_equals_reference_with_the_partial_settings_in_every_condition(cond
         fm = FILE_FM if i % 2 == 0 else PAPER_CORR
         seed = int(rng.integers(2**31))
         lim = variants[i % 4]
-        c = crit if i % 4 in (0, 3) else CorridorCriterion()
+        c = crit if i % 4 in (0, 3) else paper_criterion()
         a = simulate_run(s0, fm, im, cond, np.random.default_rng(seed), c, lim)
         b = simulate_run_fast(s0, fm, im, cond, np.random.default_rng(seed), c, lim)
         assert a == b

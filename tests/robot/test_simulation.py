@@ -41,9 +41,9 @@ def test_the_papers_criterion_as_printed_stays_available_by_name():
     assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
     assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg, c.max_retreat_m) == (None,) * 5
     assert (lim.max_steps, lim.max_trials, lim.max_im_invocations, lim.collision_veto) == (60, 30, 300, False)
-    assert lim.partial_from == Limits().partial_from and lim.partial_turns == Limits().partial_turns
-    assert lim.partial_rotations == Limits().partial_rotations == (3, 3)     # the paper's PARTIAL (Sect. 4.1.3)
-    assert lim.partial_schedule == Limits().partial_schedule == ()
+    assert (lim.partial_from, lim.partial_turns) == (PartialFrom.PREVIOUS, PartialTurns.RANDOM)
+    assert lim.partial_rotations == (3, 3)                  # the paper's PARTIAL (Sect. 4.1.3)
+    assert lim.partial_schedule == ()
 
 
 def test_config_values_reach_the_criterion_limits_and_condition(tmp_path):

@@ -14,16 +14,13 @@ from pathlib import Path
 
 import yaml
 
+from pta.simulate_settings import KEYS as SIMULATE_KEYS
 from robot.errors import BadInputError
 from tools.experiment.grid import arrangement_files, make_tasks, run_grid
 
 ROOT = Path(__file__).resolve().parents[2]
-# --criterion keys: simulate.<key> (paper Sect. 3.4 and the optional extras)
-CRITERION_KEYS = ("max_turns", "max_turn_imbalance", "max_w_px", "min_progress_m", "max_net_rotation_deg",
-                  "clear_ahead_deg", "max_retreat_m",
-                  "trials_to_agree", "step_m", "turn_deg", "max_steps", "max_trials", "max_im_invocations",
-                  "collision_veto", "partial_from", "partial_turns", "partial_rotations_min", "partial_rotations_max",
-                  "partial_schedule")
+# --criterion keys: simulate.<key>, every key of the criterion and limits table (paper Sect. 3.4 and the extras)
+CRITERION_KEYS = SIMULATE_KEYS
 
 
 def criterion_overrides(items: list[str]) -> tuple[dict, dict[str, str]]:
