@@ -9,13 +9,20 @@ buffer (nothing recomputed, nothing copied), or, when it branches from the first
 back from a second buffer that keeps the first trial's sequence and states.  Draws come from the run's own
 ``numpy.random.Generator``, which numba advances in place (``rng.random()``, as the reference).
 
+The compiled code is written with the reference's names: moves and trial ends are module-level
+ints taken from :class:`~pta.moves.Move` and :class:`~pta.simulate.TrialEnd`; the run's inputs
+come as four named tuples (:class:`FmArrays`, :class:`ImArrays`, :class:`RunSettings`,
+:class:`TrialsOut`); the criterion and the limits as one float array packed by the settings
+table (:func:`pta.simulate_settings.pack`), read by slot.
+
 The IM is evaluated inside the compiled code when it is a *circle-span IM*: each module is
 linear in a binary blob image (paper Eq. 4), and the blob image is a union of circles, so
 q_k = const_k + sum over the covered pixels of beta_k, summed row by row as differences of
 per-row prefix sums of beta over the union of the circles' spans (a pixel covered twice
 counts once).  :class:`CircleSpanIM` holds those arrays and gives the numpy ``qhat`` of the
 same image (drawn, then the dot product), so it also serves the reference.  An IM that
-:func:`span_arrays_of` does not know falls back to the reference (correct, not fast).
+:func:`span_arrays_of` does not know falls back to the reference (correct, not fast), with one
+warning line on the ``pta.simulate_fast`` logger.
 
 Rasterisation of :class:`CircleSpanIM` follows ``pta.blob`` (the blob-image module of the IM):
 an obstacle (w, x, y) is a circle of centre column u = mod((x + pan_w / 2) sx, blob_w), centre
@@ -32,22 +39,94 @@ The first call in a fresh process without a cache compiles (seconds; see tools/b
 """
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from pta.forward import ForwardModel, GeometricFM, PaperFM
-from pta.moves import format_moves
+from pta.moves import Move, format_moves
 from pta.simulate import (AntiOscillation, Condition, CorridorCriterion, IMType, Limits, PartialFrom, PartialTurns,
                           Restart, RunResult, TrialEnd, TrialResult, run_label, simulate_run)
+from pta.simulate_settings import LAYOUT_CODE, SLOTS, by_key, pack
 
 __all__ = ["CircleSpanIM", "span_arrays_of", "simulate_run_fast", "simulate_runs", "spawn_generators"]
 
-_IM_CODE = {IMType.DET: 0, IMType.PROB: 1, IMType.RANDOM: 2}
-_AO_CODE = {AntiOscillation.NONE: 0, AntiOscillation.CONTINUE: 1, AntiOscillation.FORWARD: 2,
-            AntiOscillation.FORWARD_CONTINUE: 3}
+_log = logging.getLogger(__name__)
+
+# --------------------------------------------------------------------------- codes of the compiled code
+# Module-level ints, which numba compiles in as constants, taken from the reference's enums.
+_F, _L, _R = int(Move.FORWARD), int(Move.LEFT), int(Move.RIGHT)
+_MET, _COLLISION, _TURNS, _IMBALANCE, _CLEARANCE = (int(TrialEnd.MET), int(TrialEnd.COLLISION), int(TrialEnd.TURNS),
+                                                    int(TrialEnd.IMBALANCE), int(TrialEnd.CLEARANCE))
+_IM_CAP, _PROGRESS, _NET_ROTATION, _NOT_CLEAR, _RETREAT = (int(TrialEnd.IM_CAP), int(TrialEnd.PROGRESS),
+                                                           int(TrialEnd.NET_ROTATION), int(TrialEnd.NOT_CLEAR),
+                                                           int(TrialEnd.RETREAT))
+_RUNNING = -1                                              # no TrialEnd yet: the trial goes on
+assert _RUNNING not in {int(e) for e in TrialEnd}
+
+_DET, _PROB, _RANDOM = 0, 1, 2                             # the IM
+_IM_CODE = {IMType.DET: _DET, IMType.PROB: _PROB, IMType.RANDOM: _RANDOM}
+_AO_NONE, _AO_CONTINUE, _AO_FORWARD, _AO_FORWARD_CONTINUE = 0, 1, 2, 3      # anti-oscillation
+_AO_CODE = {AntiOscillation.NONE: _AO_NONE, AntiOscillation.CONTINUE: _AO_CONTINUE,
+            AntiOscillation.FORWARD: _AO_FORWARD, AntiOscillation.FORWARD_CONTINUE: _AO_FORWARD_CONTINUE}
+
+# The settings array ``cr`` the compiled run receives: the table's scalar settings
+# (pta.simulate_settings.pack: the slot of key k is SLOTS[k]), then three slots of the fast path's own.
+_S_MAX_TRIALS, _S_MAX_STEPS, _S_MAX_IM = SLOTS["max_trials"], SLOTS["max_steps"], SLOTS["max_im_invocations"]
+_S_VETO, _S_FROM, _S_TURNS_RULE = SLOTS["collision_veto"], SLOTS["partial_from"], SLOTS["partial_turns"]
+_S_ROT_LO, _S_ROT_HI = SLOTS["partial_rotations_min"], SLOTS["partial_rotations_max"]
+_S_MAX_TURNS, _S_MAX_IMB, _S_MAX_W = SLOTS["max_turns"], SLOTS["max_turn_imbalance"], SLOTS["max_w_px"]
+_S_MAX_BACK, _S_MIN_PROG, _S_MAX_ROT = SLOTS["max_retreat_m"], SLOTS["min_progress_m"], SLOTS["max_net_rotation_deg"]
+_S_AGREE, _S_STEP, _S_TURN = SLOTS["trials_to_agree"], SLOTS["step_m"], SLOTS["turn_deg"]
+_S_W_MAX, _S_CLEAR_PX, _S_LAYOUT = len(SLOTS), len(SLOTS) + 1, len(SLOTS) + 2   # Limits.w_max, clear_px, layout
+_FIRST = float(by_key()["partial_from"].choices.index(PartialFrom.FIRST.value))     # a choice's slot value
+_ALTERNATE = float(by_key()["partial_turns"].choices.index(PartialTurns.ALTERNATE.value))
+# Compiled in, so that a cached compilation made for another table's layout refuses to run (numba's
+# cache sees changes to this file, not to pta/simulate_settings.py).
+_LAYOUT = LAYOUT_CODE
+
+
+class FmArrays(NamedTuple):
+    """The visual FM for the compiled code (:func:`_fm_arrays`)."""
+
+    kind: int                 # 0: PaperFM, 1: GeometricFM
+    coef: np.ndarray          # (8,) its coefficients
+    rot: np.ndarray           # (2, 3) (dw, dx, dy) of L, R
+    pan_w: float              # panorama width, px
+    corr: np.ndarray          # (5,) correction step: (on, w_from_y a, b, y_from_w a, b)
+
+
+class ImArrays(NamedTuple):
+    """The IM for the compiled code: its kind and its circle-span arrays (:func:`span_arrays_of`)."""
+
+    kind: int                 # _DET, _PROB, _RANDOM
+    prefix: np.ndarray        # (3, H, W + 1) row prefix sums of beta
+    const: np.ndarray         # (3,)
+    circle: np.ndarray        # (8,) the blob mapping
+
+
+class RunSettings(NamedTuple):
+    """The condition's anti-oscillation and restart, the settings array, the PARTIAL schedule."""
+
+    ao: int                   # _AO_NONE ... _AO_FORWARD_CONTINUE
+    partial: bool             # Restart.PARTIAL
+    cr: np.ndarray            # the settings array (slots _S_* above)
+    sched_f: np.ndarray       # (n_stages,) Limits.partial_schedule's fractions
+    sched_r: np.ndarray       # (n_stages,) and rotations
+
+
+class TrialsOut(NamedTuple):
+    """Filled per trial by the compiled run."""
+
+    moves: np.ndarray         # (max_trials, max_steps) uint8, the final sequence of each trial
+    length: np.ndarray        # (max_trials,) its length
+    end: np.ndarray           # (max_trials,) its TrialEnd
+    fm: np.ndarray            # (max_trials,) FM invocations
+    im: np.ndarray            # (max_trials,) IM invocations
 
 
 # --------------------------------------------------------------------------- the circle-span IM
@@ -136,12 +215,13 @@ def _y_rel(w, c0, c1, c2, wv, has_v):
 
 
 @njit(cache=True)
-def _predict(src, dst, n, move, kind, coef, rot, pan_w, corr):
-    """ForwardModel.predict_one for every obstacle: src (n, 3) -> dst (n, 3)."""
+def _predict(src, dst, n, move, fm):
+    """ForwardModel.predict_one for every obstacle: src (n, 3) -> dst (n, 3); fm an FmArrays."""
+    coef, pan_w, corr = fm.coef, fm.pan_w, fm.corr
     for o in range(n):
         w, x, y = src[o, 0], src[o, 1], src[o, 2]
-        if move == 0:
-            if kind == 0:                                  # PaperFM, paper Sect. 3.2.1 Eqs. 2-3
+        if move == _F:
+            if fm.kind == 0:                                  # PaperFM, paper Sect. 3.2.1 Eqs. 2-3
                 g = 2.0 * math.pi * x / pan_w
                 c, sn = math.cos(g), math.sin(g)
                 dw = c * (coef[0] * y * y + coef[1] * y)
@@ -164,7 +244,8 @@ def _predict(src, dst, n, move, kind, coef, rot, pan_w, corr):
                 dy = (_y_rel(w2, coef[3], coef[4], coef[5], coef[6], has_v)
                       - _y_rel(w, coef[3], coef[4], coef[5], coef[6], has_v))
         else:
-            dw, dx, dy = rot[move - 1, 0], rot[move - 1, 1], rot[move - 1, 2]
+            r = 0 if move == _L else 1                     # rot rows: L, R
+            dw, dx, dy = fm.rot[r, 0], fm.rot[r, 1], fm.rot[r, 2]
         w, x, y = w + dw, _wrap_x(x + dx, pan_w), y + dy
         if corr[0] != 0.0:                                 # correction step, paper Sect. 3.2.2
             w_corr = (w + (corr[1] * y + corr[2])) / 2.0
@@ -264,11 +345,11 @@ def _draw(p0, p1, u):
     acc = 0.0                                              # pta.inverse.draw_one
     acc += p0
     if u < acc:
-        return 0
+        return _F
     acc += p1
     if u < acc:
-        return 1
-    return 2
+        return _L
+    return _R
 
 
 @njit(cache=True)
@@ -280,18 +361,18 @@ def _goodness(q):
 @njit(cache=True)
 def _decide(im_type, q, rng):
     """pta.inverse.decide_det_one / decide_prob_one / decide_random_one."""
-    if im_type == 2:
+    if im_type == _RANDOM:
         return _draw(2.0 / 3.0, 1.0 / 6.0, rng.random())
     q_fl, q_fr, q_lr = q[0], q[1], q[2]
-    if im_type == 0:                                       # goodness, paper Eq. 5; ties to F, L
+    if im_type == _DET:                                    # goodness, paper Eq. 5; ties to F, L
         g0, g1, g2 = _goodness(q)
-        best, best_g = 0, -np.inf
+        best, best_g = _F, -np.inf
         if g0 == g0 and g0 > best_g:
-            best, best_g = 0, g0
+            best, best_g = _F, g0
         if g1 == g1 and g1 > best_g:
-            best, best_g = 1, g1
+            best, best_g = _L, g1
         if g2 == g2 and g2 > best_g:
-            best, best_g = 2, g2
+            best, best_g = _R, g2
         return best
     c_fl = min(max(q_fl, 0.0), 1.0)                        # IM-PROB, paper Sect. 4.1.1
     c_fr = min(max(q_fr, 0.0), 1.0)
@@ -304,20 +385,15 @@ def _decide(im_type, q, rng):
     return _draw(p0 / total, p1 / total, u)
 
 
-# The criterion, the tactile threshold and the collision veto (1.0 on, 0.0 off) as one float
-# array ``cr`` (NaN: an extra that is off), laid out by :func:`_criterion_array`:
-W_MAX, MAX_TURNS, MAX_IMB, MAX_W, MAX_BACK, CLEAR, MIN_PROG, MAX_ROT, STEP, TURN, VETO = range(11)
-
-
 @njit(cache=True)
 def _veto_turn(prev, im_type, q, rng):
     """pta.simulate._veto_turn: the last turn's direction, else the IM's preferred turn."""
-    if prev != 0:
+    if prev != _F:
         return prev
-    if im_type == 2:
-        return 1 if rng.random() < 0.5 else 2
-    _, g1, g2 = _goodness(q)
-    return 2 if g2 > g1 else 1
+    if im_type == _RANDOM:
+        return _L if rng.random() < 0.5 else _R
+    _, g_l, g_r = _goodness(q)
+    return _R if g_r > g_l else _L
 
 
 @njit(cache=True)
@@ -325,63 +401,63 @@ def _turns(moves, t):
     """(left, right) turns in moves[:t]."""
     n_l, n_r = 0, 0
     for a in range(t):
-        if moves[a] == 1:
+        if moves[a] == _L:
             n_l += 1
-        elif moves[a] == 2:
+        elif moves[a] == _R:
             n_r += 1
     return n_l, n_r
 
 
 @njit(cache=True)
 def _checked(states, moves, t, n, n_l, n_r, cr):
-    """After move t - 1: a running violation's code (pta.simulate._running_violation), 0 when
-    through (pta.simulate._through), else -1."""
-    if _collides(states[t], n, cr[W_MAX]):
-        return 1
-    if n_l + n_r > cr[MAX_TURNS]:
-        return 2
-    if abs(n_l - n_r) > cr[MAX_IMB]:
-        return 3
-    if cr[MAX_W] == cr[MAX_W] and _collides(states[t], n, cr[MAX_W]):
-        return 4
-    if (cr[MAX_BACK] == cr[MAX_BACK] and moves[t - 1] == 0
-            and _progress(moves, t, cr[STEP], cr[TURN]) < -cr[MAX_BACK]):
-        return 9
-    if not cr[CLEAR] == cr[CLEAR]:
-        return -1
+    """After move t - 1: a running violation's TrialEnd (pta.simulate._running_violation), _MET
+    when through (pta.simulate._through), else _RUNNING."""
+    if _collides(states[t], n, cr[_S_W_MAX]):
+        return _COLLISION
+    if n_l + n_r > cr[_S_MAX_TURNS]:
+        return _TURNS
+    if abs(n_l - n_r) > cr[_S_MAX_IMB]:
+        return _IMBALANCE
+    if cr[_S_MAX_W] == cr[_S_MAX_W] and _collides(states[t], n, cr[_S_MAX_W]):
+        return _CLEARANCE
+    if (cr[_S_MAX_BACK] == cr[_S_MAX_BACK] and moves[t - 1] == _F
+            and _progress(moves, t, cr[_S_STEP], cr[_S_TURN]) < -cr[_S_MAX_BACK]):
+        return _RETREAT
+    if not cr[_S_CLEAR_PX] == cr[_S_CLEAR_PX]:            # through criterion off (NaN)
+        return _RUNNING
     for o in range(n):
-        if not abs(states[t, o, 1]) > cr[CLEAR]:
-            return -1
-    return 0 if _end(moves, t, cr) == 0 else -1
+        if not abs(states[t, o, 1]) > cr[_S_CLEAR_PX]:
+            return _RUNNING
+    return _MET if _end(moves, t, cr) == _MET else _RUNNING
 
 
 @njit(cache=True)
-def _append(states, moves, t, n, move, kind, coef, rot, pan_w, corr, n_l, n_r, cr):
+def _append(states, moves, t, n, move, fm, n_l, n_r, cr):
     """Append ``move`` at step t: predict it, count its turn, check the running criteria and the
     through criterion.  Returns (t + 1, n_l, n_r, end); the caller counts the FM invocation."""
-    _predict(states[t], states[t + 1], n, move, kind, coef, rot, pan_w, corr)
+    _predict(states[t], states[t + 1], n, move, fm)
     moves[t] = move
     t += 1
-    if move == 1:
+    if move == _L:
         n_l += 1
-    elif move == 2:
+    elif move == _R:
         n_r += 1
     return t, n_l, n_r, _checked(states, moves, t, n, n_l, n_r, cr)
 
 
 @njit(cache=True)
-def _forward_free(states, ahead, t, n, kind, coef, rot, pan_w, corr, cr):
+def _forward_free(states, ahead, t, n, fm, cr):
     """A forward move from step t tested with the FMs into ``ahead`` (the caller counts the FM
     invocation): whether it is collision-free."""
-    _predict(states[t], ahead, n, 0, kind, coef, rot, pan_w, corr)
-    return not _collides(ahead, n, cr[W_MAX])
+    _predict(states[t], ahead, n, _F, fm)
+    return not _collides(ahead, n, cr[_S_W_MAX])
 
 
 @njit(cache=True)
 def _append_forward(states, moves, t, n, ahead, n_l, n_r, cr):
     """Append a tested forward move with its state ``ahead``; returns (t + 1, end)."""
     states[t + 1] = ahead
-    moves[t] = 0
+    moves[t] = _F
     t += 1
     return t, _checked(states, moves, t, n, n_l, n_r, cr)
 
@@ -391,31 +467,37 @@ def _progress(moves, t, step_m, turn_deg):
     """pta.simulate.progress_m of moves[:t], m."""
     heading, p = 0, 0.0
     for a in range(t):
-        if moves[a] == 0:
+        if moves[a] == _F:
             p += step_m * math.cos(heading * turn_deg * (math.pi / 180.0))
         else:
-            heading += 1 if moves[a] == 1 else -1
+            heading += 1 if moves[a] == _L else -1
     return p
 
 
 @njit(cache=True)
 def _end(moves, t, cr):
-    """The end criteria of a complete sequence: end code, or 0 (met)."""
-    if cr[MIN_PROG] == cr[MIN_PROG] and _progress(moves, t, cr[STEP], cr[TURN]) < cr[MIN_PROG]:
-        return 6
-    if cr[MAX_ROT] == cr[MAX_ROT]:
+    """The end criteria of a complete sequence (pta.simulate._end_violation): its TrialEnd, or _MET."""
+    if cr[_S_MIN_PROG] == cr[_S_MIN_PROG] and _progress(moves, t, cr[_S_STEP], cr[_S_TURN]) < cr[_S_MIN_PROG]:
+        return _PROGRESS
+    if cr[_S_MAX_ROT] == cr[_S_MAX_ROT]:
         n_l, n_r = _turns(moves, t)
-        if abs((n_l - n_r) * cr[TURN]) > cr[MAX_ROT]:
-            return 7
-    return 0
+        if abs((n_l - n_r) * cr[_S_TURN]) > cr[_S_MAX_ROT]:
+            return _NET_ROTATION
+    return _MET
 
 
 @njit(cache=True)
-def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, partial,
-         from_first, alternate, rot_lo, rot_hi, sched_f, sched_r,
-         cr, agree, max_steps, max_trials, max_im, rng,
-         out_moves, out_len, out_end, out_fm, out_im):
-    """One run (pta.simulate.simulate_run); fills out_* per trial, returns (trials, met)."""
+def _run(s0, fm, im, st, rng, out):
+    """One run (pta.simulate.simulate_run): s0 (n, 3), fm an FmArrays, im an ImArrays, st the
+    RunSettings, rng the run's generator; fills ``out`` (TrialsOut) per trial and returns
+    (trials, met), or (-1, 0) when ``st.cr`` was packed for another layout than this compilation's."""
+    cr = st.cr
+    if cr[_S_LAYOUT] != _LAYOUT:
+        return -1, 0
+    max_steps, max_trials, max_im = int(cr[_S_MAX_STEPS]), int(cr[_S_MAX_TRIALS]), int(cr[_S_MAX_IM])
+    from_first, alternate = cr[_S_FROM] == _FIRST, cr[_S_TURNS_RULE] == _ALTERNATE
+    rot_lo, rot_hi, agree = int(cr[_S_ROT_LO]), int(cr[_S_ROT_HI]), int(cr[_S_AGREE])
+    prefix = im.prefix
     n = s0.shape[0]
     states = np.empty((max_steps + 1, n, 3))
     states[0] = s0
@@ -424,7 +506,7 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
     first_states = np.empty((max_steps + 1, n, 3) if from_first else (0, n, 3))
     first_moves = np.zeros(max_steps if from_first else 0, np.int64)
     first_t = 0
-    turn = 0                                               # the last restart's direction
+    turn = _F                                              # the last restart's direction (F: none yet)
     q = np.empty(3)
     ps = np.empty((prefix.shape[1], 3 * n + 1), np.int64)
     pe = np.empty((prefix.shape[1], 3 * n + 1), np.int64)
@@ -433,23 +515,23 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
     met = 0
     trials = 0
     while trials < max_trials:
-        n_forced, forced = 0, 0
-        if partial and trials > 0:
+        n_forced, forced = 0, _F
+        if st.partial and trials > 0:
             if from_first:
                 t = first_t
             stage = (trials - 1) // 2                      # the schedule's pair of restarts
-            fixed = stage < sched_f.shape[0]
+            fixed = stage < st.sched_f.shape[0]
             if fixed:
-                k = min(int(sched_f[stage] * (2 * t // 3 + 1)), 2 * t // 3)
+                k = min(int(st.sched_f[stage] * (2 * t // 3 + 1)), 2 * t // 3)
             else:
                 k = int(rng.random() * (2 * t // 3 + 1))   # branch step in {0, ..., floor(2n/3)}
-            if alternate and turn != 0:
-                turn = 2 if turn == 1 else 1
+            if alternate and turn != _F:
+                turn = _R if turn == _L else _L
             else:
-                turn = 1 if rng.random() < 0.5 else 2
+                turn = _L if rng.random() < 0.5 else _R
             forced = turn
             if fixed:
-                n_forced = sched_r[stage]
+                n_forced = st.sched_r[stage]
             else:
                 n_forced = rot_lo + int(rng.random() * (rot_hi - rot_lo + 1)) if rot_lo < rot_hi else rot_lo
             if from_first:                                 # the first trial's prefix, copied back
@@ -460,71 +542,70 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
             t = 0
             states[0] = s0                                 # FORWARD may have re-predicted it
         n_l, n_r = _turns(moves, t)
-        fm, im = 0, 0
-        end = -1
+        n_fm, n_im = 0, 0
+        end = _RUNNING
         for _ in range(n_forced):                          # the PARTIAL restart's rotations
             if t >= max_steps:
                 break
-            t, n_l, n_r, end = _append(states, moves, t, n, forced, kind, coef, rot, pan_w, corr, n_l, n_r, cr)
-            fm += 1
-            if end >= 0:
+            t, n_l, n_r, end = _append(states, moves, t, n, forced, fm, n_l, n_r, cr)
+            n_fm += 1
+            if end != _RUNNING:
                 break
-        while end < 0 and t < max_steps:
-            if im >= max_im:                               # paper Sect. 4.1.2: stop after 300
-                end = 5
+        while end == _RUNNING and t < max_steps:
+            if n_im >= max_im:                             # paper Sect. 4.1.2: stop after 300
+                end = _IM_CAP
                 break
-            if im_type != 2:
-                _qhat_spans(states[t], n, prefix, const, circle, q, ps, pe, cnt)
-            m = _decide(im_type, q, rng)
-            im += 1
-            prev = moves[t - 1] if t > 0 else 0
-            if m != 0 and prev != 0 and m != prev:         # the decision cancels the last turn
-                if ao == 1:
+            if im.kind != _RANDOM:
+                _qhat_spans(states[t], n, prefix, im.const, im.circle, q, ps, pe, cnt)
+            m = _decide(im.kind, q, rng)
+            n_im += 1
+            prev = moves[t - 1] if t > 0 else _F
+            if m != _F and prev != _F and m != prev:       # the decision cancels the last turn
+                if st.ao == _AO_CONTINUE:
                     m = prev
-                elif ao >= 2:
+                elif st.ao == _AO_FORWARD or st.ao == _AO_FORWARD_CONTINUE:
                     t -= 1                                 # delete both turns, FM for the second
-                    if prev == 1:
+                    if prev == _L:
                         n_l -= 1
                     else:
                         n_r -= 1
-                    _predict(states[t + 1], states[t], n, m, kind, coef, rot, pan_w, corr)
-                    fm += 1
-                    fm += 1                                # the tested forward
-                    if _forward_free(states, ahead, t, n, kind, coef, rot, pan_w, corr, cr):  # a forward instead
+                    _predict(states[t + 1], states[t], n, m, fm)
+                    n_fm += 1
+                    n_fm += 1                              # the tested forward
+                    if _forward_free(states, ahead, t, n, fm, cr):    # a forward instead
                         t, end = _append_forward(states, moves, t, n, ahead, n_l, n_r, cr)
-                    elif ao == 3:                          # two turns in the first's direction
+                    elif st.ao == _AO_FORWARD_CONTINUE:    # two turns in the first's direction
                         for _ in range(2):
                             if t >= max_steps:
                                 break
-                            t, n_l, n_r, end = _append(states, moves, t, n, prev, kind, coef, rot, pan_w, corr,
-                                                       n_l, n_r, cr)
-                            fm += 1
-                            if end >= 0:
+                            t, n_l, n_r, end = _append(states, moves, t, n, prev, fm, n_l, n_r, cr)
+                            n_fm += 1
+                            if end != _RUNNING:
                                 break
                     continue
-            if m == 0 and cr[VETO] != 0.0:                 # the collision veto: test F first
-                fm += 1
-                if _forward_free(states, ahead, t, n, kind, coef, rot, pan_w, corr, cr):
+            if m == _F and cr[_S_VETO] != 0.0:             # the collision veto: test F first
+                n_fm += 1
+                if _forward_free(states, ahead, t, n, fm, cr):
                     t, end = _append_forward(states, moves, t, n, ahead, n_l, n_r, cr)
                     continue
-                m = _veto_turn(prev, im_type, q, rng)
-            t, n_l, n_r, end = _append(states, moves, t, n, m, kind, coef, rot, pan_w, corr, n_l, n_r, cr)
-            fm += 1
-        if end < 0:
+                m = _veto_turn(prev, im.kind, q, rng)
+            t, n_l, n_r, end = _append(states, moves, t, n, m, fm, n_l, n_r, cr)
+            n_fm += 1
+        if end == _RUNNING:
             end = _end(moves, t, cr)
-            if end == 0 and cr[CLEAR] == cr[CLEAR]:
-                end = 8                                    # survived, but never through
-        out_moves[trials, :t] = moves[:t]
-        out_len[trials] = t
+            if end == _MET and cr[_S_CLEAR_PX] == cr[_S_CLEAR_PX]:
+                end = _NOT_CLEAR                           # survived, but never through
+        out.moves[trials, :t] = moves[:t]
+        out.length[trials] = t
         if from_first and trials == 0:
             first_states[:t + 1] = states[:t + 1]
             first_moves[:t] = moves[:t]
             first_t = t
-        out_end[trials] = end
-        out_fm[trials] = fm
-        out_im[trials] = im
+        out.end[trials] = end
+        out.fm[trials] = n_fm
+        out.im[trials] = n_im
         trials += 1
-        if end == 0:
+        if end == _MET:
             met += 1
             if met >= agree:
                 break
@@ -532,7 +613,7 @@ def _run(s0, kind, coef, rot, pan_w, corr, im_type, prefix, const, circle, ao, p
 
 
 # --------------------------------------------------------------------------- the Python side
-def _fm_arrays(fm: ForwardModel):
+def _fm_arrays(fm: ForwardModel) -> FmArrays:
     p = fm.params
     coef = np.zeros(8)
     if isinstance(p, PaperFM):
@@ -549,22 +630,13 @@ def _fm_arrays(fm: ForwardModel):
     rot = np.array([p.left, p.right], np.float64)
     c = fm.correction
     corr = np.zeros(5) if c is None else np.array([1.0, *c.w_from_y, *c.y_from_w])
-    return kind, coef, rot, float(p.pan_w), corr
+    return FmArrays(kind, coef, rot, float(p.pan_w), corr)
 
 
-def _off(v) -> float:
-    return math.nan if v is None else float(v)
-
-
-def _criterion_array(c: CorridorCriterion, limits: Limits, pan_w: int) -> np.ndarray:
-    """The ``cr`` array of the compiled checks (layout: W_MAX ... VETO above)."""
-    cr = np.empty(11)
-    cr[W_MAX], cr[MAX_TURNS], cr[MAX_IMB] = float(limits.w_max), c.max_turns, c.max_turn_imbalance
-    cr[MAX_W], cr[MAX_BACK] = _off(c.max_w_px), _off(c.max_retreat_m)
-    cr[CLEAR], cr[MIN_PROG], cr[MAX_ROT] = c.clear_px(pan_w), _off(c.min_progress_m), _off(c.max_net_rotation_deg)
-    cr[STEP], cr[TURN] = c.step_m, c.turn_deg
-    cr[VETO] = 1.0 if limits.collision_veto else 0.0
-    return cr
+def _settings_array(c: CorridorCriterion, limits: Limits, pan_w: int) -> np.ndarray:
+    """The ``cr`` array of the compiled run: the table's scalar settings (:func:`pta.simulate_settings.pack`),
+    then the tactile threshold, ``clear_ahead_deg`` as a panorama offset (NaN: off) and the layout code."""
+    return np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE]])
 
 
 _NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0, 1571, 214, 1, 1]))
@@ -585,40 +657,46 @@ def span_arrays_of(im):
             np.asarray(blob.to_array(), np.float64).reshape(8))
 
 
+_warned_fallback: set[str] = set()        # IM types the fallback to the reference was logged for
+
+
 def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.random.Generator,
                       criterion: CorridorCriterion = CorridorCriterion(),
                       limits: Limits = Limits()) -> RunResult:
     """:func:`pta.simulate.simulate_run`, compiled; the same arguments, the same result.
 
     The IM is evaluated in the compiled code when :func:`span_arrays_of` knows it (unused for
-    RANDOM); any other IM runs the reference instead (the same result, not fast).
+    RANDOM); any other IM runs the reference instead (the same result, not fast), with one
+    warning line on this module's logger per IM type.
     """
     spans = None if condition.im == IMType.RANDOM else span_arrays_of(im)
     if condition.im != IMType.RANDOM and spans is None:
+        name = type(im).__name__
+        if name not in _warned_fallback:
+            _warned_fallback.add(name)
+            _log.warning("simulate_run_fast: the IM %s has no circle-span arrays (span_arrays(), or _prefix, "
+                         "_offset and blob), so its runs use the scalar reference pta.simulate.simulate_run "
+                         "(the same runs, not compiled)", name)
         return simulate_run(s0, fm, im, condition, rng, criterion, limits)
     s0 = np.asarray(s0, np.float64).reshape(-1, 3)
     s0 = np.ascontiguousarray(s0[~np.isnan(s0).any(axis=1)])
-    kind, coef, rot, pan_w, corr = _fm_arrays(fm)
-    prefix, const, circle = _NO_IM if spans is None else spans
     mt, ms = limits.max_trials, limits.max_steps
-    out_moves = np.zeros((mt, ms), np.uint8)
-    out_len = np.zeros(mt, np.int64)
-    out_end = np.zeros(mt, np.int64)
-    out_fm = np.zeros(mt, np.int64)
-    out_im = np.zeros(mt, np.int64)
-    c = criterion
-    trials, met = _run(s0, kind, coef, rot, pan_w, corr, _IM_CODE[condition.im], prefix, const, circle,
-                       _AO_CODE[condition.anti_oscillation], condition.restart == Restart.PARTIAL,
-                       limits.partial_from == PartialFrom.FIRST, limits.partial_turns == PartialTurns.ALTERNATE,
-                       int(limits.partial_rotations[0]), int(limits.partial_rotations[1]),
-                       np.array([f for f, _ in limits.partial_schedule], np.float64),
-                       np.array([r for _, r in limits.partial_schedule], np.int64),
-                       _criterion_array(c, limits, fm.pan_w), int(c.trials_to_agree), int(ms), int(mt),
-                       int(limits.max_im_invocations), rng, out_moves, out_len, out_end, out_fm, out_im)
-    results = tuple(TrialResult(format_moves(out_moves[i, :out_len[i]]), TrialEnd(int(out_end[i])),
-                                int(out_fm[i]), int(out_im[i])) for i in range(trials))
-    return RunResult(label=run_label(met >= c.trials_to_agree), trials=int(trials),
-                     fm_invocations=int(out_fm[:trials].sum()), im_invocations=int(out_im[:trials].sum()),
+    out = TrialsOut(moves=np.zeros((mt, ms), np.uint8), length=np.zeros(mt, np.int64), end=np.zeros(mt, np.int64),
+                    fm=np.zeros(mt, np.int64), im=np.zeros(mt, np.int64))
+    im_arrays = ImArrays(_IM_CODE[condition.im], *(_NO_IM if spans is None else spans))
+    settings = RunSettings(ao=_AO_CODE[condition.anti_oscillation], partial=condition.restart == Restart.PARTIAL,
+                           cr=_settings_array(criterion, limits, fm.pan_w),
+                           sched_f=np.array([f for f, _ in limits.partial_schedule], np.float64),
+                           sched_r=np.array([r for _, r in limits.partial_schedule], np.int64))
+    trials, met = _run(s0, _fm_arrays(fm), im_arrays, settings, rng, out)
+    if trials < 0:
+        raise RuntimeError("pta.simulate_fast: the compiled code in numba's cache was built for another layout of "
+                           "pta/simulate_settings.py; delete the cache (pta/__pycache__/simulate_fast.*.nbi and "
+                           ".nbc, or NUMBA_CACHE_DIR's) and run again")
+    results = tuple(TrialResult(format_moves(out.moves[i, :out.length[i]]), TrialEnd(int(out.end[i])),
+                                int(out.fm[i]), int(out.im[i])) for i in range(trials))
+    return RunResult(label=run_label(met >= criterion.trials_to_agree), trials=int(trials),
+                     fm_invocations=int(out.fm[:trials].sum()), im_invocations=int(out.im[:trials].sum()),
                      sequence=results[-1].sequence, trial_results=results)
 
 
