@@ -1,4 +1,6 @@
-# pta-robot configuration: every parameter, with the paper's values as defaults.
+# pta-robot configuration: every parameter with its default: the paper's value where it belongs
+# to the method, ours where we depart from it (docs/method.md), and our camera's and robot's
+# calibrations as make models fitted them. The paper's profile: data/config-paper.yaml.
 # Validated at start-up (robot/config.py): an unknown key, a wrong type or an
 # out-of-range value stops every command with one line naming this file and the key.
 # Regenerate after adding a key: python -m tools.write_config

@@ -152,7 +152,8 @@ class GeometricFM:
         """K = iw / (2 pi): 250.03 px/rad for 1571 px."""
         return px_per_rad(self.pan_w)
 
-    def _w_vertex(self) -> float | None:
+    def w_vertex(self) -> float | None:
+        """The w of the vertex of Y(w) = c0 + c1 w + c2 w^2, px; None when Y is a line."""
         c0, c1, c2 = self.y_of_w
         return None if c2 == 0.0 else -c1 / (2.0 * c2)
 
@@ -160,14 +161,14 @@ class GeometricFM:
         """Y(w), px, non-decreasing in w >= 0 (held at the vertex of the parabola)."""
         c0, c1, c2 = self.y_of_w
         w = np.asarray(w, np.float64)
-        wv = self._w_vertex()
+        wv = self.w_vertex()
         if wv is not None:
             w = np.minimum(w, wv) if c2 < 0 else np.maximum(w, wv)
         return c0 + w * (c1 + c2 * w)
 
     def y_rel_one(self, w: float) -> float:
         c0, c1, c2 = self.y_of_w
-        wv = self._w_vertex()
+        wv = self.w_vertex()
         if wv is not None:
             w = min(w, wv) if c2 < 0 else max(w, wv)
         return c0 + c1 * w + c2 * w * w
