@@ -47,7 +47,8 @@ import numpy as np
 from pta.geometry import PAN_W, wrap_x
 from robot.files.atomic import write_atomic
 from robot.files.npzfile import read_npz
-from robot.datasets.folder import DatasetError, FolderWriter, complete_indices, read_manifest, seq_name
+from robot.datasets.folder import (DatasetError, FolderWriter, LoadedSequences, complete_indices, dataset_folder,
+                                   read_manifest, seq_name)
 
 FORMAT = "pta-fm-dataset/1"
 VERSION = 1
@@ -236,7 +237,7 @@ class DatasetWriter(FolderWriter):
 
 # --------------------------------------------------------------------------- reading
 @dataclass(frozen=True)
-class Dataset:
+class Dataset(LoadedSequences):
     """A loaded dataset: manifest fields and the complete sequences (by sequence number)."""
 
     path: Path
@@ -246,18 +247,10 @@ class Dataset:
     sequences: tuple[tuple[int, Sequence], ...]
     missing: tuple[int, ...] = ()  # listed in the manifest, file gone
 
-    def __iter__(self):
-        return iter(seq for _, seq in self.sequences)
-
-    def __len__(self):
-        return len(self.sequences)
-
 
 def load_dataset(path: str | Path) -> Dataset:
     """Read a dataset folder; a corrupt sequence file -> DatasetError naming it."""
-    path = Path(path)
-    if not path.is_dir():
-        raise DatasetError(f"{path}: not a dataset folder")
+    path = dataset_folder(path)
     data = read_manifest(path, FORMAT)
     idx = complete_indices(path)
     seqs = tuple((i, load_sequence(path / seq_name(i))) for i in idx)

@@ -136,3 +136,23 @@ class FolderWriter:
         data = {"format": self.FORMAT, "created": self.created, "pan_w": self.pan_w, "colors": self.colors,
                 "meta": self.meta, "sequences": index}
         write_yaml(self.path / MANIFEST, data, self.HEADER)
+
+
+class LoadedSequences:
+    """What a loaded dataset iterates over: its ``sequences`` ((number, sequence) pairs), in order."""
+
+    sequences: tuple
+
+    def __iter__(self):
+        return iter(seq for _, seq in self.sequences)
+
+    def __len__(self):
+        return len(self.sequences)
+
+
+def dataset_folder(path: str | Path) -> Path:
+    """``path`` as a Path, or DatasetError when it is not a folder."""
+    path = Path(path)
+    if not path.is_dir():
+        raise DatasetError(f"{path}: not a dataset folder")
+    return path

@@ -49,7 +49,8 @@ from pathlib import Path
 import numpy as np
 
 from pta.geometry import PAN_W
-from robot.datasets.folder import MANIFEST, DatasetError, FolderWriter, complete_indices, read_manifest, seq_name
+from robot.datasets.folder import (MANIFEST, DatasetError, FolderWriter, LoadedSequences, complete_indices,
+                                   dataset_folder, read_manifest, seq_name)
 from robot.files.npzfile import read_npz
 
 FORMAT = "pta-im-dataset/2"
@@ -223,7 +224,7 @@ class ImDatasetWriter(FolderWriter):
 
 
 @dataclass(frozen=True)
-class ImDataset:
+class ImDataset(LoadedSequences):
     """A loaded IM dataset: manifest fields and the complete sequences (by sequence number)."""
 
     path: Path
@@ -231,18 +232,10 @@ class ImDataset:
     meta: dict
     sequences: tuple[tuple[int, ImSequence], ...]
 
-    def __iter__(self):
-        return iter(seq for _, seq in self.sequences)
-
-    def __len__(self):
-        return len(self.sequences)
-
 
 def load_im_dataset(path: str | Path) -> ImDataset:
     """Read an IM dataset folder; a corrupt file -> DatasetError naming it."""
-    path = Path(path)
-    if not path.is_dir():
-        raise DatasetError(f"{path}: not a dataset folder")
+    path = dataset_folder(path)
     fmt = _manifest_format(path)
     data = read_manifest(path, fmt if fmt in FORMATS_READ else FORMAT)
     seqs = tuple((i, load_im_sequence(path / seq_name(i))) for i in complete_indices(path))

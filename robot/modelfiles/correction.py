@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from robot.modelfiles.fields import ModelFileError, mapping, num, nums, plain_stats
+from robot.modelfiles.fields import ModelFileError, keyed_numbers, mapping, plain_stats
 from robot.files.yamlfile import read_yaml, write_yaml
 
 _KEYS = {"split_y": None, "far": 3, "near": 3, "y_from_w": 2}
@@ -85,17 +85,13 @@ def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[Corre
     unknown = sorted(set(map(str, data)) - _TOP_KEYS)
     if unknown:
         raise ModelFileError(f"{source}: {unknown[0]}: unknown key (known: {', '.join(sorted(_TOP_KEYS))})")
-    kwargs: dict[str, Any] = {}
-    for key, n in _KEYS.items():
-        if key not in data:
-            raise ModelFileError(f"{source}: {key}: missing")
-        where = f"{source}: {key}"
-        kwargs[key] = num(data[key], where) if n is None else nums(data[key], n, where)
+    kwargs = keyed_numbers(data, _KEYS, f"{source}: ")
     features = data.get("features", "bbox")
     if features not in FEATURES:
         raise ModelFileError(f"{source}: features: {features!r} is not one of {', '.join(FEATURES)}")
     kwargs["features"] = features
-    meta = {k: plain_stats(mapping(data.get(k) or {}, f"{source}: {k}"), f"{source}: {k}") for k in ("fit", "provenance")}
+    meta = {k: plain_stats(mapping(data.get(k) or {}, f"{source}: {k}"), f"{source}: {k}")
+            for k in ("fit", "provenance")}
     return CorrectionModel(**kwargs), meta
 
 

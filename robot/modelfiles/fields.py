@@ -3,7 +3,7 @@ line names the file and key (``where``) and the bad value."""
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -48,3 +48,14 @@ def plain_stats(v: Any, where: str) -> Any:
     if isinstance(v, dict):
         return {str(k): plain_stats(a, f"{where}.{k}") for k, a in v.items()}
     raise ModelFileError(f"{where}: expected a number, string, list or mapping, got {v!r}")
+
+
+def keyed_numbers(data: Mapping, spec: Mapping[str, int | None], where: str, missing: str = "missing") -> dict:
+    """Each key of ``spec`` from ``data``: a number (``None``) or a list of ``n`` numbers; a key
+    absent is ``"{where}{key}: {missing}"``."""
+    out: dict[str, Any] = {}
+    for key, n in spec.items():
+        if key not in data:
+            raise ModelFileError(f"{where}{key}: {missing}")
+        out[key] = num(data[key], f"{where}{key}") if n is None else nums(data[key], n, f"{where}{key}")
+    return out

@@ -35,7 +35,7 @@ from typing import Any
 
 from pta.forward import KINDS, CorrectionStep, FMParams, ForwardModel, GeometricFM, PaperFM
 from robot.files.yamlfile import read_yaml, write_yaml
-from robot.modelfiles.fields import ModelFileError, mapping, num, nums, plain_stats
+from robot.modelfiles.fields import ModelFileError, keyed_numbers, mapping, num, nums, plain_stats
 
 _FORWARD_KEYS = {
     "paper": {"dw": 2, "dx": 2, "dy": 2},
@@ -70,12 +70,7 @@ def model_from_dict(data: Any, source: str = "<model>") -> tuple[FMParams, dict]
         if key not in spec:
             raise ModelFileError(f"{source}: forward.{key}: unknown key for kind {kind} "
                                  f"(known: {', '.join(spec)})")
-    kwargs: dict[str, Any] = {}
-    for key, n in spec.items():
-        if key not in fwd:
-            raise ModelFileError(f"{source}: forward.{key}: missing (kind {kind})")
-        where = f"{source}: forward.{key}"
-        kwargs[key] = num(fwd[key], where) if n is None else nums(fwd[key], n, where)
+    kwargs = keyed_numbers(fwd, spec, f"{source}: forward.", f"missing (kind {kind})")
     rot = mapping(data["rotation"], f"{source}: rotation")
     for key in rot:
         if key not in ("left", "right"):
