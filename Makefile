@@ -38,8 +38,10 @@ install-service:
 	systemd-analyze verify $(UNIT_DIR)/pta-robot.service
 	@if [ '$(UNIT_DIR)' = /etc/systemd/system ]; then systemctl daemon-reload && systemctl enable pta-robot.service && echo 'enabled: systemctl start pta-robot'; fi
 
+# make test: the whole suite on every core (pytest-xdist; tests/conftest.py compiles the numba code
+# once before the workers start; tests sharing one expensive run are kept on one worker by loadgroup)
 test: $(STAMP) browser
-	$(PY) -m pytest $(ARGS)
+	$(PY) -m pytest -n auto --dist loadgroup $(ARGS)
 
 # The live view's browser test drives Debian's chromium + chromium-driver: installed here when
 # missing and the machine allows it (root, apt-get); where it cannot, that test fails saying how.

@@ -1,6 +1,24 @@
-"""Shared test fixtures."""
+"""Shared test fixtures, and the numba cache compiled once before the tests start."""
 import numpy as np
 import pytest
+
+
+def pytest_sessionstart(session):
+    """Compile pta/simulate_fast.py's numba code into its on-disk cache (``cache=True``) once.
+
+    Under ``pytest -n auto`` (make test) this runs in the controller before xdist starts its
+    workers (xdist's own sessionstart comes last), so the workers load the cache instead of each
+    compiling the same code at once (tens of seconds of both cores) and racing to write the same
+    index files.  The workers skip it; a serial run does it here instead of in its first test.
+    One run is enough: the suite compiles ``_run`` with one signature (its callees with it).
+    """
+    if hasattr(session.config, "workerinput"):     # an xdist worker: the controller did it
+        return
+    from robot.config import load_config
+    from robot.simulation import simulation_from_config
+
+    sim = simulation_from_config(load_config(None))
+    sim.run(np.zeros((0, 3)), np.random.default_rng(0))
 
 
 @pytest.fixture
