@@ -9,10 +9,11 @@ def pytest_sessionstart(session):
     Under ``pytest -n auto`` (make test) this runs in the controller before xdist starts its
     workers (xdist's own sessionstart comes last), so the workers load the cache instead of each
     compiling the same code at once (tens of seconds of both cores) and racing to write the same
-    index files.  The workers skip it; a serial run does it here instead of in its first test.
+    index files.  Only then: the workers skip it, and a serial run (no ``-n``, e.g. one test file)
+    leaves it to whichever of its tests first needs the compiled code.
     One run is enough: the suite compiles ``_run`` with one signature (its callees with it).
     """
-    if hasattr(session.config, "workerinput"):     # an xdist worker: the controller did it
+    if not session.config.pluginmanager.has_plugin("dsession"):    # not xdist's controller
         return
     from robot.config import load_config
     from robot.simulation import simulation_from_config

@@ -26,6 +26,8 @@ from robot.p2os.commands import Cmd
 from robot.p2os.driver import Pioneer
 from robot.p2os.link_state import LinkState
 from robot.p2os.packet import Parser, command
+from robot.sim.clock import ScaledClock, client_robot_config
+from robot.sim.pioneer import SimPioneer
 from robot.sim.transports import serve_pty, serve_tcp
 
 from tests.helpers import amrisim_like
@@ -200,18 +202,29 @@ def test_conversion_factors_follow_the_sync2_subtype():
 
 
 # ---------------------------------------------------------------------------- keep-alive and watchdog
+KEEPALIVE_SCALE = 4.0   # the keep-alive test's robot clock runs 4 x the wall's: its 10 s take 2.5 wall-clock s
+
+
 def test_keepalive_holds_an_idle_connection_for_10_s():
     """A slow VEL and 10 s of silence from the caller: without the keep-alive the simulator's
-    2 s watchdog would stop the robot after ~0.1 m; with it the robot drives on for ~0.5 m."""
-    servers = [start("pty"), start("tcp")]
+    2 s watchdog would stop the robot after ~0.1 m; with it the robot drives on for ~0.5 m.
+
+    On the simulated clock (robot/sim/clock.py): the robots run KEEPALIVE_SCALE x faster than the
+    wall and the driver's timings are scaled alike (client_robot_config: keepalive_s / K, as for
+    any scaled robot), so the watchdog is 2 / K wall-clock s and the 10 s are counted on the
+    robots' own clocks.  A driver that stops pulsing is still stopped by the watchdog."""
+    k = KEEPALIVE_SCALE
+    servers = [start(kind, robot=SimPioneer(SIM, clock=ScaledClock(k))) for kind in ("pty", "tcp")]
     robots = []
     try:
         for srv, url in servers:
-            robots.append(Pioneer(RobotConfig(), port=url))
+            robots.append(Pioneer(client_robot_config(RobotConfig(), k), port=url))
         x0 = [sim_state(srv)[0] for srv, _ in servers]
         for robot in robots:
             robot.set_velocity(50)
-        time.sleep(10.0)
+        t0 = [srv.robot.clock() for srv, _ in servers]
+        while any(srv.robot.clock() - t < 10.0 for (srv, _), t in zip(servers, t0)):
+            time.sleep(0.02)                         # 10 simulated s of silence from the caller
         for (srv, _), robot, x_start in zip(servers, robots, x0):
             x, y, th, v, *_ = sim_state(srv)
             assert v == pytest.approx(50.0)              # still commanded speed: no watchdog stop

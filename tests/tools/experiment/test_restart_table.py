@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from pta.simulate import PartialTurns, TrialEnd, simulate_run
+from pta.simulate_fast import simulate_run_fast
 from tools.experiment.restart_table import L_SIDE, R_SIDE, RestartTable, expected, restart_table
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -56,10 +57,15 @@ def test_each_cell_is_the_restart_the_reference_makes(start):
 
 @pytest.mark.parametrize("schedule", [(), ((0.4, 6), (0.9, 6), (0.1, 6), (0.65, 6))])
 def test_the_expectation_is_what_the_runs_do(start, schedule):
+    """300 runs of the compiled twin (the experiment's), the first 15 of them also of the scalar
+    reference, run for run the same (the reference alone takes ~50x longer)."""
     sim, s0, table = start
     lim = replace(sim.limits, partial_schedule=schedule)
-    runs = [simulate_run(s0, sim.fm, sim.im, sim.condition, np.random.default_rng(seed), sim.criterion, lim)
+    runs = [simulate_run_fast(s0, sim.fm, sim.im, sim.condition, np.random.default_rng(seed), sim.criterion, lim)
             for seed in range(300)]
+    for seed, fast in enumerate(runs[:15]):
+        ref = simulate_run(s0, sim.fm, sim.im, sim.condition, np.random.default_rng(seed), sim.criterion, lim)
+        assert ref == fast, seed
     p, trials = expected(table, schedule, lim.partial_rotations, lim.max_trials)
     got = [r.trials for r in runs if r.corridor]
     assert abs(len(got) / len(runs) - p) < 0.03
