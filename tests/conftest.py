@@ -1,6 +1,15 @@
 """Shared test fixtures, and the numba cache compiled once before the tests start."""
+import json
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
 import numpy as np
 import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def pytest_sessionstart(session):
@@ -25,3 +34,44 @@ def pytest_sessionstart(session):
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@dataclass(frozen=True)
+class CorridorRun:
+    """One finished ``run`` process: its exit code, its output, its --out folder."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+    out: Path
+
+    @property
+    def summary(self) -> dict:
+        """The --json summary: the last line of stdout."""
+        return json.loads(self.stdout.strip().splitlines()[-1])
+
+    def records(self) -> list[dict]:
+        """record/cycles.jsonl: one line per cycle, its label and the moves so far."""
+        return [json.loads(line) for line in (self.out / "record/cycles.jsonl").read_text().splitlines()]
+
+
+@pytest.fixture(scope="session")
+def corridor_run(tmp_path_factory) -> CorridorRun:
+    """``python -m robot run`` as make run runs it (a separate process, from the project root, the
+    project's config.yaml) in the straight corridor with the hand-set IM, ``--json --record``,
+    until it is through; only the simulated clock runs 10 x the wall (supervisor.sim_time_scale,
+    which changes no result).  Run once for the end-to-end tests that judge it (test_integration.py
+    and commands/test_run.py; they are marked ``xdist_group("corridor_run")`` so that make test
+    starts it on one worker only).  Wrapped to print whether scikit-learn was imported."""
+    tmp = tmp_path_factory.mktemp("corridor-run")
+    conf = tmp / "fast.yaml"
+    data = yaml.safe_load((ROOT / "config.yaml").read_text())
+    data.setdefault("supervisor", {})["sim_time_scale"] = 10.0
+    conf.write_text(yaml.safe_dump(data))
+    code = ("import sys; from robot.__main__ import main; rc = main(sys.argv[1:]); "
+            "print('sklearn imported:', 'sklearn' in sys.modules, file=sys.stderr); sys.exit(rc)")
+    p = subprocess.run([sys.executable, "-c", code, "run", "--config", str(conf),
+                        "--world", str(ROOT / "data/supervisor/corridor-straight.yaml"),
+                        "--im", str(ROOT / "models/im-hand.npz"), "--out", str(tmp / "out"), "--json", "--record"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=120)
+    return CorridorRun(p.returncode, p.stdout, p.stderr, tmp / "out")

@@ -39,17 +39,18 @@ def test_collision_in_the_world_shows_up_as_stall_bits_at_the_driver(world_robot
         assert 400 < st.x_mm < 520
 
 
-def test_run_drives_the_simulated_pioneer_with_the_supervisor(tmp_path):
+@pytest.mark.xdist_group("corridor_run")
+def test_run_drives_the_simulated_pioneer_with_the_supervisor(corridor_run):
     # the supervisor (robot/supervisor/) replaced the scripted drive; its own tests: tests/supervisor,
-    # tests/commands/test_run.py.  Here: the command as make run calls it, 3 cycles, judged by the world
-    r = subprocess.run([sys.executable, "-m", "robot", "run", "--cycles", "3", "--im", "models/im-hand.npz",
-                        "--world", "data/supervisor/corridor-straight.yaml", "--out", str(tmp_path),
-                        "--json"], capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, r.stderr
-    s = json.loads(r.stdout.splitlines()[-1])
-    assert s["labels"] == ["corridor"] * 3 and len(s["moves"]) == 15 and s["collided"] is False
+    # tests/commands/test_run.py.  Here: the command as make run calls it (the shared run of
+    # tests/conftest.py, until through), its first 3 cycles judged by the world
+    assert corridor_run.returncode == 0, corridor_run.stderr[-2000:]
+    s = corridor_run.summary
+    third = corridor_run.records()[2]
+    assert third["cycle"] == 3 and len(third["moves"]) == 15 and s["moves"].startswith(third["moves"])
+    assert s["labels"][:3] == ["corridor"] * 3 and s["collided"] is False
     # the true pose moved 0.77 of the odometry: 15 steps of 100 mm -> about 1.16 m ahead
-    assert s["true_path"][-1][1] == pytest.approx(15 * 0.077, abs=0.1)
+    assert s["true_path"][15][1] == pytest.approx(15 * 0.077, abs=0.1)
 
 
 def drive_sim_json(tmp_path, config_text: str, move_mm: int) -> dict:

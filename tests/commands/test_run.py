@@ -4,7 +4,8 @@
   served on a pty by THIS process, so its state is seen from outside the supervisor -- has
   its motors disabled and its session closed (ENABLE 0, CLOSE).
 * ``run --json`` over the simulated Pioneer's pty: the last line is DESIGN.md's summary, and
-  scikit-learn was never imported.
+  scikit-learn was never imported (the run of tests/conftest.py's ``corridor_run``, shared with
+  test_integration.py).
 """
 import json
 import os
@@ -81,14 +82,9 @@ def test_sigterm_mid_motion_exits_0_within_2_s_with_the_motors_disabled(tmp_path
     del moving
 
 
-def test_run_json_over_the_pty_prints_the_summary_last_and_never_imports_sklearn(tmp_path):
-    code = ("import sys; from robot.__main__ import main; rc = main(sys.argv[1:]); "
-            "print('sklearn imported:', 'sklearn' in sys.modules, file=sys.stderr); sys.exit(rc)")
-    conf = tmp_path / "fast.yaml"
-    conf.write_text(yaml.safe_dump({"supervisor": {"sim_time_scale": 10.0}}))
-    p = subprocess.run([sys.executable, "-c", code, "run", "--config", str(conf), "--world", str(CORRIDOR),
-                        "--im", str(HAND_IM), "--out", str(tmp_path / "out"), "--json", "--record"],
-                       cwd=ROOT, capture_output=True, text=True, timeout=120)
+@pytest.mark.xdist_group("corridor_run")
+def test_run_json_over_the_pty_prints_the_summary_last_and_never_imports_sklearn(corridor_run):
+    p, out = corridor_run, corridor_run.out          # the shared run (tests/conftest.py)
     assert p.returncode == 0, p.stderr[-2000:]
     assert "sklearn imported: False" in p.stderr
     s = json.loads(p.stdout.strip().splitlines()[-1])
@@ -97,11 +93,11 @@ def test_run_json_over_the_pty_prints_the_summary_last_and_never_imports_sklearn
     assert set(s["moves"]) <= set("FLR") and s["moves"]
     assert s["collided"] is False and s["through"] is True
     assert len(s["true_path"]) == len(s["moves"]) + 1 and s["true_path"][0] == [0.0, 0.0, 90.0]
-    assert Path(s["birdseye"]).is_file() and Path(s["birdseye"]).parent == tmp_path / "out"
+    assert Path(s["birdseye"]).is_file() and Path(s["birdseye"]).parent == out
     # recording: one frame per cycle, and a line per cycle with the label and the moves so far
-    rec = [json.loads(line) for line in (tmp_path / "out/record/cycles.jsonl").read_text().splitlines()]
+    rec = [json.loads(line) for line in (out / "record/cycles.jsonl").read_text().splitlines()]
     assert [r["label"] for r in rec if r["label"]] == s["labels"]
-    assert all((tmp_path / "out/record" / r["frame"]).is_file() for r in rec)
+    assert all((out / "record" / r["frame"]).is_file() for r in rec)
     assert rec[-1]["moves"] == s["moves"]
 
 
