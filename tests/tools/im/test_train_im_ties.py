@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from pta.blob import BlobMapping
+from robot.im_model import load_im
 from tests.helpers.im_synth import make_dataset, rule_config
 from tools.im import train_im
 
@@ -119,10 +120,13 @@ def test_training_with_tie_targets(tmp_path, capsys):
     assert sc["targets"] == "ties" and sc["components_rule"] == "min-mse"
     assert sc["test_any_optimal_det"] >= sc["test_accuracy_det"]
     assert 0 < sc["test_ties"] < 1
-    # the command line reads im.targets from the config; format 1 with ties: one line, exit 2
+    # the command line reads im.targets from the config (at most 6 components, as above: the
+    # config's 20 only cost time); format 1 with ties: one line, exit 2
     out = tmp_path / "im.npz"
-    assert train_im.main([str(ds), "--out", str(out), "--config", rule_config(tmp_path, targets="ties")]) == 0
+    assert train_im.main([str(ds), "--out", str(out), "--max-components", "6",
+                          "--config", rule_config(tmp_path, targets="ties")]) == 0
     assert "any optimal first move" in capsys.readouterr().out
+    assert load_im(out, expect_tactile_w=215.0)[1]["scores"]["targets"] == "ties"     # trained on the ties
     old = make_dataset(tmp_path / "old", np.random.default_rng(7), n_arrangements=4, starts=1, steps=10)
     assert train_im.main([str(old), "--out", str(tmp_path / "x.npz"),
                           "--config", rule_config(tmp_path, targets="ties")]) == 2
