@@ -42,6 +42,9 @@ def open_tmp():
     shutil.rmtree(d, ignore_errors=True)
 
 
+# numba compiles into the empty NUMBA_CACHE_DIR (tens of seconds, more while make test's other worker
+# runs): above the suite's 120 s, so that the run's own 180 s timeout, which says more, comes first
+@pytest.mark.timeout(300)
 def test_run_writes_nothing_into_a_read_only_project_tree(open_tmp):
     tmp_path = open_tmp
     tree = tmp_path / "project"
