@@ -12,23 +12,38 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 
 
+# compiles simulate_fast's numba code into its on-disk cache (the same call as classify's warm-up)
+WARM_UP = ("import numpy as np; from robot.config import load_config; "
+           "from robot.simulation import simulation_from_config; "
+           "simulation_from_config(load_config(None)).run(np.zeros((0, 3)), np.random.default_rng(0))")
+_warming: list[subprocess.Popen] = []
+
+
 def pytest_sessionstart(session):
     """Compile pta/simulate_fast.py's numba code into its on-disk cache (``cache=True``) once.
 
-    Under ``pytest -n auto`` (make test) this runs in the controller before xdist starts its
-    workers (xdist's own sessionstart comes last), so the workers load the cache instead of each
-    compiling the same code at once (tens of seconds of both cores) and racing to write the same
-    index files.  Only then: the workers skip it, and a serial run (no ``-n``, e.g. one test file)
-    leaves it to whichever of its tests first needs the compiled code.
-    One run is enough: the suite compiles ``_run`` with one signature (its callees with it).
+    Under ``pytest -n auto`` (make test) the controller starts it here, before xdist starts its
+    workers (xdist's own sessionstart comes last), in a process of its own that compiles while the
+    workers collect; no test is handed out before it has finished (below).  So the workers load the
+    cache instead of each compiling the same code at once (tens of seconds of both cores) and
+    racing to write the same index files.  Only then: a serial run (no ``-n``, e.g. one test file)
+    leaves it to whichever of its tests first needs the compiled code.  One run is enough: the
+    suite compiles ``_run`` with one signature (its callees with it).
     """
-    if not session.config.pluginmanager.has_plugin("dsession"):    # not xdist's controller
-        return
-    from robot.config import load_config
-    from robot.simulation import simulation_from_config
+    if session.config.pluginmanager.has_plugin("dsession"):    # xdist's controller (not a worker)
+        _warming.append(subprocess.Popen([sys.executable, "-c", WARM_UP], cwd=ROOT, stdout=subprocess.DEVNULL,
+                                         stderr=subprocess.PIPE, text=True))
 
-    sim = simulation_from_config(load_config(None))
-    sim.run(np.zeros((0, 3)), np.random.default_rng(0))
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_node_collection_finished(node, ids):
+    """The controller schedules tests only after this hook: wait for the numba warm-up here."""
+    while _warming:
+        proc = _warming.pop()
+        _, err = proc.communicate(timeout=600)
+        if proc.returncode != 0:                   # the tests that need the compiled code will say more
+            sys.stderr.write(f"tests/conftest.py: the numba warm-up failed (exit {proc.returncode}): "
+                             f"{(err.strip().splitlines() or [''])[-1]}\n")
 
 
 @pytest.fixture
