@@ -42,8 +42,9 @@ def pytest_xdist_node_collection_finished(node, ids):
         proc = _warming.pop()
         _, err = proc.communicate(timeout=600)
         if proc.returncode != 0:                   # the tests that need the compiled code will say more
-            sys.stderr.write(f"tests/conftest.py: the numba warm-up failed (exit {proc.returncode}): "
-                             f"{(err.strip().splitlines() or [''])[-1]}\n")
+            node.config.pluginmanager.get_plugin("terminalreporter").write_line(
+                f"tests/conftest.py: the numba warm-up failed (exit {proc.returncode}): "
+                f"{(err.strip().splitlines() or [''])[-1]}")
 
 
 @pytest.fixture
