@@ -65,7 +65,8 @@ def collect_fm(cfg: Config, out_dir: str | Path, n_sequences: int | None = None,
         raise BadInputError(f"--sequences: {n_sequences} is outside 0..99999")
     params = WalkParams.from_config(cfg)
     set_up_dir = set_ups if set_ups is not None else cfg.collect_fm.set_ups
-    setups = load_set_ups(set_up_dir, cfg)
+    named = "--world-set" if set_ups is not None else "collect_fm.set_ups"
+    setups = load_set_ups(set_up_dir, cfg, named)
     simulated = sim_robot_name(cfg.robot.port) is not None
     colors = list(cfg.perception.colors)
     meta = {"mode": "collect-fm", "world": "simulated" if simulated else "real", "seed": int(seed),

@@ -120,7 +120,8 @@ def collect_im(cfg: Config, out_dir: str | Path, n_starts: int | None = None, se
     if over:
         cfg = with_overrides(cfg, {"collect_im": over}, {f"collect_im.{k}": k for k in over})
     set_up_dir = set_ups if set_ups is not None else cfg.collect_im.set_ups
-    all_starts = starts(load_set_ups(set_up_dir, cfg), cfg)
+    named = "--world-set" if set_ups is not None else "collect_im.set_ups"
+    all_starts = starts(load_set_ups(set_up_dir, cfg, named), cfg)
     n_starts = len(all_starts) if n_starts is None else int(n_starts)
     if not 0 <= n_starts <= len(all_starts):
         raise BadInputError(f"--starts: {n_starts} is outside 0..{len(all_starts)} "

@@ -26,13 +26,16 @@ from robot.config import Config, project_path
 from robot.errors import BadInputError
 
 
-def load_set_ups(folder: str | Path, cfg: Config) -> list:
-    """The set-ups of a folder, sorted by file name: list of (path, Arrangement), checked with ``cfg.world``."""
+def load_set_ups(folder: str | Path, cfg: Config, named: str) -> list:
+    """The set-ups of a folder, sorted by file name: list of (path, Arrangement), checked with ``cfg.world``.
+
+    named : where the folder came from, for the message (``--world-set`` or the config key).
+    """
     from robot.sim.arrangement import load_arrangement
 
     folder = project_path(folder)
     if not folder.is_dir():
-        raise BadInputError(f"{folder}: set-up folder not found (collect_fm.set_ups / --world-set)")
+        raise BadInputError(f"{folder}: set-up folder not found ({named})")
     files = sorted(folder.glob("*.yaml"))
     if not files:
         raise BadInputError(f"{folder}: no set-up files (*.yaml) in this folder")

@@ -425,3 +425,15 @@ def test_real_robot_path_asks_the_operator_before_each_sequence(tmp_path, set_up
     assert ds.meta["world"] == "real" and len(ds) == 2 and summary.steps == 2
     for seq in ds:
         assert np.isnan(seq.true_pose).all() and np.isfinite(seq.odom).all()
+
+
+def test_a_missing_set_up_folder_names_where_it_came_from(tmp_path):
+    from robot.config import with_overrides
+    from robot.errors import BadInputError
+
+    cfg = with_overrides(load_config(), {"collect_fm": {"set_ups": str(tmp_path / "none")}})
+    with pytest.raises(BadInputError, match=r"/none: set-up folder not found \(collect_fm\.set_ups\)$"):
+        collect_fm(cfg, tmp_path / "ds", 1, progress=False)
+    with pytest.raises(BadInputError, match=r"/other: set-up folder not found \(--world-set\)$"):
+        collect_fm(cfg, tmp_path / "ds", 1, progress=False, set_ups=tmp_path / "other")
+    assert not (tmp_path / "ds").exists()                 # nothing written before the set-ups were checked

@@ -257,7 +257,8 @@ def test_resuming_with_other_parameters_is_refused(collection, set_up_dir):
     (["--steps", "0"], None, "--steps: 0 is below the minimum 1"),
     (["--seed", "-1"], None, "--seed: -1"),
     (["--time-scale", "1000"], None, "--time-scale: 1000.0 is above the maximum"),
-    (["--world-set", "/nonexistent/im"], None, "set-up folder not found"),
+    (["--world-set", "/nonexistent/im"], None, "/nonexistent/im: set-up folder not found (--world-set)"),
+    ([], "collect_im: {set_ups: /nonexistent/im2}\n", "/nonexistent/im2: set-up folder not found (collect_im.set_ups)"),
     ([], "collect_im: {p_seek: 2}\n", "collect_im.p_seek: 2.0 is above the maximum 1.0"),
     (["--world-set", "CROWDED"], None, "robot starts inside obstacles[2]"),
 ])
@@ -270,7 +271,7 @@ def test_bad_flags_and_config_exit_2_with_one_line(tmp_path, set_up_dir, args, c
             "  - {x: 0.0, y: 1.0, color: green}\n", encoding="utf-8")
         args = ["--world-set", str(tmp_path / "w")]
     cmd = [sys.executable, "-m", "robot", "collect-im", "--out", str(tmp_path / "ds"), "--no-progress"]
-    if "--world-set" not in args:
+    if "--world-set" not in args and "set_ups" not in (config or ""):
         cmd += ["--world-set", str(set_up_dir)]
     if config is not None:
         (tmp_path / "c.yaml").write_text(config, encoding="utf-8")
