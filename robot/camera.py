@@ -31,6 +31,45 @@ from robot.files.imagefile import read_image
 
 IMAGE_EXTENSIONS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".ppm", ".pgm", ".webp")
 
+# A frame in which nothing can be seen is a camera fault, never an empty world: a dark room, the
+# lens cap, a dead or saturated sensor, a capture card in black-and-white mode.
+DARK_LEVEL, BRIGHT_LEVEL = 16, 245   # 8-bit: every channel below / above it
+UNUSABLE_SHARE = 0.995               # the share of dark pixels that makes the frame black
+SATURATED_SHARE = 0.40               # the share of clipped pixels that makes it white (the mirror's
+                                     # disc, what the camera sees of the room, is about half the frame)
+FLAT_STD = 2.0                       # grey-level standard deviation below it: one uniform level
+COLOURLESS_SPREAD = 8                # largest channel spread (max - min of B, G, R) of any pixel at
+                                     # most this: no colour, so nothing to segment by hue
+
+
+def frame_problem(frame: np.ndarray) -> str | None:
+    """Why nothing can be seen in ``frame`` ((H, W, 3) uint8 BGR), as a few words, else None."""
+    if frame.size == 0:
+        return "an empty frame"
+    hi, lo = frame.max(axis=2), frame.min(axis=2)
+    if np.mean(hi < DARK_LEVEL) >= UNUSABLE_SHARE:
+        return f"a black frame ({np.mean(hi < DARK_LEVEL):.1%} of the pixels darker than {DARK_LEVEL})"
+    clipped = float(np.mean(lo > BRIGHT_LEVEL))
+    if clipped >= SATURATED_SHARE:
+        return f"a saturated frame ({clipped:.1%} of the pixels brighter than {BRIGHT_LEVEL})"
+    std = float(cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY).std())
+    if std < FLAT_STD:
+        return f"a uniform frame (grey-level spread {std:.2f})"
+    spread = int((hi.astype(np.int16) - lo).max())
+    if spread <= COLOURLESS_SPREAD:
+        return f"a frame without colour (largest channel spread {spread}: a black-and-white camera?)"
+    return None
+
+
+def read_frame_file(path: str | Path) -> np.ndarray:
+    """A raw camera frame from an image file; BadInputError naming the file when it is not an 8-bit
+    colour image or nothing can be seen in it (:func:`frame_problem`)."""
+    frame = read_image(path)
+    problem = frame_problem(frame)
+    if problem:
+        raise BadInputError(f"{path}: {problem}; nothing can be seen in it")
+    return frame
+
 
 class FrameSource:
     """Base of every frame source: ``read()`` checks the state, ``_read()`` delivers a frame."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pta.mirror import find_mirror
 from robot.errors import BadInputError
-from robot.files.imagefile import read_image
+from robot.camera import read_frame_file
 
 
 def add_arguments(parser) -> None:
@@ -17,7 +17,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args, cfg) -> int:
-    raw = read_image(args.image)
+    raw = read_frame_file(args.image)
     m = find_mirror(raw)
     if m is None:
         raise BadInputError(f"{args.image}: no bright mirror annulus found on a dark background")

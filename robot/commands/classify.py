@@ -74,7 +74,7 @@ def record(source: str, s0: np.ndarray, result, condition, seconds: float, seed:
 
 
 def run(args, cfg) -> int:
-    from robot.files.imagefile import read_image
+    from robot.camera import read_frame_file
     from robot.perception import Perception
     from robot.simulation import parse_condition, perceive_start, simulation_from_config
 
@@ -92,7 +92,7 @@ def run(args, cfg) -> int:
             start = perceive_start(path, cfg, np.random.default_rng(frame_seed), perception)
             s0, truth = start.s0, start.arrangement.label
         else:
-            _, s0 = perception.perceive(read_image(path), str(path))
+            _, s0 = perception.perceive(read_frame_file(path), str(path))
             s0 = np.asarray(s0, np.float64).reshape(-1, 3)
         t0 = time.perf_counter()
         result = sim.run(s0, np.random.default_rng(seed))

@@ -12,7 +12,8 @@ import json
 
 import numpy as np
 
-from robot.files.imagefile import read_image, write_image
+from robot.camera import read_frame_file
+from robot.files.imagefile import write_image
 from robot.perception import Perception, annotate
 
 
@@ -48,7 +49,7 @@ def as_json(segs: np.ndarray, corrected: np.ndarray, edges: np.ndarray | None = 
 
 def run(args, cfg) -> int:
     if args.image is not None:
-        raw, source = read_image(args.image), args.image
+        raw, source = read_frame_file(args.image), args.image
     else:
         raw, source = render_world(args.world, cfg, np.random.default_rng(args.seed)), args.world
     perception = Perception(cfg)

@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from robot.camera import frame_problem
 from robot.errors import (CameraError, ProtocolError, RobotConnectionError, RobotMotionError, RobotTimeoutError,
                           cause_chain)
 from robot.sdnotify import notify as sd_notify
@@ -208,6 +209,9 @@ class Supervisor:
             self.camera = self._open_camera()
         frame, ts, dropped = fresh_frame(self.camera, self._motion_end, self.sup.fresh_frame_tries,
                                          self.sup.drop_after_move)
+        problem = frame_problem(frame)
+        if problem:                                    # blind: a camera fault (motors stopped), never an empty world
+            raise CameraError(f"{getattr(self.camera, 'name', 'camera')}: {problem}")
         self._frame = frame
         self._timings["capture"] = (time.monotonic() - t0) * 1000
         return "frame", f"frame at {ts:.3f}, {dropped} stale dropped"

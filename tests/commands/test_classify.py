@@ -49,11 +49,38 @@ def test_an_unknown_condition_is_one_line_naming_the_bad_part(capsys, cfg_file):
 
 def test_an_image_that_is_not_a_frame_is_one_line(capsys, cfg_file, tmp_path):
     small = tmp_path / "small.png"
-    cv2.imwrite(str(small), np.zeros((100, 120, 3), np.uint8))
+    cv2.imwrite(str(small), np.random.default_rng(0).integers(0, 256, (100, 120, 3), dtype=np.uint8))
     one_line_error(*classify(capsys, "--config", cfg_file, "--image", small), "small.png", "120x100")
     text = tmp_path / "text.png"
     text.write_text("not an image")
     one_line_error(*classify(capsys, "--config", cfg_file, "--image", text), "text.png", "not a readable image")
+
+
+@pytest.mark.parametrize("make, words", [
+    (lambda: np.full((576, 720), 128, np.uint8), "a grey-scale image (one channel)"),
+    (lambda: np.full((576, 720, 3), 128, np.uint8), "a uniform frame"),
+    (lambda: np.zeros((576, 720, 3), np.uint8), "a black frame"),
+    (lambda: np.full((576, 720, 3), 255, np.uint8), "a saturated frame"),
+    (lambda: np.repeat(np.random.default_rng(1).integers(0, 256, (576, 720, 1), dtype=np.uint8), 3, axis=2),
+     "a frame without colour"),
+], ids=["grey-png", "uniform", "black", "saturated", "black-and-white"])
+def test_a_frame_in_which_nothing_can_be_seen_is_refused_never_an_empty_corridor(capsys, cfg_file, tmp_path,
+                                                                                  make, words):
+    frame = tmp_path / "frame.png"
+    cv2.imwrite(str(frame), make())
+    code, out, err = classify(capsys, "--config", cfg_file, "--image", frame, "--json")
+    one_line_error(code, out, err, "frame.png", words)
+    assert out == []                                      # no verdict printed
+
+
+def test_a_truncated_png_is_our_one_line_and_nothing_from_libpng(capfd, cfg_file, tmp_path):
+    good = tmp_path / "good.png"
+    cv2.imwrite(str(good), np.random.default_rng(2).integers(0, 256, (576, 720, 3), dtype=np.uint8))
+    cut = tmp_path / "cut.png"
+    cut.write_bytes(good.read_bytes()[:40000])
+    assert cli.main(["classify", "--config", str(cfg_file), "--image", str(cut)]) == 2
+    out, err = capfd.readouterr()                         # the C libraries' stderr too
+    assert err.splitlines() == [f"pta-robot classify: {cut}: truncated PNG (its 'IDAT' chunk is cut short)"]
 
 
 def test_a_bad_or_missing_im_file_is_one_line(capsys, tmp_path):

@@ -196,3 +196,26 @@ def test_open_camera_picks_the_source_by_config(tmp_path):
         open_camera(camera_cfg("sim"))
     with pytest.raises(BadInputError, match="nowhere.png"):
         open_camera(camera_cfg(tmp_path / "nowhere.png"))
+
+
+def test_a_rendered_frame_can_be_seen_and_its_dark_washed_out_or_grey_versions_cannot():
+    from pathlib import Path
+
+    from robot.camera import frame_problem
+    from robot.config import load_config
+    from robot.sim.arrangement import load_arrangement
+    from robot.sim.omnicam import OmniCamera
+
+    cfg = load_config()
+    cam = OmniCamera.from_config(cfg)
+    arr_dir = Path(__file__).resolve().parents[2] / "data" / "arrangements" / "experiment"
+    for k, path in enumerate(sorted(arr_dir.glob("*.yaml"))[::6]):     # 10 of the 60, corridors and dead ends
+        arr = load_arrangement(path, cfg.world)
+        frame = cam.render(arr.obstacles, arr.robot, np.random.default_rng(k))
+        assert frame_problem(frame) is None, path.name
+        assert "black" in frame_problem((frame * 0.05).astype(np.uint8))                 # lights off
+        assert "saturated" in frame_problem(np.clip(frame.astype(int) * 40, 0, 255).astype(np.uint8))   # glare
+        grey = cv2.cvtColor(cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY), cv2.COLOR_GRAY2BGR)
+        assert "without colour" in frame_problem(grey)                                   # black-and-white mode
+    empty = cam.render([], NS(x=0.0, y=0.0, theta_deg=90.0), np.random.default_rng(0))
+    assert frame_problem(empty) is None                                                   # an empty world is seen

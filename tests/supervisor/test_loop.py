@@ -475,3 +475,35 @@ def test_the_restart_schedule_decides_at_the_entrance_and_inside_only_if_asked(i
     assert s["plans"][0] == "enter" and len(s["plans"]) == 3
     assert seen[1] == {sched}                                 # the entrance: the schedule
     assert seen[2] == seen[3] == ({sched} if inside else {()})   # inside: every restart draws
+
+
+class _LightsOut(_FramesStop):
+    """Real frames for ``n`` reads, then black ones (the lens covered, the lights off)."""
+
+    def read(self):
+        frame, ts = self.inner.read()
+        if self.left <= 0:
+            return np.zeros_like(frame), ts
+        self.left -= 1
+        return frame, ts
+
+
+def test_a_black_frame_is_a_camera_fault_that_stops_the_robot_never_an_empty_world():
+    cfg = fast_config(max_faults=2)
+    sup, link = rig(cfg, CORRIDOR)
+    sup._open_camera = _LightsOut(cfg, link.world, 1)
+    seen = _poses(link, sup)
+    try:
+        with pytest.raises(GiveUp):
+            sup.run()
+        time.sleep(0.3)                              # 3 sim s: a robot still driving would move on
+        final = link.true_pose()
+    finally:
+        link.close()
+    assert sup.record.moves == "F" * cfg.supervisor.steps_per_cycle    # only what the one real frame allowed
+    faults = [c for s, c, _ in seen if s == "FAULT"]
+    assert len(faults) == 3 and all(c.startswith("camera: CameraError: ") and "a black frame" in c for c in faults)
+    states = [s for s, _, _ in seen]
+    assert "ACTING" not in states[states.index("FAULT"):] and "SIMULATING" not in states[states.index("FAULT"):]
+    after_moves = sup.record.true_path[-1]
+    assert math.hypot(final.x - after_moves[0], final.y - after_moves[1]) < 0.01
