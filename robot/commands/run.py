@@ -24,6 +24,7 @@ import json
 import logging
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -54,9 +55,20 @@ def add_arguments(p) -> None:
 
 
 def data_folder(args, cfg) -> Path:
-    """--out, else $STATE_DIRECTORY (its first entry), else supervisor.data_dir."""
+    """--out, else $STATE_DIRECTORY (its first entry), else supervisor.data_dir: created, and
+    checked writable before the robot moves (BadInputError naming where it came from)."""
     state = os.environ.get("STATE_DIRECTORY", "").split(":")[0]
-    return Path(args.out or state or cfg.supervisor.data_dir)
+    named = "--out" if args.out else "$STATE_DIRECTORY" if state else "supervisor.data_dir"
+    out = Path(args.out or state or cfg.supervisor.data_dir)
+    if out.exists() and not out.is_dir():
+        raise BadInputError(f"{named}: {out} is a file, not a folder (recordings and pictures go in a folder)")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as err:
+        raise BadInputError(f"{named}: {out}: cannot write there ({err.strerror or err})") from err
+    return out
 
 
 def _logging() -> None:
@@ -80,6 +92,7 @@ def run(args, cfg) -> int:
     cycles = cfg.supervisor.cycles if args.cycles is None else args.cycles
     if cycles < 0:
         raise BadInputError(f"--cycles {cycles}: must be >= 0")
+    out = data_folder(args, cfg)                     # before anything moves: a bad folder costs no run
     _logging()
     signals = SignalQueue().install()
     link = live = None
@@ -100,7 +113,6 @@ def run(args, cfg) -> int:
             connect = lambda: open_robot(cfg)      # noqa: E731
             camera = lambda: open_camera(cfg)      # noqa: E731
         simulation = supervisor_simulation(cfg)
-        out = data_folder(args, cfg)
         recorder = Recorder(out) if cfg.supervisor.record else None
         sup = Supervisor(cfg, connect, camera, simulation, Perception(cfg), np.random.default_rng(args.seed),
                          cycles=cycles, referee=link, signals=signals, recorder=recorder)

@@ -108,3 +108,15 @@ def test_bad_input_is_one_line_and_exit_2(argv, what, tmp_path):
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 2
     assert what in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_an_out_that_is_a_file_is_refused_before_the_robot_moves(tmp_path):
+    afile = tmp_path / "not-a-folder"
+    afile.write_text("keep me\n")
+    p = subprocess.run([sys.executable, "-m", "robot", "run", "--out", str(afile), "--cycles", "1",
+                        "--im", str(HAND_IM)], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2
+    assert p.stderr.splitlines() == [f"pta-robot run: --out: {afile} is a file, not a folder (recordings and "
+                                     "pictures go in a folder)"]
+    assert "simulated Pioneer on" not in p.stdout and "CONNECTING" not in p.stdout   # nothing started
+    assert afile.read_text() == "keep me\n"
