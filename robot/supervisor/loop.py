@@ -75,6 +75,7 @@ class RunRecord:
     turned_away: int = 0
     turn_away_cycles: list = field(default_factory=list)
     plans: list = field(default_factory=list)
+    arrangements: int = 0          # arrangements finished: waits after a decision (an endless run)
 
 
 class Supervisor:
@@ -128,7 +129,8 @@ class Supervisor:
         self._handlers = {State.STARTING: lambda: ("started", "supervisor up"),
                           State.CONNECTING: self._connecting, State.CAPTURING: self._capturing,
                           State.PERCEIVING: self._perceiving, State.SIMULATING: self._simulating,
-                          State.ACTING: self._acting, State.FAULT: self._retrying}
+                          State.ACTING: self._acting, State.WAITING: self._waiting, State.FAULT: self._retrying}
+        self._engaged = False          # a decision was made on the present arrangement (cleared by a wait)
         self._fault_part = None
         pan_w = cfg.perception.pan_w
         self._ahead_px = self.sup.clear_ahead_deg / 360.0 * pan_w
@@ -228,11 +230,25 @@ class Supervisor:
                 return "clear", f"no obstacle within {self.sup.clear_ahead_deg:g} deg of ahead: arrangement behind"
             if self.cycles == 0:
                 self.record.cycles = self._cycle
-                self._wait(self.sup.idle_s)
                 return "idle", f"no obstacle within {self.sup.clear_ahead_deg:g} deg of ahead: waiting"
         return "perceived", f"{n} obstacle(s)"
 
+    def _waiting(self):
+        """Nothing ahead in an endless run: the arrangement (if any) is done.  Motors stopped, the
+        drive policy back at a fresh entrance (the next arrangement that appears ahead -- the robot
+        carried to it, obstacles placed -- is decided anew), then look again after ``idle_s``."""
+        if self._engaged:
+            self._engaged = False
+            self.record.arrangements += 1
+            self._halt_motors()
+            self.policy.reset()
+            log.info('{"event": "arrangement_done", "cycle": %d, "arrangements": %d}', self._cycle,
+                     self.record.arrangements)
+        self._wait(self.sup.idle_s)
+        return "look", f"looking again after {self.sup.idle_s:g} s"
+
     def _simulating(self):
+        self._engaged = True
         t0 = time.monotonic()
         sim = self.simulation                           # inside, every restart draws (supervisor.schedule_inside)
         if self.policy.committed and not self.sup.schedule_inside:
@@ -433,7 +449,7 @@ def summary(record: RunRecord, referee=None) -> dict:
     out = {"labels": list(record.labels), "moves": record.moves, "collided": None, "through": None,
            "true_path": None, "cycles": record.cycles, "affordances": dict(Counter(record.labels)),
            "turned_away": record.turned_away, "turn_away_cycles": list(record.turn_away_cycles),
-           "plans": list(record.plans), "faults": len(record.faults)}
+           "plans": list(record.plans), "faults": len(record.faults), "arrangements": record.arrangements}
     if referee is not None:
         from robot.supervisor.referee import left_through
 

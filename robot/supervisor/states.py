@@ -3,7 +3,9 @@
     STARTING --started--> CONNECTING --connected--> CAPTURING --frame--> PERCEIVING
     PERCEIVING --perceived--> SIMULATING --simulated--> ACTING --acted--> CAPTURING ...
     PERCEIVING --clear--> STOPPING (a finite run whose arrangement is behind the robot)
-    PERCEIVING --idle--> CAPTURING (nothing ahead in an endless run: wait, look again, never drive)
+    PERCEIVING --idle--> WAITING (nothing ahead in an endless run: the arrangement is done, motors
+                                  stopped; the next one ahead starts a fresh entrance decision)
+    WAITING --look--> CAPTURING (after supervisor.idle_s: look again, at that low rate, never drive)
     any working state --fault--> FAULT (motors stopped) --retry_link--> CONNECTING
                                        FAULT --retry--> CAPTURING (camera, motion faults)
     any state --stop--> STOPPING (signal, cycles done, too many faults)
@@ -32,6 +34,7 @@ class State(Enum):
     PERCEIVING = "PERCEIVING"
     SIMULATING = "SIMULATING"
     ACTING = "ACTING"
+    WAITING = "WAITING"
     FAULT = "FAULT"
     STOPPING = "STOPPING"
 
@@ -41,9 +44,9 @@ class State(Enum):
         return self in _HEALTHY
 
 
-_HEALTHY = {State.CONNECTING, State.CAPTURING, State.PERCEIVING, State.SIMULATING, State.ACTING}
+_HEALTHY = {State.CONNECTING, State.CAPTURING, State.PERCEIVING, State.SIMULATING, State.ACTING, State.WAITING}
 _S = State
-_WORKING = (_S.STARTING, _S.CONNECTING, _S.CAPTURING, _S.PERCEIVING, _S.SIMULATING, _S.ACTING)
+_WORKING = (_S.STARTING, _S.CONNECTING, _S.CAPTURING, _S.PERCEIVING, _S.SIMULATING, _S.ACTING, _S.WAITING)
 
 # (state, event) -> next state
 TRANSITIONS: dict[tuple[State, str], State] = {
@@ -52,7 +55,8 @@ TRANSITIONS: dict[tuple[State, str], State] = {
     (_S.CAPTURING, "frame"): _S.PERCEIVING,
     (_S.PERCEIVING, "perceived"): _S.SIMULATING,
     (_S.PERCEIVING, "clear"): _S.STOPPING,
-    (_S.PERCEIVING, "idle"): _S.CAPTURING,
+    (_S.PERCEIVING, "idle"): _S.WAITING,
+    (_S.WAITING, "look"): _S.CAPTURING,
     (_S.SIMULATING, "simulated"): _S.ACTING,
     (_S.ACTING, "acted"): _S.CAPTURING,
     (_S.FAULT, "retry_link"): _S.CONNECTING,

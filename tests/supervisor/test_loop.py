@@ -507,3 +507,53 @@ def test_a_black_frame_is_a_camera_fault_that_stops_the_robot_never_an_empty_wor
     assert "ACTING" not in states[states.index("FAULT"):] and "SIMULATING" not in states[states.index("FAULT"):]
     after_moves = sup.record.true_path[-1]
     assert math.hypot(final.x - after_moves[0], final.y - after_moves[1]) < 0.01
+
+
+def test_an_endless_run_takes_arrangement_after_arrangement_each_with_a_fresh_entrance_decision():
+    """corridor (through) -> wait -> dead end -> wait -> corridor: the dead end is decided at its own
+    entrance (turned away at once), not driven into as the committed corridor before it was."""
+    from robot.sim.arrangement import load_arrangement
+    from robot.supervisor.referee import left_through
+
+    import signal as _signal
+
+    from robot.supervisor.signals import SignalQueue
+
+    cfg = fast_config(idle_s=0.05)
+    q = SignalQueue(deadline_s=30.0, exit_fn=lambda code: None)
+    sup, link = rig(cfg, CORRIDOR, cycles=0, signals=q)
+    todo = [load_arrangement(DEAD_END, cfg.world), load_arrangement(CORRIDOR, cfg.world)]
+    done = []                                          # per arrangement: (name, labels, moves, through)
+    start = {"labels": 0, "moves": 0, "path": 0}
+
+    def next_when_waiting(rec):
+        if rec["event"] != "look" or sup.record.labels[start["labels"]:] == []:
+            return                                      # (a wait before any decision: nothing done yet)
+        path = sup.record.true_path[start["path"]:]
+        done.append((link.world.arrangement.name, sup.record.labels[start["labels"]:],
+                     sup.record.moves[start["moves"]:], left_through(link.world.arrangement, path),
+                     (sup.policy.committed, sup.policy.xy.tolist(), sup.policy.k)))
+        if todo:
+            link.world.set_arrangement(todo.pop(0))     # the robot carried to the next arrangement's start
+            sup.record.true_path.append(list(link.true_pose()))
+            start.update(labels=len(sup.record.labels), moves=len(sup.record.moves),
+                         path=len(sup.record.true_path) - 1)
+        else:
+            q.request(_signal.SIGTERM)                  # as systemd stops the service
+
+    sup.machine.listeners.append(next_when_waiting)
+    q.install()
+    sup.signals.on_request = sup.interrupt
+    try:
+        rec = sup.run()
+    finally:
+        q.finished()
+        link.close()
+    names = [d[0] for d in done]
+    assert names == ["corridor-straight", "dead_end-straight", "corridor-straight"]
+    (_, l1, m1, t1, p1), (_, l2, m2, t2, p2), (_, l3, m3, t3, p3) = done
+    assert t1 is True and l1[0] == "corridor" and "F" in m1                     # through
+    assert l2 == ["dead_end"] and set(m2) == {"L"} and t2 is False              # decided at its entrance: turned away
+    assert t3 is True and l3[0] == "corridor"                                    # and the next one driven through
+    assert all(p == (False, [0.0, 0.0], 0) for p in (p1, p2, p3))              # after each wait: a fresh entrance
+    assert rec.arrangements == 3 and link.world.collided is False

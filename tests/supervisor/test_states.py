@@ -71,11 +71,24 @@ def test_the_history_keeps_only_the_newest_records_while_listeners_get_every_one
     m = Machine([got.append], history_len=5)
     m.go("started", "up")
     m.go("connected", "robot")
-    for cycle in range(1, 1001):                        # an endless run: capture, then idle, for ever
+    for cycle in range(1, 1001):                        # an endless run: capture, wait, look again, for ever
         m.go("frame", "camera", cycle=cycle)
         m.go("idle", "nothing ahead", cycle=cycle)
-    assert len(got) == 2002 and len(m.history) == 5
+        m.go("look", "again", cycle=cycle)
+    assert len(got) == 3002 and len(m.history) == 5
     assert list(m.history) == got[-5:] and m.history[-1]["cycle"] == 1000
     assert Machine().history.maxlen == Machine.HISTORY_LEN
     with pytest.raises(ValueError, match="history_len"):
         Machine(history_len=0)
+
+
+def test_waiting_is_a_state_of_its_own_that_leads_only_to_a_fresh_look():
+    # nothing ahead: wait (healthy: the watchdog is fed), then capture again; never straight to acting
+    assert TRANSITIONS[(State.PERCEIVING, "idle")] is State.WAITING
+    assert _successors(State.WAITING) == {State.CAPTURING, State.FAULT, State.STOPPING}
+    assert _predecessors(State.WAITING) == {State.PERCEIVING}
+    assert State.WAITING.healthy
+    m = Machine()
+    for ev, to in [("started", State.CONNECTING), ("connected", State.CAPTURING), ("frame", State.PERCEIVING),
+                   ("idle", State.WAITING), ("look", State.CAPTURING)]:
+        assert m.go(ev) is to
