@@ -142,6 +142,7 @@ supervisor:  # the supervisor (run)
   turn_away_deg: 180.0  # dead end: turn away by about this much (executed turns of simulate's dead-reckoned turn), then report
   stop_when_clear: true  # a finite run ends when no obstacle is perceived within clear_ahead_deg of straight ahead (the arrangement is behind the robot)
   clear_ahead_deg: 100.0  # 'ahead' for stop_when_clear, deg either side of straight ahead
+  low_battery_v: null  # a battery at or below this many volts stops the robot before its next cycle: it says so in STATUS= and waits (WAITING) until the battery is 0.2 V above it (null: the robot's own LowBattery from its CONFIG packet, else 11.0)
   idle_s: 1.0  # an endless run (cycles 0) with no obstacle ahead does not drive: it waits this long and looks again (the camera sees only the obstacles, not the lab's walls)
   runs_per_cycle: 5  # independent simulation runs per cycle from the same perceived state (robot/supervisor/policy.py; each run up to simulate.max_trials trials)
   corridor_runs: 1  # a cycle's affordance is corridor when at least this many of its runs found a way on (a met trial that does not end behind the entrance; at most runs_per_cycle)

@@ -322,6 +322,10 @@ class SupervisorConfig:
                                      "straight ahead (the arrangement is behind the robot)")
     clear_ahead_deg: float = _f(100.0, "'ahead' for stop_when_clear, deg either side of straight ahead", lo=0.0,
                                 hi=180.0)
+    low_battery_v: float | None = _f(None, "a battery at or below this many volts stops the robot before its next "
+                                           "cycle: it says so in STATUS= and waits (WAITING) until the battery is "
+                                           "0.2 V above it (null: the robot's own LowBattery from its CONFIG packet, "
+                                           "else 11.0)", lo=0.0, hi=30.0)
     idle_s: float = _f(1.0, "an endless run (cycles 0) with no obstacle ahead does not drive: it waits this long "
                             "and looks again (the camera sees only the obstacles, not the lab's walls)", lo=0.0, hi=600.0)
     runs_per_cycle: int = _f(5, "independent simulation runs per cycle from the same perceived state (robot/"

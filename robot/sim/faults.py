@@ -19,10 +19,14 @@ Grammar (``--faults`` or config ``sim.faults``); items separated by commas, spac
                                    (for ever without "+D"): FLAGS bit 5 set, the robot brakes at
                                    the e-stop deceleration, motors disabled and ENABLE refused while
                                    pressed; after the release the motors stay off until ENABLE 1
-    P       := a probability 0..1 ;  T, D := seconds >= 0 (decimals allowed)
+             | "battery=" V "@" T ["+" D]
+                                   the battery sags to V volts from T s after the first OPEN, for D s
+                                   (for ever without "+D"): the SIPs report V instead of battery_v
+    P       := a probability 0..1 ;  T, D := seconds >= 0 (decimals allowed) ;  V := volts >= 0
 
-Example: ``garbage=0.02,checksum=0.01,drop=0.1,cut=3@5,stall=left@4+2,estop@6``.
-The probabilities appear at most once each; ``cut``, ``stall`` and ``estop`` may repeat.
+Example: ``garbage=0.02,checksum=0.01,drop=0.1,cut=3@5,stall=left@4+2,estop@6,battery=10.8@8+5``.
+The probabilities appear at most once each; ``cut``, ``stall``, ``estop`` and ``battery`` may repeat
+(where two sags overlap, the lower voltage counts).
 A bad spec raises :class:`robot.errors.ConfigError` naming the offending token.
 
 Times are counted from the robot's FIRST OPEN (a client's reconnection does not re-arm them).
@@ -48,6 +52,7 @@ _PATTERNS = (  # (kind, compiled pattern) -- the grammar as a table
     ("cut", re.compile(r"cut=" + _NUM + "@" + _NUM + r"$")),
     ("stall", re.compile(r"stall=(left|right|both)@" + _NUM + r"(?:\+" + _NUM + r")?$")),
     ("estop", re.compile(r"estop@" + _NUM + r"(?:\+" + _NUM + r")?$")),
+    ("battery", re.compile(r"battery=" + _NUM + "@" + _NUM + r"(?:\+" + _NUM + r")?$")),
 )
 
 
@@ -74,9 +79,11 @@ class FaultSpec:
     cuts: tuple[Window, ...] = ()
     stalls: tuple[tuple[int, Window], ...] = ()   # (stall bits, window)
     estops: tuple[Window, ...] = ()
+    sags: tuple[tuple[float, Window], ...] = ()   # (volts, window)
 
     def __bool__(self) -> bool:
-        return bool(self.garbage or self.checksum or self.drop or self.cuts or self.stalls or self.estops)
+        return bool(self.garbage or self.checksum or self.drop or self.cuts or self.stalls or self.estops
+                    or self.sags)
 
 
 def parse_faults(spec: str, source: str = "sim.faults") -> FaultSpec:
@@ -85,6 +92,7 @@ def parse_faults(spec: str, source: str = "sim.faults") -> FaultSpec:
     cuts: list[Window] = []
     stalls: list[tuple[int, Window]] = []
     estops: list[Window] = []
+    sags: list[tuple[float, Window]] = []
     for raw in (spec or "").split(","):
         token = raw.strip().replace(" ", "")
         if not token:
@@ -97,7 +105,7 @@ def parse_faults(spec: str, source: str = "sim.faults") -> FaultSpec:
                 break
         else:
             raise ConfigError(f"{source}: bad fault {token!r} (expected garbage=P, checksum=P, drop=P, "
-                              f"cut=D@T, stall=left|right|both@T[+D] or estop@T[+D])")
+                              f"cut=D@T, stall=left|right|both@T[+D], estop@T[+D] or battery=V@T[+D])")
         if kind == "prob":
             name, p = m.group(1), float(m.group(2))
             if not 0.0 <= p <= 1.0:
@@ -110,10 +118,13 @@ def parse_faults(spec: str, source: str = "sim.faults") -> FaultSpec:
         elif kind == "stall":
             dur = float(m.group(3)) if m.group(3) is not None else None
             stalls.append((WHEELS[m.group(1)], Window(float(m.group(2)), dur)))
-        else:
+        elif kind == "estop":
             dur = float(m.group(2)) if m.group(2) is not None else None
             estops.append(Window(float(m.group(1)), dur))
-    return FaultSpec(cuts=tuple(cuts), stalls=tuple(stalls), estops=tuple(estops), **probs)
+        else:
+            dur = float(m.group(3)) if m.group(3) is not None else None
+            sags.append((float(m.group(1)), Window(float(m.group(2)), dur)))
+    return FaultSpec(cuts=tuple(cuts), stalls=tuple(stalls), estops=tuple(estops), sags=tuple(sags), **probs)
 
 
 @dataclass
@@ -151,6 +162,10 @@ class FaultInjector:
     def estop(self, t: float | None) -> bool:
         """Is the STOP button pressed at ``t``?"""
         return any(w.active(t) for w in self.spec.estops)
+
+    def battery_v(self, t: float | None, nominal: float) -> float:
+        """The battery voltage at ``t``: the lowest active sag, else ``nominal``."""
+        return min([v for v, w in self.spec.sags if w.active(t)], default=nominal)
 
     def outgoing(self, packet: bytes, is_sip: bool) -> bytes:
         """The bytes that actually go on the line for one packet (b"" if it is dropped)."""

@@ -260,7 +260,8 @@ class SimPioneer:
         ptype, data = encode_sip(
             moving=d.moving, xpos=round(d.x_mm / c.dist_mm), ypos=round(d.y_mm / c.dist_mm),
             thpos=self._angle_units(d.th_deg), lvel=round(lvel), rvel=round(rvel),
-            battery=round(self.cfg.battery_v * 10), stall_bumpers=self.stall_bits(),
+            battery=round(self.faults.battery_v(self._since_open(self._t), self.cfg.battery_v) * 10),
+            stall_bumpers=self.stall_bits(),
             control=self._angle_units(control), flags=self.flags(), rotvel_x10=round(d.w * 10))
         return frame(ptype, data)
 

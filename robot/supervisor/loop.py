@@ -131,6 +131,7 @@ class Supervisor:
                           State.PERCEIVING: self._perceiving, State.SIMULATING: self._simulating,
                           State.ACTING: self._acting, State.WAITING: self._waiting, State.FAULT: self._retrying}
         self._engaged = False          # a decision was made on the present arrangement (cleared by a wait)
+        self._low_battery = False      # waiting for a charge (not for the next arrangement)
         self._fault_part = None
         pan_w = cfg.perception.pan_w
         self._ahead_px = self.sup.clear_ahead_deg / 360.0 * pan_w
@@ -146,7 +147,8 @@ class Supervisor:
     def _go(self, event: str, cause: str = "") -> None:
         st = self.machine.go(event, cause, self._cycle, self._timings)
         label = self._label or "none yet"
-        self.notify(f"STATUS={st.value}; cycle {self._cycle}; last affordance: {label}")
+        why = f" ({cause})" if st in (State.WAITING, State.FAULT) and cause else ""
+        self.notify(f"STATUS={st.value}{why}; cycle {self._cycle}; last affordance: {label}")
         if st.healthy:
             self.notify("WATCHDOG=1")
 
@@ -204,6 +206,11 @@ class Supervisor:
         return "connected", f"robot on {conn.port}: {ident.name if ident else '?'}"
 
     def _capturing(self):
+        low = self._battery_low()
+        if low:
+            self._halt_motors()
+            self._low_battery = True
+            return "low_battery", low
         self._cycle += 1
         self._timings = {}
         t0 = time.monotonic()
@@ -233,10 +240,36 @@ class Supervisor:
                 return "idle", f"no obstacle within {self.sup.clear_ahead_deg:g} deg of ahead: waiting"
         return "perceived", f"{n} obstacle(s)"
 
+    def _battery_low(self) -> str:
+        """"" while the battery is good (or unknown); else why the robot must stand.  The threshold:
+        ``supervisor.low_battery_v``, else the robot's own LowBattery (its CONFIG packet), else 11.0 V;
+        once low, it stays low until the battery is 0.2 V above it."""
+        with self._conn_lock:
+            conn = self.conn
+        if conn is None:
+            return ""
+        volts = conn.robot.state.battery_v
+        limit = self.sup.low_battery_v
+        if limit is None:
+            dv = (getattr(conn.robot, "robot_config", None) or {}).get("low_battery_dv")
+            limit = dv / 10.0 if dv else 11.0
+        if volts <= 0.0:                                # no SIP yet: unknown, not empty
+            return ""
+        if volts <= limit + (0.2 if self._low_battery else 0.0):
+            return f"low battery: {volts:.1f} V (at most {limit:.1f} V): motors stopped, waiting for a charge"
+        if self._low_battery:
+            self._low_battery = False
+            log.info('{"event": "battery_ok", "battery_v": %.1f}', volts)
+        return ""
+
     def _waiting(self):
         """Nothing ahead in an endless run: the arrangement (if any) is done.  Motors stopped, the
         drive policy back at a fresh entrance (the next arrangement that appears ahead -- the robot
-        carried to it, obstacles placed -- is decided anew), then look again after ``idle_s``."""
+        carried to it, obstacles placed -- is decided anew), then look again after ``idle_s``.
+        A low battery waits the same way, the arrangement kept (:meth:`_battery_low`)."""
+        if self._low_battery:
+            self._wait(self.sup.idle_s)
+            return "look", "low battery: looking at the battery again"
         if self._engaged:
             self._engaged = False
             self.record.arrangements += 1

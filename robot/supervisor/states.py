@@ -5,6 +5,7 @@
     PERCEIVING --clear--> STOPPING (a finite run whose arrangement is behind the robot)
     PERCEIVING --idle--> WAITING (nothing ahead in an endless run: the arrangement is done, motors
                                   stopped; the next one ahead starts a fresh entrance decision)
+    CAPTURING --low_battery--> WAITING (the battery at or below supervisor.low_battery_v: stopped)
     WAITING --look--> CAPTURING (after supervisor.idle_s: look again, at that low rate, never drive)
     any working state --fault--> FAULT (motors stopped) --retry_link--> CONNECTING
                                        FAULT --retry--> CAPTURING (camera, motion faults)
@@ -56,6 +57,7 @@ TRANSITIONS: dict[tuple[State, str], State] = {
     (_S.PERCEIVING, "perceived"): _S.SIMULATING,
     (_S.PERCEIVING, "clear"): _S.STOPPING,
     (_S.PERCEIVING, "idle"): _S.WAITING,
+    (_S.CAPTURING, "low_battery"): _S.WAITING,
     (_S.WAITING, "look"): _S.CAPTURING,
     (_S.SIMULATING, "simulated"): _S.ACTING,
     (_S.ACTING, "acted"): _S.CAPTURING,

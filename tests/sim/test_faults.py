@@ -7,7 +7,7 @@ import pytest
 from robot.errors import ConfigError
 from robot.sim.faults import parse_faults
 
-from tests.helpers.p2os_wire import ENABLE, MOVE, PULSE, VEL, pkt, split
+from tests.helpers.p2os_wire import ENABLE, MOVE, PULSE, VEL, pkt, sip, split, tail
 from tests.helpers.sim_rig import Rig
 
 
@@ -90,6 +90,20 @@ def test_fault_estop_pressed():
     assert r.last_sip()[2]["flags"] & 1
 
 
+def test_fault_battery_sag_reports_the_lower_voltage_in_its_window_only():
+    r = Rig(faults="battery=10.8@0.4+0.6,battery=10.2@0.7+0.25")
+    r.connect()
+    t_open = r.clock.t
+    r.run(1.5, keepalive=0.5)
+    volts = [(t - t_open, sip(d)["battery"] / 10, tail(d)["battery_x10"] / 10)
+             for t, ty, d in r.log if ty in (0x32, 0x33)]
+    assert all(b == b10 for _, b, b10 in volts)                           # both fields agree
+    assert {b for t, b, _ in volts if t < 0.35} == {13.0}                 # nominal before
+    assert {b for t, b, _ in volts if 0.45 < t < 0.65} == {10.8}
+    assert {b for t, b, _ in volts if 0.75 < t < 0.9} == {10.2}           # the lower of two overlapping
+    assert {b for t, b, _ in volts if t > 1.05} == {13.0}                 # charged again after it
+
+
 def test_faults_are_reproducible_by_seed():
     def stream(seed):
         r = Rig(faults="garbage=0.3,checksum=0.2,drop=0.2", seed=seed)
@@ -103,7 +117,7 @@ def test_faults_are_reproducible_by_seed():
 
 
 @pytest.mark.parametrize("token", ["garbage=1.5", "drop=x", "cut=3", "stall=middle@4", "estop=6",
-                                   "bogus", "drop=0.1,drop=0.2", "garbage=0.1,,drop=0.1", "cut=1@-2"])
+                                   "battery=11", "battery=x@2", "bogus", "drop=0.1,drop=0.2", "garbage=0.1,,drop=0.1", "cut=1@-2"])
 def test_bad_fault_spec_names_the_token(token):
     with pytest.raises(ConfigError) as err:
         parse_faults(token, "--faults")
@@ -118,6 +132,8 @@ def test_fault_spec_grammar():
     assert [(w.start_s, w.duration_s) for w in s.cuts] == [(5.0, 3.0)]
     assert [(b, w.start_s, w.duration_s) for b, w in s.stalls] == [(0x0001, 4.0, None), (0x0101, 1.0, 2.5)]
     assert [(w.start_s, w.duration_s) for w in s.estops] == [(6.0, 1.0)]
+    b = parse_faults("battery=10.8@5+2,battery=9@7")
+    assert [(v, w.start_s, w.duration_s) for v, w in b.sags] == [(10.8, 5.0, 2.0), (9.0, 7.0, None)] and b
     assert not parse_faults("")
 
 

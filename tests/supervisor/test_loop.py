@@ -557,3 +557,32 @@ def test_an_endless_run_takes_arrangement_after_arrangement_each_with_a_fresh_en
     assert t3 is True and l3[0] == "corridor"                                    # and the next one driven through
     assert all(p == (False, [0.0, 0.0], 0) for p in (p1, p2, p3))              # after each wait: a fresh entrance
     assert rec.arrangements == 3 and link.world.collided is False
+
+
+def test_a_low_battery_stops_the_robot_says_so_and_it_goes_on_once_charged():
+    statuses = []
+    sup, link = rig(fast_config(idle_s=0.05), CORRIDOR, cycles=3, notify=statuses.append)
+    sag, waiting = {}, []
+
+    def sag_when_acting(rec):
+        if rec["state"] == "ACTING" and not sag:
+            with link.lock:
+                r = link.sim_robot
+                t = r._since_open(r.clock())
+                r.faults.spec = dataclasses.replace(r.faults.spec, sags=((10.5, Window(t + 0.2, 20.0)),))   # past the plan under way
+            sag["moves"] = len(sup.record.moves)
+        if rec["state"] == "WAITING":                  # what the robot does while it waits
+            with link.lock:
+                waiting.append((len(sup.record.moves), link.sim_robot.drive.moving))
+    sup.machine.listeners.append(sag_when_acting)
+    seen = _poses(link, sup)
+    try:
+        rec = sup.run()
+    finally:
+        link.close()
+    lows = [c for s, c, _ in seen if s == "WAITING"]
+    assert lows and all(c.startswith("low battery: 10.5 V (at most 11.0 V)") for c in lows)
+    assert any(m.startswith("STATUS=WAITING (low battery: 10.5 V") for m in statuses)
+    assert len(waiting) >= 2 and len({n for n, _ in waiting}) == 1 and not any(m for _, m in waiting)
+    assert waiting[0][0] >= sag["moves"]                # the plan under way when it sagged, then nothing
+    assert rec.cycles == 3 and len(rec.moves) > waiting[0][0] and link.world.collided is False   # charged: on

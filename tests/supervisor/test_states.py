@@ -86,7 +86,7 @@ def test_waiting_is_a_state_of_its_own_that_leads_only_to_a_fresh_look():
     # nothing ahead: wait (healthy: the watchdog is fed), then capture again; never straight to acting
     assert TRANSITIONS[(State.PERCEIVING, "idle")] is State.WAITING
     assert _successors(State.WAITING) == {State.CAPTURING, State.FAULT, State.STOPPING}
-    assert _predecessors(State.WAITING) == {State.PERCEIVING}
+    assert _predecessors(State.WAITING) == {State.PERCEIVING, State.CAPTURING}     # nothing ahead; a low battery
     assert State.WAITING.healthy
     m = Machine()
     for ev, to in [("started", State.CONNECTING), ("connected", State.CAPTURING), ("frame", State.PERCEIVING),
