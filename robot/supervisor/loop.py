@@ -27,6 +27,7 @@ stops the pings and systemd's watchdog restarts the service.
 """
 from __future__ import annotations
 
+import json
 import logging
 import math
 import resource
@@ -37,8 +38,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robot.camera import frame_problem
-from robot.errors import (CameraError, ProtocolError, RobotConnectionError, RobotMotionError, RobotTimeoutError,
-                          cause_chain)
+from robot.errors import (CameraError, ProtocolError, PtaError, RobotConnectionError, RobotMotionError,
+                          RobotTimeoutError, cause_chain)
 from robot.sdnotify import notify as sd_notify
 from robot.snapshot import CycleSnapshot
 from robot.supervisor.frames import fresh_frame
@@ -76,6 +77,7 @@ class RunRecord:
     turn_away_cycles: list = field(default_factory=list)
     plans: list = field(default_factory=list)
     arrangements: int = 0          # arrangements finished: waits after a decision (an endless run)
+    recording_stopped: str | None = None   # why the recording stopped (a full disk), else None
 
 
 class Supervisor:
@@ -438,9 +440,19 @@ class Supervisor:
             for s in self._segs)
         frame_name = None
         if self.recorder is not None and self._frame is not None:
-            frame_name = self.recorder.frame(self._cycle, self._frame)
-            self.recorder.cycle(self._cycle, frame_name, segs, self._s0 if self._s0 is not None else [],
-                                r.label if r else None, self.record.moves)
+            try:
+                frame_name = self.recorder.frame(self._cycle, self._frame)
+                self.recorder.cycle(self._cycle, frame_name, segs, self._s0 if self._s0 is not None else [],
+                                    r.label if r else None, self.record.moves)
+            except (OSError, PtaError) as err:           # a full disk: the recording stops, never the robot
+                log.warning('{"event": "recording_stopped", "cycle": %d, "why": %s}', self._cycle,
+                            json.dumps(f"{err}{cause_chain(err)}"))
+                self.record.recording_stopped = f"cycle {self._cycle}: {err}"
+                try:
+                    self.recorder.close()
+                except OSError:
+                    pass
+                self.recorder = None
         if not self.watchers:
             return
         st = self.conn.robot.state if self.conn is not None else None
@@ -482,7 +494,8 @@ def summary(record: RunRecord, referee=None) -> dict:
     out = {"labels": list(record.labels), "moves": record.moves, "collided": None, "through": None,
            "true_path": None, "cycles": record.cycles, "affordances": dict(Counter(record.labels)),
            "turned_away": record.turned_away, "turn_away_cycles": list(record.turn_away_cycles),
-           "plans": list(record.plans), "faults": len(record.faults), "arrangements": record.arrangements}
+           "plans": list(record.plans), "faults": len(record.faults), "arrangements": record.arrangements,
+           "recording_stopped": record.recording_stopped}
     if referee is not None:
         from robot.supervisor.referee import left_through
 

@@ -5,7 +5,8 @@
                                        "obstacles" (corrected (w, x, y) px), "label", "moves"}
 
 Each frame is written to a temporary name and renamed, each JSON line flushed: a crash loses
-at most the cycle in progress.
+at most the cycle in progress.  A write that fails (a full disk) stops the recording, never the
+robot: the supervisor logs one warning and goes on without it (``run --json``: ``recording_stopped``).
 """
 from __future__ import annotations
 

@@ -586,3 +586,31 @@ def test_a_low_battery_stops_the_robot_says_so_and_it_goes_on_once_charged():
     assert len(waiting) >= 2 and len({n for n, _ in waiting}) == 1 and not any(m for _, m in waiting)
     assert waiting[0][0] >= sag["moves"]                # the plan under way when it sagged, then nothing
     assert rec.cycles == 3 and len(rec.moves) > waiting[0][0] and link.world.collided is False   # charged: on
+
+
+def test_a_full_disk_stops_the_recording_with_one_warning_and_the_robot_works_on(tmp_path, caplog):
+    import errno
+    import logging
+
+    from robot.supervisor.recorder import Recorder
+
+    class FillsUp(Recorder):
+        """The disk fills while writing the second frame."""
+
+        def frame(self, cycle, raw):
+            if cycle >= 2:
+                raise OSError(errno.ENOSPC, "No space left on device")
+            return super().frame(cycle, raw)
+
+    sup, link = rig(fast_config(), CORRIDOR, cycles=3, recorder=FillsUp(tmp_path))
+    try:
+        with caplog.at_level(logging.WARNING, logger="robot.supervisor"):
+            rec = sup.run()
+    finally:
+        link.close()
+    warnings = [r.getMessage() for r in caplog.records if "recording_stopped" in r.getMessage()]
+    assert len(warnings) == 1 and "No space left on device" in warnings[0]
+    assert rec.cycles == 3 and len(rec.moves) >= 3 * 3 and link.world.collided is False   # it worked on
+    assert rec.recording_stopped.startswith("cycle 2: [Errno 28]")
+    assert sorted(p.name for p in (tmp_path / "record").glob("frame-*.png")) == ["frame-000001.png"]
+    assert len((tmp_path / "record" / "cycles.jsonl").read_text().splitlines()) == 1   # what was saved stays
