@@ -38,10 +38,13 @@ install-service:
 	systemd-analyze verify $(UNIT_DIR)/pta-robot.service
 	@if [ '$(UNIT_DIR)' = /etc/systemd/system ]; then systemctl daemon-reload && systemctl enable pta-robot.service && echo 'enabled: systemctl start pta-robot'; fi
 
-# make test: the whole suite on every core (pytest-xdist; tests/conftest.py compiles the numba code
-# once before the workers start; tests sharing one expensive run are kept on one worker by loadgroup)
+# make test: the whole suite in parallel (pytest-xdist; tests/conftest.py compiles the numba code
+# once before the workers start; tests sharing one expensive run are kept on one worker by loadgroup).
+# Two workers a core: many tests wait on a simulated robot's clock or a child process, not the CPU
+# (on 2 cores: 146 s of test time with 4 workers, 189 s with 2). TEST_WORKERS=N to choose.
+TEST_WORKERS ?= $(shell echo $$(( $$(nproc 2>/dev/null || echo 1) * 2 )))
 test: $(STAMP) browser
-	$(PY) -m pytest -n auto --dist loadgroup $(ARGS)
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup $(ARGS)
 
 # The live view's browser test drives Debian's chromium + chromium-driver: installed here when
 # missing and the machine allows it (root, apt-get); where it cannot, that test fails saying how.
