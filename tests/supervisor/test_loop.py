@@ -129,20 +129,25 @@ class _FramesStop:
         pass
 
 
+def _gives_up(sup, link):
+    """Run the supervisor until it gives up (too many faults in a row); then 3 sim s on, where a
+    robot still driving would have moved: (the states seen, the robot's true pose then)."""
+    seen = _poses(link, sup)
+    try:
+        with pytest.raises(GiveUp):
+            sup.run()
+        time.sleep(0.3)
+        return seen, link.true_pose()
+    finally:
+        link.close()
+
+
 def test_frames_that_stop_coming_stop_the_robot():
     cfg = fast_config(max_faults=3)
     sup, link = rig(cfg, CORRIDOR)
     cam = _FramesStop(cfg, link.world, 1)
     sup._open_camera = cam
-    seen = _poses(link, sup)
-    try:
-        with pytest.raises(GiveUp):
-            sup.run()
-        time.sleep(0.3)                              # 3 sim s: a robot still driving would move on
-        final = link.true_pose()
-        motors_moving = link.sim_robot.drive
-    finally:
-        link.close()
+    seen, final = _gives_up(sup, link)
     assert sup.record.moves == "F" * cfg.supervisor.steps_per_cycle    # only what the one frame allowed
     faults = [c for s, c, _ in seen if s == "FAULT"]
     assert len(faults) == 4 and all("camera" in c for c in faults)
@@ -151,7 +156,6 @@ def test_frames_that_stop_coming_stop_the_robot():
     after_moves = sup.record.true_path[-1]
     assert math.hypot(final.x - after_moves[0], final.y - after_moves[1]) < 0.01
     assert "ACTING" not in [s for s, _, _ in seen[[s for s, _, _ in seen].index("FAULT"):]]
-    del motors_moving
 
 
 @pytest.fixture
@@ -492,14 +496,7 @@ def test_a_black_frame_is_a_camera_fault_that_stops_the_robot_never_an_empty_wor
     cfg = fast_config(max_faults=2)
     sup, link = rig(cfg, CORRIDOR)
     sup._open_camera = _LightsOut(cfg, link.world, 1)
-    seen = _poses(link, sup)
-    try:
-        with pytest.raises(GiveUp):
-            sup.run()
-        time.sleep(0.3)                              # 3 sim s: a robot still driving would move on
-        final = link.true_pose()
-    finally:
-        link.close()
+    seen, final = _gives_up(sup, link)
     assert sup.record.moves == "F" * cfg.supervisor.steps_per_cycle    # only what the one real frame allowed
     faults = [c for s, c, _ in seen if s == "FAULT"]
     assert len(faults) == 3 and all(c.startswith("camera: CameraError: ") and "a black frame" in c for c in faults)
@@ -559,6 +556,22 @@ def test_an_endless_run_takes_arrangement_after_arrangement_each_with_a_fresh_en
     assert rec.arrangements == 3 and link.world.collided is False
 
 
+def _fault_from_now(link, windows) -> None:
+    """Set the simulated Pioneer's fault windows ``windows(t)`` (FaultSpec fields), t its time now."""
+    with link.lock:
+        r = link.sim_robot
+        r.faults.spec = dataclasses.replace(r.faults.spec, **windows(r._since_open(r.clock())))
+
+
+def _run_watched(sup, link):
+    """Run the supervisor to its end, the link closed after: (its RunRecord, the states seen)."""
+    seen = _poses(link, sup)
+    try:
+        return sup.run(), seen
+    finally:
+        link.close()
+
+
 def test_a_low_battery_stops_the_robot_says_so_and_it_goes_on_once_charged():
     statuses = []
     sup, link = rig(fast_config(idle_s=0.05), CORRIDOR, cycles=3, notify=statuses.append)
@@ -566,20 +579,13 @@ def test_a_low_battery_stops_the_robot_says_so_and_it_goes_on_once_charged():
 
     def sag_when_acting(rec):
         if rec["state"] == "ACTING" and not sag:
-            with link.lock:
-                r = link.sim_robot
-                t = r._since_open(r.clock())
-                r.faults.spec = dataclasses.replace(r.faults.spec, sags=((10.5, Window(t + 0.2, 20.0)),))   # past the plan under way
+            _fault_from_now(link, lambda t: {"sags": ((10.5, Window(t + 0.2, 20.0)),)})   # past the plan under way
             sag["moves"] = len(sup.record.moves)
         if rec["state"] == "WAITING":                  # what the robot does while it waits
             with link.lock:
                 waiting.append((len(sup.record.moves), link.sim_robot.drive.moving))
     sup.machine.listeners.append(sag_when_acting)
-    seen = _poses(link, sup)
-    try:
-        rec = sup.run()
-    finally:
-        link.close()
+    rec, seen = _run_watched(sup, link)
     lows = [c for s, c, _ in seen if s == "WAITING"]
     assert lows and all(c.startswith("low battery: 10.5 V (at most 11.0 V)") for c in lows)
     assert any(m.startswith("STATUS=WAITING (low battery: 10.5 V") for m in statuses)
