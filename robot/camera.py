@@ -46,16 +46,20 @@ def frame_problem(frame: np.ndarray) -> str | None:
     """Why nothing can be seen in ``frame`` ((H, W, 3) uint8 BGR), as a few words, else None."""
     if frame.size == 0:
         return "an empty frame"
-    hi, lo = frame.max(axis=2), frame.min(axis=2)
-    if np.mean(hi < DARK_LEVEL) >= UNUSABLE_SHARE:
-        return f"a black frame ({np.mean(hi < DARK_LEVEL):.1%} of the pixels darker than {DARK_LEVEL})"
-    clipped = float(np.mean(lo > BRIGHT_LEVEL))
+    frame = np.ascontiguousarray(frame[::2, ::2])        # every other row and column: a quarter of the cost
+    b, g, r = cv2.split(frame)
+    hi, lo = cv2.max(cv2.max(b, g), r), cv2.min(cv2.min(b, g), r)
+    n = hi.size
+    dark = 1.0 - cv2.countNonZero(cv2.compare(hi, DARK_LEVEL, cv2.CMP_GE)) / n
+    if dark >= UNUSABLE_SHARE:
+        return f"a black frame ({dark:.1%} of the pixels darker than {DARK_LEVEL})"
+    clipped = cv2.countNonZero(cv2.compare(lo, BRIGHT_LEVEL, cv2.CMP_GT)) / n
     if clipped >= SATURATED_SHARE:
         return f"a saturated frame ({clipped:.1%} of the pixels brighter than {BRIGHT_LEVEL})"
-    std = float(cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY).std())
+    std = float(cv2.meanStdDev(cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY))[1][0, 0])
     if std < FLAT_STD:
         return f"a uniform frame (grey-level spread {std:.2f})"
-    spread = int((hi.astype(np.int16) - lo).max())
+    spread = int(cv2.minMaxLoc(cv2.subtract(hi, lo))[1])
     if spread <= COLOURLESS_SPREAD:
         return f"a frame without colour (largest channel spread {spread}: a black-and-white camera?)"
     return None
