@@ -11,6 +11,13 @@ Sect. 3.4, and the plan of robot/supervisor/policy.py) -> ACTING (``supervisor.a
   do not accumulate along the drive: a way on's moves, else the best collision-free prefix;
   it turns away only after ``dead_end_cycles`` dead-end cycles in a row.
 
+With nothing ahead, an endless run (``cycles`` 0, the service) WAITs: motors stopped, a look every
+``idle_s``; the first wait after a decision ends that arrangement, and the next one that appears
+ahead gets a fresh entrance decision.  A battery at ``low_battery_v`` waits the same way, keeping
+the arrangement, until it is charged.  A frame in which nothing can be seen (robot/camera.py
+:func:`frame_problem`) is a camera fault, never an empty world; a recording that cannot be
+written (a full disk) stops with one warning, never the robot.
+
 Between any two moves the loop checks for a stop request; a stall, a bumper, the e-stop
 (robot/p2os/driver.py raises RobotMotionError and has stopped the robot) or a lost link
 (RobotConnectionError) ends the plan at once.  Every exception of a stage goes to one
@@ -243,9 +250,9 @@ class Supervisor:
         return "perceived", f"{n} obstacle(s)"
 
     def _battery_low(self) -> str:
-        """"" while the battery is good (or unknown); else why the robot must stand.  The threshold:
-        ``supervisor.low_battery_v``, else the robot's own LowBattery (its CONFIG packet), else 11.0 V;
-        once low, it stays low until the battery is 0.2 V above it."""
+        """Why the robot must stand, or the empty string while the battery is good (or unknown).
+        The threshold: ``supervisor.low_battery_v``, else the robot's own LowBattery (its CONFIG
+        packet), else 11.0 V; once low, it stays low until the battery is 0.2 V above it."""
         with self._conn_lock:
             conn = self.conn
         if conn is None:
