@@ -2,6 +2,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,6 +12,8 @@ from robot.errors import RobotMotionError
 from robot.connect import open_robot
 from robot.sim.arrangement import Arrangement, Obstacle, Pose
 from robot.sim.world import World
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture
@@ -58,7 +61,7 @@ def drive_sim_json(tmp_path, config_text: str, move_mm: int) -> dict:
     conf = tmp_path / "c.yaml"
     conf.write_text(config_text)
     r = subprocess.run([sys.executable, "-m", "robot", "drive", "--config", str(conf), "--port", "sim://",
-                        "--move", str(move_mm), "--json"], capture_output=True, text=True, timeout=60)
+                        "--move", str(move_mm), "--json"], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     return json.loads(r.stdout)
 
@@ -80,6 +83,6 @@ def test_drive_on_a_faster_than_real_time_sim_url_keeps_the_watchdog_quiet(tmp_p
 def test_the_port_flag_is_the_port_the_command_opens(command):
     """--port replaces robot.port: nothing listens on 127.0.0.1:1, so the command fails there (exit 1)."""
     r = subprocess.run([sys.executable, "-m", "robot", *command, "--port", "socket://127.0.0.1:1"],
-                       capture_output=True, text=True, timeout=60)
+                       cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert r.returncode == 1, (r.stdout, r.stderr)
     assert "socket://127.0.0.1:1" in r.stderr and len(r.stderr.strip().splitlines()) == 1
