@@ -115,6 +115,12 @@ class Pioneer:
         return self._state.link_up
 
     @property
+    def low_battery_v(self) -> float | None:
+        """The robot's own low-battery level (its CONFIG packet's LowBattery), V; None without one."""
+        dv = (self.robot_config or {}).get("low_battery_dv")
+        return dv / 10.0 if dv else None
+
+    @property
     def link_state(self) -> LinkState:
         """Where the link is: idle, sync, opening, up or down (robot/p2os/link_state.py)."""
         return self._state

@@ -258,10 +258,7 @@ class Supervisor:
         if conn is None:
             return ""
         volts = conn.robot.state.battery_v
-        limit = self.sup.low_battery_v
-        if limit is None:
-            dv = (getattr(conn.robot, "robot_config", None) or {}).get("low_battery_dv")
-            limit = dv / 10.0 if dv else 11.0
+        limit = next(v for v in (self.sup.low_battery_v, conn.robot.low_battery_v, 11.0) if v is not None)
         if volts <= 0.0:                                # no SIP yet: unknown, not empty
             return ""
         if volts <= limit + (0.2 if self._low_battery else 0.0):

@@ -124,6 +124,7 @@ def test_handshake_open_config_enable_then_close_disables_motors(sim, sent):
         assert (robot.identity.name, robot.identity.robot_class, robot.identity.subtype) == (
             SIM.name, "Pioneer", SIM.subtype)
         assert robot.robot_config["watchdog_ms"] == round(SIM.watchdog_s * 1000)
+        assert robot.low_battery_v == 11.0                  # the simulated Pioneer's LowBattery, 110 dV
         assert robot.link_up and robot.link_state is LinkState.UP
         wait_until(lambda: robot.state.motors_enabled, 2.0, "motors enabled in a SIP")
         *_, motors, is_open = sim_state(srv)
