@@ -15,17 +15,22 @@ conventions, all in panorama px:
   the robot's right,
 * ``y`` = top row of the segment (row 0 = upper border),
 * ``area`` coloured pixels, ``color`` the colour's name, ``left`` the bbox's first column
-  (0..pan_w-1; the box may continue across the seam), for drawing.
+  (0..pan_w-1; the box may continue across the seam), for drawing,
+* ``merged`` -1 for a segment as found; k >= 0 for the parts :mod:`pta.split` separated from
+  one segment that held several obstacles of one colour (all parts of one segment share k).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import cv2
 import numpy as np
 
+from pta.split import SplitParams, column_profile, split_columns
+
 SEGMENT_DTYPE = np.dtype([("w", "f8"), ("h", "f8"), ("x", "f8"), ("y", "f8"), ("area", "i8"),
-                          ("color", "U16"), ("left", "i8")])
+                          ("color", "U16"), ("left", "i8"), ("merged", "i8")])
 
 
 @dataclass(frozen=True)
@@ -176,7 +181,8 @@ def _components_all_columns(mask: np.ndarray) -> np.ndarray:
     return np.array(out, np.int64).reshape(-1, 5)
 
 
-def segment(pan: np.ndarray, params: SegmentParams, row0: int = 0) -> np.ndarray:
+def segment(pan: np.ndarray, params: SegmentParams, row0: int = 0, split: SplitParams | None = None,
+            expected_w: Callable[[float, float], float] | None = None) -> np.ndarray:
     """Obstacle segments of a BGR panorama (or of its rows row0.. only).
 
     Parameters
@@ -185,6 +191,9 @@ def segment(pan: np.ndarray, params: SegmentParams, row0: int = 0) -> np.ndarray
         panorama row ``row0`` (a caller may unfold only the rows a segment can start in
         plus a margin for the filters, see :func:`crop_row`).
     params : colours, thresholds and the paper's filters.
+    split, expected_w : None for the paper's segments.  Else segments holding several obstacles
+        of one colour are separated into parts (:func:`pta.split.split_columns`; ``expected_w(top,
+        height)`` is one obstacle's width in columns for a box of those rows, full-panorama rows).
 
     Returns
     -------
@@ -192,7 +201,7 @@ def segment(pan: np.ndarray, params: SegmentParams, row0: int = 0) -> np.ndarray
     """
     lut, names = hue_lut(params.colors)
     lab = color_labels(pan, lut, params.saturation_min, params.value_min)
-    return segment_labels(lab, names, params, row0)
+    return segment_labels(lab, names, params, row0, split, expected_w)
 
 
 def crop_row(horizon_row: int, denoise_ksize: int, morph_ksize: int) -> int:
@@ -202,11 +211,20 @@ def crop_row(horizon_row: int, denoise_ksize: int, morph_ksize: int) -> int:
     return max(0, int(horizon_row) - int(denoise_ksize) - int(morph_ksize) - 2)
 
 
-def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row0: int = 0) -> np.ndarray:
+def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row0: int = 0,
+                   split: SplitParams | None = None,
+                   expected_w: Callable[[float, float], float] | None = None) -> np.ndarray:
     """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`."""
     pan_w = lab.shape[1]
     fwd = pan_w // 2
     rows = []
+    n_merged = 0
+
+    def row(lft, wd, tp, ht, ar, name, merged):
+        centre = lft + (wd - 1) / 2.0                                 # bbox centre column
+        x = (centre - fwd + pan_w / 2.0) % pan_w - pan_w / 2.0        # wrap to [-pan_w/2, pan_w/2)
+        rows.append((wd, ht, x, tp, ar, name, lft % pan_w, merged))
+
     for k, name in enumerate(names, start=1):
         mask = cv2.compare(lab, k, cv2.CMP_EQ)
         mask = _open_wrapped(mask, params.morph_ksize)
@@ -220,9 +238,21 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                 & (area >= params.min_area))                          # minimum area
         for c in comps[keep]:
             lft, tp, wd, ht, ar = (int(v) for v in c)
-            centre = lft + (wd - 1) / 2.0                             # bbox centre column
-            x = (centre - fwd + pan_w / 2.0) % pan_w - pan_w / 2.0    # wrap to [-pan_w/2, pan_w/2)
-            rows.append((wd, ht, x, tp, ar, name, lft))
+            parts = []
+            if split is not None and wd >= 2 * split.min_cols:
+                cols = np.arange(lft, lft + wd) % pan_w
+                box = mask[tp - row0:tp - row0 + ht][:, cols] > 0
+                near = lab[tp - row0:tp - row0 + ht + ht // 2 + 2][:, cols]     # and a cap's rows below
+                t, b = column_profile(box, (near != 0) & (near != k))
+                parts = split_columns(t + tp, b + tp, expected_w, split)
+            if len(parts) < 2:
+                row(lft, wd, tp, ht, ar, name, -1)
+                continue
+            for c0, c1, y, h in parts:
+                sub = box[:, c0:c1]
+                y0, y1 = int(y) - tp, int(y) - tp + int(h)
+                row(lft + c0, c1 - c0, int(y), int(h), int(np.count_nonzero(sub[max(y0, 0):y1])), name, n_merged)
+            n_merged += 1
     out = np.array(rows, SEGMENT_DTYPE) if rows else np.zeros(0, SEGMENT_DTYPE)
     return np.sort(out, order="x")
 

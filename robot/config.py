@@ -169,6 +169,18 @@ class PerceptionConfig:
                           hi=2048)
     min_fill: float = _f(0.4, "minimum fill ratio, coloured pixels / bounding box (paper: 0.4)", lo=0.0, hi=1.0)
     min_area: int = _f(150, "minimum segment area in px (paper: 150)", lo=1, hi=100000)
+    split_merged: bool = _f(True, "separate obstacles of one colour merged in one segment (pta/split.py), by steps "
+                                  "of its bottom edge and by a width beyond what its rows allow (false: the paper's "
+                                  "segments)")
+    split_step_rows: float = _f(3.0, "split: a jump of the bottom edge of at least this many rows between adjacent "
+                                     "columns cuts a segment", lo=0.5, hi=100.0)
+    split_step_frac: float = _f(0.08, "split: ... and of at least this fraction of the segment's height", lo=0.0,
+                                hi=1.0)
+    split_min_cols: int = _f(5, "split: no part narrower than this many columns is split off", lo=2, hi=200)
+    split_width_ratio: float = _f(1.2, "split: a part wider than this times the width w-hat its rows imply holds "
+                                       "another obstacle", lo=1.0, hi=10.0)
+    split_level_rows: float = _f(1.0, "split: a column is at a part's top or bottom level within this many rows",
+                                 lo=0.0, hi=20.0)
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from pta.correct import w_hat
 from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hue_lut, segment_labels
+from pta.split import SplitParams
 from pta.unfold import crop_maps, denoise, unfold, unfold_labels, unfold_maps
 from robot.config import Config
 from robot.modelfiles.correction import CorrectionModel, correction_from_config
@@ -48,6 +50,15 @@ class Perception:
                                     horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area)
         self._lut, self._names = hue_lut(self.params.colors)
         self._correction, self._cfg = correction, cfg
+        self.split = (SplitParams(step_rows=p.split_step_rows, step_frac=p.split_step_frac,
+                                  min_cols=p.split_min_cols, width_ratio=p.split_width_ratio,
+                                  level_rows=p.split_level_rows) if p.split_merged else None)
+
+    def expected_w(self, top: float, height: float) -> float:
+        """One obstacle's width in columns for a box whose top row is ``top`` and that is ``height`` rows
+        high: the correction model's w-hat (a calibration of the camera), which the split reads."""
+        m = self.correction
+        return float(w_hat(top, height, m.far, m.near, m.split_y))
 
     @property
     def correction(self) -> CorrectionModel:
@@ -79,7 +90,7 @@ class Perception:
             lab = unfold_labels(crop, self._box_maps, self.denoise_ksize, self._lut, sat, val)
         else:
             lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val)
-        return segment_labels(lab, self._names, self.params, self.row0)
+        return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w)
 
     def edges(self, raw: np.ndarray, segs: np.ndarray, source: str = "frame") -> np.ndarray:
         """Sub-pixel (top, height) of segments of this raw frame, (n, 2) px (:func:`pta.segment.edge_rows`),

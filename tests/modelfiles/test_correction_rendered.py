@@ -99,14 +99,11 @@ def test_perceive_corrects_with_the_edges_the_model_asks_for():
     assert not np.allclose(s0, per.correct(segs, np.column_stack([segs["y"], segs["h"]])))
 
 
-def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
-    """Inside corridor-05 the two green obstacles on the right overlap in view and make one segment
-    (247 px wide).  The paper's average with that width puts it 0.12 m nearer than the nearer of
-    the two, inside the tactile distance; w-hat alone (correction.merged_ratio) puts it there."""
-    import dataclasses
+def _corridor_05_inside(split: bool):
+    """The frame inside corridor-05 where its two green obstacles on the right overlap in view
+    (where the supervisor stood after 20 moves), perceived with the split on or off."""
     import math
 
-    from pta import geometry
     from robot.config import load_config
     from robot.perception import Perception
     from robot.sim.arrangement import Pose, load_arrangement
@@ -114,13 +111,27 @@ def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
 
     cfg = load_config()
     cam, per = OmniCamera.from_config(cfg), Perception(cfg)
+    if not split:
+        per.split = None
     arr = load_arrangement("data/arrangements/experiment/corridor-05.yaml", cfg.world)
-    pose = Pose(0.2123, 1.0573, 49.229)                     # where the supervisor stood after 20 moves
+    pose = Pose(0.2123, 1.0573, 49.229)
     raw = cam.render(arr.obstacles, pose, np.random.default_rng(1))
     segs, s0 = per.perceive(raw)
+    greens = sorted(math.hypot(o.x - pose.x, o.y - pose.y) for o in arr.obstacles if o.color == "green")
+    return cfg, per, raw, segs, s0, greens
+
+
+def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
+    """Without the split, the two green obstacles make one segment (247 px wide).  The paper's
+    average with that width puts it 0.12 m nearer than the nearer of the two, inside the tactile
+    distance; w-hat alone (correction.merged_ratio) puts it there."""
+    import dataclasses
+
+    from pta import geometry
+
+    cfg, per, raw, segs, s0, greens = _corridor_05_inside(split=False)
     edges = per.edges(raw, segs)
-    greens = [o for o in arr.obstacles if o.color == "green"]
-    nearest = min(math.hypot(o.x - pose.x, o.y - pose.y) for o in greens)
+    nearest = greens[0]
     k = int(np.argmax(segs["w"]))
     assert segs[k]["color"] == "green" and segs[k]["w"] > 200
     radius = cfg.world.obstacle_diameter_m / 2
@@ -130,3 +141,18 @@ def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
     assert abs(d_rule - nearest) < 0.03, (d_rule, nearest)
     assert d_avg < nearest - 0.08, (d_avg, nearest)
     np.testing.assert_array_equal(np.delete(average, k, 0), np.delete(s0, k, 0))   # the others: as before
+
+
+def test_the_split_finds_both_obstacles_of_that_merged_segment_each_at_its_distance():
+    """With the split (perception.split_merged, the default) the same segment is two parts, one
+    per green obstacle, and the correction places each within 6 % of its true distance: the far
+    one is no longer lost behind the near one's w-hat."""
+    from pta import geometry
+
+    cfg, per, raw, segs, s0, greens = _corridor_05_inside(split=True)
+    assert cfg.perception.split_merged
+    parts = np.flatnonzero(segs["merged"] >= 0)
+    assert len(parts) == 2 and set(segs[parts]["color"]) == {"green"}
+    assert len(set(segs[parts]["merged"])) == 1
+    d = np.sort(geometry.distance_at(s0[parts, 0], cfg.world.obstacle_diameter_m / 2, PAN_W))
+    np.testing.assert_allclose(d, greens[:2], rtol=0.06)

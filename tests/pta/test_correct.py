@@ -12,7 +12,7 @@ PAN_W = 1571
 
 def segs(*rows):
     """rows of (w, h, y, left): x is the bounding box's centre column - pan_w // 2."""
-    return np.array([(w, h, left + (w - 1) / 2 - PAN_W // 2, y, 100, "red", left) for w, h, y, left in rows],
+    return np.array([(w, h, left + (w - 1) / 2 - PAN_W // 2, y, 100, "red", left, -1) for w, h, y, left in rows],
                     SEGMENT_DTYPE)
 
 

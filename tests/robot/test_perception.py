@@ -209,7 +209,7 @@ def test_correction_near_model_and_split_by_hand():
 
 
 def test_corrected_state_keeps_x():
-    segs = np.array([(40, 30, -12.5, 110, 900, "red", 0)], SEGMENT_DTYPE)
+    segs = np.array([(40, 30, -12.5, 110, 900, "red", 0, -1)], SEGMENT_DTYPE)
     s = corrected_state(segs, FAR, NEAR, YW)
     assert s.shape == (1, 3)
     np.testing.assert_allclose(s[0], [58.05, -12.5, 102.38325], atol=1e-9)
