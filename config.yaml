@@ -89,7 +89,7 @@ perception:  # unfolding and segmentation
   split_step_frac: 0.08  # split: ... and of at least this fraction of the segment's height
   split_min_cols: 5  # split: no part narrower than this many columns is split off
   split_width_ratio: 1.2  # split: a part wider than this times the width w-hat its rows imply holds another obstacle
-  split_level_rows: 1.0  # split: a column is at a part's top or bottom level within this many rows
+  split_level_rows: 0.5  # split: a column is at a part's top or bottom level within this many rows
 correction:  # correction of sensory states
   model: models/correction.yaml  # correction-model file (relative to the project root; robot/modelfiles/correction.py): correction.yaml is what make models fitted on our camera, correction-paper.yaml the paper's (fitted on its camera)
   occlusion_touch_px: 3.0  # partly hidden segments: one whose side a nearer segment (larger top row) on that side ends within this many columns of, or reaches into, and that is narrower than w-hat(y, h) is cut by it: its width is w-hat alone and its free side stays (null: the paper's average w~ = (w + w-hat) / 2 for every segment)

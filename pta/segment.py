@@ -213,7 +213,8 @@ def crop_row(horizon_row: int, denoise_ksize: int, morph_ksize: int) -> int:
 
 def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row0: int = 0,
                    split: SplitParams | None = None,
-                   expected_w: Callable[[float, float], float] | None = None) -> np.ndarray:
+                   expected_w: Callable[[float, float], float] | None = None,
+                   top_of_w: Callable[[float], float] | None = None) -> np.ndarray:
     """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`."""
     pan_w = lab.shape[1]
     fwd = pan_w // 2
@@ -244,14 +245,14 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                 box = mask[tp - row0:tp - row0 + ht][:, cols] > 0
                 near = lab[tp - row0:tp - row0 + ht + ht // 2 + 2][:, cols]     # and a cap's rows below
                 t, b = column_profile(box, (near != 0) & (near != k))
-                parts = split_columns(t + tp, b + tp, expected_w, split)
+                parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w)
             if len(parts) < 2:
                 row(lft, wd, tp, ht, ar, name, -1)
                 continue
             for c0, c1, y, h in parts:
                 sub = box[:, c0:c1]
-                y0, y1 = int(y) - tp, int(y) - tp + int(h)
-                row(lft + c0, c1 - c0, int(y), int(h), int(np.count_nonzero(sub[max(y0, 0):y1])), name, n_merged)
+                y, h = int(round(y)), int(round(h))
+                row(lft + c0, c1 - c0, y, h, int(np.count_nonzero(sub[max(y - tp, 0):y - tp + h])), name, n_merged)
             n_merged += 1
     out = np.array(rows, SEGMENT_DTYPE) if rows else np.zeros(0, SEGMENT_DTYPE)
     return np.sort(out, order="x")

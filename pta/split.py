@@ -62,7 +62,7 @@ class SplitParams:
     step_frac: float = 0.08
     min_cols: int = 5
     width_ratio: float = 1.2
-    level_rows: float = 1.0
+    level_rows: float = 0.5
     max_parts: int = 3
 
 
@@ -139,14 +139,38 @@ def _rows(top: np.ndarray, bottom: np.ndarray, c0: int, c1: int, cut_left: bool,
     return y, float(b.max() if b.size else np.nanmax(bottom[c0:c1], initial=y)) - y + 1.0
 
 
+def top_from_bottom(bottom: float, expected_w: Callable[[float, float], float],
+                    top_of_w: Callable[[float], float]) -> float:
+    """The top row of one obstacle whose bottom row is ``bottom``, from the camera alone: the row y
+    where the width its box implies, w = expected_w(y, bottom - y + 1), has y as its own top row,
+    top_of_w(w) = y (bisection; top_of_w(expected_w(...)) - y falls as y grows for a camera whose
+    rows grow with the width)."""
+    lo, hi = bottom - 1000.0, bottom
+    f = lambda y: top_of_w(expected_w(y, bottom - y + 1.0)) - y
+    if f(lo) * f(hi) > 0:
+        return float("nan")
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        if f(lo) * f(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
 def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[float, float], float],
-                  params: SplitParams) -> list[tuple[int, int, float, float]]:
+                  params: SplitParams,
+                  top_of_w: Callable[[float], float] | None = None) -> list[tuple[int, int, float, float]]:
     """The parts of one segment from its column profile (module docstring).
 
     top, bottom : (w,) rows of each column (:func:`column_profile`), any common origin; bottom is
         NaN in an occluded column (another obstacle's colour right below).
     expected_w(top, height) : the width in columns of one obstacle whose box starts at row ``top``
         (same origin) and is ``height`` rows high.
+    top_of_w(w) : None, or the top row of one obstacle w columns wide (the camera's y-tilde of w).
+        A part whose top is level with a farther neighbour's (a rear obstacle shows above all of
+        its columns, so its own top is never seen) then takes its top from its bottom alone
+        (:func:`top_from_bottom`).
     Returns [(c0, c1, top, height), ...] in column order, columns c0..c1 - 1 of the segment; a
     single part (0, w, ...) when nothing is split (its rows are then not used by callers).
     """
@@ -182,7 +206,7 @@ def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[flo
             at = np.concatenate([[0], np.cumsum(b >= level - params.level_rows)])
         counts = at[wn:] - at[:-wn]                           # window starting at each offset 0..extra
         best = np.flatnonzero(counts == counts.max())
-        o = int(best[np.argmin(np.abs(best - extra / 2.0))])  # ties: the most central
+        o = int(best[np.argmin(np.minimum(best, extra - best))])  # ties (one level throughout): at an end
         if o < params.min_cols:                               # a sliver is no obstacle: give it to the near one
             o = 0
         if extra - o < params.min_cols:
@@ -207,7 +231,21 @@ def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[flo
                 work.append(piece)                            # the rest may hold more again
     if len(out) > params.max_parts:
         return [(0, n, *_rows(top, bottom, 0, n, False, False, params.level_rows))]
-    return sorted(out)
+    out.sort()
+    if top_of_w is None or len(out) < 2:
+        return out
+    need = max(params.step_rows, params.step_frac * height)
+    fixed = []
+    for i, (c0, c1, y, h) in enumerate(out):
+        b = y + h - 1.0
+        rear_top = any(abs(out[j][2] - y) <= 2 * params.level_rows and out[j][2] + out[j][3] - 1.0 <= b - need
+                       for j in (i - 1, i + 1) if 0 <= j < len(out))
+        if rear_top:
+            y_b = top_from_bottom(b, expected_w, top_of_w)
+            if np.isfinite(y_b) and y_b > y:
+                y, h = y_b, b - y_b + 1.0
+        fixed.append((c0, c1, y, h))
+    return fixed
 
 
 __all__ = ["SplitParams", "column_profile", "bottom_cuts", "split_columns"]

@@ -179,7 +179,7 @@ class PerceptionConfig:
     split_min_cols: int = _f(5, "split: no part narrower than this many columns is split off", lo=2, hi=200)
     split_width_ratio: float = _f(1.2, "split: a part wider than this times the width w-hat its rows imply holds "
                                        "another obstacle", lo=1.0, hi=10.0)
-    split_level_rows: float = _f(1.0, "split: a column is at a part's top or bottom level within this many rows",
+    split_level_rows: float = _f(0.5, "split: a column is at a part's top or bottom level within this many rows",
                                  lo=0.0, hi=20.0)
 
 

@@ -60,6 +60,11 @@ class Perception:
         m = self.correction
         return float(w_hat(top, height, m.far, m.near, m.split_y))
 
+    def top_of_w(self, w: float) -> float:
+        """The top row of one obstacle w columns wide: the correction model's y-tilde = a w + b."""
+        a, b = self.correction.y_from_w
+        return a * w + b
+
     @property
     def correction(self) -> CorrectionModel:
         """The correction model: the one given, else the file ``correction.model`` names, read on first
@@ -90,7 +95,7 @@ class Perception:
             lab = unfold_labels(crop, self._box_maps, self.denoise_ksize, self._lut, sat, val)
         else:
             lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val)
-        return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w)
+        return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w, self.top_of_w)
 
     def edges(self, raw: np.ndarray, segs: np.ndarray, source: str = "frame") -> np.ndarray:
         """Sub-pixel (top, height) of segments of this raw frame, (n, 2) px (:func:`pta.segment.edge_rows`),
@@ -132,7 +137,8 @@ class Perception:
 
 def annotate(pan: np.ndarray, segs: np.ndarray, corrected: np.ndarray | None = None) -> np.ndarray:
     """A copy of a panorama with each segment's bounding box and its (w, x, y) written above it
-    (like the lower image of the paper's Fig. 1); the corrected (w~, y~) below when given.
+    (like the lower image of the paper's Fig. 1); the corrected (w~, y~) below when given.  The
+    parts split from one segment (pta/split.py) are boxed in magenta, the others in white.
 
     pan : (pan_h, pan_w, 3) uint8 BGR; segs : (n,) SEGMENT_DTYPE; corrected : (n, 3) or None.
     A box crossing the seam is drawn in two parts.  Returns (pan_h + 2 * 14, pan_w, 3) uint8:
@@ -162,8 +168,9 @@ def annotate(pan: np.ndarray, segs: np.ndarray, corrected: np.ndarray | None = N
         parts = [(left, min(left + w, pan_w))]
         if left + w > pan_w:
             parts.append((0, left + w - pan_w))
+        box_bgr = (255, 0, 255) if s["merged"] >= 0 else (255, 255, 255)   # magenta: a split segment's parts
         for a, b in parts:
-            cv2.rectangle(out, (a, top), (b - 1, top + h - 1), (255, 255, 255), 1)
+            cv2.rectangle(out, (a, top), (b - 1, top + h - 1), box_bgr, 1)
         text = f"({w}, {s['x']:g}, {int(s['y'])})"
         (tw, th), _ = cv2.getTextSize(text, font, 0.36, 1)
         tx = int(np.clip(left + w / 2 - tw / 2 if left + w <= pan_w else left, 0, pan_w - tw))

@@ -37,9 +37,11 @@ def render_world(path: str, cfg, rng: np.random.Generator) -> np.ndarray:
 
 def as_json(segs: np.ndarray, corrected: np.ndarray, edges: np.ndarray | None = None) -> dict:
     """docs/design.md's perceive object; with ``edges`` (the correction model reads them) each obstacle
-    also carries its sub-pixel top edge and height, ``y_edge`` and ``h_edge``."""
+    also carries its sub-pixel top edge and height, ``y_edge`` and ``h_edge``.  ``merged`` is null for a
+    segment as found, and k for each part split from the k-th segment that held several obstacles."""
     obstacles = [{"w": int(s["w"]), "h": int(s["h"]), "x": float(s["x"]), "y": int(s["y"]),
-                  "color": str(s["color"])} for s in segs]
+                  "color": str(s["color"]), "merged": None if s["merged"] < 0 else int(s["merged"])}
+                 for s in segs]
     if edges is not None:
         for ob, (top, height) in zip(obstacles, edges):
             ob["y_edge"], ob["h_edge"] = round(float(top), 3), round(float(height), 3)

@@ -35,11 +35,16 @@ def encode(img: np.ndarray, ext: str, jpeg_quality: int = 80) -> Picture:
     return Picture(buf.tobytes(), "image/jpeg" if ext == ".jpg" else "image/png", (img.shape[1], img.shape[0]))
 
 
+PART_BGR = (255, 0, 255)   # magenta: the outline of the parts of a split segment
+
+
 def panorama_boxes(pan: np.ndarray, segments) -> np.ndarray:
     """A copy of the panorama (pan_h, pan_w, 3) with each segment's box drawn in its colour.
 
     segments : dicts {"w", "h", "x", "y", "color"} px, x as docs/design.md (centre column - pan_w // 2,
-    positive to the right).  A box crossing the seam is drawn in two parts.  Same size as ``pan``.
+    positive to the right), and ``merged`` (k >= 0: a part split from a segment that held several
+    obstacles of one colour, pta/split.py; outlined in :data:`PART_BGR` instead of white).  A box
+    crossing the seam is drawn in two parts.  Same size as ``pan``.
     """
     out = np.ascontiguousarray(pan).copy()
     pan_w = out.shape[1]
@@ -48,9 +53,10 @@ def panorama_boxes(pan: np.ndarray, segments) -> np.ndarray:
         x1 = x0 + int(round(s["w"])) - 1
         y0, y1 = int(round(s["y"])), int(round(s["y"] + s["h"])) - 1
         colour = BGR.get(s.get("color"), (255, 255, 255))
+        outline = PART_BGR if s.get("merged", -1) >= 0 else (255, 255, 255)
         for shift in (-pan_w, 0, pan_w):                     # the parts left and right of the seam
             if x1 + shift >= 0 and x0 + shift < pan_w:
-                cv2.rectangle(out, (x0 + shift, y0), (x1 + shift, y1), (255, 255, 255), 3)
+                cv2.rectangle(out, (x0 + shift, y0), (x1 + shift, y1), outline, 3)
                 cv2.rectangle(out, (x0 + shift, y0), (x1 + shift, y1), colour, 1)
     return out
 

@@ -440,8 +440,8 @@ class Supervisor:
     def _publish(self, clear: bool = False) -> None:
         r = self._result if not clear else None
         segs = () if self._segs is None else tuple(
-            {"w": float(s["w"]), "h": float(s["h"]), "x": float(s["x"]), "y": float(s["y"]), "color": str(s["color"])}
-            for s in self._segs)
+            {"w": float(s["w"]), "h": float(s["h"]), "x": float(s["x"]), "y": float(s["y"]), "color": str(s["color"]),
+             "merged": int(s["merged"])} for s in self._segs)
         frame_name = None
         if self.recorder is not None and self._frame is not None:
             try:
