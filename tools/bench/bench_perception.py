@@ -35,6 +35,27 @@ def _frames(cfg, k: int = 20) -> list[np.ndarray]:
     return frames
 
 
+def _frames_14(cfg, k: int = 20) -> list[np.ndarray]:
+    """Frames of 14 obstacles of colours drawn freely (seed 1): a wide arrangement ahead, two
+    rows of seven at 1-4 m, so that obstacles of one colour overlap in view and the split works."""
+    from robot.sim.omnicam import OmniCamera
+    from robot.sim.arrangement import Obstacle, Pose
+
+    cam = OmniCamera.from_config(cfg)
+    rng = np.random.default_rng(1)
+    cx, cy = cfg.camera.sim.room_center_m
+    frames = []
+    while len(frames) < k:
+        obs = []
+        while len(obs) < 14:
+            d, b = rng.uniform(0.8, 4.0), rng.uniform(-math.pi * 0.6, math.pi * 0.6)
+            o = Obstacle(cx + d * math.sin(-b), cy - 1.5 + d * math.cos(b), ("red", "green", "yellow")[rng.integers(3)])
+            if all(math.hypot(o.x - q.x, o.y - q.y) > 0.45 for q in obs):
+                obs.append(o)
+        frames.append(cam.render(obs, Pose(cx, cy - 1.5, 90.0), rng))
+    return frames
+
+
 def benchmarks(cfg) -> list[Bench]:
     from robot.perception import Perception
 
@@ -45,5 +66,15 @@ def benchmarks(cfg) -> list[Bench]:
     def one():
         return perception.perceive(next(cycle))
 
+    frames_14 = _frames_14(cfg)
+    cycle_14 = itertools.cycle(frames_14)
+    n_parts = sum(int((perception.segments(f)["merged"] >= 0).sum()) for f in frames_14)
+
+    def one_14():
+        return perception.perceive(next(cycle_14))
+
+    split = "on" if perception.split is not None else "off"
     return [Bench("perception: unfold + segment + correct", one, n=200, warmup=5, budget_ms=5.0,
-                  note=f"{len(frames)} frames cycled, {cfg.perception.interpolation} unfolding")]
+                  note=f"{len(frames)} frames cycled, {cfg.perception.interpolation} unfolding"),
+            Bench("perception: a frame of 14 obstacles, split included", one_14, n=200, warmup=5, budget_ms=5.0,
+                  note=f"{len(frames_14)} frames cycled, split {split}, {n_parts} split parts in them")]
