@@ -48,6 +48,52 @@ MIN_VISIBLE = 0.55               # fraction of the angular width not hidden by n
 COLOR_MARGIN_DEG = 3.0           # obstacles closer than this in bearing get different colours
 START = Pose(0.0, 0.0, 90.0)
 MAX_TRIES = 20000                # per arrangement
+COLOR_MODES = ("free", "separated")
+
+
+@dataclass(frozen=True)
+class Profile:
+    """The ranges an arrangement is drawn from (m, degrees); the arrangement frame has the mouth
+    line at y = 0 (the two mouth obstacles level with it) and the arrangement's axis along +y.
+
+    n_obstacles : (lo, hi) obstacles, both included.
+    wall_gap, exit_gap : (lo, hi) free space between neighbours in the wall / at a corridor's exit.
+    max_depth : centres at most this far ahead of the mouth line; max_across : their x spread;
+        max_range : centres at most this far from the start.
+    mouth, roomy_mouth : (lo, hi) distance of each mouth obstacle from the axis (experiment / IM sets).
+    start_ahead : (lo, hi) the start along the axis from the mouth line (- = before the mouth);
+        start_across : (lo, hi) sideways from the axis; heading_off_deg : the start heading is
+        90 deg + U(-heading_off_deg, heading_off_deg).
+    min_visible : fraction of each obstacle's angular width that nearer ones may not hide, from the start.
+    """
+
+    name: str
+    n_obstacles: tuple = (N_OBSTACLES, N_OBSTACLES)
+    wall_gap: tuple = WALL_GAP
+    exit_gap: tuple = EXIT_GAP
+    max_depth: float = MAX_DEPTH
+    max_across: float = MAX_ACROSS
+    max_range: float = MAX_RANGE
+    mouth: tuple = (0.62, 1.15)
+    roomy_mouth: tuple = (0.9, 1.2)
+    start_ahead: tuple = (0.0, 0.0)
+    start_across: tuple = (0.0, 0.0)
+    heading_off_deg: float = 0.0
+    min_visible: float = MIN_VISIBLE
+
+    @property
+    def fixed_start(self) -> bool:
+        """Every start is START (the paper's set-up: the robot in the mouth, along the axis)."""
+        return self.start_ahead == (0.0, 0.0) and self.start_across == (0.0, 0.0) and self.heading_off_deg == 0.0
+
+
+PAPER = Profile("paper")
+# The camera resolves an obstacle (area >= 150 px) out to about 6 m and the FM was collected out
+# to 4 m: centres stay within 5 m of the start, 4.5 m deep and 5 m across.
+WIDE = Profile("wide", n_obstacles=(8, 14), wall_gap=(0.08, 0.60), exit_gap=(0.80, 1.20),
+               max_depth=4.5, max_across=5.0, max_range=5.0, mouth=(0.62, 1.8), roomy_mouth=(0.9, 1.8),
+               start_ahead=(-1.0, 0.5), start_across=(-0.1, 0.1), heading_off_deg=15.0, min_visible=0.5)
+PROFILES = {p.name: p for p in (PAPER, WIDE)}
 
 
 @dataclass
@@ -158,9 +204,9 @@ def wall_path(family: str, q: float, p: dict) -> np.ndarray:
     raise ValueError(family)
 
 
-def draw_shape(family: str, rng: np.random.Generator, roomy: bool) -> dict:
+def draw_shape(family: str, rng: np.random.Generator, roomy: bool, profile: Profile = PAPER) -> dict:
     """Random parameters of a shape family (m, degrees)."""
-    mouth = (0.9, 1.2) if roomy else (0.62, 1.15)
+    mouth = profile.roomy_mouth if roomy else profile.mouth
     p = {"al": rng.uniform(*mouth), "ar": rng.uniform(*mouth)}
     if family == "funnel":
         # converge (narrow far end) or diverge (wide far end), each side on its own
@@ -176,53 +222,80 @@ def draw_shape(family: str, rng: np.random.Generator, roomy: bool) -> dict:
     return p
 
 
-def draw_gaps(label: str, rng: np.random.Generator) -> tuple[np.ndarray, list[int]]:
-    """The 9 chain gaps (m) and the indices of the exit gaps (corridors)."""
-    gaps = rng.uniform(0.15, WALL_GAP[1] - 0.02, N_OBSTACLES - 1)
+def draw_gaps(label: str, rng: np.random.Generator, n: int = N_OBSTACLES,
+              profile: Profile = PAPER) -> tuple[np.ndarray, list[int]]:
+    """The n - 1 chain gaps (m) and the indices of the exit gaps (corridors)."""
+    gaps = rng.uniform(0.15, profile.wall_gap[1] - 0.02, n - 1)
     exits: list[int] = []
     if label == "corridor":
-        weights = np.array([0.5] + [1.0] * (N_OBSTACLES - 3) + [0.5])
+        weights = np.array([0.5] + [1.0] * (n - 3) + [0.5])
         n_exits = 2 if rng.random() < TWO_EXITS_P else 1
-        exits = sorted(int(i) for i in rng.choice(N_OBSTACLES - 1, n_exits, replace=False, p=weights / weights.sum()))
-        gaps[exits] = rng.uniform(EXIT_GAP[0] + 0.02, EXIT_GAP[1] - 0.02, n_exits)
+        exits = sorted(int(i) for i in rng.choice(n - 1, n_exits, replace=False, p=weights / weights.sum()))
+        gaps[exits] = rng.uniform(profile.exit_gap[0] + 0.02, profile.exit_gap[1] - 0.02, n_exits)
     return gaps, exits
+
+
+def draw_start(rng: np.random.Generator, profile: Profile) -> Pose:
+    """The robot's start pose, arrangement frame (mm and milli-degrees, as the file holds it)."""
+    if profile.fixed_start:
+        return START                                                 # no draws: the paper's set-up
+    y = rng.uniform(*profile.start_ahead)
+    x = rng.uniform(*profile.start_across)
+    theta = 90.0 + rng.uniform(-profile.heading_off_deg, profile.heading_off_deg)
+    return Pose(round(float(x), 3), round(float(y), 3), round(float(theta), 3))
+
+
+def draw_colors(pts: np.ndarray, radius: float, rng: np.random.Generator, pose: Pose, mode: str) -> list | None:
+    """'free': each obstacle's colour uniform from COLORS, whatever stands beside it (a lab's way);
+    'separated': :func:`assign_colors` (obstacles overlapping in view from the start differ)."""
+    if mode == "separated":
+        return assign_colors(pts, radius, rng, pose)
+    if mode == "free":
+        return [COLORS[int(i)] for i in rng.integers(len(COLORS), size=len(pts))]
+    raise ValueError(f"colours {mode!r}: expected one of {', '.join(COLOR_MODES)}")
 
 
 # --------------------------------------------------------------------------- candidates
 def check_candidate(pts: np.ndarray, exits: list[int], obstacle_d: float, disc_d: float,
-                    robot_r: float) -> str | None:
-    """Why the chain ``pts`` ((10, 2), in chain order, mm-rounded) breaks a rule, or None."""
+                    robot_r: float, start: Pose = START, profile: Profile = PAPER) -> str | None:
+    """Why the chain ``pts`` ((n, 2), in chain order, mm-rounded) breaks a rule, or None.
+
+    The rules that look from the robot (start blocked, range, star-shaped, occluded) look from
+    ``start``; depth, across and 'behind the mouth' are the arrangement's own (mouth line y = 0).
+    """
     r = obstacle_d / 2
     g = np.hypot(*np.diff(pts, axis=0).T) - obstacle_d
     wall = np.ones(len(g), bool)
     wall[exits] = False
-    if np.any(g[wall] < WALL_GAP[0]) or np.any(g[wall] > WALL_GAP[1]):
+    if np.any(g[wall] < profile.wall_gap[0]) or np.any(g[wall] > profile.wall_gap[1]):
         return "wall gap out of range"
-    if np.any(g[~wall] < EXIT_GAP[0]) or np.any(g[~wall] > EXIT_GAP[1]):
+    if np.any(g[~wall] < profile.exit_gap[0]) or np.any(g[~wall] > profile.exit_gap[1]):
         return "exit gap out of range"
     pair = np.hypot(pts[:, None, 0] - pts[None, :, 0], pts[:, None, 1] - pts[None, :, 1])
     np.fill_diagonal(pair, np.inf)
-    if np.min(pair) < obstacle_d + WALL_GAP[0]:
+    if np.min(pair) < obstacle_d + profile.wall_gap[0]:
         return "obstacles too close"
-    d = np.hypot(pts[:, 0] - START.x, pts[:, 1] - START.y)
+    d = np.hypot(pts[:, 0] - start.x, pts[:, 1] - start.y)
     if np.min(d) < disc_d / 2 + r + 0.03 or np.min(d) < robot_r + r + 0.05:
         return "start blocked"
-    if np.max(pts[:, 1]) > MAX_DEPTH or np.ptp(pts[:, 0]) > MAX_ACROSS or np.max(d) > MAX_RANGE:
+    if (np.max(pts[:, 1]) > profile.max_depth or np.ptp(pts[:, 0]) > profile.max_across
+            or np.max(d) > profile.max_range):
         return "too large"
     if np.min(pts[:, 1]) < -0.03:
-        return "behind the robot"
-    if np.any(np.diff(rel_bearings(pts)) >= 0):
+        return "behind the mouth"
+    if np.any(np.diff(rel_bearings(pts, start)) >= 0):
         return "not star-shaped"
-    if np.min(visible_fractions(pts, r)) < MIN_VISIBLE:
+    if np.min(visible_fractions(pts, r, start)) < profile.min_visible:
         return "occluded"
     return None
 
 
 def chain_candidate(family: str, label: str, rng: np.random.Generator, roomy: bool,
-                    cfg: WorldConfig) -> tuple[np.ndarray | None, list[int], str]:
-    """Draw one chain of obstacle centres ((10, 2), chain order) or (None, [], why not)."""
-    p = draw_shape(family, rng, roomy)
-    gaps, exits = draw_gaps(label, rng)
+                    cfg: WorldConfig, profile: Profile = PAPER,
+                    n: int = N_OBSTACLES) -> tuple[np.ndarray | None, list[int], str]:
+    """Draw one chain of ``n`` obstacle centres ((n, 2), chain order) or (None, [], why not)."""
+    p = draw_shape(family, rng, roomy, profile)
+    gaps, exits = draw_gaps(label, rng, n, profile)
     spacing = gaps + cfg.obstacle_diameter_m
     total = float(np.sum(spacing))
     l0 = path_length(wall_path(family, 0.0, p))
@@ -241,30 +314,39 @@ def chain_candidate(family: str, label: str, rng: np.random.Generator, roomy: bo
     arc = np.concatenate([[0.0], np.cumsum(spacing)])
     arc[-1] = path_length(path)
     pts = polyline_points(path, arc)
-    pts[1:-1] += rng.normal(0.0, 0.03, (N_OBSTACLES - 2, 2))        # placement jitter
-    pts[[0, -1], 1] += rng.uniform(-0.02, 0.02, 2)                   # "level with" the robot, by eye
+    pts[1:-1] += rng.normal(0.0, 0.03, (n - 2, 2))                   # placement jitter
+    pts[[0, -1], 1] += rng.uniform(-0.02, 0.02, 2)                   # "level with" the mouth line, by eye
     pts = np.round(pts, 3)
     return pts, exits, ""
 
 
 def make_arrangement(name: str, label: str, family: str, rng: np.random.Generator, stats: Stats,
-                     cfg: WorldConfig, roomy: bool = False) -> tuple[Arrangement, str]:
-    """Draw candidates until one passes every rule and its ground truth equals ``label``."""
+                     cfg: WorldConfig, roomy: bool = False, profile: Profile = PAPER,
+                     colors: str = "separated") -> tuple[Arrangement, str]:
+    """Draw candidates until one passes every rule and its ground truth from its start equals ``label``.
+
+    The number of obstacles is drawn once per arrangement (uniform over the profile's range, so
+    the rules do not thin out the long chains); shape, gaps and start anew for every candidate.
+    """
+    lo, hi = profile.n_obstacles
+    n = int(rng.integers(lo, hi + 1)) if hi > lo else lo
     for _ in range(MAX_TRIES):
-        pts, exits, why = chain_candidate(family, label, rng, roomy, cfg)
+        pts, exits, why = chain_candidate(family, label, rng, roomy, cfg, profile, n)
         if pts is None:
             stats.reject(why)
             continue
-        why = check_candidate(pts, exits, cfg.obstacle_diameter_m, cfg.passage_disc_m, cfg.robot_radius_m)
+        start = draw_start(rng, profile)
+        why = check_candidate(pts, exits, cfg.obstacle_diameter_m, cfg.passage_disc_m, cfg.robot_radius_m,
+                              start, profile)
         if why:
             stats.reject(why)
             continue
-        colors = assign_colors(pts, cfg.obstacle_diameter_m / 2, rng)
-        if colors is None:
+        cols = draw_colors(pts, cfg.obstacle_diameter_m / 2, rng, start, colors)
+        if cols is None:
             stats.reject("three colours do not suffice")
             continue
-        arr = rounded(Arrangement(name, label, START, tuple(Obstacle(float(x), float(y), c)
-                                                           for (x, y), c in zip(pts, colors))))
+        arr = rounded(Arrangement(name, label, start, tuple(Obstacle(float(x), float(y), c)
+                                                           for (x, y), c in zip(pts, cols))))
         t0 = time.perf_counter()
         ok = passable(arr, cfg.passage_disc_m, cfg.obstacle_diameter_m)
         stats.groundtruth_s += time.perf_counter() - t0
@@ -274,29 +356,35 @@ def make_arrangement(name: str, label: str, family: str, rng: np.random.Generato
             continue
         stats.accepted += 1
         gaps = np.hypot(*np.diff(pts, axis=0).T) - cfg.obstacle_diameter_m
+        made = ([f"profile {profile.name}"] if profile is not PAPER else []) + \
+               ([f"colours {colors}"] if colors != "separated" else [])
         header = (f"# {family}; chain gaps (m): {' '.join(f'{g:.2f}' for g in gaps)}"
-                  + (f"; exit gap(s) at {', '.join(str(e + 1) for e in exits)}" if exits else "") + "\n")
+                  + (f"; exit gap(s) at {', '.join(str(e + 1) for e in exits)}" if exits else "")
+                  + "".join(f"; {m}" for m in made) + "\n")
         return arr, header
     raise RuntimeError(f"{name}: no {family} {label} found in {MAX_TRIES} candidates")
 
 
 # --------------------------------------------------------------------------- the three sets
-def experiment_set(rng: np.random.Generator, stats: Stats, cfg: WorldConfig) -> list[tuple[Arrangement, str]]:
+def experiment_set(rng: np.random.Generator, stats: Stats, cfg: WorldConfig, profile: Profile = PAPER,
+                   colors: str = "separated") -> list[tuple[Arrangement, str]]:
     """20 dead ends then 40 corridors (Sect. 4.2), shapes cycled through FAMILIES."""
     out = []
     for label, n in (("dead_end", 20), ("corridor", 40)):
         for i in range(n):
-            out.append(make_arrangement(f"{label}-{i + 1:02d}", label, FAMILIES[i % len(FAMILIES)], rng, stats, cfg))
+            out.append(make_arrangement(f"{label}-{i + 1:02d}", label, FAMILIES[i % len(FAMILIES)], rng, stats, cfg,
+                                        profile=profile, colors=colors))
     return out
 
 
-def im_set(rng: np.random.Generator, stats: Stats, cfg: WorldConfig) -> list[tuple[Arrangement, str]]:
-    """6 roomy arrangements of 10 obstacles for the IM collection (Sect. 3.3.2), labels alternating."""
+def im_set(rng: np.random.Generator, stats: Stats, cfg: WorldConfig, profile: Profile = PAPER,
+           colors: str = "separated") -> list[tuple[Arrangement, str]]:
+    """6 roomy arrangements for the IM collection (Sect. 3.3.2), labels alternating."""
     out = []
     for i in range(6):
         label = ("corridor", "dead_end")[i % 2]
         arr, header = make_arrangement(f"im-{i + 1:02d}", label, FAMILIES[i % len(FAMILIES)], rng, stats, cfg,
-                                       roomy=True)
+                                       roomy=True, profile=profile, colors=colors)
         out.append((arr, header))
     return out
 
@@ -330,18 +418,35 @@ def fm_set() -> list[tuple[Arrangement, str]]:
     return out
 
 
-def generate_all(seed: int, cfg: WorldConfig | None = None) -> tuple[dict[str, str], dict[str, Stats]]:
-    """Every file's relative path -> its text, and the per-set statistics."""
+SETS = ("experiment", "fm", "im")
+
+
+def generate_all(seed: int, cfg: WorldConfig | None = None, profile: Profile | str = PAPER, colors: str = "free",
+                 sets=SETS) -> tuple[dict[str, str], dict[str, Stats]]:
+    """Every file's relative path -> its text, and the per-set statistics, for the ``sets`` named.
+
+    Each set draws from its own generator ([seed, 1] experiment, [seed, 3] IM), so a set does
+    not depend on which others are made.  ``profile`` and ``colors`` apply to the drawn sets
+    (experiment, IM); the FM grid is systematic.
+    """
     cfg = cfg or WorldConfig()
-    stats = {"experiment": Stats(), "im": Stats()}
-    files: dict[str, str] = {}
-    sets = {
-        "experiment": experiment_set(np.random.default_rng([seed, 1]), stats["experiment"], cfg),
-        "fm": fm_set(),
-        "im": im_set(np.random.default_rng([seed, 3]), stats["im"], cfg),
+    profile = PROFILES[profile] if isinstance(profile, str) else profile
+    if colors not in COLOR_MODES:
+        raise ValueError(f"colours {colors!r}: expected one of {', '.join(COLOR_MODES)}")
+    unknown = [s for s in sets if s not in SETS]
+    if unknown or not sets:
+        raise ValueError(f"sets {','.join(sets)!r}: expected some of {', '.join(SETS)}")
+    makers = {
+        "experiment": lambda st: experiment_set(np.random.default_rng([seed, 1]), st, cfg, profile, colors),
+        "fm": lambda st: fm_set(),
+        "im": lambda st: im_set(np.random.default_rng([seed, 3]), st, cfg, profile, colors),
     }
-    for folder, items in sets.items():
-        for arr, header in items:
+    stats = {name: Stats() for name in SETS if name in sets and name != "fm"}
+    files: dict[str, str] = {}
+    for folder in SETS:
+        if folder not in sets:
+            continue
+        for arr, header in makers[folder](stats.get(folder, Stats())):
             files[f"{folder}/{arr.name}.yaml"] = header + dump_arrangement(arr)
     return files, stats
 
