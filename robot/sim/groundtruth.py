@@ -4,7 +4,10 @@ Definition: a disc of ``disc_d`` (0.70 m: the paper's 0.60 m bumper ring plus a 
 move from the robot's start, inside the convex hull of the start and the obstacle centres,
 to a hull edge other than the entrance: it leaves through a gap, not back the way it came.
 The entrance is the two hull edges at the start when the start is a corner of the hull
-(robot before the mouth), else the hull edge nearest the start (robot inside the mouth).
+(robot before the mouth), else the hull edge behind the robot (robot in or inside the mouth):
+the one the ray from the start opposite to its heading leaves the hull by.  A robot placed
+by hand faces into the arrangement, maybe some degrees off its axis; the edge behind it is
+the mouth it came in by, also where a side wall slants in closer to it than the mouth is.
 
 Method: flood fill in configuration space.  The plane is sampled on a square grid of
 ``cell`` metres whose origin is the start; a cell is free when its centre is at least
@@ -97,8 +100,24 @@ def hull_and_entrance(arr: Arrangement) -> tuple[np.ndarray, list[int]]:
             return hull, [(i - 1) % k, i]
         hull = obst_hull  # the start lies on the obstacles' hull: it is no corner
         k = len(hull)
-    d = [float(_seg_dist(hull[i], hull[(i + 1) % k], np.array(start[0]), np.array(start[1]))) for i in range(k)]
-    return hull, [int(np.argmin(d))]
+    return hull, [behind_edge(hull, start, arr.robot.theta_deg)]
+
+
+def behind_edge(hull: np.ndarray, start: np.ndarray, theta_deg: float) -> int:
+    """The index of the CCW hull edge behind a robot at ``start`` (inside or on the hull) heading
+    ``theta_deg``: the edge through which the ray from the start, opposite to the heading, leaves
+    the hull (the way a robot placed facing into the arrangement came in).  Ties (the ray through
+    a corner): the first such edge."""
+    th = math.radians(theta_deg)
+    back = np.array([-math.cos(th), -math.sin(th)])
+    a = hull
+    e = np.roll(hull, -1, axis=0) - a
+    n_len = np.hypot(e[:, 0], e[:, 1])
+    n_in = np.stack([-e[:, 1], e[:, 0]], axis=1) / n_len[:, None]        # inward normals (CCW hull)
+    depth = np.maximum(np.sum((start - a) * n_in, axis=1), 0.0)          # the start's distance inside each line
+    towards = -(n_in @ back)                                             # > 0: the ray heads out through that line
+    t = np.where(towards > 1e-12, depth / np.where(towards > 1e-12, towards, 1.0), np.inf)
+    return int(np.argmin(t))
 
 
 def passable(arr: Arrangement, disc_d: float = 0.70, obstacle_d: float = 0.40, cell: float = 0.01) -> bool:

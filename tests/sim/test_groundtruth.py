@@ -73,7 +73,7 @@ def test_disc_size_decides():
     assert passable(arr, disc_d=0.50) and not passable(arr, disc_d=0.70)
 
 
-def test_entrance_in_the_mouth_is_the_nearest_edge():
+def test_entrance_in_the_mouth_is_the_mouth_line():
     hull, entrance = hull_and_entrance(u_shape(robot=INSIDE))
     assert len(entrance) == 1
     a, b = hull[entrance[0]], hull[(entrance[0] + 1) % len(hull)]
@@ -120,3 +120,59 @@ def test_far_gap_threshold_is_the_disc_diameter(gap):
     half = (gap + 0.40) / 2
     assert passable(u_shape(back=(-half, half))) is (gap > 0.70)
     assert passable(u_shape(back=(-half, half), robot=BEFORE)) is (gap > 0.70)
+
+
+# --------------------------------------------------------------------------- hand-placed starts (issue 22)
+# A robot placed by hand stands from well before the mouth to inside it, its heading some degrees
+# off the axis.  The entrance of a start inside the hull is the edge behind the robot.
+FAR_GAP = dict(back=(-0.65, 0.65))               # a 0.90 m gap at the far end (see above)
+SIDE_GAP = dict(left=(0.0, 0.6, 1.9, 2.4))       # a 0.90 m gap in the left wall
+FAR_BEFORE = (0.0, -1.0, 90.0)                   # 1 m before the mouth
+
+HAND_CASES = [
+    # the mouth (y = 0, 1.8 m wide) is behind the robot whatever its heading within +-15 deg
+    ("closed U, 0.5 m inside, heading 75", u_shape(robot=(0.0, 0.5, 75.0)), False),
+    ("closed U, 0.5 m inside, heading 105", u_shape(robot=(0.0, 0.5, 105.0)), False),
+    ("far gap, 0.5 m inside, heading 75", u_shape(robot=(0.0, 0.5, 75.0), **FAR_GAP), True),
+    ("side gap, 0.5 m inside, heading 105", u_shape(robot=(0.0, 0.5, 105.0), **SIDE_GAP), True),
+    ("closed U, 1 m before the mouth", u_shape(robot=FAR_BEFORE), False),
+    ("closed U, 1 m before the mouth, heading 75", u_shape(robot=(0.1, -1.0, 75.0)), False),
+    ("far gap, 1 m before the mouth, heading 105", u_shape(robot=(-0.1, -1.0, 105.0), **FAR_GAP), True),
+    ("side gap, 1 m before the mouth", u_shape(robot=FAR_BEFORE, **SIDE_GAP), True),
+    # inside, nearer the left wall (0.65 m) than the mouth (1.2 m): the mouth behind it is still the
+    # entrance, so the open mouth is no way out of the closed U
+    ("closed U, inside near the left wall", u_shape(robot=(-0.45, 1.2, 90.0)), False),
+    ("far gap, inside near the left wall", u_shape(robot=(-0.45, 1.2, 90.0), **FAR_GAP), True),
+    # facing the mouth from 0.9 m inside (the mouth line is its nearest edge): the closed back row is
+    # behind it, the 1.8 m mouth ahead is a way out
+    ("closed U, inside, facing the mouth", u_shape(robot=(0.0, 0.9, -90.0)), True),
+]
+
+
+@pytest.mark.parametrize("name,arr,expected", HAND_CASES, ids=[c[0] for c in HAND_CASES])
+def test_hand_placed_starts(name, arr, expected):
+    assert passable(arr) is expected
+
+
+@pytest.mark.parametrize("theta", [75.0, 82.0, 90.0, 98.0, 105.0])
+def test_entrance_inside_the_mouth_is_the_mouth_for_headings_off_the_axis(theta):
+    hull, entrance = hull_and_entrance(u_shape(robot=(0.0, 0.5, theta)))
+    assert len(entrance) == 1
+    a, b = hull[entrance[0]], hull[(entrance[0] + 1) % len(hull)]
+    assert a[1] == pytest.approx(0.0) and b[1] == pytest.approx(0.0)      # the mouth line y = 0
+
+
+def test_entrance_inside_is_behind_the_robot_not_the_nearest_edge():
+    # 0.65 m from the left wall's line x = -1.1, 1.2 m from the mouth line: the edge behind is the mouth
+    hull, entrance = hull_and_entrance(u_shape(robot=(-0.45, 1.2, 90.0)))
+    a, b = hull[entrance[0]], hull[(entrance[0] + 1) % len(hull)]
+    assert a[1] == pytest.approx(0.0) and b[1] == pytest.approx(0.0)
+    # heading +x (0 deg): the left wall is behind it, so that is the entrance
+    hull, entrance = hull_and_entrance(u_shape(robot=(-0.45, 1.2, 0.0)))
+    a, b = hull[entrance[0]], hull[(entrance[0] + 1) % len(hull)]
+    assert a[0] == pytest.approx(-W) and b[0] == pytest.approx(-W)
+
+
+def test_entrance_before_the_mouth_does_not_depend_on_the_heading():
+    edges = [hull_and_entrance(u_shape(robot=(0.0, -1.0, th)))[1] for th in (75.0, 90.0, 105.0, -90.0)]
+    assert edges[0] == edges[1] == edges[2] == edges[3] and len(edges[0]) == 2
