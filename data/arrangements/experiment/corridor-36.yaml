@@ -1,15 +1,15 @@
-# offset; chain gaps (m): 0.27 0.35 1.01 0.18 0.47 0.22 0.31 0.38 0.26; exit gap(s) at 3
+# offset; chain gaps (m): 0.37 0.43 0.53 0.20 0.19 0.13 0.35 0.92 0.42; exit gap(s) at 8; colours free
 name: corridor-36
 label: corridor
 robot: {x: 0.000, y: 0.000, theta_deg: 90.000}
 obstacles:
-  - {x: -0.718, y: -0.013, color: green}
-  - {x: -0.690, y: 0.654, color: green}
-  - {x: -0.242, y: 1.258, color: red}
-  - {x: -0.050, y: 2.651, color: green}
-  - {x: 0.534, y: 2.640, color: red}
-  - {x: 1.402, y: 2.638, color: green}
-  - {x: 1.488, y: 2.019, color: yellow}
-  - {x: 1.357, y: 1.318, color: red}
-  - {x: 0.988, y: 0.635, color: green}
-  - {x: 0.843, y: -0.006, color: green}
+  - {x: -0.983, y: -0.019, color: yellow}
+  - {x: -0.994, y: 0.750, color: green}
+  - {x: -0.619, y: 1.493, color: yellow}
+  - {x: -0.458, y: 2.406, color: yellow}
+  - {x: -0.014, y: 2.804, color: red}
+  - {x: 0.580, y: 2.796, color: red}
+  - {x: 1.105, y: 2.782, color: green}
+  - {x: 1.231, y: 2.043, color: green}
+  - {x: 0.764, y: 0.806, color: red}
+  - {x: 0.739, y: -0.013, color: green}

@@ -1,15 +1,15 @@
-# straight; chain gaps (m): 0.17 0.15 0.88 0.48 0.43 0.12 0.48 0.25 0.21; exit gap(s) at 3
+# straight; chain gaps (m): 0.17 0.22 0.54 0.09 0.93 0.16 0.16 0.38 0.41; exit gap(s) at 5; colours free
 name: corridor-37
 label: corridor
 robot: {x: 0.000, y: 0.000, theta_deg: 90.000}
 obstacles:
-  - {x: -1.085, y: -0.019, color: red}
-  - {x: -1.091, y: 0.548, color: green}
-  - {x: -1.090, y: 1.093, color: red}
-  - {x: -1.049, y: 2.372, color: red}
-  - {x: -0.171, y: 2.375, color: red}
-  - {x: 0.657, y: 2.403, color: red}
-  - {x: 1.106, y: 2.137, color: yellow}
-  - {x: 1.143, y: 1.254, color: green}
-  - {x: 1.150, y: 0.607, color: green}
-  - {x: 1.147, y: -0.003, color: yellow}
+  - {x: -1.127, y: -0.012, color: yellow}
+  - {x: -1.111, y: 0.562, color: red}
+  - {x: -1.161, y: 1.180, color: yellow}
+  - {x: -1.149, y: 2.123, color: red}
+  - {x: -0.750, y: 2.400, color: red}
+  - {x: 0.578, y: 2.447, color: green}
+  - {x: 1.036, y: 2.127, color: yellow}
+  - {x: 1.067, y: 1.565, color: yellow}
+  - {x: 1.111, y: 0.783, color: red}
+  - {x: 1.038, y: -0.019, color: yellow}

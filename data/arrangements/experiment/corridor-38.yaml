@@ -1,15 +1,15 @@
-# funnel; chain gaps (m): 0.19 1.00 0.10 0.48 0.24 0.34 0.21 0.48 0.37; exit gap(s) at 2
+# funnel; chain gaps (m): 0.25 0.30 0.87 0.41 0.18 0.38 0.21 0.28 0.27; exit gap(s) at 3; colours free
 name: corridor-38
 label: corridor
 robot: {x: 0.000, y: 0.000, theta_deg: 90.000}
 obstacles:
-  - {x: -1.063, y: 0.008, color: green}
-  - {x: -1.093, y: 0.602, color: yellow}
-  - {x: -1.002, y: 2.001, color: red}
-  - {x: -0.508, y: 2.100, color: green}
-  - {x: 0.369, y: 2.142, color: yellow}
-  - {x: 1.012, y: 2.125, color: green}
-  - {x: 1.754, y: 2.154, color: green}
-  - {x: 1.596, y: 1.564, color: red}
-  - {x: 1.317, y: 0.728, color: yellow}
-  - {x: 1.075, y: -0.006, color: red}
+  - {x: -0.716, y: 0.001, color: red}
+  - {x: -0.650, y: 0.652, color: green}
+  - {x: -0.537, y: 1.340, color: red}
+  - {x: -0.396, y: 2.603, color: yellow}
+  - {x: 0.404, y: 2.698, color: green}
+  - {x: 0.981, y: 2.721, color: red}
+  - {x: 1.107, y: 1.956, color: green}
+  - {x: 1.124, y: 1.343, color: green}
+  - {x: 1.166, y: 0.661, color: yellow}
+  - {x: 1.107, y: -0.004, color: green}

@@ -1,15 +1,15 @@
-# offset; chain gaps (m): 0.37 0.43 0.53 0.20 0.19 0.13 0.35 0.92 0.42; exit gap(s) at 8
+# offset; chain gaps (m): 0.34 0.53 0.41 0.31 0.31 0.14 0.88 0.46 0.23; exit gap(s) at 7; colours free
 name: corridor-40
 label: corridor
 robot: {x: 0.000, y: 0.000, theta_deg: 90.000}
 obstacles:
-  - {x: -0.983, y: -0.019, color: green}
-  - {x: -0.994, y: 0.750, color: red}
-  - {x: -0.619, y: 1.493, color: red}
-  - {x: -0.458, y: 2.406, color: yellow}
-  - {x: -0.014, y: 2.804, color: red}
-  - {x: 0.580, y: 2.796, color: red}
-  - {x: 1.105, y: 2.782, color: green}
-  - {x: 1.231, y: 2.043, color: yellow}
-  - {x: 0.764, y: 0.806, color: green}
-  - {x: 0.739, y: -0.013, color: yellow}
+  - {x: -0.896, y: -0.003, color: red}
+  - {x: -0.928, y: 0.734, color: yellow}
+  - {x: -1.255, y: 1.606, color: yellow}
+  - {x: -1.405, y: 2.399, color: green}
+  - {x: -0.809, y: 2.781, color: red}
+  - {x: -0.095, y: 2.771, color: green}
+  - {x: 0.436, y: 2.662, color: yellow}
+  - {x: 0.562, y: 1.393, color: yellow}
+  - {x: 0.931, y: 0.611, color: green}
+  - {x: 0.905, y: -0.017, color: red}

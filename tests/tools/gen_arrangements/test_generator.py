@@ -4,14 +4,16 @@ The checks here do not reuse the generator's helpers: gaps come from sorting the
 by bearing from the robot (the wall appears in order from left to right), visibility from
 ray sampling, the labels from the ground-truth referee.
 """
+import hashlib
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from robot.config import Config
-from robot.sim.arrangement import Pose, load_arrangement
+from robot.sim.arrangement import Pose, arrangement_from_dict, load_arrangement
 from robot.sim.groundtruth import passable
 from tools.gen_arrangements import generate_all, write_files
 
@@ -60,10 +62,29 @@ def visible_fraction_by_rays(arr, i, n=2000):
     return 1.0 - blocked.mean()
 
 
+def overlapping_same_colour_pairs(arr):
+    """Pairs (i, j) of same-coloured obstacles whose angular intervals, seen from the start, overlap."""
+    r = arr.robot
+    c = centres(arr) - (r.x, r.y)
+    d = np.hypot(c[:, 0], c[:, 1])
+    b = np.degrees(np.arctan2(c[:, 1], c[:, 0]))
+    half = np.degrees(np.arcsin(R / d))
+    out = []
+    for i in range(len(c)):
+        for j in range(i + 1, len(c)):
+            db = (b[i] - b[j] + 180.0) % 360.0 - 180.0
+            if abs(db) < half[i] + half[j] and arr.obstacles[i].color == arr.obstacles[j].color:
+                out.append((i, j))
+    return out
+
+
 # --------------------------------------------------------------------------- reproducibility
 @pytest.fixture(scope="module")
 def seed0():
-    return generate_all(seed=0)[0]
+    """The committed tree: the experiment set with free colours, the collection sets with separated ones."""
+    exp = generate_all(seed=0, profile="paper", colors="free", sets=("experiment",))[0]
+    coll = generate_all(seed=0, profile="paper", colors="separated", sets=("fm", "im"))[0]
+    return {**exp, **coll}
 
 
 def test_generator_reproduces_committed_files_bit_for_bit(tmp_path, seed0):
@@ -75,11 +96,31 @@ def test_generator_reproduces_committed_files_bit_for_bit(tmp_path, seed0):
         assert (tmp_path / rel).read_bytes() == (ROOT / rel).read_bytes(), rel
 
 
+# sha256 of the experiment set committed before issue 22 (main fdc0de8, separated colours): the 60
+# files' bytes in sorted name order, each preceded by its name and a NUL
+OLD_EXPERIMENT_SHA256 = "15a5ac0d47675dcd5618e0c3f46c8315fe83757636fa8d36aab22cbfeefe8b51"
+
+
+def set_digest(files, folder):
+    h = hashlib.sha256()
+    for rel in sorted(r for r in files if r.startswith(folder + "/")):
+        h.update(rel.encode() + b"\0" + files[rel].encode())
+    return h.hexdigest()
+
+
+def test_paper_profile_separated_colours_remakes_the_old_experiment_set():
+    files = generate_all(seed=0, profile="paper", colors="separated", sets=("experiment",))[0]
+    assert len(files) == 60
+    assert set_digest(files, "experiment") == OLD_EXPERIMENT_SHA256
+
+
 def test_another_seed_gives_other_arrangements(seed0):
     a = seed0
-    b, _ = generate_all(seed=1)
-    assert a["experiment/corridor-01.yaml"] != b["experiment/corridor-01.yaml"]
+    b, _ = generate_all(seed=1, colors="separated")
+    assert a["im/im-01.yaml"] != b["im/im-01.yaml"]
     assert a["fm/fm-001.yaml"] == b["fm/fm-001.yaml"]       # the FM grid is systematic
+    c, _ = generate_all(seed=1, sets=("experiment",))
+    assert all(a[k] != c[k] for k in c)
 
 
 # --------------------------------------------------------------------------- the experiment set
@@ -130,22 +171,27 @@ def test_gap_constraints(arr):
         assert all(0.85 <= g <= 1.10 for g in exits)
 
 
-def test_rarely_two_exits():
-    n_two = sum(sum(g > 0.55 for g in bearing_sorted_gaps(a)) == 2 for a in EXPERIMENT if a.label == "corridor")
-    assert 1 <= n_two <= 12
+def test_rarely_two_exits(wide):
+    # over the committed set's 40 corridors and a wide set's 40: one exit, a few with two
+    n_two = sum(sum(g > 0.60 for g in bearing_sorted_gaps(a)) == 2 for a in EXPERIMENT + wide if a.label == "corridor")
+    assert 1 <= n_two <= 16
 
 
-@pytest.mark.parametrize("arr", EXPERIMENT + IM, ids=lambda a: a.name)
-def test_angular_neighbours_differ_in_colour(arr):
-    # same-coloured obstacles that touch in the panorama would be segmented as one
-    c = centres(arr)
-    d = np.hypot(c[:, 0], c[:, 1])
-    b = np.degrees(np.arctan2(c[:, 1], c[:, 0]))
-    half = np.degrees(np.arcsin(R / d))
-    for i in range(len(c)):
-        for j in range(i + 1, len(c)):
-            if abs(b[i] - b[j]) < half[i] + half[j]:
-                assert arr.obstacles[i].color != arr.obstacles[j].color, (arr.name, i, j)
+@pytest.mark.parametrize("arr", IM, ids=lambda a: a.name)
+def test_separated_colours_angular_neighbours_differ(arr):
+    # the IM set keeps the old rule: same-coloured obstacles that touch in the panorama differ
+    assert overlapping_same_colour_pairs(arr) == []
+
+
+def test_free_colours_put_same_coloured_obstacles_side_by_side_in_view():
+    # a lab paints its obstacles without looking where the robot stands: with 10 obstacles and 3
+    # colours most sets have many such pairs (60 arrangements: dozens); some are dead ends
+    with_pair = [a for a in EXPERIMENT if overlapping_same_colour_pairs(a)]
+    assert len(with_pair) >= 10
+    assert any(a.label == "dead_end" for a in with_pair)
+    colours = [o.color for a in EXPERIMENT for o in a.obstacles]
+    for c in ("red", "green", "yellow"):                      # uniform: 200 each, give or take
+        assert 150 <= colours.count(c) <= 250
 
 
 def test_shapes_are_varied():
@@ -177,3 +223,112 @@ def test_fm_set_is_a_systematic_grid():
     assert len(seen) == 120                              # every (distance, orientation) once
     assert len({s[0] for s in seen}) == 8 and len({s[1] for s in seen}) == 15
     assert counts[1] == 60 and counts[2] == 60
+
+
+# --------------------------------------------------------------------------- the wide profile
+WIDE_SEED = 22
+
+
+def arrangements_of(files, world):
+    out = []
+    for rel in sorted(files):
+        data = yaml.safe_load(files[rel])
+        out.append(arrangement_from_dict(data, rel, world))
+    return out
+
+
+@pytest.fixture(scope="module")
+def wide_files():
+    return generate_all(seed=WIDE_SEED, profile="wide", sets=("experiment",))[0]
+
+
+@pytest.fixture(scope="module")
+def wide(wide_files):
+    return arrangements_of(wide_files, Config().world)
+
+
+def test_wide_counts_names_labels(wide):
+    assert sorted(a.name for a in wide) == sorted([f"dead_end-{i:02d}" for i in range(1, 21)]
+                                                 + [f"corridor-{i:02d}" for i in range(1, 41)])
+    n = [len(a.obstacles) for a in wide]
+    assert min(n) >= 8 and max(n) <= 14
+    assert len(set(n)) >= 5 and 8 in n and 14 in n          # spread over the range, not one count
+
+
+def test_wide_start_poses(wide):
+    # the arrangement frame: the mouth obstacles (the chain's first and last) level with y = 0
+    ys = np.array([a.robot.y for a in wide])
+    xs = np.array([a.robot.x for a in wide])
+    off = np.array([a.robot.theta_deg - 90.0 for a in wide])
+    assert ys.min() >= -1.0 and ys.max() <= 0.5
+    assert np.abs(xs).max() <= 0.1
+    assert np.abs(off).max() <= 15.0
+    # the whole range is used: well before the mouth, inside it, headings well off the axis both ways
+    assert (ys < -0.6).sum() >= 3 and (ys > 0.2).sum() >= 3
+    assert (off < -10).sum() >= 3 and (off > 10).sum() >= 3
+
+
+@pytest.mark.parametrize("i", range(60))
+def test_wide_label_equals_ground_truth_from_its_start(wide, i):
+    arr = wide[i]
+    assert passable(arr) is (arr.label == "corridor")
+
+
+def test_wide_gaps(wide):
+    # gaps between neighbours in bearing seen from the file's start pose (the chain is star-shaped from it)
+    for arr in wide:
+        gaps = bearing_sorted_gaps(arr)
+        assert len(gaps) == len(arr.obstacles) - 1 and min(gaps) > 0.0, arr.name
+        exits = [g for g in gaps if g > 0.60]
+        if arr.label == "dead_end":
+            assert exits == [], arr.name                      # dead ends: every gap at most 0.60 m
+        else:
+            assert 1 <= len(exits) <= 2, arr.name
+            assert all(0.80 <= g <= 1.20 for g in exits), (arr.name, exits)
+    # the new ranges are reached: dead-end gaps above the paper's 0.55 m, exits below its 0.85 m
+    all_gaps = [g for a in wide for g in bearing_sorted_gaps(a)]
+    assert any(0.55 < g <= 0.60 for g in all_gaps)
+    assert any(0.80 <= g < 0.85 for g in all_gaps)
+
+
+def test_wide_extent_and_visibility(wide):
+    depth, across, rng_ = [], [], []
+    for arr in wide:
+        c = centres(arr)
+        r = arr.robot
+        depth.append(c[:, 1].max())
+        across.append(np.ptp(c[:, 0]))
+        rng_.append(np.hypot(c[:, 0] - r.x, c[:, 1] - r.y).max())
+        assert c[:, 1].min() >= -0.03, arr.name                 # nothing behind the mouth line
+        for i in range(len(arr.obstacles)):                     # at least half of each visible from the start
+            assert visible_fraction_by_rays(arr, i, n=400) >= 0.5 - 0.01, (arr.name, i)
+    assert max(depth) <= 4.5 and max(across) <= 5.0 and max(rng_) <= 5.0
+    assert max(depth) > 3.0 and max(across) > 3.5 and max(rng_) > 4.0   # beyond the paper's set-up
+
+
+def test_wide_free_and_separated_colours():
+    free = arrangements_of(generate_all(seed=WIDE_SEED + 1, profile="wide", colors="free", sets=("im",))[0],
+                           Config().world)
+    sep = arrangements_of(generate_all(seed=WIDE_SEED + 1, profile="wide", colors="separated",
+                                       sets=("experiment",))[0], Config().world)
+    assert any(overlapping_same_colour_pairs(a) for a in free)
+    assert all(overlapping_same_colour_pairs(a) == [] for a in sep)
+
+
+def test_wide_same_seed_same_files_another_seed_other_files(wide_files):
+    again = generate_all(seed=WIDE_SEED, profile="wide", sets=("experiment",))[0]
+    assert again == wide_files
+    other = generate_all(seed=WIDE_SEED + 2, profile="wide", sets=("experiment",))[0]
+    assert other.keys() == wide_files.keys() and all(other[k] != wide_files[k] for k in other)
+
+
+def test_command_line_makes_only_the_sets_asked(tmp_path, wide_files):
+    from tools.gen_arrangements.__main__ import main
+
+    assert main(["--seed", str(WIDE_SEED), "--out", str(tmp_path), "--profile", "wide", "--sets", "experiment"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["experiment"]
+    for rel, text in wide_files.items():
+        assert (tmp_path / rel).read_text(encoding="utf-8") == text
+    with pytest.raises(SystemExit) as e:
+        main(["--out", str(tmp_path), "--sets", "experiment,walls"])
+    assert e.value.code == 2
