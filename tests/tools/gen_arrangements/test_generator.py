@@ -300,6 +300,9 @@ def test_wide_extent_and_visibility(wide):
         across.append(np.ptp(c[:, 0]))
         rng_.append(np.hypot(c[:, 0] - r.x, c[:, 1] - r.y).max())
         assert c[:, 1].min() >= -0.03, arr.name                 # nothing behind the mouth line
+        # star-shaped from the start: the wall (the file's order) appears from left to right
+        b = np.degrees(np.arctan2(c[:, 1] - r.y, c[:, 0] - r.x)) - r.theta_deg
+        assert np.all(np.diff((b + 180.0) % 360.0 - 180.0) < 0), arr.name
         for i in range(len(arr.obstacles)):                     # at least half of each visible from the start
             assert visible_fraction_by_rays(arr, i, n=400) >= 0.5 - 0.01, (arr.name, i)
     assert max(depth) <= 4.5 and max(across) <= 5.0 and max(rng_) <= 5.0
