@@ -99,8 +99,8 @@ def test_perceive_corrects_with_the_edges_the_model_asks_for():
     assert not np.allclose(s0, per.correct(segs, np.column_stack([segs["y"], segs["h"]])))
 
 
-def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
-    """Inside corridor-05 the two green obstacles on the right overlap in view and make one segment
+def test_a_merged_segment_is_placed_at_its_nearer_obstacle(tmp_path):
+    """Inside the old set's corridor-05 (tests/helpers/old_arrangements.py) the two green obstacles on the right overlap in view and make one segment
     (247 px wide).  The paper's average with that width puts it 0.12 m nearer than the nearer of
     the two, inside the tactile distance; w-hat alone (correction.merged_ratio) puts it there."""
     import dataclasses
@@ -114,7 +114,9 @@ def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
 
     cfg = load_config()
     cam, per = OmniCamera.from_config(cfg), Perception(cfg)
-    arr = load_arrangement("data/arrangements/experiment/corridor-05.yaml", cfg.world)
+    from tests.helpers.old_arrangements import old_experiment_file
+
+    arr = load_arrangement(old_experiment_file("corridor-05", tmp_path), cfg.world)
     pose = Pose(0.2123, 1.0573, 49.229)                     # where the supervisor stood after 20 moves
     raw = cam.render(arr.obstacles, pose, np.random.default_rng(1))
     segs, s0 = per.perceive(raw)

@@ -1,24 +1,24 @@
 """Paper Fig. 7: the perceived obstacles sit at robot_frame_xy of the corrected state, in their
 colours; the true ones faintly at the arrangement's places; the paths are dead-reckoned."""
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from pta.geometry import robot_frame_xy
 
-ROOT = Path(__file__).resolve().parents[3]
-ARR = ROOT / "data" / "arrangements" / "experiment"
 
 
 @pytest.fixture(scope="module")
-def drawn():
+def drawn(tmp_path_factory):
     from robot.config import load_config
+    from tests.helpers.old_arrangements import old_experiment_file
     from tools.experiment.fig7 import picture
 
     cfg = load_config(None)
+    # the old set's corridor-04: its 10 obstacles make 10 segments (no same-coloured pair in view)
+    world = old_experiment_file("corridor-04", tmp_path_factory.mktemp("old"))
     for seed in range(40):                                  # the first seed whose run finds the corridor
-        out = picture(cfg, str(ARR / "corridor-04.yaml"), "RANDOM/FORWARD/FULL", seed, frame_seed=0)
+        out = picture(cfg, str(world), "RANDOM/FORWARD/FULL", seed, frame_seed=0)
         if out[3].corridor:
             return cfg, out
     pytest.fail("no corridor in 40 RANDOM/FORWARD/FULL runs on corridor-04")
