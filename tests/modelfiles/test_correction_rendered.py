@@ -99,9 +99,10 @@ def test_perceive_corrects_with_the_edges_the_model_asks_for():
     assert not np.allclose(s0, per.correct(segs, np.column_stack([segs["y"], segs["h"]])))
 
 
-def _corridor_05_inside(split: bool):
-    """The frame inside corridor-05 where its two green obstacles on the right overlap in view
-    (where the supervisor stood after 20 moves), perceived with the split on or off."""
+def _corridor_05_inside(split: bool, folder):
+    """The frame inside the old set's corridor-05 (tests/helpers/old_arrangements.py) where its two
+    green obstacles on the right overlap in view (where the supervisor stood after 20 moves),
+    perceived with the split on or off."""
     import math
 
     from robot.config import load_config
@@ -113,7 +114,9 @@ def _corridor_05_inside(split: bool):
     cam, per = OmniCamera.from_config(cfg), Perception(cfg)
     if not split:
         per.split = None
-    arr = load_arrangement("data/arrangements/experiment/corridor-05.yaml", cfg.world)
+    from tests.helpers.old_arrangements import old_experiment_file
+
+    arr = load_arrangement(old_experiment_file("corridor-05", folder), cfg.world)
     pose = Pose(0.2123, 1.0573, 49.229)
     raw = cam.render(arr.obstacles, pose, np.random.default_rng(1))
     segs, s0 = per.perceive(raw)
@@ -121,7 +124,7 @@ def _corridor_05_inside(split: bool):
     return cfg, per, raw, segs, s0, greens
 
 
-def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
+def test_a_merged_segment_is_placed_at_its_nearer_obstacle(tmp_path):
     """Without the split, the two green obstacles make one segment (247 px wide).  The paper's
     average with that width puts it 0.12 m nearer than the nearer of the two, inside the tactile
     distance; w-hat alone (correction.merged_ratio) puts it there."""
@@ -129,7 +132,7 @@ def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
 
     from pta import geometry
 
-    cfg, per, raw, segs, s0, greens = _corridor_05_inside(split=False)
+    cfg, per, raw, segs, s0, greens = _corridor_05_inside(False, tmp_path)
     edges = per.edges(raw, segs)
     nearest = greens[0]
     k = int(np.argmax(segs["w"]))
@@ -143,13 +146,13 @@ def test_a_merged_segment_is_placed_at_its_nearer_obstacle():
     np.testing.assert_array_equal(np.delete(average, k, 0), np.delete(s0, k, 0))   # the others: as before
 
 
-def test_the_split_finds_both_obstacles_of_that_merged_segment_each_at_its_distance():
+def test_the_split_finds_both_obstacles_of_that_merged_segment_each_at_its_distance(tmp_path):
     """With the split (perception.split_merged, the default) the same segment is two parts, one
     per green obstacle, and the correction places each within 6 % of its true distance: the far
     one is no longer lost behind the near one's w-hat."""
     from pta import geometry
 
-    cfg, per, raw, segs, s0, greens = _corridor_05_inside(split=True)
+    cfg, per, raw, segs, s0, greens = _corridor_05_inside(True, tmp_path)
     assert cfg.perception.split_merged
     parts = np.flatnonzero(segs["merged"] >= 0)
     assert len(parts) == 2 and set(segs[parts]["color"]) == {"green"}
