@@ -261,9 +261,10 @@ def test_perceive_json_contract(cfg, tmp_path, capsys):
     assert main(["perceive", "--world", str(world), "--json", "--png", str(png), "--seed", "1"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == {"obstacles", "corrected"}
-    assert len(out["obstacles"]) == 1 and set(out["obstacles"][0]) == {"w", "h", "x", "y", "color", "y_edge", "h_edge"}
+    assert len(out["obstacles"]) == 1 and set(out["obstacles"][0]) == {"w", "h", "x", "y", "color", "merged", "y_edge",
+                                                                  "h_edge"}
     ob = out["obstacles"][0]
-    assert ob["color"] == "yellow" and abs(ob["x"]) <= 1.0
+    assert ob["color"] == "yellow" and abs(ob["x"]) <= 1.0 and ob["merged"] is None
     assert len(out["corrected"]) == 1 and len(out["corrected"][0]) == 3
     # the corrected state is the Sect. 2.2.2 correction of the printed measurement, with the
     # coefficients of the configured correction-model file (read here as plain YAML)
@@ -289,7 +290,24 @@ def test_perceive_json_with_a_bbox_model_keeps_the_boxes_alone(tmp_path, capsys)
     cfg.write_text("correction: {model: models/correction-paper.yaml}\n", encoding="utf-8")
     assert main(["perceive", "--config", str(cfg), "--world", str(world), "--json", "--seed", "1"]) == 0
     ob = json.loads(capsys.readouterr().out)["obstacles"][0]
-    assert set(ob) == {"w", "h", "x", "y", "color"}
+    assert set(ob) == {"w", "h", "x", "y", "color", "merged"}
+
+
+def test_perceive_json_gives_the_parts_of_a_merged_segment_one_merged_id(tmp_path, capsys):
+    """Two red obstacles, the far one (2.4 m) showing some 15 columns left of the near one (1.3 m):
+    two obstacles, both with merged 0, their corrected widths those of their distances."""
+    from pta import geometry
+    from robot.__main__ import main
+
+    world = tmp_path / "w.yaml"
+    world.write_text("name: t\nrobot: {x: 0.0, y: 0.0, theta_deg: 90.0}\n"
+                     "obstacles:\n  - {x: 0.0, y: 1.3, color: red}\n  - {x: -0.33, y: 2.38, color: red}\n",
+                     encoding="utf-8")
+    assert main(["perceive", "--world", str(world), "--json", "--seed", "1"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [o["merged"] for o in out["obstacles"]] == [0, 0]
+    d = sorted(float(geometry.distance_at(c[0], 0.2, 1571)) for c in out["corrected"])
+    assert d == pytest.approx([1.3, (0.33 ** 2 + 2.38 ** 2) ** 0.5], rel=0.06)
 
 
 def test_perceive_bad_image_is_exit_2_naming_the_file(tmp_path, capsys):
