@@ -155,3 +155,11 @@ def test_a_part_under_a_rear_obstacles_top_takes_its_top_from_its_bottom():
     # bottom 45: y = 0.5 (46 - y) + 10 -> y = 22
     assert fixed[1][2] == pytest.approx(22.0, abs=1e-6) and fixed[1][3] == pytest.approx(24.0, abs=1e-6)
     assert fixed[0] == plain[0] and fixed[2] == plain[2]
+
+
+def test_the_width_sign_gives_a_sliver_beside_the_near_one_to_it_rather_than_making_a_part():
+    # one row higher than the near one (cols 3-32): 3 columns on its left, 5 on its right
+    boxes = [(0, 4, 10, 24), (3, 32, 10, 25), (30, 37, 10, 24)]
+    t, b = column_profile(mask_of(boxes, 38))
+    got = split_columns(t, b, lambda top, h: 30.0, P)
+    assert [(c0, c1) for c0, c1, *_ in got] == [(0, 30), (30, 38)]
