@@ -148,3 +148,18 @@ def test_a_single_obstacle_at_every_distance_is_never_split(rig):
             if len(segs) != 1:
                 split.append((round(float(d), 2), bearing, segs["w"].tolist()))
     assert split == []
+
+
+@pytest.mark.parametrize("side", [1, -1], ids=["occluder-left", "occluder-right"])
+def test_an_obstacle_partly_hidden_by_a_nearer_one_of_another_colour_is_not_split(rig, side):
+    """Its bottom rises to the occluder's top (over the occluder's grey cap) where that one stands
+    in front: a step, but of no obstacle of its colour."""
+    cfg, cam, per, pose = rig
+    pan_w = cfg.perception.pan_w
+    b_far = 20.0
+    b_near = behind(1.7, 1.1, b_far, side, -25, pan_w)       # the near one reaches 25 columns into it
+    obs = [place(pose, 1.7, b_far, "yellow"), place(pose, 1.1, b_near, "red")]
+    segs, s0 = perceive(rig, obs)
+    yellow = segs[segs["color"] == "yellow"]
+    assert len(yellow) == 1 and yellow[0]["merged"] == -1
+    assert len(segs[segs["color"] == "red"]) == 1
