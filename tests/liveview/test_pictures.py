@@ -36,6 +36,19 @@ def test_boxes_sit_on_the_segment_and_cross_the_seam():
     assert set(edges) &  {18, 19, 20} and set(edges) & {1550, 1551, 1552} and not seam[55, 100:1400].any()
 
 
+def test_the_parts_of_a_split_segment_are_outlined_in_magenta_the_others_in_white():
+    pan = np.zeros((214, 1571, 3), np.uint8)
+    segs = [{"w": 20, "h": 20, "x": -300, "y": 120, "color": "red", "merged": -1},
+            {"w": 20, "h": 20, "x": 100, "y": 120, "color": "red", "merged": 0},
+            {"w": 30, "h": 26, "x": 120, "y": 116, "color": "red", "merged": 0}]
+    out = pictures.panorama_boxes(pan, segs)
+    # the outer ring of the 3 px outline, one column left of each box's left edge (centre - w / 2)
+    whole, part = out[130, 785 - 300 - 10 - 1], out[130, 785 + 100 - 10 - 1]
+    assert tuple(whole) == (255, 255, 255)
+    assert tuple(part) == pictures.PART_BGR == (255, 0, 255)
+    assert tuple(out[130, 785 - 300 - 10]) == pictures.BGR["red"]      # the colour line inside it
+
+
 def test_birdseye_puts_an_obstacle_where_its_width_and_column_say():
     side_px, side_m = 400, 4.0
     scale = side_px / side_m

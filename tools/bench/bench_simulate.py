@@ -80,12 +80,41 @@ def _states(cfg) -> tuple[np.ndarray, ...]:
     return states
 
 
-def _one_run(sim, cfg):
+_STATES_14: dict[int, tuple] = {}
+
+
+def _states_14(cfg) -> tuple[np.ndarray, ...]:
+    """Perceived start states of 14 obstacles: the wide profile's arrangements of 14 (free colours,
+    seed 301, made in memory by tools.gen_arrangements), frame seed 0; at least 8 of them."""
+    if id(cfg) in _STATES_14:
+        return _STATES_14[id(cfg)][1]
+    import tempfile
+    from pathlib import Path
+
+    from robot.perception import Perception
+    from robot.simulation import perceive_start
+    from tools.gen_arrangements import generate_all
+
+    perception = Perception(cfg)
+    states = []
+    with tempfile.TemporaryDirectory(prefix="pta-bench-") as tmp:
+        files, _ = generate_all(301, profile="wide", colors="free", sets=("experiment",))
+        for rel, text in sorted(files.items()):
+            if text.count("color:") != 14:
+                continue
+            path = Path(tmp) / Path(rel).name
+            path.write_text(text, encoding="utf-8")
+            states.append(perceive_start(path, cfg, np.random.default_rng(0), perception).s0)
+    _STATES_14[id(cfg)] = (cfg, tuple(states))
+    return tuple(states)
+
+
+def _one_run(sim, cfg, states_of=None):
     """fn of the single-run bench: each call one run, the perceived states in turn, a fresh seed each."""
     k = [0]
 
     def fn():
-        states = _states(cfg)
+        states = (states_of or _states)(cfg)
         i = k[0]
         k[0] += 1
         return sim.run(states[i % len(states)], np.random.default_rng(i))
@@ -164,6 +193,9 @@ def benchmarks(cfg) -> list:
     sim = simulation_from_config(cfg, BEST, im=im)
     one = Bench(f"simulate one run {BEST}", _one_run(sim, cfg), n=300, warmup=5, budget_ms=2.0,
                 note=f"perceived states, {which}; target p90 <= 10 ms", setup=lambda: _states(cfg))
+    one_14 = Bench(f"simulate one run {BEST}, 14 obstacles", _one_run(sim, cfg, _states_14), n=300, warmup=5,
+                   budget_ms=2.0, note=f"wide arrangements of 14 (seed 301), {which}; target p90 <= 10 ms",
+                   setup=lambda: _states_14(cfg))
     grid = Bench("simulate experiment 24 x 600, all cores", None, n=1, warmup=0, budget_ms=60000.0,
                  skip="" if trained is not None else "models/im.npz not found: run make models (needs the trained IM)")
     grid.fn = _full_grid(sim, cfg, grid)
@@ -176,4 +208,4 @@ def benchmarks(cfg) -> list:
     compile_.fn = _first_call(cache, compile_, "compiling")
     cached = Bench("simulate first call, numba cache filled", None, n=1, warmup=0)
     cached.fn = _first_call(cache, cached, "loading the cache")
-    return [one, grid, side, compile_, cached]
+    return [one, one_14, grid, side, compile_, cached]
