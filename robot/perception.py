@@ -68,7 +68,8 @@ class Perception:
     @property
     def correction(self) -> CorrectionModel:
         """The correction model: the one given, else the file ``correction.model`` names, read on first
-        use (segmentation alone, e.g. when fitting that file, does not need it)."""
+        use.  The split of merged segments reads its w-hat (:meth:`expected_w`); segmentation with
+        ``split`` set to None, e.g. when fitting that file, does not need it."""
         if self._correction is None:
             self._correction = correction_from_config(self._cfg)
         return self._correction

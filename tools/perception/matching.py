@@ -105,6 +105,7 @@ def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(
 
     cam = OmniCamera.from_config(cfg)
     perception = Perception(cfg)
+    perception.split = None      # the obstacles stand apart, and the split reads the very model fitted here
     radius = cfg.world.obstacle_diameter_m / 2
     pan_w = cfg.perception.pan_w
     cxr, cyr = cfg.camera.sim.room_center_m
