@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 CONFIG ?= config.yaml
 ARGS   ?=
 
-.PHONY: venv run test browser bench sim-robot collect-fm collect-im models experiment clean install-service
+.PHONY: venv run test browser bench soak sim-robot collect-fm collect-im models experiment clean install-service
 
 venv: $(STAMP)
 
@@ -56,6 +56,12 @@ browser:
 
 bench: $(STAMP)
 	$(PY) -m tools.bench $(ARGS)
+
+# make soak: a simulated lab day (tools/soak/): the service as systemd runs it, over the simulated
+# Pioneer's pty, arrangement after arrangement and fault after fault; 8 robot hours at time scale 8
+# take about an hour; report under runs/soak (ARGS='--hours 1' for a shorter day)
+soak: $(STAMP)
+	$(PY) -m tools.soak $(ARGS)
 
 sim-robot: $(STAMP)
 	$(PY) -m robot sim-robot --config $(CONFIG) --tcp 127.0.0.1:8101 $(ARGS)

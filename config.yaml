@@ -14,6 +14,7 @@ robot:  # the P2OS link
   link_timeout_s: 2.0  # no SIP for this long means the link is lost
   reconnect_initial_s: 0.5  # first back-off before reconnecting after link loss
   reconnect_max_s: 8.0  # longest back-off between reconnection attempts
+  time_scale: 1.0  # the robot's clock runs this many times faster than the wall: 1 for a real robot; a simulated Pioneer behind a pty or socket run faster (make soak): the driver's keep-alive and timeouts are divided by it (robot/sim/clock.py)
   trans_speed_mm_s: 300  # SETV: top speed of MOVE
   rot_speed_deg_s: 60  # SETRV: top turn rate of DHEAD
   move_tolerance_mm: 10.0  # a MOVE is done within this distance of its target
@@ -157,6 +158,7 @@ supervisor:  # the supervisor (run)
   max_faults: 0  # give up (exit 1, systemd restarts) after this many faults in a row (0 = never)
   reconnect_wait_s: 5.0  # CONNECTING: wait this long for the driver's link to come up before counting a fault
   record: false  # save each cycle's raw frame, obstacles, label and moves under the data folder (make run: on)
+  record_max_mb: 500.0  # recordings are rotated under this cap: the oldest frames and cycle logs are deleted once the record folder holds more, MB
   data_dir: runs  # data folder when run has no --out and systemd gives no $STATE_DIRECTORY (relative to the working directory)
   sim_link: pty  # how run reaches a sim:// robot: pty = the simulated Pioneer on a real pseudo-terminal through pyserial and the driver, inprocess = the sim:// URL
   sim_time_scale: 4.0  # sim.time_scale of a run in the simulated world

@@ -12,6 +12,8 @@ read raises :class:`robot.errors.BadInputError` naming it.
 ``sim``                :class:`SimCameraSource`: the rendered camera at the world's true pose
 ``0``, ``1``, ...      :class:`CaptureSource`: capture device by index (PAL 720 x 576)
 ``/dev/video0``, URL   :class:`CaptureSource`: capture device by path or stream URL
+``unix:PATH``          :class:`SocketSource`: a frame server on a Unix socket (the soak's
+                       simulated camera in another process, robot/sim/camserver.py)
 an image file          :class:`ImageSource`: the same still frame on every read
 a folder               :class:`FolderSource`: its images in sorted order, then an error
 a video file           :class:`VideoSource`: its frames in order, then an error
@@ -106,6 +108,8 @@ class FrameSource:
 
 class ImageSource(FrameSource):
     """A still image: the same frame (a fresh copy) on every read."""
+
+    still = True     # the same frame on purpose: the supervisor's frozen-frame check does not apply
 
     def __init__(self, path: str | Path):
         super().__init__()
@@ -223,6 +227,84 @@ class CaptureSource(FrameSource):
         super().close()
 
 
+class SocketSource(FrameSource):
+    """Frames from a frame server on a Unix socket (wire format: robot/sim/camserver.py).
+
+    Each read asks for one frame and waits at most ``read_timeout_s`` for all of it: no answer,
+    a closed connection, a bad header or fewer bytes than the header promised (a truncated
+    frame) raise CameraError, and the next read connects anew.
+    """
+
+    def __init__(self, path: str, read_timeout_s: float = 2.0):
+        super().__init__()
+        self.path = str(path)
+        self.name = f"frame server unix:{self.path}"
+        self.read_timeout_s = float(read_timeout_s)
+        self._sock = None
+        self._connect()
+
+    def _connect(self):
+        import socket
+
+        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        sock.settimeout(self.read_timeout_s)
+        try:
+            sock.connect(self.path)
+        except OSError as err:
+            sock.close()
+            raise CameraError(f"{self.name}: cannot connect ({err.strerror or err})") from err
+        self._sock = sock
+
+    def _recv(self, n: int, deadline: float, what: str) -> bytes:
+        buf = bytearray()
+        while len(buf) < n:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise CameraError(f"{self.name}: no whole frame within {self.read_timeout_s:g} s "
+                                  f"({len(buf)} of {n} bytes of the {what}: a stalled camera?)")
+            self._sock.settimeout(left)
+            try:
+                chunk = self._sock.recv(min(1 << 20, n - len(buf)))
+            except TimeoutError:
+                continue
+            except OSError as err:
+                raise CameraError(f"{self.name}: {err.strerror or err} after {len(buf)} of {n} bytes "
+                                  f"of the {what}") from err
+            if not chunk:
+                raise CameraError(f"{self.name}: a truncated frame: the connection closed after {len(buf)} "
+                                  f"of {n} bytes of the {what}")
+            buf += chunk
+        return bytes(buf)
+
+    def _read(self) -> np.ndarray:
+        from robot.sim.camserver import HEADER, MAGIC
+
+        if self._sock is None:
+            self._connect()
+        deadline = time.monotonic() + self.read_timeout_s
+        try:
+            self._sock.sendall(b"F")
+            magic, h, w, c = HEADER.unpack(self._recv(HEADER.size, deadline, "header"))
+            if magic != MAGIC or c != 3 or not (0 < h <= 8192 and 0 < w <= 8192):
+                raise CameraError(f"{self.name}: a bad frame header ({magic!r}, {h} x {w} x {c})")
+            data = self._recv(h * w * c, deadline, f"{w} x {h} frame")
+        except (CameraError, OSError) as err:
+            self._drop()
+            if isinstance(err, CameraError):
+                raise
+            raise CameraError(f"{self.name}: {err}") from err
+        return np.frombuffer(data, np.uint8).reshape(h, w, c).copy()
+
+    def _drop(self) -> None:
+        if self._sock is not None:
+            self._sock.close()
+            self._sock = None
+
+    def close(self) -> None:
+        self._drop()
+        super().close()
+
+
 class SimCameraSource(FrameSource):
     """The rendered camera bound to a simulated world: each read renders the TRUE pose now.
 
@@ -255,6 +337,8 @@ def open_camera(cfg, world=None, rng: np.random.Generator | None = None) -> Fram
 
         cam = OmniCamera.from_config(cfg)
         return SimCameraSource(world, cam, rng if rng is not None else np.random.default_rng(cfg_camera.sim.seed))
+    if source.startswith("unix:"):
+        return SocketSource(source[len("unix:"):], cfg_camera.read_timeout_s)
     if source.isdigit():
         return CaptureSource(int(source), cfg_camera.width, cfg_camera.height, cfg_camera.read_timeout_s)
     if source.startswith("/dev/") or "://" in source:

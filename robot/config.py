@@ -56,6 +56,9 @@ class RobotConfig:
     link_timeout_s: float = _f(2.0, "no SIP for this long means the link is lost", lo=0.3, hi=30.0)
     reconnect_initial_s: float = _f(0.5, "first back-off before reconnecting after link loss", lo=0.01, hi=60.0)
     reconnect_max_s: float = _f(8.0, "longest back-off between reconnection attempts", lo=0.01, hi=600.0)
+    time_scale: float = _f(1.0, "the robot's clock runs this many times faster than the wall: 1 for a real robot; "
+                                "a simulated Pioneer behind a pty or socket run faster (make soak): the driver's "
+                                "keep-alive and timeouts are divided by it (robot/sim/clock.py)", lo=0.1, hi=100.0)
     trans_speed_mm_s: int = _f(300, "SETV: top speed of MOVE", lo=10, hi=2200)
     rot_speed_deg_s: int = _f(60, "SETRV: top turn rate of DHEAD", lo=5, hi=500)
     move_tolerance_mm: float = _f(10.0, "a MOVE is done within this distance of its target", lo=0.5, hi=100.0)
@@ -360,6 +363,8 @@ class SupervisorConfig:
                                       "counting a fault", lo=0.1, hi=600.0)
     record: bool = _f(False, "save each cycle's raw frame, obstacles, label and moves under the data folder "
                              "(make run: on)")
+    record_max_mb: float = _f(500.0, "recordings are rotated under this cap: the oldest frames and cycle logs "
+                                     "are deleted once the record folder holds more, MB", lo=0.1, hi=1e6)
     data_dir: str = _f("runs", "data folder when run has no --out and systemd gives no $STATE_DIRECTORY "
                                "(relative to the working directory)")
     sim_link: str = _f("pty", "how run reaches a sim:// robot: pty = the simulated Pioneer on a real "

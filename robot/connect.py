@@ -4,7 +4,9 @@ A port is the in-process simulated Pioneer when it is a ``sim://[NAME]`` URL (sc
 case, as pyserial reads schemes; the grammar is the URL handler's,
 robot/sim/urlhandler/protocol_sim.py :func:`robot_name`); anything else (``/dev/ttyUSB0``,
 ``socket://host:8101``, ``/dev/pts/N``) is a real robot, or a simulated one behind a real
-pty or socket, which the driver cannot tell from a real one.  For ``sim://NAME`` the edge
+pty or socket, which the driver cannot tell from a real one (one whose clock runs faster,
+make soak, says so with ``robot.time_scale``: the driver's timeouts are scaled by it, 1 for a
+real robot).  For ``sim://NAME`` the edge
 
 * registers the ``sim://`` scheme with pyserial (``serial.protocol_handler_packages``),
 * attaches a fresh simulated robot NAME with the config's ``sim`` section (not built-in
@@ -92,7 +94,9 @@ def open_robot(cfg, port: str | None = None, world=None, *, time_scale: float | 
     if name is None:
         if world is not None:
             raise BadInputError(f"robot.port: {port!r} is a real robot; a simulated world needs sim://")
-        return Connection(Pioneer(cfg.robot, port=port), port)
+        from robot.sim.clock import client_robot_config
+
+        return Connection(Pioneer(client_robot_config(cfg.robot, cfg.robot.time_scale), port=port), port)
     from robot.sim import transports
     from robot.sim.clock import client_robot_config
 

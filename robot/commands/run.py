@@ -113,7 +113,7 @@ def run(args, cfg) -> int:
             connect = lambda: open_robot(cfg)      # noqa: E731
             camera = lambda: open_camera(cfg)      # noqa: E731
         simulation = supervisor_simulation(cfg)
-        recorder = Recorder(out) if cfg.supervisor.record else None
+        recorder = Recorder(out, cfg.supervisor.record_max_mb) if cfg.supervisor.record else None
         sup = Supervisor(cfg, connect, camera, simulation, Perception(cfg), np.random.default_rng(args.seed),
                          cycles=cycles, referee=link, signals=signals, recorder=recorder)
         signals.on_request = sup.interrupt

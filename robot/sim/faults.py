@@ -11,6 +11,9 @@ Grammar (``--faults`` or config ``sim.faults``); items separated by commas, spac
              | "cut=" D "@" T      the link is cut for D s, starting T s after the first OPEN:
                                    no byte in either direction (the robot keeps running, so its
                                    watchdog stops a motion after watchdog_s)
+             | "burst=" D "@" T    a burst of line noise for D s from T s after the first OPEN:
+                                   every packet the robot sends is preceded by 1-16 random
+                                   bytes and every other SIP (drawn, probability 1/2) is lost
              | "stall=" W "@" T ["+" D]
                                    wheel W (left | right | both) stalls from T s after the first
                                    OPEN, for D s (for ever without "+D"): its stall bit is set in
@@ -24,12 +27,14 @@ Grammar (``--faults`` or config ``sim.faults``); items separated by commas, spac
                                    (for ever without "+D"): the SIPs report V instead of battery_v
     P       := a probability 0..1 ;  T, D := seconds >= 0 (decimals allowed) ;  V := volts >= 0
 
-Example: ``garbage=0.02,checksum=0.01,drop=0.1,cut=3@5,stall=left@4+2,estop@6,battery=10.8@8+5``.
-The probabilities appear at most once each; ``cut``, ``stall``, ``estop`` and ``battery`` may repeat
+Example: ``garbage=0.02,checksum=0.01,drop=0.1,cut=3@5,burst=1@9,stall=left@4+2,estop@6,battery=10.8@8+5``.
+The probabilities appear at most once each; ``cut``, ``burst``, ``stall``, ``estop`` and ``battery`` may repeat
 (where two sags overlap, the lower voltage counts).
 A bad spec raises :class:`robot.errors.ConfigError` naming the offending token.
 
 Times are counted from the robot's FIRST OPEN (a client's reconnection does not re-arm them).
+:meth:`FaultInjector.add` adds the windows of a further spec to a running robot's faults (the
+soak, tools/soak.py, injects them at random times).
 Every random draw comes from one ``numpy.random.Generator`` (seeded by ``sim.seed``), in the
 order the packets are sent, so a run with the same seed and the same traffic is reproduced.
 """
@@ -50,6 +55,7 @@ _NUM = r"(\d+(?:\.\d*)?|\.\d+)"
 _PATTERNS = (  # (kind, compiled pattern) -- the grammar as a table
     ("prob", re.compile(r"(garbage|checksum|drop)=" + _NUM + r"$")),
     ("cut", re.compile(r"cut=" + _NUM + "@" + _NUM + r"$")),
+    ("burst", re.compile(r"burst=" + _NUM + "@" + _NUM + r"$")),
     ("stall", re.compile(r"stall=(left|right|both)@" + _NUM + r"(?:\+" + _NUM + r")?$")),
     ("estop", re.compile(r"estop@" + _NUM + r"(?:\+" + _NUM + r")?$")),
     ("battery", re.compile(r"battery=" + _NUM + "@" + _NUM + r"(?:\+" + _NUM + r")?$")),
@@ -77,19 +83,21 @@ class FaultSpec:
     checksum: float = 0.0
     drop: float = 0.0
     cuts: tuple[Window, ...] = ()
+    bursts: tuple[Window, ...] = ()
     stalls: tuple[tuple[int, Window], ...] = ()   # (stall bits, window)
     estops: tuple[Window, ...] = ()
     sags: tuple[tuple[float, Window], ...] = ()   # (volts, window)
 
     def __bool__(self) -> bool:
-        return bool(self.garbage or self.checksum or self.drop or self.cuts or self.stalls or self.estops
-                    or self.sags)
+        return bool(self.garbage or self.checksum or self.drop or self.cuts or self.bursts or self.stalls
+                    or self.estops or self.sags)
 
 
 def parse_faults(spec: str, source: str = "sim.faults") -> FaultSpec:
     """Parse a fault spec; a bad token raises ConfigError naming ``source`` and the token."""
     probs: dict[str, float] = {}
     cuts: list[Window] = []
+    bursts: list[Window] = []
     stalls: list[tuple[int, Window]] = []
     estops: list[Window] = []
     sags: list[tuple[float, Window]] = []
@@ -105,7 +113,7 @@ def parse_faults(spec: str, source: str = "sim.faults") -> FaultSpec:
                 break
         else:
             raise ConfigError(f"{source}: bad fault {token!r} (expected garbage=P, checksum=P, drop=P, "
-                              f"cut=D@T, stall=left|right|both@T[+D], estop@T[+D] or battery=V@T[+D])")
+                              f"cut=D@T, burst=D@T, stall=left|right|both@T[+D], estop@T[+D] or battery=V@T[+D])")
         if kind == "prob":
             name, p = m.group(1), float(m.group(2))
             if not 0.0 <= p <= 1.0:
@@ -115,6 +123,8 @@ def parse_faults(spec: str, source: str = "sim.faults") -> FaultSpec:
             probs[name] = p
         elif kind == "cut":
             cuts.append(Window(float(m.group(2)), float(m.group(1))))
+        elif kind == "burst":
+            bursts.append(Window(float(m.group(2)), float(m.group(1))))
         elif kind == "stall":
             dur = float(m.group(3)) if m.group(3) is not None else None
             stalls.append((WHEELS[m.group(1)], Window(float(m.group(2)), dur)))
@@ -124,7 +134,7 @@ def parse_faults(spec: str, source: str = "sim.faults") -> FaultSpec:
         else:
             dur = float(m.group(3)) if m.group(3) is not None else None
             sags.append((float(m.group(1)), Window(float(m.group(2)), dur)))
-    return FaultSpec(cuts=tuple(cuts), stalls=tuple(stalls), estops=tuple(estops), sags=tuple(sags), **probs)
+    return FaultSpec(cuts=tuple(cuts), bursts=tuple(bursts), stalls=tuple(stalls), estops=tuple(estops), sags=tuple(sags), **probs)
 
 
 @dataclass
@@ -147,6 +157,20 @@ class FaultInjector:
     rng: np.random.Generator
     stats: FaultStats = field(default_factory=FaultStats)
 
+    def add(self, spec: str, source: str = "injected fault") -> None:
+        """Add the windows (cut, burst, stall, estop, battery) of ``spec`` to the running faults;
+        its times count from the first OPEN like the rest.  Probabilities cannot be added."""
+        more = parse_faults(spec, source)
+        if more.garbage or more.checksum or more.drop:
+            raise ConfigError(f"{source}: {spec!r}: only windows (cut, burst, stall, estop, battery) can be added")
+        s = self.spec
+        self.spec = FaultSpec(s.garbage, s.checksum, s.drop, s.cuts + more.cuts, s.bursts + more.bursts,
+                              s.stalls + more.stalls, s.estops + more.estops, s.sags + more.sags)
+
+    def burst(self, t: float | None) -> bool:
+        """Is a burst of line noise on at ``t``?"""
+        return any(w.active(t) for w in self.spec.bursts)
+
     def link_cut(self, t: float | None) -> bool:
         """Is the link cut at ``t`` s after the first OPEN (None = never opened)?"""
         return any(w.active(t) for w in self.spec.cuts)
@@ -167,10 +191,12 @@ class FaultInjector:
         """The battery voltage at ``t``: the lowest active sag, else ``nominal``."""
         return min([v for v, w in self.spec.sags if w.active(t)], default=nominal)
 
-    def outgoing(self, packet: bytes, is_sip: bool) -> bytes:
-        """The bytes that actually go on the line for one packet (b"" if it is dropped)."""
+    def outgoing(self, packet: bytes, is_sip: bool, t: float | None = None) -> bytes:
+        """The bytes that actually go on the line for one packet (b"" if it is dropped) at ``t``
+        s after the first OPEN (None: before it; only the windows of a burst depend on it)."""
         s = self.spec
-        if is_sip and s.drop and self.rng.random() < s.drop:
+        burst = bool(s.bursts) and self.burst(t)
+        if is_sip and ((s.drop and self.rng.random() < s.drop) or (burst and self.rng.random() < 0.5)):
             self.stats.dropped_sips += 1
             return b""
         out = packet
@@ -178,7 +204,7 @@ class FaultInjector:
             flip = int(self.rng.integers(1, 256))   # non-zero: the checksum always changes
             out = out[:-1] + bytes([out[-1] ^ flip])
             self.stats.corrupted += 1
-        if s.garbage and self.rng.random() < s.garbage:
+        if burst or (s.garbage and self.rng.random() < s.garbage):
             n = int(self.rng.integers(1, GARBAGE_MAX + 1))
             out = self.rng.integers(0, 256, size=n, dtype=np.uint8).tobytes() + out
             self.stats.garbage_bursts += 1

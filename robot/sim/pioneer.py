@@ -229,7 +229,7 @@ class SimPioneer:
         if self.faults.link_cut(self._since_open(now)):
             self.faults.stats.cut_bytes_out += len(packet)
             return
-        data = self.faults.outgoing(packet, is_sip)
+        data = self.faults.outgoing(packet, is_sip, self._since_open(now))
         if not data:
             return
         if self.on_output is not None:

@@ -40,6 +40,8 @@ import math
 import resource
 import threading
 import time
+import zlib
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -71,18 +73,27 @@ class GiveUp(RobotConnectionError):
     """Too many faults in a row (supervisor.max_faults): the process exits 1 and systemd restarts it."""
 
 
+RECORD_KEEP = 4096     # an endless run keeps its newest labels, moves, poses, faults and plans only
+
+
+def _kept():
+    return deque(maxlen=RECORD_KEEP)
+
+
 @dataclass
 class RunRecord:
-    """What a run did: the summary's material (docs/design.md, ``run --json``)."""
+    """What a run did: the summary's material (docs/design.md, ``run --json``).  The sequences keep
+    their newest :data:`RECORD_KEEP` items (``moves`` its newest characters): an endless run
+    must not grow without bound; the counters count everything."""
 
-    labels: list = field(default_factory=list)
+    labels: deque = field(default_factory=_kept)
     moves: str = ""
-    true_path: list | None = None
-    faults: list = field(default_factory=list)
+    true_path: deque | None = None
+    faults: deque = field(default_factory=_kept)
     cycles: int = 0
     turned_away: int = 0
-    turn_away_cycles: list = field(default_factory=list)
-    plans: list = field(default_factory=list)
+    turn_away_cycles: deque = field(default_factory=_kept)
+    plans: deque = field(default_factory=_kept)
     arrangements: int = 0          # arrangements finished: waits after a decision (an endless run)
     recording_stopped: str | None = None   # why the recording stopped (a full disk), else None
 
@@ -117,7 +128,8 @@ class Supervisor:
         self.machine = Machine(list(listeners))
         self.conn = None
         self.camera = None
-        self.record = RunRecord(true_path=[] if referee is not None else None)
+        self.record = RunRecord(true_path=deque(maxlen=RECORD_KEEP + 1) if referee is not None else None)
+        self._last_frame_key = None
         self._ready_sent = False
         self._motion_end: float | None = None
         self._backoff = self.sup.fault_backoff_initial_s
@@ -227,9 +239,19 @@ class Supervisor:
             self.camera = self._open_camera()
         frame, ts, dropped = fresh_frame(self.camera, self._motion_end, self.sup.fresh_frame_tries,
                                          self.sup.drop_after_move)
+        name = getattr(self.camera, "name", "camera")
+        want = (self.cfg.camera.height, self.cfg.camera.width)
+        if frame.ndim != 3 or frame.shape[:2] != want:   # another video standard: the calibration does not fit
+            raise CameraError(f"{name}: a frame of {frame.shape[1] if frame.ndim > 1 else 0} x {frame.shape[0]} px, "
+                              f"not {want[1]} x {want[0]} (camera.width, camera.height)")
         problem = frame_problem(frame)
         if problem:                                    # blind: a camera fault (motors stopped), never an empty world
-            raise CameraError(f"{getattr(self.camera, 'name', 'camera')}: {problem}")
+            raise CameraError(f"{name}: {problem}")
+        key = zlib.crc32(np.ascontiguousarray(frame[::2, ::2]).data)
+        if key == self._last_frame_key and not getattr(self.camera, "still", False):
+            raise CameraError(f"{name}: the same frame as the last one (a frozen camera: a live sensor's noise "
+                              f"makes every frame differ)")
+        self._last_frame_key = key
         self._frame = frame
         self._timings["capture"] = (time.monotonic() - t0) * 1000
         return "frame", f"frame at {ts:.3f}, {dropped} stale dropped"
@@ -349,7 +371,7 @@ class Supervisor:
             robot.stop()
             raise RobotMotionError(f"bumper pressed after {m} (front 0x{st.bumpers_front:02X}, "
                                    f"rear 0x{st.bumpers_rear:02X}); robot stopped")
-        self.record.moves += m
+        self.record.moves = (self.record.moves + m)[-RECORD_KEEP:]
         if self.referee is not None:
             self.record.true_path.append(list(self.referee.true_pose()))
         self.notify("WATCHDOG=1")
