@@ -378,6 +378,7 @@ class Day:
         if check_exit and self.proc is not None and self.proc.poll() is not None and not self.expected_exit:
             rc = self.proc.returncode
             self.unasked_exits.append({"t_s": round(t, 1), "rc": rc, "life": self.life})
+            self.expected_exit = True                         # seen: restarted once, below
             self.after_exit()
             self.sleep_robot(self.unit["RestartSec"])        # Restart=on-failure, RestartSec
             self.start_child()
