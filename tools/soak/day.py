@@ -58,6 +58,7 @@ SIGTERM_STATES = ("STARTING", "CONNECTING", "CAPTURING", "PERCEIVING", "SIMULATI
 LOW_BATTERY_V = 10.5          # the sag: below the robot's 11.0 V LowBattery
 RECOVER_LIMIT_S = 300.0       # robot s after a fault's end: not recovered by then counts as not recovered
 ARRANGEMENT_LIMIT_S = 900.0   # robot s in one arrangement before the world moves the robot on anyway
+WATCHDOG_FLOOR_S = 10.0
 UNIT = {"RestartSec": 5.0, "TimeoutStopSec": 5.0, "WatchdogSec": 30.0}   # systemd/pta-robot.service
 
 
@@ -210,6 +211,9 @@ class Day:
         if args.arrangements:
             self.arrangements = self.arrangements[:args.arrangements]
         self.unit = unit_settings()
+        # systemd's WatchdogSec in robot time, but never below WATCHDOG_FLOOR_S of the wall: the
+        # supervisor's computing is not scaled, and this machine's 2 cores are shared
+        self.watchdog_wall_s = max(self.unit["WatchdogSec"] / self.k, WATCHDOG_FLOOR_S)
         self.clock = ScaledClock(self.k)
         sim_cfg = dataclasses.replace(cfg.sim, time_scale=self.k, seed=args.seed)
         first = self.arrangements[0][1]
@@ -247,8 +251,17 @@ class Day:
         self._stdout_log = open(self.out / "child-stdout.log", "w")
         self._stderr_log = open(self.out / "child-stderr.log", "w")
         self._in_arr = False
+        self._warm_up()
         self.t0 = self.clock()
         self.wall0 = time.monotonic()
+
+    def _warm_up(self) -> None:
+        """Compile the simulation's numba code (cached on disk) before the day: a fresh checkout's
+        first cycle would otherwise compile it in the child (the service's first cycle after
+        an install does the same, once)."""
+        from tools.soak.report import reference_decisions
+
+        reference_decisions(self.cfg, self.arrangements[:1], self.args.seed)
 
     def _hook_drive(self) -> None:
         """Watch the motors from the robot's side, in its own time: after every kinematics step (in
@@ -389,7 +402,7 @@ class Day:
             finally:
                 self._in_arr = False
         nw = self.notify.last_watchdog
-        if (self.notify.ready and nw is not None and time.monotonic() - nw > self.unit["WatchdogSec"] / self.k
+        if (self.notify.ready and nw is not None and time.monotonic() - nw > self.watchdog_wall_s
                 and self.proc.poll() is None):
             self.watchdog_trips += 1                          # systemd would abort and restart it
             self.notify.reset()
