@@ -149,3 +149,31 @@ def test_fault_checksum_always_changes_the_checksum():
         out = inj.outgoing(good, is_sip=True)
         assert out[:-1] == good[:-1] and out[-1] != good[-1]
     assert inj.stats.corrupted == 3000
+
+
+def test_fault_burst_garbles_and_drops_sips_in_its_window_only():
+    r = Rig(faults="burst=1@0.5")
+    r.connect(enable=False)
+    t_open = r.clock.t
+    r.run(2.0, keepalive=0.3)
+    times = [t - t_open for t, _, _ in r.sips()]
+    before, during, after = ([t for t in times if t < 0.5], [t for t in times if 0.5 <= t < 1.5],
+                             [t for t in times if t >= 1.5])
+    assert len(before) >= 4 and len(after) >= 4                  # every SIP outside the burst
+    assert 1 <= len(during) <= 8                                 # about half of its 10 lost
+    assert r.robot.faults.stats.dropped_sips == 10 - len(during)
+    assert r.robot.faults.stats.garbage_bursts >= len(during)    # every packet in it preceded by garbage
+
+
+def test_fault_windows_can_be_added_to_a_running_robot():
+    r = Rig()
+    r.connect(enable=False)
+    t_open = r.clock.t
+    r.run(0.5, keepalive=0.3)
+    with pytest.raises(ConfigError):
+        r.robot.faults.add("drop=0.5")
+    r.robot.faults.add("cut=0.5@0.7,battery=10.1@0.7+0.5")
+    r.run(1.0, keepalive=0.3)
+    times = [t - t_open for t, _, _ in r.sips()]
+    assert not [t for t in times if 0.7 <= t < 1.2] and [t for t in times if t >= 1.2]
+    assert r.robot.faults.battery_v(0.9, 13.0) == 10.1 and r.robot.faults.battery_v(1.3, 13.0) == 13.0

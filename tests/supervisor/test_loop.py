@@ -620,3 +620,69 @@ def test_a_full_disk_stops_the_recording_with_one_warning_and_the_robot_works_on
     assert rec.recording_stopped.startswith("cycle 2: [Errno 28]")
     assert sorted(p.name for p in (tmp_path / "record").glob("frame-*.png")) == ["frame-000001.png"]
     assert len((tmp_path / "record" / "cycles.jsonl").read_text().splitlines()) == 1   # what was saved stays
+
+
+class _Frozen(_FramesStop):
+    """Real frames for ``n`` reads, then the last one again and again (a hung capture driver)."""
+
+    def read(self):
+        if self.left > 0:
+            self.left -= 1
+            self.last = self.inner.read()
+        return self.last[0].copy(), time.monotonic()
+
+
+class _OtherStandard(_FramesStop):
+    """Real frames for ``n`` reads, then 640 x 480 ones (the capture card switched standard)."""
+
+    def read(self):
+        import cv2
+
+        frame, ts = self.inner.read()
+        if self.left <= 0:
+            return cv2.resize(frame, (640, 480)), ts
+        self.left -= 1
+        return frame, ts
+
+
+@pytest.mark.parametrize("camera, words", [(_Frozen, "the same frame as the last one"),
+                                           (_OtherStandard, "a frame of 640 x 480 px, not 720 x 576")])
+def test_a_frozen_or_wrong_size_frame_is_a_camera_fault_that_stops_the_robot(camera, words):
+    cfg = fast_config(max_faults=2)
+    sup, link = rig(cfg, CORRIDOR)
+    sup._open_camera = camera(cfg, link.world, 1)
+    seen, final = _gives_up(sup, link)
+    assert sup.record.moves == "F" * cfg.supervisor.steps_per_cycle    # only what the one good frame allowed
+    faults = [c for s, c, _ in seen if s == "FAULT"]
+    assert len(faults) == 3 and all(c.startswith("camera: CameraError: ") and words in c for c in faults)
+    states = [s for s, _, _ in seen]
+    assert "SIMULATING" not in states[states.index("FAULT"):]
+    after_moves = sup.record.true_path[-1]
+    assert math.hypot(final.x - after_moves[0], final.y - after_moves[1]) < 0.01
+
+
+def test_the_run_record_of_an_endless_run_keeps_its_newest_items_only():
+    from robot.supervisor.loop import RECORD_KEEP, RunRecord
+
+    rec = RunRecord()
+    for i in range(3 * RECORD_KEEP):
+        rec.labels.append(i)
+        rec.plans.append(i)
+        rec.faults.append(i)
+        rec.turn_away_cycles.append(i)
+    assert [len(rec.labels), len(rec.plans), len(rec.faults), len(rec.turn_away_cycles)] == [RECORD_KEEP] * 4
+    assert rec.labels[-1] == 3 * RECORD_KEEP - 1 and rec.labels[0] == 2 * RECORD_KEEP
+
+
+def test_the_same_seed_gives_the_same_run_at_time_scale_1_and_8():
+    """Time-scaled runs equal real-time ones (tools/soak/day.py): the same decisions, moves and true path."""
+    def one(scale):
+        cfg = fast_config(sim_time_scale=scale, steps_per_cycle=2)
+        sup, link = rig(cfg, CORRIDOR, seed=3, cycles=2)
+        rec, s = run_closing(sup, link)
+        return list(rec.labels), rec.moves, s["true_path"], list(rec.plans)
+
+    real, fast = one(1.0), one(8.0)
+    assert real[1] and len(real[1]) == 4
+    assert real[0] == fast[0] and real[1] == fast[1] and real[3] == fast[3]
+    assert np.allclose(np.array(real[2]), np.array(fast[2]), atol=0.002)
