@@ -3,7 +3,7 @@
     python -m tools.soak [--hours 8] [--time-scale 8] [--out runs/soak] [--seed 2501]
                          [--arrangements N] [--faults-each N] [--fault-gap-s 120] [--record-max-mb 20]
 
-Prints the report's table and writes it (report.md, report.json, CSV files, resources.png) under --out.
+Prints the report's table and writes it (report.txt, report.json, CSV files, resources.png) under --out.
 Exit 0 when the day met its goals (no exit or watchdog restart not asked for, no collision, every
 fault recovered, every blinding or deafening fault's motors stopped within 2 s, the recordings
 within their cap and never a bad one read back as good), else 1.
@@ -66,7 +66,7 @@ def main(argv=None) -> int:
     day = Day(args)
     rep = day.run()
     print(rep["table"])
-    print(f"\nreport: {day.out / 'report.md'}, {day.out / 'report.json'}; plot: {day.out / 'resources.png'}; "
+    print(f"\nreport: {day.out / 'report.txt'}, {day.out / 'report.json'}; plot: {day.out / 'resources.png'}; "
           f"CSV: resources.csv, faults.csv, arrangements.csv; wall time {time.monotonic() - t0:.0f} s")
     miss = goals_met(rep)
     print("goals: " + ("all met" if not miss else "MISSED: " + "; ".join(miss)))

@@ -21,7 +21,7 @@ recovered from: the supervisor perceives a frame again after the fault is over. 
 stop is watched from the robot's side: the time from the fault to no motion commanded (a stop,
 the ARCOS watchdog) and to standstill.
 
-Output (``--out``, default runs/soak): report.json, report.md (the table printed at the end),
+Output (``--out``, default runs/soak): report.json, report.txt (the table printed at the end),
 resources.csv (RSS, open files, threads of the supervisor over robot time), resources.png,
 arrangements.csv (each arrangement's decision against its ground truth), faults.csv, the
 child's stdout/stderr logs, and data/ (its recordings).
@@ -60,6 +60,16 @@ RECOVER_LIMIT_S = 300.0       # robot s after a fault's end: not recovered by th
 ARRANGEMENT_LIMIT_S = 900.0   # robot s in one arrangement before the world moves the robot on anyway
 WATCHDOG_FLOOR_S = 10.0
 UNIT = {"RestartSec": 5.0, "TimeoutStopSec": 5.0, "WatchdogSec": 30.0}   # systemd/pta-robot.service
+
+
+def _die_with_parent() -> None:
+    """In the child: SIGKILL when the soak dies (no supervisor left talking on a reused pty)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)     # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
 
 
 def unit_settings(path: Path = ROOT / "systemd/pta-robot.service") -> dict:
@@ -307,7 +317,8 @@ class Day:
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "robot", "run", "--config", str(self.child_cfg), "--cycles", "0",
              "--out", str(self.data), "--seed", str(self.args.seed)],
-            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=self._stderr_log, text=True)
+            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=self._stderr_log, text=True,
+            preexec_fn=_die_with_parent)
         self.life_t0 = self.now()
         self.expected_exit = False
         threading.Thread(target=self._read, args=(self.proc,), daemon=True).start()
@@ -551,7 +562,20 @@ class Day:
                 pass
             f.t_end = self.now()
             f.detail += f"; warnings: {len(self.recording_stops) - n0}"
-        elif kind == "sigterm":
+        else:
+            self._inject_signal(f, kind)
+        end = f.t_end
+        got = self.wait_for(lambda: self._perceived_since(end) is not None, RECOVER_LIMIT_S)
+        if got:
+            f.t_recovered = self._perceived_since(end)
+        self.wait_for(lambda: f.t_stop_cmd is not None and f.t_standstill is not None, 10.0)
+        self.active = None
+
+    def _inject_signal(self, f: Fault, kind: str) -> None:
+        """SIGTERM in a chosen state then a restart (systemctl restart); SIGKILL mid-write or mid-motion
+        then a restart after RestartSec (Restart=on-failure)."""
+        rng = self.rng
+        if kind == "sigterm":
             target = SIGTERM_STATES[self._sigterm_i % len(SIGTERM_STATES)]
             self._sigterm_i += 1
             if target == "STARTING":
@@ -589,12 +613,6 @@ class Day:
             self.stop_child(signal.SIGKILL, self.unit["RestartSec"])
             f.detail = "mid-motion" if reached else "no motion seen in 300 s: killed anyway"
             f.t_end = self.now()
-        end = f.t_end
-        got = self.wait_for(lambda: self._perceived_since(end) is not None, RECOVER_LIMIT_S)
-        if got:
-            f.t_recovered = self._perceived_since(end)
-        self.wait_for(lambda: f.t_stop_cmd is not None and f.t_standstill is not None, 10.0)
-        self.active = None
 
     # ------------------------------------------------------------------ the day
     def run(self) -> dict:

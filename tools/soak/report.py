@@ -132,7 +132,7 @@ def build_report(day) -> dict:
     (out / "report.json").write_text(json.dumps(rep, indent=1))
     plot_resources(res, out / "resources.png")
     rep["table"] = table(rep)
-    (out / "report.md").write_text(rep["table"] + "\n")
+    (out / "report.txt").write_text(rep["table"] + "\n")
     return rep
 
 
