@@ -41,7 +41,6 @@ import resource
 import threading
 import time
 import zlib
-from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -76,24 +75,33 @@ class GiveUp(RobotConnectionError):
 RECORD_KEEP = 4096     # an endless run keeps its newest labels, moves, poses, faults and plans only
 
 
+class Kept(list):
+    """A list that keeps its newest items: past 2 x RECORD_KEEP it drops all but the newest RECORD_KEEP."""
+
+    def append(self, item) -> None:
+        super().append(item)
+        if len(self) > 2 * RECORD_KEEP:
+            del self[:len(self) - RECORD_KEEP]
+
+
 def _kept():
-    return deque(maxlen=RECORD_KEEP)
+    return Kept()
 
 
 @dataclass
 class RunRecord:
     """What a run did: the summary's material (docs/design.md, ``run --json``).  The sequences keep
-    their newest :data:`RECORD_KEEP` items (``moves`` its newest characters): an endless run
+    their newest :data:`RECORD_KEEP` items at least, 2 x RECORD_KEEP at most (``moves`` its newest characters): an endless run
     must not grow without bound; the counters count everything."""
 
-    labels: deque = field(default_factory=_kept)
+    labels: list = field(default_factory=_kept)
     moves: str = ""
-    true_path: deque | None = None
-    faults: deque = field(default_factory=_kept)
+    true_path: list | None = None
+    faults: list = field(default_factory=_kept)
     cycles: int = 0
     turned_away: int = 0
-    turn_away_cycles: deque = field(default_factory=_kept)
-    plans: deque = field(default_factory=_kept)
+    turn_away_cycles: list = field(default_factory=_kept)
+    plans: list = field(default_factory=_kept)
     arrangements: int = 0          # arrangements finished: waits after a decision (an endless run)
     recording_stopped: str | None = None   # why the recording stopped (a full disk), else None
 
@@ -128,7 +136,7 @@ class Supervisor:
         self.machine = Machine(list(listeners))
         self.conn = None
         self.camera = None
-        self.record = RunRecord(true_path=deque(maxlen=RECORD_KEEP + 1) if referee is not None else None)
+        self.record = RunRecord(true_path=Kept() if referee is not None else None)
         self._last_frame_key = None
         self._ready_sent = False
         self._motion_end: float | None = None

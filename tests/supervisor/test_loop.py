@@ -670,8 +670,9 @@ def test_the_run_record_of_an_endless_run_keeps_its_newest_items_only():
         rec.plans.append(i)
         rec.faults.append(i)
         rec.turn_away_cycles.append(i)
-    assert [len(rec.labels), len(rec.plans), len(rec.faults), len(rec.turn_away_cycles)] == [RECORD_KEEP] * 4
-    assert rec.labels[-1] == 3 * RECORD_KEEP - 1 and rec.labels[0] == 2 * RECORD_KEEP
+    for seq in (rec.labels, rec.plans, rec.faults, rec.turn_away_cycles):
+        assert RECORD_KEEP <= len(seq) <= 2 * RECORD_KEEP
+        assert list(seq) == list(range(3 * RECORD_KEEP - len(seq), 3 * RECORD_KEEP))     # the newest, in order
 
 
 def test_the_same_seed_gives_the_same_run_at_time_scale_1_and_8():
