@@ -1,6 +1,7 @@
 """The robot's edge (robot/connect.py): one decision sim:// vs real, the simulated robot attached
 with the config's sim section, the driver's timeouts scaled by sim.time_scale."""
 import dataclasses
+import time
 
 import numpy as np
 import pytest
@@ -67,3 +68,20 @@ def test_a_real_port_gets_the_robot_section_unchanged():
             assert not conn.simulated and conn.sim is None
             assert conn.robot.cfg == cfg.robot
             assert conn.robot.state.battery_v == pytest.approx(CFG.sim.battery_v)
+
+
+def test_a_real_port_to_a_faster_robot_gets_the_driver_timeouts_divided_by_robot_time_scale():
+    """A simulated Pioneer behind a socket, its clock 10x the wall (make soak): robot.time_scale 10
+    scales the driver as sim:// scales it; at 1 (a real robot) nothing changes (above)."""
+    from robot.sim.clock import ScaledClock
+    from robot.sim.pioneer import SimPioneer
+
+    sim = dataclasses.replace(CFG.sim, time_scale=10.0)
+    cfg = dataclasses.replace(CFG, robot=dataclasses.replace(CFG.robot, time_scale=10.0))
+    with serve_tcp(sim, "127.0.0.1", 0, robot=SimPioneer(sim, clock=ScaledClock(10.0))) as srv:
+        with open_robot(cfg, srv.url) as conn:
+            assert not conn.simulated
+            assert conn.robot.cfg.keepalive_s == pytest.approx(CFG.robot.keepalive_s / 10)
+            assert conn.robot.cfg.reconnect_max_s == pytest.approx(CFG.robot.reconnect_max_s / 10)
+            time.sleep(1.0)                 # 10 robot s: the keep-alive beat the robot's 2 s watchdog
+            assert conn.robot.link_up and conn.robot.state.battery_v == pytest.approx(CFG.sim.battery_v)
