@@ -12,8 +12,9 @@ whole and flushed: a kill (even SIGKILL) loses at most the cycle in progress, an
 detectably incomplete -- a temporary frame (deleted by the next recorder) or a last line without its
 newline (cut off by the next recorder; :func:`read_recording` never returns it as a record).
 
-Rotation (``supervisor.record_max_mb``): once the folder holds more than the cap, the oldest
-frames and rotated logs are deleted until it holds at most 90 % of it; cycles.jsonl itself is
+Rotation (``supervisor.record_max_mb``): before a frame is written, when the folder with one more
+frame (the size of the last) would hold more than the cap, the oldest frames and rotated logs are
+deleted until it holds at most 90 % of it; cycles.jsonl itself is
 rotated when it passes a tenth of the cap.  A write that fails (a full disk) stops the recording,
 never the robot: the supervisor logs one warning and goes on without it (``run --json``:
 ``recording_stopped``).
@@ -57,6 +58,7 @@ class Recorder:
         self._total = sum(n for _, n in self._files)
         self._log = open(self.log_path, "a", encoding="utf-8")
         self.deleted = 0
+        self._last_size = self._files[-1][1] if self._files else 0
 
     @property
     def total_bytes(self) -> int:
@@ -64,12 +66,14 @@ class Recorder:
         return self._total + self._log.tell()
 
     def frame(self, cycle: int, raw: np.ndarray) -> str:
+        self._rotate(room=self._last_size)           # room first: the folder never holds more than the cap
         name = f"frame-{self._next:06d}.png"
         tmp = self.dir / f".{name}.tmp.png"
         write_image(tmp, raw)
         os.replace(tmp, self.dir / name)
         self._next += 1
         size = (self.dir / name).stat().st_size
+        self._last_size = size
         self._files.append((self.dir / name, size))
         self._total += size
         self._rotate()
@@ -82,7 +86,9 @@ class Recorder:
         self._log.flush()
         self._rotate()
 
-    def _rotate(self) -> None:
+    def _rotate(self, room: int = 0) -> None:
+        """Rotate cycles.jsonl past a tenth of the cap; delete the oldest files while the folder,
+        with ``room`` bytes more, would hold more than the cap (down to 90 % of it)."""
         if self.cap is None:
             return
         if self._log.tell() > self.cap // 10:
@@ -94,8 +100,8 @@ class Recorder:
             self._files.append((old, size))
             self._total += size
             self._log = open(self.log_path, "a", encoding="utf-8")
-        if self.total_bytes > self.cap:
-            while self._files and self.total_bytes > 0.9 * self.cap:
+        if self.total_bytes + room > self.cap:
+            while self._files and self.total_bytes + room > 0.9 * self.cap:
                 path, size = self._files.popleft()
                 path.unlink(missing_ok=True)
                 self._total -= size

@@ -26,9 +26,13 @@ def _cycle(rec, i):
 
 def test_recordings_rotate_under_the_cap_oldest_first(tmp_path):
     rec = Recorder(tmp_path, max_mb=0.5)
-    names = [_cycle(rec, i) for i in range(1, 41)]                # ~2.3 MB written in all
-    rec.close()
     folder = tmp_path / "record"
+    names, peak = [], 0
+    for i in range(1, 41):                                        # ~2.3 MB written in all
+        names.append(_cycle(rec, i))
+        peak = max(peak, sum(p.stat().st_size for p in folder.iterdir()))
+    rec.close()
+    assert peak <= 0.5 * 1024 * 1024                              # never above the cap, not even for a frame
     total = sum(p.stat().st_size for p in folder.iterdir())
     assert total <= 0.5 * 1024 * 1024
     kept = sorted(p.name for p in folder.glob("frame-*.png"))

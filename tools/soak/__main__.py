@@ -28,7 +28,7 @@ def goals_met(rep: dict) -> list[str]:
     if rep["blind_or_deaf_stops_late"]:
         miss.append(f"{rep['blind_or_deaf_stops_late']} motor stops later than 2 s")
     r = rep["recordings"]
-    if r["folder_mb_max"] > r["cap_mb"] * 1.05:
+    if r["folder_mb_max"] > r["cap_mb"]:
         miss.append(f"recordings {r['folder_mb_max']} MB above the cap {r['cap_mb']} MB")
     if r["bad_as_good"] or r["corrupt_inside"]:
         miss.append(f"{r['bad_as_good']} bad records read back as good, {r['corrupt_inside']} corrupt inside")

@@ -64,7 +64,7 @@ def test_the_short_soak_recordings_stay_under_their_cap_and_read_back_whole(soak
     _, out, rep = soak
     folder = out / "data/record"
     size = sum(f.stat().st_size for f in folder.iterdir())
-    assert size <= CAP_MB * 1024 * 1024 and rep["recordings"]["folder_mb_max"] <= CAP_MB * 1.05
+    assert size <= CAP_MB * 1024 * 1024 and rep["recordings"]["folder_mb_max"] <= CAP_MB
     frames = sorted(folder.glob("frame-*.png"))
     assert rep["recordings"]["frames_written"] == int(frames[-1].name[6:12]) > len(frames)   # rotated
     assert rep["recordings"]["bad_as_good"] == 0 and rep["recordings"]["corrupt_inside"] == 0
