@@ -25,13 +25,18 @@ def _cycle(rec, i):
 
 
 def test_recordings_rotate_under_the_cap_oldest_first(tmp_path):
-    rec = Recorder(tmp_path, max_mb=0.5)
     folder = tmp_path / "record"
-    names, peak = [], 0
-    for i in range(1, 41):                                        # ~2.3 MB written in all
-        names.append(_cycle(rec, i))
-        peak = max(peak, sum(p.stat().st_size for p in folder.iterdir()))
+    peak = [0]
+
+    class Watched(Recorder):
+        def _rotate(self, room=0):                    # the folder as it is at every rotation check
+            peak[0] = max(peak[0], sum(p.stat().st_size for p in folder.iterdir()))
+            super()._rotate(room)
+
+    rec = Watched(tmp_path, max_mb=0.5)
+    names = [_cycle(rec, i) for i in range(1, 41)]                # ~2.3 MB written in all
     rec.close()
+    peak = peak[0]
     assert peak <= 0.5 * 1024 * 1024                              # never above the cap, not even for a frame
     total = sum(p.stat().st_size for p in folder.iterdir())
     assert total <= 0.5 * 1024 * 1024
