@@ -517,8 +517,8 @@ class Day:
         done = Counter(f.kind for f in self.faults)
         if self.args.faults_each and all(done[k] >= self.args.faults_each for k in KINDS):
             return
-        if not self._queue:
-            self._queue = [KINDS[i] for i in self.rng.permutation(len(KINDS))]
+        if not self._queue:   # every kind once a round, SIGTERM twice: each of its 8 states in 4 rounds
+            self._queue = [KINDS[i] for i in self.rng.permutation(len(KINDS))] + ["sigterm"]
 
     def inject(self, kind: str) -> None:
         """Inject one fault and see it through to recovery (or the limit)."""
@@ -582,6 +582,14 @@ class Day:
                 self.stop_child(signal.SIGTERM)          # a fresh child, then stopped before its first transition
                 self.sleep_robot(float(rng.uniform(0.0, 0.3)) * self.k)
                 reached = self.state == "STARTING"
+            elif target == "CONNECTING":
+                # a robot that does not answer (switched off, its cable out) keeps a starting service
+                # in CONNECTING: cut the link, restart the service (systemctl restart) and stop it there
+                with self.lock:
+                    self.robot.faults.add(f"cut=8.00@{self.robot._since_open(self.robot.clock()):.3f}",
+                                          "soak: SIGTERM in CONNECTING")
+                self.stop_child(signal.SIGTERM)
+                reached = self.wait_for(lambda: self.state == "CONNECTING", 60.0)
             elif target == "FAULT":
                 self.cam.fault("stall", 3.0 / self.k)
                 reached = self.wait_for(lambda: self.state == "FAULT", 60.0)
