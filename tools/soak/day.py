@@ -517,8 +517,11 @@ class Day:
         done = Counter(f.kind for f in self.faults)
         if self.args.faults_each and all(done[k] >= self.args.faults_each for k in KINDS):
             return
-        if not self._queue:   # every kind once a round, SIGTERM twice: each of its 8 states in 4 rounds
-            self._queue = [KINDS[i] for i in self.rng.permutation(len(KINDS))] + ["sigterm"]
+        if not self._queue:   # every kind once a round; in a day without a count, SIGTERM twice: each of
+            # its 8 states is hit in 4 rounds
+            self._queue = [KINDS[i] for i in self.rng.permutation(len(KINDS))]
+            if not self.args.faults_each:
+                self._queue.append("sigterm")
 
     def inject(self, kind: str) -> None:
         """Inject one fault and see it through to recovery (or the limit)."""
