@@ -183,6 +183,7 @@ simulate:  # internal simulation and the experiment
   max_w_px: null  # extra criterion, clearance: largest predicted w along the path, px (null: off)
   max_retreat_m: 0.1  # extra criterion: after a forward move, the dead-reckoned position along the initial heading at least -this, m (a way through does not go back out past the entrance, turned about or sideways; null: off)
   min_progress_m: 0.3  # extra criterion: dead-reckoned progress along the initial heading of a complete trial, m, at least this (null: off)
+  progress_from: mouth  # extra criteria: progress (min_progress_m) is measured from the start along the initial heading (start), or from the perceived mouth, the line through the nearest obstacle on each side, along its normal (mouth; retreat then along that normal too); pta.simulate.perceived_mouth
   max_net_rotation_deg: null  # extra criterion: |net rotation| of a complete trial, deg, at most this (null: off)
   clear_ahead_deg: 75.0  # through criterion: a trial meets the corridor criterion once every predicted obstacle is more than this many deg from straight ahead (and the end criteria hold); one that only survives max_steps does not (null: off, the paper's rule)
   trials_to_agree: 1  # a run is a corridor when this many trials met the criterion (paper: 1)

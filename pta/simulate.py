@@ -102,6 +102,7 @@ from pta.simulate_settings import CRITERION, LIMITS, table_fields
 
 __all__ = ["IMType", "AntiOscillation", "Restart", "PartialFrom", "PartialTurns", "Condition", "CONDITIONS",
            "CorridorCriterion", "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
+           "Mouth", "START", "perceived_mouth", "mouth_of",
            "net_rotation_deg", "simulate_run", "run_label"]
 
 F, L, R = int(Move.FORWARD), int(Move.LEFT), int(Move.RIGHT)
@@ -211,6 +212,9 @@ class CorridorCriterion:
       min_progress_m : the dead-reckoned progress along the initial heading, m, at least this
           (None: off); see :func:`progress_m`.
       max_net_rotation_deg : |final heading - initial heading|, deg, at most this (None: off).
+      progress_from : 'start' (progress along the initial heading from the start) or 'mouth'
+          (along the normal of the perceived mouth, from the mouth line; :func:`perceived_mouth`);
+          max_retreat_m is then measured along that normal from the start.
     Through (None: off, the paper's rule: a trial meets the criterion by surviving max_steps):
       clear_ahead_deg : the trial meets the criterion as soon as, after a move, every predicted
           obstacle lies more than this many degrees from straight ahead (the arrangement is
@@ -234,6 +238,8 @@ class CorridorCriterion:
             v = getattr(self, name)
             if v is not None and not math.isfinite(float(v)):
                 raise ValueError(f"{name}: expected a finite number or None, got {v!r}")
+        if self.progress_from not in ("start", "mouth"):
+            raise ValueError(f"progress_from: expected start or mouth, got {self.progress_from!r}")
         if self.clear_ahead_deg is not None and not 0.0 <= self.clear_ahead_deg < 180.0:
             raise ValueError(f"clear_ahead_deg: expected 0 <= deg < 180 or None, got {self.clear_ahead_deg!r}")
 
@@ -368,13 +374,70 @@ def run_label(corridor: bool) -> str:
 
 
 # --------------------------------------------------------------------------- dead reckoning
-def progress_m(moves, step_m: float, turn_deg: float) -> float:
-    """Dead-reckoned progress along the initial heading, m, from the moves alone.
+def progress_m(moves, step_m: float, turn_deg: float, axis_deg: float = 0.0) -> float:
+    """Dead-reckoned progress along the initial heading (or along ``axis_deg``, deg CCW from it), m,
+    from the moves alone.
 
     Rotations turn on the spot by ``turn_deg`` (L +, R -); each forward move advances
-    ``step_m`` along the current heading: progress = sum over F of step_m cos(heading).
+    ``step_m`` along the current heading: progress = sum over F of step_m cos(heading - axis).
     """
-    return float(dead_reckon(moves, step_m, turn_deg)[-1, 0])
+    p = dead_reckon(moves, step_m, turn_deg)[-1]
+    if axis_deg == 0.0:
+        return float(p[0])
+    a = math.radians(axis_deg)
+    return float(p[0] * math.cos(a) + p[1] * math.sin(a))
+
+
+@dataclass(frozen=True)
+class Mouth:
+    """Where progress is measured from (``CorridorCriterion.progress_from``): ``axis_deg`` the
+    direction progress is measured along (deg CCW from the initial heading), ``offset_m`` how far
+    along it the way in lies ahead of the start (progress must pass it by ``min_progress_m``)."""
+
+    offset_m: float = 0.0
+    axis_deg: float = 0.0
+
+
+START = Mouth()
+
+
+def perceived_mouth(s0, radius_m: float = 0.2, w_offset: float = 0.0, pan_w: int = 1571,
+                    max_axis_deg: float = 30.0) -> Mouth:
+    """The way in as the initial state shows it (``progress_from: mouth``).
+
+    Each obstacle is placed in the robot frame by its width and column (pta.geometry.robot_frame_xy);
+    the mouth is the nearest obstacle on the left and the nearest on the right.  Progress is measured
+    along the normal of the line through them, pointing ahead (at most ``max_axis_deg`` off the
+    heading), from that line: offset = the line's distance ahead of the start along the normal,
+    0 when the start lies on it or beyond (inside the mouth: progress from the start, as before).
+    Without an obstacle on each side: the start frame (``START``).
+    """
+    from pta.geometry import robot_frame_xy
+
+    s0 = np.asarray(s0, np.float64).reshape(-1, 3)
+    s0 = s0[~np.isnan(s0).any(axis=1)]
+    if len(s0) < 2:
+        return START
+    xy = robot_frame_xy(s0[:, 0], s0[:, 1], radius_m, pan_w, w_offset)      # [0] ahead, [1] left
+    d = np.hypot(xy[:, 0], xy[:, 1])
+    left, right = xy[:, 1] > 0.0, xy[:, 1] <= 0.0
+    if not left.any() or not right.any():
+        return START
+    p_l = xy[left][np.argmin(d[left])]
+    p_r = xy[right][np.argmin(d[right])]
+    t = p_l - p_r                                       # along the mouth line, right to left
+    norm = math.hypot(t[0], t[1])
+    if norm < 1e-9:
+        return START
+    n = np.array([t[1], -t[0]]) / norm                  # its normal, pointing ahead when t points left
+    if n[0] < 0:
+        n = -n
+    axis = math.degrees(math.atan2(n[1], n[0]))
+    axis = max(-max_axis_deg, min(max_axis_deg, axis))
+    a = math.radians(axis)
+    n = np.array([math.cos(a), math.sin(a)])
+    offset = float(0.5 * (p_l + p_r) @ n)
+    return Mouth(offset_m=max(0.0, offset), axis_deg=float(axis))
 
 
 def net_rotation_deg(moves, turn_deg: float) -> float:
@@ -402,7 +465,7 @@ class _Trial:
         self.im = 0
 
 
-def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits) -> TrialEnd | None:
+def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits, mouth: Mouth = START) -> TrialEnd | None:
     """The running criteria on the sequence and its last predicted state."""
     s = tr.states[-1]
     if tactile_one([o[0] for o in s], lim.w_max):
@@ -416,21 +479,22 @@ def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits) -> Tria
     if crit.max_w_px is not None and any(o[0] > crit.max_w_px for o in s):
         return TrialEnd.CLEARANCE
     if (crit.max_retreat_m is not None and tr.moves[-1] == F
-            and progress_m(tr.moves, crit.step_m, crit.turn_deg) < -crit.max_retreat_m):
+            and progress_m(tr.moves, crit.step_m, crit.turn_deg, mouth.axis_deg) < -crit.max_retreat_m):
         return TrialEnd.RETREAT
     return None
 
 
-def _through(tr: _Trial, crit: CorridorCriterion, clear_px: float) -> bool:
+def _through(tr: _Trial, crit: CorridorCriterion, clear_px: float, mouth: Mouth = START) -> bool:
     """The through criterion after the last move: everything behind and the end criteria hold."""
     if not clear_px == clear_px:                    # off (NaN)
         return False
-    return all(abs(o[1]) > clear_px for o in tr.states[-1]) and _end_violation(tr, crit) is None
+    return all(abs(o[1]) > clear_px for o in tr.states[-1]) and _end_violation(tr, crit, mouth) is None
 
 
-def _end_violation(tr: _Trial, crit: CorridorCriterion) -> TrialEnd | None:
-    """The end criteria on a complete sequence."""
-    if crit.min_progress_m is not None and progress_m(tr.moves, crit.step_m, crit.turn_deg) < crit.min_progress_m:
+def _end_violation(tr: _Trial, crit: CorridorCriterion, mouth: Mouth = START) -> TrialEnd | None:
+    """The end criteria on a complete sequence (progress from ``mouth``)."""
+    if (crit.min_progress_m is not None and progress_m(tr.moves, crit.step_m, crit.turn_deg, mouth.axis_deg)
+            - mouth.offset_m < crit.min_progress_m):
         return TrialEnd.PROGRESS
     if (crit.max_net_rotation_deg is not None
             and abs(net_rotation_deg(tr.moves, crit.turn_deg)) > crit.max_net_rotation_deg):
@@ -461,7 +525,7 @@ def _veto_turn(prev: int, q: np.ndarray | None, rng: np.random.Generator) -> int
 
 
 def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condition,
-           crit: CorridorCriterion, lim: Limits, rng: np.random.Generator) -> TrialEnd:
+           crit: CorridorCriterion, lim: Limits, rng: np.random.Generator, mouth: Mouth = START) -> TrialEnd:
     """Run one trial on ``tr`` (which may hold a reused prefix) and say why it ended."""
     clear_px = crit.clear_px(fm.pan_w)
 
@@ -471,8 +535,8 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
             tr.fm += 1
         tr.moves.append(m)
         tr.states.append(state)
-        bad = _running_violation(tr, crit, lim)
-        if bad is None and _through(tr, crit, clear_px):
+        bad = _running_violation(tr, crit, lim, mouth)
+        if bad is None and _through(tr, crit, clear_px, mouth):
             return TrialEnd.MET                      # through: the trial ends here
         return bad
 
@@ -526,10 +590,19 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
             bad = push(m)
         if bad is not None:
             return bad
-    bad = _end_violation(tr, crit)
+    bad = _end_violation(tr, crit, mouth)
     if bad is None and crit.clear_ahead_deg is not None:
         bad = TrialEnd.NOT_CLEAR                     # survived, but never through
     return TrialEnd.MET if bad is None else bad
+
+
+def mouth_of(s0, fm: ForwardModel, criterion: CorridorCriterion) -> Mouth:
+    """Where a run measures progress from: the start, or the perceived mouth
+    (``criterion.progress_from``; :func:`perceived_mouth` with the FM's obstacle geometry)."""
+    if criterion.progress_from != "mouth":
+        return START
+    p = fm.params
+    return perceived_mouth(s0, getattr(p, "radius_m", 0.2), getattr(p, "w_offset", 0.0), fm.pan_w)
 
 
 def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: Condition,
@@ -545,6 +618,7 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
     """
     s0 = np.asarray(s0, np.float64).reshape(-1, 3)
     start = [tuple(float(v) for v in row) for row in s0 if not np.isnan(row).any()]
+    mouth = mouth_of(s0, fm, criterion)
     trials: list[TrialResult] = []
     prev: _Trial | None = None                      # the trial the next PARTIAL restart branches from
     turn = F                                        # the last PARTIAL restart's direction
@@ -571,7 +645,7 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
             tr = _Trial(prev.moves[:k], prev.states[:k + 1])
         else:
             tr = _Trial([], [start])
-        end = _trial(tr, forced, fm, im, condition, criterion, limits, rng)
+        end = _trial(tr, forced, fm, im, condition, criterion, limits, rng, mouth)
         trials.append(TrialResult(format_moves(tr.moves), end, tr.fm, tr.im))
         if prev is None or limits.partial_from == PartialFrom.PREVIOUS:
             prev = tr

@@ -49,8 +49,8 @@ from numba import njit
 
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.moves import Move, format_moves
-from pta.simulate import (AntiOscillation, Condition, CorridorCriterion, IMType, Limits, PartialFrom, PartialTurns,
-                          Restart, RunResult, TrialEnd, TrialResult, run_label, simulate_run)
+from pta.simulate import (START, AntiOscillation, Condition, CorridorCriterion, IMType, Limits, Mouth, PartialFrom,
+                          PartialTurns, Restart, RunResult, TrialEnd, TrialResult, mouth_of, run_label, simulate_run)
 from pta.simulate_settings import LAYOUT_CODE, SLOTS, by_key, pack
 
 __all__ = ["CircleSpanIM", "span_arrays_of", "simulate_run_fast", "simulate_runs", "spawn_generators"]
@@ -83,6 +83,7 @@ _S_MAX_TURNS, _S_MAX_IMB, _S_MAX_W = SLOTS["max_turns"], SLOTS["max_turn_imbalan
 _S_MAX_BACK, _S_MIN_PROG, _S_MAX_ROT = SLOTS["max_retreat_m"], SLOTS["min_progress_m"], SLOTS["max_net_rotation_deg"]
 _S_AGREE, _S_STEP, _S_TURN = SLOTS["trials_to_agree"], SLOTS["step_m"], SLOTS["turn_deg"]
 _S_W_MAX, _S_CLEAR_PX, _S_LAYOUT = len(SLOTS), len(SLOTS) + 1, len(SLOTS) + 2   # Limits.w_max, clear_px, layout
+_S_MOUTH_M, _S_AXIS_DEG = len(SLOTS) + 3, len(SLOTS) + 4   # the run's pta.simulate.Mouth (offset, axis)
 _FIRST = float(by_key()["partial_from"].choices.index(PartialFrom.FIRST.value))     # a choice's slot value
 _ALTERNATE = float(by_key()["partial_turns"].choices.index(PartialTurns.ALTERNATE.value))
 # Compiled in, so that a cached compilation made for another table's layout refuses to run (numba's
@@ -421,7 +422,7 @@ def _checked(states, moves, t, n, n_l, n_r, cr):
     if cr[_S_MAX_W] == cr[_S_MAX_W] and _collides(states[t], n, cr[_S_MAX_W]):
         return _CLEARANCE
     if (cr[_S_MAX_BACK] == cr[_S_MAX_BACK] and moves[t - 1] == _F
-            and _progress(moves, t, cr[_S_STEP], cr[_S_TURN]) < -cr[_S_MAX_BACK]):
+            and _progress(moves, t, cr[_S_STEP], cr[_S_TURN], cr[_S_AXIS_DEG]) < -cr[_S_MAX_BACK]):
         return _RETREAT
     if not cr[_S_CLEAR_PX] == cr[_S_CLEAR_PX]:            # through criterion off (NaN)
         return _RUNNING
@@ -463,12 +464,12 @@ def _append_forward(states, moves, t, n, ahead, n_l, n_r, cr):
 
 
 @njit(cache=True)
-def _progress(moves, t, step_m, turn_deg):
-    """pta.simulate.progress_m of moves[:t], m."""
+def _progress(moves, t, step_m, turn_deg, axis_deg):
+    """pta.simulate.progress_m of moves[:t] along axis_deg, m."""
     heading, p = 0, 0.0
     for a in range(t):
         if moves[a] == _F:
-            p += step_m * math.cos(heading * turn_deg * (math.pi / 180.0))
+            p += step_m * math.cos((heading * turn_deg - axis_deg) * (math.pi / 180.0))
         else:
             heading += 1 if moves[a] == _L else -1
     return p
@@ -477,7 +478,8 @@ def _progress(moves, t, step_m, turn_deg):
 @njit(cache=True)
 def _end(moves, t, cr):
     """The end criteria of a complete sequence (pta.simulate._end_violation): its TrialEnd, or _MET."""
-    if cr[_S_MIN_PROG] == cr[_S_MIN_PROG] and _progress(moves, t, cr[_S_STEP], cr[_S_TURN]) < cr[_S_MIN_PROG]:
+    if (cr[_S_MIN_PROG] == cr[_S_MIN_PROG]
+            and _progress(moves, t, cr[_S_STEP], cr[_S_TURN], cr[_S_AXIS_DEG]) - cr[_S_MOUTH_M] < cr[_S_MIN_PROG]):
         return _PROGRESS
     if cr[_S_MAX_ROT] == cr[_S_MAX_ROT]:
         n_l, n_r = _turns(moves, t)
@@ -633,10 +635,12 @@ def _fm_arrays(fm: ForwardModel) -> FmArrays:
     return FmArrays(kind, coef, rot, float(p.pan_w), corr)
 
 
-def _settings_array(c: CorridorCriterion, limits: Limits, pan_w: int) -> np.ndarray:
+def _settings_array(c: CorridorCriterion, limits: Limits, pan_w: int, mouth: Mouth = START) -> np.ndarray:
     """The ``cr`` array of the compiled run: the table's scalar settings (:func:`pta.simulate_settings.pack`),
-    then the tactile threshold, ``clear_ahead_deg`` as a panorama offset (NaN: off) and the layout code."""
-    return np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE]])
+    then the tactile threshold, ``clear_ahead_deg`` as a panorama offset (NaN: off), the layout code
+    and the run's mouth (:func:`pta.simulate.mouth_of`: offset, axis)."""
+    return np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE,
+                                             float(mouth.offset_m), float(mouth.axis_deg)]])
 
 
 _NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0, 1571, 214, 1, 1]))
@@ -685,7 +689,7 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
                     fm=np.zeros(mt, np.int64), im=np.zeros(mt, np.int64))
     im_arrays = ImArrays(_IM_CODE[condition.im], *(_NO_IM if spans is None else spans))
     settings = RunSettings(ao=_AO_CODE[condition.anti_oscillation], partial=condition.restart == Restart.PARTIAL,
-                           cr=_settings_array(criterion, limits, fm.pan_w),
+                           cr=_settings_array(criterion, limits, fm.pan_w, mouth_of(s0, fm, criterion)),
                            sched_f=np.array([f for f, _ in limits.partial_schedule], np.float64),
                            sched_r=np.array([r for _, r in limits.partial_schedule], np.int64))
     trials, met = _run(s0, _fm_arrays(fm), im_arrays, settings, rng, out)

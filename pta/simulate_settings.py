@@ -116,6 +116,10 @@ SETTINGS: tuple[Setting, ...] = (
             "turned about or sideways; null: off)", CRITERION, lo=0.0, hi=100.0),
     Setting("min_progress_m", float | None, 0.3, "extra criterion: dead-reckoned progress along the initial heading "
             "of a complete trial, m, at least this (null: off)", CRITERION, lo=-100.0, hi=100.0),
+    Setting("progress_from", str, "mouth", "extra criteria: progress (min_progress_m) is measured from the start "
+            "along the initial heading (start), or from the perceived mouth, the line through the nearest obstacle "
+            "on each side, along its normal (mouth; retreat then along that normal too); pta.simulate.perceived_mouth",
+            CRITERION, choices=("start", "mouth")),
     Setting("max_net_rotation_deg", float | None, None, "extra criterion: |net rotation| of a complete trial, deg, "
             "at most this (null: off)", CRITERION, lo=0.0, hi=100000.0),
     Setting("clear_ahead_deg", float | None, 75.0, "through criterion: a trial meets the corridor criterion once "
