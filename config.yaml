@@ -178,6 +178,8 @@ simulate:  # internal simulation and the experiment
   partial_rotations_min: 3  # PARTIAL restart: fewest rotations, drawn uniformly up to partial_rotations_max (paper Sect. 4.1.3: 3 and 3)
   partial_rotations_max: 7  # PARTIAL restart: most rotations (7 x 13.7 deg = 96 deg, about the right angle a side exit beside the entrance needs)
   partial_schedule: [[0.4, 6], [0.9, 6], [0.1, 6], [0.65, 6]]  # PARTIAL restart: [branch fraction 0-1 of the branch range, rotations] fixing the first restarts pair by pair (one to each side under alternate; 6 x 13.7 deg = 82 deg); the restarts after it draw ([]: every restart draws, the paper)
+  partial_aim: 4  # PARTIAL restart: the first restarts, at most this many, one per opening, widest first, aim at the openings the perceived state shows (a gap of partial_aim_gap_m or more in the ring of obstacles, not the mouth): branch where the first trial's pose sees the opening nearest, turn toward it; partial_schedule and the drawn restarts follow (0: off; only with partial_from: first); pta.simulate.aim_restarts
+  partial_aim_gap_m: 0.7  # PARTIAL restart: the least gap between obstacle surfaces, m, that partial_aim takes for an opening (0.70: the ground truth's passage disc)
   max_turns: 20  # corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)
   max_turn_imbalance: 10  # corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)
   max_w_px: null  # extra criterion, clearance: largest predicted w along the path, px (null: off)

@@ -272,6 +272,10 @@ class Limits:
     partial_schedule : ((fraction, rotations), ...) for the first pairs of PARTIAL restarts,
         fraction in [0, 1] of the branch range, rotations >= 1 (module docstring, "Restart");
         empty (the paper): every restart draws.
+    partial_aim, partial_aim_gap_m : the first restarts (at most ``partial_aim``, one per opening)
+        aim at the openings of at least ``partial_aim_gap_m`` the initial state shows
+        (:func:`aim_restarts`; only with ``partial_from`` FIRST); the schedule and the drawn
+        restarts follow them.  0: off.
     The config's keys partial_rotations_min and partial_rotations_max make ``partial_rotations``.
     """
 
@@ -294,6 +298,9 @@ class Limits:
         object.__setattr__(self, "partial_schedule", _schedule(self.partial_schedule))
         if not math.isfinite(float(self.w_max)):
             raise ValueError(f"w_max: expected a finite number, got {self.w_max!r}")
+        _check_counts(self, ("partial_aim",), 0, "non-negative")
+        if not math.isfinite(float(self.partial_aim_gap_m)) or self.partial_aim_gap_m < 0:
+            raise ValueError(f"partial_aim_gap_m: expected a non-negative number, got {self.partial_aim_gap_m!r}")
         if not isinstance(self.collision_veto, (bool, np.bool_)):
             raise ValueError(f"collision_veto: expected true or false, got {self.collision_veto!r}")
 
@@ -445,6 +452,155 @@ def net_rotation_deg(moves, turn_deg: float) -> float:
     n_l = sum(1 for m in moves if int(m) == L)
     n_r = sum(1 for m in moves if int(m) == R)
     return (n_l - n_r) * turn_deg
+
+
+# --------------------------------------------------------------------------- restarts aimed at openings
+AIM_PUSH_M = 0.2        # an opening's target: its midpoint, this far outward (away from the obstacles' centroid)
+AIM_CLEAR_M = 0.45      # a branch pose "sees" an opening when no obstacle centre lies this close to the line to it
+AIM_MAX_ROT = 12        # rotations an aimed restart may make (12 x 13.7 = 164 deg)
+
+
+def aim_restarts(moves, n_moves, s0, geom, out):
+    """The restarts aimed at the openings the perceived state shows (``Limits.partial_aim``).
+
+    moves[:n_moves] : the run's first trial; s0 : (n, 3) the initial state; geom : (radius_m,
+    w_offset, pan_w, step_m, turn_deg, min_gap_m) floats; out : (m, 3) int64, filled with one
+    row (branch step k, rotations, side 0 left / 1 right) per aimed restart.  Returns the rows
+    filled (0 .. m).
+
+    Each obstacle is placed in the start's frame by its width and column; ordered by their angle
+    about the obstacles' centroid they make a ring, and each pair of neighbours a gap, its width
+    the distance of their centres less two radii.  A gap of at least ``min_gap_m`` is an opening,
+    except the mouth, the gap the line from the start to the centroid crosses before the
+    centroid.  Openings are taken widest first; for each, the branch step k in
+    {0, ..., floor(2 n / 3)} of the first trial (its pose dead-reckoned) whose line to the
+    opening passes no obstacle centre within AIM_CLEAR_M, and of those the nearest (else the
+    nearest of any); the rotations turn the heading at k toward the target (AIM_PUSH_M beyond
+    the midpoint), rounded, 1 .. AIM_MAX_ROT (openings needing none or more are skipped).
+    Written for both the reference and the compiled twin (pta.simulate_fast compiles this source).
+    """
+    radius, w_off, pan_w, step, turn, min_gap = geom[0], geom[1], geom[2], geom[3], geom[4], geom[5]
+    n = s0.shape[0]
+    if n < 3 or out.shape[0] == 0:
+        return 0
+    kk = pan_w / (2.0 * math.pi)
+    px = np.empty(n)
+    py = np.empty(n)
+    for i in range(n):
+        u = min(max((s0[i, 0] - w_off) / (2.0 * kk), 1e-6), math.pi / 2)
+        d = radius / math.sin(u)
+        a = -s0[i, 1] / kk
+        px[i] = d * math.cos(a)
+        py[i] = d * math.sin(a)
+    cx = px.sum() / n
+    cy = py.sum() / n
+    ang = np.empty(n)
+    for i in range(n):
+        ang[i] = math.atan2(py[i] - cy, px[i] - cx)
+    order = np.argsort(ang, kind="mergesort")
+    big = 2 * n_moves // 3 + 1
+    pos_x = np.zeros(big)
+    pos_y = np.zeros(big)
+    head = np.zeros(big)
+    x = 0.0
+    y = 0.0
+    h = 0
+    for j in range(big):
+        pos_x[j] = x
+        pos_y[j] = y
+        head[j] = h * turn
+        if j < n_moves:
+            if moves[j] == F:
+                x += step * math.cos(math.radians(h * turn))
+                y += step * math.sin(math.radians(h * turn))
+            elif moves[j] == L:
+                h += 1
+            else:
+                h -= 1
+    gaps = np.empty(n)
+    ia = np.empty(n, np.int64)
+    ib = np.empty(n, np.int64)
+    m = 0
+    for i in range(n):
+        a = order[i]
+        b = order[(i + 1) % n]
+        ex = px[b] - px[a]
+        ey = py[b] - py[a]
+        gap = math.hypot(ex, ey) - 2.0 * radius
+        if gap < min_gap:
+            continue
+        det = ex * cy - cx * ey                      # t (cx, cy) = p_a + v (ex, ey)
+        if abs(det) > 1e-12:
+            t = (ex * py[a] - ey * px[a]) / det
+            v = (cx * py[a] - cy * px[a]) / det
+            if 0.0 <= v <= 1.0 and t < 1.0:
+                continue                             # the mouth
+        gaps[m] = -gap
+        ia[m] = a
+        ib[m] = b
+        m += 1
+    rank = np.argsort(gaps[:m], kind="mergesort")    # widest first
+    filled = 0
+    for o in range(m):
+        if filled >= out.shape[0]:
+            break
+        a = ia[rank[o]]
+        b = ib[rank[o]]
+        mx = 0.5 * (px[a] + px[b])
+        my = 0.5 * (py[a] + py[b])
+        ex = px[b] - px[a]
+        ey = py[b] - py[a]
+        ln = math.hypot(ex, ey)
+        nx = ey / ln
+        ny = -ex / ln
+        if (mx - cx) * nx + (my - cy) * ny < 0.0:
+            nx = -nx
+            ny = -ny
+        tx = mx + AIM_PUSH_M * nx
+        ty = my + AIM_PUSH_M * ny
+        best_blocked = 2
+        best_dist = 0.0
+        best_k = -1
+        best_r = 0
+        best_side = 0
+        for k in range(big):
+            vx = tx - pos_x[k]
+            vy = ty - pos_y[k]
+            bear = math.degrees(math.atan2(vy, vx)) - head[k]
+            bear -= 360.0 * math.floor((bear + 180.0) / 360.0)      # wrapped into [-180, 180)
+            r = int(math.floor(abs(bear) / turn + 0.5))
+            if r < 1 or r > AIM_MAX_ROT:
+                continue
+            sx = mx - pos_x[k]
+            sy = my - pos_y[k]
+            l2 = sx * sx + sy * sy
+            blocked = 0
+            for i in range(n):
+                f = 0.0 if l2 == 0.0 else min(max(((px[i] - pos_x[k]) * sx + (py[i] - pos_y[k]) * sy) / l2, 0.0), 1.0)
+                if math.hypot(pos_x[k] + f * sx - px[i], pos_y[k] + f * sy - py[i]) < AIM_CLEAR_M:
+                    blocked = 1
+                    break
+            dist = math.hypot(vx, vy)
+            if blocked < best_blocked or (blocked == best_blocked and dist < best_dist):
+                best_blocked = blocked
+                best_dist = dist
+                best_k = k
+                best_r = r
+                best_side = 0 if bear > 0.0 else 1
+        if best_k >= 0:
+            out[filled, 0] = best_k
+            out[filled, 1] = best_r
+            out[filled, 2] = best_side
+            filled += 1
+    return filled
+
+
+def aim_geometry(fm: ForwardModel, criterion: "CorridorCriterion", limits: "Limits") -> np.ndarray:
+    """The ``geom`` array of :func:`aim_restarts`: the FM's obstacle radius and width offset (a
+    PaperFM: 0.20 m, 0), the panorama width, the dead reckoning's step and turn, the least opening."""
+    p = fm.params
+    return np.array([getattr(p, "radius_m", 0.2), getattr(p, "w_offset", 0.0), float(fm.pan_w),
+                     float(criterion.step_m), float(criterion.turn_deg), float(limits.partial_aim_gap_m)], np.float64)
 
 
 # --------------------------------------------------------------------------- the reference
@@ -624,11 +780,28 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
     turn = F                                        # the last PARTIAL restart's direction
     lo, hi = limits.partial_rotations
     met = 0
+    aims = np.zeros((0, 3), np.int64)                 # the restarts aimed at openings (after the first trial)
+    n_aims = 0
     while len(trials) < limits.max_trials:
         forced: list[int] = []
         if condition.restart == Restart.PARTIAL and prev is not None:
             n = len(prev.moves)
-            stage = (len(trials) - 1) // 2                 # restarts 1, 2 -> stage 0; 3, 4 -> 1; ...
+            j = len(trials) - n_aims                       # the restart's number after the aimed ones
+            if j <= 0:
+                k, n_rot, side = (int(v) for v in aims[len(trials) - 1])
+                turn = L if side == 0 else R
+                forced = [turn] * n_rot
+                if j == 0:
+                    turn = F                               # the restarts after the aimed ones start afresh
+                tr = _Trial(prev.moves[:k], prev.states[:k + 1])
+                end = _trial(tr, forced, fm, im, condition, criterion, limits, rng, mouth)
+                trials.append(TrialResult(format_moves(tr.moves), end, tr.fm, tr.im))
+                if end == TrialEnd.MET:
+                    met += 1
+                    if met >= criterion.trials_to_agree:
+                        break
+                continue
+            stage = (j - 1) // 2                           # restarts 1, 2 -> stage 0; 3, 4 -> 1; ...
             fixed = stage < len(limits.partial_schedule)
             if fixed:
                 frac, n_rot = limits.partial_schedule[stage]
@@ -647,6 +820,10 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
             tr = _Trial([], [start])
         end = _trial(tr, forced, fm, im, condition, criterion, limits, rng, mouth)
         trials.append(TrialResult(format_moves(tr.moves), end, tr.fm, tr.im))
+        if prev is None and limits.partial_aim > 0 and limits.partial_from == PartialFrom.FIRST:
+            aims = np.zeros((limits.partial_aim, 3), np.int64)
+            n_aims = aim_restarts(np.asarray(tr.moves, np.int64), len(tr.moves), np.asarray(start, np.float64).reshape(-1, 3),
+                                  aim_geometry(fm, criterion, limits), aims)
         if prev is None or limits.partial_from == PartialFrom.PREVIOUS:
             prev = tr
         if end == TrialEnd.MET:

@@ -50,7 +50,8 @@ from numba import njit
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.moves import Move, format_moves
 from pta.simulate import (START, AntiOscillation, Condition, CorridorCriterion, IMType, Limits, Mouth, PartialFrom,
-                          PartialTurns, Restart, RunResult, TrialEnd, TrialResult, mouth_of, run_label, simulate_run)
+                          PartialTurns, Restart, RunResult, TrialEnd, TrialResult, aim_geometry, aim_restarts, mouth_of,
+                          run_label, simulate_run)
 from pta.simulate_settings import LAYOUT_CODE, SLOTS, by_key, pack
 
 __all__ = ["CircleSpanIM", "span_arrays_of", "simulate_run_fast", "simulate_runs", "spawn_generators"]
@@ -84,6 +85,8 @@ _S_MAX_BACK, _S_MIN_PROG, _S_MAX_ROT = SLOTS["max_retreat_m"], SLOTS["min_progre
 _S_AGREE, _S_STEP, _S_TURN = SLOTS["trials_to_agree"], SLOTS["step_m"], SLOTS["turn_deg"]
 _S_W_MAX, _S_CLEAR_PX, _S_LAYOUT = len(SLOTS), len(SLOTS) + 1, len(SLOTS) + 2   # Limits.w_max, clear_px, layout
 _S_MOUTH_M, _S_AXIS_DEG = len(SLOTS) + 3, len(SLOTS) + 4   # the run's pta.simulate.Mouth (offset, axis)
+_S_AIM = SLOTS["partial_aim"]
+_aim_restarts = njit(cache=True)(aim_restarts)             # the reference's source, compiled
 _FIRST = float(by_key()["partial_from"].choices.index(PartialFrom.FIRST.value))     # a choice's slot value
 _ALTERNATE = float(by_key()["partial_turns"].choices.index(PartialTurns.ALTERNATE.value))
 # Compiled in, so that a cached compilation made for another table's layout refuses to run (numba's
@@ -118,6 +121,7 @@ class RunSettings(NamedTuple):
     cr: np.ndarray            # the settings array (slots _S_* above)
     sched_f: np.ndarray       # (n_stages,) Limits.partial_schedule's fractions
     sched_r: np.ndarray       # (n_stages,) and rotations
+    aim_geom: np.ndarray      # (6,) pta.simulate.aim_geometry
 
 
 class TrialsOut(NamedTuple):
@@ -508,6 +512,9 @@ def _run(s0, fm, im, st, rng, out):
     first_states = np.empty((max_steps + 1, n, 3) if from_first else (0, n, 3))
     first_moves = np.zeros(max_steps if from_first else 0, np.int64)
     first_t = 0
+    n_aim_max = int(cr[_S_AIM])
+    aims = np.zeros((n_aim_max, 3), np.int64)
+    n_aims = 0
     turn = _F                                              # the last restart's direction (F: none yet)
     q = np.empty(3)
     ps = np.empty((prefix.shape[1], 3 * n + 1), np.int64)
@@ -521,21 +528,28 @@ def _run(s0, fm, im, st, rng, out):
         if st.partial and trials > 0:
             if from_first:
                 t = first_t
-            stage = (trials - 1) // 2                      # the schedule's pair of restarts
-            fixed = stage < st.sched_f.shape[0]
-            if fixed:
-                k = min(int(st.sched_f[stage] * (2 * t // 3 + 1)), 2 * t // 3)
+            j = trials - n_aims                            # the restart's number after the aimed ones
+            if j <= 0:                                     # aimed at an opening (pta.simulate.aim_restarts)
+                k = aims[trials - 1, 0]
+                n_forced = aims[trials - 1, 1]
+                forced = _L if aims[trials - 1, 2] == 0 else _R
+                turn = _F if j == 0 else forced            # the restarts after the aimed ones start afresh
             else:
-                k = int(rng.random() * (2 * t // 3 + 1))   # branch step in {0, ..., floor(2n/3)}
-            if alternate and turn != _F:
-                turn = _R if turn == _L else _L
-            else:
-                turn = _L if rng.random() < 0.5 else _R
-            forced = turn
-            if fixed:
-                n_forced = st.sched_r[stage]
-            else:
-                n_forced = rot_lo + int(rng.random() * (rot_hi - rot_lo + 1)) if rot_lo < rot_hi else rot_lo
+                stage = (j - 1) // 2                       # the schedule's pair of restarts
+                fixed = stage < st.sched_f.shape[0]
+                if fixed:
+                    k = min(int(st.sched_f[stage] * (2 * t // 3 + 1)), 2 * t // 3)
+                else:
+                    k = int(rng.random() * (2 * t // 3 + 1))   # branch step in {0, ..., floor(2n/3)}
+                if alternate and turn != _F:
+                    turn = _R if turn == _L else _L
+                else:
+                    turn = _L if rng.random() < 0.5 else _R
+                forced = turn
+                if fixed:
+                    n_forced = st.sched_r[stage]
+                else:
+                    n_forced = rot_lo + int(rng.random() * (rot_hi - rot_lo + 1)) if rot_lo < rot_hi else rot_lo
             if from_first:                                 # the first trial's prefix, copied back
                 states[:k + 1] = first_states[:k + 1]
                 moves[:k] = first_moves[:k]
@@ -603,6 +617,8 @@ def _run(s0, fm, im, st, rng, out):
             first_states[:t + 1] = states[:t + 1]
             first_moves[:t] = moves[:t]
             first_t = t
+            if st.partial and n_aim_max > 0:
+                n_aims = _aim_restarts(first_moves, first_t, s0, st.aim_geom, aims)
         out.end[trials] = end
         out.fm[trials] = n_fm
         out.im[trials] = n_im
@@ -691,7 +707,8 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
     settings = RunSettings(ao=_AO_CODE[condition.anti_oscillation], partial=condition.restart == Restart.PARTIAL,
                            cr=_settings_array(criterion, limits, fm.pan_w, mouth_of(s0, fm, criterion)),
                            sched_f=np.array([f for f, _ in limits.partial_schedule], np.float64),
-                           sched_r=np.array([r for _, r in limits.partial_schedule], np.int64))
+                           sched_r=np.array([r for _, r in limits.partial_schedule], np.int64),
+                           aim_geom=aim_geometry(fm, criterion, limits))
     trials, met = _run(s0, _fm_arrays(fm), im_arrays, settings, rng, out)
     if trials < 0:
         raise RuntimeError("pta.simulate_fast: the compiled code in numba's cache was built for another layout of "

@@ -104,6 +104,13 @@ SETTINGS: tuple[Setting, ...] = (
             "PARTIAL restart: [branch fraction 0-1 of the branch range, rotations] fixing the first restarts pair "
             "by pair (one to each side under alternate; 6 x 13.7 deg = 82 deg); the restarts after it draw ([]: "
             "every restart draws, the paper)", LIMITS),
+    Setting("partial_aim", int, 4, "PARTIAL restart: the first restarts, at most this many, one per opening, widest "
+            "first, aim at the openings the perceived state shows (a gap of partial_aim_gap_m or more in the ring of "
+            "obstacles, not the mouth): branch where the first trial's pose sees the opening nearest, turn toward it; "
+            "partial_schedule and the drawn restarts follow (0: off; only with partial_from: first); "
+            "pta.simulate.aim_restarts", LIMITS, lo=0, hi=1000),
+    Setting("partial_aim_gap_m", float, 0.7, "PARTIAL restart: the least gap between obstacle surfaces, m, that "
+            "partial_aim takes for an opening (0.70: the ground truth's passage disc)", LIMITS, lo=0.0, hi=100.0),
     # ------------------------------------------------------------------ criterion (pta.simulate.CorridorCriterion)
     Setting("max_turns", int, 20, "corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)",
             CRITERION, lo=0, hi=10000),
