@@ -102,7 +102,8 @@ from pta.simulate_settings import CRITERION, LIMITS, table_fields
 
 __all__ = ["IMType", "AntiOscillation", "Restart", "PartialFrom", "PartialTurns", "Condition", "CONDITIONS",
            "CorridorCriterion", "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
-           "Mouth", "START", "perceived_mouth", "mouth_of",
+           "Mouth", "START", "perceived_mouth", "mouth_of", "crossed_mouth",
+           "aim_restarts", "aim_geometry",
            "net_rotation_deg", "simulate_run", "run_label"]
 
 F, L, R = int(Move.FORWARD), int(Move.LEFT), int(Move.RIGHT)
@@ -403,6 +404,43 @@ class Mouth:
 
     offset_m: float = 0.0
     axis_deg: float = 0.0
+    line: tuple[float, float, float, float] = (math.nan, math.nan, math.nan, math.nan)   # (ahead, left) of the
+    # right and the left mouth obstacle, m: a start before the mouth (offset_m > 0) must cross the line between them
+
+
+def crossed_mouth(moves, step_m: float, turn_deg: float, line) -> bool:
+    """Whether the dead-reckoned path of ``moves`` crosses the segment ``line`` = (a_r, l_r, a_l, l_l)
+    (the mouth, start frame, m) on one of its forward moves; True when ``line`` is NaN (no mouth
+    ahead).  Written for both the reference and the compiled twin."""
+    ar, lr, al, ll = line[0], line[1], line[2], line[3]
+    if not ar == ar:
+        return True
+    ex = al - ar
+    ey = ll - lr
+    x = 0.0
+    y = 0.0
+    h = 0
+    for j in range(len(moves)):
+        m = moves[j]
+        if m == F:
+            nx = x + step_m * math.cos(math.radians(h * turn_deg))
+            ny = y + step_m * math.sin(math.radians(h * turn_deg))
+            s1 = ex * (y - lr) - ey * (x - ar)
+            s2 = ex * (ny - lr) - ey * (nx - ar)
+            if (s1 <= 0.0 < s2) or (s2 <= 0.0 < s1):
+                dx = nx - x
+                dy = ny - y
+                t1 = dx * (lr - y) - dy * (ar - x)
+                t2 = dx * (ll - y) - dy * (al - x)
+                if (t1 <= 0.0 <= t2) or (t2 <= 0.0 <= t1):
+                    return True
+            x = nx
+            y = ny
+        elif m == L:
+            h += 1
+        else:
+            h -= 1
+    return False
 
 
 START = Mouth()
@@ -417,6 +455,8 @@ def perceived_mouth(s0, radius_m: float = 0.2, w_offset: float = 0.0, pan_w: int
     along the normal of the line through them, pointing ahead (at most ``max_axis_deg`` off the
     heading), from that line: offset = the line's distance ahead of the start along the normal,
     0 when the start lies on it or beyond (inside the mouth: progress from the start, as before).
+    When the line lies ahead of the start, a met trial must also cross it (:func:`crossed_mouth`):
+    a way that turns off before the mouth and leaves beside the arrangement did not go through it.
     Without an obstacle on each side: the start frame (``START``).
     """
     from pta.geometry import robot_frame_xy
@@ -444,7 +484,10 @@ def perceived_mouth(s0, radius_m: float = 0.2, w_offset: float = 0.0, pan_w: int
     a = math.radians(axis)
     n = np.array([math.cos(a), math.sin(a)])
     offset = float(0.5 * (p_l + p_r) @ n)
-    return Mouth(offset_m=max(0.0, offset), axis_deg=float(axis))
+    if offset <= 0.0:
+        return Mouth(offset_m=0.0, axis_deg=float(axis))
+    return Mouth(offset_m=offset, axis_deg=float(axis),
+                 line=(float(p_r[0]), float(p_r[1]), float(p_l[0]), float(p_l[1])))
 
 
 def net_rotation_deg(moves, turn_deg: float) -> float:
@@ -652,6 +695,8 @@ def _end_violation(tr: _Trial, crit: CorridorCriterion, mouth: Mouth = START) ->
     if (crit.min_progress_m is not None and progress_m(tr.moves, crit.step_m, crit.turn_deg, mouth.axis_deg)
             - mouth.offset_m < crit.min_progress_m):
         return TrialEnd.PROGRESS
+    if crit.min_progress_m is not None and not crossed_mouth(tr.moves, crit.step_m, crit.turn_deg, mouth.line):
+        return TrialEnd.PROGRESS                    # a start before the mouth: the way did not go in by it
     if (crit.max_net_rotation_deg is not None
             and abs(net_rotation_deg(tr.moves, crit.turn_deg)) > crit.max_net_rotation_deg):
         return TrialEnd.NET_ROTATION

@@ -50,7 +50,7 @@ from numba import njit
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.moves import Move, format_moves
 from pta.simulate import (START, AntiOscillation, Condition, CorridorCriterion, IMType, Limits, Mouth, PartialFrom,
-                          PartialTurns, Restart, RunResult, TrialEnd, TrialResult, aim_geometry, aim_restarts, mouth_of,
+                          PartialTurns, Restart, RunResult, TrialEnd, TrialResult, aim_geometry, aim_restarts, crossed_mouth, mouth_of,
                           run_label, simulate_run)
 from pta.simulate_settings import LAYOUT_CODE, SLOTS, by_key, pack
 
@@ -85,6 +85,8 @@ _S_MAX_BACK, _S_MIN_PROG, _S_MAX_ROT = SLOTS["max_retreat_m"], SLOTS["min_progre
 _S_AGREE, _S_STEP, _S_TURN = SLOTS["trials_to_agree"], SLOTS["step_m"], SLOTS["turn_deg"]
 _S_W_MAX, _S_CLEAR_PX, _S_LAYOUT = len(SLOTS), len(SLOTS) + 1, len(SLOTS) + 2   # Limits.w_max, clear_px, layout
 _S_MOUTH_M, _S_AXIS_DEG = len(SLOTS) + 3, len(SLOTS) + 4   # the run's pta.simulate.Mouth (offset, axis)
+_S_MOUTH_LINE = len(SLOTS) + 5                             # and its line, 4 slots (NaN: none)
+_crossed_mouth = njit(cache=True)(crossed_mouth)           # the reference's source, compiled
 _S_AIM = SLOTS["partial_aim"]
 _aim_restarts = njit(cache=True)(aim_restarts)             # the reference's source, compiled
 _FIRST = float(by_key()["partial_from"].choices.index(PartialFrom.FIRST.value))     # a choice's slot value
@@ -485,6 +487,9 @@ def _end(moves, t, cr):
     if (cr[_S_MIN_PROG] == cr[_S_MIN_PROG]
             and _progress(moves, t, cr[_S_STEP], cr[_S_TURN], cr[_S_AXIS_DEG]) - cr[_S_MOUTH_M] < cr[_S_MIN_PROG]):
         return _PROGRESS
+    if cr[_S_MIN_PROG] == cr[_S_MIN_PROG] and not _crossed_mouth(moves[:t], cr[_S_STEP], cr[_S_TURN],
+                                                                  cr[_S_MOUTH_LINE:_S_MOUTH_LINE + 4]):
+        return _PROGRESS
     if cr[_S_MAX_ROT] == cr[_S_MAX_ROT]:
         n_l, n_r = _turns(moves, t)
         if abs((n_l - n_r) * cr[_S_TURN]) > cr[_S_MAX_ROT]:
@@ -656,7 +661,7 @@ def _settings_array(c: CorridorCriterion, limits: Limits, pan_w: int, mouth: Mou
     then the tactile threshold, ``clear_ahead_deg`` as a panorama offset (NaN: off), the layout code
     and the run's mouth (:func:`pta.simulate.mouth_of`: offset, axis)."""
     return np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE,
-                                             float(mouth.offset_m), float(mouth.axis_deg)]])
+                                             float(mouth.offset_m), float(mouth.axis_deg), *mouth.line]])
 
 
 _NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0, 1571, 214, 1, 1]))
