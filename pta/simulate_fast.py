@@ -39,8 +39,10 @@ The first call in a fresh process without a cache compiles (seconds; see tools/b
 """
 from __future__ import annotations
 
+import inspect
 import logging
 import math
+import zlib
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -87,6 +89,7 @@ _S_W_MAX, _S_CLEAR_PX, _S_LAYOUT = len(SLOTS), len(SLOTS) + 1, len(SLOTS) + 2   
 _S_MOUTH_M, _S_AXIS_DEG = len(SLOTS) + 3, len(SLOTS) + 4   # the run's pta.simulate.Mouth (offset, axis)
 _S_MOUTH_LINE = len(SLOTS) + 5                             # and its line, 4 slots (NaN: none)
 _crossed_mouth = njit(cache=True)(crossed_mouth)           # the reference's source, compiled
+_S_SOURCE = len(SLOTS) + 9                                 # the CRC of the two functions below' source
 _S_AIM = SLOTS["partial_aim"]
 _aim_restarts = njit(cache=True)(aim_restarts)             # the reference's source, compiled
 _FIRST = float(by_key()["partial_from"].choices.index(PartialFrom.FIRST.value))     # a choice's slot value
@@ -94,6 +97,9 @@ _ALTERNATE = float(by_key()["partial_turns"].choices.index(PartialTurns.ALTERNAT
 # Compiled in, so that a cached compilation made for another table's layout refuses to run (numba's
 # cache sees changes to this file, not to pta/simulate_settings.py).
 _LAYOUT = LAYOUT_CODE
+# Likewise for the reference's functions compiled into _run (aim_restarts, crossed_mouth): numba's cache of _run
+# sees changes to this file, not to pta/simulate.py, so the source they were compiled from is checked too.
+_SOURCE = float(zlib.crc32((inspect.getsource(aim_restarts) + inspect.getsource(crossed_mouth)).encode()))
 
 
 class FmArrays(NamedTuple):
@@ -503,7 +509,7 @@ def _run(s0, fm, im, st, rng, out):
     RunSettings, rng the run's generator; fills ``out`` (TrialsOut) per trial and returns
     (trials, met), or (-1, 0) when ``st.cr`` was packed for another layout than this compilation's."""
     cr = st.cr
-    if cr[_S_LAYOUT] != _LAYOUT:
+    if cr[_S_LAYOUT] != _LAYOUT or cr[_S_SOURCE] != _SOURCE:
         return -1, 0
     max_steps, max_trials, max_im = int(cr[_S_MAX_STEPS]), int(cr[_S_MAX_TRIALS]), int(cr[_S_MAX_IM])
     from_first, alternate = cr[_S_FROM] == _FIRST, cr[_S_TURNS_RULE] == _ALTERNATE
@@ -661,7 +667,7 @@ def _settings_array(c: CorridorCriterion, limits: Limits, pan_w: int, mouth: Mou
     then the tactile threshold, ``clear_ahead_deg`` as a panorama offset (NaN: off), the layout code
     and the run's mouth (:func:`pta.simulate.mouth_of`: offset, axis)."""
     return np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE,
-                                             float(mouth.offset_m), float(mouth.axis_deg), *mouth.line]])
+                                             float(mouth.offset_m), float(mouth.axis_deg), *mouth.line, _SOURCE]])
 
 
 _NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0, 1571, 214, 1, 1]))
@@ -714,10 +720,15 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
                            sched_f=np.array([f for f, _ in limits.partial_schedule], np.float64),
                            sched_r=np.array([r for _, r in limits.partial_schedule], np.int64),
                            aim_geom=aim_geometry(fm, criterion, limits))
+    state = rng.bit_generator.state
     trials, met = _run(s0, _fm_arrays(fm), im_arrays, settings, rng, out)
+    if trials < 0:                                         # a stale cache: compile afresh once
+        _run.recompile()
+        rng.bit_generator.state = state
+        trials, met = _run(s0, _fm_arrays(fm), im_arrays, settings, rng, out)
     if trials < 0:
         raise RuntimeError("pta.simulate_fast: the compiled code in numba's cache was built for another layout of "
-                           "pta/simulate_settings.py; delete the cache (pta/__pycache__/simulate_fast.*.nbi and "
+                           "pta/simulate_settings.py or another pta.simulate.aim_restarts / crossed_mouth; delete the cache (pta/__pycache__/simulate_fast.*.nbi and "
                            ".nbc, or NUMBA_CACHE_DIR's) and run again")
     results = tuple(TrialResult(format_moves(out.moves[i, :out.length[i]]), TrialEnd(int(out.end[i])),
                                 int(out.fm[i]), int(out.im[i])) for i in range(trials))

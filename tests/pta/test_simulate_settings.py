@@ -64,7 +64,7 @@ NEW_KEY = textwrap.dedent('''
     sim.run(np.zeros((0, 3)), np.random.default_rng(0))
     (cr,) = seen                                                        # the compiled run's array
     slot = table.SLOTS["max_foo_px"]
-    assert slot == len(table.SLOTS) - 1 and cr.shape == (len(table.SLOTS) + 9,) and cr[slot] == 12.5, cr
+    assert slot == len(table.SLOTS) - 1 and cr.shape == (len(table.SLOTS) + 10,) and cr[slot] == 12.5, cr
     assert cr[fast._S_LAYOUT] == table.layout_code() != table.layout_code(table.SETTINGS[:-1])
     print("reached")
 ''')

@@ -80,6 +80,40 @@ def _states(cfg) -> tuple[np.ndarray, ...]:
     return states
 
 
+_STATES_14: dict[int, tuple] = {}
+
+
+def _states_14(cfg) -> tuple[np.ndarray, ...]:
+    """The corrected initial states of the arrangements of 14 obstacles of a wide set (tools.gen_arrangements
+    --profile wide --sets experiment --seed 1, free colours; frame seed 0), once per config object."""
+    if id(cfg) in _STATES_14:
+        return _STATES_14[id(cfg)][1]
+    from robot.perception import Perception
+    from robot.simulation import perceive_start
+    from tools.gen_arrangements.generator import generate_all, write_files
+
+    files, _ = generate_all(1, profile="wide", sets=("experiment",))
+    perception = Perception(cfg)
+    with tempfile.TemporaryDirectory(prefix="pta-bench-") as d:
+        write_files(files, Path(d))
+        starts = [perceive_start(Path(d) / rel, cfg, np.random.default_rng(0), perception) for rel in sorted(files)]
+    states = tuple(st.s0 for st in starts if len(st.arrangement.obstacles) == 14)
+    _STATES_14[id(cfg)] = (cfg, states)
+    return states
+
+
+def _one_run_14(sim, cfg):
+    """fn of the 14-obstacle bench: each call one run, those states in turn, a fresh seed each."""
+    k = [0]
+
+    def fn():
+        states = _states_14(cfg)
+        i = k[0]
+        k[0] += 1
+        return sim.run(states[i % len(states)], np.random.default_rng(i))
+    return fn
+
+
 def _one_run(sim, cfg):
     """fn of the single-run bench: each call one run, the perceived states in turn, a fresh seed each."""
     k = [0]
@@ -164,6 +198,9 @@ def benchmarks(cfg) -> list:
     sim = simulation_from_config(cfg, BEST, im=im)
     one = Bench(f"simulate one run {BEST}", _one_run(sim, cfg), n=300, warmup=5, budget_ms=2.0,
                 note=f"perceived states, {which}; target p90 <= 10 ms", setup=lambda: _states(cfg))
+    one_14 = Bench(f"simulate one run, 14 obstacles {BEST}", _one_run_14(sim, cfg), n=300, warmup=5, budget_ms=2.0,
+                   note=f"perceived states of a wide set's 14-obstacle arrangements, {which}; target p90 <= 10 ms",
+                   setup=lambda: _states_14(cfg))
     grid = Bench("simulate experiment 24 x 600, all cores", None, n=1, warmup=0, budget_ms=60000.0,
                  skip="" if trained is not None else "models/im.npz not found: run make models (needs the trained IM)")
     grid.fn = _full_grid(sim, cfg, grid)
@@ -176,4 +213,4 @@ def benchmarks(cfg) -> list:
     compile_.fn = _first_call(cache, compile_, "compiling")
     cached = Bench("simulate first call, numba cache filled", None, n=1, warmup=0)
     cached.fn = _first_call(cache, cached, "loading the cache")
-    return [one, grid, side, compile_, cached]
+    return [one, one_14, grid, side, compile_, cached]

@@ -9,7 +9,9 @@ With IM-DET and ``partial_from: first`` a restart's outcome depends only on its 
 random.  So for each arrangement (its start frame as the experiment renders repetition 0 with
 ``--frames once``) every (k, r, side) restart is simulated once, and a run's chance to be
 labelled corridor and its expected trials follow exactly for any schedule: a scheduled restart
-is one table cell, a drawn one the mean over k and r in [partial_rotations_min, _max].  Prints
+is one table cell, a drawn one the mean over k and r in [partial_rotations_min, _max].  The restarts
+aimed at openings (``simulate.partial_aim``) are not modelled: the tables and the expectations are of
+the schedule and the drawn restarts alone (``partial_aim: 0``).  Prints
 one line per rule: corridors and dead ends right (%), expected trials over corridor runs.
 """
 from __future__ import annotations
@@ -53,6 +55,7 @@ def restart_table(s0, sim, max_rotations: int = 10) -> RestartTable:
 
     check_tabled(sim)
     rng = np.random.default_rng(0)                           # DET: only the first restart's side is drawn
+    sim = replace(sim, limits=replace(sim.limits, partial_aim=0))   # the cells are the branch restarts themselves
     one = replace(sim, limits=replace(sim.limits, max_trials=1))
     first = one.run(s0, rng).trial_results[0]
     big = 2 * len(first.sequence) // 3 + 1

@@ -45,7 +45,7 @@ def test_each_cell_is_the_restart_the_reference_makes(start):
     assert len(good) > 10 and len(bad) > 10 and met[L_SIDE].sum() != met[R_SIDE].sum()   # one side gets out more
     cells = list(good[:: len(good) // 6][:6]) + list(bad[:: len(bad) // 6][:6])
     for side, r, k in cells:
-        lim = replace(sim.limits, max_trials=2, partial_turns=PartialTurns.ALTERNATE,
+        lim = replace(sim.limits, max_trials=2, partial_turns=PartialTurns.ALTERNATE, partial_aim=0,
                       partial_schedule=(((k + 0.5) / big, int(r)),))
         run = simulate_run(s0, sim.fm, sim.im, sim.condition, np.random.default_rng(_seed_for(side)),
                            sim.criterion, lim)
@@ -60,7 +60,7 @@ def test_the_expectation_is_what_the_runs_do(start, schedule):
     """300 runs of the compiled twin (the experiment's), the first 15 of them also of the scalar
     reference, run for run the same (the reference alone takes ~50x longer)."""
     sim, s0, table = start
-    lim = replace(sim.limits, partial_schedule=schedule)
+    lim = replace(sim.limits, partial_schedule=schedule, partial_aim=0)   # the tables model no aimed restart
     runs = [simulate_run_fast(s0, sim.fm, sim.im, sim.condition, np.random.default_rng(seed), sim.criterion, lim)
             for seed in range(300)]
     for seed, fast in enumerate(runs[:15]):
