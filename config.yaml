@@ -180,11 +180,14 @@ simulate:  # internal simulation and the experiment
   partial_rotations_min: 3  # PARTIAL restart: fewest rotations, drawn uniformly up to partial_rotations_max (paper Sect. 4.1.3: 3 and 3)
   partial_rotations_max: 7  # PARTIAL restart: most rotations (7 x 13.7 deg = 96 deg, about the right angle a side exit beside the entrance needs)
   partial_schedule: [[0.4, 6], [0.9, 6], [0.1, 6], [0.65, 6]]  # PARTIAL restart: [branch fraction 0-1 of the branch range, rotations] fixing the first restarts pair by pair (one to each side under alternate; 6 x 13.7 deg = 82 deg); the restarts after it draw ([]: every restart draws, the paper)
+  partial_aim: 4  # PARTIAL restart: the first restarts, at most this many, one per opening, widest first, aim at the openings the perceived state shows (a gap of partial_aim_gap_m or more in the ring of obstacles, not the mouth): branch where the first trial's pose sees the opening nearest, turn toward it; partial_schedule and the drawn restarts follow (0: off; only with partial_from: first); pta.simulate.aim_restarts
+  partial_aim_gap_m: 0.7  # PARTIAL restart: the least gap between obstacle surfaces, m, that partial_aim takes for an opening (0.70: the ground truth's passage disc)
   max_turns: 20  # corridor criterion: at most this many turns in a trial (paper Sect. 3.4: 20)
   max_turn_imbalance: 10  # corridor criterion: |left - right turns| at most this (paper Sect. 3.4: 10)
   max_w_px: null  # extra criterion, clearance: largest predicted w along the path, px (null: off)
   max_retreat_m: 0.1  # extra criterion: after a forward move, the dead-reckoned position along the initial heading at least -this, m (a way through does not go back out past the entrance, turned about or sideways; null: off)
   min_progress_m: 0.3  # extra criterion: dead-reckoned progress along the initial heading of a complete trial, m, at least this (null: off)
+  progress_from: mouth  # extra criteria: progress (min_progress_m) is measured from the start along the initial heading (start), or from the perceived mouth, the line through the nearest obstacle on each side, along its normal (mouth; retreat then along that normal too); pta.simulate.perceived_mouth
   max_net_rotation_deg: null  # extra criterion: |net rotation| of a complete trial, deg, at most this (null: off)
   clear_ahead_deg: 75.0  # through criterion: a trial meets the corridor criterion once every predicted obstacle is more than this many deg from straight ahead (and the end criteria hold); one that only survives max_steps does not (null: off, the paper's rule)
   trials_to_agree: 1  # a run is a corridor when this many trials met the criterion (paper: 1)

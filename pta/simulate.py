@@ -102,6 +102,8 @@ from pta.simulate_settings import CRITERION, LIMITS, table_fields
 
 __all__ = ["IMType", "AntiOscillation", "Restart", "PartialFrom", "PartialTurns", "Condition", "CONDITIONS",
            "CorridorCriterion", "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
+           "Mouth", "START", "perceived_mouth", "mouth_of", "crossed_mouth",
+           "aim_restarts", "aim_geometry",
            "net_rotation_deg", "simulate_run", "run_label"]
 
 F, L, R = int(Move.FORWARD), int(Move.LEFT), int(Move.RIGHT)
@@ -211,6 +213,9 @@ class CorridorCriterion:
       min_progress_m : the dead-reckoned progress along the initial heading, m, at least this
           (None: off); see :func:`progress_m`.
       max_net_rotation_deg : |final heading - initial heading|, deg, at most this (None: off).
+      progress_from : 'start' (progress along the initial heading from the start) or 'mouth'
+          (along the normal of the perceived mouth, from the mouth line; :func:`perceived_mouth`);
+          max_retreat_m is then measured along that normal from the start.
     Through (None: off, the paper's rule: a trial meets the criterion by surviving max_steps):
       clear_ahead_deg : the trial meets the criterion as soon as, after a move, every predicted
           obstacle lies more than this many degrees from straight ahead (the arrangement is
@@ -234,6 +239,8 @@ class CorridorCriterion:
             v = getattr(self, name)
             if v is not None and not math.isfinite(float(v)):
                 raise ValueError(f"{name}: expected a finite number or None, got {v!r}")
+        if self.progress_from not in ("start", "mouth"):
+            raise ValueError(f"progress_from: expected start or mouth, got {self.progress_from!r}")
         if self.clear_ahead_deg is not None and not 0.0 <= self.clear_ahead_deg < 180.0:
             raise ValueError(f"clear_ahead_deg: expected 0 <= deg < 180 or None, got {self.clear_ahead_deg!r}")
 
@@ -266,6 +273,10 @@ class Limits:
     partial_schedule : ((fraction, rotations), ...) for the first pairs of PARTIAL restarts,
         fraction in [0, 1] of the branch range, rotations >= 1 (module docstring, "Restart");
         empty (the paper): every restart draws.
+    partial_aim, partial_aim_gap_m : the first restarts (at most ``partial_aim``, one per opening)
+        aim at the openings of at least ``partial_aim_gap_m`` the initial state shows
+        (:func:`aim_restarts`; only with ``partial_from`` FIRST); the schedule and the drawn
+        restarts follow them.  0: off.
     The config's keys partial_rotations_min and partial_rotations_max make ``partial_rotations``.
     """
 
@@ -288,6 +299,9 @@ class Limits:
         object.__setattr__(self, "partial_schedule", _schedule(self.partial_schedule))
         if not math.isfinite(float(self.w_max)):
             raise ValueError(f"w_max: expected a finite number, got {self.w_max!r}")
+        _check_counts(self, ("partial_aim",), 0, "non-negative")
+        if not math.isfinite(float(self.partial_aim_gap_m)) or self.partial_aim_gap_m < 0:
+            raise ValueError(f"partial_aim_gap_m: expected a non-negative number, got {self.partial_aim_gap_m!r}")
         if not isinstance(self.collision_veto, (bool, np.bool_)):
             raise ValueError(f"collision_veto: expected true or false, got {self.collision_veto!r}")
 
@@ -368,13 +382,112 @@ def run_label(corridor: bool) -> str:
 
 
 # --------------------------------------------------------------------------- dead reckoning
-def progress_m(moves, step_m: float, turn_deg: float) -> float:
-    """Dead-reckoned progress along the initial heading, m, from the moves alone.
+def progress_m(moves, step_m: float, turn_deg: float, axis_deg: float = 0.0) -> float:
+    """Dead-reckoned progress along the initial heading (or along ``axis_deg``, deg CCW from it), m,
+    from the moves alone.
 
     Rotations turn on the spot by ``turn_deg`` (L +, R -); each forward move advances
-    ``step_m`` along the current heading: progress = sum over F of step_m cos(heading).
+    ``step_m`` along the current heading: progress = sum over F of step_m cos(heading - axis).
     """
-    return float(dead_reckon(moves, step_m, turn_deg)[-1, 0])
+    p = dead_reckon(moves, step_m, turn_deg)[-1]
+    if axis_deg == 0.0:
+        return float(p[0])
+    a = math.radians(axis_deg)
+    return float(p[0] * math.cos(a) + p[1] * math.sin(a))
+
+
+@dataclass(frozen=True)
+class Mouth:
+    """Where progress is measured from (``CorridorCriterion.progress_from``): ``axis_deg`` the
+    direction progress is measured along (deg CCW from the initial heading), ``offset_m`` how far
+    along it the way in lies ahead of the start (progress must pass it by ``min_progress_m``)."""
+
+    offset_m: float = 0.0
+    axis_deg: float = 0.0
+    line: tuple[float, float, float, float] = (math.nan, math.nan, math.nan, math.nan)   # (ahead, left) of the
+    # right and the left mouth obstacle, m: a start before the mouth (offset_m > 0) must cross the line between them
+
+
+def crossed_mouth(moves, step_m: float, turn_deg: float, line) -> bool:
+    """Whether the dead-reckoned path of ``moves`` crosses the segment ``line`` = (a_r, l_r, a_l, l_l)
+    (the mouth, start frame, m) on one of its forward moves; True when ``line`` is NaN (no mouth
+    ahead).  Written for both the reference and the compiled twin."""
+    ar, lr, al, ll = line[0], line[1], line[2], line[3]
+    if not ar == ar:
+        return True
+    ex = al - ar
+    ey = ll - lr
+    x = 0.0
+    y = 0.0
+    h = 0
+    for j in range(len(moves)):
+        m = moves[j]
+        if m == F:
+            nx = x + step_m * math.cos(math.radians(h * turn_deg))
+            ny = y + step_m * math.sin(math.radians(h * turn_deg))
+            s1 = ex * (y - lr) - ey * (x - ar)
+            s2 = ex * (ny - lr) - ey * (nx - ar)
+            if (s1 <= 0.0 < s2) or (s2 <= 0.0 < s1):
+                dx = nx - x
+                dy = ny - y
+                t1 = dx * (lr - y) - dy * (ar - x)
+                t2 = dx * (ll - y) - dy * (al - x)
+                if (t1 <= 0.0 <= t2) or (t2 <= 0.0 <= t1):
+                    return True
+            x = nx
+            y = ny
+        elif m == L:
+            h += 1
+        else:
+            h -= 1
+    return False
+
+
+START = Mouth()
+
+
+def perceived_mouth(s0, radius_m: float = 0.2, w_offset: float = 0.0, pan_w: int = 1571,
+                    max_axis_deg: float = 30.0) -> Mouth:
+    """The way in as the initial state shows it (``progress_from: mouth``).
+
+    Each obstacle is placed in the robot frame by its width and column (pta.geometry.robot_frame_xy);
+    the mouth is the nearest obstacle on the left and the nearest on the right.  Progress is measured
+    along the normal of the line through them, pointing ahead (at most ``max_axis_deg`` off the
+    heading), from that line: offset = the line's distance ahead of the start along the normal,
+    0 when the start lies on it or beyond (inside the mouth: progress from the start, as before).
+    When the line lies ahead of the start, a met trial must also cross it (:func:`crossed_mouth`):
+    a way that turns off before the mouth and leaves beside the arrangement did not go through it.
+    Without an obstacle on each side: the start frame (``START``).
+    """
+    from pta.geometry import robot_frame_xy
+
+    s0 = np.asarray(s0, np.float64).reshape(-1, 3)
+    s0 = s0[~np.isnan(s0).any(axis=1)]
+    if len(s0) < 2:
+        return START
+    xy = robot_frame_xy(s0[:, 0], s0[:, 1], radius_m, pan_w, w_offset)      # [0] ahead, [1] left
+    d = np.hypot(xy[:, 0], xy[:, 1])
+    left, right = xy[:, 1] > 0.0, xy[:, 1] <= 0.0
+    if not left.any() or not right.any():
+        return START
+    p_l = xy[left][np.argmin(d[left])]
+    p_r = xy[right][np.argmin(d[right])]
+    t = p_l - p_r                                       # along the mouth line, right to left
+    norm = math.hypot(t[0], t[1])
+    if norm < 1e-9:
+        return START
+    n = np.array([t[1], -t[0]]) / norm                  # its normal, pointing ahead when t points left
+    if n[0] < 0:
+        n = -n
+    axis = math.degrees(math.atan2(n[1], n[0]))
+    axis = max(-max_axis_deg, min(max_axis_deg, axis))
+    a = math.radians(axis)
+    n = np.array([math.cos(a), math.sin(a)])
+    offset = float(0.5 * (p_l + p_r) @ n)
+    if offset <= 0.0:
+        return Mouth(offset_m=0.0, axis_deg=float(axis))
+    return Mouth(offset_m=offset, axis_deg=float(axis),
+                 line=(float(p_r[0]), float(p_r[1]), float(p_l[0]), float(p_l[1])))
 
 
 def net_rotation_deg(moves, turn_deg: float) -> float:
@@ -382,6 +495,155 @@ def net_rotation_deg(moves, turn_deg: float) -> float:
     n_l = sum(1 for m in moves if int(m) == L)
     n_r = sum(1 for m in moves if int(m) == R)
     return (n_l - n_r) * turn_deg
+
+
+# --------------------------------------------------------------------------- restarts aimed at openings
+AIM_PUSH_M = 0.2        # an opening's target: its midpoint, this far outward (away from the obstacles' centroid)
+AIM_CLEAR_M = 0.45      # a branch pose "sees" an opening when no obstacle centre lies this close to the line to it
+AIM_MAX_ROT = 12        # rotations an aimed restart may make (12 x 13.7 = 164 deg)
+
+
+def aim_restarts(moves, n_moves, s0, geom, out):
+    """The restarts aimed at the openings the perceived state shows (``Limits.partial_aim``).
+
+    moves[:n_moves] : the run's first trial; s0 : (n, 3) the initial state; geom : (radius_m,
+    w_offset, pan_w, step_m, turn_deg, min_gap_m) floats; out : (m, 3) int64, filled with one
+    row (branch step k, rotations, side 0 left / 1 right) per aimed restart.  Returns the rows
+    filled (0 .. m).
+
+    Each obstacle is placed in the start's frame by its width and column; ordered by their angle
+    about the obstacles' centroid they make a ring, and each pair of neighbours a gap, its width
+    the distance of their centres less two radii.  A gap of at least ``min_gap_m`` is an opening,
+    except the mouth, the gap the line from the start to the centroid crosses before the
+    centroid.  Openings are taken widest first; for each, the branch step k in
+    {0, ..., floor(2 n / 3)} of the first trial (its pose dead-reckoned) whose line to the
+    opening passes no obstacle centre within AIM_CLEAR_M, and of those the nearest (else the
+    nearest of any); the rotations turn the heading at k toward the target (AIM_PUSH_M beyond
+    the midpoint), rounded, 1 .. AIM_MAX_ROT (openings needing none or more are skipped).
+    Written for both the reference and the compiled twin (pta.simulate_fast compiles this source).
+    """
+    radius, w_off, pan_w, step, turn, min_gap = geom[0], geom[1], geom[2], geom[3], geom[4], geom[5]
+    n = s0.shape[0]
+    if n < 3 or out.shape[0] == 0:
+        return 0
+    kk = pan_w / (2.0 * math.pi)
+    px = np.empty(n)
+    py = np.empty(n)
+    for i in range(n):
+        u = min(max((s0[i, 0] - w_off) / (2.0 * kk), 1e-6), math.pi / 2)
+        d = radius / math.sin(u)
+        a = -s0[i, 1] / kk
+        px[i] = d * math.cos(a)
+        py[i] = d * math.sin(a)
+    cx = px.sum() / n
+    cy = py.sum() / n
+    ang = np.empty(n)
+    for i in range(n):
+        ang[i] = math.atan2(py[i] - cy, px[i] - cx)
+    order = np.argsort(ang, kind="mergesort")
+    big = 2 * n_moves // 3 + 1
+    pos_x = np.zeros(big)
+    pos_y = np.zeros(big)
+    head = np.zeros(big)
+    x = 0.0
+    y = 0.0
+    h = 0
+    for j in range(big):
+        pos_x[j] = x
+        pos_y[j] = y
+        head[j] = h * turn
+        if j < n_moves:
+            if moves[j] == F:
+                x += step * math.cos(math.radians(h * turn))
+                y += step * math.sin(math.radians(h * turn))
+            elif moves[j] == L:
+                h += 1
+            else:
+                h -= 1
+    gaps = np.empty(n)
+    ia = np.empty(n, np.int64)
+    ib = np.empty(n, np.int64)
+    m = 0
+    for i in range(n):
+        a = order[i]
+        b = order[(i + 1) % n]
+        ex = px[b] - px[a]
+        ey = py[b] - py[a]
+        gap = math.hypot(ex, ey) - 2.0 * radius
+        if gap < min_gap:
+            continue
+        det = ex * cy - cx * ey                      # t (cx, cy) = p_a + v (ex, ey)
+        if abs(det) > 1e-12:
+            t = (ex * py[a] - ey * px[a]) / det
+            v = (cx * py[a] - cy * px[a]) / det
+            if 0.0 <= v <= 1.0 and t < 1.0:
+                continue                             # the mouth
+        gaps[m] = -gap
+        ia[m] = a
+        ib[m] = b
+        m += 1
+    rank = np.argsort(gaps[:m], kind="mergesort")    # widest first
+    filled = 0
+    for o in range(m):
+        if filled >= out.shape[0]:
+            break
+        a = ia[rank[o]]
+        b = ib[rank[o]]
+        mx = 0.5 * (px[a] + px[b])
+        my = 0.5 * (py[a] + py[b])
+        ex = px[b] - px[a]
+        ey = py[b] - py[a]
+        ln = math.hypot(ex, ey)
+        nx = ey / ln
+        ny = -ex / ln
+        if (mx - cx) * nx + (my - cy) * ny < 0.0:
+            nx = -nx
+            ny = -ny
+        tx = mx + AIM_PUSH_M * nx
+        ty = my + AIM_PUSH_M * ny
+        best_blocked = 2
+        best_dist = 0.0
+        best_k = -1
+        best_r = 0
+        best_side = 0
+        for k in range(big):
+            vx = tx - pos_x[k]
+            vy = ty - pos_y[k]
+            bear = math.degrees(math.atan2(vy, vx)) - head[k]
+            bear -= 360.0 * math.floor((bear + 180.0) / 360.0)      # wrapped into [-180, 180)
+            r = int(math.floor(abs(bear) / turn + 0.5))
+            if r < 1 or r > AIM_MAX_ROT:
+                continue
+            sx = mx - pos_x[k]
+            sy = my - pos_y[k]
+            l2 = sx * sx + sy * sy
+            blocked = 0
+            for i in range(n):
+                f = 0.0 if l2 == 0.0 else min(max(((px[i] - pos_x[k]) * sx + (py[i] - pos_y[k]) * sy) / l2, 0.0), 1.0)
+                if math.hypot(pos_x[k] + f * sx - px[i], pos_y[k] + f * sy - py[i]) < AIM_CLEAR_M:
+                    blocked = 1
+                    break
+            dist = math.hypot(vx, vy)
+            if blocked < best_blocked or (blocked == best_blocked and dist < best_dist):
+                best_blocked = blocked
+                best_dist = dist
+                best_k = k
+                best_r = r
+                best_side = 0 if bear > 0.0 else 1
+        if best_k >= 0:
+            out[filled, 0] = best_k
+            out[filled, 1] = best_r
+            out[filled, 2] = best_side
+            filled += 1
+    return filled
+
+
+def aim_geometry(fm: ForwardModel, criterion: "CorridorCriterion", limits: "Limits") -> np.ndarray:
+    """The ``geom`` array of :func:`aim_restarts`: the FM's obstacle radius and width offset (a
+    PaperFM: 0.20 m, 0), the panorama width, the dead reckoning's step and turn, the least opening."""
+    p = fm.params
+    return np.array([getattr(p, "radius_m", 0.2), getattr(p, "w_offset", 0.0), float(fm.pan_w),
+                     float(criterion.step_m), float(criterion.turn_deg), float(limits.partial_aim_gap_m)], np.float64)
 
 
 # --------------------------------------------------------------------------- the reference
@@ -402,7 +664,7 @@ class _Trial:
         self.im = 0
 
 
-def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits) -> TrialEnd | None:
+def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits, mouth: Mouth = START) -> TrialEnd | None:
     """The running criteria on the sequence and its last predicted state."""
     s = tr.states[-1]
     if tactile_one([o[0] for o in s], lim.w_max):
@@ -416,22 +678,25 @@ def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits) -> Tria
     if crit.max_w_px is not None and any(o[0] > crit.max_w_px for o in s):
         return TrialEnd.CLEARANCE
     if (crit.max_retreat_m is not None and tr.moves[-1] == F
-            and progress_m(tr.moves, crit.step_m, crit.turn_deg) < -crit.max_retreat_m):
+            and progress_m(tr.moves, crit.step_m, crit.turn_deg, mouth.axis_deg) < -crit.max_retreat_m):
         return TrialEnd.RETREAT
     return None
 
 
-def _through(tr: _Trial, crit: CorridorCriterion, clear_px: float) -> bool:
+def _through(tr: _Trial, crit: CorridorCriterion, clear_px: float, mouth: Mouth = START) -> bool:
     """The through criterion after the last move: everything behind and the end criteria hold."""
     if not clear_px == clear_px:                    # off (NaN)
         return False
-    return all(abs(o[1]) > clear_px for o in tr.states[-1]) and _end_violation(tr, crit) is None
+    return all(abs(o[1]) > clear_px for o in tr.states[-1]) and _end_violation(tr, crit, mouth) is None
 
 
-def _end_violation(tr: _Trial, crit: CorridorCriterion) -> TrialEnd | None:
-    """The end criteria on a complete sequence."""
-    if crit.min_progress_m is not None and progress_m(tr.moves, crit.step_m, crit.turn_deg) < crit.min_progress_m:
+def _end_violation(tr: _Trial, crit: CorridorCriterion, mouth: Mouth = START) -> TrialEnd | None:
+    """The end criteria on a complete sequence (progress from ``mouth``)."""
+    if (crit.min_progress_m is not None and progress_m(tr.moves, crit.step_m, crit.turn_deg, mouth.axis_deg)
+            - mouth.offset_m < crit.min_progress_m):
         return TrialEnd.PROGRESS
+    if crit.min_progress_m is not None and not crossed_mouth(tr.moves, crit.step_m, crit.turn_deg, mouth.line):
+        return TrialEnd.PROGRESS                    # a start before the mouth: the way did not go in by it
     if (crit.max_net_rotation_deg is not None
             and abs(net_rotation_deg(tr.moves, crit.turn_deg)) > crit.max_net_rotation_deg):
         return TrialEnd.NET_ROTATION
@@ -461,7 +726,7 @@ def _veto_turn(prev: int, q: np.ndarray | None, rng: np.random.Generator) -> int
 
 
 def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condition,
-           crit: CorridorCriterion, lim: Limits, rng: np.random.Generator) -> TrialEnd:
+           crit: CorridorCriterion, lim: Limits, rng: np.random.Generator, mouth: Mouth = START) -> TrialEnd:
     """Run one trial on ``tr`` (which may hold a reused prefix) and say why it ended."""
     clear_px = crit.clear_px(fm.pan_w)
 
@@ -471,8 +736,8 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
             tr.fm += 1
         tr.moves.append(m)
         tr.states.append(state)
-        bad = _running_violation(tr, crit, lim)
-        if bad is None and _through(tr, crit, clear_px):
+        bad = _running_violation(tr, crit, lim, mouth)
+        if bad is None and _through(tr, crit, clear_px, mouth):
             return TrialEnd.MET                      # through: the trial ends here
         return bad
 
@@ -526,10 +791,19 @@ def _trial(tr: _Trial, forced: Sequence[int], fm: ForwardModel, im, cond: Condit
             bad = push(m)
         if bad is not None:
             return bad
-    bad = _end_violation(tr, crit)
+    bad = _end_violation(tr, crit, mouth)
     if bad is None and crit.clear_ahead_deg is not None:
         bad = TrialEnd.NOT_CLEAR                     # survived, but never through
     return TrialEnd.MET if bad is None else bad
+
+
+def mouth_of(s0, fm: ForwardModel, criterion: CorridorCriterion) -> Mouth:
+    """Where a run measures progress from: the start, or the perceived mouth
+    (``criterion.progress_from``; :func:`perceived_mouth` with the FM's obstacle geometry)."""
+    if criterion.progress_from != "mouth":
+        return START
+    p = fm.params
+    return perceived_mouth(s0, getattr(p, "radius_m", 0.2), getattr(p, "w_offset", 0.0), fm.pan_w)
 
 
 def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: Condition,
@@ -545,16 +819,34 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
     """
     s0 = np.asarray(s0, np.float64).reshape(-1, 3)
     start = [tuple(float(v) for v in row) for row in s0 if not np.isnan(row).any()]
+    mouth = mouth_of(s0, fm, criterion)
     trials: list[TrialResult] = []
     prev: _Trial | None = None                      # the trial the next PARTIAL restart branches from
     turn = F                                        # the last PARTIAL restart's direction
     lo, hi = limits.partial_rotations
     met = 0
+    aims = np.zeros((0, 3), np.int64)                 # the restarts aimed at openings (after the first trial)
+    n_aims = 0
     while len(trials) < limits.max_trials:
         forced: list[int] = []
         if condition.restart == Restart.PARTIAL and prev is not None:
             n = len(prev.moves)
-            stage = (len(trials) - 1) // 2                 # restarts 1, 2 -> stage 0; 3, 4 -> 1; ...
+            j = len(trials) - n_aims                       # the restart's number after the aimed ones
+            if j <= 0:
+                k, n_rot, side = (int(v) for v in aims[len(trials) - 1])
+                turn = L if side == 0 else R
+                forced = [turn] * n_rot
+                if j == 0:
+                    turn = F                               # the restarts after the aimed ones start afresh
+                tr = _Trial(prev.moves[:k], prev.states[:k + 1])
+                end = _trial(tr, forced, fm, im, condition, criterion, limits, rng, mouth)
+                trials.append(TrialResult(format_moves(tr.moves), end, tr.fm, tr.im))
+                if end == TrialEnd.MET:
+                    met += 1
+                    if met >= criterion.trials_to_agree:
+                        break
+                continue
+            stage = (j - 1) // 2                           # restarts 1, 2 -> stage 0; 3, 4 -> 1; ...
             fixed = stage < len(limits.partial_schedule)
             if fixed:
                 frac, n_rot = limits.partial_schedule[stage]
@@ -571,8 +863,12 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
             tr = _Trial(prev.moves[:k], prev.states[:k + 1])
         else:
             tr = _Trial([], [start])
-        end = _trial(tr, forced, fm, im, condition, criterion, limits, rng)
+        end = _trial(tr, forced, fm, im, condition, criterion, limits, rng, mouth)
         trials.append(TrialResult(format_moves(tr.moves), end, tr.fm, tr.im))
+        if prev is None and limits.partial_aim > 0 and limits.partial_from == PartialFrom.FIRST:
+            aims = np.zeros((limits.partial_aim, 3), np.int64)
+            n_aims = aim_restarts(np.asarray(tr.moves, np.int64), len(tr.moves), np.asarray(start, np.float64).reshape(-1, 3),
+                                  aim_geometry(fm, criterion, limits), aims)
         if prev is None or limits.partial_from == PartialFrom.PREVIOUS:
             prev = tr
         if end == TrialEnd.MET:

@@ -39,8 +39,10 @@ The first call in a fresh process without a cache compiles (seconds; see tools/b
 """
 from __future__ import annotations
 
+import inspect
 import logging
 import math
+import zlib
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -49,8 +51,9 @@ from numba import njit
 
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.moves import Move, format_moves
-from pta.simulate import (AntiOscillation, Condition, CorridorCriterion, IMType, Limits, PartialFrom, PartialTurns,
-                          Restart, RunResult, TrialEnd, TrialResult, run_label, simulate_run)
+from pta.simulate import (START, AntiOscillation, Condition, CorridorCriterion, IMType, Limits, Mouth, PartialFrom,
+                          PartialTurns, Restart, RunResult, TrialEnd, TrialResult, aim_geometry, aim_restarts, crossed_mouth, mouth_of,
+                          run_label, simulate_run)
 from pta.simulate_settings import LAYOUT_CODE, SLOTS, by_key, pack
 
 __all__ = ["CircleSpanIM", "span_arrays_of", "simulate_run_fast", "simulate_runs", "spawn_generators"]
@@ -83,11 +86,20 @@ _S_MAX_TURNS, _S_MAX_IMB, _S_MAX_W = SLOTS["max_turns"], SLOTS["max_turn_imbalan
 _S_MAX_BACK, _S_MIN_PROG, _S_MAX_ROT = SLOTS["max_retreat_m"], SLOTS["min_progress_m"], SLOTS["max_net_rotation_deg"]
 _S_AGREE, _S_STEP, _S_TURN = SLOTS["trials_to_agree"], SLOTS["step_m"], SLOTS["turn_deg"]
 _S_W_MAX, _S_CLEAR_PX, _S_LAYOUT = len(SLOTS), len(SLOTS) + 1, len(SLOTS) + 2   # Limits.w_max, clear_px, layout
+_S_MOUTH_M, _S_AXIS_DEG = len(SLOTS) + 3, len(SLOTS) + 4   # the run's pta.simulate.Mouth (offset, axis)
+_S_MOUTH_LINE = len(SLOTS) + 5                             # and its line, 4 slots (NaN: none)
+_crossed_mouth = njit(cache=True)(crossed_mouth)           # the reference's source, compiled
+_S_SOURCE = len(SLOTS) + 9                                 # the CRC of the two functions below' source
+_S_AIM = SLOTS["partial_aim"]
+_aim_restarts = njit(cache=True)(aim_restarts)             # the reference's source, compiled
 _FIRST = float(by_key()["partial_from"].choices.index(PartialFrom.FIRST.value))     # a choice's slot value
 _ALTERNATE = float(by_key()["partial_turns"].choices.index(PartialTurns.ALTERNATE.value))
 # Compiled in, so that a cached compilation made for another table's layout refuses to run (numba's
 # cache sees changes to this file, not to pta/simulate_settings.py).
 _LAYOUT = LAYOUT_CODE
+# Likewise for the reference's functions compiled into _run (aim_restarts, crossed_mouth): numba's cache of _run
+# sees changes to this file, not to pta/simulate.py, so the source they were compiled from is checked too.
+_SOURCE = float(zlib.crc32((inspect.getsource(aim_restarts) + inspect.getsource(crossed_mouth)).encode()))
 
 
 class FmArrays(NamedTuple):
@@ -117,6 +129,7 @@ class RunSettings(NamedTuple):
     cr: np.ndarray            # the settings array (slots _S_* above)
     sched_f: np.ndarray       # (n_stages,) Limits.partial_schedule's fractions
     sched_r: np.ndarray       # (n_stages,) and rotations
+    aim_geom: np.ndarray      # (6,) pta.simulate.aim_geometry
 
 
 class TrialsOut(NamedTuple):
@@ -421,7 +434,7 @@ def _checked(states, moves, t, n, n_l, n_r, cr):
     if cr[_S_MAX_W] == cr[_S_MAX_W] and _collides(states[t], n, cr[_S_MAX_W]):
         return _CLEARANCE
     if (cr[_S_MAX_BACK] == cr[_S_MAX_BACK] and moves[t - 1] == _F
-            and _progress(moves, t, cr[_S_STEP], cr[_S_TURN]) < -cr[_S_MAX_BACK]):
+            and _progress(moves, t, cr[_S_STEP], cr[_S_TURN], cr[_S_AXIS_DEG]) < -cr[_S_MAX_BACK]):
         return _RETREAT
     if not cr[_S_CLEAR_PX] == cr[_S_CLEAR_PX]:            # through criterion off (NaN)
         return _RUNNING
@@ -463,12 +476,12 @@ def _append_forward(states, moves, t, n, ahead, n_l, n_r, cr):
 
 
 @njit(cache=True)
-def _progress(moves, t, step_m, turn_deg):
-    """pta.simulate.progress_m of moves[:t], m."""
+def _progress(moves, t, step_m, turn_deg, axis_deg):
+    """pta.simulate.progress_m of moves[:t] along axis_deg, m."""
     heading, p = 0, 0.0
     for a in range(t):
         if moves[a] == _F:
-            p += step_m * math.cos(heading * turn_deg * (math.pi / 180.0))
+            p += step_m * math.cos((heading * turn_deg - axis_deg) * (math.pi / 180.0))
         else:
             heading += 1 if moves[a] == _L else -1
     return p
@@ -477,7 +490,11 @@ def _progress(moves, t, step_m, turn_deg):
 @njit(cache=True)
 def _end(moves, t, cr):
     """The end criteria of a complete sequence (pta.simulate._end_violation): its TrialEnd, or _MET."""
-    if cr[_S_MIN_PROG] == cr[_S_MIN_PROG] and _progress(moves, t, cr[_S_STEP], cr[_S_TURN]) < cr[_S_MIN_PROG]:
+    if (cr[_S_MIN_PROG] == cr[_S_MIN_PROG]
+            and _progress(moves, t, cr[_S_STEP], cr[_S_TURN], cr[_S_AXIS_DEG]) - cr[_S_MOUTH_M] < cr[_S_MIN_PROG]):
+        return _PROGRESS
+    if cr[_S_MIN_PROG] == cr[_S_MIN_PROG] and not _crossed_mouth(moves[:t], cr[_S_STEP], cr[_S_TURN],
+                                                                  cr[_S_MOUTH_LINE:_S_MOUTH_LINE + 4]):
         return _PROGRESS
     if cr[_S_MAX_ROT] == cr[_S_MAX_ROT]:
         n_l, n_r = _turns(moves, t)
@@ -492,7 +509,7 @@ def _run(s0, fm, im, st, rng, out):
     RunSettings, rng the run's generator; fills ``out`` (TrialsOut) per trial and returns
     (trials, met), or (-1, 0) when ``st.cr`` was packed for another layout than this compilation's."""
     cr = st.cr
-    if cr[_S_LAYOUT] != _LAYOUT:
+    if cr[_S_LAYOUT] != _LAYOUT or cr[_S_SOURCE] != _SOURCE:
         return -1, 0
     max_steps, max_trials, max_im = int(cr[_S_MAX_STEPS]), int(cr[_S_MAX_TRIALS]), int(cr[_S_MAX_IM])
     from_first, alternate = cr[_S_FROM] == _FIRST, cr[_S_TURNS_RULE] == _ALTERNATE
@@ -506,6 +523,9 @@ def _run(s0, fm, im, st, rng, out):
     first_states = np.empty((max_steps + 1, n, 3) if from_first else (0, n, 3))
     first_moves = np.zeros(max_steps if from_first else 0, np.int64)
     first_t = 0
+    n_aim_max = int(cr[_S_AIM])
+    aims = np.zeros((n_aim_max, 3), np.int64)
+    n_aims = 0
     turn = _F                                              # the last restart's direction (F: none yet)
     q = np.empty(3)
     ps = np.empty((prefix.shape[1], 3 * n + 1), np.int64)
@@ -519,21 +539,28 @@ def _run(s0, fm, im, st, rng, out):
         if st.partial and trials > 0:
             if from_first:
                 t = first_t
-            stage = (trials - 1) // 2                      # the schedule's pair of restarts
-            fixed = stage < st.sched_f.shape[0]
-            if fixed:
-                k = min(int(st.sched_f[stage] * (2 * t // 3 + 1)), 2 * t // 3)
+            j = trials - n_aims                            # the restart's number after the aimed ones
+            if j <= 0:                                     # aimed at an opening (pta.simulate.aim_restarts)
+                k = aims[trials - 1, 0]
+                n_forced = aims[trials - 1, 1]
+                forced = _L if aims[trials - 1, 2] == 0 else _R
+                turn = _F if j == 0 else forced            # the restarts after the aimed ones start afresh
             else:
-                k = int(rng.random() * (2 * t // 3 + 1))   # branch step in {0, ..., floor(2n/3)}
-            if alternate and turn != _F:
-                turn = _R if turn == _L else _L
-            else:
-                turn = _L if rng.random() < 0.5 else _R
-            forced = turn
-            if fixed:
-                n_forced = st.sched_r[stage]
-            else:
-                n_forced = rot_lo + int(rng.random() * (rot_hi - rot_lo + 1)) if rot_lo < rot_hi else rot_lo
+                stage = (j - 1) // 2                       # the schedule's pair of restarts
+                fixed = stage < st.sched_f.shape[0]
+                if fixed:
+                    k = min(int(st.sched_f[stage] * (2 * t // 3 + 1)), 2 * t // 3)
+                else:
+                    k = int(rng.random() * (2 * t // 3 + 1))   # branch step in {0, ..., floor(2n/3)}
+                if alternate and turn != _F:
+                    turn = _R if turn == _L else _L
+                else:
+                    turn = _L if rng.random() < 0.5 else _R
+                forced = turn
+                if fixed:
+                    n_forced = st.sched_r[stage]
+                else:
+                    n_forced = rot_lo + int(rng.random() * (rot_hi - rot_lo + 1)) if rot_lo < rot_hi else rot_lo
             if from_first:                                 # the first trial's prefix, copied back
                 states[:k + 1] = first_states[:k + 1]
                 moves[:k] = first_moves[:k]
@@ -601,6 +628,8 @@ def _run(s0, fm, im, st, rng, out):
             first_states[:t + 1] = states[:t + 1]
             first_moves[:t] = moves[:t]
             first_t = t
+            if st.partial and n_aim_max > 0:
+                n_aims = _aim_restarts(first_moves, first_t, s0, st.aim_geom, aims)
         out.end[trials] = end
         out.fm[trials] = n_fm
         out.im[trials] = n_im
@@ -633,10 +662,12 @@ def _fm_arrays(fm: ForwardModel) -> FmArrays:
     return FmArrays(kind, coef, rot, float(p.pan_w), corr)
 
 
-def _settings_array(c: CorridorCriterion, limits: Limits, pan_w: int) -> np.ndarray:
+def _settings_array(c: CorridorCriterion, limits: Limits, pan_w: int, mouth: Mouth = START) -> np.ndarray:
     """The ``cr`` array of the compiled run: the table's scalar settings (:func:`pta.simulate_settings.pack`),
-    then the tactile threshold, ``clear_ahead_deg`` as a panorama offset (NaN: off) and the layout code."""
-    return np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE]])
+    then the tactile threshold, ``clear_ahead_deg`` as a panorama offset (NaN: off), the layout code
+    and the run's mouth (:func:`pta.simulate.mouth_of`: offset, axis)."""
+    return np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE,
+                                             float(mouth.offset_m), float(mouth.axis_deg), *mouth.line, _SOURCE]])
 
 
 _NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0, 1571, 214, 1, 1]))
@@ -685,13 +716,19 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
                     fm=np.zeros(mt, np.int64), im=np.zeros(mt, np.int64))
     im_arrays = ImArrays(_IM_CODE[condition.im], *(_NO_IM if spans is None else spans))
     settings = RunSettings(ao=_AO_CODE[condition.anti_oscillation], partial=condition.restart == Restart.PARTIAL,
-                           cr=_settings_array(criterion, limits, fm.pan_w),
+                           cr=_settings_array(criterion, limits, fm.pan_w, mouth_of(s0, fm, criterion)),
                            sched_f=np.array([f for f, _ in limits.partial_schedule], np.float64),
-                           sched_r=np.array([r for _, r in limits.partial_schedule], np.int64))
+                           sched_r=np.array([r for _, r in limits.partial_schedule], np.int64),
+                           aim_geom=aim_geometry(fm, criterion, limits))
+    state = rng.bit_generator.state
     trials, met = _run(s0, _fm_arrays(fm), im_arrays, settings, rng, out)
+    if trials < 0:                                         # a stale cache: compile afresh once
+        _run.recompile()
+        rng.bit_generator.state = state
+        trials, met = _run(s0, _fm_arrays(fm), im_arrays, settings, rng, out)
     if trials < 0:
         raise RuntimeError("pta.simulate_fast: the compiled code in numba's cache was built for another layout of "
-                           "pta/simulate_settings.py; delete the cache (pta/__pycache__/simulate_fast.*.nbi and "
+                           "pta/simulate_settings.py or another pta.simulate.aim_restarts / crossed_mouth; delete the cache (pta/__pycache__/simulate_fast.*.nbi and "
                            ".nbc, or NUMBA_CACHE_DIR's) and run again")
     results = tuple(TrialResult(format_moves(out.moves[i, :out.length[i]]), TrialEnd(int(out.end[i])),
                                 int(out.fm[i]), int(out.im[i])) for i in range(trials))

@@ -88,9 +88,6 @@ def _states_14(cfg) -> tuple[np.ndarray, ...]:
     seed 301, made in memory by tools.gen_arrangements), frame seed 0; at least 8 of them."""
     if id(cfg) in _STATES_14:
         return _STATES_14[id(cfg)][1]
-    import tempfile
-    from pathlib import Path
-
     from robot.perception import Perception
     from robot.simulation import perceive_start
     from tools.gen_arrangements import generate_all
