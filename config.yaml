@@ -155,6 +155,12 @@ supervisor:  # the supervisor (run)
   min_headway_m: 0.0  # a met trial is a way on when its dead-reckoned end lies at least this far ahead of the entrance, along the heading the robot had there (the supervisor's own check, on top of the simulate section's criterion)
   mouth_m: 1.0  # the mouth's half-width: a met trial that ends behind the entrance line is still a way on when its path keeps this far from the entrance point (out through a side gap; the way back out of the mouth passes closer). The generated arrangements' mouth obstacles stand 0.6-1.15 m from the start
   dead_end_cycles: 3  # once the robot has entered (a corridor at the entrance), it turns away only after this many dead-end cycles in a row; until then it drives the best way on or collision-free prefix
+  entrance_frame: mouth  # the entrance frame of the supervisor's checks (robot/supervisor/policy.py): mouth (the arrangement's, from the mouth perceived at the entrance: the widest gap in bearing between two obstacles) or start (the robot's pose at the entrance)
+  remember_exits: true  # once in, remember the ends of ways on as exits (entrance frame); a blind cycle heads for the nearest open one and the robot turns away only when none is open
+  exit_merge_m: 0.5  # a way on ending within this of a remembered exit is that exit, m
+  exit_closed_m: 0.45  # a remembered exit is shown closed when a perceived obstacle's centre stands within this of it, m
+  exit_reached_m: 0.3  # a remembered exit is reached when the robot is within this of it, m
+  exit_stall_cycles: 3  # a remembered exit is given up after this many blind cycles in a row that do not bring the robot 5 cm closer to it
   schedule_inside: false  # keep simulate.partial_schedule after entering (false: once the robot has entered, every PARTIAL restart draws; the schedule is chosen for the view from the entrance, and inside a cycle's runs must differ to find a way on)
   drop_after_move: 0  # frames always dropped after a move (a capture card's buffer depth; 0 for the simulated camera)
   fresh_frame_tries: 5  # after a move, frames grabbed at most until one is newer than the end of the motion (then a camera fault)

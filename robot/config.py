@@ -355,6 +355,18 @@ class SupervisorConfig:
     dead_end_cycles: int = _f(3, "once the robot has entered (a corridor at the entrance), it turns away only after "
                                  "this many dead-end cycles in a row; until then it drives the best way on or "
                                  "collision-free prefix", lo=1, hi=1000)
+    entrance_frame: str = _f("mouth", "the entrance frame of the supervisor's checks (robot/supervisor/policy.py): mouth (the "
+                                      "arrangement's, from the mouth perceived at the entrance: the widest gap in bearing "
+                                      "between two obstacles) or start (the robot's pose at the entrance)",
+                             choices=("mouth", "start"))
+    remember_exits: bool = _f(True, "once in, remember the ends of ways on as exits (entrance frame); a blind cycle heads "
+                                    "for the nearest open one and the robot turns away only when none is open")
+    exit_merge_m: float = _f(0.5, "a way on ending within this of a remembered exit is that exit, m", lo=0.0, hi=10.0)
+    exit_closed_m: float = _f(0.45, "a remembered exit is shown closed when a perceived obstacle's centre stands within "
+                                    "this of it, m", lo=0.0, hi=10.0)
+    exit_reached_m: float = _f(0.3, "a remembered exit is reached when the robot is within this of it, m", lo=0.0, hi=10.0)
+    exit_stall_cycles: int = _f(3, "a remembered exit is given up after this many blind cycles in a row that do not "
+                                   "bring the robot 5 cm closer to it", lo=1, hi=1000)
     schedule_inside: bool = _f(False, "keep simulate.partial_schedule after entering (false: once the robot has "
                                       "entered, every PARTIAL restart draws; the schedule is chosen for the view "
                                       "from the entrance, and inside a cycle's runs must differ to find a way on)")

@@ -9,7 +9,7 @@ world's ground truth judges it (:func:`judge`): a corridor counts when the robot
 away), never got through and never touched one -- at the entrance (the first cycle's affordance
 dead_end: the paper's classification) or after it had entered (robot/supervisor/policy.py), the
 two counted apart.  Prints one line per arrangement (labels c/d, plans: e enter, w way on,
-p prefix, - wait, t turn away), the shares, the collisions and the time of the pass.
+p prefix, x toward a remembered exit, - wait, t turn away), the shares, the collisions and the time of the pass.
 A measurement, not a test: minutes, not seconds.
 
     python -m tools.drive_share --only corridor-04,dead_end-09 --pictures /tmp/pics   # a few, with pictures
@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 
-PLAN_LETTERS = {"enter": "e", "way_on": "w", "prefix": "p", "wait": "-", "turn_away": "t", "none": "n"}
+PLAN_LETTERS = {"enter": "e", "way_on": "w", "prefix": "p", "wait": "-", "turn_away": "t", "none": "n", "exit": "x"}
 
 
 def judge(truth: str, s: dict) -> tuple[bool, str]:

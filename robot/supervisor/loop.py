@@ -133,7 +133,10 @@ class Supervisor:
         self._plan = None
         self._label = None
         crit = simulation.criterion
-        self.policy = DrivePolicy(self.sup, crit.step_m, crit.turn_deg)
+        fmp = getattr(getattr(simulation, "fm", None), "params", None)
+        radius = float(getattr(fmp, "radius_m", cfg.world.obstacle_diameter_m / 2.0))
+        self.policy = DrivePolicy(self.sup, crit.step_m, crit.turn_deg, radius_m=radius, pan_w=cfg.perception.pan_w,
+                                  w_offset=float(getattr(fmp, "w_offset", 0.0)))
         self._clear = False
         self._handlers = {State.STARTING: lambda: ("started", "supervisor up"),
                           State.CONNECTING: self._connecting, State.CAPTURING: self._capturing,
@@ -293,7 +296,7 @@ class Supervisor:
         if self.policy.committed and not self.sup.schedule_inside:
             sim = sim.drawn_restarts()
         runs = [sim.run(self._s0, self.rng) for _ in range(self.sup.runs_per_cycle)]
-        self._plan = plan = self.policy.decide(runs)
+        self._plan = plan = self.policy.decide(runs, self._s0)
         self._result = runs[max(plan.run, 0)]
         self._label = plan.label
         self.record.labels.append(self._label)

@@ -38,10 +38,11 @@ runs per cycle are more chances where the first trial finds nothing, not indepen
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field  # noqa: F401
 
 import numpy as np
 
+from pta.geometry import PAN_W, robot_frame_xy
 from pta.moves import dead_reckon
 from pta.simulate import RunResult, TrialEnd
 
@@ -54,7 +55,8 @@ class Plan:
 
     label : the cycle's affordance, 'corridor' or 'dead_end'.
     moves : the moves to execute now ('FFL...'), at most steps_per_cycle unless turning away.
-    kind : 'enter' (entrance, corridor), 'way_on' (committed: a met trial), 'prefix' (committed:
+    kind : 'enter' (entrance, corridor), 'way_on' (committed: a met trial), 'exit' (committed, blind: toward a
+        remembered exit), 'prefix' (committed:
         no way on, the best collision-free prefix), 'wait' (committed, no way on, nothing makes
         headway: stand and look again), 'turn_away' (a dead end), 'none' (act: none).
     turn_away : the moves are the turn away from a dead end.
@@ -79,18 +81,86 @@ def collision_free_prefix(trial) -> str:
     return seq[:-1] if trial.end == TrialEnd.COLLISION else seq
 
 
+@dataclass
+class SeenExit:
+    """An exit the robot has seen: the end of a way on, entrance frame, m (:meth:`DrivePolicy.decide`).
+
+    best_m : the closest the robot has come to it at a blind cycle; stalls : blind cycles in a row
+    without getting ``EXIT_PROGRESS_M`` closer or with nothing to drive towards it (progressed: the
+    last blind cycle came closer); closed : shown closed (an obstacle perceived on it,
+    or ``exit_stall_cycles`` stalls), reached : the robot came within ``exit_reached_m``.
+    """
+
+    xy: np.ndarray
+    seen: int = 1
+    best_m: float = math.inf
+    stalls: int = 0
+    closed: bool = False
+    reached: bool = False
+    progressed: bool = False
+
+    @property
+    def open(self) -> bool:
+        return not (self.closed or self.reached)
+
+
+EXIT_PROGRESS_M = 0.05   # a blind cycle that brings the robot this much closer to its exit is no stall
+
+
+def perceived_xy(s0, radius_m: float, pan_w: int, w_offset: float) -> np.ndarray:
+    """(n, 2) the centres of the perceived obstacles s0 (n, 3) (w, x, y) px in the robot frame, m
+    ([0] ahead, [1] to the left): pta.geometry.robot_frame_xy."""
+    s0 = np.asarray(s0, float).reshape(-1, 3)
+    return robot_frame_xy(s0[:, 0], s0[:, 1], radius_m, pan_w, w_offset).reshape(-1, 2)
+
+
+def perceived_mouth(pts: np.ndarray, min_gap_deg: float = 60.0):
+    """The arrangement's mouth from the perceived obstacle centres ``pts`` (n, 2), robot frame, m:
+    (midpoint (2,), axis (2,) unit, into the arrangement, half-width m), or None.
+
+    An arrangement is a wall of obstacles open on one side; seen from before or inside its mouth, the
+    widest gap in bearing between two obstacles adjacent in bearing is the mouth (the robot stands
+    in it or before it; a gap in the wall is far and subtends less).  Its two obstacles are the mouth
+    obstacles, the axis is the normal to the line through them, on the side of the obstacles' centroid.
+    None when fewer than two obstacles are seen or the widest gap is under ``min_gap_deg`` (the robot
+    is surrounded: no mouth to tell)."""
+    pts = np.asarray(pts, float).reshape(-1, 2)
+    if len(pts) < 2:
+        return None
+    b = np.arctan2(pts[:, 1], pts[:, 0])
+    order = np.argsort(b)
+    bs = b[order]
+    gaps = np.diff(np.append(bs, bs[0] + 2.0 * math.pi))
+    i = int(np.argmax(gaps))
+    if math.degrees(gaps[i]) < min_gap_deg:
+        return None
+    a, c = pts[order[i]], pts[order[(i + 1) % len(pts)]]
+    mid, u = (a + c) / 2.0, c - a
+    length = float(np.hypot(*u))
+    if length < 1e-9:
+        return None
+    n = np.array([-u[1], u[0]]) / length
+    if float(np.dot(pts.mean(axis=0) - mid, n)) < 0.0:
+        n = -n
+    return mid, n, length / 2.0
+
+
 class DrivePolicy:
     """The entrance decision and the navigation inside (module docstring).
 
-    sup : robot.config.SupervisorConfig (runs_per_cycle, corridor_runs, min_headway_m,
-        dead_end_cycles, steps_per_cycle, turn_away_deg, act).
+    sup : robot.config.SupervisorConfig (runs_per_cycle, corridor_runs, min_headway_m, mouth_m,
+        dead_end_cycles, steps_per_cycle, turn_away_deg, act, entrance_frame, remember_exits, exit_*).
     step_m, turn_deg : the dead reckoning of one executed forward move (m) and rotation (deg):
         the simulation criterion's calibration, so imagined and executed moves reckon alike.
+    radius_m, pan_w, w_offset : how a perceived (w, x) gives an obstacle's centre
+        (pta.geometry.robot_frame_xy): the FM's obstacle radius, panorama width, width offset.
     """
 
-    def __init__(self, sup, step_m: float, turn_deg: float):
+    def __init__(self, sup, step_m: float, turn_deg: float, radius_m: float = 0.2, pan_w: int = PAN_W,
+                 w_offset: float = 0.0):
         self.sup = sup
         self.step_m, self.turn_deg = float(step_m), float(turn_deg)
+        self.radius_m, self.pan_w, self.w_offset = float(radius_m), int(pan_w), float(w_offset)
         self.reset()
 
     # ------------------------------------------------------------------ the pose
@@ -99,8 +169,35 @@ class DrivePolicy:
         self.committed = False
         self.xy = np.zeros(2)          # m, entrance frame
         self.k = 0                     # net left turns since the entrance
+        self.h0 = 0.0                  # the heading at the frame's start, rad (0: the frame is the robot's own)
+        self.mouth_half = None         # the perceived mouth's half-width, m (None: supervisor.mouth_m)
+        self.framed = False            # the frame was set from a perceived mouth
+        self.exits: list[SeenExit] = []
         self.dead_ends = 0             # dead-end cycles in a row while committed
         self._reset_after = None       # a turn away was planned: its moves end the frame (value: committed after)
+
+    def set_frame(self, s0) -> bool:
+        """At an entrance: the entrance frame becomes the arrangement's, from the perceived obstacles
+        s0 (:func:`perceived_mouth`): origin the mouth's midpoint, [0] along its axis into the
+        arrangement; the robot's pose in it from where it sees the mouth.  Without a perceived mouth
+        (or ``entrance_frame: start``) the frame stays the robot's own pose.  Returns whether it was set."""
+        if getattr(self.sup, "entrance_frame", "start") != "mouth" or s0 is None:
+            return False
+        m = perceived_mouth(perceived_xy(s0, self.radius_m, self.pan_w, self.w_offset))
+        if m is None:
+            return False
+        mid, n, half = m
+        e_l = np.array([-n[1], n[0]])
+        self.xy = np.array([-float(np.dot(mid, n)), -float(np.dot(mid, e_l))])
+        self.h0 = math.atan2(-float(n[1]), float(n[0]))
+        self.k = 0
+        self.mouth_half = half
+        self.framed = True
+        return True
+
+    def heading(self) -> float:
+        """The robot's heading in the entrance frame, rad (0: along its axis, + to the left)."""
+        return self.h0 + math.radians(self.k * self.turn_deg)
 
     def executed(self, moves: str) -> None:
         """Dead-reckon executed moves ('FLR' letters) onto the pose; after a turn away (all of it or
@@ -115,26 +212,56 @@ class DrivePolicy:
         self.xy = self.end_of(moves)
         self.k += moves.count("L") - moves.count("R")
 
+    def _rot(self, pts: np.ndarray) -> np.ndarray:
+        h = self.heading()
+        c, s = math.cos(h), math.sin(h)
+        return pts @ np.array([[c, s], [-s, c]])
+
     def path_of(self, moves: str) -> np.ndarray:
         """(len(moves) + 1, 2) the dead-reckoned path of ``moves`` from the present pose, entrance frame, m."""
-        d = dead_reckon(moves, self.step_m, self.turn_deg)
-        h = math.radians(self.k * self.turn_deg)
-        c, s = math.cos(h), math.sin(h)
-        return self.xy + d @ np.array([[c, s], [-s, c]])
+        return self.xy + self._rot(dead_reckon(moves, self.step_m, self.turn_deg))
+
+    def to_frame(self, pts_robot: np.ndarray) -> np.ndarray:
+        """Points of the robot frame (n, 2) m -> the entrance frame."""
+        return self.xy + self._rot(np.asarray(pts_robot, float).reshape(-1, 2))
 
     def end_of(self, moves: str) -> np.ndarray:
         """(2,) the dead-reckoned end of ``moves`` started at the present pose, entrance frame, m."""
         return self.path_of(moves)[-1] if moves else self.xy.copy()
 
+    @property
+    def half_m(self) -> float:
+        """The mouth's half-width: the perceived one, else ``supervisor.mouth_m``."""
+        return self.sup.mouth_m if self.mouth_half is None else self.mouth_half
+
     def leads_back(self, moves: str) -> bool:
-        """Whether ``moves`` from here lead back out of the mouth: they end less than ``min_headway_m``
-        ahead of the entrance line and their path comes within ``mouth_m`` of the entrance point.
-        A way out through a side gap may end behind the entrance line too after a long trial, but
-        it keeps away from where the robot came in.  At the entrance (the path starts at the
-        entrance point) this is just: the trial ends behind the line."""
-        if self.ahead(moves) >= self.sup.min_headway_m:
+        """Whether ``moves`` from here lead back out of the mouth (or, from before it, never in):
+
+        * they end less than ``min_headway_m`` ahead of the entrance line and their path comes
+          within the mouth's half-width (:attr:`half_m`) of the entrance point, or, in a perceived
+          mouth's frame, they start behind the line too (from before the mouth a way on must enter).
+          A way out through a side gap may end behind the entrance line too after a long trial, but
+          it keeps away from where the robot came in;
+        * or, in a perceived mouth's frame, they end heading back at the mouth: the line from their
+          end along their last heading crosses the entrance line within the half-width (the
+          criterion is met facing the mouth from inside, where every obstacle is aside: a way back).
+        At the entrance without a perceived mouth (the path starts at the entrance point) this is
+        just: the trial ends behind the line."""
+        path = self.path_of(moves)
+        end = path[-1]
+        half = self.half_m
+        if end[0] < self.sup.min_headway_m:
+            if self.framed and path[0][0] < self.sup.min_headway_m:
+                return True
+            return float(np.min(np.hypot(*path.T))) < half
+        if not self.framed:
             return False
-        return float(np.min(np.hypot(*self.path_of(moves).T))) < self.sup.mouth_m
+        h = self.heading() + math.radians((moves.count("L") - moves.count("R")) * self.turn_deg)
+        c, s = math.cos(h), math.sin(h)
+        if c >= -1e-9:
+            return False
+        lat = end[1] + end[0] / -c * s
+        return abs(lat) <= half
 
     def ahead(self, moves: str) -> float:
         """How far ahead of the entrance, along its heading, ``moves`` from here end, m."""
@@ -143,6 +270,60 @@ class DrivePolicy:
     def reach(self, moves: str = "") -> float:
         """How far from the entrance point ``moves`` from here end, m (no moves: the robot's own)."""
         return float(np.hypot(*self.end_of(moves)))
+
+    # ------------------------------------------------------------------ seen exits
+    def _remember(self, ways: list) -> None:
+        """Each way on's end is an exit seen; one within ``exit_merge_m`` of a remembered one is that one
+        (moved to where it was seen last, unless it was closed: a closed exit stays closed)."""
+        for _, _, seq in ways:
+            p = self.end_of(seq)
+            near = [e for e in self.exits if float(np.hypot(*(e.xy - p))) < self.sup.exit_merge_m]
+            if near:
+                e = min(near, key=lambda e: float(np.hypot(*(e.xy - p))))
+                e.seen += 1
+                if e.open:
+                    e.xy = p
+            else:
+                self.exits.append(SeenExit(p))
+
+    def _close_exits(self, s0) -> None:
+        """A remembered exit is shown closed when a perceived obstacle stands within ``exit_closed_m`` of
+        it; reached when the robot is within ``exit_reached_m`` of it."""
+        obs = np.empty((0, 2))
+        if s0 is not None and len(np.asarray(s0).reshape(-1, 3)):
+            obs = self.to_frame(perceived_xy(s0, self.radius_m, self.pan_w, self.w_offset))
+        for e in self.exits:
+            if not e.open:
+                continue
+            if float(np.hypot(*(e.xy - self.xy))) < self.sup.exit_reached_m:
+                e.reached = True
+            elif len(obs) and float(np.min(np.hypot(*(obs - e.xy).T))) < self.sup.exit_closed_m:
+                e.closed = True
+
+    def open_exits(self) -> list[SeenExit]:
+        return [e for e in self.exits if e.open]
+
+    def _target(self) -> SeenExit | None:
+        """The open exit a blind cycle heads for: the nearest to the robot.  Coming ``EXIT_PROGRESS_M``
+        closer to it than ever at a blind cycle clears its stalls; :meth:`_stalled` counts them."""
+        ex = self.open_exits()
+        if not ex:
+            return None
+        e = min(ex, key=lambda e: float(np.hypot(*(e.xy - self.xy))))
+        d = float(np.hypot(*(e.xy - self.xy)))
+        e.progressed = d < e.best_m - EXIT_PROGRESS_M
+        if e.progressed:
+            e.best_m, e.stalls = d, 0
+        return e
+
+    def _stalled(self, e: SeenExit, plan: Plan) -> bool:
+        """A blind cycle that came no closer to its exit than an earlier one, or that finds nothing to drive
+        towards it, is a stall; ``exit_stall_cycles`` of them in a row close the exit.  Returns whether it closed."""
+        if plan.kind == "wait" or not e.progressed:
+            e.stalls += 1
+        if e.stalls >= self.sup.exit_stall_cycles:
+            e.closed = True
+        return e.closed
 
     # ------------------------------------------------------------------ the decision
     def _ways_on(self, runs: list[RunResult]) -> list[tuple[float, int, str]]:
@@ -157,22 +338,42 @@ class DrivePolicy:
         """About ``turn_away_deg`` in executed left turns."""
         return "L" * int(round(self.sup.turn_away_deg / self.turn_deg))
 
-    def decide(self, runs: list[RunResult]) -> Plan:
-        """The plan for this cycle from its runs (all from the same perceived state)."""
+    def decide(self, runs: list[RunResult], s0=None) -> Plan:
+        """The plan for this cycle from its runs (all from the same perceived state ``s0``, (n, 3) px:
+        at an entrance it sets the entrance frame, inside it shows remembered exits closed; None: not known)."""
         if not runs:
             raise ValueError("decide: no simulation run")
+        if not self.committed and not self.framed:
+            self.set_frame(s0)
         ways = self._ways_on(runs)
         label = CORRIDOR if len(ways) >= self.sup.corridor_runs else DEAD_END
         n = self.sup.steps_per_cycle
         if self.sup.act == "none":
             return Plan(label, "", "none", ways_on=len(ways))
+        remember = getattr(self.sup, "remember_exits", False)
         if not self.committed:
             if label == DEAD_END:
                 return self._turn_away(label, ways)
             h, i, seq = max(ways, key=lambda w: w[0])
             self.committed, self.dead_ends = True, 0
+            if remember:
+                self._remember(ways)
             return Plan(label, seq[:n], "enter", reach_m=h, ways_on=len(ways), run=i)
         self.dead_ends = 0 if label == CORRIDOR else self.dead_ends + 1
+        target = None
+        if remember:
+            self._remember(ways)
+            self._close_exits(s0)
+            if ways:
+                for e in self.exits:
+                    e.stalls = 0
+            else:
+                target = self._target()
+        while target is not None:
+            plan = self._toward(label, runs, target)
+            if not self._stalled(target, plan):
+                return plan
+            target = self._target()
         if self.dead_ends >= self.sup.dead_end_cycles:
             return self._turn_away(label, ways)
         if ways:
@@ -190,6 +391,26 @@ class DrivePolicy:
         if best and best_r > self.reach():
             return Plan(label, best[:n], "prefix", reach_m=best_r, run=best_i)
         return Plan(label, "", "wait")
+
+    def _toward(self, label: str, runs: list[RunResult], target: SeenExit) -> Plan:
+        """A blind cycle with an open exit remembered: the collision-free prefix (not leading back) whose
+        first ``steps_per_cycle`` moves end closest to the exit, if closer than the robot is; else stand
+        and look again (a stall: :meth:`_target`)."""
+        n = self.sup.steps_per_cycle
+        now = float(np.hypot(*(target.xy - self.xy)))
+        best, best_d, best_i = "", now - 1e-6, -1
+        for i, r in enumerate(runs):
+            for t in r.trial_results:
+                pre = collision_free_prefix(t)[:n]
+                if not pre or self.leads_back(pre):
+                    continue
+                d = float(np.hypot(*(target.xy - self.end_of(pre))))
+                if d < best_d:
+                    best, best_d, best_i = pre, d, i
+        reach = float(np.hypot(*target.xy))
+        if best:
+            return Plan(label, best, "exit", reach_m=reach, run=best_i)
+        return Plan(label, "", "wait", reach_m=reach)
 
     def _turn_away(self, label: str, ways: list) -> Plan:
         """Turn away; once it is executed the pose starts anew (:meth:`executed`).  At the entrance the

@@ -421,7 +421,8 @@ def test_one_dead_end_verdict_after_entering_does_not_turn_the_robot_it_drives_o
     sup, link = rig(fast_config(), CORRIDOR)
     sim = sup.simulation = _Verdicts(sup, lambda c, i: c == 3, blind=False)
     rec, s = run_closing(sup, link)
-    assert s["labels"][2] == "dead_end" and s["plans"][2] == "prefix"
+    # blind, it heads for the exit its ways on showed (supervisor.remember_exits)
+    assert s["labels"][2] == "dead_end" and s["plans"][2] == "exit"
     assert "dead_end" not in s["labels"][3:]
     assert rec.turned_away == 0 and s["collided"] is False and s["through"] is True
     assert rec.true_path[-1][1] > 1.7                # by hand: past the exit row (y 1.7)

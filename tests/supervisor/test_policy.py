@@ -18,7 +18,7 @@ STEP, TURN = 0.1, 15.0
 
 def sup(**kw):
     base = dict(runs_per_cycle=3, corridor_runs=1, min_headway_m=0.0, mouth_m=1.0, dead_end_cycles=3, steps_per_cycle=5,
-                turn_away_deg=180.0, act="drive")
+                turn_away_deg=180.0, act="drive", entrance_frame="start", remember_exits=False)
     return dataclasses.replace(SupervisorConfig(), **{**base, **kw})
 
 
@@ -172,3 +172,140 @@ def test_a_way_out_through_a_side_gap_may_end_behind_the_entrance_line_if_it_kee
     q = committed(mouth_m=1.5)                        # a wider mouth: that path comes back through it
     q.executed("F" * 15)
     assert q.decide([met(side)]).kind != "way_on"
+
+
+# ---------------------------------------------------------------------------- the arrangement's frame
+# (issue 22: starts from 1 m before to 0.5 m inside the mouth, headings up to +-15 deg off its axis)
+
+import numpy as np                                                   # noqa: E402
+
+from pta.geometry import width_at, x_of_bearing                     # noqa: E402
+from robot.supervisor.policy import perceived_mouth, perceived_xy   # noqa: E402
+
+RADIUS = 0.2
+# a U of obstacles, world frame (x right, y ahead): mouth obstacles at (-0.8, 0) and (0.8, 0), the
+# mouth line y = 0, the axis +y; walls up to y = 2.4 and a back wall
+U_WORLD = [(-0.8, 0.0), (-0.8, 0.8), (-0.8, 1.6), (-0.8, 2.4), (0.0, 2.4), (0.8, 2.4), (0.8, 1.6), (0.8, 0.8),
+           (0.8, 0.0)]
+
+
+def seen_from(x, y, theta_deg, world=U_WORLD):
+    """s0 (n, 3) (w, x, y) px of obstacle centres ``world`` seen by a robot at (x, y) heading theta_deg
+    (world frame, theta CCW from +x: 90 = along the axis), the FM's geometry exactly (y unused)."""
+    th = math.radians(theta_deg)
+    out = []
+    for ox, oy in world:
+        dx, dy = ox - x, oy - y
+        ahead, left = dx * math.cos(th) + dy * math.sin(th), -dx * math.sin(th) + dy * math.cos(th)
+        out.append((float(width_at(math.hypot(ahead, left), RADIUS)), float(x_of_bearing(math.atan2(left, ahead))),
+                    100.0))
+    return np.array(out)
+
+
+def framed(x, y, theta_deg, **kw):
+    p = DrivePolicy(sup(entrance_frame="mouth", **kw), STEP, TURN, radius_m=RADIUS)
+    assert p.set_frame(seen_from(x, y, theta_deg))
+    return p
+
+
+@pytest.mark.parametrize("x, y, theta", [(0.0, -1.0, 105.0), (0.1, -0.5, 75.0), (-0.1, 0.5, 90.0), (0.05, 0.3, 78.0)])
+def test_the_entrance_frame_is_the_perceived_mouths_not_the_robots_heading(x, y, theta):
+    p = framed(x, y, theta)
+    # the robot's pose in the arrangement's frame: [0] along the axis (world y), [1] to the left (world -x)
+    assert p.xy == pytest.approx([y, -x], abs=1e-6)
+    assert math.degrees(p.heading()) == pytest.approx(theta - 90.0, abs=1e-6)
+    assert p.mouth_half == pytest.approx(0.8)
+
+
+def test_perceived_mouth_is_the_widest_gap_in_bearing_and_none_when_surrounded():
+    ring = [(math.cos(a), math.sin(a)) for a in np.radians(np.arange(0, 360, 30))]
+    assert perceived_mouth(np.array(ring)) is None                          # 30 deg gaps: no mouth
+    assert perceived_mouth(np.array([(1.0, 0.0)])) is None
+    mid, n, half = perceived_mouth(perceived_xy(seen_from(0.0, -1.0, 90.0), RADIUS, 1571, 0.0))
+    assert mid == pytest.approx([1.0, 0.0], abs=1e-6) and n == pytest.approx([1.0, 0.0], abs=1e-6)
+    assert half == pytest.approx(0.8)
+
+
+def test_from_before_the_mouth_a_trial_along_the_outside_of_the_arrangement_is_no_way_on():
+    # 1 m before the mouth: a quarter turn left and 1.5 m on ends 0.75 m ahead of the robot's start
+    # line after the turn ... no: it ends level with the start, 1 m behind the mouth line, never entering
+    along_outside = "L" * 6 + "F" * 15
+    p = framed(0.0, -1.0, 90.0)
+    plan = p.decide([met(along_outside)], seen_from(0.0, -1.0, 90.0))
+    assert plan.label == "dead_end" and plan.turn_away
+    # the robot's own frame (the old rule) takes it: it ends on its start line, not behind it
+    q = DrivePolicy(sup(entrance_frame="start"), STEP, TURN, radius_m=RADIUS)
+    assert q.decide([met(along_outside)], seen_from(0.0, -1.0, 90.0)).kind == "enter"
+
+
+def test_from_before_the_mouth_at_15_deg_off_its_axis_a_way_in_is_a_way_on():
+    # heading 15 deg right of the axis, 1 m before the mouth: turn 15 deg left and drive 2 m in
+    p = framed(0.0, -1.0, 75.0)
+    plan = p.decide([met("L" + "F" * 20)], seen_from(0.0, -1.0, 75.0))
+    assert plan.kind == "enter" and p.ahead("L" + "F" * 20) == pytest.approx(1.0)
+
+
+def test_inside_a_way_on_that_ends_facing_the_mouth_leads_back_even_before_the_line():
+    # 1.2 m inside, facing the mouth: 0.6 m on ends 0.6 m inside (ahead of the line), but heading out of it
+    p = framed(0.0, 1.2, 270.0)
+    p.committed = True
+    assert p.ahead("F" * 6) == pytest.approx(0.6)
+    plan = p.decide([met("F" * 6)], seen_from(0.0, 1.2, 270.0))
+    assert plan.kind != "way_on" and plan.ways_on == 0
+    # the same trial towards a side of the mouth frame crosses the line beyond the mouth obstacles
+    # (out through a side gap): 1.2 m in, facing left and a little back: a way on
+    q = framed(0.0, 1.2, 195.0)                      # 105 deg left of the axis
+    q.committed = True
+    assert q.decide([met("F" * 6)], seen_from(0.0, 1.2, 195.0)).kind == "way_on"
+
+
+# ---------------------------------------------------------------------------- remembered exits
+
+def blind():
+    """A dead-end run whose trials go straight on (collides after 9 F) or turn left first."""
+    return [dead(("F" * 10, TrialEnd.COLLISION), ("LLL" + "F" * 10, TrialEnd.COLLISION))]
+
+
+def test_a_robot_near_an_exit_it_has_seen_does_not_give_up_after_dead_end_cycles_blind_cycles():
+    kinds = {}
+    for remember in (True, False):
+        p = framed(0.0, 0.5, 90.0, remember_exits=remember, exit_stall_cycles=3)
+        p.executed(p.decide([met("F" * 25)], seen_from(0.0, 0.5, 90.0)).moves)   # an exit seen 2 m in
+        ks = []
+        for _ in range(4):
+            plan = p.decide(blind(), None)
+            ks.append(plan.kind)
+            p.executed(plan.moves)
+        kinds[remember] = ks
+    assert kinds[True] == ["exit"] * 4                 # it keeps heading for the exit: 5 F a cycle
+    assert kinds[False] == ["prefix", "prefix", "turn_away", "prefix"]
+
+
+def test_a_remembered_exit_shown_closed_by_an_obstacle_on_it_is_given_up():
+    p = framed(0.0, 0.5, 90.0, remember_exits=True)
+    p.executed(p.decide([met("F" * 25)], seen_from(0.0, 0.5, 90.0)).moves)   # an exit seen 2.5 m on
+    exit_xy = p.exits[0].xy.copy()
+    # the robot (now 1.0 m in) sees an obstacle standing on the exit
+    world = U_WORLD + [(-exit_xy[1], exit_xy[0])]
+    kinds, closed = [], []
+    for _ in range(3):
+        plan = p.decide(blind(), seen_from(-p.xy[1], p.xy[0], 90.0, world))
+        kinds.append(plan.kind)
+        closed.append(p.exits[0].closed)
+        p.executed(plan.moves)
+    assert closed == [True] * 3 and kinds == ["prefix", "prefix", "turn_away"]
+
+
+def test_a_remembered_exit_the_robot_gets_no_closer_to_is_given_up_after_exit_stall_cycles():
+    p = framed(0.0, 0.5, 90.0, remember_exits=True, exit_stall_cycles=2, dead_end_cycles=3)
+    p.executed(p.decide([met("F" * 25)], seen_from(0.0, 0.5, 90.0)).moves)
+    stuck = [dead(("F", TrialEnd.COLLISION))]          # every step collides: nothing gets closer
+    kinds = []
+    for _ in range(4):
+        plan = p.decide(stuck, None)
+        kinds.append(plan.kind)
+        p.executed(plan.moves)
+    # two blind cycles with nothing to drive towards it close it (the first sets the closest so
+    # far, and standing is a stall); the third dead-end cycle then turns the robot away
+    assert kinds == ["wait", "wait", "turn_away", "wait"]
+    assert p.exits == []                               # the turn away starts a new frame
