@@ -156,11 +156,13 @@ supervisor:  # the supervisor (run)
   mouth_m: 1.0  # the mouth's half-width: a met trial that ends behind the entrance line is still a way on when its path keeps this far from the entrance point (out through a side gap; the way back out of the mouth passes closer). The generated arrangements' mouth obstacles stand 0.6-1.15 m from the start
   dead_end_cycles: 3  # once the robot has entered (a corridor at the entrance), it turns away only after this many dead-end cycles in a row; until then it drives the best way on or collision-free prefix
   entrance_frame: mouth  # the entrance frame of the supervisor's checks (robot/supervisor/policy.py): mouth (the arrangement's, from the mouth perceived at the entrance: the widest gap in bearing between two obstacles) or start (the robot's pose at the entrance)
+  approach_mouth_m: 0.2  # a robot that perceives itself more than this before the mouth line (entrance_frame mouth) first drives to the mouth's midpoint, facing along its axis, and decides there: the paper classifies from the entrance, m (null: it decides where it stands)
   remember_exits: true  # once in, remember the ends of ways on as exits (entrance frame); a blind cycle heads for the nearest open one and the robot turns away only when none is open
   exit_merge_m: 0.5  # a way on ending within this of a remembered exit is that exit, m
   exit_closed_m: 0.45  # a remembered exit is shown closed when a perceived obstacle's centre stands within this of it, m
   exit_reached_m: 0.3  # a remembered exit is reached when the robot is within this of it, m
-  exit_stall_cycles: 3  # a remembered exit is given up after this many blind cycles in a row that do not bring the robot 5 cm closer to it
+  exit_stall_cycles: 3  # a remembered exit is given up after this many blind cycles in a row in which nothing (no trial's collision-free prefix, not the straight way the FM predicts free) brings the robot 5 cm closer to it
+  exit_max_blind_cycles: 8  # ... or after this many blind cycles headed for it in all
   schedule_inside: false  # keep simulate.partial_schedule after entering (false: once the robot has entered, every PARTIAL restart draws; the schedule is chosen for the view from the entrance, and inside a cycle's runs must differ to find a way on)
   drop_after_move: 0  # frames always dropped after a move (a capture card's buffer depth; 0 for the simulated camera)
   fresh_frame_tries: 5  # after a move, frames grabbed at most until one is newer than the end of the motion (then a camera fault)

@@ -359,14 +359,20 @@ class SupervisorConfig:
                                       "arrangement's, from the mouth perceived at the entrance: the widest gap in bearing "
                                       "between two obstacles) or start (the robot's pose at the entrance)",
                              choices=("mouth", "start"))
+    approach_mouth_m: float | None = _f(0.2, "a robot that perceives itself more than this before the mouth line "
+                                              "(entrance_frame mouth) first drives to the mouth's midpoint, facing "
+                                              "along its axis, and decides there: the paper classifies from the "
+                                              "entrance, m (null: it decides where it stands)", lo=0.0, hi=100.0)
     remember_exits: bool = _f(True, "once in, remember the ends of ways on as exits (entrance frame); a blind cycle heads "
                                     "for the nearest open one and the robot turns away only when none is open")
     exit_merge_m: float = _f(0.5, "a way on ending within this of a remembered exit is that exit, m", lo=0.0, hi=10.0)
     exit_closed_m: float = _f(0.45, "a remembered exit is shown closed when a perceived obstacle's centre stands within "
                                     "this of it, m", lo=0.0, hi=10.0)
     exit_reached_m: float = _f(0.3, "a remembered exit is reached when the robot is within this of it, m", lo=0.0, hi=10.0)
-    exit_stall_cycles: int = _f(3, "a remembered exit is given up after this many blind cycles in a row that do not "
-                                   "bring the robot 5 cm closer to it", lo=1, hi=1000)
+    exit_stall_cycles: int = _f(3, "a remembered exit is given up after this many blind cycles in a row in which "
+                                   "nothing (no trial's collision-free prefix, not the straight way the FM "
+                                   "predicts free) brings the robot 5 cm closer to it", lo=1, hi=1000)
+    exit_max_blind_cycles: int = _f(8, "... or after this many blind cycles headed for it in all", lo=1, hi=1000)
     schedule_inside: bool = _f(False, "keep simulate.partial_schedule after entering (false: once the robot has "
                                       "entered, every PARTIAL restart draws; the schedule is chosen for the view "
                                       "from the entrance, and inside a cycle's runs must differ to find a way on)")

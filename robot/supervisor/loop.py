@@ -136,7 +136,8 @@ class Supervisor:
         fmp = getattr(getattr(simulation, "fm", None), "params", None)
         radius = float(getattr(fmp, "radius_m", cfg.world.obstacle_diameter_m / 2.0))
         self.policy = DrivePolicy(self.sup, crit.step_m, crit.turn_deg, radius_m=radius, pan_w=cfg.perception.pan_w,
-                                  w_offset=float(getattr(fmp, "w_offset", 0.0)))
+                                  w_offset=float(getattr(fmp, "w_offset", 0.0)), fm=getattr(simulation, "fm", None),
+                                  w_max=float(getattr(getattr(simulation, "limits", None), "w_max", math.inf)))
         self._clear = False
         self._handlers = {State.STARTING: lambda: ("started", "supervisor up"),
                           State.CONNECTING: self._connecting, State.CAPTURING: self._capturing,

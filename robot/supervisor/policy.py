@@ -43,7 +43,7 @@ from dataclasses import dataclass, field  # noqa: F401
 import numpy as np
 
 from pta.geometry import PAN_W, robot_frame_xy
-from pta.moves import dead_reckon
+from pta.moves import dead_reckon, parse_moves
 from pta.simulate import RunResult, TrialEnd
 
 CORRIDOR, DEAD_END = "corridor", "dead_end"
@@ -55,7 +55,7 @@ class Plan:
 
     label : the cycle's affordance, 'corridor' or 'dead_end'.
     moves : the moves to execute now ('FFL...'), at most steps_per_cycle unless turning away.
-    kind : 'enter' (entrance, corridor), 'way_on' (committed: a met trial), 'exit' (committed, blind: toward a
+    kind : 'approach' (from before the mouth to it, deciding nothing yet), 'enter' (entrance, corridor), 'way_on' (committed: a met trial), 'exit' (committed, blind: toward a
         remembered exit), 'prefix' (committed:
         no way on, the best collision-free prefix), 'wait' (committed, no way on, nothing makes
         headway: stand and look again), 'turn_away' (a dead end), 'none' (act: none).
@@ -85,26 +85,24 @@ def collision_free_prefix(trial) -> str:
 class SeenExit:
     """An exit the robot has seen: the end of a way on, entrance frame, m (:meth:`DrivePolicy.decide`).
 
-    best_m : the closest the robot has come to it at a blind cycle; stalls : blind cycles in a row
-    without getting ``EXIT_PROGRESS_M`` closer or with nothing to drive towards it (progressed: the
-    last blind cycle came closer); closed : shown closed (an obstacle perceived on it,
+    stalls : blind cycles in a row with nothing to drive towards it; blind : blind cycles it was
+    headed for; closed : shown closed (an obstacle perceived on it,
     or ``exit_stall_cycles`` stalls), reached : the robot came within ``exit_reached_m``.
     """
 
     xy: np.ndarray
     seen: int = 1
-    best_m: float = math.inf
     stalls: int = 0
     closed: bool = False
     reached: bool = False
-    progressed: bool = False
+    blind: int = 0
 
     @property
     def open(self) -> bool:
         return not (self.closed or self.reached)
 
 
-EXIT_PROGRESS_M = 0.05   # a blind cycle that brings the robot this much closer to its exit is no stall
+EXIT_PROGRESS_M = 0.05   # a way towards an exit must come this much closer to it than the robot is
 
 
 def perceived_xy(s0, radius_m: float, pan_w: int, w_offset: float) -> np.ndarray:
@@ -154,11 +152,14 @@ class DrivePolicy:
         the simulation criterion's calibration, so imagined and executed moves reckon alike.
     radius_m, pan_w, w_offset : how a perceived (w, x) gives an obstacle's centre
         (pta.geometry.robot_frame_xy): the FM's obstacle radius, panorama width, width offset.
+    fm, w_max : the visual FM (pta.forward.ForwardModel) and the tactile threshold, px, that check the
+        straight way to a remembered exit (None: trials' prefixes only).
     """
 
     def __init__(self, sup, step_m: float, turn_deg: float, radius_m: float = 0.2, pan_w: int = PAN_W,
-                 w_offset: float = 0.0):
+                 w_offset: float = 0.0, fm=None, w_max: float = math.inf):
         self.sup = sup
+        self.fm, self.w_max = fm, float(w_max)
         self.step_m, self.turn_deg = float(step_m), float(turn_deg)
         self.radius_m, self.pan_w, self.w_offset = float(radius_m), int(pan_w), float(w_offset)
         self.reset()
@@ -175,6 +176,9 @@ class DrivePolicy:
         self.exits: list[SeenExit] = []
         self.dead_ends = 0             # dead-end cycles in a row while committed
         self._reset_after = None       # a turn away was planned: its moves end the frame (value: committed after)
+        self.approached = False        # the robot drove to the mouth from before it (approach_mouth_m)
+        self.leaving = False           # it turned away: the frame stays its own pose
+        self._reframe = False          # an approach was planned: the next cycle perceives the mouth anew
 
     def set_frame(self, s0) -> bool:
         """At an entrance: the entrance frame becomes the arrangement's, from the perceived obstacles
@@ -206,11 +210,29 @@ class DrivePolicy:
             stay = self._reset_after
             self.reset()
             self.committed = stay
+            self.framed = False
+            self.leaving = True        # turned away: no mouth is perceived again until a fresh entrance (reset)
             return
+        if self._reframe:
+            self._reframe, self.framed = False, False
         if not moves:
             return
         self.xy = self.end_of(moves)
         self.k += moves.count("L") - moves.count("R")
+
+    def approach_moves(self) -> str:
+        """From before the mouth to its midpoint, then facing along its axis: turns, steps, turns (the
+        mouth obstacles stand half a mouth aside of the line; the robot comes in between them)."""
+        v = -self.xy
+        turn = math.radians(self.turn_deg)
+        k1 = int(round(math.remainder(math.atan2(v[1], v[0]) - self.heading(), 2.0 * math.pi) / turn))
+        steps = int(round(float(np.hypot(*v)) / self.step_m))
+        k2 = int(round(math.remainder(-(self.heading() + k1 * turn), 2.0 * math.pi) / turn))
+
+        def turns(k):
+            return "L" * k if k > 0 else "R" * -k
+
+        return turns(k1) + "F" * steps + turns(k2)
 
     def _rot(self, pts: np.ndarray) -> np.ndarray:
         h = self.heading()
@@ -304,25 +326,20 @@ class DrivePolicy:
         return [e for e in self.exits if e.open]
 
     def _target(self) -> SeenExit | None:
-        """The open exit a blind cycle heads for: the nearest to the robot.  Coming ``EXIT_PROGRESS_M``
-        closer to it than ever at a blind cycle clears its stalls; :meth:`_stalled` counts them."""
+        """The open exit a blind cycle heads for: the nearest to the robot."""
         ex = self.open_exits()
         if not ex:
             return None
-        e = min(ex, key=lambda e: float(np.hypot(*(e.xy - self.xy))))
-        d = float(np.hypot(*(e.xy - self.xy)))
-        e.progressed = d < e.best_m - EXIT_PROGRESS_M
-        if e.progressed:
-            e.best_m, e.stalls = d, 0
-        return e
+        return min(ex, key=lambda e: float(np.hypot(*(e.xy - self.xy))))
 
     def _stalled(self, e: SeenExit, plan: Plan) -> bool:
-        """A blind cycle that came no closer to its exit than an earlier one, or that finds nothing to drive
-        towards it, is a stall; ``exit_stall_cycles`` of them in a row close the exit.  Returns whether it closed."""
-        if plan.kind == "wait" or not e.progressed:
-            e.stalls += 1
-        if e.stalls >= self.sup.exit_stall_cycles:
+        """A blind cycle that finds nothing to drive closer to its exit is a stall; ``exit_stall_cycles``
+        of them in a row close the exit, and so does the blind cycle after ``exit_max_blind_cycles`` headed for it.  Returns
+        whether it closed."""
+        e.stalls = e.stalls + 1 if plan.kind == "wait" else 0
+        if e.stalls >= self.sup.exit_stall_cycles or e.blind >= self.sup.exit_max_blind_cycles:
             e.closed = True
+        e.blind += 1
         return e.closed
 
     # ------------------------------------------------------------------ the decision
@@ -343,13 +360,18 @@ class DrivePolicy:
         at an entrance it sets the entrance frame, inside it shows remembered exits closed; None: not known)."""
         if not runs:
             raise ValueError("decide: no simulation run")
-        if not self.committed and not self.framed:
+        if not self.committed and not self.framed and not self.leaving:
             self.set_frame(s0)
         ways = self._ways_on(runs)
         label = CORRIDOR if len(ways) >= self.sup.corridor_runs else DEAD_END
         n = self.sup.steps_per_cycle
         if self.sup.act == "none":
             return Plan(label, "", "none", ways_on=len(ways))
+        before = getattr(self.sup, "approach_mouth_m", None)
+        if not self.committed and self.framed and not self.approached and before is not None \
+                and self.xy[0] < -before:
+            self.approached, self._reframe = True, True
+            return Plan(label, self.approach_moves(), "approach", ways_on=len(ways))
         remember = getattr(self.sup, "remember_exits", False)
         if not self.committed:
             if label == DEAD_END:
@@ -370,7 +392,7 @@ class DrivePolicy:
             else:
                 target = self._target()
         while target is not None:
-            plan = self._toward(label, runs, target)
+            plan = self._toward(label, runs, target, s0)
             if not self._stalled(target, plan):
                 return plan
             target = self._target()
@@ -392,25 +414,48 @@ class DrivePolicy:
             return Plan(label, best[:n], "prefix", reach_m=best_r, run=best_i)
         return Plan(label, "", "wait")
 
-    def _toward(self, label: str, runs: list[RunResult], target: SeenExit) -> Plan:
-        """A blind cycle with an open exit remembered: the collision-free prefix (not leading back) whose
-        first ``steps_per_cycle`` moves end closest to the exit, if closer than the robot is; else stand
-        and look again (a stall: :meth:`_target`)."""
+    def _toward(self, label: str, runs: list[RunResult], target: SeenExit, s0=None) -> Plan:
+        """A blind cycle with an open exit remembered: of the collision-free prefixes of the runs' trials
+        (not leading back) and the straight way to the exit (turn to face it, then steps, cut before the
+        first move the FM and the tactile threshold predict a collision for, from ``s0``), the one whose
+        path comes closest to the exit; its first ``steps_per_cycle`` moves, if it comes
+        ``EXIT_PROGRESS_M`` closer than the robot is; else stand and look again."""
         n = self.sup.steps_per_cycle
         now = float(np.hypot(*(target.xy - self.xy)))
-        best, best_d, best_i = "", now - 1e-6, -1
-        for i, r in enumerate(runs):
-            for t in r.trial_results:
-                pre = collision_free_prefix(t)[:n]
-                if not pre or self.leads_back(pre):
-                    continue
-                d = float(np.hypot(*(target.xy - self.end_of(pre))))
-                if d < best_d:
-                    best, best_d, best_i = pre, d, i
+        cands = [(collision_free_prefix(t), i) for i, r in enumerate(runs) for t in r.trial_results]
+        direct = self.imagined_prefix(s0, self.moves_to(target.xy))
+        if direct:
+            cands.append((direct, -1))
+        best, best_d, best_i = "", now - EXIT_PROGRESS_M, -1
+        for pre, i in cands:
+            if not pre or self.leads_back(pre[:n]):
+                continue
+            d = float(np.min(np.hypot(*(self.path_of(pre) - target.xy).T)))
+            if d < best_d:
+                best, best_d, best_i = pre, d, i
         reach = float(np.hypot(*target.xy))
         if best:
-            return Plan(label, best, "exit", reach_m=reach, run=best_i)
+            return Plan(label, best[:n], "exit", reach_m=reach, run=best_i)
         return Plan(label, "", "wait", reach_m=reach)
+
+    def moves_to(self, xy) -> str:
+        """Turns to face ``xy`` (entrance frame) from the present pose, then the steps to it."""
+        v = np.asarray(xy, float) - self.xy
+        k = int(round(math.remainder(math.atan2(v[1], v[0]) - self.heading(), 2.0 * math.pi)
+                      / math.radians(self.turn_deg)))
+        return ("L" * k if k > 0 else "R" * -k) + "F" * int(round(float(np.hypot(*v)) / self.step_m))
+
+    def imagined_prefix(self, s0, moves: str) -> str:
+        """``moves`` up to the first one the FM (with the tactile threshold) predicts a collision for,
+        from the perceived state ``s0``; '' without an FM or a state."""
+        if self.fm is None or s0 is None or not moves:
+            return ""
+        s = np.asarray(s0, float).reshape(-1, 3)
+        if not len(s):
+            return moves
+        states = self.fm.rollout(s, parse_moves(moves)[:, None].reshape(-1))
+        hit = np.any(states[1:, :, 0] > self.w_max, axis=-1)
+        return moves[:int(np.argmax(hit))] if hit.any() else moves
 
     def _turn_away(self, label: str, ways: list) -> Plan:
         """Turn away; once it is executed the pose starts anew (:meth:`executed`).  At the entrance the

@@ -494,7 +494,7 @@ class _LightsOut(_FramesStop):
 
 
 def test_a_black_frame_is_a_camera_fault_that_stops_the_robot_never_an_empty_world():
-    cfg = fast_config(max_faults=2)
+    cfg = fast_config(max_faults=2, approach_mouth_m=None)      # (0.5 m before the first row: no approach first)
     sup, link = rig(cfg, CORRIDOR)
     sup._open_camera = _LightsOut(cfg, link.world, 1)
     seen, final = _gives_up(sup, link)
@@ -517,7 +517,7 @@ def test_an_endless_run_takes_arrangement_after_arrangement_each_with_a_fresh_en
 
     from robot.supervisor.signals import SignalQueue
 
-    cfg = fast_config(idle_s=0.05)
+    cfg = fast_config(idle_s=0.05, approach_mouth_m=None)   # decided where each is placed (0.5 m before its rows)
     q = SignalQueue(deadline_s=30.0, exit_fn=lambda code: None)
     sup, link = rig(cfg, CORRIDOR, cycles=0, signals=q)
     todo = [load_arrangement(DEAD_END, cfg.world), load_arrangement(CORRIDOR, cfg.world)]

@@ -18,7 +18,8 @@ STEP, TURN = 0.1, 15.0
 
 def sup(**kw):
     base = dict(runs_per_cycle=3, corridor_runs=1, min_headway_m=0.0, mouth_m=1.0, dead_end_cycles=3, steps_per_cycle=5,
-                turn_away_deg=180.0, act="drive", entrance_frame="start", remember_exits=False)
+                turn_away_deg=180.0, act="drive", entrance_frame="start", remember_exits=False,
+                approach_mouth_m=None)
     return dataclasses.replace(SupervisorConfig(), **{**base, **kw})
 
 
@@ -309,3 +310,57 @@ def test_a_remembered_exit_the_robot_gets_no_closer_to_is_given_up_after_exit_st
     # far, and standing is a stall); the third dead-end cycle then turns the robot away
     assert kinds == ["wait", "wait", "turn_away", "wait"]
     assert p.exits == []                               # the turn away starts a new frame
+
+
+@pytest.mark.parametrize("x, y, theta", [(0.0, -1.0, 105.0), (0.1, -0.6, 75.0), (-0.08, -0.3, 90.0)])
+def test_from_before_the_mouth_the_robot_first_drives_to_it_and_decides_there(x, y, theta):
+    p = framed(x, y, theta, approach_mouth_m=0.2)
+    plan = p.decide([met("F" * 40)], seen_from(x, y, theta))
+    assert plan.kind == "approach" and not p.committed and not plan.turn_away
+    p.executed(plan.moves)
+    # dead-reckoned: at the mouth's midpoint within half a step and half a turn, facing along the axis
+    assert np.hypot(*p.xy) < 0.08 and abs(math.degrees(p.heading())) <= TURN / 2 + 1e-9
+    # the next cycle perceives the mouth anew (from (0, 0) facing the axis) and decides: no second approach
+    assert not p.framed
+    nxt = p.decide([met("F" * 40)], seen_from(0.0, 0.0, 90.0))
+    assert nxt.kind == "enter" and p.framed and p.xy == pytest.approx([0.0, 0.0], abs=1e-6)
+
+
+def test_in_or_just_before_the_mouth_the_robot_decides_where_it_stands():
+    for y in (0.3, -0.1):
+        p = framed(0.0, y, 90.0, approach_mouth_m=0.2)
+        assert p.decide([met("F" * 40)], seen_from(0.0, y, 90.0)).kind == "enter"
+
+
+def test_blind_the_robot_takes_the_straight_way_to_its_exit_as_far_as_the_fm_predicts_it_free():
+    from pta.forward import ForwardModel, GeometricFM
+
+    fm = ForwardModel(GeometricFM(radius_m=RADIUS, step_m=STEP))
+    turning = [dead(("LLLLLLF", TrialEnd.COLLISION), ("RRRRRRF", TrialEnd.COLLISION))]  # prefixes: turns only
+    plans = {}
+    for with_fm in (True, False):
+        p = DrivePolicy(sup(entrance_frame="mouth", remember_exits=True), STEP, TURN, radius_m=RADIUS,
+                        fm=fm if with_fm else None, w_max=float(width_at(0.55, RADIUS)))
+        p.set_frame(seen_from(0.0, 0.5, 90.0))
+        p.executed(p.decide([met("F" * 25)], seen_from(0.0, 0.5, 90.0)).moves)       # exit 2.5 m on, 1 m in now
+        plans[with_fm] = p.decide(turning, seen_from(0.0, 1.0, 90.0))
+    assert (plans[True].kind, plans[True].moves, plans[True].run) == ("exit", "FFFFF", -1)
+    assert plans[False].kind == "wait"
+    # an obstacle perceived 0.9 m ahead: the FM predicts the tactile threshold crossed after 3-4 steps
+    p = DrivePolicy(sup(entrance_frame="mouth", remember_exits=True), STEP, TURN, radius_m=RADIUS, fm=fm,
+                    w_max=float(width_at(0.55, RADIUS)))
+    p.set_frame(seen_from(0.0, 0.5, 90.0))
+    p.executed(p.decide([met("F" * 25)], seen_from(0.0, 0.5, 90.0)).moves)
+    straight = p.imagined_prefix(seen_from(0.0, 1.0, 90.0, U_WORLD + [(0.0, 1.9)]), "F" * 15)
+    assert straight == "FFF"                          # 1.0 + 0.3 = 1.3: 0.6 m from the centre; a 4th is 0.5 m
+
+
+def test_an_exit_the_robot_heads_for_blind_is_given_up_after_exit_max_blind_cycles():
+    p = framed(0.0, 0.5, 90.0, remember_exits=True, exit_max_blind_cycles=2, exit_stall_cycles=5)
+    p.executed(p.decide([met("F" * 40)], seen_from(0.0, 0.5, 90.0)).moves)
+    kinds = []
+    for _ in range(3):
+        plan = p.decide(blind(), None)
+        kinds.append(plan.kind)
+        p.executed(plan.moves)
+    assert kinds == ["exit", "exit", "turn_away"]      # the third blind cycle: no exit left, 3 dead ends
