@@ -151,6 +151,7 @@ supervisor:  # the supervisor (run)
   low_battery_v: null  # a battery at or below this many volts stops the robot before its next cycle: it says so in STATUS= and waits (WAITING) until the battery is 0.2 V above it (null: the robot's own LowBattery from its CONFIG packet, else 11.0)
   idle_s: 1.0  # an endless run (cycles 0) with no obstacle ahead does not drive: it waits this long and looks again (the camera sees only the obstacles, not the lab's walls)
   runs_per_cycle: 5  # independent simulation runs per cycle from the same perceived state (robot/supervisor/policy.py; each run up to simulate.max_trials trials)
+  entrance_runs: null  # simulation runs of an entrance decision (null: runs_per_cycle); inside and after a turn away, runs_per_cycle
   corridor_runs: 1  # a cycle's affordance is corridor when at least this many of its runs found a way on (a met trial that does not end behind the entrance; at most runs_per_cycle)
   min_headway_m: 0.0  # a met trial is a way on when its dead-reckoned end lies at least this far ahead of the entrance, along the heading the robot had there (the supervisor's own check, on top of the simulate section's criterion)
   mouth_m: 1.0  # the mouth's half-width: a met trial that ends behind the entrance line is still a way on when its path keeps this far from the entrance point (out through a side gap; the way back out of the mouth passes closer). The generated arrangements' mouth obstacles stand 0.6-1.15 m from the start

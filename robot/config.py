@@ -342,6 +342,8 @@ class SupervisorConfig:
                             "and looks again (the camera sees only the obstacles, not the lab's walls)", lo=0.0, hi=600.0)
     runs_per_cycle: int = _f(5, "independent simulation runs per cycle from the same perceived state (robot/"
                                 "supervisor/policy.py; each run up to simulate.max_trials trials)", lo=1, hi=1000)
+    entrance_runs: int | None = _f(None, "simulation runs of an entrance decision (null: runs_per_cycle); inside "
+                                         "and after a turn away, runs_per_cycle", lo=1, hi=1000)
     corridor_runs: int = _f(1, "a cycle's affordance is corridor when at least this many of its runs found a way on "
                                "(a met trial that does not end behind the entrance; at most runs_per_cycle)",
                             lo=1, hi=1000)

@@ -296,7 +296,10 @@ class Supervisor:
         sim = self.simulation                           # inside, every restart draws (supervisor.schedule_inside)
         if self.policy.committed and not self.sup.schedule_inside:
             sim = sim.drawn_restarts()
-        runs = [sim.run(self._s0, self.rng) for _ in range(self.sup.runs_per_cycle)]
+        n_runs = self.sup.runs_per_cycle
+        if not self.policy.committed and not self.policy.leaving and self.sup.entrance_runs is not None:
+            n_runs = self.sup.entrance_runs                 # the entrance decision (supervisor.entrance_runs)
+        runs = [sim.run(self._s0, self.rng) for _ in range(n_runs)]
         self._plan = plan = self.policy.decide(runs, self._s0)
         self._result = runs[max(plan.run, 0)]
         self._label = plan.label

@@ -2,21 +2,29 @@
 
 The paper classifies an arrangement from its entrance (Sect. 3.4: a run is a corridor when one
 trial meets the criterion); driving through is ours.  :class:`DrivePolicy` keeps the robot's
-dead-reckoned pose in the *entrance frame* (the pose at the cycle where it last decided: [0]
-ahead along the entrance heading, [1] to the left, m; heading k turns of ``turn_deg``) from the
-moves it executed, and turns a cycle's runs (``supervisor.runs_per_cycle`` independent runs
-from the same perceived state) into one :class:`Plan`:
+dead-reckoned pose in the *entrance frame* ([0] ahead along the frame's axis, [1] to the left, m;
+the heading in it, rad) from the moves it executed, and turns a cycle's runs
+(``supervisor.runs_per_cycle`` independent runs from the same perceived state) into one :class:`Plan`.
 
+The entrance frame (``supervisor.entrance_frame``): ``mouth`` (the default) is the arrangement's,
+from what the robot perceives at the entrance (:func:`perceived_mouth`: the widest gap in bearing
+between two perceived obstacles is the mouth; origin its midpoint, axis its normal into the
+arrangement, half-width half the distance between its two obstacles); ``start`` (or no mouth
+perceived) is the robot's pose at the entrance, the half-width ``supervisor.mouth_m``.  A robot
+placed by hand stands up to 1 m before the mouth and 15 deg off its axis: its own pose is no
+entrance.
+
+* from more than ``supervisor.approach_mouth_m`` before the mouth line the robot first drives to
+  the mouth's midpoint and faces along its axis (plan 'approach'), and decides there;
 * a run's met trial is a *way on* when it met the simulation's corridor criterion (the
-  ``simulate`` section, whatever it is) and does not lead back out of the mouth: its
-  dead-reckoned end, placed at the robot's pose, lies at least ``supervisor.min_headway_m``
-  (0: the entrance line itself) ahead of the entrance along the entrance heading, or its path
-  keeps ``supervisor.mouth_m`` away from the entrance point (out through a side gap).  At the
-  entrance this is the trial's progress along the robot's heading
-  (pta.simulate.progress_m); inside, it still refers to the entrance, which the simulation
-  does not know of -- the supervisor's own check, not a second home of
-  ``simulate.min_progress_m`` (which, if set, the simulation applies to every trial from the
-  robot's present heading);
+  ``simulate`` section, whatever it is) and does not lead back (:meth:`DrivePolicy.leads_back`):
+  it ends at least ``supervisor.min_headway_m`` (0: the entrance line itself) ahead of the
+  entrance line, or its path keeps the half-width away from the entrance point (out through a side
+  gap); in a perceived mouth's frame it must also not start behind the line and end there (from
+  before the mouth a way on enters), nor end heading out through the mouth (the criterion is met
+  facing the mouth from inside, where every obstacle is aside).  The supervisor's own check, in a
+  frame the simulation does not know of -- not a second home of ``simulate.min_progress_m``
+  (which, if set, the simulation applies to every trial from the robot's present heading);
 * the cycle's affordance is corridor when at least ``supervisor.corridor_runs`` of its runs
   found a way on;
 * at the entrance (not committed), a corridor commits the robot: it drives the first
@@ -28,8 +36,15 @@ from the same perceived state) into one :class:`Plan`:
   entrance, if that is further than the robot is now (else it stands and looks again).  "Far
   from the entrance point", not "far ahead": in a bend the way on goes sideways.  It turns
   away only after ``supervisor.dead_end_cycles`` dead-end cycles in a row.  After a turn away
-  the pose starts anew where the robot stands; after one at the entrance the next cycle is an
-  entrance again, after one inside the robot stays committed to the way it came.
+  the pose starts anew where the robot stands (its own frame); after one at the entrance the next
+  cycle is an entrance again, after one inside the robot stays committed to the way it came;
+* remembered exits (``supervisor.remember_exits``): every way on's end is an exit seen
+  (:class:`SeenExit`, entrance frame).  A blind cycle (no way on) heads for the nearest open one
+  (plan 'exit': of the trials' collision-free prefixes and the straight way to it as far as the FM
+  predicts it free, the one that comes closest), and dead-end cycles turn the robot away only when
+  no exit is open.  An exit closes when a perceived obstacle stands on it (``exit_closed_m``),
+  when ``exit_stall_cycles`` blind cycles in a row find nothing that gets closer, or after
+  ``exit_max_blind_cycles`` blind cycles headed for it; it is done when reached (``exit_reached_m``).
 
 With the DET IM a run's first trial is a function of the perceived state alone, so the runs of
 a cycle differ only once their first trial failed (the restarts draw from the generator): more
