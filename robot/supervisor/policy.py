@@ -134,7 +134,7 @@ def perceived_mouth(pts: np.ndarray, min_gap_deg: float = 60.0):
     An arrangement is a wall of obstacles open on one side; seen from before or inside its mouth, the
     widest gap in bearing between two obstacles adjacent in bearing is the mouth (the robot stands
     in it or before it; a gap in the wall is far and subtends less).  Its two obstacles are the mouth
-    obstacles, the axis is the normal to the line through them, on the side of the obstacles' centroid.
+    obstacles, the axis is the normal to the line through them, on the side away from the gap.
     None when fewer than two obstacles are seen or the widest gap is under ``min_gap_deg`` (the robot
     is surrounded: no mouth to tell)."""
     pts = np.asarray(pts, float).reshape(-1, 2)
@@ -152,9 +152,9 @@ def perceived_mouth(pts: np.ndarray, min_gap_deg: float = 60.0):
     length = float(np.hypot(*u))
     if length < 1e-9:
         return None
+    # the obstacles lie counter-clockwise from c round to a, so the left normal of a -> c points
+    # away from the empty gap, into the arrangement
     n = np.array([-u[1], u[0]]) / length
-    if float(np.dot(pts.mean(axis=0) - mid, n)) < 0.0:
-        n = -n
     return mid, n, length / 2.0
 
 
