@@ -445,6 +445,14 @@ def test_after_entering_dead_end_cycles_in_a_row_turn_the_robot_away_without_tou
     assert math.hypot(x1 - x0, y1 - y0) < 0.02 and s["collided"] is False
 
 
+def test_entrance_runs_is_the_number_of_runs_of_the_entrance_decision_only():
+    sup, link = rig(fast_config(entrance_runs=7, runs_per_cycle=3, corridor_runs=1, approach_mouth_m=None), CORRIDOR)
+    sim = sup.simulation = _Verdicts(sup, lambda c, i: False, blind=False)
+    rec, s = run_closing(sup, link)
+    assert s["plans"][0] == "enter" and s["through"] is True and len(sim.calls) >= 2
+    assert sim.calls[1] == 7 and {v for c, v in sim.calls.items() if c > 1} == {3}
+
+
 def test_at_the_entrance_one_run_of_the_cycle_that_finds_a_way_in_is_enough():
     sup, link = rig(fast_config(corridor_runs=1), CORRIDOR)
     sup.simulation = _Verdicts(sup, lambda c, i: i != 3, blind=True)     # only the 4th run of each cycle

@@ -27,3 +27,23 @@ def test_only_names_arrangements_of_the_folder_and_a_missing_one_is_exit_2(tmp_p
     assert "--only: no corridor-99 in" in capsys.readouterr().err
     assert main(["--folder", str(tmp_path), "--limit", "0"]) == 0
     assert "0 arrangement(s) in" in capsys.readouterr().out
+
+
+def test_merged_pair_in_view_is_two_of_one_colour_overlapping_the_far_one_showing_beyond():
+    from types import SimpleNamespace
+
+    from robot.sim.arrangement import Obstacle
+    from tools.drive_share import merged_pair_in_view
+
+    def world(*obs):
+        return SimpleNamespace(arrangement=SimpleNamespace(obstacles=tuple(Obstacle(*o) for o in obs)))
+
+    pose = (0.0, 0.0, 90.0)
+    # near at 1 m straight ahead, far 2 m ahead and 0.3 m aside: it shows asin(.2/2) + atan(.3/2) -
+    # asin(.2/1) = 5.7 + 8.5 - 11.5 = 2.7 deg = 11.8 columns beyond the near one
+    assert merged_pair_in_view(world((0.0, 1.0, "red"), (0.3, 2.0, "red")), pose, 0.2, 1571)
+    assert not merged_pair_in_view(world((0.0, 1.0, "red"), (0.3, 2.0, "green")), pose, 0.2, 1571)   # two colours
+    assert not merged_pair_in_view(world((0.0, 1.0, "red"), (0.0, 2.0, "red")), pose, 0.2, 1571)     # hidden behind
+    assert not merged_pair_in_view(world((0.0, 1.0, "red"), (1.5, 2.0, "red")), pose, 0.2, 1571)     # apart in view
+    # seen from a robot facing the other way the same pair is as merged (bearings are relative)
+    assert merged_pair_in_view(world((0.0, 1.0, "red"), (0.3, 2.0, "red")), (0.0, 0.0, -90.0), 0.2, 1571)
