@@ -189,6 +189,7 @@ class DrivePolicy:
         self.mouth_half = None         # the perceived mouth's half-width, m (None: supervisor.mouth_m)
         self.framed = False            # the frame was set from a perceived mouth
         self.exits: list[SeenExit] = []
+        self.heading_for: SeenExit | None = None   # the exit a blind cycle heads for (:meth:`_target`)
         self.dead_ends = 0             # dead-end cycles in a row while committed
         self._reset_after = None       # a turn away was planned: its moves end the frame (value: committed after)
         self.approached = False        # the robot drove to the mouth from before it (approach_mouth_m)
@@ -311,7 +312,10 @@ class DrivePolicy:
     # ------------------------------------------------------------------ seen exits
     def _remember(self, ways: list) -> None:
         """Each way on's end is an exit seen; one within ``exit_merge_m`` of a remembered one is that one
-        (moved to where it was seen last, unless it was closed: a closed exit stays closed)."""
+        (moved to where it was seen last, unless it was closed: a closed exit stays closed).  The exit
+        of the way on the robot drives (the one that ends furthest from the entrance point) becomes
+        the one it heads for when blind (:meth:`_target`)."""
+        chosen = max(ways, key=lambda w: w[0])[2] if ways else None
         for _, _, seq in ways:
             p = self.end_of(seq)
             near = [e for e in self.exits if float(np.hypot(*(e.xy - p))) < self.sup.exit_merge_m]
@@ -321,7 +325,10 @@ class DrivePolicy:
                 if e.open:
                     e.xy = p
             else:
-                self.exits.append(SeenExit(p))
+                e = SeenExit(p)
+                self.exits.append(e)
+            if seq == chosen:
+                self.heading_for = e
 
     def _close_exits(self, s0) -> None:
         """A remembered exit is shown closed when a perceived obstacle stands within ``exit_closed_m`` of
@@ -341,11 +348,16 @@ class DrivePolicy:
         return [e for e in self.exits if e.open]
 
     def _target(self) -> SeenExit | None:
-        """The open exit a blind cycle heads for: the nearest to the robot."""
+        """The open exit a blind cycle heads for: that of the way on the robot drove last, while it is
+        open (not another one nearer: between a way on and a blind cycle the robot would swing from
+        one to the other), else the nearest to the robot."""
+        if self.heading_for is not None and self.heading_for.open:
+            return self.heading_for
         ex = self.open_exits()
         if not ex:
             return None
-        return min(ex, key=lambda e: float(np.hypot(*(e.xy - self.xy))))
+        self.heading_for = min(ex, key=lambda e: float(np.hypot(*(e.xy - self.xy))))
+        return self.heading_for
 
     def _stalled(self, e: SeenExit, plan: Plan) -> bool:
         """A blind cycle that finds nothing to drive closer to its exit is a stall; ``exit_stall_cycles``

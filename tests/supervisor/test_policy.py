@@ -364,3 +364,13 @@ def test_an_exit_the_robot_heads_for_blind_is_given_up_after_exit_max_blind_cycl
         kinds.append(plan.kind)
         p.executed(plan.moves)
     assert kinds == ["exit", "exit", "turn_away"]      # the third blind cycle: no exit left, 3 dead ends
+
+
+def test_blind_the_robot_heads_for_the_exit_of_the_way_on_it_drove_not_a_nearer_one():
+    p = framed(0.0, 0.5, 90.0, remember_exits=True)
+    far, near = "F" * 40, "L" * 6 + "F" * 8          # 4 m ahead (driven: it ends furthest), 0.8 m to the left
+    p.executed(p.decide([met(far), met(near)], seen_from(0.0, 0.5, 90.0)).moves)
+    assert len(p.exits) == 2
+    plan = p.decide(blind(), None)                  # 1 m in now: the left exit is 0.94 m away, the far one 3.5 m
+    assert plan.kind == "exit" and plan.moves == "FFFFF"
+    assert p.heading_for is p.exits[0]
