@@ -157,7 +157,7 @@ supervisor:  # the supervisor (run)
   mouth_m: 1.0  # the mouth's half-width: a met trial that ends behind the entrance line is still a way on when its path keeps this far from the entrance point (out through a side gap; the way back out of the mouth passes closer). The generated arrangements' mouth obstacles stand 0.6-1.15 m from the start
   dead_end_cycles: 3  # once the robot has entered (a corridor at the entrance), it turns away only after this many dead-end cycles in a row; until then it drives the best way on or collision-free prefix
   entrance_frame: mouth  # the entrance frame of the supervisor's checks (robot/supervisor/policy.py): mouth (the arrangement's, from the mouth perceived at the entrance: the widest gap in bearing between two obstacles) or start (the robot's pose at the entrance)
-  approach_mouth_m: 0.2  # a robot that perceives itself more than this before the mouth line (entrance_frame mouth) first drives to the mouth's midpoint, facing along its axis, and decides there: the paper classifies from the entrance, m (null: it decides where it stands)
+  approach_mouth_m: 0.6  # a robot that perceives itself more than this before the mouth line (entrance_frame mouth) first drives to the mouth's midpoint, facing along its axis, and decides there: the paper classifies from the entrance, m (null: it decides where it stands)
   remember_exits: true  # once in, remember the ends of ways on as exits (entrance frame); a blind cycle heads for the nearest open one and the robot turns away only when none is open
   exit_merge_m: 0.5  # a way on ending within this of a remembered exit is that exit, m
   exit_closed_m: 0.45  # a remembered exit is shown closed when a perceived obstacle's centre stands within this of it, m

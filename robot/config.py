@@ -361,7 +361,7 @@ class SupervisorConfig:
                                       "arrangement's, from the mouth perceived at the entrance: the widest gap in bearing "
                                       "between two obstacles) or start (the robot's pose at the entrance)",
                              choices=("mouth", "start"))
-    approach_mouth_m: float | None = _f(0.2, "a robot that perceives itself more than this before the mouth line "
+    approach_mouth_m: float | None = _f(0.6, "a robot that perceives itself more than this before the mouth line "
                                               "(entrance_frame mouth) first drives to the mouth's midpoint, facing "
                                               "along its axis, and decides there: the paper classifies from the "
                                               "entrance, m (null: it decides where it stands)", lo=0.0, hi=100.0)

@@ -98,7 +98,9 @@ def collision_free_prefix(trial) -> str:
 
 @dataclass
 class SeenExit:
-    """An exit the robot has seen: the end of a way on, entrance frame, m (:meth:`DrivePolicy.decide`).
+    """An exit the robot has seen, entrance frame, m (:meth:`DrivePolicy.decide`): ``via`` the end of a way
+    on (where it met the criterion), ``xy`` ``EXIT_BEYOND_M`` on along its last heading (a robot there
+    is through, not just level with the gap).
 
     stalls : blind cycles in a row with nothing to drive towards it; blind : blind cycles it was
     headed for; closed : shown closed (an obstacle perceived on it,
@@ -106,6 +108,7 @@ class SeenExit:
     """
 
     xy: np.ndarray
+    via: np.ndarray | None = None
     seen: int = 1
     stalls: int = 0
     closed: bool = False
@@ -117,6 +120,14 @@ class SeenExit:
         return not (self.closed or self.reached)
 
 
+def _to_segment(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(n,) distances of points (n, 2) from the segment a-b."""
+    ab = b - a
+    t = np.clip(((pts - a) @ ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0)
+    return np.hypot(*(pts - (a + t[:, None] * ab)).T)
+
+
+EXIT_BEYOND_M = 0.5      # an exit is this far on from where a way on met the criterion, along its last heading
 EXIT_PROGRESS_M = 0.05   # a way towards an exit must come this much closer to it than the robot is
 
 
@@ -317,22 +328,24 @@ class DrivePolicy:
         the one it heads for when blind (:meth:`_target`)."""
         chosen = max(ways, key=lambda w: w[0])[2] if ways else None
         for _, _, seq in ways:
-            p = self.end_of(seq)
+            via = self.end_of(seq)
+            h = self.heading() + math.radians((seq.count("L") - seq.count("R")) * self.turn_deg)
+            p = via + EXIT_BEYOND_M * np.array([math.cos(h), math.sin(h)])
             near = [e for e in self.exits if float(np.hypot(*(e.xy - p))) < self.sup.exit_merge_m]
             if near:
                 e = min(near, key=lambda e: float(np.hypot(*(e.xy - p))))
                 e.seen += 1
                 if e.open:
-                    e.xy = p
+                    e.xy, e.via = p, via
             else:
-                e = SeenExit(p)
+                e = SeenExit(p, via)
                 self.exits.append(e)
             if seq == chosen:
                 self.heading_for = e
 
     def _close_exits(self, s0) -> None:
         """A remembered exit is shown closed when a perceived obstacle stands within ``exit_closed_m`` of
-        it; reached when the robot is within ``exit_reached_m`` of it."""
+        the stretch from its way on's end to it; reached when the robot is within ``exit_reached_m`` of it."""
         obs = np.empty((0, 2))
         if s0 is not None and len(np.asarray(s0).reshape(-1, 3)):
             obs = self.to_frame(perceived_xy(s0, self.radius_m, self.pan_w, self.w_offset))
@@ -341,7 +354,7 @@ class DrivePolicy:
                 continue
             if float(np.hypot(*(e.xy - self.xy))) < self.sup.exit_reached_m:
                 e.reached = True
-            elif len(obs) and float(np.min(np.hypot(*(obs - e.xy).T))) < self.sup.exit_closed_m:
+            elif len(obs) and float(np.min(_to_segment(obs, e.via, e.xy))) < self.sup.exit_closed_m:
                 e.closed = True
 
     def open_exits(self) -> list[SeenExit]:

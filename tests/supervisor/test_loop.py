@@ -430,7 +430,9 @@ def test_one_dead_end_verdict_after_entering_does_not_turn_the_robot_it_drives_o
 
 
 def test_after_entering_dead_end_cycles_in_a_row_turn_the_robot_away_without_touching():
-    cfg = fast_config(dead_end_cycles=3)
+    # no exit remembered (remember_exits off): blind cycles count; with it the robot heads for the exit
+    # its ways on showed (tests/supervisor/test_policy.py)
+    cfg = fast_config(dead_end_cycles=3, remember_exits=False)
     sup, link = rig(cfg, CORRIDOR, cycles=5)
     sup.simulation = _Verdicts(sup, lambda c, i: c >= 3, blind=True)
     rec, s = run_closing(sup, link)
@@ -445,8 +447,16 @@ def test_after_entering_dead_end_cycles_in_a_row_turn_the_robot_away_without_tou
     assert math.hypot(x1 - x0, y1 - y0) < 0.02 and s["collided"] is False
 
 
+def test_blind_after_entering_the_robot_heads_for_the_exit_it_saw_and_gets_through():
+    sup, link = rig(fast_config(dead_end_cycles=3), CORRIDOR)
+    sup.simulation = _Verdicts(sup, lambda c, i: c >= 3, blind=True)    # no way on, no prefix from cycle 3
+    rec, s = run_closing(sup, link)
+    assert s["plans"][:2] == ["enter", "way_on"] and set(s["plans"][2:]) == {"exit"}
+    assert rec.turned_away == 0 and s["through"] is True and s["collided"] is False
+
+
 def test_entrance_runs_is_the_number_of_runs_of_the_entrance_decision_only():
-    sup, link = rig(fast_config(entrance_runs=7, runs_per_cycle=3, corridor_runs=1, approach_mouth_m=None), CORRIDOR)
+    sup, link = rig(fast_config(entrance_runs=7, runs_per_cycle=3, corridor_runs=1), CORRIDOR)
     sim = sup.simulation = _Verdicts(sup, lambda c, i: False, blind=False)
     rec, s = run_closing(sup, link)
     assert s["plans"][0] == "enter" and s["through"] is True and len(sim.calls) >= 2
@@ -502,7 +512,7 @@ class _LightsOut(_FramesStop):
 
 
 def test_a_black_frame_is_a_camera_fault_that_stops_the_robot_never_an_empty_world():
-    cfg = fast_config(max_faults=2, approach_mouth_m=None)      # (0.5 m before the first row: no approach first)
+    cfg = fast_config(max_faults=2)
     sup, link = rig(cfg, CORRIDOR)
     sup._open_camera = _LightsOut(cfg, link.world, 1)
     seen, final = _gives_up(sup, link)
@@ -525,7 +535,7 @@ def test_an_endless_run_takes_arrangement_after_arrangement_each_with_a_fresh_en
 
     from robot.supervisor.signals import SignalQueue
 
-    cfg = fast_config(idle_s=0.05, approach_mouth_m=None)   # decided where each is placed (0.5 m before its rows)
+    cfg = fast_config(idle_s=0.05)
     q = SignalQueue(deadline_s=30.0, exit_fn=lambda code: None)
     sup, link = rig(cfg, CORRIDOR, cycles=0, signals=q)
     todo = [load_arrangement(DEAD_END, cfg.world), load_arrangement(CORRIDOR, cfg.world)]
