@@ -108,11 +108,7 @@ def drive_one(cfg, path: Path, im, seed: int, cycles: int, picture: Path | None 
     return s
 
 
-def main(argv: list[str] | None = None) -> int:
-    from robot.config import load_config, with_overrides
-    from robot.errors import ConfigError
-    from robot.modelfiles.im import load_im
-
+def _parser():
     p = argparse.ArgumentParser(prog="python -m tools.drive_share", description=__doc__.splitlines()[0])
     p.add_argument("--config", default=None)
     p.add_argument("--folder", default="data/arrangements/experiment")
@@ -130,21 +126,39 @@ def main(argv: list[str] | None = None) -> int:
                         "them were blind (a dead-end cycle) or turned the robot back")
     p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                    help="override a config key for the runs, e.g. perception.split_merged=false (YAML value)")
-    args = p.parse_args(argv)
-    cfg = with_overrides(load_config(args.config), {"supervisor": {"sim_time_scale": args.time_scale}})
-    for item in args.set:
+    return p
+
+
+def _with_sets(cfg, items):
+    """The config with each --set SECTION.KEY=VALUE applied; None (after one line on stderr) on a bad one."""
+    from robot.config import with_overrides
+    from robot.errors import ConfigError
+
+    for item in items:
         import yaml
 
         key, eq, value = item.partition("=")
         section, dot, name = key.partition(".")
         if not (eq and dot and section and name):
             print(f"--set {item}: expected SECTION.KEY=VALUE", file=sys.stderr)
-            return 2
+            return None
         try:
             cfg = with_overrides(cfg, {section: {name: yaml.safe_load(value)}})
         except (ConfigError, yaml.YAMLError) as err:
             print(f"--set {item}: {err}", file=sys.stderr)
-            return 2
+            return None
+    return cfg
+
+
+def main(argv: list[str] | None = None) -> int:
+    from robot.config import load_config, with_overrides
+    from robot.modelfiles.im import load_im
+
+    args = _parser().parse_args(argv)
+    cfg = with_overrides(load_config(args.config), {"supervisor": {"sim_time_scale": args.time_scale}})
+    cfg = _with_sets(cfg, args.set)
+    if cfg is None:
+        return 2
     if args.im:
         cfg = with_overrides(cfg, {"im": {"model": args.im}})
     from robot.modelfiles.im import inverse_model_from_config

@@ -47,3 +47,10 @@ def test_merged_pair_in_view_is_two_of_one_colour_overlapping_the_far_one_showin
     assert not merged_pair_in_view(world((0.0, 1.0, "red"), (1.5, 2.0, "red")), pose, 0.2, 1571)     # apart in view
     # seen from a robot facing the other way the same pair is as merged (bearings are relative)
     assert merged_pair_in_view(world((0.0, 1.0, "red"), (0.3, 2.0, "red")), (0.0, 0.0, -90.0), 0.2, 1571)
+
+
+def test_a_bad_set_is_one_line_and_exit_2(capsys):
+    assert main(["--set", "perception.no_such_key=1", "--limit", "0"]) == 2
+    assert main(["--set", "nodot=1", "--limit", "0"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and "no_such_key" in err[0] and "expected SECTION.KEY=VALUE" in err[1]
