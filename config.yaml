@@ -152,10 +152,19 @@ supervisor:  # the supervisor (run)
   low_battery_v: null  # a battery at or below this many volts stops the robot before its next cycle: it says so in STATUS= and waits (WAITING) until the battery is 0.2 V above it (null: the robot's own LowBattery from its CONFIG packet, else 11.0)
   idle_s: 1.0  # an endless run (cycles 0) with no obstacle ahead does not drive: it waits this long and looks again (the camera sees only the obstacles, not the lab's walls)
   runs_per_cycle: 5  # independent simulation runs per cycle from the same perceived state (robot/supervisor/policy.py; each run up to simulate.max_trials trials)
+  entrance_runs: null  # simulation runs of an entrance decision (null: runs_per_cycle); inside and after a turn away, runs_per_cycle
   corridor_runs: 1  # a cycle's affordance is corridor when at least this many of its runs found a way on (a met trial that does not end behind the entrance; at most runs_per_cycle)
   min_headway_m: 0.0  # a met trial is a way on when its dead-reckoned end lies at least this far ahead of the entrance, along the heading the robot had there (the supervisor's own check, on top of the simulate section's criterion)
   mouth_m: 1.0  # the mouth's half-width: a met trial that ends behind the entrance line is still a way on when its path keeps this far from the entrance point (out through a side gap; the way back out of the mouth passes closer). The generated arrangements' mouth obstacles stand 0.6-1.15 m from the start
   dead_end_cycles: 3  # once the robot has entered (a corridor at the entrance), it turns away only after this many dead-end cycles in a row; until then it drives the best way on or collision-free prefix
+  entrance_frame: mouth  # the entrance frame of the supervisor's checks (robot/supervisor/policy.py): mouth (the arrangement's, from the mouth perceived at the entrance: the widest gap in bearing between two obstacles) or start (the robot's pose at the entrance)
+  approach_mouth_m: 0.6  # a robot that perceives itself more than this before the mouth line (entrance_frame mouth) first drives to the mouth's midpoint, facing along its axis, and decides there: the paper classifies from the entrance, m (null: it decides where it stands)
+  remember_exits: true  # once in, remember the ends of ways on as exits (entrance frame); a blind cycle heads for the nearest open one and the robot turns away only when none is open
+  exit_merge_m: 0.5  # a way on ending within this of a remembered exit is that exit, m
+  exit_closed_m: 0.45  # a remembered exit is shown closed when a perceived obstacle's centre stands within this of it, m
+  exit_reached_m: 0.3  # a remembered exit is reached when the robot is within this of it, m
+  exit_stall_cycles: 3  # a remembered exit is given up after this many blind cycles in a row in which nothing (no trial's collision-free prefix, not the straight way the FM predicts free) brings the robot 5 cm closer to it
+  exit_max_blind_cycles: 8  # ... or after this many blind cycles headed for it in all
   schedule_inside: false  # keep simulate.partial_schedule after entering (false: once the robot has entered, every PARTIAL restart draws; the schedule is chosen for the view from the entrance, and inside a cycle's runs must differ to find a way on)
   drop_after_move: 0  # frames always dropped after a move (a capture card's buffer depth; 0 for the simulated camera)
   fresh_frame_tries: 5  # after a move, frames grabbed at most until one is newer than the end of the motion (then a camera fault)

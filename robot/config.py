@@ -345,6 +345,8 @@ class SupervisorConfig:
                             "and looks again (the camera sees only the obstacles, not the lab's walls)", lo=0.0, hi=600.0)
     runs_per_cycle: int = _f(5, "independent simulation runs per cycle from the same perceived state (robot/"
                                 "supervisor/policy.py; each run up to simulate.max_trials trials)", lo=1, hi=1000)
+    entrance_runs: int | None = _f(None, "simulation runs of an entrance decision (null: runs_per_cycle); inside "
+                                         "and after a turn away, runs_per_cycle", lo=1, hi=1000)
     corridor_runs: int = _f(1, "a cycle's affordance is corridor when at least this many of its runs found a way on "
                                "(a met trial that does not end behind the entrance; at most runs_per_cycle)",
                             lo=1, hi=1000)
@@ -358,6 +360,24 @@ class SupervisorConfig:
     dead_end_cycles: int = _f(3, "once the robot has entered (a corridor at the entrance), it turns away only after "
                                  "this many dead-end cycles in a row; until then it drives the best way on or "
                                  "collision-free prefix", lo=1, hi=1000)
+    entrance_frame: str = _f("mouth", "the entrance frame of the supervisor's checks (robot/supervisor/policy.py): mouth (the "
+                                      "arrangement's, from the mouth perceived at the entrance: the widest gap in bearing "
+                                      "between two obstacles) or start (the robot's pose at the entrance)",
+                             choices=("mouth", "start"))
+    approach_mouth_m: float | None = _f(0.6, "a robot that perceives itself more than this before the mouth line "
+                                              "(entrance_frame mouth) first drives to the mouth's midpoint, facing "
+                                              "along its axis, and decides there: the paper classifies from the "
+                                              "entrance, m (null: it decides where it stands)", lo=0.0, hi=100.0)
+    remember_exits: bool = _f(True, "once in, remember the ends of ways on as exits (entrance frame); a blind cycle heads "
+                                    "for the nearest open one and the robot turns away only when none is open")
+    exit_merge_m: float = _f(0.5, "a way on ending within this of a remembered exit is that exit, m", lo=0.0, hi=10.0)
+    exit_closed_m: float = _f(0.45, "a remembered exit is shown closed when a perceived obstacle's centre stands within "
+                                    "this of it, m", lo=0.0, hi=10.0)
+    exit_reached_m: float = _f(0.3, "a remembered exit is reached when the robot is within this of it, m", lo=0.0, hi=10.0)
+    exit_stall_cycles: int = _f(3, "a remembered exit is given up after this many blind cycles in a row in which "
+                                   "nothing (no trial's collision-free prefix, not the straight way the FM "
+                                   "predicts free) brings the robot 5 cm closer to it", lo=1, hi=1000)
+    exit_max_blind_cycles: int = _f(8, "... or after this many blind cycles headed for it in all", lo=1, hi=1000)
     schedule_inside: bool = _f(False, "keep simulate.partial_schedule after entering (false: once the robot has "
                                       "entered, every PARTIAL restart draws; the schedule is chosen for the view "
                                       "from the entrance, and inside a cycle's runs must differ to find a way on)")

@@ -153,7 +153,11 @@ class Supervisor:
         self._plan = None
         self._label = None
         crit = simulation.criterion
-        self.policy = DrivePolicy(self.sup, crit.step_m, crit.turn_deg)
+        fmp = getattr(getattr(simulation, "fm", None), "params", None)
+        radius = float(getattr(fmp, "radius_m", cfg.world.obstacle_diameter_m / 2.0))
+        self.policy = DrivePolicy(self.sup, crit.step_m, crit.turn_deg, radius_m=radius, pan_w=cfg.perception.pan_w,
+                                  w_offset=float(getattr(fmp, "w_offset", 0.0)), fm=getattr(simulation, "fm", None),
+                                  w_max=float(getattr(getattr(simulation, "limits", None), "w_max", math.inf)))
         self._clear = False
         self._handlers = {State.STARTING: lambda: ("started", "supervisor up"),
                           State.CONNECTING: self._connecting, State.CAPTURING: self._capturing,
@@ -322,8 +326,11 @@ class Supervisor:
         sim = self.simulation                           # inside, every restart draws (supervisor.schedule_inside)
         if self.policy.committed and not self.sup.schedule_inside:
             sim = sim.drawn_restarts()
-        runs = [sim.run(self._s0, self.rng) for _ in range(self.sup.runs_per_cycle)]
-        self._plan = plan = self.policy.decide(runs)
+        n_runs = self.sup.runs_per_cycle
+        if not self.policy.committed and not self.policy.leaving and self.sup.entrance_runs is not None:
+            n_runs = self.sup.entrance_runs                 # the entrance decision (supervisor.entrance_runs)
+        runs = [sim.run(self._s0, self.rng) for _ in range(n_runs)]
+        self._plan = plan = self.policy.decide(runs, self._s0)
         self._result = runs[max(plan.run, 0)]
         self._label = plan.label
         self.record.labels.append(self._label)

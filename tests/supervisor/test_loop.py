@@ -421,7 +421,8 @@ def test_one_dead_end_verdict_after_entering_does_not_turn_the_robot_it_drives_o
     sup, link = rig(fast_config(), CORRIDOR)
     sim = sup.simulation = _Verdicts(sup, lambda c, i: c == 3, blind=False)
     rec, s = run_closing(sup, link)
-    assert s["labels"][2] == "dead_end" and s["plans"][2] == "prefix"
+    # blind, it heads for the exit its ways on showed (supervisor.remember_exits)
+    assert s["labels"][2] == "dead_end" and s["plans"][2] == "exit"
     assert "dead_end" not in s["labels"][3:]
     assert rec.turned_away == 0 and s["collided"] is False and s["through"] is True
     assert rec.true_path[-1][1] > 1.7                # by hand: past the exit row (y 1.7)
@@ -429,7 +430,9 @@ def test_one_dead_end_verdict_after_entering_does_not_turn_the_robot_it_drives_o
 
 
 def test_after_entering_dead_end_cycles_in_a_row_turn_the_robot_away_without_touching():
-    cfg = fast_config(dead_end_cycles=3)
+    # no exit remembered (remember_exits off): blind cycles count; with it the robot heads for the exit
+    # its ways on showed (tests/supervisor/test_policy.py)
+    cfg = fast_config(dead_end_cycles=3, remember_exits=False)
     sup, link = rig(cfg, CORRIDOR, cycles=5)
     sup.simulation = _Verdicts(sup, lambda c, i: c >= 3, blind=True)
     rec, s = run_closing(sup, link)
@@ -442,6 +445,22 @@ def test_after_entering_dead_end_cycles_in_a_row_turn_the_robot_away_without_tou
     x1, y1, th1 = rec.true_path[-1]
     assert 150.0 < (th1 - th0) % 360.0 < 210.0       # the world's heading: turned about
     assert math.hypot(x1 - x0, y1 - y0) < 0.02 and s["collided"] is False
+
+
+def test_blind_after_entering_the_robot_heads_for_the_exit_it_saw_and_gets_through():
+    sup, link = rig(fast_config(dead_end_cycles=3), CORRIDOR)
+    sup.simulation = _Verdicts(sup, lambda c, i: c >= 3, blind=True)    # no way on, no prefix from cycle 3
+    rec, s = run_closing(sup, link)
+    assert s["plans"][:2] == ["enter", "way_on"] and set(s["plans"][2:]) == {"exit"}
+    assert rec.turned_away == 0 and s["through"] is True and s["collided"] is False
+
+
+def test_entrance_runs_is_the_number_of_runs_of_the_entrance_decision_only():
+    sup, link = rig(fast_config(entrance_runs=7, runs_per_cycle=3, corridor_runs=1), CORRIDOR)
+    sim = sup.simulation = _Verdicts(sup, lambda c, i: False, blind=False)
+    rec, s = run_closing(sup, link)
+    assert s["plans"][0] == "enter" and s["through"] is True and len(sim.calls) >= 2
+    assert sim.calls[1] == 7 and {v for c, v in sim.calls.items() if c > 1} == {3}
 
 
 def test_at_the_entrance_one_run_of_the_cycle_that_finds_a_way_in_is_enough():
