@@ -59,6 +59,12 @@ class Simulation:
             return simulate_run_fast(s0, self.fm, self.im, self.condition, rng, self.criterion, self.limits)
         return simulate_run(s0, self.fm, self.im, self.condition, rng, self.criterion, self.limits)
 
+    def warm_up(self) -> None:
+        """Compile the compiled run for this IM now (from numba's cache when it is there: milliseconds;
+        after an update of the code: seconds), by one run on an empty state with its own generator."""
+        if self.fast:
+            self.run(np.zeros((0, 3)), np.random.default_rng(0))
+
     def with_condition(self, condition: Condition) -> "Simulation":
         """The same models and settings under another condition (an IM is needed unless RANDOM)."""
         if condition.im != IMType.RANDOM and self.im is None:

@@ -139,6 +139,7 @@ class Supervisor:
         self.record = RunRecord(true_path=Kept() if referee is not None else None)
         self._last_frame_key = None
         self._ready_sent = False
+        self._warmed = False                          # the simulation compiled (before READY=1)
         self._motion_end: float | None = None
         self._backoff = self.sup.fault_backoff_initial_s
         self._in_a_row = 0
@@ -213,6 +214,13 @@ class Supervisor:
 
     # ------------------------------------------------------------------ states
     def _connecting(self):
+        if not self._ready_sent and not self._warmed:
+            # compile the simulation before READY=1: systemd's watchdog counts from READY, and a first
+            # start after an update compiles for seconds (from numba's cache: milliseconds)
+            warm = getattr(self.simulation, "warm_up", None)
+            if callable(warm):
+                warm()
+            self._warmed = True
         t0 = time.monotonic()
         with self._conn_lock:
             conn = self.conn

@@ -706,3 +706,32 @@ def test_the_same_seed_gives_the_same_run_at_time_scale_1_and_8():
     assert real[1] and len(real[1]) == 4
     assert real[0] == fast[0] and real[1] == fast[1] and real[3] == fast[3]
     assert np.allclose(np.array(real[2]), np.array(fast[2]), atol=0.002)
+
+
+def test_the_simulation_is_compiled_before_ready_is_sent(notify_socket):
+    """systemd's watchdog counts from READY=1: the compile of a first start after an update (seconds)
+    must come before it, not in the first SIMULATING."""
+    sup, link = rig(fast_config(), CORRIDOR, cycles=1)
+    inner = sup.simulation
+    warmed = []
+
+    class Warms:
+        criterion, condition = inner.criterion, inner.condition
+
+        def warm_up(self):
+            warmed.append(time.monotonic())
+            time.sleep(0.3)
+            inner.warm_up()
+
+        def run(self, s0, rng):
+            return inner.run(s0, rng)
+
+        def drawn_restarts(self):
+            return self
+    sup.simulation = Warms()
+    try:
+        sup.run()
+    finally:
+        link.close()
+    ready = [t for t, m in notify_socket if m == "READY=1"]
+    assert len(warmed) == 1 and ready and warmed[0] + 0.3 <= ready[0]
