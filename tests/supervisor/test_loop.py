@@ -511,20 +511,6 @@ class _LightsOut(_FramesStop):
         return frame, ts
 
 
-def test_a_black_frame_is_a_camera_fault_that_stops_the_robot_never_an_empty_world():
-    cfg = fast_config(max_faults=2)
-    sup, link = rig(cfg, CORRIDOR)
-    sup._open_camera = _LightsOut(cfg, link.world, 1)
-    seen, final = _gives_up(sup, link)
-    assert sup.record.moves == "F" * cfg.supervisor.steps_per_cycle    # only what the one real frame allowed
-    faults = [c for s, c, _ in seen if s == "FAULT"]
-    assert len(faults) == 3 and all(c.startswith("camera: CameraError: ") and "a black frame" in c for c in faults)
-    states = [s for s, _, _ in seen]
-    assert "ACTING" not in states[states.index("FAULT"):] and "SIMULATING" not in states[states.index("FAULT"):]
-    after_moves = sup.record.true_path[-1]
-    assert math.hypot(final.x - after_moves[0], final.y - after_moves[1]) < 0.01
-
-
 def test_an_endless_run_takes_arrangement_after_arrangement_each_with_a_fresh_entrance_decision():
     """corridor (through) -> wait -> dead end -> wait -> corridor: the dead end is decided at its own
     entrance (turned away at once), not driven into as the committed corridor before it was."""
@@ -664,9 +650,12 @@ class _OtherStandard(_FramesStop):
         return frame, ts
 
 
-@pytest.mark.parametrize("camera, words", [(_Frozen, "the same frame as the last one"),
-                                           (_OtherStandard, "a frame of 640 x 480 px, not 720 x 576")])
-def test_a_frozen_or_wrong_size_frame_is_a_camera_fault_that_stops_the_robot(camera, words):
+@pytest.mark.parametrize("camera, words", [(_LightsOut, "a black frame"),
+                                           (_Frozen, "the same frame as the last one"),
+                                           (_OtherStandard, "a frame of 640 x 480 px, not 720 x 576")],
+                         ids=["black", "frozen", "wrong-size"])
+def test_a_black_frozen_or_wrong_size_frame_is_a_camera_fault_that_stops_the_robot_never_an_empty_world(camera,
+                                                                                                        words):
     cfg = fast_config(max_faults=2)
     sup, link = rig(cfg, CORRIDOR)
     sup._open_camera = camera(cfg, link.world, 1)
@@ -675,7 +664,7 @@ def test_a_frozen_or_wrong_size_frame_is_a_camera_fault_that_stops_the_robot(cam
     faults = [c for s, c, _ in seen if s == "FAULT"]
     assert len(faults) == 3 and all(c.startswith("camera: CameraError: ") and words in c for c in faults)
     states = [s for s, _, _ in seen]
-    assert "SIMULATING" not in states[states.index("FAULT"):]
+    assert "ACTING" not in states[states.index("FAULT"):] and "SIMULATING" not in states[states.index("FAULT"):]
     after_moves = sup.record.true_path[-1]
     assert math.hypot(final.x - after_moves[0], final.y - after_moves[1]) < 0.01
 
