@@ -28,6 +28,7 @@ simulate:
   max_retreat_m: null
   min_progress_m: null
   progress_from: start
+  approach_mouth_m: null
   max_net_rotation_deg: null
   clear_ahead_deg: null
   trials_to_agree: 1

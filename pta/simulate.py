@@ -88,7 +88,7 @@ Random stream (one ``numpy.random.Generator`` per run, consumed only through
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum, IntEnum
 from typing import Protocol, Sequence
 
@@ -102,7 +102,8 @@ from pta.simulate_settings import CRITERION, LIMITS, table_fields
 
 __all__ = ["IMType", "AntiOscillation", "Restart", "PartialFrom", "PartialTurns", "Condition", "CONDITIONS",
            "CorridorCriterion", "Limits", "TrialEnd", "TrialResult", "RunResult", "InverseModelLike", "progress_m",
-           "Mouth", "START", "perceived_mouth", "mouth_of", "crossed_mouth",
+           "Mouth", "START", "mouth_pair", "perceived_mouth", "mouth_of", "crossed_mouth",
+           "approach_moves", "Approach", "approach_of", "with_approach",
            "aim_restarts", "aim_geometry",
            "net_rotation_deg", "simulate_run", "run_label"]
 
@@ -215,7 +216,8 @@ class CorridorCriterion:
       max_net_rotation_deg : |final heading - initial heading|, deg, at most this (None: off).
       progress_from : 'start' (progress along the initial heading from the start) or 'mouth'
           (along the normal of the perceived mouth, from the mouth line; :func:`perceived_mouth`);
-          max_retreat_m is then measured along that normal from the start.
+          max_retreat_m is then measured along that normal from the start, or from the line when
+          the start lies inside it.
     Through (None: off, the paper's rule: a trial meets the criterion by surviving max_steps):
       clear_ahead_deg : the trial meets the criterion as soon as, after a move, every predicted
           obstacle lies more than this many degrees from straight ahead (the arrangement is
@@ -400,7 +402,8 @@ def progress_m(moves, step_m: float, turn_deg: float, axis_deg: float = 0.0) -> 
 class Mouth:
     """Where progress is measured from (``CorridorCriterion.progress_from``): ``axis_deg`` the
     direction progress is measured along (deg CCW from the initial heading), ``offset_m`` how far
-    along it the way in lies ahead of the start (progress must pass it by ``min_progress_m``)."""
+    along it the mouth line lies ahead of the start (progress must pass it by ``min_progress_m``;
+    negative: the start is that far inside, and a retreat is measured from the line, not the start)."""
 
     offset_m: float = 0.0
     axis_deg: float = 0.0
@@ -446,18 +449,44 @@ def crossed_mouth(moves, step_m: float, turn_deg: float, line) -> bool:
 START = Mouth()
 
 
+MOUTH_MIN_GAP_DEG = 60.0     # the widest bearing gap must be at least this for a mouth (else the robot is surrounded)
+
+
+def mouth_pair(xy, min_gap_deg: float = MOUTH_MIN_GAP_DEG):
+    """The two mouth obstacles among ``xy`` (n, 2) obstacle centres in the robot frame ([0] ahead,
+    [1] left), m: indices (a, c), or None.
+
+    An arrangement is a wall of obstacles open on one side.  Seen from before its mouth or inside it,
+    the widest gap in bearing between two obstacles adjacent in bearing is the mouth: the robot
+    stands in it or before it, and a gap in the wall is farther and subtends less.  The gap runs
+    counter-clockwise from obstacle a to obstacle c; the rest of the obstacles lie counter-clockwise
+    from c round to a.  None with fewer than two obstacles or a widest gap under ``min_gap_deg``."""
+    xy = np.asarray(xy, np.float64).reshape(-1, 2)
+    if len(xy) < 2:
+        return None
+    b = np.arctan2(xy[:, 1], xy[:, 0])
+    order = np.argsort(b, kind="mergesort")
+    bs = b[order]
+    gaps = np.diff(np.append(bs, bs[0] + 2.0 * math.pi))
+    i = int(np.argmax(gaps))
+    if math.degrees(gaps[i]) < min_gap_deg:
+        return None
+    return int(order[i]), int(order[(i + 1) % len(xy)])
+
+
 def perceived_mouth(s0, radius_m: float = 0.2, w_offset: float = 0.0, pan_w: int = 1571,
                     max_axis_deg: float = 30.0) -> Mouth:
     """The way in as the initial state shows it (``progress_from: mouth``).
 
     Each obstacle is placed in the robot frame by its width and column (pta.geometry.robot_frame_xy);
-    the mouth is the nearest obstacle on the left and the nearest on the right.  Progress is measured
-    along the normal of the line through them, pointing ahead (at most ``max_axis_deg`` off the
-    heading), from that line: offset = the line's distance ahead of the start along the normal,
-    0 when the start lies on it or beyond (inside the mouth: progress from the start, as before).
-    When the line lies ahead of the start, a met trial must also cross it (:func:`crossed_mouth`):
-    a way that turns off before the mouth and leaves beside the arrangement did not go through it.
-    Without an obstacle on each side: the start frame (``START``).
+    the mouth obstacles are the two either side of the widest gap in bearing (:func:`mouth_pair`, the
+    rule the supervisor frames its entrance by).  Progress is measured along the normal of the line
+    through them, pointing into the arrangement (at most ``max_axis_deg`` off the heading), from that
+    line: offset = the line's distance ahead of the start along the normal, negative when the start
+    lies beyond it (inside the mouth: the way on may go back toward the line, not out past it).  When the line lies ahead of the start,
+    a met trial must also cross it (:func:`crossed_mouth`): a way that turns off before the mouth and
+    leaves beside the arrangement did not go through it.  Without a mouth, or with both its obstacles on one
+    side of the heading: the start frame (``START``).
     """
     from pta.geometry import robot_frame_xy
 
@@ -465,18 +494,18 @@ def perceived_mouth(s0, radius_m: float = 0.2, w_offset: float = 0.0, pan_w: int
     s0 = s0[~np.isnan(s0).any(axis=1)]
     if len(s0) < 2:
         return START
-    xy = robot_frame_xy(s0[:, 0], s0[:, 1], radius_m, pan_w, w_offset)      # [0] ahead, [1] left
-    d = np.hypot(xy[:, 0], xy[:, 1])
-    left, right = xy[:, 1] > 0.0, xy[:, 1] <= 0.0
-    if not left.any() or not right.any():
+    xy = np.asarray(robot_frame_xy(s0[:, 0], s0[:, 1], radius_m, pan_w, w_offset), np.float64).reshape(-1, 2)
+    pair = mouth_pair(xy)
+    if pair is None:
         return START
-    p_l = xy[left][np.argmin(d[left])]
-    p_r = xy[right][np.argmin(d[right])]
-    t = p_l - p_r                                       # along the mouth line, right to left
+    p_l, p_r = xy[pair[0]], xy[pair[1]]                 # a, then c clockwise of it across the arrangement
+    if not p_l[1] > 0.0 >= p_r[1]:
+        return START                                    # not one on each side: no way in between them
+    t = p_l - p_r
     norm = math.hypot(t[0], t[1])
     if norm < 1e-9:
         return START
-    n = np.array([t[1], -t[0]]) / norm                  # its normal, pointing ahead when t points left
+    n = np.array([t[1], -t[0]]) / norm                  # the normal on the arrangement's side of the line
     if n[0] < 0:
         n = -n
     axis = math.degrees(math.atan2(n[1], n[0]))
@@ -484,10 +513,76 @@ def perceived_mouth(s0, radius_m: float = 0.2, w_offset: float = 0.0, pan_w: int
     a = math.radians(axis)
     n = np.array([math.cos(a), math.sin(a)])
     offset = float(0.5 * (p_l + p_r) @ n)
-    if offset <= 0.0:
-        return Mouth(offset_m=0.0, axis_deg=float(axis))
+    if offset <= 0.0:                                   # inside: progress and retreat from the line behind
+        return Mouth(offset_m=offset, axis_deg=float(axis))
     return Mouth(offset_m=offset, axis_deg=float(axis),
                  line=(float(p_r[0]), float(p_r[1]), float(p_l[0]), float(p_l[1])))
+
+
+def approach_moves(target, axis_deg: float, step_m: float, turn_deg: float) -> list[int]:
+    """The moves from the start (robot frame, heading 0) to ``target`` (ahead, left), m, then facing
+    ``axis_deg`` (deg CCW from the heading): turns toward it, forward steps, turns onto the axis,
+    each count rounded to the nearest move."""
+    tx, ty = float(target[0]), float(target[1])
+    k1 = int(round(math.degrees(math.atan2(ty, tx)) / turn_deg))
+    steps = int(round(math.hypot(tx, ty) / step_m))
+    k2 = int(round((math.remainder(axis_deg - k1 * turn_deg, 360.0)) / turn_deg))
+
+    def turns(k):
+        return [L] * k if k > 0 else [R] * -k
+
+    return turns(k1) + [F] * steps + turns(k2)
+
+
+@dataclass(frozen=True)
+class Approach:
+    """The imagined drive to the perceived mouth before the trials (``approach_mouth_m``): its moves,
+    the state predicted after them (the trials' initial state) and its FM invocations."""
+
+    moves: tuple[int, ...]
+    s0: np.ndarray
+    fm_invocations: int
+
+
+def approach_of(s0, fm: ForwardModel, criterion: "CorridorCriterion", w_max: float) -> Approach | None:
+    """The imagined approach of a start more than ``criterion.approach_mouth_m`` before the perceived
+    mouth (:func:`perceived_mouth`): the robot drives to the mouth's midpoint and faces along its axis
+    (:func:`approach_moves`), as the supervisor does before it decides, each move predicted by the
+    visual FM (:meth:`ForwardModel.predict_one`, one FM invocation).  The approach stops before a move
+    the tactile FM (``w_max``) says collides.  None when off, without a mouth ahead, or when nothing of
+    it can be driven."""
+    if criterion.approach_mouth_m is None:
+        return None
+    p = fm.params
+    mouth = perceived_mouth(s0, getattr(p, "radius_m", 0.2), getattr(p, "w_offset", 0.0), fm.pan_w)
+    if not mouth.offset_m > criterion.approach_mouth_m:
+        return None
+    mid = (0.5 * (mouth.line[0] + mouth.line[2]), 0.5 * (mouth.line[1] + mouth.line[3]))
+    moves = approach_moves(mid, mouth.axis_deg, criterion.step_m, criterion.turn_deg)
+    s0 = np.asarray(s0, np.float64).reshape(-1, 3)
+    state = [tuple(float(v) for v in row) for row in s0 if not np.isnan(row).any()]
+    done: list[int] = []
+    for m in moves:
+        nxt = [fm.predict_one(o, m) for o in state]
+        if tactile_one([o[0] for o in nxt], w_max):
+            break
+        state = nxt
+        done.append(m)
+    if not done:
+        return None
+    return Approach(tuple(done), np.array(state, np.float64).reshape(-1, 3), len(done))
+
+
+def with_approach(result: "RunResult", app: Approach | None) -> "RunResult":
+    """A run from an approach's end, told from the start: every trial's sequence (and the run's)
+    begins with the approach moves, and the first trial carries its FM invocations."""
+    if app is None:
+        return result
+    pre = format_moves(app.moves)
+    trials = tuple(TrialResult(pre + t.sequence, t.end, t.fm_invocations + (app.fm_invocations if i == 0 else 0),
+                               t.im_invocations) for i, t in enumerate(result.trial_results))
+    return RunResult(label=result.label, trials=result.trials, fm_invocations=result.fm_invocations + app.fm_invocations,
+                     im_invocations=result.im_invocations, sequence=pre + result.sequence, trial_results=trials)
 
 
 def net_rotation_deg(moves, turn_deg: float) -> float:
@@ -501,15 +596,16 @@ def net_rotation_deg(moves, turn_deg: float) -> float:
 AIM_PUSH_M = 0.2        # an opening's target: its midpoint, this far outward (away from the obstacles' centroid)
 AIM_CLEAR_M = 0.45      # a branch pose "sees" an opening when no obstacle centre lies this close to the line to it
 AIM_MAX_ROT = 12        # rotations an aimed restart may make (12 x 13.7 = 164 deg)
+AIM_STOP_M = 0.5        # an aimed restart drives toward the opening until this far from its midpoint, then the IM
 
 
 def aim_restarts(moves, n_moves, s0, geom, out):
     """The restarts aimed at the openings the perceived state shows (``Limits.partial_aim``).
 
     moves[:n_moves] : the run's first trial; s0 : (n, 3) the initial state; geom : (radius_m,
-    w_offset, pan_w, step_m, turn_deg, min_gap_m) floats; out : (m, 3) int64, filled with one
-    row (branch step k, rotations, side 0 left / 1 right) per aimed restart.  Returns the rows
-    filled (0 .. m).
+    w_offset, pan_w, step_m, turn_deg, min_gap_m) floats; out : (m, 4) int64, filled with one
+    row (branch step k, rotations, side 0 left / 1 right, forward steps) per aimed restart.
+    Returns the rows filled (0 .. m).
 
     Each obstacle is placed in the start's frame by its width and column; ordered by their angle
     about the obstacles' centroid they make a ring, and each pair of neighbours a gap, its width
@@ -519,7 +615,11 @@ def aim_restarts(moves, n_moves, s0, geom, out):
     {0, ..., floor(2 n / 3)} of the first trial (its pose dead-reckoned) whose line to the
     opening passes no obstacle centre within AIM_CLEAR_M, and of those the nearest (else the
     nearest of any); the rotations turn the heading at k toward the target (AIM_PUSH_M beyond
-    the midpoint), rounded, 1 .. AIM_MAX_ROT (openings needing none or more are skipped).
+    the midpoint), rounded, 1 .. AIM_MAX_ROT (openings needing none or more are skipped), and the
+    IM goes on from there (forward steps 0).  Rows left after one per opening take the openings
+    again, in the same order, with forward steps after the rotations: they carry the robot
+    straight on to AIM_STOP_M before the midpoint (rounded; an opening nearer than that is not
+    taken again), where the IM takes over with the opening ahead.
     Written for both the reference and the compiled twin (pta.simulate_fast compiles this source).
     """
     radius, w_off, pan_w, step, turn, min_gap = geom[0], geom[1], geom[2], geom[3], geom[4], geom[5]
@@ -583,6 +683,7 @@ def aim_restarts(moves, n_moves, s0, geom, out):
         ib[m] = b
         m += 1
     rank = np.argsort(gaps[:m], kind="mergesort")    # widest first
+    ahead = np.zeros(out.shape[0], np.int64)
     filled = 0
     for o in range(m):
         if filled >= out.shape[0]:
@@ -606,6 +707,7 @@ def aim_restarts(moves, n_moves, s0, geom, out):
         best_k = -1
         best_r = 0
         best_side = 0
+        best_mid = 0.0
         for k in range(big):
             vx = tx - pos_x[k]
             vy = ty - pos_y[k]
@@ -630,11 +732,25 @@ def aim_restarts(moves, n_moves, s0, geom, out):
                 best_k = k
                 best_r = r
                 best_side = 0 if bear > 0.0 else 1
+                best_mid = math.sqrt(l2)
         if best_k >= 0:
             out[filled, 0] = best_k
             out[filled, 1] = best_r
             out[filled, 2] = best_side
+            out[filled, 3] = 0
+            ahead[filled] = max(0, int(math.floor((best_mid - AIM_STOP_M) / step + 0.5)))
             filled += 1
+    turned = filled
+    for o in range(turned):                          # then each again, driving toward it, while rows are left
+        if filled >= out.shape[0]:
+            break
+        if ahead[o] == 0:
+            continue
+        out[filled, 0] = out[o, 0]
+        out[filled, 1] = out[o, 1]
+        out[filled, 2] = out[o, 2]
+        out[filled, 3] = ahead[o]
+        filled += 1
     return filled
 
 
@@ -678,7 +794,8 @@ def _running_violation(tr: _Trial, crit: CorridorCriterion, lim: Limits, mouth: 
     if crit.max_w_px is not None and any(o[0] > crit.max_w_px for o in s):
         return TrialEnd.CLEARANCE
     if (crit.max_retreat_m is not None and tr.moves[-1] == F
-            and progress_m(tr.moves, crit.step_m, crit.turn_deg, mouth.axis_deg) < -crit.max_retreat_m):
+            and progress_m(tr.moves, crit.step_m, crit.turn_deg, mouth.axis_deg) - min(mouth.offset_m, 0.0)
+            < -crit.max_retreat_m):
         return TrialEnd.RETREAT
     return None
 
@@ -817,6 +934,10 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
     condition : IM type, anti-oscillation and restart mode.
     rng : the run's own generator; draws as the module docstring lists.
     """
+    app = approach_of(s0, fm, criterion, limits.w_max)
+    if app is not None:                             # the trials start at the mouth the approach drove to
+        return with_approach(simulate_run(app.s0, fm, im, condition, rng, replace(criterion, approach_mouth_m=None),
+                                          limits), app)
     s0 = np.asarray(s0, np.float64).reshape(-1, 3)
     start = [tuple(float(v) for v in row) for row in s0 if not np.isnan(row).any()]
     mouth = mouth_of(s0, fm, criterion)
@@ -833,9 +954,9 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
             n = len(prev.moves)
             j = len(trials) - n_aims                       # the restart's number after the aimed ones
             if j <= 0:
-                k, n_rot, side = (int(v) for v in aims[len(trials) - 1])
+                k, n_rot, side, n_fwd = (int(v) for v in aims[len(trials) - 1])
                 turn = L if side == 0 else R
-                forced = [turn] * n_rot
+                forced = [turn] * n_rot + [F] * n_fwd
                 if j == 0:
                     turn = F                               # the restarts after the aimed ones start afresh
                 tr = _Trial(prev.moves[:k], prev.states[:k + 1])
@@ -866,7 +987,7 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
         end = _trial(tr, forced, fm, im, condition, criterion, limits, rng, mouth)
         trials.append(TrialResult(format_moves(tr.moves), end, tr.fm, tr.im))
         if prev is None and limits.partial_aim > 0 and limits.partial_from == PartialFrom.FIRST:
-            aims = np.zeros((limits.partial_aim, 3), np.int64)
+            aims = np.zeros((limits.partial_aim, 4), np.int64)
             n_aims = aim_restarts(np.asarray(tr.moves, np.int64), len(tr.moves), np.asarray(start, np.float64).reshape(-1, 3),
                                   aim_geometry(fm, criterion, limits), aims)
         if prev is None or limits.partial_from == PartialFrom.PREVIOUS:

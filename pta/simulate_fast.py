@@ -43,6 +43,7 @@ import inspect
 import logging
 import math
 import zlib
+import dataclasses
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -52,7 +53,7 @@ from numba import njit
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.moves import Move, format_moves
 from pta.simulate import (START, AntiOscillation, Condition, CorridorCriterion, IMType, Limits, Mouth, PartialFrom,
-                          PartialTurns, Restart, RunResult, TrialEnd, TrialResult, aim_geometry, aim_restarts, crossed_mouth, mouth_of,
+                          PartialTurns, Restart, RunResult, TrialEnd, TrialResult, aim_geometry, aim_restarts, approach_of, crossed_mouth, mouth_of, with_approach,
                           run_label, simulate_run)
 from pta.simulate_settings import LAYOUT_CODE, SLOTS, by_key, pack
 
@@ -434,7 +435,8 @@ def _checked(states, moves, t, n, n_l, n_r, cr):
     if cr[_S_MAX_W] == cr[_S_MAX_W] and _collides(states[t], n, cr[_S_MAX_W]):
         return _CLEARANCE
     if (cr[_S_MAX_BACK] == cr[_S_MAX_BACK] and moves[t - 1] == _F
-            and _progress(moves, t, cr[_S_STEP], cr[_S_TURN], cr[_S_AXIS_DEG]) < -cr[_S_MAX_BACK]):
+            and _progress(moves, t, cr[_S_STEP], cr[_S_TURN], cr[_S_AXIS_DEG]) - min(cr[_S_MOUTH_M], 0.0)
+            < -cr[_S_MAX_BACK]):
         return _RETREAT
     if not cr[_S_CLEAR_PX] == cr[_S_CLEAR_PX]:            # through criterion off (NaN)
         return _RUNNING
@@ -524,7 +526,7 @@ def _run(s0, fm, im, st, rng, out):
     first_moves = np.zeros(max_steps if from_first else 0, np.int64)
     first_t = 0
     n_aim_max = int(cr[_S_AIM])
-    aims = np.zeros((n_aim_max, 3), np.int64)
+    aims = np.zeros((n_aim_max, 4), np.int64)
     n_aims = 0
     turn = _F                                              # the last restart's direction (F: none yet)
     q = np.empty(3)
@@ -535,7 +537,7 @@ def _run(s0, fm, im, st, rng, out):
     met = 0
     trials = 0
     while trials < max_trials:
-        n_forced, forced = 0, _F
+        n_forced, forced, n_ahead = 0, _F, 0
         if st.partial and trials > 0:
             if from_first:
                 t = first_t
@@ -544,6 +546,7 @@ def _run(s0, fm, im, st, rng, out):
                 k = aims[trials - 1, 0]
                 n_forced = aims[trials - 1, 1]
                 forced = _L if aims[trials - 1, 2] == 0 else _R
+                n_ahead = aims[trials - 1, 3]
                 turn = _F if j == 0 else forced            # the restarts after the aimed ones start afresh
             else:
                 stage = (j - 1) // 2                       # the schedule's pair of restarts
@@ -578,6 +581,11 @@ def _run(s0, fm, im, st, rng, out):
             n_fm += 1
             if end != _RUNNING:
                 break
+        for _ in range(n_ahead):                           # an aimed restart's steps toward its opening
+            if end != _RUNNING or t >= max_steps:
+                break
+            t, n_l, n_r, end = _append(states, moves, t, n, _F, fm, n_l, n_r, cr)
+            n_fm += 1
         while end == _RUNNING and t < max_steps:
             if n_im >= max_im:                             # paper Sect. 4.1.2: stop after 300
                 end = _IM_CAP
@@ -709,6 +717,10 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
                          "_offset and blob), so its runs use the scalar reference pta.simulate.simulate_run "
                          "(the same runs, not compiled)", name)
         return simulate_run(s0, fm, im, condition, rng, criterion, limits)
+    app = approach_of(s0, fm, criterion, limits.w_max)
+    if app is not None:                                    # as the reference: the trials start where it led
+        return with_approach(simulate_run_fast(app.s0, fm, im, condition, rng,
+                                               dataclasses.replace(criterion, approach_mouth_m=None), limits), app)
     s0 = np.asarray(s0, np.float64).reshape(-1, 3)
     s0 = np.ascontiguousarray(s0[~np.isnan(s0).any(axis=1)])
     mt, ms = limits.max_trials, limits.max_steps

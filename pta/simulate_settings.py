@@ -124,9 +124,14 @@ SETTINGS: tuple[Setting, ...] = (
     Setting("min_progress_m", float | None, 0.3, "extra criterion: dead-reckoned progress along the initial heading "
             "of a complete trial, m, at least this (null: off)", CRITERION, lo=-100.0, hi=100.0),
     Setting("progress_from", str, "mouth", "extra criteria: progress (min_progress_m) is measured from the start "
-            "along the initial heading (start), or from the perceived mouth, the line through the nearest obstacle "
-            "on each side, along its normal (mouth; retreat then along that normal too); pta.simulate.perceived_mouth",
+            "along the initial heading (start), or from the perceived mouth, the line through the two obstacles "
+            "either side of the widest gap in bearing, along its normal (mouth; retreat then along that normal too, from the line when the start is inside it); pta.simulate.perceived_mouth",
             CRITERION, choices=("start", "mouth")),
+    Setting("approach_mouth_m", float | None, 0.6, "a start more than this before the perceived mouth line, m, "
+            "first imagines driving to the mouth's midpoint and facing along its axis, as the supervisor drives "
+            "there before it decides (each move predicted by the FM and counted); the trials start there (null: "
+            "off, the paper: trials start where the robot stands); pta.simulate.approach_of", CRITERION,
+            lo=0.0, hi=100.0),
     Setting("max_net_rotation_deg", float | None, None, "extra criterion: |net rotation| of a complete trial, deg, "
             "at most this (null: off)", CRITERION, lo=0.0, hi=100000.0),
     Setting("clear_ahead_deg", float | None, 75.0, "through criterion: a trial meets the corridor criterion once "

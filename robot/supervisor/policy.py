@@ -58,8 +58,8 @@ from dataclasses import dataclass, field  # noqa: F401
 import numpy as np
 
 from pta.geometry import PAN_W, robot_frame_xy
-from pta.moves import dead_reckon, parse_moves
-from pta.simulate import RunResult, TrialEnd
+from pta.moves import dead_reckon, format_moves, parse_moves
+from pta.simulate import MOUTH_MIN_GAP_DEG, RunResult, TrialEnd, approach_moves, mouth_pair
 
 CORRIDOR, DEAD_END = "corridor", "dead_end"
 
@@ -138,27 +138,19 @@ def perceived_xy(s0, radius_m: float, pan_w: int, w_offset: float) -> np.ndarray
     return robot_frame_xy(s0[:, 0], s0[:, 1], radius_m, pan_w, w_offset).reshape(-1, 2)
 
 
-def perceived_mouth(pts: np.ndarray, min_gap_deg: float = 60.0):
+def perceived_mouth(pts: np.ndarray, min_gap_deg: float = MOUTH_MIN_GAP_DEG):
     """The arrangement's mouth from the perceived obstacle centres ``pts`` (n, 2), robot frame, m:
     (midpoint (2,), axis (2,) unit, into the arrangement, half-width m), or None.
 
-    An arrangement is a wall of obstacles open on one side; seen from before or inside its mouth, the
-    widest gap in bearing between two obstacles adjacent in bearing is the mouth (the robot stands
-    in it or before it; a gap in the wall is far and subtends less).  Its two obstacles are the mouth
-    obstacles, the axis is the normal to the line through them, on the side away from the gap.
-    None when fewer than two obstacles are seen or the widest gap is under ``min_gap_deg`` (the robot
-    is surrounded: no mouth to tell)."""
+    Its two obstacles are those either side of the widest gap in bearing (pta.simulate.mouth_pair,
+    the rule the internal simulation measures progress from); the axis is the normal to the line
+    through them, on the side away from the gap.  None when fewer than two obstacles are seen or the
+    widest gap is under ``min_gap_deg`` (the robot is surrounded: no mouth to tell)."""
     pts = np.asarray(pts, float).reshape(-1, 2)
-    if len(pts) < 2:
+    pair = mouth_pair(pts, min_gap_deg)
+    if pair is None:
         return None
-    b = np.arctan2(pts[:, 1], pts[:, 0])
-    order = np.argsort(b)
-    bs = b[order]
-    gaps = np.diff(np.append(bs, bs[0] + 2.0 * math.pi))
-    i = int(np.argmax(gaps))
-    if math.degrees(gaps[i]) < min_gap_deg:
-        return None
-    a, c = pts[order[i]], pts[order[(i + 1) % len(pts)]]
+    a, c = pts[pair[0]], pts[pair[1]]
     mid, u = (a + c) / 2.0, c - a
     length = float(np.hypot(*u))
     if length < 1e-9:
@@ -249,17 +241,13 @@ class DrivePolicy:
 
     def approach_moves(self) -> str:
         """From before the mouth to its midpoint, then facing along its axis: turns, steps, turns (the
-        mouth obstacles stand half a mouth aside of the line; the robot comes in between them)."""
-        v = -self.xy
-        turn = math.radians(self.turn_deg)
-        k1 = int(round(math.remainder(math.atan2(v[1], v[0]) - self.heading(), 2.0 * math.pi) / turn))
-        steps = int(round(float(np.hypot(*v)) / self.step_m))
-        k2 = int(round(math.remainder(-(self.heading() + k1 * turn), 2.0 * math.pi) / turn))
-
-        def turns(k):
-            return "L" * k if k > 0 else "R" * -k
-
-        return turns(k1) + "F" * steps + turns(k2)
+        mouth obstacles stand half a mouth aside of the line; the robot comes in between them), by the
+        rule the internal simulation imagines its approach with (pta.simulate.approach_moves)."""
+        h = self.heading()
+        c, s = math.cos(h), math.sin(h)
+        v = -self.xy                                   # the frame's origin, seen from the robot
+        target = (c * v[0] + s * v[1], -s * v[0] + c * v[1])
+        return format_moves(approach_moves(target, math.degrees(-h), self.step_m, self.turn_deg))
 
     def _rot(self, pts: np.ndarray) -> np.ndarray:
         h = self.heading()

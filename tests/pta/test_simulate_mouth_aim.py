@@ -11,8 +11,8 @@ import pta.simulate_fast
 from pta.forward import ForwardModel, GeometricFM
 from pta.geometry import width_at, x_of_bearing
 from pta.moves import parse_moves
-from pta.simulate import (START, Condition, CorridorCriterion, Limits, TrialEnd, aim_restarts, crossed_mouth,
-                          perceived_mouth)
+from pta.simulate import (START, Condition, CorridorCriterion, Limits, TrialEnd, aim_restarts, approach_moves,
+                          approach_of, crossed_mouth, mouth_pair, perceived_mouth)
 from tests.pta.test_simulate import ScriptIM
 
 GEO = ForwardModel(GeometricFM(w_offset=0.0), None)        # radius 0.20 m, step 0.077 m, turns 60 px = 13.7 deg
@@ -27,7 +27,7 @@ def state(points, y0=87.0):
     return np.array(out)
 
 
-def test_the_mouth_is_the_line_through_the_nearest_obstacle_on_each_side():
+def test_the_mouth_is_the_line_through_the_obstacles_either_side_of_the_widest_gap():
     m = perceived_mouth(state([(1.0, 1.0), (1.0, -1.0), (2.5, 1.1), (2.5, -1.1), (3.5, 0.0)]))
     assert m.offset_m == pytest.approx(1.0, abs=1e-6) and m.axis_deg == pytest.approx(0.0, abs=1e-6)
     assert m.line == pytest.approx((1.0, -1.0, 1.0, 1.0), abs=1e-6)
@@ -38,8 +38,93 @@ def test_the_mouth_is_the_line_through_the_nearest_obstacle_on_each_side():
     assert m.axis_deg == pytest.approx(10.0, abs=1e-6) and m.offset_m == pytest.approx(1.0, abs=1e-6)
     # a start inside (the mouth obstacles beside and behind it): progress from the start, no line to cross
     m = perceived_mouth(state([(-0.3, 1.0), (-0.3, -1.0), (1.5, 1.1), (1.5, -1.1)]))
-    assert m.offset_m == 0.0 and math.isnan(m.line[0])
+    assert m.offset_m == pytest.approx(-0.3, abs=1e-6) and math.isnan(m.line[0])   # 0.3 m inside
     assert perceived_mouth(state([(1.0, 1.0), (2.0, 1.0)])) == START          # nothing on the right
+
+
+def test_the_mouth_pair_is_the_widest_gap_in_bearing_and_none_when_surrounded():
+    ring = [(math.cos(math.radians(a)), math.sin(math.radians(a))) for a in range(0, 360, 30)]
+    assert mouth_pair(np.array(ring)) is None                               # 30 deg gaps everywhere
+    assert mouth_pair(np.array(ring[:-2])) == (9, 0)                         # two gone: 90 deg from 270 to 0
+    assert mouth_pair(np.array([(1.0, 0.0)])) is None
+    # a U ahead: the gap behind, from the left mouth obstacle (index 0, 45 deg) round to the right one (1)
+    assert mouth_pair(np.array([(1.0, 1.0), (1.0, -1.0), (2.5, 1.1), (2.5, -1.1), (3.5, 0.0)])) == (0, 1)
+
+
+def test_from_inside_the_mouth_is_behind_even_where_a_side_obstacle_is_nearer():
+    # 0.35 m past the mouth line (obstacles 1.4 m to each side), side obstacles 0.3 m ahead and 1.1 m aside are
+    # nearer (1.14 m against 1.44 m): the nearest on each side would make them the mouth, a line 0.3 m ahead
+    # that every way on must cross, with progress from it.  The widest gap in bearing is behind: the true mouth.
+    pts = [(-0.35, 1.4), (-0.35, -1.4), (0.3, 1.1), (0.3, -1.1), (1.5, 1.2), (1.5, -1.2), (2.7, 0.6), (2.7, -0.6)]
+    m = perceived_mouth(state(pts))
+    assert m.offset_m == pytest.approx(-0.35, abs=1e-6) and math.isnan(m.line[0])
+    assert m.axis_deg == pytest.approx(0.0, abs=1e-6)
+    # turned 10 deg right there, the axis is the mouth's: 10 deg left of the heading
+    c, s = math.cos(math.radians(-10)), math.sin(math.radians(-10))
+    m = perceived_mouth(state([(a * c + l * s, -a * s + l * c) for a, l in pts]))
+    assert m.axis_deg == pytest.approx(10.0, abs=1e-6) and m.offset_m == pytest.approx(-0.35, abs=1e-6)
+
+
+# Inside the mouth by 0.6 m (mouth obstacles 1.3 m to each side), a wall 1 m to the left, a wall 2 m ahead, one
+# obstacle 1.6 m ahead on the right: the way out is to the right, beside the mouth, level with the start.
+INSIDE = state([(-0.6, 1.3), (-0.6, -1.3), (0.4, 1.0), (1.2, 1.0), (2.0, 1.0), (2.0, 0.3), (2.0, -0.4), (1.6, -1.0)])
+
+
+@pytest.mark.parametrize("run", [pta.simulate.simulate_run, pta.simulate_fast.simulate_run_fast])
+def test_from_inside_progress_and_retreat_count_from_the_mouth_line_behind(run):
+    cond, lim = Condition.parse("DET/NONE/FULL"), Limits(max_trials=1, max_steps=90, collision_veto=False)
+    crit = CorridorCriterion(step_m=0.077, turn_deg=13.7)
+    assert perceived_mouth(INSIDE).offset_m == pytest.approx(-0.6, abs=1e-6)
+    # 82 deg right, then 96 deg, and out, drifting back toward the line (0.2 m behind the start), never past it
+    side = run(INSIDE, GEO, ScriptIM("R" * 6 + "F" * 5 + "R" + "F" * 30), cond, np.random.default_rng(0), crit, lim)
+    assert side.label == "corridor"
+    # from the start, as before, the same way is a retreat (more than 0.1 m behind the start)
+    old = run(INSIDE, GEO, ScriptIM("R" * 6 + "F" * 5 + "R" + "F" * 30), cond, np.random.default_rng(0),
+              CorridorCriterion(step_m=0.077, turn_deg=13.7, progress_from="start"), lim)
+    assert old.label == "dead_end" and old.trial_results[0].end == TrialEnd.RETREAT
+    # turned 137 deg and out through the mouth: past the line by more than 0.1 m is a retreat, 0.7 m on
+    out = run(INSIDE, GEO, ScriptIM("R" * 10 + "F" * 30), cond, np.random.default_rng(0), crit, lim)
+    assert out.label == "dead_end" and out.trial_results[0].end == TrialEnd.RETREAT
+    assert out.sequence == "R" * 10 + "F" * 13                  # 0.7 / cos(43 deg) / 0.077 = 12.4: the 13th
+
+
+def test_approach_moves_by_hand():
+    assert approach_moves((1.0, 0.0), 0.0, 0.077, 13.7) == list(parse_moves("F" * 13))        # 1 / 0.077 = 13.0
+    # 45 deg left: 3 turns (41.1 deg), 1.414 / 0.077 = 18.4 -> 18 steps, back onto the axis: 3 right
+    assert approach_moves((1.0, 1.0), 0.0, 0.077, 13.7) == list(parse_moves("LLL" + "F" * 18 + "RRR"))
+    # to the right, the axis 20 deg left of the heading: 2 right, 13 steps, then 20 + 27.4 = 47.4 deg: 3 left
+    assert approach_moves((0.9, -0.5), 20.0, 0.077, 13.7) == list(parse_moves("RR" + "F" * 13 + "LLL"))
+
+
+@pytest.mark.parametrize("run", [pta.simulate.simulate_run, pta.simulate_fast.simulate_run_fast])
+def test_a_start_before_the_mouth_imagines_the_drive_to_it_first(run):
+    crit = CorridorCriterion(approach_mouth_m=0.6, step_m=0.077, turn_deg=13.7)
+    lim = Limits(max_trials=1, max_steps=90)
+    app = approach_of(MOUTH, GEO, crit, lim.w_max)                  # the mouth 1.5 m ahead: 19 steps (1.46 m)
+    assert app.moves == tuple(parse_moves("F" * 19)) and app.fm_invocations == 19
+    expect = MOUTH
+    for _ in range(19):
+        expect = GEO.predict(expect, parse_moves("F")[0])
+    assert app.s0 == pytest.approx(expect)
+    assert perceived_mouth(app.s0).offset_m < 0.6                         # there: no second approach
+    assert approach_of(MOUTH, GEO, CorridorCriterion(approach_mouth_m=1.6), lim.w_max) is None   # near enough
+    assert approach_of(MOUTH, GEO, CorridorCriterion(approach_mouth_m=None), lim.w_max) is None  # off
+    # the escape that turned off before the mouth now starts at the mouth; the run is told from the start
+    r = run(MOUTH, GEO, ScriptIM(ESCAPE), Condition.parse("DET/NONE/FULL"), np.random.default_rng(0), crit, lim)
+    there = run(app.s0, GEO, ScriptIM(ESCAPE), Condition.parse("DET/NONE/FULL"), np.random.default_rng(0),
+                CorridorCriterion(approach_mouth_m=None, step_m=0.077, turn_deg=13.7), lim)
+    assert r.sequence == "F" * 19 + there.sequence and r.trial_results[0].end == there.trial_results[0].end
+    assert r.fm_invocations == there.fm_invocations + 19 and r.im_invocations == there.im_invocations
+
+
+def test_the_approach_stops_before_a_move_that_would_collide():
+    # an obstacle 0.9 m straight ahead, between the robot and the mouth 1.5 m ahead
+    s0 = state([(1.5, 1.5), (1.5, -1.5), (0.9, 0.0)])
+    lim = Limits()
+    app = approach_of(s0, GEO, CorridorCriterion(approach_mouth_m=0.6), lim.w_max)
+    assert app is not None and app.moves == tuple(parse_moves("F" * len(app.moves)))
+    assert 0 < len(app.moves) < 19 and max(app.s0[:, 0]) <= lim.w_max
+    assert GEO.predict(app.s0, parse_moves("F")[0])[:, 0].max() > lim.w_max    # one more step collides
 
 
 def test_crossing_the_mouth_line_by_hand():
@@ -64,20 +149,20 @@ def test_a_walk_that_turns_off_before_the_mouth_is_no_way_through(run):
     cond = Condition.parse("DET/NONE/FULL")
     lim = Limits(max_trials=1, max_steps=90)
     old = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0),
-              CorridorCriterion(progress_from="start"), lim)
+              CorridorCriterion(progress_from="start", approach_mouth_m=None), lim)
     assert old.trial_results[0].end == TrialEnd.MET and old.label == "corridor"
-    new = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0), CorridorCriterion(), lim)
+    new = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0), CorridorCriterion(approach_mouth_m=None), lim)
     assert new.trial_results[0].end == TrialEnd.PROGRESS and new.label == "dead_end"
     # with progress relaxed (0.5 m along the axis is reached at 1.4 m of the walk), the line it never crossed
-    loose = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0), CorridorCriterion(min_progress_m=-1.0),
+    loose = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0), CorridorCriterion(min_progress_m=-1.0, approach_mouth_m=None),
                 lim)
     assert loose.trial_results[0].end == TrialEnd.PROGRESS and loose.label == "dead_end"
     # straight on between them it is one, and only once 0.3 m past the mouth line (not 0.3 m from the start)
-    through = run(MOUTH, GEO, ScriptIM(""), cond, np.random.default_rng(0), CorridorCriterion(), lim)
+    through = run(MOUTH, GEO, ScriptIM(""), cond, np.random.default_rng(0), CorridorCriterion(approach_mouth_m=None), lim)
     assert through.trial_results[0].end == TrialEnd.MET
     n_f = through.sequence.count("F")
     assert n_f * 0.077 >= 1.5 + 0.3 > (n_f - 1) * 0.077 - 0.077 * 3   # met within a few steps of 1.8 m
-    early = run(MOUTH, GEO, ScriptIM(""), cond, np.random.default_rng(0), CorridorCriterion(progress_from="start"), lim)
+    early = run(MOUTH, GEO, ScriptIM(""), cond, np.random.default_rng(0), CorridorCriterion(progress_from="start", approach_mouth_m=None), lim)
     assert early.sequence.count("F") < n_f
 
 
@@ -91,10 +176,11 @@ def test_aimed_restart_branches_where_the_first_trial_sees_the_opening_and_turns
     s0 = state(U)
     first = parse_moves("F" * 36)                           # straight up the middle, 2.76 m
     geom = np.array([0.2, 0.0, 1571.0, 0.077, 13.7, 0.7])
-    out = np.zeros((4, 3), np.int64)
+    out = np.zeros((4, 4), np.int64)
     n = aim_restarts(first, len(first), s0, geom, out)
-    assert n == 1                                           # one opening; the mouth and the walls' gaps are none
-    k, r, side = out[0]
+    assert n == 2                                           # one opening; the mouth and the walls' gaps are none
+    k, r, side, ahead = out[1]                              # the second row: the same opening, driving toward it
+    assert tuple(out[0]) == (k, r, side, 0)                 # the first: turned toward it, the IM goes on
     assert side == 0                                        # left
     # the nearest pose within the first two thirds (k <= 24, 1.85 m) whose line to the opening is clear: the
     # target is its midpoint (1.95 m, 1.0 m) pushed 0.2 m outward (1.95, 1.2); from (0.077 k, 0) it bears
@@ -102,6 +188,8 @@ def test_aimed_restart_branches_where_the_first_trial_sees_the_opening_and_turns
     assert k == 24
     bear = math.degrees(math.atan2(1.2, 1.95 - 0.077 * 24))
     assert r == int(math.floor(bear / 13.7 + 0.5)) == 6
+    # then straight on to 0.5 m before the opening's midpoint: 1.005 m from the pose, 0.505 m / 0.077 = 6.6 steps
+    assert ahead == round((math.hypot(1.95 - 0.077 * 24, 1.0) - 0.5) / 0.077) == 7
     # a gap narrower than the least opening is none
     assert aim_restarts(first, len(first), s0, np.array([0.2, 0.0, 1571.0, 0.077, 13.7, 0.75]), out) == 0
 
@@ -118,9 +206,13 @@ def test_the_first_restarts_are_the_aimed_ones_then_the_schedule(run):
     first = seqs[0]
     # the aimed restart: the first trial is 36 F + 11 L (47 moves, k <= 31), so the nearest pose to the target
     # (1.95 m ahead) is k = 25 (1.925 m), from which it bears atan2(1.2, 0.025) = 88.8 deg: 6 rotations
-    assert len(first) == 47 and seqs[1].startswith("F" * 25 + "L" * 6)
+    assert len(first) == 47 and seqs[1].startswith("F" * 25 + "L" * 6) and seqs[1][31] == "L"   # then the IM
+    # the opening again, with steps toward it (the criterion's default step 0.0767 m: 1.0005 m from the pose at
+    # 1.9175 m to its midpoint, less 0.5 m: 6.5 steps, 7), then the IM
+    assert round((math.hypot(1.95 - 0.0767 * 25, 1.0) - 0.5) / 0.0767) == 7
+    assert seqs[2].startswith("F" * 25 + "L" * 6 + "F" * 7) and seqs[2][38] == "L"
     k = min(int(0.5 * (2 * len(first) // 3 + 1)), 2 * len(first) // 3)
-    assert seqs[2][:k] == first[:k] and seqs[2][k:k + 3] in ("LLL", "RRR")   # then the schedule, side drawn
+    assert seqs[3][:k] == first[:k] and seqs[3][k:k + 3] in ("LLL", "RRR")   # then the schedule, side drawn
     off = run(s0, GEO, ScriptIM("F" * 36 + "L", "L"), Condition.parse("DET/NONE/PARTIAL"), np.random.default_rng(0),
               CorridorCriterion(max_turns=10, max_turn_imbalance=99, clear_ahead_deg=None, min_progress_m=None,
                                 max_retreat_m=None), Limits(max_trials=4, partial_schedule=((0.5, 3),), partial_aim=0))

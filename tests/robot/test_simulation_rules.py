@@ -8,6 +8,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from pta.moves import format_moves
+from pta.simulate import approach_of
 from robot.config import load_config
 
 # wide, seed 101, dead_end-05: placed 0.79 m before the mouth, turned 12.9 deg right.  The first trial drives in
@@ -30,6 +32,25 @@ obstacles:
   - {x: 1.325, y: 1.418, color: green}
   - {x: 1.292, y: 0.582, color: yellow}
   - {x: 1.330, y: 0.010, color: yellow}
+"""
+
+# wide, seed 101, corridor-06: placed 0.67 m before the mouth, turned 13 deg right; the exit (1.00 m) is the last
+# gap of the right wall, 1-2.4 m deep.  From where it stands the IM turns off and leaves beside the arrangement.
+CORRIDOR_BEFORE_THE_MOUTH = """\
+name: corridor-06
+label: corridor
+robot: {x: -0.002, y: -0.668, theta_deg: 77.019}
+obstacles:
+  - {x: -1.054, y: 0.008, color: red}
+  - {x: -1.129, y: 0.910, color: green}
+  - {x: -1.091, y: 1.620, color: green}
+  - {x: -1.137, y: 2.452, color: green}
+  - {x: -0.792, y: 2.858, color: green}
+  - {x: 0.164, y: 2.825, color: yellow}
+  - {x: 1.082, y: 2.883, color: green}
+  - {x: 1.358, y: 2.356, color: green}
+  - {x: 1.103, y: 0.982, color: green}
+  - {x: 0.943, y: 0.018, color: yellow}
 """
 
 # paper, seed 101, corridor-01: the exit (1.10 m) is the last gap of the right wall, between 1.5 m and 0 m ahead
@@ -74,9 +95,29 @@ def test_a_dead_end_placed_before_its_mouth_is_a_dead_end_only_from_the_mouth(tm
     assert sim.criterion.progress_from == "mouth"
     st = _start(tmp_path, DEAD_END_BEFORE_THE_MOUTH, cfg, per, frame_seed)
     runs = [sim.run(st.s0, np.random.default_rng(s)) for s in range(3)]
-    assert all(r.label == "dead_end" for r in runs)
-    old = replace(sim, criterion=replace(sim.criterion, progress_from="start"))
+    assert all(r.label == "dead_end" for r in runs)                      # the default: approach, then trials
+    still = replace(sim, criterion=replace(sim.criterion, approach_mouth_m=None))
+    assert all(still.run(st.s0, np.random.default_rng(s)).label == "dead_end" for s in range(3))
+    old = replace(still, criterion=replace(still.criterion, progress_from="start"))
     assert all(old.run(st.s0, np.random.default_rng(s)).label == "corridor" for s in range(3))
+
+
+@pytest.mark.parametrize("frame_seed", [1, 2])
+def test_a_corridor_placed_before_its_mouth_is_found_by_imagining_the_drive_to_the_mouth(tmp_path, default,
+                                                                                         frame_seed):
+    cfg, sim, per = default
+    assert sim.criterion.approach_mouth_m == 0.6
+    st = _start(tmp_path, CORRIDOR_BEFORE_THE_MOUTH, cfg, per, frame_seed)
+    runs = [sim.run(st.s0, np.random.default_rng(s)) for s in range(3)]
+    assert all(r.label == "corridor" for r in runs)
+    # every trial begins with the drive in: the mouth's axis 13 deg left (one left turn), about 0.68 m to its line
+    # (8-10 steps of 0.077 m), and no turn after it (the left turn already faces along the axis)
+    app = approach_of(st.s0, sim.fm, sim.criterion, sim.limits.w_max)
+    pre = format_moves(app.moves)
+    assert pre[0] == "L" and 8 <= pre.count("F") <= 10 and pre == "L" + "F" * pre.count("F")
+    assert all(t.sequence.startswith(pre) for r in runs for t in r.trial_results)
+    off = replace(sim, criterion=replace(sim.criterion, approach_mouth_m=None))
+    assert sum(off.run(st.s0, np.random.default_rng(s)).label == "dead_end" for s in range(3)) >= 2
 
 
 @pytest.mark.parametrize("frame_seed", [1, 2])
