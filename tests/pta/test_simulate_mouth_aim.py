@@ -13,7 +13,7 @@ from pta.geometry import width_at, x_of_bearing
 from pta.moves import parse_moves
 from pta.simulate import (START, Condition, CorridorCriterion, Limits, TrialEnd, aim_restarts, approach_moves,
                           approach_of, crossed_mouth, mouth_pair, perceived_mouth)
-from tests.pta.test_simulate import ScriptIM
+from tests.pta.test_simulate import ScriptIM, stub_im
 
 GEO = ForwardModel(GeometricFM(w_offset=0.0), None)        # radius 0.20 m, step 0.077 m, turns 60 px = 13.7 deg
 
@@ -219,20 +219,58 @@ def test_the_first_restarts_are_the_aimed_ones_then_the_schedule(run):
     assert off.sequences[1][:k] == first[:k] and off.sequences[1][k:k + 3] in ("LLL", "RRR")
 
 
-def test_reference_and_twin_agree_with_the_mouth_and_the_aims_on_the_u():
+def test_reference_and_twin_agree_with_the_mouth_the_approach_and_the_aims_on_the_u():
+    # the stub IM has circle-span arrays, so the twin runs compiled (a ScriptIM would run the reference twice)
+    im = stub_im()
+    assert pta.simulate_fast.span_arrays_of(im) is not None
     rng = np.random.default_rng(5)
-    for _ in range(20):
+    seen = {"approach": 0, "inside": 0, "driven aim": 0, "retreat": 0, "met": 0}
+    for _ in range(24):
         pts = [(a + rng.normal(0, 0.1), l + rng.normal(0, 0.1)) for a, l in U]
         turn = rng.uniform(-15, 15)
-        shift = rng.uniform(-1.0, 0.5)
+        shift = rng.uniform(-1.0, 0.7)                     # 0.5 m before the mouth line to 1.2 m inside
         c, s = math.cos(math.radians(turn)), math.sin(math.radians(turn))
         pts = [((a - shift) * c + l * s, -(a - shift) * s + l * c) for a, l in pts]
         s0 = state(pts)
         seed = int(rng.integers(1 << 30))
-        for cond in ("DET/FORWARD-CONTINUE/PARTIAL", "RANDOM/FORWARD/PARTIAL"):
-            a = pta.simulate.simulate_run(s0, GEO, None if cond.startswith("RANDOM") else ScriptIM("F" * 20, "F"),
-                                          Condition.parse(cond), np.random.default_rng(seed))
-            b = pta.simulate_fast.simulate_run_fast(s0, GEO, None if cond.startswith("RANDOM") else
-                                                    ScriptIM("F" * 20, "F"), Condition.parse(cond),
-                                                    np.random.default_rng(seed))
-            assert a.sequences == b.sequences and a.label == b.label and a.fm_invocations == b.fm_invocations
+        for cond in ("DET/FORWARD-CONTINUE/PARTIAL", "PROB/FORWARD/PARTIAL", "RANDOM/FORWARD/PARTIAL"):
+            a = pta.simulate.simulate_run(s0, GEO, im, Condition.parse(cond), np.random.default_rng(seed))
+            b = pta.simulate_fast.simulate_run_fast(s0, GEO, im, Condition.parse(cond), np.random.default_rng(seed))
+            assert a == b
+            crit = CorridorCriterion()
+            app = approach_of(s0, GEO, crit, Limits().w_max)
+            seen["approach"] += app is not None
+            seen["inside"] += perceived_mouth(s0).offset_m < 0
+            seen["retreat"] += any(t.end == TrialEnd.RETREAT for t in a.trial_results)
+            seen["met"] += a.label == "corridor"
+            out = np.zeros((4, 4), np.int64)
+            first = np.asarray(parse_moves(a.trial_results[0].sequence), np.int64)
+            n = aim_restarts(first, len(first), s0, pta.simulate.aim_geometry(GEO, crit, Limits()), out)
+            driven = out[:n, 3] > 0                         # (without an approach: the aims are the run's own)
+            seen["driven aim"] += app is None and driven.any() and a.trials > 1 + int(driven.argmax())
+    assert all(v > 0 for v in seen.values()), seen         # the cases compared include every new rule
+
+def test_the_twin_measures_a_retreat_from_the_mouth_line_as_the_reference_does(monkeypatch):
+    # starts 0.3-1.2 m inside the U; where measuring the retreat from the start instead of the line changes the
+    # reference's run, the compiled twin must follow the line too
+    im = stub_im()
+    rng = np.random.default_rng(9)
+    cases = []
+    for _ in range(30):
+        pts = [(a + rng.normal(0, 0.1), l + rng.normal(0, 0.1)) for a, l in U]
+        turn, shift = rng.uniform(-15, 15), rng.uniform(0.3, 1.2)
+        c, s = math.cos(math.radians(turn)), math.sin(math.radians(turn))
+        cases.append((state([((a - shift) * c + l * s, -(a - shift) * s + l * c) for a, l in pts]),
+                      int(rng.integers(1 << 30))))
+    cond = Condition.parse("RANDOM/FORWARD/PARTIAL")
+    new = [pta.simulate.simulate_run(s0, GEO, im, cond, np.random.default_rng(seed)) for s0, seed in cases]
+    fast = [pta.simulate_fast.simulate_run_fast(s0, GEO, im, cond, np.random.default_rng(seed)) for s0, seed in cases]
+    mouth_of = pta.simulate.mouth_of
+
+    def from_start(*args):
+        m = mouth_of(*args)
+        return m if m.offset_m >= 0 else pta.simulate.Mouth(0.0, m.axis_deg)
+    monkeypatch.setattr(pta.simulate, "mouth_of", from_start)
+    old = [pta.simulate.simulate_run(s0, GEO, im, cond, np.random.default_rng(seed)) for s0, seed in cases]
+    assert sum(a != b for a, b in zip(new, old)) >= 3                 # the rule matters in these cases
+    assert fast == new
