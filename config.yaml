@@ -41,6 +41,12 @@ sim:  # the simulated Pioneer
   faults: ""  # fault injection spec, e.g. 'garbage=0.01,checksum=0.01,drop=0.05' (see robot/sim/faults.py)
   seed: 0  # seed of the simulator's noise and faults
   time_scale: 1.0  # simulated seconds per wall-clock second; > 1 runs the in-process simulated robot faster than real time (robot/sim/clock.py)
+  profile: clean  # clean: today's motion noise; lab: wheel slip and bias too (sim.effects)
+  effects:  # the motion effects, each null = the profile's value
+    slip_prob: null  # wheel slip: probability that a motion slips
+    slip_sd: null  # wheel slip: relative s.d. of a slip's extra error
+    forward_bias: null  # relative bias of the executed forward distance
+    turn_bias: null  # relative bias of the executed turn
 world:  # the simulated world
   arrangement: data/arrangements/experiment/corridor-01.yaml  # arrangement the simulated robot starts in (relative to the project root)
   obstacle_diameter_m: 0.4  # obstacle cylinder diameter (paper Sect. 2.1)
@@ -73,6 +79,24 @@ camera:  # the camera
     room_center_m: [0.0, 1.5]  # centre of the rendered lab in the world frame (x, y)
     wall_height_m: 2.5  # height of the lab's walls (the ceiling above is plain)
     texture_seed: 1  # seed of the floor and wall textures (the lab's look, not per-frame noise)
+    profile: clean  # clean: exact geometry; lab: as rough as the paper's lab camera (camera.sim.effects, docs/simulated-world.md Sect. 12)
+    effects:  # the lab effects, each null = the profile's value
+      interlace_px: null  # PAL interlacing: s.d. of the odd field's horizontal offset per frame, px
+      chroma: null  # chroma subsampling of the capture (through YCrCb)
+      vignette: null  # vignetting: relative brightness lost at the mirror's rim (falls as r^2)
+      light_field: null  # uneven light: amplitude of the room's smooth gain field
+      light_drift: null  # light through the day: amplitude of the room light's slow change (period day_frames)
+      shading: null  # extra Lambert contrast of the cylinders (normal vs light direction)
+      highlight: null  # specular highlight on the cylinders, fraction of white
+      floor_shadow: null  # darkening at the centre of an obstacle's soft floor shadow
+      hue_sd_deg: null  # per-obstacle s.d. of the paint's hue, degrees of 360
+      sat_sd: null  # per-obstacle relative s.d. of the paint's saturation
+      size_sd: null  # per-obstacle relative s.d. of the drawn radius and height (drawing only: contact uses world.obstacle_diameter_m)
+      tilt_deg: null  # the camera's tilt off vertical, degrees (its direction from the seed)
+      mirror_offset_px: null  # the mirror centre's offset in the frame from camera.calibration, px (its direction from the seed)
+      distractors: null  # floor patches and low wall posters in the obstacles' hues
+      day_frames: 3000  # frames in one simulated day: the period of light_drift
+      seed: 0  # seed of the effects' draws: directions, phases, paint, distractors, per-frame jitter
 perception:  # unfolding and segmentation
   pan_w: 1571  # panorama width iw (paper Sect. 2.2.1)
   pan_h: 214  # panorama height ih (paper Sect. 2.2.1)

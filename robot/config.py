@@ -70,6 +70,17 @@ class RobotConfig:
 
 
 @dataclass(frozen=True)
+class SimMotionEffectsConfig:
+    """The simulated robot's motion effects beyond forward_noise/turn_noise (robot/sim/profiles.py); null = the
+    value of sim.profile."""
+
+    slip_prob: float | None = _f(None, "wheel slip: probability that a motion slips", lo=0.0, hi=1.0)
+    slip_sd: float | None = _f(None, "wheel slip: relative s.d. of a slip's extra error", lo=0.0, hi=1.0)
+    forward_bias: float | None = _f(None, "relative bias of the executed forward distance", lo=-0.5, hi=0.5)
+    turn_bias: float | None = _f(None, "relative bias of the executed turn", lo=-0.5, hi=0.5)
+
+
+@dataclass(frozen=True)
 class SimRobotConfig:
     """The simulated Pioneer (robot/sim): the robot side of P2OS and its kinematics."""
 
@@ -93,6 +104,10 @@ class SimRobotConfig:
     seed: int = _f(0, "seed of the simulator's noise and faults", lo=0)
     time_scale: float = _f(1.0, "simulated seconds per wall-clock second; > 1 runs the in-process simulated robot "
                                 "faster than real time (robot/sim/clock.py)", lo=0.1, hi=100.0)
+    profile: str = _f("clean", "clean: today's motion noise; lab: wheel slip and bias too (sim.effects)",
+                      choices=("clean", "lab"))
+    effects: SimMotionEffectsConfig = _fd(SimMotionEffectsConfig, "the motion effects, each null = the profile's "
+                                                                   "value")
 
 
 @dataclass(frozen=True)
@@ -121,6 +136,36 @@ class CalibrationConfig:
 
 
 @dataclass(frozen=True)
+class SimCameraEffectsConfig:
+    """The rendered camera's lab effects (robot/sim/profiles.py); null = the value of camera.sim.profile."""
+
+    interlace_px: float | None = _f(None, "PAL interlacing: s.d. of the odd field's horizontal offset per frame, px",
+                                    lo=0.0, hi=10.0)
+    chroma: str | None = _f(None, "chroma subsampling of the capture (through YCrCb)", choices=("none", "420", "411"))
+    vignette: float | None = _f(None, "vignetting: relative brightness lost at the mirror's rim (falls as r^2)",
+                                lo=0.0, hi=0.9)
+    light_field: float | None = _f(None, "uneven light: amplitude of the room's smooth gain field", lo=0.0, hi=0.9)
+    light_drift: float | None = _f(None, "light through the day: amplitude of the room light's slow change "
+                                         "(period day_frames)", lo=0.0, hi=0.9)
+    shading: float | None = _f(None, "extra Lambert contrast of the cylinders (normal vs light direction)", lo=0.0,
+                               hi=0.7)
+    highlight: float | None = _f(None, "specular highlight on the cylinders, fraction of white", lo=0.0, hi=1.0)
+    floor_shadow: float | None = _f(None, "darkening at the centre of an obstacle's soft floor shadow", lo=0.0,
+                                    hi=0.9)
+    hue_sd_deg: float | None = _f(None, "per-obstacle s.d. of the paint's hue, degrees of 360", lo=0.0, hi=30.0)
+    sat_sd: float | None = _f(None, "per-obstacle relative s.d. of the paint's saturation", lo=0.0, hi=0.5)
+    size_sd: float | None = _f(None, "per-obstacle relative s.d. of the drawn radius and height (drawing only: "
+                                     "contact uses world.obstacle_diameter_m)", lo=0.0, hi=0.3)
+    tilt_deg: float | None = _f(None, "the camera's tilt off vertical, degrees (its direction from the seed)",
+                                lo=0.0, hi=10.0)
+    mirror_offset_px: float | None = _f(None, "the mirror centre's offset in the frame from camera.calibration, px "
+                                              "(its direction from the seed)", lo=0.0, hi=50.0)
+    distractors: int | None = _f(None, "floor patches and low wall posters in the obstacles' hues", lo=0, hi=100)
+    day_frames: int = _f(3000, "frames in one simulated day: the period of light_drift", lo=1, hi=10 ** 9)
+    seed: int = _f(0, "seed of the effects' draws: directions, phases, paint, distractors, per-frame jitter", lo=0)
+
+
+@dataclass(frozen=True)
 class SimCameraConfig:
     """The rendered omnidirectional camera (docs/simulated-world.md, set A)."""
 
@@ -137,6 +182,9 @@ class SimCameraConfig:
     room_center_m: tuple[float, float] = _f((0.0, 1.5), "centre of the rendered lab in the world frame (x, y)")
     wall_height_m: float = _f(2.5, "height of the lab's walls (the ceiling above is plain)", lo=0.5, hi=10.0)
     texture_seed: int = _f(1, "seed of the floor and wall textures (the lab's look, not per-frame noise)", lo=0)
+    profile: str = _f("clean", "clean: exact geometry; lab: as rough as the paper's lab camera (camera.sim.effects, "
+                               "docs/simulated-world.md Sect. 12)", choices=("clean", "lab"))
+    effects: SimCameraEffectsConfig = _fd(SimCameraEffectsConfig, "the lab effects, each null = the profile's value")
 
 
 @dataclass(frozen=True)

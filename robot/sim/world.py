@@ -8,7 +8,10 @@ Odometry (what the simulated Pioneer reports in its SIPs) is what the robot beli
 world moves the true pose by the EXECUTED motion, which differs as on the paper's robot:
 true turn = ``sim.turn_fraction`` x odometry turn (15 deg -> 13.7 deg, paper Sect. 3.2.1),
 true forward = ``sim.forward_fraction`` x odometry forward (0.77, docs/simulated-world.md Sect. 8), each
-scaled by (1 + relative noise) drawn once per motion command.
+scaled by (1 + relative noise) drawn once per motion command.  The ``lab`` profile's motion
+effects (``sim.effects``, robot/sim/profiles.py) add a bias to each scale and, with probability
+``slip_prob``, a wheel slip: a further relative error N(0, slip_sd) for that motion; they draw
+from the same Generator after the normal noise, and only when switched on.
 """
 from __future__ import annotations
 
@@ -17,6 +20,7 @@ import math
 import numpy as np
 
 from robot.sim.arrangement import Arrangement, Obstacle, Pose, check_arrangement
+from robot.sim.profiles import CLEAN_MOTION, motion_effects
 
 
 class World:
@@ -37,6 +41,7 @@ class World:
         self._turn_fraction = sim_cfg.turn_fraction
         self._fwd_noise = sim_cfg.forward_noise
         self._turn_noise = sim_cfg.turn_noise
+        self._fx = motion_effects(sim_cfg) if hasattr(sim_cfg, "profile") else CLEAN_MOTION
         self._rng = rng
         self.set_arrangement(arrangement)
 
@@ -96,6 +101,14 @@ class World:
         """A new motion command: draw its execution scales (relative noise, once per motion)."""
         self._fwd_scale = self._fwd_fraction * (1.0 + self._fwd_noise * self._rng.standard_normal())
         self._turn_scale = self._turn_fraction * (1.0 + self._turn_noise * self._rng.standard_normal())
+        fx = self._fx
+        if fx.any:
+            f_err, t_err = fx.forward_bias, fx.turn_bias
+            if fx.slip_prob > 0 and self._rng.random() < fx.slip_prob:
+                f_err += fx.slip_sd * self._rng.standard_normal()
+                t_err += fx.slip_sd * self._rng.standard_normal()
+            self._fwd_scale *= max(0.0, 1.0 + f_err)
+            self._turn_scale *= max(0.0, 1.0 + t_err)
 
     def apply(self, d_forward_m: float, d_theta_deg: float) -> bool:
         """Execute one kinematics tick of odometry increments; True if blocked by contact.
