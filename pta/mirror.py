@@ -15,6 +15,7 @@ Coordinates are continuous (pixel k spans [k, k+1)), as in camera.calibration.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import cv2
@@ -145,3 +146,66 @@ def inner_radius(mask: np.ndarray, cx: float, cy: float, r_out: float, n_angles:
         return 0.0
     f0, f1 = frac[k - 1], frac[k]
     return float(radii[k - 1] + (0.5 - f0) / (f1 - f0) * (radii[k] - radii[k - 1]))
+
+
+@dataclass(frozen=True)
+class Tilt:
+    """The camera's tilt off vertical, read off the chassis edge (a circle fixed to the robot)."""
+
+    tilt_deg: float         # angle between the camera axis and the vertical
+    toward_phi_deg: float   # image direction (clockwise from up) the camera leans to
+    shift_px: float         # displacement of the chassis edge's centre from the mirror centre, px
+    r_edge: float           # the chassis edge's mean radius, px
+    fit_rms: float          # rms of the edge radii about the fitted circle, px
+    n_dirs: int             # directions the edge was found in
+
+
+def chassis_tilt(raw: np.ndarray, cx: float, cy: float, r_expect: float, px_per_rad: float,
+                 search_px: float = 12.0, n_angles: int = 360) -> Tilt | None:
+    """The camera's tilt from the edge between the dark chassis and the floor around it.
+
+    The chassis edge lies at a fixed depression in the robot's frame.  An upright camera sees it
+    as a circle about the mirror centre (cx, cy); a camera leaning by tau towards image direction
+    phi0 sees it tau less steep towards phi0 and tau steeper opposite, so its radius follows
+    r0 + A cos(phi - phi0) with A = tau |dr/d delta| (``px_per_rad``, the projection's slope at the
+    edge).  Per direction the edge is the half-level crossing of the radial profile within
+    ``search_px`` of ``r_expect``; a robust fit of r0 + b cos + c sin gives A and phi0 (directions
+    where an obstacle or shadow hides the floor are dropped as outliers).  None when the edge is
+    not found in at least a third of the directions.
+    """
+    grey = (raw.max(axis=2) if raw.ndim == 3 else raw).astype(np.float32)
+    radii = np.arange(r_expect - search_px, r_expect + search_px + 1e-9, 0.25)
+    ang = np.linspace(0.0, 2 * np.pi, n_angles, endpoint=False)          # image direction, clockwise from up
+    u = (cx + radii[:, None] * np.sin(ang)[None, :] - 0.5).astype(np.float32)
+    v = (cy - radii[:, None] * np.cos(ang)[None, :] - 0.5).astype(np.float32)
+    prof = cv2.remap(grey, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)   # (radii, angles)
+    k = max(2, len(radii) // 6)
+    inner, outer = np.median(prof[:k], axis=0), np.median(prof[-k:], axis=0)
+    mid = 0.5 * (inner + outer)
+    found_r, found_a = [], []
+    for j in np.flatnonzero(outer - inner > 15.0):                       # the floor clearly brighter
+        s = prof[:, j] > mid[j]
+        up = np.flatnonzero(~s[:-1] & s[1:])
+        if len(up) == 0:
+            continue
+        i = int(up[0])
+        f0, f1 = prof[i, j] - mid[j], prof[i + 1, j] - mid[j]
+        found_r.append(radii[i] + f0 / (f0 - f1) * (radii[i + 1] - radii[i]))
+        found_a.append(ang[j])
+    if len(found_r) < n_angles // 3:
+        return None
+    r, a = np.array(found_r), np.array(found_a)
+    keep = np.ones(len(r), bool)
+    for _ in range(4):
+        A = np.column_stack([np.ones(keep.sum()), np.cos(a[keep]), np.sin(a[keep])])
+        coef, *_ = np.linalg.lstsq(A, r[keep], rcond=None)
+        res = r - (coef[0] + coef[1] * np.cos(a) + coef[2] * np.sin(a))
+        sd = 1.4826 * float(np.median(np.abs(res[keep])))
+        new = np.abs(res) <= max(3.0 * sd, 0.3)
+        if new.sum() < n_angles // 3 or np.array_equal(new, keep):
+            break
+        keep = new
+    amp = math.hypot(coef[1], coef[2])
+    rms = float(np.sqrt(np.mean(res[keep] ** 2)))
+    return Tilt(math.degrees(amp / px_per_rad), math.degrees(math.atan2(coef[2], coef[1])) % 360.0, amp,
+                float(coef[0]), rms, int(keep.sum()))

@@ -26,7 +26,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "render": ("render", "one raw camera frame from the simulated world"),
     "perceive": ("perceive", "unfold, segment, correct; print the obstacles"),
     "classify": ("classify", "one simulation run per input: corridor or dead end"),
-    "calibrate": ("calibrate", "find the mirror's centre and radii in a raw frame"),
+    "calibrate": ("calibrate", "find the mirror's centre and radii and the camera's tilt in raw frames"),
     "collect-fm": ("collect_fm", "forward-model training collection (random walks)"),
     "collect-im": ("collect_im", "inverse-model training collection (short-term search labels)"),
 }

@@ -55,13 +55,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--features", choices=("edges", "bbox"), default=FEATURES)
     ap.add_argument("--only", default=None, help="comma-separated rows: clean, lab, effect names")
+    ap.add_argument("--lab", action="append", default=[], metavar="KEY=V,...",
+                    help="a further row: the lab profile with these camera.sim.effects values (repeatable)")
     args = ap.parse_args(argv)
     base = load_config(args.config)
     names = args.only.split(",") if args.only else ["clean", *EFFECTS, "lab"]
     print(f"{'row':34s} | far R2 | near R2 | y(w) R2 | missed | extra   (n {args.n}, seed {args.seed}, "
           f"features {args.features})")
     print(f"{'paper':34s} | {PAPER['far'][-1]:6.2f} | {PAPER['near'][-1]:7.2f} | {PAPER['y_from_w'][-1]:7.2f} |")
-    for label, over in rows_of(names):
+    rows = rows_of(names) if (args.only or not args.lab) else []
+    for spec in args.lab:
+        eff = {}
+        for kv in spec.split(","):
+            k, v = kv.split("=")
+            eff[k] = v if k == "chroma" else (int(v) if k == "distractors" else float(v))
+        rows.append((f"lab, {spec}", {"profile": "lab", "effects": eff}))
+    for label, over in rows:
         cfg = with_overrides(base, {"camera": {"sim": over}})
         m = measure(cfg, args.n, args.seed, args.features)
         print(f"{label:34s} | {m['far']:6.3f} | {m['near']:7.3f} | {m['y_from_w']:7.3f} | "
