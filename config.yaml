@@ -91,7 +91,8 @@ camera:  # the camera
       floor_shadow: null  # darkening at the centre of an obstacle's soft floor shadow
       hue_sd_deg: null  # per-obstacle s.d. of the paint's hue, degrees of 360
       sat_sd: null  # per-obstacle relative s.d. of the paint's saturation
-      size_sd: null  # per-obstacle relative s.d. of the drawn radius and height (drawing only: contact uses world.obstacle_diameter_m)
+      size_sd: null  # per-obstacle relative s.d. of the drawn radius (drawing only: contact uses world.obstacle_diameter_m)
+      height_sd: null  # per-obstacle relative s.d. of the drawn height
       tilt_deg: null  # the camera's tilt off vertical, degrees (its direction from the seed)
       mirror_offset_px: null  # the mirror centre's offset in the frame from camera.calibration, px (its direction from the seed)
       distractors: null  # floor patches and low wall posters in the obstacles' hues

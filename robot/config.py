@@ -154,8 +154,9 @@ class SimCameraEffectsConfig:
                                     hi=0.9)
     hue_sd_deg: float | None = _f(None, "per-obstacle s.d. of the paint's hue, degrees of 360", lo=0.0, hi=30.0)
     sat_sd: float | None = _f(None, "per-obstacle relative s.d. of the paint's saturation", lo=0.0, hi=0.5)
-    size_sd: float | None = _f(None, "per-obstacle relative s.d. of the drawn radius and height (drawing only: "
-                                     "contact uses world.obstacle_diameter_m)", lo=0.0, hi=0.3)
+    size_sd: float | None = _f(None, "per-obstacle relative s.d. of the drawn radius (drawing only: contact uses "
+                                     "world.obstacle_diameter_m)", lo=0.0, hi=0.3)
+    height_sd: float | None = _f(None, "per-obstacle relative s.d. of the drawn height", lo=0.0, hi=0.3)
     tilt_deg: float | None = _f(None, "the camera's tilt off vertical, degrees (its direction from the seed)",
                                 lo=0.0, hi=10.0)
     mirror_offset_px: float | None = _f(None, "the mirror centre's offset in the frame from camera.calibration, px "

@@ -324,11 +324,11 @@ class OmniCamera:
 
     def _look(self, ob):
         """(side BGR float32 (3,), radius m, height m) of one obstacle: its colour's, spread per obstacle
-        by hue_sd_deg, sat_sd and size_sd with draws seeded by effects.seed, its place and colour."""
+        by hue_sd_deg, sat_sd, size_sd and height_sd with draws seeded by effects.seed, its place and colour."""
         if ob.color not in SIDE_BGR:
             raise ValueError(f"obstacle colour {ob.color!r} is not one of {', '.join(SIDE_BGR)}")
         fx = self.fx
-        if fx.hue_sd_deg == 0 and fx.sat_sd == 0 and fx.size_sd == 0:
+        if fx.hue_sd_deg == 0 and fx.sat_sd == 0 and fx.size_sd == 0 and fx.height_sd == 0:
             return np.array(SIDE_BGR[ob.color], np.float32), self.R, self.h
         key = (round(float(ob.x), 4), round(float(ob.y), 4), ob.color)
         if key not in self._looks:
@@ -341,7 +341,7 @@ class OmniCamera:
                 hsv[0] = (hsv[0] + fx.hue_sd_deg * dh) % 360.0
                 hsv[1] = np.clip(hsv[1] * (1.0 + fx.sat_sd * ds), 0.0, 1.0)
                 bgr = cv2.cvtColor(hsv.reshape(1, 1, 3).astype(np.float32), cv2.COLOR_HSV2BGR).reshape(3) * 255.0
-            grow = np.clip(1.0 + fx.size_sd * np.array([dr, dz]), 0.5, 1.5)
+            grow = np.clip(1.0 + np.array([fx.size_sd * dr, fx.height_sd * dz]), 0.5, 1.5)
             self._looks[key] = (bgr.astype(np.float32), self.R * float(grow[0]), self.h * float(grow[1]))
         return self._looks[key]
 

@@ -30,7 +30,8 @@ class CameraEffects:
     floor_shadow: float = 0.0      # darkening at the centre of an obstacle's soft floor shadow
     hue_sd_deg: float = 0.0        # per-obstacle s.d. of the paint's hue [deg of 360]
     sat_sd: float = 0.0            # per-obstacle relative s.d. of the paint's saturation
-    size_sd: float = 0.0           # per-obstacle relative s.d. of the drawn radius and height
+    size_sd: float = 0.0           # per-obstacle relative s.d. of the drawn radius
+    height_sd: float = 0.0         # per-obstacle relative s.d. of the drawn height
     tilt_deg: float = 0.0          # the camera's tilt off vertical [deg]
     mirror_offset_px: float = 0.0  # the mirror centre's offset in the frame from camera.calibration [px]
     distractors: int = 0           # floor patches and low wall posters in the obstacles' hues
@@ -60,7 +61,7 @@ class MotionEffects:
 # The lab profile's values, calibrated against the paper's statistics (docs/simulated-world.md Sect. 12).
 LAB_CAMERA = CameraEffects(interlace_px=0.5, chroma="420", vignette=0.25, light_field=0.15, light_drift=0.10,
                            shading=0.30, highlight=0.25, floor_shadow=0.35, hue_sd_deg=4.0, sat_sd=0.06,
-                           size_sd=0.03, tilt_deg=1.5, mirror_offset_px=3.0, distractors=6)
+                           size_sd=0.02, height_sd=0.06, tilt_deg=0.4, mirror_offset_px=3.0, distractors=6)
 LAB_MOTION = MotionEffects(slip_prob=0.05, slip_sd=0.25, forward_bias=-0.03, turn_bias=0.02)
 CLEAN_CAMERA, CLEAN_MOTION = CameraEffects(), MotionEffects()
 

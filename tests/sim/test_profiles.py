@@ -18,7 +18,7 @@ from robot.config import Config, with_overrides
 from robot.sim.arrangement import Arrangement, Pose
 from robot.sim.omnicam import OmniCamera
 from robot.sim.profiles import LAB_CAMERA, LAB_MOTION, camera_effects
-from robot.sim.room import LABEL_CHASSIS, LABEL_FLOOR, LABEL_SIDE
+from robot.sim.room import LABEL_CAP, LABEL_CHASSIS, LABEL_FLOOR, LABEL_SIDE
 from robot.sim.world import World
 
 CFG = Config()
@@ -211,11 +211,20 @@ def ring_of_obstacles(pose, n, d=1.0, color="green", turn=0.0):
     return [at(pose, d, turn + 360.0 * k / n, color) for k in range(n)]
 
 
-def per_obstacle(cam, n_frames=8, per=10):
-    """Median hue (deg), saturation (0-255) and drawn radius (m) of each of n_frames x per green obstacles."""
-    hues, sats, radii = [], [], []
+def depression_of_row(top):
+    """docs/simulated-world.md Sect. 3: the depression (rad) seen at the top edge of panorama row ``top``."""
+    r = 250.0 - top
+    m = r / SIM.f_px
+    lam = (SIM.xi + math.sqrt(1 + (1 - SIM.xi ** 2) * m * m)) / (1 + m * m)
+    return math.atan2(lam - SIM.xi, lam * m)
+
+
+def per_obstacle(cam, n_frames=8, per=10, d=1.0):
+    """Median hue (deg), saturation (0-255), drawn radius (m) and, for obstacles of the nominal radius,
+    drawn height (m) of each of n_frames x per green obstacles at distance d."""
+    hues, sats, radii, heights = [], [], [], []
     for f in range(n_frames):
-        obs = ring_of_obstacles(POSE, per, turn=f * 7.3)
+        obs = ring_of_obstacles(POSE, per, d=d, turn=f * 7.3)
         img = unfold(cam.render(obs, POSE, np.random.default_rng(0)))
         lab = unfold(cam.labels(obs, POSE))
         hsv = cv2.cvtColor(img, cv2.COLOR_BGR2HSV)
@@ -227,18 +236,25 @@ def per_obstacle(cam, n_frames=8, per=10):
             hues.append(2.0 * np.median(hsv[..., 0][side]))
             sats.append(np.median(hsv[..., 1][side]))
             w = side.any(axis=0).sum()
-            radii.append(1.0 * math.sin(w / (2 * K)))
-    return np.array(hues), np.array(sats), np.array(radii)
+            radii.append(d * math.sin(w / (2 * K)))
+            j = int(np.argmin(np.abs((cols - b + np.pi) % (2 * np.pi) - np.pi)))
+            top = int(np.argmax((lab[:, j] == LABEL_SIDE) | (lab[:, j] == LABEL_CAP)))   # the cap's far rim
+            heights.append(SIM.viewpoint_m - (d + 0.2) * math.tan(depression_of_row(top + 0.5)))
+    return np.array(hues), np.array(sats), np.array(radii), np.array(heights)
 
 
 def test_per_obstacle_hue_saturation_and_size_spread_have_the_set_sd():
-    h0, s0, r0 = per_obstacle(cam_of())
+    h0, s0, r0, z0 = per_obstacle(cam_of())
     assert np.std(h0) < 0.5 and np.std(s0) < 1.0
-    h, s, r = per_obstacle(cam_of(hue_sd_deg=6.0, sat_sd=0.1, size_sd=0.08))
+    assert np.std(r0 / 0.2) < 0.015 and np.std(z0 / 0.3) < 0.015   # the measurements' own scatter
+    assert np.median(z0) == pytest.approx(0.30, abs=0.01)
+    h, s, r, _ = per_obstacle(cam_of(hue_sd_deg=6.0, sat_sd=0.1, size_sd=0.08))
     assert np.std(h) == pytest.approx(6.0, rel=0.3)
     assert np.std(s / np.median(s0)) == pytest.approx(0.1, rel=0.3)
     assert np.std(r / 0.2) == pytest.approx(0.08, rel=0.3)
-    assert np.std(r0 / 0.2) < 0.015                              # the width's own sampling scatter
+    _, _, r, z = per_obstacle(cam_of(height_sd=0.08))
+    assert np.std(z / 0.3) == pytest.approx(0.08, rel=0.3)
+    assert np.std(r / 0.2) < 0.015                               # the height alone
 
 
 def test_an_obstacle_keeps_its_paint_from_frame_to_frame():

@@ -40,9 +40,24 @@ def rows_of(names: list[str]) -> list[tuple[str, dict]]:
     return out
 
 
-def measure(cfg, n: int, seed: int, features: str = FEATURES) -> dict:
-    """R^2 far / near / y-from-w, and the counts, of n collected obstacles."""
-    c = collect(cfg, n, np.random.default_rng(seed))
+def calibrated(cfg):
+    """cfg with camera.calibration's centre where pta.mirror.find_mirror (robot calibrate) finds the
+    mirror in an empty frame of cfg's rendered camera."""
+    from types import SimpleNamespace as NS
+
+    from pta.mirror import find_mirror
+    from robot.sim.omnicam import OmniCamera
+
+    cxr, cyr = cfg.camera.sim.room_center_m
+    m = find_mirror(OmniCamera.from_config(cfg).render([], NS(x=cxr, y=cyr, theta_deg=90.0),
+                                                        np.random.default_rng(0)))
+    return with_overrides(cfg, {"camera": {"calibration": {"cx": round(m.cx, 1), "cy": round(m.cy, 1)}}})
+
+
+def measure(cfg, n: int, seed: int, features: str = FEATURES, calibrate: bool = False) -> dict:
+    """R^2 far / near / y-from-w, and the counts, of n collected obstacles (perceived with the
+    calibration found on the frames when ``calibrate``)."""
+    c = collect(cfg, n, np.random.default_rng(seed), perception_cfg=calibrated(cfg) if calibrate else None)
     fits = fit_all(c, SPLIT_Y, features)
     return {"far": fits["far"][1], "near": fits["near"][1], "y_from_w": fits["y_from_w"][1],
             "n_near": fits["near"][2], "missed": c.n_missed, "extra": c.n_extra, "placed": c.n_placed}
@@ -54,6 +69,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n", type=int, default=4000, help="obstacles per row")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--features", choices=("edges", "bbox"), default=FEATURES)
+    ap.add_argument("--calibrated", action="store_true",
+                    help="perceive with camera.calibration's centre found on the frames (robot calibrate), as a lab "
+                         "would: the mirror offset is then calibrated away")
     ap.add_argument("--only", default=None, help="comma-separated rows: clean, lab, effect names")
     ap.add_argument("--lab", action="append", default=[], metavar="KEY=V,...",
                     help="a further row: the lab profile with these camera.sim.effects values (repeatable)")
@@ -61,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
     base = load_config(args.config)
     names = args.only.split(",") if args.only else ["clean", *EFFECTS, "lab"]
     print(f"{'row':34s} | far R2 | near R2 | y(w) R2 | missed | extra   (n {args.n}, seed {args.seed}, "
-          f"features {args.features})")
+          f"features {args.features}{', calibrated' if args.calibrated else ''})")
     print(f"{'paper':34s} | {PAPER['far'][-1]:6.2f} | {PAPER['near'][-1]:7.2f} | {PAPER['y_from_w'][-1]:7.2f} |")
     rows = rows_of(names) if (args.only or not args.lab) else []
     for spec in args.lab:
@@ -72,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         rows.append((f"lab, {spec}", {"profile": "lab", "effects": eff}))
     for label, over in rows:
         cfg = with_overrides(base, {"camera": {"sim": over}})
-        m = measure(cfg, args.n, args.seed, args.features)
+        m = measure(cfg, args.n, args.seed, args.features, args.calibrated)
         print(f"{label:34s} | {m['far']:6.3f} | {m['near']:7.3f} | {m['y_from_w']:7.3f} | "
               f"{m['missed'] / m['placed']:6.1%} | {m['extra']:5d}", flush=True)
     return 0

@@ -97,14 +97,19 @@ def match(segs: np.ndarray, truth: list[tuple[str, float, float]], pan_w: int):
     return pairs, miss, extra
 
 
-def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(0.42, 4.0)) -> Collected:
-    """Render n fully visible obstacles (per_frame at a time) and measure their segments."""
+def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(0.42, 4.0),
+            perception_cfg=None) -> Collected:
+    """Render n fully visible obstacles (per_frame at a time) and measure their segments.
+
+    perception_cfg : the config the perception reads (default ``cfg``), e.g. with the
+    camera.calibration that ``calibrate`` found on the rendered camera's frames.
+    """
     from robot.perception import Perception
     from robot.sim.omnicam import OmniCamera
     from robot.sim.arrangement import Obstacle, Pose
 
     cam = OmniCamera.from_config(cfg)
-    perception = Perception(cfg)
+    perception = Perception(cfg if perception_cfg is None else perception_cfg)
     perception.split = None      # the obstacles stand apart, and the split reads the very model fitted here
     radius = cfg.world.obstacle_diameter_m / 2
     pan_w = cfg.perception.pan_w
