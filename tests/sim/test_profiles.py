@@ -64,6 +64,19 @@ def clean_frames():
     return [cam.render(SCENE, POSE, np.random.default_rng(s)) for s in (0, 1)]
 
 
+# sha256 of the two clean frames as the renderer before the lab profile (commit 400c076) rendered them
+# (computed with that commit's robot/sim/omnicam.py and the same OpenCV): the clean path is unchanged
+BEFORE_LAB = ("68ea8710aaf4e71d5b0d9810f62d2355ce7202d5671e8e20fc7f5af88391fdf7",
+              "807f94c7df833cfe62a63b51279b8c3e62e4a03e3d7fb81fa6930dd9dc5a5745")
+
+
+def test_the_clean_frame_is_the_one_rendered_before_the_lab_profile(clean_frames):
+    import hashlib
+    if cv2.__version__ != "4.14.0":
+        pytest.skip(f"the pinned hashes are of OpenCV 4.14.0, this is {cv2.__version__}")
+    assert tuple(hashlib.sha256(f.tobytes()).hexdigest() for f in clean_frames) == BEFORE_LAB
+
+
 def test_lab_with_every_effect_off_renders_the_clean_frame_bit_for_bit(clean_frames):
     cam = cam_of("lab", quiet=False, **OFF)
     for s, want in zip((0, 1), clean_frames):
@@ -319,7 +332,7 @@ def test_chroma_subsampling_leaves_no_chroma_above_its_band(mode, band):
             out.append(p[(np.abs(fx) > band[0]) | (np.abs(fy) > band[1])].sum() / p.sum())
         return max(out)
     assert high_fraction(clean) > 0.01
-    assert high_fraction(img) < 0.15 * high_fraction(clean)
+    assert high_fraction(img) < 0.08 * high_fraction(clean)   # the other mode's band keeps ~0.15
     y0 = cv2.cvtColor(clean, cv2.COLOR_BGR2YCrCb)[..., 0].astype(int)
     y1 = cv2.cvtColor(img, cv2.COLOR_BGR2YCrCb)[..., 0].astype(int)
     assert np.percentile(np.abs(y1 - y0), 99) <= 6
@@ -341,6 +354,11 @@ def test_motion_effects_off_give_the_clean_motion_bit_for_bit():
     b, wb = scales("lab", 200, slip_prob=0.0, slip_sd=0.0, forward_bias=0.0, turn_bias=0.0)
     assert np.array_equal(a, b)
     assert wa._rng.random() == wb._rng.random()                  # and the same draws consumed
+    rng = np.random.default_rng(7)                                # clean: fraction x (1 + 0.03 N), two draws a motion
+    want = np.array([(0.03 * rng.standard_normal(), 0.03 * rng.standard_normal()) for _ in range(200)])
+    assert np.allclose(a, want, rtol=0, atol=1e-12)
+    rng.random()                                                  # the draw compared above
+    assert wa._rng.random() == rng.random()
 
 
 def test_wheel_slip_and_bias_change_the_executed_step_distribution():
