@@ -332,6 +332,8 @@ class OmniCamera:
             return np.array(SIDE_BGR[ob.color], np.float32), self.R, self.h
         key = (round(float(ob.x), 4), round(float(ob.y), 4), ob.color)
         if key not in self._looks:
+            if len(self._looks) > 20000:                      # bounded: a look is recomputed the same
+                self._looks.clear()
             mm = [(int(round(v * 1e4)) + 2 ** 40) % 2 ** 63 for v in key[:2]]
             rng = np.random.default_rng([fx.seed, 5, *mm, list(SIDE_BGR).index(ob.color)])
             dh, ds, dr, dz = rng.standard_normal(4)
