@@ -666,8 +666,30 @@ def _settings_array(c: CorridorCriterion, limits: Limits, pan_w: int, mouth: Mou
     """The ``cr`` array of the compiled run: the table's scalar settings (:func:`pta.simulate_settings.pack`),
     then the tactile threshold, ``clear_ahead_deg`` as a panorama offset (NaN: off), the layout code
     and the run's mouth (:func:`pta.simulate.mouth_of`: offset, axis)."""
-    return np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE,
-                                             float(mouth.offset_m), float(mouth.axis_deg), *mouth.line, _SOURCE]])
+    return np.concatenate([_packed(c, limits, pan_w), [float(mouth.offset_m), float(mouth.axis_deg), *mouth.line,
+                                                       _SOURCE]])
+
+
+def _packed(c: CorridorCriterion, limits: Limits, pan_w: int) -> np.ndarray:
+    """The run-independent head of :func:`_settings_array` (the table's slots, w_max, clear_px, the
+    layout code), kept for the last few (criterion, limits, pan_w, layout code) by equality: packing the table
+    took about a tenth of a 14-obstacle run's compiled part, and a Simulation's settings repeat."""
+    try:
+        key = (c, limits, int(pan_w), LAYOUT_CODE)
+        head = _PACKED.get(key)
+    except TypeError:                                      # an unhashable setting: pack it every time
+        key, head = None, None
+    if head is None:
+        head = np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE]])
+        head.setflags(write=False)
+        if key is not None:
+            if len(_PACKED) >= 16:
+                _PACKED.pop(next(iter(_PACKED)))
+            _PACKED[key] = head
+    return head
+
+
+_PACKED: dict[tuple, np.ndarray] = {}
 
 
 _NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0, 1571, 214, 1, 1]))
@@ -686,6 +708,22 @@ def span_arrays_of(im):
         return None
     return (np.ascontiguousarray(prefix, np.float64), np.ascontiguousarray(offset, np.float64).reshape(3),
             np.asarray(blob.to_array(), np.float64).reshape(8))
+
+
+# The letters of the moves 0, 1, 2 as bytes, from the reference's formatter (pta.moves.format_moves).
+_LETTER_CODES = np.frombuffer(format_moves(np.arange(3)).encode("ascii"), np.uint8)
+_TRIAL_ENDS = {int(e): e for e in TrialEnd}
+
+
+def _trial_results(out: TrialsOut, trials: int) -> tuple[TrialResult, ...]:
+    """The TrialResults of the first ``trials`` rows of ``out``: the sequences formatted all at once
+    through a table of letters (the compiled run writes only the moves 0, 1, 2; format_moves one
+    move at a time cost more than a 14-obstacle run's compiled part)."""
+    width = out.moves.shape[1]
+    text = _LETTER_CODES[out.moves[:trials]].tobytes().decode("ascii")
+    lengths, ends, fms, ims = (a[:trials].tolist() for a in (out.length, out.end, out.fm, out.im))
+    return tuple(TrialResult(text[i * width:i * width + lengths[i]], _TRIAL_ENDS[ends[i]], fms[i], ims[i])
+                 for i in range(trials))
 
 
 _warned_fallback: set[str] = set()        # IM types the fallback to the reference was logged for
@@ -730,8 +768,7 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
         raise RuntimeError("pta.simulate_fast: the compiled code in numba's cache was built for another layout of "
                            "pta/simulate_settings.py or another pta.simulate.aim_restarts / crossed_mouth; delete the cache (pta/__pycache__/simulate_fast.*.nbi and "
                            ".nbc, or NUMBA_CACHE_DIR's) and run again")
-    results = tuple(TrialResult(format_moves(out.moves[i, :out.length[i]]), TrialEnd(int(out.end[i])),
-                                int(out.fm[i]), int(out.im[i])) for i in range(trials))
+    results = _trial_results(out, trials)
     return RunResult(label=run_label(met >= criterion.trials_to_agree), trials=int(trials),
                      fm_invocations=int(out.fm[:trials].sum()), im_invocations=int(out.im[:trials].sum()),
                      sequence=results[-1].sequence, trial_results=results)
