@@ -284,11 +284,17 @@ def _inside(j, c, dy2, r2):
 def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
     """q (3,) of state s (n, 3): paper Eq. 4 over the union of the circles' runs per row,
     from row prefix sums of beta.  Pixels as CircleSpanIM.image, bit for bit: the runs start
-    from the sqrt guess and are settled by the same pixel-centre test."""
+    from the sqrt guess and are settled by the same pixel-centre test.
+
+    Written for speed (this is most of a run's time) with the same arithmetic: the seam copies a
+    circle needs are found once per circle, the guesses are rounded as floats (np.ceil, np.floor:
+    no int round trip on the path to the tests), and q is summed in locals, in the same order
+    (row by row, runs by start), then stored."""
     a, b, c, scale, pan_w, pan_h, bw, bh = (mapping[0], mapping[1], mapping[2], mapping[3],
                                             mapping[4], mapping[5], mapping[6], mapping[7])
     h = prefix.shape[1]
     w_img = prefix.shape[2] - 1
+    last = w_img - 1.0
     sx, sy = bw / pan_w, bh / pan_h
     cnt[:] = 0
     for o in range(n):
@@ -299,23 +305,25 @@ def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
             u += bw
         if u >= bw:
             u = 0.0
+        if not u == u:                                     # a NaN column: no pixels
+            continue
         v = (y + 0.5 * hh) * sy
         r = 0.5 * scale * sx * max(w, 0.0)
         r2 = r * r
         i_lo = max(0, int(math.floor(v - r - 1.0)))
         i_hi = min(h - 1, int(math.ceil(v + r + 1.0)))
+        k_lo = 0 if u + r + 1.0 < bw else -1               # the copies that can reach into the image:
+        k_hi = 0 if u - r - 1.0 > 0 else 1                 # the centre's, and across the seam
         for i in range(i_lo, i_hi + 1):
             dy = (i + 0.5) - v
             dy2 = dy * dy
             if not dy2 <= r2:
                 continue
             half = math.sqrt(max(r2 - dy2, 0.0))
-            for k in (-1.0, 0.0, 1.0):
-                if (k < 0 and u + r + 1.0 < bw) or (k > 0 and u - r - 1.0 > 0):
-                    continue                               # this copy cannot reach into the image
+            for k in range(k_lo, k_hi + 1):
                 cc = u + k * bw
-                lo = math.ceil(cc - half - 0.5)
-                hi = math.floor(cc + half - 0.5)
+                lo = np.ceil(cc - half - 0.5)
+                hi = np.floor(cc + half - 0.5)
                 while _inside(lo - 1.0, cc, dy2, r2):
                     lo -= 1.0
                 while lo <= hi and not _inside(lo, cc, dy2, r2):
@@ -325,12 +333,13 @@ def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
                 while hi >= lo and not _inside(hi, cc, dy2, r2):
                     hi -= 1.0
                 lo = max(lo, 0.0)
-                hi = min(hi, w_img - 1.0)
+                hi = min(hi, last)
                 if hi < lo:
                     continue
-                ps[i, cnt[i]], pe[i, cnt[i]] = int(lo), int(hi) + 1
-                cnt[i] += 1
-    q[0], q[1], q[2] = const[0], const[1], const[2]
+                m = cnt[i]
+                ps[i, m], pe[i, m] = int(lo), int(hi) + 1
+                cnt[i] = m + 1
+    q0, q1, q2 = const[0], const[1], const[2]
     for i in range(h):
         c = cnt[i]
         if c == 0:
@@ -347,10 +356,12 @@ def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
             if a < c and ps[i, a] <= cur_e:                # overlapping or touching: merge
                 cur_e = max(cur_e, pe[i, a])
                 continue
-            for k in range(3):                             # paper Eq. 4 over this run
-                q[k] += prefix[k, i, cur_e] - prefix[k, i, cur_s]
+            q0 += prefix[0, i, cur_e] - prefix[0, i, cur_s]    # paper Eq. 4 over this run
+            q1 += prefix[1, i, cur_e] - prefix[1, i, cur_s]
+            q2 += prefix[2, i, cur_e] - prefix[2, i, cur_s]
             if a < c:
                 cur_s, cur_e = ps[i, a], pe[i, a]
+    q[0], q[1], q[2] = q0, q1, q2
 
 
 @njit(cache=True)
