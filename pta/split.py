@@ -40,6 +40,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+import math
+
 import numpy as np
 
 OCCLUDER_EDGE = 3     # columns beside an occluded one taken as occluded too (column_profile)
@@ -64,6 +66,38 @@ class SplitParams:
     width_ratio: float = 1.2
     level_rows: float = 0.5
     max_parts: int = 3
+
+
+def _percentile(a: np.ndarray, q: float) -> float:
+    """``np.percentile(a, q)`` of a 1-D float64 array, bit for bit (numpy's default 'linear' method: the
+    virtual index (n - 1) q / 100 and numpy's two-sided lerp), without its general machinery, which
+    cost more than the rest of the split (called a few times for every segment).  An empty array
+    or one holding a NaN goes to numpy."""
+    n = a.size
+    if n == 0 or not np.isfinite(a).all():
+        return float(np.percentile(a, q))
+    s = np.sort(a)
+    v = (n - 1) * (q / 100)
+    if v >= n - 1:                                            # numpy: both neighbours the last value
+        lo = hi = float(s[-1])
+        g = v + 1.0
+    else:
+        i = math.floor(v)
+        lo, hi = float(s[i]), float(s[i + 1])
+        g = v - i
+    d = hi - lo
+    return hi - d * (1 - g) if g >= 0.5 else lo + d * g
+
+
+def _median(a: np.ndarray) -> float:
+    """``np.median(a)`` of a 1-D float64 array, bit for bit (the middle value, or the mean of the two
+    middle values: their sum over 2); an empty array or one holding a NaN goes to numpy."""
+    n = a.size
+    if n == 0 or not np.isfinite(a).all():
+        return float(np.median(a))
+    s = np.sort(a)
+    m = n // 2
+    return float(s[m]) if n % 2 else (float(s[m - 1]) + float(s[m])) / 2.0
 
 
 def column_profile(mask: np.ndarray, other: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -111,10 +145,11 @@ def bottom_cuts(bottom: np.ndarray, height: float, params: SplitParams) -> list[
     jump = np.abs(right - left)                               # NaN where a column is occluded: no cut
     need = max(params.step_rows, params.step_frac * height)
     with np.errstate(invalid="ignore"):
-        cand = [int(q) for q in p[jump >= need]]
-    strength = dict(zip(p.tolist(), jump.tolist()))
+        hit = jump >= need
+    cand, strength = p[hit].tolist(), jump[hit].tolist()
     cuts: list[int] = []
-    for q in sorted(cand, key=lambda q: -strength[q]):        # strongest first, then suppress neighbours
+    for i in sorted(range(len(cand)), key=lambda i: -strength[i]):   # strongest first (ties in column order),
+        q = cand[i]                                           # then suppress neighbours
         if q < params.min_cols or n - q < params.min_cols:
             continue
         if all(abs(q - c) >= params.min_cols for c in cuts):
@@ -133,7 +168,7 @@ def _rows(top: np.ndarray, bottom: np.ndarray, c0: int, c1: int, cut_left: bool,
     a = c0 + (1 if cut_left and c1 - c0 > 3 else 0)
     z = c1 - (1 if cut_right and c1 - a > 3 else 0)
     t, b = top[c0:c1], bottom[a:z]
-    own = t[t >= np.percentile(t, 75) - level_rows]
+    own = t[t >= _percentile(t, 75) - level_rows]
     y = float(own.min())
     b = b[np.isfinite(b)]
     return y, float(b.max() if b.size else np.nanmax(bottom[c0:c1], initial=y)) - y + 1.0
@@ -201,7 +236,7 @@ def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[flo
         if fin.size == 0:
             out.append((c0, c1, y, h))
             continue
-        level = np.median(fin[fin >= np.percentile(fin, 50)])
+        level = _median(fin[fin >= _percentile(fin, 50)])
         with np.errstate(invalid="ignore"):
             at = np.concatenate([[0], np.cumsum(b >= level - params.level_rows)])
         counts = at[wn:] - at[:-wn]                           # window starting at each offset 0..extra
