@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from pta.correct import w_hat
 from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hue_lut, segment_labels
 from pta.split import SplitParams
 from pta.unfold import crop_maps, denoise, unfold, unfold_labels, unfold_maps
@@ -58,7 +57,9 @@ class Perception:
         """One obstacle's width in columns for a box whose top row is ``top`` and that is ``height`` rows
         high: the correction model's w-hat (a calibration of the camera), which the split reads."""
         m = self.correction
-        return float(w_hat(top, height, m.far, m.near, m.split_y))
+        y, h = float(top), float(height)                  # pta.correct.w_hat of one box, in scalars (the
+        a, b, c = m.far if y <= m.split_y else m.near     # split asks it a few times a segment; numpy's
+        return float(a * y + b * h + c)                   # where on 0-d arrays cost more than the sum)
 
     def top_of_w(self, w: float) -> float:
         """The top row of one obstacle w columns wide: the correction model's y-tilde = a w + b."""
