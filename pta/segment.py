@@ -241,7 +241,8 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
             lft, tp, wd, ht, ar = (int(v) for v in c)
             parts = []
             if split is not None and wd >= 2 * split.min_cols:
-                cols = np.arange(lft, lft + wd) % pan_w
+                # the segment's columns: a slice, or gathered across the seam
+                cols = slice(lft, lft + wd) if lft + wd <= pan_w else np.arange(lft, lft + wd) % pan_w
                 box = mask[tp - row0:tp - row0 + ht][:, cols] > 0
                 near = lab[tp - row0:tp - row0 + ht + ht // 2 + 2][:, cols]     # and a cap's rows below
                 t, b = column_profile(box, (near != 0) & (near != k))
@@ -286,7 +287,8 @@ def edge_rows(sat: np.ndarray, segs: np.ndarray, saturation_min: float, row0: in
         if y < 0 or y + h > rows or h < 1:
             continue
         c0 = left + w // 4
-        cols = np.arange(c0, c0 + max(1, w // 2)) % pan_w
+        c1 = c0 + max(1, w // 2)
+        cols = slice(c0, c1) if 0 <= c0 and c1 <= pan_w else np.arange(c0, c1) % pan_w   # a slice unless it wraps
         prof = sat[:, cols].astype(np.float64).mean(axis=1)
         inside = np.flatnonzero(prof[y:y + h] >= saturation_min)
         if inside.size == 0:
