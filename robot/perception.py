@@ -7,6 +7,7 @@ in :mod:`pta.unfold`, :mod:`pta.segment` and :mod:`pta.correct` (paper Sect. 2.2
 """
 from __future__ import annotations
 
+import cv2
 import numpy as np
 
 from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hue_lut, segment_labels
@@ -44,6 +45,10 @@ class Perception:
         self.frame_shape = (cfg.camera.height, cfg.camera.width)
         self.row0 = crop_row(p.horizon_row, p.denoise_ksize, p.morph_ksize)
         self._box_maps, self.box = crop_maps(self.maps, self.row0, self.frame_shape, margin=p.denoise_ksize)
+        # nearest sampling reads whole pixels: the same maps in OpenCV's fixed-point form (exact for
+        # integer-valued maps, as unfold_maps(nearest=True) gives) save cv2.remap its conversion
+        self._box_maps_nn = (cv2.convertMaps(*self._box_maps, cv2.CV_16SC2, nninterpolation=True)[0], None) \
+            if self.nearest and _whole(self._box_maps) else self._box_maps
         self.params = SegmentParams(colors=dict(p.colors), saturation_min=p.saturation_min,
                                     value_min=p.value_min, morph_ksize=p.morph_ksize,
                                     horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area)
@@ -94,7 +99,7 @@ class Perception:
         crop = self._check(raw, source)[y0:y1, x0:x1]
         sat, val = self.params.saturation_min, self.params.value_min
         if self.nearest:
-            lab = unfold_labels(crop, self._box_maps, self.denoise_ksize, self._lut, sat, val)
+            lab = unfold_labels(crop, self._box_maps_nn, self.denoise_ksize, self._lut, sat, val)
         else:
             lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val)
         return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w, self.top_of_w)
@@ -108,7 +113,7 @@ class Perception:
         crop = self._check(raw, source)[y0:y1, x0:x1]
         if self.nearest:        # nearest sampling commutes with the colour conversion: convert the box only
             sat = unfold(cv2.extractChannel(cv2.cvtColor(denoise(crop, self.denoise_ksize), cv2.COLOR_BGR2HSV), 1),
-                         self._box_maps, 1, nearest=True)
+                         self._box_maps_nn, 1, nearest=True)
         else:
             pan = unfold(crop, self._box_maps, self.denoise_ksize, nearest=False)
             sat = cv2.extractChannel(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), 1)
@@ -135,6 +140,11 @@ class Perception:
         segs = self.segments(raw, source)
         edges = self.edges(raw, segs, source) if self.correction.needs_edges else None
         return segs, edges, self.correct(segs, edges)
+
+
+def _whole(maps) -> bool:
+    """Whether remap maps are integer-valued and small enough for OpenCV's 16-bit fixed-point maps."""
+    return all(bool(np.all(m == np.floor(m))) and float(np.abs(m).max(initial=0.0)) < 32000 for m in maps)
 
 
 def annotate(pan: np.ndarray, segs: np.ndarray, corrected: np.ndarray | None = None) -> np.ndarray:
