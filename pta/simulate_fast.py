@@ -285,11 +285,17 @@ def _inside(j, c, dy2, r2):
 def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
     """q (3,) of state s (n, 3): paper Eq. 4 over the union of the circles' runs per row,
     from row prefix sums of beta.  Pixels as CircleSpanIM.image, bit for bit: the runs start
-    from the sqrt guess and are settled by the same pixel-centre test."""
+    from the sqrt guess and are settled by the same pixel-centre test.
+
+    Written for speed (this is most of a run's time) with the same arithmetic: the seam copies a
+    circle needs are found once per circle, the guesses are rounded as floats (np.ceil, np.floor:
+    no int round trip on the path to the tests), and q is summed in locals, in the same order
+    (row by row, runs by start), then stored."""
     a, b, c, scale, pan_w, pan_h, bw, bh = (mapping[0], mapping[1], mapping[2], mapping[3],
                                             mapping[4], mapping[5], mapping[6], mapping[7])
     h = prefix.shape[1]
     w_img = prefix.shape[2] - 1
+    last = w_img - 1.0
     sx, sy = bw / pan_w, bh / pan_h
     cnt[:] = 0
     for o in range(n):
@@ -300,23 +306,25 @@ def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
             u += bw
         if u >= bw:
             u = 0.0
+        if not u == u:                                     # a NaN column: no pixels
+            continue
         v = (y + 0.5 * hh) * sy
         r = 0.5 * scale * sx * max(w, 0.0)
         r2 = r * r
         i_lo = max(0, int(math.floor(v - r - 1.0)))
         i_hi = min(h - 1, int(math.ceil(v + r + 1.0)))
+        k_lo = 0 if u + r + 1.0 < bw else -1               # the copies that can reach into the image:
+        k_hi = 0 if u - r - 1.0 > 0 else 1                 # the centre's, and across the seam
         for i in range(i_lo, i_hi + 1):
             dy = (i + 0.5) - v
             dy2 = dy * dy
             if not dy2 <= r2:
                 continue
             half = math.sqrt(max(r2 - dy2, 0.0))
-            for k in (-1.0, 0.0, 1.0):
-                if (k < 0 and u + r + 1.0 < bw) or (k > 0 and u - r - 1.0 > 0):
-                    continue                               # this copy cannot reach into the image
+            for k in range(k_lo, k_hi + 1):
                 cc = u + k * bw
-                lo = math.ceil(cc - half - 0.5)
-                hi = math.floor(cc + half - 0.5)
+                lo = np.ceil(cc - half - 0.5)
+                hi = np.floor(cc + half - 0.5)
                 while _inside(lo - 1.0, cc, dy2, r2):
                     lo -= 1.0
                 while lo <= hi and not _inside(lo, cc, dy2, r2):
@@ -326,12 +334,13 @@ def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
                 while hi >= lo and not _inside(hi, cc, dy2, r2):
                     hi -= 1.0
                 lo = max(lo, 0.0)
-                hi = min(hi, w_img - 1.0)
+                hi = min(hi, last)
                 if hi < lo:
                     continue
-                ps[i, cnt[i]], pe[i, cnt[i]] = int(lo), int(hi) + 1
-                cnt[i] += 1
-    q[0], q[1], q[2] = const[0], const[1], const[2]
+                m = cnt[i]
+                ps[i, m], pe[i, m] = int(lo), int(hi) + 1
+                cnt[i] = m + 1
+    q0, q1, q2 = const[0], const[1], const[2]
     for i in range(h):
         c = cnt[i]
         if c == 0:
@@ -348,10 +357,12 @@ def _qhat_spans(s, n, prefix, const, mapping, q, ps, pe, cnt):
             if a < c and ps[i, a] <= cur_e:                # overlapping or touching: merge
                 cur_e = max(cur_e, pe[i, a])
                 continue
-            for k in range(3):                             # paper Eq. 4 over this run
-                q[k] += prefix[k, i, cur_e] - prefix[k, i, cur_s]
+            q0 += prefix[0, i, cur_e] - prefix[0, i, cur_s]    # paper Eq. 4 over this run
+            q1 += prefix[1, i, cur_e] - prefix[1, i, cur_s]
+            q2 += prefix[2, i, cur_e] - prefix[2, i, cur_s]
             if a < c:
                 cur_s, cur_e = ps[i, a], pe[i, a]
+    q[0], q[1], q[2] = q0, q1, q2
 
 
 @njit(cache=True)
@@ -674,8 +685,30 @@ def _settings_array(c: CorridorCriterion, limits: Limits, pan_w: int, mouth: Mou
     """The ``cr`` array of the compiled run: the table's scalar settings (:func:`pta.simulate_settings.pack`),
     then the tactile threshold, ``clear_ahead_deg`` as a panorama offset (NaN: off), the layout code
     and the run's mouth (:func:`pta.simulate.mouth_of`: offset, axis)."""
-    return np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE,
-                                             float(mouth.offset_m), float(mouth.axis_deg), *mouth.line, _SOURCE]])
+    return np.concatenate([_packed(c, limits, pan_w), [float(mouth.offset_m), float(mouth.axis_deg), *mouth.line,
+                                                       _SOURCE]])
+
+
+def _packed(c: CorridorCriterion, limits: Limits, pan_w: int) -> np.ndarray:
+    """The run-independent head of :func:`_settings_array` (the table's slots, w_max, clear_px, the
+    layout code), kept for the last few (criterion, limits, pan_w, layout code) by equality: packing the table
+    took about a tenth of a 14-obstacle run's compiled part, and a Simulation's settings repeat."""
+    try:
+        key = (c, limits, int(pan_w), LAYOUT_CODE)
+        head = _PACKED.get(key)
+    except TypeError:                                      # an unhashable setting: pack it every time
+        key, head = None, None
+    if head is None:
+        head = np.concatenate([pack(c, limits), [float(limits.w_max), c.clear_px(pan_w), LAYOUT_CODE]])
+        head.setflags(write=False)
+        if key is not None:
+            if len(_PACKED) >= 16:
+                _PACKED.pop(next(iter(_PACKED)))
+            _PACKED[key] = head
+    return head
+
+
+_PACKED: dict[tuple, np.ndarray] = {}
 
 
 _NO_IM = (np.zeros((3, 1, 2)), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0, 1571, 214, 1, 1]))
@@ -694,6 +727,22 @@ def span_arrays_of(im):
         return None
     return (np.ascontiguousarray(prefix, np.float64), np.ascontiguousarray(offset, np.float64).reshape(3),
             np.asarray(blob.to_array(), np.float64).reshape(8))
+
+
+# The letters of the moves 0, 1, 2 as bytes, from the reference's formatter (pta.moves.format_moves).
+_LETTER_CODES = np.frombuffer(format_moves(np.arange(3)).encode("ascii"), np.uint8)
+_TRIAL_ENDS = {int(e): e for e in TrialEnd}
+
+
+def _trial_results(out: TrialsOut, trials: int) -> tuple[TrialResult, ...]:
+    """The TrialResults of the first ``trials`` rows of ``out``: the sequences formatted all at once
+    through a table of letters (the compiled run writes only the moves 0, 1, 2; format_moves one
+    move at a time cost more than a 14-obstacle run's compiled part)."""
+    width = out.moves.shape[1]
+    text = _LETTER_CODES[out.moves[:trials]].tobytes().decode("ascii")
+    lengths, ends, fms, ims = (a[:trials].tolist() for a in (out.length, out.end, out.fm, out.im))
+    return tuple(TrialResult(text[i * width:i * width + lengths[i]], _TRIAL_ENDS[ends[i]], fms[i], ims[i])
+                 for i in range(trials))
 
 
 _warned_fallback: set[str] = set()        # IM types the fallback to the reference was logged for
@@ -742,8 +791,7 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
         raise RuntimeError("pta.simulate_fast: the compiled code in numba's cache was built for another layout of "
                            "pta/simulate_settings.py or another pta.simulate.aim_restarts / crossed_mouth; delete the cache (pta/__pycache__/simulate_fast.*.nbi and "
                            ".nbc, or NUMBA_CACHE_DIR's) and run again")
-    results = tuple(TrialResult(format_moves(out.moves[i, :out.length[i]]), TrialEnd(int(out.end[i])),
-                                int(out.fm[i]), int(out.im[i])) for i in range(trials))
+    results = _trial_results(out, trials)
     return RunResult(label=run_label(met >= criterion.trials_to_agree), trials=int(trials),
                      fm_invocations=int(out.fm[:trials].sum()), im_invocations=int(out.im[:trials].sum()),
                      sequence=results[-1].sequence, trial_results=results)
