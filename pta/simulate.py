@@ -544,17 +544,20 @@ class Approach:
     fm_invocations: int
 
 
-def approach_of(s0, fm: ForwardModel, criterion: "CorridorCriterion", w_max: float) -> Approach | None:
+def approach_of(s0, fm: ForwardModel, criterion: "CorridorCriterion", w_max: float,
+                mouth: Mouth | None = None) -> Approach | None:
     """The imagined approach of a start more than ``criterion.approach_mouth_m`` before the perceived
     mouth (:func:`perceived_mouth`): the robot drives to the mouth's midpoint and faces along its axis
     (:func:`approach_moves`), as the supervisor does before it decides, each move predicted by the
     visual FM (:meth:`ForwardModel.predict_one`, one FM invocation).  The approach stops before a move
     the tactile FM (``w_max``) says collides.  None when off, without a mouth ahead, or when nothing of
-    it can be driven."""
+    it can be driven.  ``mouth``: the perceived mouth of s0 when the caller has it (:func:`mouth_of`
+    under ``progress_from: mouth``), else it is perceived here."""
     if criterion.approach_mouth_m is None:
         return None
-    p = fm.params
-    mouth = perceived_mouth(s0, getattr(p, "radius_m", 0.2), getattr(p, "w_offset", 0.0), fm.pan_w)
+    if mouth is None:
+        p = fm.params
+        mouth = perceived_mouth(s0, getattr(p, "radius_m", 0.2), getattr(p, "w_offset", 0.0), fm.pan_w)
     if not mouth.offset_m > criterion.approach_mouth_m:
         return None
     mid = (0.5 * (mouth.line[0] + mouth.line[2]), 0.5 * (mouth.line[1] + mouth.line[3]))
@@ -934,13 +937,13 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
     condition : IM type, anti-oscillation and restart mode.
     rng : the run's own generator; draws as the module docstring lists.
     """
-    app = approach_of(s0, fm, criterion, limits.w_max)
+    mouth = mouth_of(s0, fm, criterion)
+    app = approach_of(s0, fm, criterion, limits.w_max, mouth if criterion.progress_from == "mouth" else None)
     if app is not None:                             # the trials start at the mouth the approach drove to
         return with_approach(simulate_run(app.s0, fm, im, condition, rng, replace(criterion, approach_mouth_m=None),
                                           limits), app)
     s0 = np.asarray(s0, np.float64).reshape(-1, 3)
     start = [tuple(float(v) for v in row) for row in s0 if not np.isnan(row).any()]
-    mouth = mouth_of(s0, fm, criterion)
     trials: list[TrialResult] = []
     prev: _Trial | None = None                      # the trial the next PARTIAL restart branches from
     turn = F                                        # the last PARTIAL restart's direction

@@ -766,18 +766,19 @@ def simulate_run_fast(s0, fm: ForwardModel, im, condition: Condition, rng: np.ra
                          "_offset and blob), so its runs use the scalar reference pta.simulate.simulate_run "
                          "(the same runs, not compiled)", name)
         return simulate_run(s0, fm, im, condition, rng, criterion, limits)
-    app = approach_of(s0, fm, criterion, limits.w_max)
+    s0 = np.asarray(s0, np.float64).reshape(-1, 3)
+    s0 = np.ascontiguousarray(s0[~np.isnan(s0).any(axis=1)])
+    mouth = mouth_of(s0, fm, criterion)
+    app = approach_of(s0, fm, criterion, limits.w_max, mouth if criterion.progress_from == "mouth" else None)
     if app is not None:                                    # as the reference: the trials start where it led
         return with_approach(simulate_run_fast(app.s0, fm, im, condition, rng,
                                                dataclasses.replace(criterion, approach_mouth_m=None), limits), app)
-    s0 = np.asarray(s0, np.float64).reshape(-1, 3)
-    s0 = np.ascontiguousarray(s0[~np.isnan(s0).any(axis=1)])
     mt, ms = limits.max_trials, limits.max_steps
     out = TrialsOut(moves=np.zeros((mt, ms), np.uint8), length=np.zeros(mt, np.int64), end=np.zeros(mt, np.int64),
                     fm=np.zeros(mt, np.int64), im=np.zeros(mt, np.int64))
     im_arrays = ImArrays(_IM_CODE[condition.im], *(_NO_IM if spans is None else spans))
     settings = RunSettings(ao=_AO_CODE[condition.anti_oscillation], partial=condition.restart == Restart.PARTIAL,
-                           cr=_settings_array(criterion, limits, fm.pan_w, mouth_of(s0, fm, criterion)),
+                           cr=_settings_array(criterion, limits, fm.pan_w, mouth),
                            sched_f=np.array([f for f, _ in limits.partial_schedule], np.float64),
                            sched_r=np.array([r for _, r in limits.partial_schedule], np.int64),
                            aim_geom=aim_geometry(fm, criterion, limits))
