@@ -483,10 +483,10 @@ def perceived_mouth(s0, radius_m: float = 0.2, w_offset: float = 0.0, pan_w: int
     rule the supervisor frames its entrance by).  Progress is measured along the normal of the line
     through them, pointing into the arrangement (at most ``max_axis_deg`` off the heading), from that
     line: offset = the line's distance ahead of the start along the normal, negative when the start
-    lies beyond it (inside the mouth: the way on may go back toward the line, not out past it).  When the line lies ahead of the start,
-    a met trial must also cross it (:func:`crossed_mouth`): a way that turns off before the mouth and
-    leaves beside the arrangement did not go through it.  Without a mouth, or with both its obstacles on one
-    side of the heading: the start frame (``START``).
+    lies beyond it (inside the mouth: the way on may go back toward the line, not out past it).
+    When the line lies ahead of the start, a met trial must also cross it (:func:`crossed_mouth`): a
+    way that turns off before the mouth and leaves beside the arrangement did not go through it.
+    Without a mouth, or with both its obstacles on one side of the heading: the start frame (``START``).
     """
     from pta.geometry import robot_frame_xy
 
@@ -566,7 +566,7 @@ def approach_of(s0, fm: ForwardModel, criterion: "CorridorCriterion", w_max: flo
     state = [tuple(float(v) for v in row) for row in s0 if not np.isnan(row).any()]
     done: list[int] = []
     for m in moves:
-        nxt = [fm.predict_one(o, m) for o in state]
+        nxt = _predict(fm, state, m)
         if tactile_one([o[0] for o in nxt], w_max):
             break
         state = nxt
@@ -582,10 +582,11 @@ def with_approach(result: "RunResult", app: Approach | None) -> "RunResult":
     if app is None:
         return result
     pre = format_moves(app.moves)
-    trials = tuple(TrialResult(pre + t.sequence, t.end, t.fm_invocations + (app.fm_invocations if i == 0 else 0),
-                               t.im_invocations) for i, t in enumerate(result.trial_results))
-    return RunResult(label=result.label, trials=result.trials, fm_invocations=result.fm_invocations + app.fm_invocations,
-                     im_invocations=result.im_invocations, sequence=pre + result.sequence, trial_results=trials)
+    trials = tuple(replace(t, sequence=pre + t.sequence,
+                           fm_invocations=t.fm_invocations + (app.fm_invocations if i == 0 else 0))
+                   for i, t in enumerate(result.trial_results))
+    return replace(result, fm_invocations=result.fm_invocations + app.fm_invocations, sequence=pre + result.sequence,
+                   trial_results=trials)
 
 
 def net_rotation_deg(moves, turn_deg: float) -> float:

@@ -148,21 +148,23 @@ ESCAPE = "FFFF" + "L" * 6
 def test_a_walk_that_turns_off_before_the_mouth_is_no_way_through(run):
     cond = Condition.parse("DET/NONE/FULL")
     lim = Limits(max_trials=1, max_steps=90)
+
+    def crit(**kw):                                         # the rule alone, without the imagined approach
+        return CorridorCriterion(approach_mouth_m=None, **kw)
     old = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0),
-              CorridorCriterion(progress_from="start", approach_mouth_m=None), lim)
+              crit(progress_from="start"), lim)
     assert old.trial_results[0].end == TrialEnd.MET and old.label == "corridor"
-    new = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0), CorridorCriterion(approach_mouth_m=None), lim)
+    new = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0), crit(), lim)
     assert new.trial_results[0].end == TrialEnd.PROGRESS and new.label == "dead_end"
     # with progress relaxed (0.5 m along the axis is reached at 1.4 m of the walk), the line it never crossed
-    loose = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0), CorridorCriterion(min_progress_m=-1.0, approach_mouth_m=None),
-                lim)
+    loose = run(MOUTH, GEO, ScriptIM(ESCAPE), cond, np.random.default_rng(0), crit(min_progress_m=-1.0), lim)
     assert loose.trial_results[0].end == TrialEnd.PROGRESS and loose.label == "dead_end"
     # straight on between them it is one, and only once 0.3 m past the mouth line (not 0.3 m from the start)
-    through = run(MOUTH, GEO, ScriptIM(""), cond, np.random.default_rng(0), CorridorCriterion(approach_mouth_m=None), lim)
+    through = run(MOUTH, GEO, ScriptIM(""), cond, np.random.default_rng(0), crit(), lim)
     assert through.trial_results[0].end == TrialEnd.MET
     n_f = through.sequence.count("F")
     assert n_f * 0.077 >= 1.5 + 0.3 > (n_f - 1) * 0.077 - 0.077 * 3   # met within a few steps of 1.8 m
-    early = run(MOUTH, GEO, ScriptIM(""), cond, np.random.default_rng(0), CorridorCriterion(progress_from="start", approach_mouth_m=None), lim)
+    early = run(MOUTH, GEO, ScriptIM(""), cond, np.random.default_rng(0), crit(progress_from="start"), lim)
     assert early.sequence.count("F") < n_f
 
 
