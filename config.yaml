@@ -79,6 +79,11 @@ camera:  # the camera
     room_center_m: [0.0, 1.5]  # centre of the rendered lab in the world frame (x, y)
     wall_height_m: 2.5  # height of the lab's walls (the ceiling above is plain)
     texture_seed: 1  # seed of the floor and wall textures (the lab's look, not per-frame noise)
+    mirror:  # where the rendered camera's mirror really is (camera.calibration is the robot's belief)
+      cx: 360.0  # the mirror centre in the rendered frame, x (px, continuous coordinates); camera.sim.effects.mirror_offset_px moves it
+      cy: 288.0  # the mirror centre in the rendered frame, y (px)
+      r_in: 36.0  # inner radius of the rendered mirror annulus (px)
+      r_out: 250.0  # outer radius of the rendered mirror annulus (px)
     profile: clean  # clean: exact geometry; lab: as rough as the paper's lab camera (camera.sim.effects, docs/simulated-world.md Sect. 12)
     effects:  # the lab effects, each null = the profile's value
       interlace_px: null  # PAL interlacing: s.d. of the odd field's horizontal offset per frame, px
@@ -94,7 +99,7 @@ camera:  # the camera
       size_sd: null  # per-obstacle relative s.d. of the drawn radius (drawing only: contact uses world.obstacle_diameter_m)
       height_sd: null  # per-obstacle relative s.d. of the drawn height
       tilt_deg: null  # the camera's tilt off vertical, degrees (its direction from the seed)
-      mirror_offset_px: null  # the mirror centre's offset in the frame from camera.calibration, px (its direction from the seed)
+      mirror_offset_px: null  # the mirror centre's offset in the frame from camera.sim.mirror's (and so from the default camera.calibration), px (its direction from the seed)
       distractors: null  # floor patches and low wall posters in the obstacles' hues
       day_frames: 3000  # frames in one simulated day: the period of light_drift
       seed: 0  # seed of the effects' draws: directions, phases, paint, distractors, per-frame jitter

@@ -159,11 +159,24 @@ class SimCameraEffectsConfig:
     height_sd: float | None = _f(None, "per-obstacle relative s.d. of the drawn height", lo=0.0, hi=0.3)
     tilt_deg: float | None = _f(None, "the camera's tilt off vertical, degrees (its direction from the seed)",
                                 lo=0.0, hi=10.0)
-    mirror_offset_px: float | None = _f(None, "the mirror centre's offset in the frame from camera.calibration, px "
-                                              "(its direction from the seed)", lo=0.0, hi=50.0)
+    mirror_offset_px: float | None = _f(None, "the mirror centre's offset in the frame from camera.sim.mirror's "
+                                              "(and so from the default camera.calibration), px (its direction from "
+                                              "the seed)", lo=0.0, hi=50.0)
     distractors: int | None = _f(None, "floor patches and low wall posters in the obstacles' hues", lo=0, hi=100)
     day_frames: int = _f(3000, "frames in one simulated day: the period of light_drift", lo=1, hi=10 ** 9)
     seed: int = _f(0, "seed of the effects' draws: directions, phases, paint, distractors, per-frame jitter", lo=0)
+
+
+@dataclass(frozen=True)
+class SimMirrorConfig:
+    """Where the rendered camera's mirror really is in its frames (the simulated camera's own truth;
+    camera.calibration is what the robot believes, and calibrate or perception.mirror may correct it)."""
+
+    cx: float = _f(360.0, "the mirror centre in the rendered frame, x (px, continuous coordinates); "
+                          "camera.sim.effects.mirror_offset_px moves it", lo=0.0, hi=4096.0)
+    cy: float = _f(288.0, "the mirror centre in the rendered frame, y (px)", lo=0.0, hi=4096.0)
+    r_in: float = _f(36.0, "inner radius of the rendered mirror annulus (px)", lo=0.0, hi=2048.0)
+    r_out: float = _f(250.0, "outer radius of the rendered mirror annulus (px)", lo=1.0, hi=2048.0)
 
 
 @dataclass(frozen=True)
@@ -183,6 +196,8 @@ class SimCameraConfig:
     room_center_m: tuple[float, float] = _f((0.0, 1.5), "centre of the rendered lab in the world frame (x, y)")
     wall_height_m: float = _f(2.5, "height of the lab's walls (the ceiling above is plain)", lo=0.5, hi=10.0)
     texture_seed: int = _f(1, "seed of the floor and wall textures (the lab's look, not per-frame noise)", lo=0)
+    mirror: SimMirrorConfig = _fd(SimMirrorConfig, "where the rendered camera's mirror really is (camera.calibration "
+                                                   "is the robot's belief)")
     profile: str = _f("clean", "clean: exact geometry; lab: as rough as the paper's lab camera (camera.sim.effects, "
                                "docs/simulated-world.md Sect. 12)", choices=("clean", "lab"))
     effects: SimCameraEffectsConfig = _fd(SimCameraEffectsConfig, "the lab effects, each null = the profile's value")
@@ -642,9 +657,9 @@ def _cross_check(cfg: Config, source: str) -> None:
                               f"in [0, 1] and at least 1 rotation") from err
     if cfg.simulate.jobs == 0:
         raise ConfigError(f"{source}: simulate.jobs: 0 is not a number of jobs (-1: all cores, n > 0: n)")
-    cal = cfg.camera.calibration
-    if cal.r_in >= cal.r_out:
-        raise ConfigError(f"{source}: camera.calibration.r_in: {cal.r_in} must be below r_out {cal.r_out}")
+    for key, cal in (("camera.calibration", cfg.camera.calibration), ("camera.sim.mirror", cfg.camera.sim.mirror)):
+        if cal.r_in >= cal.r_out:
+            raise ConfigError(f"{source}: {key}.r_in: {cal.r_in} must be below r_out {cal.r_out}")
     if cfg.robot.reconnect_initial_s > cfg.robot.reconnect_max_s:
         raise ConfigError(f"{source}: robot.reconnect_initial_s: {cfg.robot.reconnect_initial_s} "
                           f"is above reconnect_max_s {cfg.robot.reconnect_max_s}")

@@ -6,8 +6,9 @@ a raw pixel at radius r from the mirror centre sees depression delta with
 of the robot frame (X forward, Y left, Z up), is ``(lam m cos a, lam m sin a, xi - lam)``
 with ``m = r / f`` and ``lam = (xi + sqrt(1 + (1 - xi^2) m^2)) / (1 + m^2)``.  Forward is at
 the top of the raw image and the robot's left on its right (``camera.calibration``:
-forward_deg, left_on_right), the mirror annulus is r_in..r_out (black outside), and the
-chassis, a disc of radius R_c at height z_c, hides every ray steeper than
+forward_deg, left_on_right), the mirror annulus is r_in..r_out about (cx, cy) of
+``camera.sim.mirror`` (black outside; the camera's own truth, which ``camera.calibration``, the
+robot's belief, need not match), and the chassis, a disc of radius R_c at height z_c, hides every ray steeper than
 atan((H - z_c) / R_c) (Sect. 5).
 
 Speed: the camera is fixed in the robot frame, so every pixel's ray is computed once and the
@@ -81,18 +82,21 @@ class OmniCamera:
     Parameters
     ----------
     sim_cam_cfg : robot.config.SimCameraConfig (xi, f_px, viewpoint_m, chassis, noise, room).
-    calib_cfg : robot.config.CalibrationConfig (cx, cy, r_in, r_out, forward_deg, left_on_right).
+    calib_cfg : the rendered mirror as it really is, a robot.config.CalibrationConfig (cx, cy, r_in,
+        r_out, forward_deg, left_on_right); ``effects.mirror_offset_px`` moves its centre.
     width, height : raw frame size [px].
     obstacle_d, obstacle_h : obstacle cylinder diameter and height [m].
     """
 
     @classmethod
     def from_config(cls, cfg) -> "OmniCamera":
-        """The camera a whole robot.config.Config describes: ``camera.sim``, ``camera.calibration``,
-        ``camera.width`` x ``camera.height``, obstacles of ``world.obstacle_diameter_m`` x ``obstacle_height_m``."""
-        c = cfg.camera
-        return cls(c.sim, c.calibration, c.width, c.height, cfg.world.obstacle_diameter_m,
-                   cfg.world.obstacle_height_m)
+        """The camera a whole robot.config.Config describes: ``camera.sim``, its mirror where
+        ``camera.sim.mirror`` puts it (centre and radii; the orientation, forward_deg and left_on_right,
+        is ``camera.calibration``'s), ``camera.width`` x ``camera.height``, obstacles of
+        ``world.obstacle_diameter_m`` x ``obstacle_height_m``.  ``camera.calibration`` is what the robot
+        believes: changing it (calibrate) does not move the rendered mirror."""
+        return cls(cfg.camera.sim, true_mirror(cfg), cfg.camera.width, cfg.camera.height,
+                   cfg.world.obstacle_diameter_m, cfg.world.obstacle_height_m)
 
     def __init__(self, sim_cam_cfg, calib_cfg, width: int = 720, height: int = 576,
                  obstacle_d: float = 0.40, obstacle_h: float = 0.30):
@@ -464,6 +468,15 @@ class OmniCamera:
         sflat[self._n_pad:self._n_pad + self._n_chassis] = LABEL_CHASSIS
         return cv2.remap(strip, *self._out_maps, cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT,
                          borderValue=LABEL_OUTSIDE)
+
+
+def true_mirror(cfg):
+    """The rendered camera's mirror geometry of a robot.config.Config: camera.calibration with the centre and
+    radii of camera.sim.mirror (before the lab's mirror_offset_px, which OmniCamera adds)."""
+    import dataclasses
+
+    m = cfg.camera.sim.mirror
+    return dataclasses.replace(cfg.camera.calibration, cx=m.cx, cy=m.cy, r_in=m.r_in, r_out=m.r_out)
 
 
 def _paint_distractors(room, n: int, rng: np.random.Generator):

@@ -33,7 +33,7 @@ class CameraEffects:
     size_sd: float = 0.0           # per-obstacle relative s.d. of the drawn radius
     height_sd: float = 0.0         # per-obstacle relative s.d. of the drawn height
     tilt_deg: float = 0.0          # the camera's tilt off vertical [deg]
-    mirror_offset_px: float = 0.0  # the mirror centre's offset in the frame from camera.calibration [px]
+    mirror_offset_px: float = 0.0  # the mirror centre's offset in the frame from camera.sim.mirror's [px]
     distractors: int = 0           # floor patches and low wall posters in the obstacles' hues
     day_frames: int = 3000         # frames in one simulated day (period of the light's drift)
     seed: int = 0                  # seed of the effects' draws (directions, phases, paint, per-frame jitter)

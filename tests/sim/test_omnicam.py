@@ -345,15 +345,21 @@ def test_render_command_writes_the_frame_of_the_pose_and_seed(tmp_path, capsys):
 
 
 def test_from_config_takes_each_of_the_six_fields_from_its_section():
-    """Every field differs from its default, so a swapped or defaulted one changes the frame."""
+    """Every field differs from its default, so a swapped or defaulted one changes the frame.  The mirror
+    is rendered where camera.sim.mirror puts it (the camera's truth), with camera.calibration's orientation;
+    the calibration's own centre and radii (the robot's belief) are set elsewhere and must not be used."""
     cfg = dataclasses.replace(
         CFG, world=dataclasses.replace(CFG.world, obstacle_diameter_m=0.5, obstacle_height_m=0.25),
         camera=dataclasses.replace(CFG.camera, width=640, height=480,
-                                   sim=dataclasses.replace(SIM, f_px=130.0, noise_sd=0.0),
-                                   calibration=dataclasses.replace(CAL, cx=320.0, cy=240.0, r_out=220.0)))
+                                   sim=dataclasses.replace(SIM, f_px=130.0, noise_sd=0.0,
+                                                           mirror=dataclasses.replace(SIM.mirror, cx=320.0, cy=240.0,
+                                                                                      r_out=220.0)),
+                                   calibration=dataclasses.replace(CAL, cx=310.0, cy=250.0, r_out=200.0,
+                                                                   forward_deg=10.0)))
     got = OmniCamera.from_config(cfg)
     c = cfg.camera
-    want = OmniCamera(c.sim, c.calibration, 640, 480, 0.5, 0.25)
+    want = OmniCamera(c.sim, dataclasses.replace(CAL, cx=320.0, cy=240.0, r_out=220.0, forward_deg=10.0),
+                      640, 480, 0.5, 0.25)
     assert (got.width, got.height, got.R, got.h) == (640, 480, 0.25, 0.25)
     obstacles = [NS(x=0.3, y=1.0, color="green")]
     pose = NS(x=0.0, y=0.0, theta_deg=90.0)

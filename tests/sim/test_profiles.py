@@ -148,6 +148,29 @@ def test_mirror_offset_moves_the_found_mirror_centre_by_the_set_px():
     assert m.r_out == pytest.approx(base.r_out, abs=0.3)
 
 
+def test_the_rendered_mirror_is_camera_sim_mirror_plus_the_offset_whatever_the_calibration_says():
+    """issue 23, item 4, mend 1: the simulated camera's mirror is its own (camera.sim.mirror, moved by
+    mirror_offset_px); camera.calibration is the robot's belief, so writing calibrate's centre into it
+    must not move the rendered mirror (else the offset would follow every correction)."""
+    def frame(**over):
+        cfg = with_overrides(CFG, {"camera": {"sim": {**QUIET, "profile": "lab", "effects": {"mirror_offset_px": 3.0}},
+                                              **over}})
+        cam = OmniCamera.from_config(cfg)
+        return cam, cam.render(SCENE, POSE, np.random.default_rng(0))
+
+    cam, base = frame()
+    m = find_mirror(base)
+    moved, moved_frame = frame(calibration={"cx": round(m.cx, 1), "cy": round(m.cy, 1), "r_out": 240.0})
+    assert np.array_equal(moved_frame, base)                         # the belief does not move the camera
+    assert (moved.mirror_cx, moved.mirror_cy) == (cam.mirror_cx, cam.mirror_cy)
+    assert math.hypot(m.cx - SIM.mirror.cx, m.cy - SIM.mirror.cy) == pytest.approx(3.0, abs=0.3)
+    shifted, f2 = frame(sim={**QUIET, "profile": "lab", "effects": {"mirror_offset_px": 3.0},
+                             "mirror": {"cx": 350.0, "cy": 300.0, "r_out": 240.0}})
+    m2 = find_mirror(f2)                                             # the truth does
+    assert (m2.cx - m.cx, m2.cy - m.cy) == pytest.approx((-10.0, 12.0), abs=0.3)
+    assert m2.r_out == pytest.approx(240.0, abs=0.5)
+
+
 # ----------------------------------------------------------------------------- light
 def test_vignetting_lowers_the_rim_by_the_set_factor():
     clean, vig = cam_of(), cam_of(vignette=0.3)
