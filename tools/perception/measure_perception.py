@@ -1,7 +1,13 @@
 """Perception measured against the simulated world's truth (issue: perception, Measure).
 
-    python -m tools.perception.measure_perception [--seed 0] [--n-fit 2000] [--dir data/arrangements/experiment]
+    python -m tools.perception.measure_perception [--seed 0] [--n-fit 2000] [--dir data/arrangements/experiment ...]
                                                   [--correction models/correction-paper.yaml]
+                                                  [--profile clean|lab] [--effects-seed N] [--vary-effects]
+
+--profile sets camera.sim.profile and sim.profile; --effects-seed the lab effects' seed (distractors,
+the mirror offset's and the tilt's direction, paint); --vary-effects renders each arrangement with a
+camera of its own, effects seed N + k for the k-th, perceived by a perception of its own (each frame
+another lab: other distractors, another offset).
 
 On the start frame of each arrangement (rendered with the world's true geometry, noise from
 --seed), segments are matched to the true obstacles by colour and nearest bearing.  Reports
@@ -13,7 +19,10 @@ On the start frame of each arrangement (rendered with the world's true geometry,
 * distance: d(w) = R / sin(w / 2K) (pta.geometry.distance_at) from the measured w and the corrected w~,
   median relative error for obstacles up to 3 m, fully visible and partly hidden apart;
 * y = a w + b on collected single fully visible obstacles (target a in [0.24, 0.29],
-  R^2 >= 0.95) and on the fully visible obstacles of the arrangements.
+  R^2 >= 0.95) and on the fully visible obstacles of the arrangements;
+* the three figures of issue 23's goals: recall of the required obstacles, false obstacles per 100
+  frames (segments matching no obstacle and pieces of one, both an obstacle the robot would believe in)
+  and the median bearing error of the fully visible ones.
 """
 from __future__ import annotations
 
@@ -24,7 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robot.config import load_config, project_path
+from robot.config import _merge, load_config, project_path, with_overrides
 from pta.correct import correct
 from pta import geometry
 from tools.perception.correction_fit import SPLIT_Y
@@ -44,6 +53,7 @@ class Tally:
     missed: list = field(default_factory=list)   # (arrangement, colour, d, vis)
     extra: list = field(default_factory=list)    # (arrangement, colour, x) matching no obstacle
     split: int = 0
+    frames: int = 0
 
 
 def measure_arrangement(name, arr, cam, perception, rng, tally: Tally, radius: float, pan_w: int) -> None:
@@ -51,6 +61,7 @@ def measure_arrangement(name, arr, cam, perception, rng, tally: Tally, radius: f
     pose = arr.robot
     raw = cam.render(arr.obstacles, pose, rng)
     segs, corr = perception.perceive(raw, name)
+    tally.frames += 1
     dx = np.array([o.x - pose.x for o in arr.obstacles])
     dy = np.array([o.y - pose.y for o in arr.obstacles])
     d = np.hypot(dx, dy)
@@ -136,7 +147,11 @@ def arrangement_rows(m: Measured, tally: Tally) -> list[tuple[str, str, str]]:
     rel_w, rel_t = m.rel(w), m.rel(wt)
     n_det_req = tally.required - len(tally.missed)
     required = (d <= DETECT_RANGE_M) & (vis >= 0.5)
+    n_frames = max(tally.frames, 1)
     rows = [
+        ("recall: required obstacles detected", f"{100 * n_det_req / max(tally.required, 1):.1f} %", ">= 98 %"),
+        ("false obstacles per 100 frames (none + pieces)",
+         f"{100 * (len(tally.extra) + tally.split) / n_frames:.1f}", "<= 1"),
         ("detection: obstacles <= 4 m, >= 50 % unoccluded, detected",
          f"{n_det_req}/{tally.required}", "all"),
         ("  detected among the more hidden / farther ones",
@@ -217,35 +232,50 @@ def _main(argv: list[str] | None) -> int:
     ap = argparse.ArgumentParser(prog="python -m tools.perception.measure_perception",
                                  description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=None)
-    ap.add_argument("--dir", default="data/arrangements/experiment", help="folder of arrangement YAML files")
+    ap.add_argument("--dir", nargs="+", default=["data/arrangements/experiment"],
+                    help="folder(s) of arrangement YAML files")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--n-fit", type=int, default=2000, help="single obstacles collected for the y = a w + b fit")
     ap.add_argument("--correction", default=None, metavar="FILE",
                     help="correction-model file for w~ (default: the config's correction.model)")
+    ap.add_argument("--profile", choices=("clean", "lab"), default=None,
+                    help="camera.sim.profile and sim.profile (default: the config's)")
+    ap.add_argument("--effects-seed", type=int, default=None, help="camera.sim.effects.seed (default: the config's)")
+    ap.add_argument("--vary-effects", action="store_true",
+                    help="a camera and perception of their own for each arrangement, effects seed + k")
     args = ap.parse_args(argv)
 
     from robot.perception import Perception
     from robot.sim.omnicam import OmniCamera
     from robot.sim.arrangement import load_arrangement
 
-    overrides = {"correction": {"model": args.correction}} if args.correction else None
-    cfg = load_config(args.config, overrides, {"correction.model": "--correction"})
+    overrides: dict = {"correction": {"model": args.correction}} if args.correction else {}
+    if args.profile:
+        overrides |= {"camera": {"sim": {"profile": args.profile}}, "sim": {"profile": args.profile}}
+    if args.effects_seed is not None:
+        overrides = _merge(overrides, {"camera": {"sim": {"effects": {"seed": args.effects_seed}}}})
+    cfg = load_config(args.config, overrides or None, {"correction.model": "--correction"})
     rng = np.random.default_rng(args.seed)
     radius = cfg.world.obstacle_diameter_m / 2
     pan_w = cfg.perception.pan_w
     cam = OmniCamera.from_config(cfg)
     perception = Perception(cfg)
-    paths = sorted(glob.glob(str(project_path(args.dir) / "*.yaml")))
+    paths = [p for d in args.dir for p in sorted(glob.glob(str(project_path(d) / "*.yaml")))]
     if not paths:
-        print(f"no arrangements in {args.dir}", file=sys.stderr)
+        print(f"no arrangements in {' '.join(args.dir)}", file=sys.stderr)
         return 2
     tally = Tally()
-    for p in paths:
+    seed0 = cfg.camera.sim.effects.seed
+    for k, p in enumerate(paths):
         arr = load_arrangement(p, cfg.world)
+        if args.vary_effects:
+            c = with_overrides(cfg, {"camera": {"sim": {"effects": {"seed": seed0 + k}}}})
+            cam, perception = OmniCamera.from_config(c), Perception(c, perception.correction)
         measure_arrangement(arr.name, arr, cam, perception, rng, tally, radius, pan_w)
 
     m = Measured.of(tally, radius, pan_w)
-    print(f"{len(paths)} arrangements, {len(m.d)} obstacles, seed {args.seed}, correction {cfg.correction.model}")
+    print(f"{len(paths)} arrangements, {len(m.d)} obstacles, seed {args.seed}, correction {cfg.correction.model}, "
+          f"profile {cfg.camera.sim.profile}, effects seed {seed0}{' + k' if args.vary_effects else ''}")
     rows = arrangement_rows(m, tally)
     if args.n_fit > 0:
         rows += collected_rows(m, collect(cfg, args.n_fit, rng), SPLIT_Y)

@@ -1,6 +1,6 @@
 """The split of merged segments measured on rendered frames against the obstacles placed (pta/split.py).
 
-    python -m tools.perception.measure_split [--seed 0] [--pairs 300] [--config F]
+    python -m tools.perception.measure_split [--seed 0] [--pairs 300] [--config F] [--profile clean|lab]
 
 * merged pairs: two obstacles of one colour, the near one at 0.5-3.6 m, the far one 0.4 m or
   more behind it (up to 4 m), showing 8 columns or more beyond the near one (from the true
@@ -10,7 +10,9 @@
   (pta.geometry.distance_at) of the part found for it;
 * triples: a near obstacle with a farther one showing on each side, all of one colour;
 * single obstacles at 0.45-4.5 m (every 5 cm, three bearings each, one at the seam): how often
-  one is split.
+  one is split (more than one segment of its colour with its centre inside the obstacle's true
+  extent: a distractor elsewhere in the lab-profile frame is not a piece of it) and how often it is
+  missed (no such segment).
 
 Each figure is given with the split as configured and switched off.
 """
@@ -94,17 +96,21 @@ def measure(cfg, seed: int, n_pairs: int, split: bool) -> dict:
         triples_ok += int(far_found(segs, x_of(bn), x_of(bl), width(dl)) is not None
                           and far_found(segs, x_of(bn), x_of(br), width(dr)) is not None)
 
-    wrongly, singles = 0, 0
+    wrongly, singles, lost = 0, 0, 0
     for d in np.arange(0.45, 4.501, 0.05):
         for j, b in enumerate((180.0, rng.uniform(-180, 180), rng.uniform(-180, 180))):
             pose = Pose(cx + rng.uniform(-0.3, 0.3), cy + rng.uniform(-0.3, 0.3), rng.uniform(-180, 180))
-            segs = per.segments(cam.render([place(pose, float(d), b, ("red", "green", "yellow")[j])], pose, rng))
+            color = ("red", "green", "yellow")[j]
+            segs = per.segments(cam.render([place(pose, float(d), b, color)], pose, rng))
+            half = width(float(d)) / 2 + 4
+            n_in = sum(1 for s in segs if s["color"] == color and abs(dx(s["x"], x_of(b))) <= half)
             singles += 1
-            wrongly += int(len(segs) > 1)
+            wrongly += int(n_in > 1)
+            lost += int(n_in == 0)
     e = np.array(errs) if errs else np.array([np.nan])
     return {"pairs": tried, "far_found": found, "far_err_median": float(np.median(e)),
             "far_err_p90": float(np.percentile(e, 90)), "triples": n_triples, "triples_ok": triples_ok,
-            "singles": singles, "singles_split": wrongly}
+            "singles": singles, "singles_split": wrongly, "singles_lost": lost}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -123,8 +129,9 @@ def _main(argv: list[str] | None) -> int:
     ap.add_argument("--config", default=None)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--pairs", type=int, default=300)
+    ap.add_argument("--profile", choices=("clean", "lab"), default=None, help="camera.sim.profile (default: the config's)")
     args = ap.parse_args(argv)
-    cfg = load_config(args.config)
+    cfg = load_config(args.config, {"camera": {"sim": {"profile": args.profile}}} if args.profile else None)
     print(f"{'measure':52s} {'split on':>12s} {'split off':>12s}")
     on, off = measure(cfg, args.seed, args.pairs, True), measure(cfg, args.seed, args.pairs, False)
     rows = [("far obstacle of a merged pair found (>= 8 columns beyond)",
@@ -132,7 +139,8 @@ def _main(argv: list[str] | None) -> int:
             ("  its distance d(w~): median relative error", lambda m: f"{100 * m['far_err_median']:.1f} %"),
             ("  90th percentile", lambda m: f"{100 * m['far_err_p90']:.1f} %"),
             ("triples: both far obstacles found", lambda m: f"{m['triples_ok']}/{m['triples']}"),
-            ("single obstacles split (0.45-4.5 m)", lambda m: f"{m['singles_split']}/{m['singles']}")]
+            ("single obstacles split (0.45-4.5 m)", lambda m: f"{m['singles_split']}/{m['singles']}"),
+            ("single obstacles missed (0.45-4.5 m)", lambda m: f"{m['singles_lost']}/{m['singles']}")]
     for name, f in rows:
         print(f"{name:52s} {f(on):>12s} {f(off):>12s}")
     return 0
