@@ -121,6 +121,10 @@ perception:  # unfolding and segmentation
   split_min_cols: 5  # split: no part narrower than this many columns is split off
   split_width_ratio: 1.2  # split: a part wider than this times the width w-hat its rows imply holds another obstacle
   split_level_rows: 0.5  # split: a column is at a part's top or bottom level within this many rows
+  mirror_find: track  # the mirror centre the panorama is unfolded about: off = camera.calibration's; start = found in the first frame (robot calibrate's finder); track = found there, then the mirror's rim refitted every mirror_track_frames frames, smoothed
+  mirror_track_frames: 10  # mirror_find track: refit the mirror's rim every this many frames
+  mirror_warn_px: 2.0  # mirror_find: warn (one line) when the centre found is this far from camera.calibration's, px
+  mirror_max_px: 15.0  # mirror_find: a centre found farther than this from camera.calibration's is not used (a warning says so; run robot calibrate), px
 correction:  # correction of sensory states
   model: models/correction.yaml  # correction-model file (relative to the project root; robot/modelfiles/correction.py): correction.yaml is what make models fitted on our camera, correction-paper.yaml the paper's (fitted on its camera)
   occlusion_touch_px: 3.0  # partly hidden segments: one whose side a nearer segment (larger top row) on that side ends within this many columns of, or reaches into, and that is narrower than w-hat(y, h) is cut by it: its width is w-hat alone and its free side stays (null: the paper's average w~ = (w + w-hat) / 2 for every segment)

@@ -209,3 +209,73 @@ def chassis_tilt(raw: np.ndarray, cx: float, cy: float, r_expect: float, px_per_
     rms = float(np.sqrt(np.mean(res[keep] ** 2)))
     return Tilt(math.degrees(amp / px_per_rad), math.degrees(math.atan2(coef[2], coef[1])) % 360.0, amp,
                 float(coef[0]), rms, int(keep.sum()))
+
+
+@dataclass(frozen=True)
+class Rim:
+    """The mirror's outer rim fitted as a circle (:func:`rim_circle`), px."""
+
+    cx: float
+    cy: float
+    r: float
+    fit_rms: float      # rms distance of the edge points from the circle, px
+    n_dirs: int         # directions whose edge was found and kept
+
+
+def rim_circle(raw: np.ndarray, cx: float, cy: float, r_guess: float, search_px: float = 8.0,
+               n_angles: int = 72, min_step: float = 20.0, passes: int = 2) -> Rim | None:
+    """The mirror's outer rim near a known circle, cheaply: a few radial profiles, one circle fit.
+
+    Along ``n_angles`` rays from (cx, cy), the brightness (largest channel, bilinear) is sampled every
+    0.5 px within ``search_px`` of ``r_guess``; the rim is where the profile falls through the level
+    halfway between its brightest and its darkest sample (the annulus inside, the black outside),
+    interpolated between samples, at the last such fall outwards (a dark object inside the rim falls
+    too, and rises again).  Rays whose two levels differ by less than ``min_step`` grey levels are
+    skipped.  A circle (Kasa) is fitted to the edge points and refitted without points more than 1 px
+    (and 3 robust s.d.) off; a second pass repeats it about the first fit, within half the window,
+    so that a guess some px off does not bias the levels.  About 0.3 ms on a 720 x 576 frame, against
+    40 ms for :func:`find_mirror`: cheap enough to follow a drifting mirror every few frames.  None when
+    fewer than a third of the rays show the rim.
+    """
+    rim = None
+    for k in range(max(int(passes), 1)):
+        rim = _rim_pass(raw, cx, cy, r_guess, search_px / (1 + k), n_angles, min_step)
+        if rim is None:
+            return None
+        cx, cy, r_guess = rim.cx, rim.cy, rim.r
+    return rim
+
+
+def _rim_pass(raw, cx, cy, r_guess, search_px, n_angles, min_step) -> Rim | None:
+    radii = np.arange(r_guess - search_px, r_guess + search_px + 1e-9, 0.5)
+    radii = radii[radii > 0]
+    ang = np.linspace(0.0, 2 * np.pi, n_angles, endpoint=False)
+    ca, sa = np.cos(ang), np.sin(ang)
+    u = (cx + radii[:, None] * ca[None, :] - 0.5).astype(np.float32)
+    v = (cy + radii[:, None] * sa[None, :] - 0.5).astype(np.float32)
+    prof = cv2.remap(raw, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+    prof = (prof.max(axis=2) if prof.ndim == 3 else prof).astype(np.float64)          # (radii, angles)
+    hi, lo = prof.max(axis=0), prof.min(axis=0)
+    mid = 0.5 * (hi + lo)
+    above = prof > mid[None, :]
+    fall = above[:-1] & ~above[1:]                           # (radii - 1, angles): a fall between i and i + 1
+    i = len(radii) - 2 - np.argmax(fall[::-1], axis=0)       # the last fall: the rim, not a dark object inside
+    ok = np.flatnonzero(fall.any(axis=0) & (hi - lo >= min_step))
+    if len(ok) < n_angles // 3:
+        return None
+    i = i[ok]
+    f0, f1 = prof[i, ok] - mid[ok], prof[i + 1, ok] - mid[ok]
+    rr = radii[i] + f0 / (f0 - f1) * (radii[i + 1] - radii[i])
+    px, py = cx + rr * ca[ok], cy + rr * sa[ok]
+    fx, fy, fr = fit_circle(px, py)
+    keep = np.ones(len(px), bool)
+    for _ in range(2):
+        res = np.hypot(px - fx, py - fy) - fr
+        sd = 1.4826 * float(np.median(np.abs(res[keep])))
+        new = np.abs(res) <= max(min(1.0, 3.0 * sd), 0.25)
+        if new.sum() < n_angles // 3 or np.array_equal(new, keep):
+            break
+        keep = new
+        fx, fy, fr = fit_circle(px[keep], py[keep])
+    res = np.hypot(px[keep] - fx, py[keep] - fy) - fr
+    return Rim(fx, fy, fr, float(np.sqrt(np.mean(res ** 2))), int(keep.sum()))

@@ -248,6 +248,16 @@ class PerceptionConfig:
                                        "another obstacle", lo=1.0, hi=10.0)
     split_level_rows: float = _f(0.5, "split: a column is at a part's top or bottom level within this many rows",
                                  lo=0.0, hi=20.0)
+    mirror_find: str = _f("track", "the mirror centre the panorama is unfolded about: off = camera.calibration's; "
+                                   "start = found in the first frame (robot calibrate's finder); track = found "
+                                   "there, then the mirror's rim refitted every mirror_track_frames frames, smoothed",
+                          choices=("off", "start", "track"))
+    mirror_track_frames: int = _f(10, "mirror_find track: refit the mirror's rim every this many frames", lo=1,
+                                  hi=100000)
+    mirror_warn_px: float = _f(2.0, "mirror_find: warn (one line) when the centre found is this far from "
+                                    "camera.calibration's, px", lo=0.0, hi=1000.0)
+    mirror_max_px: float = _f(15.0, "mirror_find: a centre found farther than this from camera.calibration's is not "
+                                    "used (a warning says so; run robot calibrate), px", lo=0.0, hi=1000.0)
 
 
 @dataclass(frozen=True)

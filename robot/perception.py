@@ -40,15 +40,11 @@ class Perception:
         self.pan_w, self.pan_h = p.pan_w, p.pan_h
         self.nearest = p.interpolation == "nearest"
         self.denoise_ksize = p.denoise_ksize
-        self.maps = unfold_maps(cal.cx, cal.cy, cal.r_in, cal.r_out, cal.forward_deg, cal.left_on_right,
-                                p.pan_w, p.pan_h, nearest=self.nearest)
         self.frame_shape = (cfg.camera.height, cfg.camera.width)
         self.row0 = crop_row(p.horizon_row, p.denoise_ksize, p.morph_ksize)
-        self._box_maps, self.box = crop_maps(self.maps, self.row0, self.frame_shape, margin=p.denoise_ksize)
-        # nearest sampling reads whole pixels: the same maps in OpenCV's fixed-point form (exact for
-        # integer-valued maps, as unfold_maps(nearest=True) gives) save cv2.remap its conversion
-        self._box_maps_nn = (cv2.convertMaps(*self._box_maps, cv2.CV_16SC2, nninterpolation=True)[0], None) \
-            if self.nearest and _whole(self._box_maps) else self._box_maps
+        self._cal = cal
+        self._unfold_about(cal.cx, cal.cy)
+        self.mirror = MirrorTrack(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px)
         self.params = SegmentParams(colors=dict(p.colors), saturation_min=p.saturation_min,
                                     value_min=p.value_min, morph_ksize=p.morph_ksize,
                                     horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area)
@@ -57,6 +53,26 @@ class Perception:
         self.split = (SplitParams(step_rows=p.split_step_rows, step_frac=p.split_step_frac,
                                   min_cols=p.split_min_cols, width_ratio=p.split_width_ratio,
                                   level_rows=p.split_level_rows) if p.split_merged else None)
+
+    def _unfold_about(self, cx: float, cy: float) -> None:
+        """The unfolding maps about the mirror centre (cx, cy), camera.calibration's radii and orientation."""
+        cal = self._cal
+        self.centre = (float(cx), float(cy))
+        self.maps = unfold_maps(cx, cy, cal.r_in, cal.r_out, cal.forward_deg, cal.left_on_right,
+                                self.pan_w, self.pan_h, nearest=self.nearest)
+        self._box_maps, self.box = crop_maps(self.maps, self.row0, self.frame_shape, margin=self.denoise_ksize)
+        # nearest sampling reads whole pixels: the same maps in OpenCV's fixed-point form (exact for
+        # integer-valued maps, as unfold_maps(nearest=True) gives) save cv2.remap its conversion
+        self._box_maps_nn = (cv2.convertMaps(*self._box_maps, cv2.CV_16SC2, nninterpolation=True)[0], None) \
+            if self.nearest and _whole(self._box_maps) else self._box_maps
+
+    def follow_mirror(self, raw: np.ndarray) -> None:
+        """Let the mirror tracker (``perception.mirror_find``) see this frame, and unfold about the centre it
+        holds once that is more than :data:`MIRROR_DEADBAND_PX` from the present maps' (:meth:`segments`
+        calls it: once per frame)."""
+        c = self.mirror.observe(raw)
+        if c is not None and np.hypot(c[0] - self.centre[0], c[1] - self.centre[1]) > MIRROR_DEADBAND_PX:
+            self._unfold_about(*c)
 
     def expected_w(self, top: float, height: float) -> float:
         """One obstacle's width in columns for a box whose top row is ``top`` and that is ``height`` rows
@@ -94,9 +110,11 @@ class Perception:
         return unfold(self._check(raw, source), self.maps, self.denoise_ksize, self.nearest)
 
     def segments(self, raw: np.ndarray, source: str = "frame") -> np.ndarray:
-        """Obstacle segments of a raw frame: (n,) :data:`pta.segment.SEGMENT_DTYPE`."""
+        """Obstacle segments of a raw frame: (n,) :data:`pta.segment.SEGMENT_DTYPE`.  Each call is one frame
+        to the mirror tracker (:meth:`follow_mirror`), which may move the unfolding's centre first."""
+        self.follow_mirror(self._check(raw, source))
         x0, y0, x1, y1 = self.box
-        crop = self._check(raw, source)[y0:y1, x0:x1]
+        crop = raw[y0:y1, x0:x1]
         sat, val = self.params.saturation_min, self.params.value_min
         if self.nearest:
             lab = unfold_labels(crop, self._box_maps_nn, self.denoise_ksize, self._lut, sat, val)
@@ -140,6 +158,80 @@ class Perception:
         segs = self.segments(raw, source)
         edges = self.edges(raw, segs, source) if self.correction.needs_edges else None
         return segs, edges, self.correct(segs, edges)
+
+
+MIRROR_DEADBAND_PX = 0.25   # the maps move to the tracked centre only when it is this far from theirs
+MIRROR_GAIN = 0.25          # weight of a new rim fit in the tracked centre (exponential smoothing)
+MIRROR_RADIUS_PX = 3.0      # a rim fit whose radius is this far from the first frame's is not the rim
+
+
+class MirrorTrack:
+    """Where the mirror's centre is in the frames (``perception.mirror_find``; issue 23, item 4).
+
+    ``off``: camera.calibration's centre, always.  ``start``: the first frame's mirror, as
+    ``robot calibrate`` finds it (:func:`pta.mirror.find_mirror`, ~40 ms once).  ``track``: that, then
+    every ``every`` frames the rim is refitted cheaply about the present centre
+    (:func:`pta.mirror.rim_circle`, ~0.3 ms) and the centre moved a quarter of the way to the fit
+    (:data:`MIRROR_GAIN`; a PAL frame's field offset moves one fit by ~0.25 px, the smoothing averages it
+    out).  A centre found farther than ``max_px`` from the calibration's is not used; one found farther
+    than ``warn_px`` is used and said in one line (logging, once, and again only when it moves another
+    ``warn_px``).  :meth:`observe` returns the centre to unfold about, or None for no change.
+    """
+
+    def __init__(self, cal, mode: str = "track", every: int = 10, warn_px: float = 2.0, max_px: float = 15.0):
+        self.cal, self.mode, self.every = cal, mode, max(int(every), 1)
+        self.warn_px, self.max_px = float(warn_px), float(max_px)
+        self.centre = (float(cal.cx), float(cal.cy))
+        self.r_out = float(cal.r_out)
+        self.frames = 0
+        self._warned_at = self.centre
+
+    def _off(self, c) -> float:
+        return float(np.hypot(c[0] - self.cal.cx, c[1] - self.cal.cy))
+
+    def _say(self, text: str) -> None:
+        import logging
+
+        logging.getLogger("robot.perception").warning("perception: %s", text)
+
+    def observe(self, raw: np.ndarray):
+        from pta.mirror import find_mirror, rim_circle
+
+        if self.mode == "off":
+            return None
+        n, self.frames = self.frames, self.frames + 1
+        if n == 0:
+            m = find_mirror(raw)
+            if m is None:
+                self._say(f"no mirror found in the first frame: unfolding about camera.calibration's centre "
+                          f"({self.cal.cx:.1f}, {self.cal.cy:.1f})")
+                return None
+            if abs(m.r_out - self.cal.r_out) > self.warn_px:
+                self._say(f"the mirror's outer radius in the frame is {m.r_out:.1f} px, camera.calibration.r_out "
+                          f"says {self.cal.r_out:.1f}: run python -m robot calibrate")
+            found = (m.cx, m.cy)
+            self.r_out = m.r_out
+        elif self.mode == "track" and n % self.every == 0:
+            rim = rim_circle(raw, *self.centre, self.r_out)
+            if rim is None or abs(rim.r - self.r_out) > MIRROR_RADIUS_PX:
+                return None
+            found = (self.centre[0] + MIRROR_GAIN * (rim.cx - self.centre[0]),
+                     self.centre[1] + MIRROR_GAIN * (rim.cy - self.centre[1]))
+        else:
+            return None
+        off = self._off(found)
+        if off > self.max_px:
+            self._say(f"the mirror centre found in the frame, ({found[0]:.1f}, {found[1]:.1f}), is {off:.1f} px from "
+                      f"camera.calibration's, beyond perception.mirror_max_px {self.max_px:g}: not used (run python "
+                      f"-m robot calibrate)")
+            return None
+        self.centre = (float(found[0]), float(found[1]))
+        if off > self.warn_px and np.hypot(found[0] - self._warned_at[0], found[1] - self._warned_at[1]) > self.warn_px:
+            self._warned_at = self.centre
+            self._say(f"the mirror centre is at ({found[0]:.1f}, {found[1]:.1f}) in the frame, {off:.1f} px from "
+                      f"camera.calibration's ({self.cal.cx:.1f}, {self.cal.cy:.1f}): unfolding about it "
+                      f"(python -m robot calibrate prints the config lines)")
+        return self.centre
 
 
 def _whole(maps) -> bool:

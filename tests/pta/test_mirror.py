@@ -9,7 +9,7 @@ import cv2
 import numpy as np
 import pytest
 
-from pta.mirror import bright_mask, find_mirror, inner_radius
+from pta.mirror import bright_mask, find_mirror, inner_radius, rim_circle
 
 CX, CY, R_IN, R_OUT = 352.3, 295.6, 36.0, 250.0
 
@@ -67,3 +67,40 @@ def test_a_mirror_cut_by_the_frame_border_is_fitted_on_its_rim_only():
     m = find_mirror(np.dstack([img] * 3))
     assert m is not None
     assert abs(m.cx - 360.4) <= 0.15 and abs(m.cy - 200.2) <= 0.15 and abs(m.r_out - R_OUT) <= 0.3
+
+
+@pytest.mark.parametrize("blur", [0.0, 1.5])
+@pytest.mark.parametrize("bump", [False, True])
+def test_rim_circle_from_a_guess_a_few_px_off(blur, bump):
+    """The cheap rim fit (perception.mirror_find: track) from a centre 6 px off and a radius 2 px off: in
+    some directions the rim lies near the end of the first pass's window."""
+    img = annulus(blur, bump)
+    rim = rim_circle(img, CX + 4.5, CY - 4.0, R_OUT + 2.0)
+    assert rim is not None
+    assert abs(rim.cx - CX) <= 0.15 and abs(rim.cy - CY) <= 0.15 and abs(rim.r - R_OUT) <= 0.3
+
+
+def test_rim_circle_keeps_to_the_rim_past_a_dark_object_inside_it():
+    """A dark region just inside the rim (an obstacle seen at the rim) falls through the half level too:
+    the fit takes the last fall outwards, the rim itself."""
+    img = annulus(1.0)
+    v, u = np.mgrid[0:576, 0:720] + 0.5
+    r, ang = np.hypot(u - CX, v - CY), np.arctan2(v - CY, u - CX)
+    img[(r > R_OUT - 7) & (r < R_OUT - 3) & (np.abs(ang) < 2.2)] = 8     # in 70 % of the directions
+    rim = rim_circle(img, CX + 1.0, CY + 1.0, R_OUT)
+    assert abs(rim.cx - CX) <= 0.15 and abs(rim.cy - CY) <= 0.15
+
+
+def test_rim_circle_drops_edge_points_off_the_circle():
+    """A bright block 4 px beyond the rim over ~10 degrees (something bright at the edge): the refit without
+    those points gives the rim back."""
+    img = annulus(1.0)
+    v, u = np.mgrid[0:576, 0:720] + 0.5
+    r, ang = np.hypot(u - CX, v - CY), np.arctan2(v - CY, u - CX)
+    img[(r <= R_OUT + 4) & (np.abs(ang - 0.5) < 0.09)] = 180
+    rim = rim_circle(img, CX, CY, R_OUT)
+    assert abs(rim.cx - CX) <= 0.1 and abs(rim.cy - CY) <= 0.1 and abs(rim.r - R_OUT) <= 0.1
+
+
+def test_rim_circle_gives_none_without_a_rim():
+    assert rim_circle(np.full((576, 720, 3), 8, np.uint8), 360.0, 288.0, 250.0) is None

@@ -57,7 +57,11 @@ def calibrated(cfg):
 def measure(cfg, n: int, seed: int, features: str = FEATURES, calibrate: bool = False) -> dict:
     """R^2 far / near / y-from-w, and the counts, of n collected obstacles (perceived with the
     calibration found on the frames when ``calibrate``)."""
-    c = collect(cfg, n, np.random.default_rng(seed), perception_cfg=calibrated(cfg) if calibrate else None)
+    # each effect's own mark on the statistics: the perception does not look for the mirror itself
+    # (perception.mirror_find off); --calibrated gives it the centre calibrate finds, as a lab would
+    off = {"perception": {"mirror_find": "off"}}
+    c = collect(cfg, n, np.random.default_rng(seed),
+                perception_cfg=with_overrides(calibrated(cfg) if calibrate else cfg, off))
     fits = fit_all(c, SPLIT_Y, features)
     return {"far": fits["far"][1], "near": fits["near"][1], "y_from_w": fits["y_from_w"][1],
             "n_near": fits["near"][2], "missed": c.n_missed, "extra": c.n_extra, "placed": c.n_placed}
