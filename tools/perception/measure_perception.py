@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robot.config import _merge, load_config, project_path, with_overrides
+from robot.config import load_config, project_path, with_overrides
 from pta.correct import correct
 from pta import geometry
 from tools.perception.correction_fit import SPLIT_Y
@@ -250,10 +250,14 @@ def _main(argv: list[str] | None) -> int:
     from robot.sim.arrangement import load_arrangement
 
     overrides: dict = {"correction": {"model": args.correction}} if args.correction else {}
+    sim_cam: dict = {}
     if args.profile:
-        overrides |= {"camera": {"sim": {"profile": args.profile}}, "sim": {"profile": args.profile}}
+        sim_cam["profile"] = args.profile
+        overrides["sim"] = {"profile": args.profile}
     if args.effects_seed is not None:
-        overrides = _merge(overrides, {"camera": {"sim": {"effects": {"seed": args.effects_seed}}}})
+        sim_cam["effects"] = {"seed": args.effects_seed}
+    if sim_cam:
+        overrides["camera"] = {"sim": sim_cam}
     cfg = load_config(args.config, overrides or None, {"correction.model": "--correction"})
     rng = np.random.default_rng(args.seed)
     radius = cfg.world.obstacle_diameter_m / 2
