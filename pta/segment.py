@@ -27,6 +27,7 @@ from typing import Callable
 import cv2
 import numpy as np
 
+from pta.shape import merge_pieces
 from pta.split import SplitParams, column_profile, split_columns
 
 SEGMENT_DTYPE = np.dtype([("w", "f8"), ("h", "f8"), ("x", "f8"), ("y", "f8"), ("area", "i8"),
@@ -214,8 +215,12 @@ def crop_row(horizon_row: int, denoise_ksize: int, morph_ksize: int) -> int:
 def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row0: int = 0,
                    split: SplitParams | None = None,
                    expected_w: Callable[[float, float], float] | None = None,
-                   top_of_w: Callable[[float], float] | None = None) -> np.ndarray:
-    """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`."""
+                   top_of_w: Callable[[float], float] | None = None,
+                   shape=None) -> np.ndarray:
+    """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`.
+
+    shape : None, or a :class:`pta.shape.ObstacleShape` whose rules (place, flat) reject components that
+        cannot be an obstacle, before the split, and whose width from the bottom row the split reads."""
     pan_w = lab.shape[1]
     fwd = pan_w // 2
     rows = []
@@ -232,6 +237,8 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
         comps = components(mask)
         if len(comps) == 0:
             continue
+        if shape is not None and shape.merge_gap > 0:
+            comps = merge_pieces(comps, mask, shape, row0)     # pieces of one obstacle a highlight cut apart
         comps[:, 1] += row0
         left, top, wid, hei, area = comps.T.astype(np.float64)
         keep = ((top >= params.horizon_row)                           # below the horizon
@@ -239,24 +246,47 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                 & (area >= params.min_area))                          # minimum area
         for c in comps[keep]:
             lft, tp, wd, ht, ar = (int(v) for v in c)
+            # the segment's columns: a slice, or gathered across the seam
+            cols = slice(lft, lft + wd) if lft + wd <= pan_w else np.arange(lft, lft + wd) % pan_w
+            if shape is not None and shape.rejects(tp, ht, False) is not None:
+                if shape.rejects(tp, ht, _feet_hidden(lab, mask, k, tp - row0, ht, cols)) is not None:
+                    continue
             parts = []
             if split is not None and wd >= 2 * split.min_cols:
-                # the segment's columns: a slice, or gathered across the seam
-                cols = slice(lft, lft + wd) if lft + wd <= pan_w else np.arange(lft, lft + wd) % pan_w
                 box = mask[tp - row0:tp - row0 + ht][:, cols] > 0
                 near = lab[tp - row0:tp - row0 + ht + ht // 2 + 2][:, cols]     # and a cap's rows below
-                t, b = column_profile(box, (near != 0) & (near != k))
-                parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w)
+                other = (near != 0) & (near != k)
+                bottom_w = (lambda r: shape.w_of_bottom(r + 1.0)) if shape is not None and shape.split_bottom else None
+                t, b = column_profile(box, other)
+                parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w, bottom_w)
             if len(parts) < 2:
-                row(lft, wd, tp, ht, ar, name, -1)
+                # the tall rule reads a segment as the split leaves it; unsplit, one of merged obstacles is tall
+                if shape is None or split is None or not shape.too_tall(tp, ht):
+                    row(lft, wd, tp, ht, ar, name, -1)
                 continue
+            kept = 0
             for c0, c1, y, h in parts:
+                if shape is not None and (shape.rejects(y, h, 2 * int(np.isnan(b[c0:c1]).sum()) >= c1 - c0)
+                                          or shape.too_tall(y, h)):
+                    continue                                  # a rug's or a poster's part
                 sub = box[:, c0:c1]
                 y, h = int(round(y)), int(round(h))
                 row(lft + c0, c1 - c0, y, h, int(np.count_nonzero(sub[max(y - tp, 0):y - tp + h])), name, n_merged)
-            n_merged += 1
+                kept += 1
+            n_merged += int(kept > 0)
     out = np.array(rows, SEGMENT_DTYPE) if rows else np.zeros(0, SEGMENT_DTYPE)
     return np.sort(out, order="x")
+
+
+def _feet_hidden(lab: np.ndarray, mask: np.ndarray, k: int, r0: int, ht: int, cols) -> bool:
+    """Whether another obstacle colour lies right below the bottom of at least half of a component's columns
+    (rows of ``lab`` from its box's top r0, ``ht`` high; within half its height, and a cap's rows, below):
+    a nearer obstacle hides its feet, so it may be short for its top."""
+    box = mask[r0:r0 + ht][:, cols] > 0
+    last = ht - 1 - box[::-1].argmax(axis=0)                  # each column's bottom row in the box
+    below = lab[r0:r0 + ht + ht // 2 + 2][:, cols]
+    other = (below != 0) & (below != k) & (np.arange(below.shape[0])[:, None] > last[None, :])
+    return 2 * int(np.count_nonzero(other.any(axis=0))) >= box.shape[1]
 
 
 def edge_rows(sat: np.ndarray, segs: np.ndarray, saturation_min: float, row0: int = 0) -> np.ndarray:

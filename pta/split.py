@@ -195,7 +195,8 @@ def top_from_bottom(bottom: float, expected_w: Callable[[float, float], float],
 
 def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[float, float], float],
                   params: SplitParams,
-                  top_of_w: Callable[[float], float] | None = None) -> list[tuple[int, int, float, float]]:
+                  top_of_w: Callable[[float], float] | None = None,
+                  bottom_w: Callable[[float], float] | None = None) -> list[tuple[int, int, float, float]]:
     """The parts of one segment from its column profile (module docstring).
 
     top, bottom : (w,) rows of each column (:func:`column_profile`), any common origin; bottom is
@@ -206,6 +207,11 @@ def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[flo
         A part whose top is level with a farther neighbour's (a rear obstacle shows above all of
         its columns, so its own top is never seen) then takes its top from its bottom alone
         (:func:`top_from_bottom`).
+    bottom_w(b) : None, or the width of one obstacle whose bottom row is b (NaN where unknown,
+        pta.shape.ObstacleShape.w_of_bottom).  The width sign then takes one obstacle's width as the
+        larger of expected_w's and bottom_w's of the part's bottom (when its bottom is seen): the
+        bottom does not move with an obstacle's height, the top row does, and a tall obstacle's
+        w-hat is too small (issue 23).
     Returns [(c0, c1, top, height), ...] in column order, columns c0..c1 - 1 of the segment; a
     single part (0, w, ...) when nothing is split (its rows are then not used by callers).
     """
@@ -224,6 +230,10 @@ def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[flo
         y, h = _rows(top, bottom, c0, c1, cl, cr, params.level_rows)
         width = c1 - c0
         w_exp = float(expected_w(y, h))
+        if bottom_w is not None and np.isfinite(bottom[c0:c1]).any():
+            w_b = float(bottom_w(y + h - 1.0))
+            if np.isfinite(w_b) and not w_b <= w_exp:
+                w_exp = w_b
         extra = width - int(round(w_exp))
         if not (np.isfinite(w_exp) and w_exp > 0 and width > params.width_ratio * w_exp
                 and extra >= params.min_cols):

@@ -248,6 +248,20 @@ class PerceptionConfig:
                                        "another obstacle", lo=1.0, hi=10.0)
     split_level_rows: float = _f(0.5, "split: a column is at a part's top or bottom level within this many rows",
                                  lo=0.0, hi=20.0)
+    shape_max_range_m: float | None = _f(5.0, "place: a segment's bottom row must reach the floor contact of an "
+                                              "obstacle this far away, m (a poster on a wall and what lies beyond "
+                                              "do not; pta/shape.py); null: no limit", lo=0.5, hi=100.0)
+    shape_flat_ratio: float = _f(0.4, "flat: a segment must be at least this fraction as high as an obstacle whose "
+                                      "top row is its own (a rug is not; pta/shape.py); 0: off", lo=0.0, hi=1.0)
+    merge_pieces_gap: float = _f(0.15, "pieces of one colour at most this fraction of one obstacle's width apart "
+                                       "(2 columns at least) are joined when their edges run on across the gap and "
+                                       "together they are one obstacle wide (a highlight cut them; pta/shape.py); "
+                                       "0: never", lo=0.0, hi=1.0)
+    shape_tall_ratio: float = _f(1.35, "tall: a segment (as the split leaves it) must not be more than this times as "
+                                       "high as an obstacle whose foot is its bottom row (a poster is; pta/shape.py); "
+                                       "0: off", lo=0.0, hi=10.0)
+    split_bottom_width: bool = _f(True, "split: one obstacle's width is the larger of w-hat and the width its bottom "
+                                        "row implies (pta/shape.py), so a tall obstacle is not cut by the width sign")
     mirror_find: str = _f("track", "the mirror centre the panorama is unfolded about: off = camera.calibration's; "
                                    "start = found in the first frame (robot calibrate's finder); track = found "
                                    "there, then the mirror's rim refitted every mirror_track_frames frames, smoothed",

@@ -53,6 +53,31 @@ class Perception:
         self.split = (SplitParams(step_rows=p.split_step_rows, step_frac=p.split_step_frac,
                                   min_cols=p.split_min_cols, width_ratio=p.split_width_ratio,
                                   level_rows=p.split_level_rows) if p.split_merged else None)
+        self._shape_on = (p.shape_max_range_m is not None or p.shape_flat_ratio > 0 or p.split_bottom_width
+                          or p.merge_pieces_gap > 0 or p.shape_tall_ratio > 0)
+        self._shape = None
+
+    @property
+    def shape(self):
+        """The rules of pta/shape.py from ``perception.shape_*`` and the camera's calibrations (the correction
+        model's y_from_w, ``im.blob_h_of_w``), built on first use; None when every rule is off.  Setting it
+        to None switches them off (as fitting the correction model they read must)."""
+        if self._shape is None and self._shape_on:
+            from pta.geometry import width_at
+            from pta.shape import ObstacleShape
+
+            p, w = self._cfg.perception, self._cfg.world
+            base = ObstacleShape(tuple(self.correction.y_from_w), tuple(self._cfg.im.blob_h_of_w))
+            min_bottom = None if p.shape_max_range_m is None else float(
+                base.bottom(width_at(p.shape_max_range_m, w.obstacle_diameter_m / 2, self.pan_w)))
+            self._shape = ObstacleShape(base.y_from_w, base.h_of_w, min_bottom, p.shape_flat_ratio,
+                                        p.split_bottom_width, p.merge_pieces_gap, p.split_width_ratio,
+                                        p.shape_tall_ratio)
+        return self._shape
+
+    @shape.setter
+    def shape(self, value) -> None:
+        self._shape, self._shape_on = value, value is not None
 
     def _unfold_about(self, cx: float, cy: float) -> None:
         """The unfolding maps about the mirror centre (cx, cy), camera.calibration's radii and orientation."""
@@ -120,7 +145,8 @@ class Perception:
             lab = unfold_labels(crop, self._box_maps_nn, self.denoise_ksize, self._lut, sat, val)
         else:
             lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val)
-        return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w, self.top_of_w)
+        return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w, self.top_of_w,
+                              self.shape)
 
     def edges(self, raw: np.ndarray, segs: np.ndarray, source: str = "frame") -> np.ndarray:
         """Sub-pixel (top, height) of segments of this raw frame, (n, 2) px (:func:`pta.segment.edge_rows`),

@@ -43,7 +43,8 @@ def painted_frame(cfg, rows, cols):
 
 
 def test_an_obstacle_reaching_above_the_horizon_is_rejected_and_one_below_is_kept(cfg):
-    p = Perception(cfg)
+    # the block is 91 columns wide, two obstacles' width for its bottom row: without the split it is one
+    p = Perception(dataclasses.replace(cfg, perception=dataclasses.replace(cfg.perception, split_merged=False)))
     hz = cfg.perception.horizon_row
     # top row 5 rows above the horizon: rejected, though Perception unfolds only rows row0..
     assert len(p.segments(painted_frame(cfg, (hz - 5, hz + 40), (740, 830)))) == 0

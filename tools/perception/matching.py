@@ -110,7 +110,8 @@ def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(
 
     cam = OmniCamera.from_config(cfg)
     perception = Perception(cfg if perception_cfg is None else perception_cfg)
-    perception.split = None      # the obstacles stand apart, and the split reads the very model fitted here
+    perception.split = None      # the obstacles stand apart, and the split reads the very model fitted here,
+    perception.shape = None      # as do the shape rules (pta/shape.py)
     radius = cfg.world.obstacle_diameter_m / 2
     pan_w = cfg.perception.pan_w
     cxr, cyr = cfg.camera.sim.room_center_m

@@ -1,0 +1,230 @@
+"""Perception that survives the lab profile's distractors and pieces (issue 23, item 4, mend 4).
+
+Frames are rendered with one lab effect (or a few) switched on, at a strength the lab profile reaches or
+somewhat beyond it, and the segments are judged against the obstacles placed (tools.perception.matching:
+colour and bearing) or, where there are none, against what the renderer says each pixel shows.  Every
+test also runs with its mend switched off (the perception key that holds it) and sees it fail there;
+pta/shape.py's rules are also checked on numbers worked out by hand from the calibrations.
+"""
+import dataclasses
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from pta.shape import ObstacleShape, merge_pieces
+from robot.config import load_config, with_overrides
+from robot.perception import Perception
+from robot.sim.arrangement import Obstacle, Pose
+from robot.sim.room import LABEL_FLOOR, LABEL_WALL, WALL_PPM
+from robot.sim.omnicam import OmniCamera
+from pta.unfold import unfold
+from tools.perception.matching import match, truth_of
+
+BASE = load_config()
+COLORS = ("red", "green", "yellow")
+
+
+def rig(effects, perception=None):
+    cfg = with_overrides(BASE, {"camera": {"sim": {"profile": "clean", "effects": effects}},
+                                "perception": perception or {}})
+    return OmniCamera.from_config(cfg), Perception(cfg)
+
+
+def singles(distances, per_distance=12, seed=1):
+    """(pose, [one obstacle]) scenes: each distance at per_distance random headings and bearings."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for i, d in enumerate(distances):
+        for j in range(per_distance):
+            pose = Pose(0.0, 1.5, float(rng.uniform(-180, 180)))
+            b = math.radians(pose.theta_deg + rng.uniform(-180, 180))
+            out.append((pose, [Obstacle(pose.x + d * math.cos(b), pose.y + d * math.sin(b), COLORS[(i + j) % 3])]))
+    return out
+
+
+SCENES = singles([0.8, 1.0, 1.3, 1.7, 2.2, 3.0])
+
+
+def judged(effects, perception=None, scenes=SCENES, seed=0):
+    """(obstacles missed, segments matching none or a piece of one) over the scenes."""
+    cam, per = rig(effects, perception)
+    rng = np.random.default_rng(seed)
+    missed = extra = 0
+    for pose, obs in scenes:
+        segs = per.segments(cam.render(obs, pose, rng))
+        truth = [truth_of(o.x - pose.x, o.y - pose.y, pose.theta_deg, o.color, 0.2, 1571) for o in obs]
+        _, miss, ext = match(segs, truth, 1571)
+        missed, extra = missed + len(miss), extra + len(ext)
+    return missed, extra
+
+
+# ----------------------------------------------------------------------------- mend 4: pieces of one obstacle
+def test_tall_obstacles_are_not_cut_by_the_width_sign():
+    """Heights spread 12 % (twice the lab's): a tall obstacle's top row makes w-hat too small, and the split's
+    width sign cuts it; the width its bottom row implies (split_bottom_width) does not move with the height.
+    (The tall rule is off here: at twice the lab's spread a 3-sigma obstacle is 1.35 times as high as its foot
+    says, and it would drop that one; at the lab's, never.)"""
+    assert judged({"height_sd": 0.12}, {"shape_tall_ratio": 0}) == (0, 0)
+    assert judged({"height_sd": 0.06}) == (0, 0)
+    _, extra_off = judged({"height_sd": 0.12}, {"shape_tall_ratio": 0, "split_bottom_width": False})
+    assert extra_off >= 8
+
+
+# ----------------------------------------------------------------------------- mend 4: distractors
+def distractor_segments(perception=None, n=24, rooms=4, frames=6):
+    """Segments found in frames of rooms holding ``n`` distractors and no obstacle, by what the renderer says
+    they show: {'floor': rugs, 'wall': posters}."""
+    out = {"floor": 0, "wall": 0}
+    for s in range(rooms):
+        cam, per = rig({"distractors": n, "seed": s}, perception)
+        rng = np.random.default_rng(s)
+        for _ in range(frames):
+            pose = Pose(float(rng.uniform(-1.5, 1.5)), float(rng.uniform(0.0, 3.0)), float(rng.uniform(-180, 180)))
+            segs = per.segments(cam.render([], pose, rng))
+            lab = unfold(cam.labels([], pose)[..., None].repeat(3, 2), per.maps, 1, True)[..., 0]
+            for g in segs:
+                cols = np.arange(int(g["left"]), int(g["left"] + g["w"])) % 1571
+                v = np.bincount(lab[int(g["y"]):int(g["y"] + g["h"])][:, cols].ravel(), minlength=9)
+                out["floor" if v[LABEL_FLOOR] >= v[LABEL_WALL] else "wall"] += 1
+    return out
+
+
+@pytest.fixture(scope="module")
+def distractors_on():
+    return distractor_segments()
+
+
+def test_rugs_and_posters_in_the_obstacles_hues_are_mostly_rejected(distractors_on):
+    """24 distractors a room (four times the lab's), 24 frames, no obstacle: every segment is false.  With the
+    rules a few far posters that look like an obstacle within 5 m stay; without them some 45 segments."""
+    off = distractor_segments({"shape_max_range_m": None, "shape_flat_ratio": 0, "shape_tall_ratio": 0})
+    assert sum(distractors_on.values()) <= 10
+    assert sum(off.values()) >= 35
+
+
+def test_the_flat_rule_rejects_the_rugs(distractors_on):
+    off = distractor_segments({"shape_flat_ratio": 0})
+    assert distractors_on["floor"] <= 3 and off["floor"] >= distractors_on["floor"] + 10
+
+
+def test_the_place_rule_rejects_posters_above_the_floor_beyond_the_range(distractors_on):
+    off = distractor_segments({"shape_max_range_m": None})
+    assert off["wall"] >= distractors_on["wall"] + 3
+
+
+def paint_poster(cam, x0, x1, z0, z1, bgr=(35.0, 30.0, 205.0)):
+    """Paint a poster on the south wall (y = y0) from x0 to x1 m, z0 to z1 m up (room.py's perimeter p = x - x0
+    there, atlas rows from the wall's top)."""
+    room = cam.room
+    atlas = room.atlas.copy()
+    c0, c1 = int((x0 - room.x0) * WALL_PPM), int((x1 - room.x0) * WALL_PPM)
+    r0 = int(room.wall_row0 + (room.wall_h - z1) * WALL_PPM)
+    r1 = int(room.wall_row0 + (room.wall_h - z0) * WALL_PPM)
+    atlas[r0:r1, c0:c1] = bgr
+    cam.room = dataclasses.replace(room, atlas=atlas)
+
+
+def test_a_poster_near_the_robot_reaches_too_high_for_its_foot():
+    """A red poster 0.4 m wide from 0.15 to 0.42 m up the wall 2.5 m behind the robot: its lower edge looks
+    like the foot of an obstacle 3.7 m away (within the place rule's 5 m), its top 2.5 m away is 6 rows higher
+    than such an obstacle's.  The tall rule rejects it; off, it is an obstacle."""
+    pose = Pose(0.0, BASE.camera.sim.room_center_m[1] - BASE.camera.sim.room_size_m[1] / 2 + 2.5, 90.0)
+    on_cam, on = rig({})
+    off_cam, off = rig({}, {"shape_tall_ratio": 0})
+    for cam in (on_cam, off_cam):
+        paint_poster(cam, -0.2, 0.2, 0.15, 0.42)
+    rng = np.random.default_rng(0)
+    raw = on_cam.render([], pose, rng)
+    assert np.array_equal(raw, off_cam.render([], pose, np.random.default_rng(0)))
+    behind = [s for s in off.segments(raw) if abs(abs(s["x"]) - 785) < 30]
+    assert behind and all(s["color"] == "red" for s in behind)     # (in parts: it is wider than its foot allows)
+    assert not [s for s in on.segments(raw) if abs(abs(s["x"]) - 785) < 30]
+
+
+# ----------------------------------------------------------------------------- the rules on hand-worked numbers
+SHAPE = ObstacleShape((0.25, 90.0), (0.0, 0.5, 0.0), min_bottom=110.0, flat_ratio=0.4, tall_ratio=1.35,
+                      merge_gap=0.15)
+# B~(w) = 0.25 w + 90 + 0.5 w = 0.75 w + 90 (no peak within the grid: w_peak = 600, B~ = 540)
+
+
+def test_the_shape_of_one_obstacle_from_the_two_calibrations():
+    assert SHAPE.bottom(40.0) == pytest.approx(120.0)
+    assert SHAPE.w_of_bottom(120.0) == pytest.approx(40.0, abs=1e-6)
+    assert SHAPE.height_of_top(100.0) == pytest.approx(20.0)        # w = (100 - 90) / 0.25 = 40: B~ = 120
+    assert SHAPE.height_of_bottom(120.0) == pytest.approx(20.0)     # w = 40: y~ = 100
+    assert SHAPE.height_of_top(110.0) == pytest.approx(40.0)        # w = 80: B~ = 150
+    assert SHAPE.one_width(100.0, 20.0) == pytest.approx(40.0)
+
+
+@pytest.mark.parametrize("top, height, feet_hidden, why", [
+    (100.0, 20.0, False, None),          # an obstacle: bottom 120 reaches 110
+    (95.0, 10.0, False, "place"),        # bottom 105: above the range's foot
+    (110.0, 10.0, False, "flat"),        # 10 < 0.4 max(40 from the top, 20 from the bottom 120) = 16
+    (110.0, 17.0, False, None),          # 17 >= 16
+    (110.0, 10.0, True, None),           # flat, but its feet hidden: kept
+])
+def test_the_place_and_flat_rules(top, height, feet_hidden, why):
+    assert SHAPE.rejects(top, height, feet_hidden) == why
+
+
+def test_the_tall_rule():
+    # bottom 120: an obstacle there is 20 rows high; 27 is within 1.35 x 20, 28 is not
+    assert not SHAPE.too_tall(93.0, 27.0) and SHAPE.too_tall(92.0, 28.0)
+
+
+def test_pieces_join_when_the_foot_runs_on_and_one_obstacle_is_that_wide():
+    """Two pieces of rows 100..119 (full panorama, row0 0): 20 + gap 3 + 15 = 38 columns <= 1.2 x 40 joins,
+    the gap filled; 20 + 3 + 30 = 53 does not (two obstacles); a foot 5 rows higher on one side does not."""
+    def two(w_b, foot_b=19, gap=3):
+        mask = np.zeros((130, 1571), np.uint8)
+        mask[100:120, 500:520] = 255
+        mask[100:100 + foot_b + 1, 520 + gap:520 + gap + w_b] = 255
+        comps = np.array([[500, 100, 20, 20, 400], [520 + gap, 100, w_b, foot_b + 1, w_b * (foot_b + 1)]], np.int64)
+        return merge_pieces(comps, mask, SHAPE), mask
+    got, mask = two(15)
+    assert got.tolist() == [[500, 100, 38, 20, 400 + 300 + 60]] and mask[100:120, 520:523].all()
+    assert len(two(30)[0]) == 2                                   # 53 columns: two obstacles
+    assert len(two(15, foot_b=14)[0]) == 2                        # the foot steps by 5 rows
+    assert len(two(12, gap=7)[0]) == 2                            # 7 > 0.15 x 40: no highlight is that wide
+    assert len(two(12, gap=6)[0]) == 1
+
+
+def test_feet_hidden_when_another_colour_lies_below_half_the_columns():
+    from pta.segment import _feet_hidden
+
+    lab = np.zeros((60, 100), np.uint8)
+    lab[10:30, 20:40] = 1                                          # the segment, colour 1, rows 10..29
+    mask = (lab == 1).astype(np.uint8) * 255
+    lab[32:40, 20:29] = 2                                          # another colour below 9 of its 20 columns
+    assert not _feet_hidden(lab, mask, 1, 10, 20, slice(20, 40))
+    lab[32:40, 29] = 2                                             # ... and below 10 of them
+    assert _feet_hidden(lab, mask, 1, 10, 20, slice(20, 40))
+    lab[:, :] = np.where(lab == 2, 0, lab)
+    lab[5:9, 20:40] = 2                                            # above it: not its feet
+    assert not _feet_hidden(lab, mask, 1, 10, 20, slice(20, 40))
+
+
+def test_on_clean_frames_the_shape_rules_change_nothing():
+    """The clean camera has no rug or poster: the place, flat and tall rules must leave its segments as they
+    were, bit for bit (merge_pieces_gap and split_bottom_width do change a few clean segments by a column;
+    docs/results.md measures them)."""
+    import glob
+
+    from robot.config import project_path
+    from robot.sim.arrangement import load_arrangement
+
+    cam = OmniCamera.from_config(BASE)
+    on = Perception(BASE)
+    off = Perception(with_overrides(BASE, {"perception": {"shape_max_range_m": None,
+                                                          "shape_flat_ratio": 0, "shape_tall_ratio": 0}}))
+    rng = np.random.default_rng(5)
+    n = 0
+    for p in sorted(glob.glob(str(project_path("data/arrangements/experiment") / "*.yaml")))[::4]:
+        arr = load_arrangement(p, BASE.world)
+        raw = cam.render(arr.obstacles, arr.robot, rng)
+        a, b = on.segments(raw), off.segments(raw)
+        assert a.tobytes() == b.tobytes(), p
+        n += len(a)
+    assert n > 100
