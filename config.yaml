@@ -111,6 +111,9 @@ perception:  # unfolding and segmentation
   saturation_min: 110  # minimum HSV saturation of an obstacle pixel (0-255)
   value_min: 50  # minimum HSV value of an obstacle pixel (0-255)
   colors: {red: [[0, 8], [172, 180]], yellow: [[20, 35]], green: [[45, 85]]}  # obstacle colours: name -> list of OpenCV hue ranges [lo, hi] (0-180)
+  hue_margin: 4  # every colour's hue ranges widened by this many hue units at both ends (paint that varies from obstacle to obstacle)
+  saturation_gap_min: 80  # a pixel of an obstacle colour's hue with saturation from this up to saturation_min joins where it fills a row gap of at most gap_fill_cols between that colour's pixels (a highlight washing the paint out); 0: off
+  gap_fill_cols: 15  # the widest row gap washed-out pixels fill (saturation_gap_min), columns
   morph_ksize: 3  # light morphological clean-up kernel (1 = off)
   horizon_row: 85  # a segment's top row must be at or below this row (below the horizon)
   min_fill: 0.4  # minimum fill ratio, coloured pixels / bounding box (paper: 0.4)

@@ -44,6 +44,8 @@ class SegmentParams:
     horizon_row : a segment's top row must be >= this row.
     min_fill : fill ratio (area / bbox) must exceed this.
     min_area : area must reach this, px.
+    gap_cols : washed-out pixels (``k | LOOSE`` labels, :func:`color_labels`) fill gaps of at most this
+        many columns in a row of colour k's mask; 0 = off.
     """
 
     colors: dict
@@ -53,29 +55,73 @@ class SegmentParams:
     horizon_row: int = 85
     min_fill: float = 0.4
     min_area: int = 150
+    gap_cols: int = 0
 
 
-def hue_lut(colors: dict) -> tuple[np.ndarray, list[str]]:
+LOOSE = 0x80          # flag of a label: the pixel has colour k's hue and a saturation below the minimum
+
+
+def hue_lut(colors: dict, margin: int = 0) -> tuple[np.ndarray, list[str]]:
     """A 256-entry table hue -> colour index (1..n, 0 = no obstacle colour), and the names.
 
-    Colours listed later win where ranges overlap.
+    Colours listed later win where ranges overlap.  ``margin`` widens every range by that many hue
+    units at both ends (within 0..180): paint that varies from obstacle to obstacle (issue 23).
     """
     names = list(colors)
     lut = np.zeros(256, np.uint8)
     for k, name in enumerate(names, start=1):
         for lo, hi in colors[name]:
-            lut[int(lo):int(hi) + 1] = k
+            lut[max(int(lo) - margin, 0):min(int(hi) + margin, 180) + 1] = k
     return lut, names
 
 
-def color_labels(pan: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int) -> np.ndarray:
+def color_labels(pan: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int,
+                 saturation_gap: int | None = None) -> np.ndarray:
     """(rows, pan_w) uint8 colour index per pixel (0 = background) of a BGR panorama.
 
     A pixel has colour k when lut[hue] == k, saturation >= saturation_min and value >= value_min.
+    With ``saturation_gap`` (below saturation_min) a pixel of colour k's hue whose saturation is at
+    least that, but below the minimum, is labelled ``k | LOOSE``: :func:`segment_labels` lets such
+    pixels fill a gap in a row between colour k's own (a highlight, where the light washes the paint
+    out), nowhere else.
     """
     hsv = cv2.cvtColor(pan, cv2.COLOR_BGR2HSV)
+    hue = cv2.LUT(cv2.extractChannel(hsv, 0), lut)
     sv = cv2.inRange(hsv, (0, int(saturation_min), int(value_min)), (255, 255, 255))
-    return cv2.bitwise_and(cv2.LUT(cv2.extractChannel(hsv, 0), lut), sv)
+    core = cv2.bitwise_and(hue, sv)
+    if saturation_gap is None or saturation_gap >= saturation_min:
+        return core
+    loose = cv2.inRange(hsv, (0, int(saturation_gap), int(value_min)), (255, int(saturation_min) - 1, 255))
+    loose = cv2.bitwise_and(cv2.bitwise_or(hue, LOOSE), cv2.bitwise_and(loose, cv2.compare(hue, 0, cv2.CMP_GT)))
+    return cv2.bitwise_or(core, loose)
+
+
+GAP_ROWS = 5          # a row gap is filled only where the filling runs this many rows down (a highlight's stripe)
+
+
+def _fill_row_gaps(mask: np.ndarray, washed: np.ndarray, cols: int) -> np.ndarray:
+    """A segment's box ``mask`` (uint8) with the ``washed`` pixels that lie in a gap of fewer than ``cols``
+    columns (``cols`` odd, or one more) between two of its own pixels in the same row (a horizontal
+    closing, kept to ``washed``), in pieces of the filling at least :data:`GAP_ROWS` rows high: a
+    highlight's stripe fills, down to its ends; the blurred rim along the box's top and bottom, a row or
+    two of washed pixels between its own, does not.  Only the split reads the filled box (its column
+    profile), and only for a segment it would cut: a stripe's shorter columns are no step of the bottom
+    edge."""
+    if cv2.countNonZero(washed) == 0:
+        return mask
+    k = 2 * (cols // 2) + 1                                   # odd: a centred kernel closes symmetrically
+    ext = cv2.copyMakeBorder(mask, 0, 0, k, k, cv2.BORDER_CONSTANT, value=0)
+    closed = cv2.morphologyEx(ext, cv2.MORPH_CLOSE, cv2.getStructuringElement(cv2.MORPH_RECT, (k, 1)))
+    fill = cv2.bitwise_and(closed[:, k:-k], washed)
+    if cv2.countNonZero(fill) == 0:
+        return mask
+    n, lab, stats, _ = cv2.connectedComponentsWithStats(fill, connectivity=8, ltype=cv2.CV_32S)
+    tall = np.flatnonzero(stats[1:, cv2.CC_STAT_HEIGHT] >= GAP_ROWS) + 1
+    if tall.size == 0:
+        return mask
+    keep = np.zeros(n, np.uint8)
+    keep[tall] = 255
+    return cv2.bitwise_or(mask, keep[lab])
 
 
 def _open_wrapped(mask: np.ndarray, ksize: int) -> np.ndarray:
@@ -225,6 +271,10 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
     fwd = pan_w // 2
     rows = []
     n_merged = 0
+    loose = None
+    if params.gap_cols > 0 and int(lab.max(initial=0)) >= LOOSE:  # washed-out pixels (color_labels' saturation_gap)
+        loose = lab
+        lab = cv2.bitwise_and(lab, cv2.compare(lab, LOOSE, cv2.CMP_LT))  # every other use sees background
 
     def row(lft, wd, tp, ht, ar, name, merged):
         centre = lft + (wd - 1) / 2.0                                 # bbox centre column
@@ -259,6 +309,14 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                 bottom_w = (lambda r: shape.w_of_bottom(r + 1.0)) if shape is not None and shape.split_bottom else None
                 t, b = column_profile(box, other)
                 parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w, bottom_w)
+                if len(parts) >= 2 and loose is not None:     # cut: maybe where a highlight washed a stripe out
+                    filled = _fill_row_gaps(box.view(np.uint8) * np.uint8(255), cv2.compare(
+                        np.ascontiguousarray(loose[tp - row0:tp - row0 + ht][:, cols]), k | LOOSE, cv2.CMP_EQ),
+                        params.gap_cols) > 0
+                    if not np.array_equal(filled, box):
+                        box = filled
+                        t, b = column_profile(box, other)
+                        parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w, bottom_w)
             if len(parts) < 2:
                 # the tall rule reads a segment as the split leaves it; unsplit, one of merged obstacles is tall
                 if shape is None or split is None or not shape.too_tall(tp, ht):

@@ -231,6 +231,14 @@ class PerceptionConfig:
     saturation_min: int = _f(110, "minimum HSV saturation of an obstacle pixel (0-255)", lo=0, hi=255)
     value_min: int = _f(50, "minimum HSV value of an obstacle pixel (0-255)", lo=0, hi=255)
     colors: dict = _fd(_default_colors, "obstacle colours: name -> list of OpenCV hue ranges [lo, hi] (0-180)")
+    hue_margin: int = _f(4, "every colour's hue ranges widened by this many hue units at both ends (paint that "
+                            "varies from obstacle to obstacle)", lo=0, hi=30)
+    saturation_gap_min: int = _f(80, "a pixel of an obstacle colour's hue with saturation from this up to "
+                                     "saturation_min joins where it fills a row gap of at most gap_fill_cols between "
+                                     "that colour's pixels (a highlight washing the paint out); 0: off", lo=0,
+                                 hi=255)
+    gap_fill_cols: int = _f(15, "the widest row gap washed-out pixels fill (saturation_gap_min), columns", lo=0,
+                            hi=200)
     morph_ksize: int = _f(3, "light morphological clean-up kernel (1 = off)", lo=1, hi=15)
     horizon_row: int = _f(85, "a segment's top row must be at or below this row (below the horizon)", lo=0,
                           hi=2048)

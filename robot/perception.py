@@ -47,8 +47,10 @@ class Perception:
         self.mirror = MirrorTrack(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px)
         self.params = SegmentParams(colors=dict(p.colors), saturation_min=p.saturation_min,
                                     value_min=p.value_min, morph_ksize=p.morph_ksize,
-                                    horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area)
-        self._lut, self._names = hue_lut(self.params.colors)
+                                    horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area,
+                                    gap_cols=p.gap_fill_cols if p.saturation_gap_min > 0 else 0)
+        self._lut, self._names = hue_lut(self.params.colors, p.hue_margin)
+        self._sat_gap = p.saturation_gap_min if p.saturation_gap_min > 0 and p.gap_fill_cols > 0 else None
         self._correction, self._cfg = correction, cfg
         self.split = (SplitParams(step_rows=p.split_step_rows, step_frac=p.split_step_frac,
                                   min_cols=p.split_min_cols, width_ratio=p.split_width_ratio,
@@ -142,9 +144,10 @@ class Perception:
         crop = raw[y0:y1, x0:x1]
         sat, val = self.params.saturation_min, self.params.value_min
         if self.nearest:
-            lab = unfold_labels(crop, self._box_maps_nn, self.denoise_ksize, self._lut, sat, val)
+            lab = unfold_labels(crop, self._box_maps_nn, self.denoise_ksize, self._lut, sat, val, self._sat_gap)
         else:
-            lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val)
+            lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val,
+                               self._sat_gap)
         return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w, self.top_of_w,
                               self.shape)
 

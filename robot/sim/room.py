@@ -16,8 +16,9 @@ south-west corner: south wall (y = y0) p = x - x0; east (x = x1) p = W + y - y0;
 A parallel label atlas marks what each texel is (LABEL_*), so tests can find the door and
 the cupboard in a rendered frame.  Every colour here is neutral or, where it is coloured
 (the blue door, the brown cupboard), outside the obstacle hue ranges or below the
-saturation threshold of ``perception`` (red 0-8/172-180, yellow 20-35, green 45-85 with
-saturation >= 110): the room must never look like an obstacle.
+saturation threshold of ``perception`` (red 0-8/172-180, yellow 20-35, green 45-85, each
+widened by ``hue_margin`` 4, with saturation >= 110, and a highlight's washed stripe from 80
+inside an obstacle's own mask): the room must never look like an obstacle.
 """
 from __future__ import annotations
 

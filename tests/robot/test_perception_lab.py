@@ -1,4 +1,4 @@
-"""Perception that survives the lab profile's distractors and pieces (issue 23, item 4, mend 4).
+"""Perception that survives the lab profile's light, paint and distractors (issue 23, item 4, mends 3 and 4).
 
 Frames are rendered with one lab effect (or a few) switched on, at a strength the lab profile reaches or
 somewhat beyond it, and the segments are judged against the obstacles placed (tools.perception.matching:
@@ -60,7 +60,30 @@ def judged(effects, perception=None, scenes=SCENES, seed=0):
     return missed, extra
 
 
-# ----------------------------------------------------------------------------- mend 4: pieces of one obstacle
+# ----------------------------------------------------------------------------- mend 3: light and paint
+def test_paint_off_the_nominal_hue_is_still_its_colour_with_the_hue_margin():
+    """Paint spread 10 deg (s.d., 2.5 times the lab's): with the ranges widened by perception.hue_margin every
+    obstacle is found and nothing else; with the paper-narrow ranges (margin 0) some are lost or broken."""
+    assert judged({"hue_sd_deg": 10.0}) == (0, 0)
+    missed, extra = judged({"hue_sd_deg": 10.0}, {"hue_margin": 0})
+    assert missed + extra >= 4
+
+
+def test_a_highlight_that_washes_the_paint_out_leaves_one_segment():
+    """A strong highlight (0.4 of white, the lab's 0.25) on contrasty cylinders: where it washes the paint out
+    below saturation_min the mask has a stripe missing; the washed pixels fill it for the split
+    (saturation_gap_min) and the pieces a full gap leaves are joined (merge_pieces_gap).  Without both,
+    single obstacles come out in pieces."""
+    eff = {"highlight": 0.4, "shading": 0.3}
+    missed, extra = judged(eff)
+    assert missed == 0 and extra <= 3
+    _, extra_off = judged(eff, {"saturation_gap_min": 0, "merge_pieces_gap": 0})
+    assert extra_off >= 8
+    _, extra_no_fill = judged(eff, {"saturation_gap_min": 0})
+    _, extra_no_merge = judged(eff, {"merge_pieces_gap": 0})
+    assert extra_no_fill >= extra + 5 and extra_no_merge >= extra + 5
+
+
 def test_tall_obstacles_are_not_cut_by_the_width_sign():
     """Heights spread 12 % (twice the lab's): a tall obstacle's top row makes w-hat too small, and the split's
     width sign cuts it; the width its bottom row implies (split_bottom_width) does not move with the height.
@@ -206,10 +229,10 @@ def test_feet_hidden_when_another_colour_lies_below_half_the_columns():
     assert not _feet_hidden(lab, mask, 1, 10, 20, slice(20, 40))
 
 
-def test_on_clean_frames_the_shape_rules_change_nothing():
-    """The clean camera has no rug or poster: the place, flat and tall rules must leave its segments as they
-    were, bit for bit (merge_pieces_gap and split_bottom_width do change a few clean segments by a column;
-    docs/results.md measures them)."""
+def test_on_clean_frames_the_washed_fill_and_the_shape_rules_change_nothing():
+    """The clean camera has no highlight, rug or poster: filling washed stripes and the place, flat and tall
+    rules must leave its segments as they were, bit for bit (hue_margin, merge_pieces_gap and
+    split_bottom_width do change a few clean segments by a column; docs/results.md measures them)."""
     import glob
 
     from robot.config import project_path
@@ -217,7 +240,7 @@ def test_on_clean_frames_the_shape_rules_change_nothing():
 
     cam = OmniCamera.from_config(BASE)
     on = Perception(BASE)
-    off = Perception(with_overrides(BASE, {"perception": {"shape_max_range_m": None,
+    off = Perception(with_overrides(BASE, {"perception": {"saturation_gap_min": 0, "shape_max_range_m": None,
                                                           "shape_flat_ratio": 0, "shape_tall_ratio": 0}}))
     rng = np.random.default_rng(5)
     n = 0
