@@ -318,8 +318,10 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                         t, b = column_profile(box, other)
                         parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w, bottom_w)
             if len(parts) < 2:
-                # the tall rule reads a segment as the split leaves it; unsplit, one of merged obstacles is tall
-                if shape is None or split is None or not shape.too_tall(tp, ht):
+                # the tall rule reads a segment as the split leaves it, one obstacle wide: merged obstacles the
+                # split does not part (more than max_parts, or with it off) are tall
+                if (shape is None or split is None or wd > shape.width_ratio * shape.one_width(tp, ht)
+                        or not shape.too_tall(tp, ht)):
                     row(lft, wd, tp, ht, ar, name, -1)
                 continue
             kept = 0

@@ -136,9 +136,9 @@ class ObstacleShape:
         """The tall rule: a segment more than ``tall_ratio`` times as high as an obstacle whose foot is its
         bottom row (not at the chassis edge, where feet hide) reaches higher than an obstacle standing
         there can: a poster on a wall, whose lower edge lies above the floor (so it looks farther away
-        than it is) and whose top is above an obstacle's.  Only for a segment as the split leaves it (and
-        not at all with the split off): a segment holding a near obstacle and the top of a farther one is
-        tall until it is split."""
+        than it is) and whose top is above an obstacle's.  Only for a segment as the split leaves it, and
+        one obstacle wide (not at all with the split off): a segment holding a near obstacle and the top of
+        a farther one is tall until it is split, and stays so where the split keeps it whole."""
         if self.tall_ratio <= 0 or top + height >= self._grid[1][-1]:
             return False
         return height > self.tall_ratio * self.height_of_bottom(top + height)

@@ -251,3 +251,28 @@ def test_on_clean_frames_the_washed_fill_and_the_shape_rules_change_nothing():
         assert a.tobytes() == b.tobytes(), p
         n += len(a)
     assert n > 100
+
+
+def test_merged_obstacles_the_split_keeps_whole_are_not_dropped_as_tall():
+    """Five red obstacles in a staircase, each showing some 25 columns beyond the one before: more parts than
+    the split's max_parts, so it keeps the segment whole; its top is the rear one's and its foot the front
+    one's, too tall for one obstacle, but it is wider than one: the tall rule leaves it (one obstacle found,
+    as without the rule) instead of losing all five."""
+    from pta import geometry
+
+    cam, per = rig({})
+    _, off = rig({}, {"shape_tall_ratio": 0})
+    pose = Pose(0.0, 1.5, 90.0)
+    width = lambda d: float(geometry.width_at(d, 0.2, 1571))  # noqa: E731
+    obs, b, prev = [], -20.0, None
+    for d in (1.0, 1.4, 1.8, 2.2, 2.6):
+        if prev is not None:
+            b += (width(prev) / 2 + width(d) / 2 - width(d) + 25) * 360.0 / 1571
+        a = math.radians(pose.theta_deg + b)
+        obs.append(Obstacle(pose.x + d * math.cos(a), pose.y + d * math.sin(a), "red"))
+        prev = d
+    raw = cam.render(obs, pose, np.random.default_rng(0))
+    want = off.segments(raw)
+    assert len(want) == 1 and want[0]["w"] > 1.5 * width(1.0)          # kept whole by the split
+    got = per.segments(raw)
+    assert got.tobytes() == want.tobytes()
