@@ -85,15 +85,22 @@ def color_labels(pan: np.ndarray, lut: np.ndarray, saturation_min: int, value_mi
     pixels fill a gap in a row between colour k's own (a highlight, where the light washes the paint
     out), nowhere else.
     """
-    hsv = cv2.cvtColor(pan, cv2.COLOR_BGR2HSV)
+    return hsv_labels(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), lut, saturation_min, value_min, saturation_gap)
+
+
+def hsv_labels(hsv: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int,
+               saturation_gap: int | None = None) -> np.ndarray:
+    """:func:`color_labels` of an image already converted to HSV (OpenCV's 8-bit HSV)."""
     hue = cv2.LUT(cv2.extractChannel(hsv, 0), lut)
-    sv = cv2.inRange(hsv, (0, int(saturation_min), int(value_min)), (255, 255, 255))
-    core = cv2.bitwise_and(hue, sv)
     if saturation_gap is None or saturation_gap >= saturation_min:
-        return core
-    loose = cv2.inRange(hsv, (0, int(saturation_gap), int(value_min)), (255, int(saturation_min) - 1, 255))
-    loose = cv2.bitwise_and(cv2.bitwise_or(hue, LOOSE), cv2.bitwise_and(loose, cv2.compare(hue, 0, cv2.CMP_GT)))
-    return cv2.bitwise_or(core, loose)
+        return cv2.bitwise_and(hue, cv2.inRange(hsv, (0, int(saturation_min), int(value_min)), (255, 255, 255)))
+    # one pass: the saturation's flag (LOOSE from saturation_gap up to the minimum) or'ed into the hue's
+    # colour, kept where saturation and value reach their lower floors (a washed pixel of no obstacle hue
+    # is LOOSE alone, which segment_labels drops with the rest)
+    flag = np.zeros(256, np.uint8)
+    flag[int(saturation_gap):int(saturation_min)] = LOOSE
+    sv = cv2.inRange(hsv, (0, int(saturation_gap), int(value_min)), (255, 255, 255))
+    return cv2.bitwise_and(cv2.bitwise_or(hue, cv2.LUT(cv2.extractChannel(hsv, 1), flag)), sv)
 
 
 GAP_ROWS = 5          # a row gap is filled only where the filling runs this many rows down (a highlight's stripe)
@@ -272,9 +279,9 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
     rows = []
     n_merged = 0
     loose = None
-    if params.gap_cols > 0 and int(lab.max(initial=0)) >= LOOSE:  # washed-out pixels (color_labels' saturation_gap)
+    if params.gap_cols > 0:                                       # washed-out pixels (color_labels' saturation_gap)
         loose = lab
-        lab = cv2.bitwise_and(lab, cv2.compare(lab, LOOSE, cv2.CMP_LT))  # every other use sees background
+        lab = cv2.threshold(lab, LOOSE - 1, 0, cv2.THRESH_TOZERO_INV)[1]   # every other use sees background
 
     def row(lft, wd, tp, ht, ar, name, merged):
         centre = lft + (wd - 1) / 2.0                                 # bbox centre column

@@ -41,6 +41,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
+TABLE_ROWS = 1024     # whole panorama rows tabulated (taller panoramas fall back on the interpolation)
+
+
 def _max(a: float, b: float) -> float:
     """The larger of two numbers, a NaN counting as missing (NaN when both are)."""
     return b if math.isnan(a) else a if math.isnan(b) else max(a, b)
@@ -69,6 +72,8 @@ class ObstacleShape:
     width_ratio: float = 1.2
     tall_ratio: float = 0.0
     _grid: tuple = field(init=False, repr=False, compare=False)
+    _wb: list = field(init=False, repr=False, compare=False)
+    _hb: list = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         w = np.linspace(1.0, 600.0, 5991)                      # 0.1 px steps
@@ -77,6 +82,10 @@ class ObstacleShape:
         # B~ grows up to its peak (where the chassis starts hiding the feet); the inverse is taken there
         # (lists: the rules ask for single values, a few per segment, where numpy's call costs more)
         object.__setattr__(self, "_grid", (w[:k + 1].tolist(), np.maximum.accumulate(b[:k + 1]).tolist()))
+        # the same at whole rows (a box's rows are whole): w_of_bottom and height_of_bottom by lookup
+        rows = np.arange(TABLE_ROWS, dtype=np.float64)
+        object.__setattr__(self, "_wb", [self._w_of_bottom(r) for r in rows.tolist()])
+        object.__setattr__(self, "_hb", [self._height_of_bottom(r) for r in rows.tolist()])
 
     @property
     def w_peak(self) -> float:
@@ -99,6 +108,12 @@ class ObstacleShape:
     def w_of_bottom(self, bottom: float) -> float:
         """The width of one obstacle whose box bottom (y + h) is ``bottom``; NaN beyond B~'s peak (a foot
         at the chassis edge may be hidden) or above its first value."""
+        i = int(bottom)
+        if i == bottom and 0 <= i < TABLE_ROWS:
+            return self._wb[i]
+        return self._w_of_bottom(bottom)
+
+    def _w_of_bottom(self, bottom: float) -> float:
         bs = self._grid[1]
         if not (bs[0] <= bottom < bs[-1]):
             return math.nan
@@ -115,6 +130,12 @@ class ObstacleShape:
     def height_of_bottom(self, bottom: float) -> float:
         """h of one obstacle whose box bottom (y + h) is ``bottom``: bottom - y~(w_of_bottom), with w_peak's
         top at and beyond B~'s peak (feet at the chassis edge) and NaN above B~'s first value."""
+        i = int(bottom)
+        if i == bottom and 0 <= i < TABLE_ROWS:
+            return self._hb[i]
+        return self._height_of_bottom(bottom)
+
+    def _height_of_bottom(self, bottom: float) -> float:
         bs = self._grid[1]
         if bottom < bs[0]:
             return math.nan
@@ -198,16 +219,14 @@ def merge_pieces(comps: np.ndarray, mask: np.ndarray, shape: ObstacleShape, row0
             one = shape.one_width(top + row0, bottom - top)
             if not gap <= max(MIN_GAP_COLS, shape.merge_gap * one):
                 continue
+            width = a[2] + gap + b[2]
+            tol = max(2.0, 0.15 * max(a[3], b[3]))
+            if width > shape.width_ratio * one or abs(a[1] - b[1]) > tol:   # one obstacle wide; the tops match
+                continue
             fa = (a[0] + a[2] - 1 - np.arange(min(FACING_COLS, a[2]))) % pan_w
             fb = (b[0] + np.arange(min(FACING_COLS, b[2]))) % pan_w
             ea, eb = _edge_rows(mask, fa), _edge_rows(mask, fb)
-            if ea is None or eb is None:
-                continue
-            tol = max(2.0, 0.15 * max(a[3], b[3]))
-            if abs(ea[1] - eb[1]) > tol or abs(a[1] - b[1]) > tol:    # the feet run on; the tops match
-                continue
-            width = a[2] + gap + b[2]
-            if width > shape.width_ratio * one:
+            if ea is None or eb is None or abs(ea[1] - eb[1]) > tol:      # the feet run on across the gap
                 continue
             r0, r1 = max(a[1], b[1]), min(ea[1], eb[1])
             gc = (a[0] + a[2] + np.arange(gap)) % pan_w

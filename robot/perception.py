@@ -10,9 +10,9 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hue_lut, segment_labels
+from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hsv_labels, hue_lut, segment_labels
 from pta.split import SplitParams
-from pta.unfold import crop_maps, denoise, unfold, unfold_labels, unfold_maps
+from pta.unfold import crop_maps, denoise, unfold, unfold_maps
 from robot.config import Config
 from robot.modelfiles.correction import CorrectionModel, correction_from_config
 from robot.errors import BadInputError
@@ -139,17 +139,25 @@ class Perception:
     def segments(self, raw: np.ndarray, source: str = "frame") -> np.ndarray:
         """Obstacle segments of a raw frame: (n,) :data:`pta.segment.SEGMENT_DTYPE`.  Each call is one frame
         to the mirror tracker (:meth:`follow_mirror`), which may move the unfolding's centre first."""
+        return self._segments(raw, source)[0]
+
+    def _segments(self, raw: np.ndarray, source: str) -> tuple[np.ndarray, np.ndarray | None]:
+        """(segments, the box's denoised saturation for :meth:`edges`, or None with linear unfolding)."""
         self.follow_mirror(self._check(raw, source))
         x0, y0, x1, y1 = self.box
         crop = raw[y0:y1, x0:x1]
         sat, val = self.params.saturation_min, self.params.value_min
-        if self.nearest:
-            lab = unfold_labels(crop, self._box_maps_nn, self.denoise_ksize, self._lut, sat, val, self._sat_gap)
+        box_sat = None
+        if self.nearest:        # pta.unfold.unfold_labels, keeping the box's HSV for the edges
+            hsv = cv2.cvtColor(denoise(crop, self.denoise_ksize), cv2.COLOR_BGR2HSV)
+            box_sat = cv2.extractChannel(hsv, 1)
+            lab = cv2.remap(hsv_labels(hsv, self._lut, sat, val, self._sat_gap), *self._box_maps_nn,
+                            cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
         else:
             lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val,
                                self._sat_gap)
         return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w, self.top_of_w,
-                              self.shape)
+                              self.shape), box_sat
 
     def edges(self, raw: np.ndarray, segs: np.ndarray, source: str = "frame") -> np.ndarray:
         """Sub-pixel (top, height) of segments of this raw frame, (n, 2) px (:func:`pta.segment.edge_rows`),
@@ -159,12 +167,17 @@ class Perception:
         x0, y0, x1, y1 = self.box
         crop = self._check(raw, source)[y0:y1, x0:x1]
         if self.nearest:        # nearest sampling commutes with the colour conversion: convert the box only
-            sat = unfold(cv2.extractChannel(cv2.cvtColor(denoise(crop, self.denoise_ksize), cv2.COLOR_BGR2HSV), 1),
-                         self._box_maps_nn, 1, nearest=True)
+            return self._edges_of(cv2.extractChannel(cv2.cvtColor(denoise(crop, self.denoise_ksize),
+                                                                  cv2.COLOR_BGR2HSV), 1), segs)
         else:
             pan = unfold(crop, self._box_maps, self.denoise_ksize, nearest=False)
             sat = cv2.extractChannel(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), 1)
         return edge_rows(sat, segs, self.params.saturation_min, self.row0)
+
+    def _edges_of(self, box_sat: np.ndarray, segs: np.ndarray) -> np.ndarray:
+        """:meth:`edges` from the box's denoised saturation (nearest unfolding)."""
+        return edge_rows(unfold(box_sat, self._box_maps_nn, 1, nearest=True), segs, self.params.saturation_min,
+                         self.row0)
 
     def correct(self, segs: np.ndarray, edges: np.ndarray | None = None) -> np.ndarray:
         """Corrected initial state (w~, x, y~) of segments, (n, 3) px (paper Sect. 2.2.2); ``edges``
@@ -184,8 +197,13 @@ class Perception:
     def measure(self, raw: np.ndarray, source: str = "frame") -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
         """As :meth:`perceive`, with the sub-pixel edges it measured for the correction between:
         (segments, edges (n, 2) or None when the model reads the bbox, corrected (n, 3))."""
-        segs = self.segments(raw, source)
-        edges = self.edges(raw, segs, source) if self.correction.needs_edges else None
+        segs, box_sat = self._segments(raw, source)   # the segmentation's own denoised box serves the edges
+        if not self.correction.needs_edges:
+            edges = None
+        elif box_sat is not None:
+            edges = self._edges_of(box_sat, segs)
+        else:
+            edges = self.edges(raw, segs, source)
         return segs, edges, self.correct(segs, edges)
 
 
