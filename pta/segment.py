@@ -345,14 +345,20 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
     return np.sort(out, order="x")
 
 
+FEET_ROWS = 12        # rows below a segment where a nearer obstacle's side, past its grey cap, hides its feet
+
+
 def _feet_hidden(lab: np.ndarray, mask: np.ndarray, k: int, r0: int, ht: int, cols) -> bool:
-    """Whether another obstacle colour lies right below the bottom of at least half of a component's columns
-    (rows of ``lab`` from its box's top r0, ``ht`` high; within half its height, and a cap's rows, below):
-    a nearer obstacle hides its feet, so it may be short for its top."""
+    """Whether an obstacle's colour lies below the bottom of at least half of a component's columns (rows of
+    ``lab`` from its box's top r0, ``ht`` high; within half its height, or :data:`FEET_ROWS`, the cap of a
+    nearer obstacle at 0.8 m and its side's first rows, below): a nearer obstacle hides its feet, so it may
+    be short for its top, and its bottom row is the nearer one's top, not its foot.  Its own colour counts
+    too: below the component's bottom in a column it is another component, a nearer obstacle of that colour
+    whose grey cap lies between."""
     box = mask[r0:r0 + ht][:, cols] > 0
     last = ht - 1 - box[::-1].argmax(axis=0)                  # each column's bottom row in the box
-    below = lab[r0:r0 + ht + ht // 2 + 2][:, cols]
-    other = (below != 0) & (below != k) & (np.arange(below.shape[0])[:, None] > last[None, :])
+    below = lab[r0:r0 + ht + max(ht // 2 + 2, FEET_ROWS)][:, cols]
+    other = (below != 0) & (np.arange(below.shape[0])[:, None] > last[None, :])
     return 2 * int(np.count_nonzero(other.any(axis=0))) >= box.shape[1]
 
 

@@ -15,7 +15,10 @@ Rules, each its own switch (robot/perception.py builds them from ``perception``)
 
 * **place**: a segment's bottom must reach the floor contact of an obstacle at ``max_range_m``
   (``min_bottom`` rows): a patch higher up (a poster on a wall, whose lower edge is above the floor) or
-  an obstacle beyond the range the robot works in is not kept;
+  an obstacle beyond the range the robot works in is not kept.  Where an obstacle's colour lies right
+  below it (a far obstacle's top showing above a nearer one), its bottom is that nearer one's top: then
+  its top must be no higher than an obstacle's top at the range (a poster above an obstacle reaches the
+  horizon);
 * **flat**: a segment must be at least ``flat_ratio`` as high as an obstacle whose top row is its own
   (``B~(w) - y`` with w the width y~ gives that top) or whose bottom row is its own (``B - y~(w)`` with
   w the width B~ gives that bottom), the larger: a rug on the floor is a few rows high where an obstacle
@@ -41,6 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
+TOP_SLACK = 2.5      # rows: how far above y~ an obstacle's top may lie at the range's end (lab: 5th percentile -2.3)
 TABLE_ROWS = 1024     # whole panorama rows tabulated (taller panoramas fall back on the interpolation)
 
 
@@ -86,6 +90,14 @@ class ObstacleShape:
         rows = np.arange(TABLE_ROWS, dtype=np.float64)
         object.__setattr__(self, "_wb", [self._w_of_bottom(r) for r in rows.tolist()])
         object.__setattr__(self, "_hb", [self._height_of_bottom(r) for r in rows.tolist()])
+
+    @property
+    def min_top(self) -> float:
+        """The place rule for a segment whose feet are hidden: its top must be no higher than the top of an
+        obstacle whose foot is at ``min_bottom``, less :data:`TOP_SLACK` rows (the lab's spread of a top row
+        at that range: paint, height, tilt); a poster above a nearer obstacle reaches the horizon."""
+        a, b = self.y_from_w
+        return a * self.w_of_bottom(self.min_bottom) + b - TOP_SLACK if self.min_bottom is not None else -math.inf
 
     @property
     def w_peak(self) -> float:
@@ -165,9 +177,13 @@ class ObstacleShape:
         return height > self.tall_ratio * self.height_of_bottom(top + height)
 
     def rejects(self, top: float, height: float, feet_hidden: bool) -> str | None:
-        """Why a segment of rows top..top + height cannot be an obstacle ("place", "flat"), or None."""
-        if self.min_bottom is not None and top + height < self.min_bottom:
+        """Why a segment of rows top..top + height cannot be an obstacle ("place", "flat"), or None.  With its
+        feet hidden (a nearer obstacle right below it) its bottom row is the nearer one's top, not its foot:
+        the flat rule does not apply, and the place rule reads its top instead (:attr:`min_top`)."""
+        if self.min_bottom is not None and not feet_hidden and top + height < self.min_bottom:
             return "place"
+        if self.min_bottom is not None and feet_hidden and top < self.min_top:
+            return "place"                                    # feet hidden: the top must be within the range
         if self.flat_ratio > 0 and not feet_hidden and height < self.flat_ratio * self.expected_height(top, height):
             return "flat"
         return None
@@ -194,7 +210,8 @@ def merge_pieces(comps: np.ndarray, mask: np.ndarray, shape: ObstacleShape, row0
     height) rows of each other; a highlight may wash out a column's upper rows, seldom its foot), their
     top rows are as close, and the joined box is no wider than one obstacle
     (:meth:`ObstacleShape.one_width`, times ``width_ratio``): two obstacles of one colour side by side with
-    a gap between them are twice as wide.  The gap's columns are filled in ``mask`` (in place) between
+    a gap between them are twice as wide.  Nor do flat pieces join (the flat rule's ``flat_ratio``): pieces
+    of a far obstacle's top strip above a nearer one's cap are its view, not a highlight's cut.  The gap's columns are filled in ``mask`` (in place) between
     the facing columns' rows, so that the joined piece is one connected mask for the split.
     Returns the components, joined pieces as one (their areas summed).
     """
@@ -223,6 +240,9 @@ def merge_pieces(comps: np.ndarray, mask: np.ndarray, shape: ObstacleShape, row0
             tol = max(2.0, 0.15 * max(a[3], b[3]))
             if width > shape.width_ratio * one or abs(a[1] - b[1]) > tol:   # one obstacle wide; the tops match
                 continue
+            if shape.flat_ratio > 0 and bottom - top < shape.flat_ratio * shape.expected_height(top + row0,
+                                                                                               bottom - top):
+                continue                                      # a strip (a far one's top above a near one's cap)
             fa = (a[0] + a[2] - 1 - np.arange(min(FACING_COLS, a[2]))) % pan_w
             fb = (b[0] + np.arange(min(FACING_COLS, b[2]))) % pan_w
             ea, eb = _edge_rows(mask, fa), _edge_rows(mask, fb)

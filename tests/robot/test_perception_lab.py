@@ -184,6 +184,8 @@ def test_the_shape_of_one_obstacle_from_the_two_calibrations():
 @pytest.mark.parametrize("top, height, feet_hidden, why", [
     (100.0, 20.0, False, None),          # an obstacle: bottom 120 reaches 110
     (95.0, 10.0, False, "place"),        # bottom 105: above the range's foot
+    (95.0, 10.0, True, None),            # ... but a nearer obstacle's top, its own feet hidden: kept,
+    (94.0, 10.0, True, "place"),         # unless its top is above 0.25 x 26.67 + 90 - 2.5 = 94.17 (B~(w) = 110)
     (110.0, 10.0, False, "flat"),        # 10 < 0.4 max(40 from the top, 20 from the bottom 120) = 16
     (110.0, 17.0, False, None),          # 17 >= 16
     (110.0, 10.0, True, None),           # flat, but its feet hidden: kept
@@ -212,6 +214,10 @@ def test_pieces_join_when_the_foot_runs_on_and_one_obstacle_is_that_wide():
     assert len(two(15, foot_b=14)[0]) == 2                        # the foot steps by 5 rows
     assert len(two(12, gap=7)[0]) == 2                            # 7 > 0.15 x 40: no highlight is that wide
     assert len(two(12, gap=6)[0]) == 1
+    strip = np.zeros((130, 1571), np.uint8)                       # two pieces of a flat strip, rows 116..119:
+    strip[116:120, 500:520] = strip[116:120, 523:538] = 255       # a far one's top above a near one's cap
+    comps = np.array([[500, 116, 20, 4, 80], [523, 116, 15, 4, 60]], np.int64)
+    assert len(merge_pieces(comps, strip, SHAPE)) == 2
 
 
 def test_feet_hidden_when_another_colour_lies_below_half_the_columns():
@@ -227,6 +233,8 @@ def test_feet_hidden_when_another_colour_lies_below_half_the_columns():
     lab[:, :] = np.where(lab == 2, 0, lab)
     lab[5:9, 20:40] = 2                                            # above it: not its feet
     assert not _feet_hidden(lab, mask, 1, 10, 20, slice(20, 40))
+    lab[36:44, 20:40] = 1                                          # its own colour 6 rows below (a nearer one's
+    assert _feet_hidden(lab, mask, 1, 10, 20, slice(20, 40))       # cap between): hidden too
 
 
 def test_on_clean_frames_the_washed_fill_and_the_shape_rules_change_nothing():
@@ -276,3 +284,19 @@ def test_merged_obstacles_the_split_keeps_whole_are_not_dropped_as_tall():
     assert len(want) == 1 and want[0]["w"] > 1.5 * width(1.0)          # kept whole by the split
     got = per.segments(raw)
     assert got.tobytes() == want.tobytes()
+
+
+@pytest.mark.parametrize("near_color", ["red", "green"])
+@pytest.mark.parametrize("d_near, d_far", [(1.0, 1.7), (1.2, 1.8)])
+def test_a_far_obstacles_top_above_a_nearer_one_is_kept(near_color, d_near, d_far):
+    """A red obstacle straight behind a nearer one shows only its top, a strip of 4-6 rows above the nearer
+    one's cap, flat for its top and its foot hidden: kept (the flat and place rules read a hidden foot),
+    whether the nearer one is of its colour (the cap between makes them two pieces) or another."""
+    cam, per = rig({})
+    pose = Pose(0.0, 1.5, 90.0)
+    obs = [Obstacle(0.0, 1.5 + d_near, near_color), Obstacle(0.0, 1.5 + d_far, "red")]
+    segs = per.segments(cam.render(obs, pose, np.random.default_rng(0)))
+    truth = [truth_of(o.x - pose.x, o.y - pose.y, pose.theta_deg, o.color, 0.2, 1571) for o in obs]
+    pairs, missed, extra = match(segs, truth, 1571)
+    assert missed == [] and extra == [] and len(segs) == 2
+    assert any(s["color"] == "red" and s["h"] <= 6 and s["w"] >= 50 for s in segs)     # the far one's strip
