@@ -44,8 +44,8 @@ class SegmentParams:
     horizon_row : a segment's top row must be >= this row.
     min_fill : fill ratio (area / bbox) must exceed this.
     min_area : area must reach this, px.
-    gap_cols : washed-out pixels (``k | LOOSE`` labels, :func:`color_labels`) fill gaps of at most this
-        many columns in a row of colour k's mask; 0 = off.
+    gap_cols : washed-out pixels (``washed`` of :func:`segment_labels`) fill gaps of fewer than this many
+        columns in a row of colour k's mask; 0 = off.
     """
 
     colors: dict
@@ -56,9 +56,6 @@ class SegmentParams:
     min_fill: float = 0.4
     min_area: int = 150
     gap_cols: int = 0
-
-
-LOOSE = 0x80          # flag of a label: the pixel has colour k's hue and a saturation below the minimum
 
 
 def hue_lut(colors: dict, margin: int = 0) -> tuple[np.ndarray, list[str]]:
@@ -75,32 +72,28 @@ def hue_lut(colors: dict, margin: int = 0) -> tuple[np.ndarray, list[str]]:
     return lut, names
 
 
-def color_labels(pan: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int,
-                 saturation_gap: int | None = None) -> np.ndarray:
+def color_labels(pan: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int) -> np.ndarray:
     """(rows, pan_w) uint8 colour index per pixel (0 = background) of a BGR panorama.
 
     A pixel has colour k when lut[hue] == k, saturation >= saturation_min and value >= value_min.
-    With ``saturation_gap`` (below saturation_min) a pixel of colour k's hue whose saturation is at
-    least that, but below the minimum, is labelled ``k | LOOSE``: :func:`segment_labels` lets such
-    pixels fill a gap in a row between colour k's own (a highlight, where the light washes the paint
-    out), nowhere else.
     """
-    return hsv_labels(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), lut, saturation_min, value_min, saturation_gap)
+    return hsv_labels(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), lut, saturation_min, value_min)
 
 
-def hsv_labels(hsv: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int,
-               saturation_gap: int | None = None) -> np.ndarray:
+def hsv_labels(hsv: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int) -> np.ndarray:
     """:func:`color_labels` of an image already converted to HSV (OpenCV's 8-bit HSV)."""
-    hue = cv2.LUT(cv2.extractChannel(hsv, 0), lut)
-    if saturation_gap is None or saturation_gap >= saturation_min:
-        return cv2.bitwise_and(hue, cv2.inRange(hsv, (0, int(saturation_min), int(value_min)), (255, 255, 255)))
-    # one pass: the saturation's flag (LOOSE from saturation_gap up to the minimum) or'ed into the hue's
-    # colour, kept where saturation and value reach their lower floors (a washed pixel of no obstacle hue
-    # is LOOSE alone, which segment_labels drops with the rest)
-    flag = np.zeros(256, np.uint8)
-    flag[int(saturation_gap):int(saturation_min)] = LOOSE
-    sv = cv2.inRange(hsv, (0, int(saturation_gap), int(value_min)), (255, 255, 255))
-    return cv2.bitwise_and(cv2.bitwise_or(hue, cv2.LUT(cv2.extractChannel(hsv, 1), flag)), sv)
+    sv = cv2.inRange(hsv, (0, int(saturation_min), int(value_min)), (255, 255, 255))
+    return cv2.bitwise_and(cv2.LUT(cv2.extractChannel(hsv, 0), lut), sv)
+
+
+def washed_mask(hsv: np.ndarray, lut: np.ndarray, k: int, saturation_gap: int, saturation_min: int,
+                value_min: int) -> np.ndarray:
+    """uint8 mask (255) of the pixels of an HSV image that have colour k's hue and a saturation from
+    ``saturation_gap`` up to, not reaching, ``saturation_min`` (value >= value_min): paint a highlight
+    or the light has washed out.  :func:`segment_labels` lets them fill a gap in a row between colour
+    k's own, nowhere else."""
+    sv = cv2.inRange(hsv, (0, int(saturation_gap), int(value_min)), (255, int(saturation_min) - 1, 255))
+    return cv2.bitwise_and(cv2.compare(cv2.LUT(np.ascontiguousarray(hsv[..., 0]), lut), k, cv2.CMP_EQ), sv)
 
 
 GAP_ROWS = 5          # a row gap is filled only where the filling runs this many rows down (a highlight's stripe)
@@ -269,19 +262,20 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                    split: SplitParams | None = None,
                    expected_w: Callable[[float, float], float] | None = None,
                    top_of_w: Callable[[float], float] | None = None,
-                   shape=None) -> np.ndarray:
+                   shape=None,
+                   washed: Callable[[int, int, int, object], np.ndarray] | None = None) -> np.ndarray:
     """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`.
 
     shape : None, or a :class:`pta.shape.ObstacleShape` whose rules (place, flat) reject components that
-        cannot be an obstacle, before the split, and whose width from the bottom row the split reads."""
+        cannot be an obstacle, before the split, and whose width from the bottom row the split reads.
+    washed : None, or ``washed(k, r0, r1, cols)``: the (r1 - r0, len(cols)) uint8 mask of colour k's
+        washed-out pixels (:func:`washed_mask`) in rows r0..r1 - 1 of ``lab`` and those columns.  Asked
+        only for a segment the split would cut, they fill its row gaps (params.gap_cols) before the split
+        looks again: a highlight's stripe is no step of the bottom edge."""
     pan_w = lab.shape[1]
     fwd = pan_w // 2
     rows = []
     n_merged = 0
-    loose = None
-    if params.gap_cols > 0:                                       # washed-out pixels (color_labels' saturation_gap)
-        loose = lab
-        lab = cv2.threshold(lab, LOOSE - 1, 0, cv2.THRESH_TOZERO_INV)[1]   # every other use sees background
 
     def row(lft, wd, tp, ht, ar, name, merged):
         centre = lft + (wd - 1) / 2.0                                 # bbox centre column
@@ -316,10 +310,9 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                 bottom_w = (lambda r: shape.w_of_bottom(r + 1.0)) if shape is not None and shape.split_bottom else None
                 t, b = column_profile(box, other)
                 parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w, bottom_w)
-                if len(parts) >= 2 and loose is not None:     # cut: maybe where a highlight washed a stripe out
-                    filled = _fill_row_gaps(box.view(np.uint8) * np.uint8(255), cv2.compare(
-                        np.ascontiguousarray(loose[tp - row0:tp - row0 + ht][:, cols]), k | LOOSE, cv2.CMP_EQ),
-                        params.gap_cols) > 0
+                if len(parts) >= 2 and washed is not None and params.gap_cols > 0:   # cut: a washed stripe?
+                    filled = _fill_row_gaps(box.view(np.uint8) * np.uint8(255),
+                                            washed(k, tp - row0, tp - row0 + ht, cols), params.gap_cols) > 0
                     if not np.array_equal(filled, box):
                         box = filled
                         t, b = column_profile(box, other)

@@ -102,7 +102,7 @@ def crop_maps(maps: tuple[np.ndarray, np.ndarray], row0: int, frame_shape: tuple
 
 
 def unfold_labels(raw: np.ndarray, maps: tuple[np.ndarray, np.ndarray], denoise_ksize: int, lut: np.ndarray,
-                  saturation_min: int, value_min: int, saturation_gap: int | None = None) -> np.ndarray:
+                  saturation_min: int, value_min: int) -> np.ndarray:
     """Colour-index panorama: denoise and classify the raw pixels, then unfold the labels.
 
     With nearest-pixel maps (``unfold_maps(..., nearest=True)``) this equals
@@ -114,5 +114,5 @@ def unfold_labels(raw: np.ndarray, maps: tuple[np.ndarray, np.ndarray], denoise_
     """
     from pta.segment import color_labels
 
-    lab = color_labels(denoise(raw, denoise_ksize), lut, saturation_min, value_min, saturation_gap)
+    lab = color_labels(denoise(raw, denoise_ksize), lut, saturation_min, value_min)
     return cv2.remap(lab, maps[0], maps[1], cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT, borderValue=0)

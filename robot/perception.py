@@ -10,7 +10,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hsv_labels, hue_lut, segment_labels
+from pta.segment import (SegmentParams, crop_row, edge_rows, hsv_labels, hue_lut, segment_labels,
+                         washed_mask)
 from pta.split import SplitParams
 from pta.unfold import crop_maps, denoise, unfold, unfold_maps
 from robot.config import Config
@@ -147,17 +148,29 @@ class Perception:
         x0, y0, x1, y1 = self.box
         crop = raw[y0:y1, x0:x1]
         sat, val = self.params.saturation_min, self.params.value_min
-        box_sat = None
-        if self.nearest:        # pta.unfold.unfold_labels, keeping the box's HSV for the edges
+        box_sat, washed = None, None
+        if self.nearest:        # pta.unfold.unfold_labels, keeping the box's HSV for the edges and the washed
             hsv = cv2.cvtColor(denoise(crop, self.denoise_ksize), cv2.COLOR_BGR2HSV)
             box_sat = cv2.extractChannel(hsv, 1)
-            lab = cv2.remap(hsv_labels(hsv, self._lut, sat, val, self._sat_gap), *self._box_maps_nn,
+            lab = cv2.remap(hsv_labels(hsv, self._lut, sat, val), *self._box_maps_nn,
                             cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+            maps = self._box_maps_nn
+
+            def pixels(r0, r1, cols):           # the HSV of panorama rows r0..r1 - 1 (from row0), those columns
+                part = [np.ascontiguousarray(m[r0:r1][:, cols]) if m is not None else None for m in maps]
+                return cv2.remap(hsv, part[0], part[1], cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT,
+                                 borderValue=0)
         else:
-            lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val,
-                               self._sat_gap)
+            pan = cv2.cvtColor(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), cv2.COLOR_BGR2HSV)
+            lab = hsv_labels(pan, self._lut, sat, val)
+
+            def pixels(r0, r1, cols):
+                return np.ascontiguousarray(pan[r0:r1][:, cols])
+        if self._sat_gap is not None:
+            def washed(k, r0, r1, cols):
+                return washed_mask(pixels(r0, r1, cols), self._lut, k, self._sat_gap, sat, val)
         return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w, self.top_of_w,
-                              self.shape), box_sat
+                              self.shape, washed), box_sat
 
     def edges(self, raw: np.ndarray, segs: np.ndarray, source: str = "frame") -> np.ndarray:
         """Sub-pixel (top, height) of segments of this raw frame, (n, 2) px (:func:`pta.segment.edge_rows`),
