@@ -600,16 +600,17 @@ def net_rotation_deg(moves, turn_deg: float) -> float:
 AIM_PUSH_M = 0.2        # an opening's target: its midpoint, this far outward (away from the obstacles' centroid)
 AIM_CLEAR_M = 0.45      # a branch pose "sees" an opening when no obstacle centre lies this close to the line to it
 AIM_MAX_ROT = 12        # rotations an aimed restart may make (12 x 13.7 = 164 deg)
-AIM_STOP_M = 0.5        # an aimed restart drives toward the opening until this far from its midpoint, then the IM
+AIM_GATE_M = 0.6        # a second aimed restart drives to this far before an opening's midpoint, faces it, then the IM
 
 
 def aim_restarts(moves, n_moves, s0, geom, out):
     """The restarts aimed at the openings the perceived state shows (``Limits.partial_aim``).
 
     moves[:n_moves] : the run's first trial; s0 : (n, 3) the initial state; geom : (radius_m,
-    w_offset, pan_w, step_m, turn_deg, min_gap_m) floats; out : (m, 4) int64, filled with one
-    row (branch step k, rotations, side 0 left / 1 right, forward steps) per aimed restart.
-    Returns the rows filled (0 .. m).
+    w_offset, pan_w, step_m, turn_deg, min_gap_m, max_turns, max_turn_imbalance) floats
+    (:func:`aim_geometry`); out : (m, 6) int64, filled with one row per aimed restart: branch
+    step k, rotations, their side (0 left / 1 right), forward steps, then rotations and their
+    side again.  Returns the rows filled (0 .. m).
 
     Each obstacle is placed in the start's frame by its width and column; ordered by their angle
     about the obstacles' centroid they make a ring, and each pair of neighbours a gap, its width
@@ -619,14 +620,21 @@ def aim_restarts(moves, n_moves, s0, geom, out):
     {0, ..., floor(2 n / 3)} of the first trial (its pose dead-reckoned) whose line to the
     opening passes no obstacle centre within AIM_CLEAR_M, and of those the nearest (else the
     nearest of any); the rotations turn the heading at k toward the target (AIM_PUSH_M beyond
-    the midpoint), rounded, 1 .. AIM_MAX_ROT (openings needing none or more are skipped), and the
-    IM goes on from there (forward steps 0).  Rows left after one per opening take the openings
-    again, in the same order, with forward steps after the rotations: they carry the robot
-    straight on to AIM_STOP_M before the midpoint (rounded; an opening nearer than that is not
-    taken again), where the IM takes over with the opening ahead.
+    the midpoint), rounded, 1 .. AIM_MAX_ROT, and the IM goes on from there (no forward steps,
+    no second rotations).  Rows left after one per opening take the openings again, in the same
+    order, through a gate: the point AIM_GATE_M inside the opening's midpoint along its normal.
+    From the branch step whose line to the gate passes no obstacle centre within AIM_CLEAR_M,
+    the nearest (else the nearest of any), the robot turns toward the gate (0 .. AIM_MAX_ROT
+    rotations), drives there (rounded steps, at least one) and turns onto the opening's outward
+    normal (0 .. AIM_MAX_ROT); then the IM goes on with the opening ahead.  That is how a side
+    exit is reached, which a straight line from the first trial's path meets at a slant, close
+    by one of its obstacles.  In both passes a branch step is not taken where its rotations,
+    with the turns of moves[:k], would break the criterion's turn limits (max_turns,
+    max_turn_imbalance): the trial would end there.
     Written for both the reference and the compiled twin (pta.simulate_fast compiles this source).
     """
     radius, w_off, pan_w, step, turn, min_gap = geom[0], geom[1], geom[2], geom[3], geom[4], geom[5]
+    max_turns, max_imb = geom[6], geom[7]
     n = s0.shape[0]
     if n < 3 or out.shape[0] == 0:
         return 0
@@ -649,21 +657,28 @@ def aim_restarts(moves, n_moves, s0, geom, out):
     pos_x = np.zeros(big)
     pos_y = np.zeros(big)
     head = np.zeros(big)
+    n_turns = np.zeros(big)                          # turns and left - right in moves[:j]
+    net = np.zeros(big)
     x = 0.0
     y = 0.0
     h = 0
+    c = 0
     for j in range(big):
         pos_x[j] = x
         pos_y[j] = y
         head[j] = h * turn
+        n_turns[j] = c
+        net[j] = h
         if j < n_moves:
             if moves[j] == F:
                 x += step * math.cos(math.radians(h * turn))
                 y += step * math.sin(math.radians(h * turn))
             elif moves[j] == L:
                 h += 1
+                c += 1
             else:
                 h -= 1
+                c += 1
     gaps = np.empty(n)
     ia = np.empty(n, np.int64)
     ib = np.empty(n, np.int64)
@@ -687,7 +702,9 @@ def aim_restarts(moves, n_moves, s0, geom, out):
         ib[m] = b
         m += 1
     rank = np.argsort(gaps[:m], kind="mergesort")    # widest first
-    ahead = np.zeros(out.shape[0], np.int64)
+    gate_x = np.zeros(out.shape[0])
+    gate_y = np.zeros(out.shape[0])
+    gate_h = np.zeros(out.shape[0])
     filled = 0
     for o in range(m):
         if filled >= out.shape[0]:
@@ -711,7 +728,6 @@ def aim_restarts(moves, n_moves, s0, geom, out):
         best_k = -1
         best_r = 0
         best_side = 0
-        best_mid = 0.0
         for k in range(big):
             vx = tx - pos_x[k]
             vy = ty - pos_y[k]
@@ -720,6 +736,8 @@ def aim_restarts(moves, n_moves, s0, geom, out):
             r = int(math.floor(abs(bear) / turn + 0.5))
             if r < 1 or r > AIM_MAX_ROT:
                 continue
+            if n_turns[k] + r > max_turns or abs(net[k] + (r if bear > 0.0 else -r)) > max_imb:
+                continue                             # the turn limits would end the trial there
             sx = mx - pos_x[k]
             sy = my - pos_y[k]
             l2 = sx * sx + sy * sy
@@ -736,34 +754,85 @@ def aim_restarts(moves, n_moves, s0, geom, out):
                 best_k = k
                 best_r = r
                 best_side = 0 if bear > 0.0 else 1
-                best_mid = math.sqrt(l2)
         if best_k >= 0:
             out[filled, 0] = best_k
             out[filled, 1] = best_r
             out[filled, 2] = best_side
             out[filled, 3] = 0
-            ahead[filled] = max(0, int(math.floor((best_mid - AIM_STOP_M) / step + 0.5)))
+            out[filled, 4] = 0
+            out[filled, 5] = 0
+            gate_x[filled] = mx - AIM_GATE_M * nx
+            gate_y[filled] = my - AIM_GATE_M * ny
+            gate_h[filled] = math.degrees(math.atan2(ny, nx))
             filled += 1
     turned = filled
-    for o in range(turned):                          # then each again, driving toward it, while rows are left
+    for o in range(turned):                          # then each again, through its gate, while rows are left
         if filled >= out.shape[0]:
             break
-        if ahead[o] == 0:
+        gx = gate_x[o]
+        gy = gate_y[o]
+        best_blocked = 2
+        best_dist = 0.0
+        best_k = -1
+        best_r = 0
+        best_side = 0
+        best_f = 0
+        best_r2 = 0
+        best_side2 = 0
+        for k in range(big):
+            vx = gx - pos_x[k]
+            vy = gy - pos_y[k]
+            dist = math.hypot(vx, vy)
+            bear = math.degrees(math.atan2(vy, vx)) - head[k]
+            bear -= 360.0 * math.floor((bear + 180.0) / 360.0)
+            r = int(math.floor(abs(bear) / turn + 0.5))
+            h1 = head[k] + (r * turn if bear > 0.0 else -r * turn)
+            f = int(math.floor(dist / step + 0.5))
+            bear2 = gate_h[o] - h1
+            bear2 -= 360.0 * math.floor((bear2 + 180.0) / 360.0)
+            r2 = int(math.floor(abs(bear2) / turn + 0.5))
+            if r > AIM_MAX_ROT or r2 > AIM_MAX_ROT or f == 0:
+                continue
+            h1n = net[k] + (r if bear > 0.0 else -r)
+            if (n_turns[k] + r + r2 > max_turns or abs(h1n) > max_imb
+                    or abs(h1n + (r2 if bear2 > 0.0 else -r2)) > max_imb):
+                continue
+            l2 = vx * vx + vy * vy
+            blocked = 0
+            for i in range(n):
+                t = min(max(((px[i] - pos_x[k]) * vx + (py[i] - pos_y[k]) * vy) / l2, 0.0), 1.0)
+                if math.hypot(pos_x[k] + t * vx - px[i], pos_y[k] + t * vy - py[i]) < AIM_CLEAR_M:
+                    blocked = 1
+                    break
+            if blocked < best_blocked or (blocked == best_blocked and dist < best_dist):
+                best_blocked = blocked
+                best_dist = dist
+                best_k = k
+                best_r = r
+                best_side = 0 if bear > 0.0 else 1
+                best_f = f
+                best_r2 = r2
+                best_side2 = 0 if bear2 > 0.0 else 1
+        if best_k < 0:
             continue
-        out[filled, 0] = out[o, 0]
-        out[filled, 1] = out[o, 1]
-        out[filled, 2] = out[o, 2]
-        out[filled, 3] = ahead[o]
+        out[filled, 0] = best_k
+        out[filled, 1] = best_r
+        out[filled, 2] = best_side
+        out[filled, 3] = best_f
+        out[filled, 4] = best_r2
+        out[filled, 5] = best_side2
         filled += 1
     return filled
 
 
 def aim_geometry(fm: ForwardModel, criterion: "CorridorCriterion", limits: "Limits") -> np.ndarray:
     """The ``geom`` array of :func:`aim_restarts`: the FM's obstacle radius and width offset (a
-    PaperFM: 0.20 m, 0), the panorama width, the dead reckoning's step and turn, the least opening."""
+    PaperFM: 0.20 m, 0), the panorama width, the dead reckoning's step and turn, the least opening,
+    the criterion's turn limits."""
     p = fm.params
     return np.array([getattr(p, "radius_m", 0.2), getattr(p, "w_offset", 0.0), float(fm.pan_w),
-                     float(criterion.step_m), float(criterion.turn_deg), float(limits.partial_aim_gap_m)], np.float64)
+                     float(criterion.step_m), float(criterion.turn_deg), float(limits.partial_aim_gap_m),
+                     float(criterion.max_turns), float(criterion.max_turn_imbalance)], np.float64)
 
 
 # --------------------------------------------------------------------------- the reference
@@ -950,7 +1019,7 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
     turn = F                                        # the last PARTIAL restart's direction
     lo, hi = limits.partial_rotations
     met = 0
-    aims = np.zeros((0, 3), np.int64)                 # the restarts aimed at openings (after the first trial)
+    aims = np.zeros((0, 6), np.int64)                 # the restarts aimed at openings (after the first trial)
     n_aims = 0
     while len(trials) < limits.max_trials:
         forced: list[int] = []
@@ -958,9 +1027,9 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
             n = len(prev.moves)
             j = len(trials) - n_aims                       # the restart's number after the aimed ones
             if j <= 0:
-                k, n_rot, side, n_fwd = (int(v) for v in aims[len(trials) - 1])
+                k, n_rot, side, n_fwd, n_rot2, side2 = (int(v) for v in aims[len(trials) - 1])
                 turn = L if side == 0 else R
-                forced = [turn] * n_rot + [F] * n_fwd
+                forced = [turn] * n_rot + [F] * n_fwd + [L if side2 == 0 else R] * n_rot2
                 if j == 0:
                     turn = F                               # the restarts after the aimed ones start afresh
                 tr = _Trial(prev.moves[:k], prev.states[:k + 1])
@@ -991,7 +1060,7 @@ def simulate_run(s0, fm: ForwardModel, im: InverseModelLike | None, condition: C
         end = _trial(tr, forced, fm, im, condition, criterion, limits, rng, mouth)
         trials.append(TrialResult(format_moves(tr.moves), end, tr.fm, tr.im))
         if prev is None and limits.partial_aim > 0 and limits.partial_from == PartialFrom.FIRST:
-            aims = np.zeros((limits.partial_aim, 4), np.int64)
+            aims = np.zeros((limits.partial_aim, 6), np.int64)
             n_aims = aim_restarts(np.asarray(tr.moves, np.int64), len(tr.moves), np.asarray(start, np.float64).reshape(-1, 3),
                                   aim_geometry(fm, criterion, limits), aims)
         if prev is None or limits.partial_from == PartialFrom.PREVIOUS:

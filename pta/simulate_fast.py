@@ -50,6 +50,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+import pta.simulate as _reference
 from pta.forward import ForwardModel, GeometricFM, PaperFM
 from pta.moves import Move, format_moves
 from pta.simulate import (START, AntiOscillation, Condition, CorridorCriterion, IMType, Limits, Mouth, PartialFrom,
@@ -100,7 +101,10 @@ _ALTERNATE = float(by_key()["partial_turns"].choices.index(PartialTurns.ALTERNAT
 _LAYOUT = LAYOUT_CODE
 # Likewise for the reference's functions compiled into _run (aim_restarts, crossed_mouth): numba's cache of _run
 # sees changes to this file, not to pta/simulate.py, so the source they were compiled from is checked too.
-_SOURCE = float(zlib.crc32((inspect.getsource(aim_restarts) + inspect.getsource(crossed_mouth)).encode()))
+# The module constants aim_restarts reads are compiled in as well, so their values count too.
+_SOURCE = float(zlib.crc32((inspect.getsource(aim_restarts) + inspect.getsource(crossed_mouth)
+                            + repr([getattr(_reference, c) for c in sorted(vars(_reference)) if c.startswith("AIM_")])
+                            ).encode()))
 
 
 class FmArrays(NamedTuple):
@@ -130,7 +134,7 @@ class RunSettings(NamedTuple):
     cr: np.ndarray            # the settings array (slots _S_* above)
     sched_f: np.ndarray       # (n_stages,) Limits.partial_schedule's fractions
     sched_r: np.ndarray       # (n_stages,) and rotations
-    aim_geom: np.ndarray      # (6,) pta.simulate.aim_geometry
+    aim_geom: np.ndarray      # (8,) pta.simulate.aim_geometry
 
 
 class TrialsOut(NamedTuple):
@@ -537,7 +541,7 @@ def _run(s0, fm, im, st, rng, out):
     first_moves = np.zeros(max_steps if from_first else 0, np.int64)
     first_t = 0
     n_aim_max = int(cr[_S_AIM])
-    aims = np.zeros((n_aim_max, 4), np.int64)
+    aims = np.zeros((n_aim_max, 6), np.int64)
     n_aims = 0
     turn = _F                                              # the last restart's direction (F: none yet)
     q = np.empty(3)
@@ -548,7 +552,7 @@ def _run(s0, fm, im, st, rng, out):
     met = 0
     trials = 0
     while trials < max_trials:
-        n_forced, forced, n_ahead = 0, _F, 0
+        n_forced, forced, n_ahead, n_forced2, forced2 = 0, _F, 0, 0, _F
         if st.partial and trials > 0:
             if from_first:
                 t = first_t
@@ -558,6 +562,8 @@ def _run(s0, fm, im, st, rng, out):
                 n_forced = aims[trials - 1, 1]
                 forced = _L if aims[trials - 1, 2] == 0 else _R
                 n_ahead = aims[trials - 1, 3]
+                n_forced2 = aims[trials - 1, 4]
+                forced2 = _L if aims[trials - 1, 5] == 0 else _R
                 turn = _F if j == 0 else forced            # the restarts after the aimed ones start afresh
             else:
                 stage = (j - 1) // 2                       # the schedule's pair of restarts
@@ -592,10 +598,15 @@ def _run(s0, fm, im, st, rng, out):
             n_fm += 1
             if end != _RUNNING:
                 break
-        for _ in range(n_ahead):                           # an aimed restart's steps toward its opening
+        for _ in range(n_ahead):                           # an aimed restart's steps to its opening's gate
             if end != _RUNNING or t >= max_steps:
                 break
             t, n_l, n_r, end = _append(states, moves, t, n, _F, fm, n_l, n_r, cr)
+            n_fm += 1
+        for _ in range(n_forced2):                         # ... and its turn there onto the opening
+            if end != _RUNNING or t >= max_steps:
+                break
+            t, n_l, n_r, end = _append(states, moves, t, n, forced2, fm, n_l, n_r, cr)
             n_fm += 1
         while end == _RUNNING and t < max_steps:
             if n_im >= max_im:                             # paper Sect. 4.1.2: stop after 300

@@ -174,26 +174,58 @@ LEFT = [(0.5, 1.0), (1.0, 1.0), (1.4, 1.0), (2.5, 1.0), (3.0, 1.0)]
 U = LEFT + [(a, -1.0) for a in (0.5, 1.0, 1.5, 2.0, 2.5, 3.0)] + [(3.3, 0.6), (3.3, 0.0), (3.3, -0.6)]
 
 
+AIM_GEOM = np.array([0.2, 0.0, 1571.0, 0.077, 13.7, 0.7, 20.0, 10.0])   # radius, w offset, pan, step, turn, gap, limits
+
+
 def test_aimed_restart_branches_where_the_first_trial_sees_the_opening_and_turns_toward_it():
     s0 = state(U)
     first = parse_moves("F" * 36)                           # straight up the middle, 2.76 m
-    geom = np.array([0.2, 0.0, 1571.0, 0.077, 13.7, 0.7])
-    out = np.zeros((4, 4), np.int64)
-    n = aim_restarts(first, len(first), s0, geom, out)
+    out = np.zeros((4, 6), np.int64)
+    n = aim_restarts(first, len(first), s0, AIM_GEOM, out)
     assert n == 2                                           # one opening; the mouth and the walls' gaps are none
-    k, r, side, ahead = out[1]                              # the second row: the same opening, driving toward it
-    assert tuple(out[0]) == (k, r, side, 0)                 # the first: turned toward it, the IM goes on
-    assert side == 0                                        # left
+    k, r, side, ahead, r2, _ = out[0]                       # the first row: turned toward it, the IM goes on
+    assert (side, ahead, r2) == (0, 0, 0)                   # left, no steps, no second turn
     # the nearest pose within the first two thirds (k <= 24, 1.85 m) whose line to the opening is clear: the
     # target is its midpoint (1.95 m, 1.0 m) pushed 0.2 m outward (1.95, 1.2); from (0.077 k, 0) it bears
     # atan2(1.2, 1.95 - 0.077 k), rounded to 13.7 deg steps
     assert k == 24
     bear = math.degrees(math.atan2(1.2, 1.95 - 0.077 * 24))
     assert r == int(math.floor(bear / 13.7 + 0.5)) == 6
-    # then straight on to 0.5 m before the opening's midpoint: 1.005 m from the pose, 0.505 m / 0.077 = 6.6 steps
-    assert ahead == round((math.hypot(1.95 - 0.077 * 24, 1.0) - 0.5) / 0.077) == 7
+    # the second row: the same opening through its gate, 0.6 m inside its midpoint along its normal (1.95, 0.4);
+    # the nearest pose is again k = 24 (1.848, 0), 0.41 m from the gate: turn toward it, drive there, then turn
+    # onto the opening's outward normal (90 deg, the left wall's)
+    k, r, side, ahead, r2, side2 = out[1]
+    assert (k, side) == (24, 0)
+    bear = math.degrees(math.atan2(0.4, 1.95 - 0.077 * 24))
+    assert r == int(math.floor(bear / 13.7 + 0.5)) == 6
+    assert ahead == round(math.hypot(0.4, 1.95 - 0.077 * 24) / 0.077) == 5
+    assert r2 == round((90.0 - 6 * 13.7) / 13.7) == 1 and side2 == 0
     # a gap narrower than the least opening is none
-    assert aim_restarts(first, len(first), s0, np.array([0.2, 0.0, 1571.0, 0.077, 13.7, 0.75]), out) == 0
+    narrow = AIM_GEOM.copy()
+    narrow[5] = 0.75
+    assert aim_restarts(first, len(first), s0, narrow, out) == 0
+
+
+def test_aimed_restarts_branch_only_where_the_turn_limits_leave_room_for_the_turns():
+    s0 = state(U)
+    first = parse_moves("LR" * 5 + "F" * 40)                # 10 turns on the spot, then straight up the middle
+    out = np.zeros((4, 6), np.int64)
+    assert aim_restarts(first, len(first), s0, AIM_GEOM, out) == 2
+    # with room for 20 turns the nearest pose is the last of the first two thirds (k = 33, 1.77 m up)
+    assert out[0, 0] == 33 and 10 + out[0, 1] <= 20
+    tight = AIM_GEOM.copy()
+    tight[6] = 15.0                                         # 15 turns: after the 10 on the spot 5 are left
+    n = aim_restarts(first, len(first), s0, tight, out)
+    # so the first row branches at the nearest pose from which 5 rotations turn toward the target (1.95, 1.2):
+    # its bearing below 5.5 x 13.7 = 75.35 deg, i.e. 1.95 - x > 1.2 / tan(75.35 deg) = 0.314 m: x = 0.077 k' < 1.636,
+    # k' = 21 steps up the middle (k = 31), not the nearest pose (k = 33: 81.5 deg, 6 rotations)
+    assert n >= 1
+    assert tuple(out[0, :2]) == (31, 5)
+    for k, r, _, _, r2, _ in out[:n]:
+        turns_before = sum(1 for m in first[:k] if m != 0)
+        assert turns_before + r + r2 <= 15
+    tight[7] = 0.0                                          # no left-right imbalance allowed: no turn at all
+    assert aim_restarts(first, len(first), s0, tight, out) == 0
 
 
 @pytest.mark.parametrize("run", [pta.simulate.simulate_run, pta.simulate_fast.simulate_run_fast])
@@ -209,10 +241,11 @@ def test_the_first_restarts_are_the_aimed_ones_then_the_schedule(run):
     # the aimed restart: the first trial is 36 F + 11 L (47 moves, k <= 31), so the nearest pose to the target
     # (1.95 m ahead) is k = 25 (1.925 m), from which it bears atan2(1.2, 0.025) = 88.8 deg: 6 rotations
     assert len(first) == 47 and seqs[1].startswith("F" * 25 + "L" * 6) and seqs[1][31] == "L"   # then the IM
-    # the opening again, with steps toward it (the criterion's default step 0.0767 m: 1.0005 m from the pose at
-    # 1.9175 m to its midpoint, less 0.5 m: 6.5 steps, 7), then the IM
-    assert round((math.hypot(1.95 - 0.0767 * 25, 1.0) - 0.5) / 0.0767) == 7
-    assert seqs[2].startswith("F" * 25 + "L" * 6 + "F" * 7) and seqs[2][38] == "L"
+    # the opening again, through its gate (1.95, 0.4): from the same pose (0.4013 m away with the criterion's
+    # default step 0.0767 m: 5.2 steps, 5) it bears 85.4 deg (6 rotations), then 1 more onto the normal; the IM
+    assert round(math.hypot(1.95 - 0.0767 * 25, 0.4) / 0.0767) == 5
+    assert round(math.degrees(math.atan2(0.4, 1.95 - 0.0767 * 25)) / 13.7) == 6
+    assert seqs[2].startswith("F" * 25 + "L" * 6 + "F" * 5 + "L") and seqs[2][37] == "L"
     k = min(int(0.5 * (2 * len(first) // 3 + 1)), 2 * len(first) // 3)
     assert seqs[3][:k] == first[:k] and seqs[3][k:k + 3] in ("LLL", "RRR")   # then the schedule, side drawn
     off = run(s0, GEO, ScriptIM("F" * 36 + "L", "L"), Condition.parse("DET/NONE/PARTIAL"), np.random.default_rng(0),
@@ -245,7 +278,7 @@ def test_reference_and_twin_agree_with_the_mouth_the_approach_and_the_aims_on_th
             seen["inside"] += perceived_mouth(s0).offset_m < 0
             seen["retreat"] += any(t.end == TrialEnd.RETREAT for t in a.trial_results)
             seen["met"] += a.label == "corridor"
-            out = np.zeros((4, 4), np.int64)
+            out = np.zeros((4, 6), np.int64)
             first = np.asarray(parse_moves(a.trial_results[0].sequence), np.int64)
             n = aim_restarts(first, len(first), s0, pta.simulate.aim_geometry(GEO, crit, Limits()), out)
             driven = out[:n, 3] > 0                         # (without an approach: the aims are the run's own)
