@@ -601,6 +601,7 @@ AIM_PUSH_M = 0.2        # an opening's target: its midpoint, this far outward (a
 AIM_CLEAR_M = 0.45      # a branch pose "sees" an opening when no obstacle centre lies this close to the line to it
 AIM_MAX_ROT = 12        # rotations an aimed restart may make (12 x 13.7 = 164 deg)
 AIM_GATE_M = 0.6        # a second aimed restart drives to this far before an opening's midpoint, faces it, then the IM
+AIM_GATE_CLEAR_M = 0.05  # ... along a drive that passes every obstacle this much farther than the tactile FM's contact
 
 
 def aim_restarts(moves, n_moves, s0, geom, out):
@@ -639,6 +640,7 @@ def aim_restarts(moves, n_moves, s0, geom, out):
     if n < 3 or out.shape[0] == 0:
         return 0
     kk = pan_w / (2.0 * math.pi)
+    contact = radius / math.sin(min(max((geom[8] - w_off) / (2.0 * kk), 1e-6), math.pi / 2))   # w = w_max
     px = np.empty(n)
     py = np.empty(n)
     for i in range(n):
@@ -704,7 +706,8 @@ def aim_restarts(moves, n_moves, s0, geom, out):
     rank = np.argsort(gaps[:m], kind="mergesort")    # widest first
     gate_x = np.zeros(out.shape[0])
     gate_y = np.zeros(out.shape[0])
-    gate_h = np.zeros(out.shape[0])
+    gate_tx = np.zeros(out.shape[0])
+    gate_ty = np.zeros(out.shape[0])
     filled = 0
     for o in range(m):
         if filled >= out.shape[0]:
@@ -763,7 +766,8 @@ def aim_restarts(moves, n_moves, s0, geom, out):
             out[filled, 5] = 0
             gate_x[filled] = mx - AIM_GATE_M * nx
             gate_y[filled] = my - AIM_GATE_M * ny
-            gate_h[filled] = math.degrees(math.atan2(ny, nx))
+            gate_tx[filled] = tx
+            gate_ty[filled] = ty
             filled += 1
     turned = filled
     for o in range(turned):                          # then each again, through its gate, while rows are left
@@ -772,7 +776,7 @@ def aim_restarts(moves, n_moves, s0, geom, out):
         gx = gate_x[o]
         gy = gate_y[o]
         best_blocked = 2
-        best_dist = 0.0
+        best_dist = math.inf
         best_k = -1
         best_r = 0
         best_side = 0
@@ -788,7 +792,9 @@ def aim_restarts(moves, n_moves, s0, geom, out):
             r = int(math.floor(abs(bear) / turn + 0.5))
             h1 = head[k] + (r * turn if bear > 0.0 else -r * turn)
             f = int(math.floor(dist / step + 0.5))
-            bear2 = gate_h[o] - h1
+            dx = f * step * math.cos(math.radians(h1))          # the drive as made: whole rotations and steps
+            dy = f * step * math.sin(math.radians(h1))
+            bear2 = math.degrees(math.atan2(gate_ty[o] - pos_y[k] - dy, gate_tx[o] - pos_x[k] - dx)) - h1
             bear2 -= 360.0 * math.floor((bear2 + 180.0) / 360.0)
             r2 = int(math.floor(abs(bear2) / turn + 0.5))
             if r > AIM_MAX_ROT or r2 > AIM_MAX_ROT or f == 0:
@@ -797,11 +803,11 @@ def aim_restarts(moves, n_moves, s0, geom, out):
             if (n_turns[k] + r + r2 > max_turns or abs(h1n) > max_imb
                     or abs(h1n + (r2 if bear2 > 0.0 else -r2)) > max_imb):
                 continue
-            l2 = vx * vx + vy * vy
+            l2 = dx * dx + dy * dy
             blocked = 0
             for i in range(n):
-                t = min(max(((px[i] - pos_x[k]) * vx + (py[i] - pos_y[k]) * vy) / l2, 0.0), 1.0)
-                if math.hypot(pos_x[k] + t * vx - px[i], pos_y[k] + t * vy - py[i]) < AIM_CLEAR_M:
+                t = min(max(((px[i] - pos_x[k]) * dx + (py[i] - pos_y[k]) * dy) / l2, 0.0), 1.0)
+                if math.hypot(pos_x[k] + t * dx - px[i], pos_y[k] + t * dy - py[i]) < contact + AIM_GATE_CLEAR_M:
                     blocked = 1
                     break
             if blocked < best_blocked or (blocked == best_blocked and dist < best_dist):
@@ -828,11 +834,11 @@ def aim_restarts(moves, n_moves, s0, geom, out):
 def aim_geometry(fm: ForwardModel, criterion: "CorridorCriterion", limits: "Limits") -> np.ndarray:
     """The ``geom`` array of :func:`aim_restarts`: the FM's obstacle radius and width offset (a
     PaperFM: 0.20 m, 0), the panorama width, the dead reckoning's step and turn, the least opening,
-    the criterion's turn limits."""
+    the criterion's turn limits, the tactile FM's threshold."""
     p = fm.params
     return np.array([getattr(p, "radius_m", 0.2), getattr(p, "w_offset", 0.0), float(fm.pan_w),
                      float(criterion.step_m), float(criterion.turn_deg), float(limits.partial_aim_gap_m),
-                     float(criterion.max_turns), float(criterion.max_turn_imbalance)], np.float64)
+                     float(criterion.max_turns), float(criterion.max_turn_imbalance), float(limits.w_max)], np.float64)
 
 
 # --------------------------------------------------------------------------- the reference

@@ -174,7 +174,8 @@ LEFT = [(0.5, 1.0), (1.0, 1.0), (1.4, 1.0), (2.5, 1.0), (3.0, 1.0)]
 U = LEFT + [(a, -1.0) for a in (0.5, 1.0, 1.5, 2.0, 2.5, 3.0)] + [(3.3, 0.6), (3.3, 0.0), (3.3, -0.6)]
 
 
-AIM_GEOM = np.array([0.2, 0.0, 1571.0, 0.077, 13.7, 0.7, 20.0, 10.0])   # radius, w offset, pan, step, turn, gap, limits
+# radius, w offset, pan, step, turn, least gap, turn limits, tactile threshold (215 px: contact at 0.48 m)
+AIM_GEOM = np.array([0.2, 0.0, 1571.0, 0.077, 13.7, 0.7, 20.0, 10.0, 215.0])
 
 
 def test_aimed_restart_branches_where_the_first_trial_sees_the_opening_and_turns_toward_it():
@@ -193,13 +194,16 @@ def test_aimed_restart_branches_where_the_first_trial_sees_the_opening_and_turns
     assert r == int(math.floor(bear / 13.7 + 0.5)) == 6
     # the second row: the same opening through its gate, 0.6 m inside its midpoint along its normal (1.95, 0.4);
     # the nearest pose is again k = 24 (1.848, 0), 0.41 m from the gate: turn toward it, drive there, then turn
-    # onto the opening's outward normal (90 deg, the left wall's)
-    k, r, side, ahead, r2, side2 = out[1]
+    # toward the target from where the whole rotations and steps end
+    k, r, side, ahead, r2, _ = out[1]
     assert (k, side) == (24, 0)
     bear = math.degrees(math.atan2(0.4, 1.95 - 0.077 * 24))
     assert r == int(math.floor(bear / 13.7 + 0.5)) == 6
     assert ahead == round(math.hypot(0.4, 1.95 - 0.077 * 24) / 0.077) == 5
-    assert r2 == round((90.0 - 6 * 13.7) / 13.7) == 1 and side2 == 0
+    # 6 x 13.7 = 82.2 deg, 5 x 0.077 m: the drive ends at (1.900, 0.381); the target (1.95, 1.2) bears 86.5 deg
+    # from there, 4.3 deg more: no rotation (the normal, 90 deg, would take one)
+    end = (0.077 * 24 + 5 * 0.077 * math.cos(math.radians(82.2)), 5 * 0.077 * math.sin(math.radians(82.2)))
+    assert round((math.degrees(math.atan2(1.2 - end[1], 1.95 - end[0])) - 82.2) / 13.7) == 0 == r2
     # a gap narrower than the least opening is none
     narrow = AIM_GEOM.copy()
     narrow[5] = 0.75
@@ -242,7 +246,8 @@ def test_the_first_restarts_are_the_aimed_ones_then_the_schedule(run):
     # (1.95 m ahead) is k = 25 (1.925 m), from which it bears atan2(1.2, 0.025) = 88.8 deg: 6 rotations
     assert len(first) == 47 and seqs[1].startswith("F" * 25 + "L" * 6) and seqs[1][31] == "L"   # then the IM
     # the opening again, through its gate (1.95, 0.4): from the same pose (0.4013 m away with the criterion's
-    # default step 0.0767 m: 5.2 steps, 5) it bears 85.4 deg (6 rotations), then 1 more onto the normal; the IM
+    # default step 0.0767 m: 5.2 steps, 5) it bears 85.4 deg (6 rotations: 82.2 deg); the drive ends at
+    # (1.970, 0.380), from where the target (1.95, 1.2) bears 91.4 deg: 1 more rotation; then the IM
     assert round(math.hypot(1.95 - 0.0767 * 25, 0.4) / 0.0767) == 5
     assert round(math.degrees(math.atan2(0.4, 1.95 - 0.0767 * 25)) / 13.7) == 6
     assert seqs[2].startswith("F" * 25 + "L" * 6 + "F" * 5 + "L") and seqs[2][37] == "L"
@@ -298,14 +303,58 @@ def test_the_twin_measures_a_retreat_from_the_mouth_line_as_the_reference_does(m
         cases.append((state([((a - shift) * c + l * s, -(a - shift) * s + l * c) for a, l in pts]),
                       int(rng.integers(1 << 30))))
     cond = Condition.parse("RANDOM/FORWARD/PARTIAL")
-    new = [pta.simulate.simulate_run(s0, GEO, im, cond, np.random.default_rng(seed)) for s0, seed in cases]
-    fast = [pta.simulate_fast.simulate_run_fast(s0, GEO, im, cond, np.random.default_rng(seed)) for s0, seed in cases]
+    crit, lim = CorridorCriterion(), Limits(max_trials=30)      # the paper's 30 trials: more room for a retreat
+    new = [pta.simulate.simulate_run(s0, GEO, im, cond, np.random.default_rng(seed), crit, lim) for s0, seed in cases]
+    fast = [pta.simulate_fast.simulate_run_fast(s0, GEO, im, cond, np.random.default_rng(seed), crit, lim)
+            for s0, seed in cases]
     mouth_of = pta.simulate.mouth_of
 
     def from_start(*args):
         m = mouth_of(*args)
         return m if m.offset_m >= 0 else pta.simulate.Mouth(0.0, m.axis_deg)
     monkeypatch.setattr(pta.simulate, "mouth_of", from_start)
-    old = [pta.simulate.simulate_run(s0, GEO, im, cond, np.random.default_rng(seed)) for s0, seed in cases]
+    old = [pta.simulate.simulate_run(s0, GEO, im, cond, np.random.default_rng(seed), crit, lim) for s0, seed in cases]
     assert sum(a != b for a, b in zip(new, old)) >= 3                 # the rule matters in these cases
     assert fast == new
+
+
+def _drive(first, k, r, side, ahead, step=0.077, turn=13.7):
+    """The points of a gate restart's drive, replayed by hand: the pose after first[:k], r rotations, the steps."""
+    x = y = h = 0.0
+    for m in first[:k]:
+        if m == 0:
+            x, y = x + step * math.cos(math.radians(h)), y + step * math.sin(math.radians(h))
+        else:
+            h += turn if m == 1 else -turn
+    h += turn * r * (1 if side == 0 else -1)
+    return np.array([(x + j * step * math.cos(math.radians(h)), y + j * step * math.sin(math.radians(h)))
+                     for j in range(ahead + 1)])
+
+
+def _clearance(points, obstacles):
+    return min(math.hypot(px - ox, py - oy) for px, py in points for ox, oy in obstacles)
+
+
+def test_a_gate_restart_prefers_a_drive_whose_whole_steps_pass_every_obstacle_clear_of_contact():
+    # the first trial heads 27.4 deg left, toward the left wall's obstacle at (1.4, 1.0): the pose nearest the gate
+    # (1.95, 0.4) lies close by that obstacle, and the drive from it passes within contact (0.48 m, the tactile
+    # threshold's 215 px) + 0.05 m of it; the gate restart branches from a pose whose drive passes clear instead
+    s0 = state(U)
+    first = parse_moves("LL" + "F" * 40)
+    out = np.zeros((4, 6), np.int64)
+    assert aim_restarts(first, len(first), s0, AIM_GEOM, out) == 2
+    k, r, side, ahead, _, _ = out[1]
+    assert _clearance(_drive(first, k, r, side, ahead), U) >= 0.48 + 0.05 - 1e-3
+    poses = [_drive(first, j, 0, 0, 0)[0] for j in range(2 * len(first) // 3 + 1)]
+    near = int(np.argmin([math.hypot(1.95 - x, 0.4 - y) for x, y in poses]))
+    head = 2 * 13.7 if near >= 2 else near * 13.7
+    bear = math.degrees(math.atan2(0.4 - poses[near][1], 1.95 - poses[near][0])) - head
+    r_near = round(abs(bear) / 13.7)
+    f_near = round(math.hypot(1.95 - poses[near][0], 0.4 - poses[near][1]) / 0.077)
+    assert _clearance(_drive(first, near, r_near, 0 if bear > 0 else 1, f_near), U) < 0.48 + 0.05
+    assert k != near
+    # where no drive passes clear (contact at 1.67 m: a threshold of 60 px), the nearest pose is taken all the same
+    blind = AIM_GEOM.copy()
+    blind[8] = 60.0
+    assert aim_restarts(parse_moves("F" * 36), 36, s0, blind, out) == 2
+    assert out[1, 0] == 24 and out[1, 3] == 5

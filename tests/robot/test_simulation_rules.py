@@ -116,8 +116,12 @@ def test_a_corridor_placed_before_its_mouth_is_found_by_imagining_the_drive_to_t
     pre = format_moves(app.moves)
     assert pre[0] == "L" and 8 <= pre.count("F") <= 10 and pre == "L" + "F" * pre.count("F")
     assert all(t.sequence.startswith(pre) for r in runs for t in r.trial_results)
+    # without the approach the aimed restarts' gates find it too, but only after the first trial and the turned
+    # restart have failed; without them either it is a dead end
     off = replace(sim, criterion=replace(sim.criterion, approach_mouth_m=None))
-    assert sum(off.run(st.s0, np.random.default_rng(s)).label == "dead_end" for s in range(3)) >= 2
+    assert min(off.run(st.s0, np.random.default_rng(s)).trials for s in range(3)) > max(r.trials for r in runs)
+    blind = replace(off, limits=replace(off.limits, partial_aim=0))
+    assert sum(blind.run(st.s0, np.random.default_rng(s)).label == "dead_end" for s in range(3)) >= 2
 
 
 @pytest.mark.parametrize("frame_seed", [1, 2])
