@@ -205,7 +205,7 @@ supervisor:  # the supervisor (run)
   birdseye_px_per_m: 120.0  # scale of the run's bird's-eye picture
 simulate:  # internal simulation and the experiment
   condition: DET/FORWARD-CONTINUE/PARTIAL  # task condition IM/ANTI-OSCILLATION/RESTART (paper Sect. 4.1): IM DET, PROB, RANDOM; NONE, CONTINUE, FORWARD, FORWARD-CONTINUE; FULL, PARTIAL
-  max_trials: 30  # simulation trials per run (paper Sect. 3.4: 30)
+  max_trials: 13  # simulation trials per run (paper Sect. 3.4: 30; 13: the first trial, up to 4 aimed restarts and the schedule's 8, after which drawn restarts found a passage in 0.2-0.5 % of corridors; docs/method.md)
   max_steps: 90  # moves a trial may take (paper Sect. 3.4: 60, the paper's criterion: surviving them is a corridor; with the through criterion the room to get past a deep arrangement)
   max_im_invocations: 300  # IM invocations after which a trial stops (paper Sect. 4.1.2: 300)
   collision_veto: true  # a forward move the FMs predict to collide is replaced by a turn (the last turn's direction, else the one the IM prefers) instead of ending the trial (false: the paper); pta/simulate.py, docs/method.md 'Collision veto'

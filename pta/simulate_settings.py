@@ -79,7 +79,9 @@ class Setting:
 
 SETTINGS: tuple[Setting, ...] = (
     # ------------------------------------------------------------------ limits (pta.simulate.Limits)
-    Setting("max_trials", int, 30, "simulation trials per run (paper Sect. 3.4: 30)", LIMITS, lo=1, hi=10000),
+    Setting("max_trials", int, 13, "simulation trials per run (paper Sect. 3.4: 30; 13: the first trial, up to 4 aimed "
+            "restarts and the schedule's 8, after which drawn restarts found a passage in 0.2-0.5 % of corridors; "
+            "docs/method.md)", LIMITS, lo=1, hi=10000),
     Setting("max_steps", int, 90, "moves a trial may take (paper Sect. 3.4: 60, the paper's criterion: surviving "
             "them is a corridor; with the through criterion the room to get past a deep arrangement)", LIMITS,
             lo=1, hi=10000),

@@ -34,7 +34,7 @@ def test_table_defaults_are_config_yamls_values_read_independently():
     assert {k: getattr(lim, k) for k in want_lim if k not in ("partial_from", "partial_turns")} == {
         k: v for k, v in want_lim.items() if k not in ("partial_from", "partial_turns")}
     assert (lim.partial_from.value, lim.partial_turns.value) == (want_lim["partial_from"], want_lim["partial_turns"])
-    assert (lim.max_trials, lim.max_steps, lim.max_im_invocations) == (30, 90, 300)    # config.yaml, by eye
+    assert (lim.max_trials, lim.max_steps, lim.max_im_invocations) == (13, 90, 300)    # config.yaml, by eye
 
 
 def test_the_paper_profile_carries_the_papers_values_as_printed():
