@@ -197,8 +197,8 @@ supervisor:  # the supervisor (run)
   fault_backoff_max_s: 10.0  # longest wait between retries (the back-off doubles up to it)
   max_faults: 0  # give up (exit 1, systemd restarts) after this many faults in a row (0 = never)
   reconnect_wait_s: 5.0  # CONNECTING: wait this long for the driver's link to come up before counting a fault
-  record: false  # save each cycle's raw frame, obstacles, label and moves under the data folder (make run: on)
-  record_max_mb: 500.0  # recordings are rotated under this cap: the oldest frames and cycle logs are deleted once the record folder holds more, MB
+  record: false  # record each cycle's raw frame, odometry, segments, decision and executed moves as MCAP under the data folder, record/rec-NNNNNN.mcap (make run: on)
+  record_max_mb: 500.0  # recordings are rotated under this cap: a new file at a tenth of it (at most 100 MB), the oldest whole files deleted once the record folder would hold more, MB
   data_dir: runs  # data folder when run has no --out and systemd gives no $STATE_DIRECTORY (relative to the working directory)
   sim_link: pty  # how run reaches a sim:// robot: pty = the simulated Pioneer on a real pseudo-terminal through pyserial and the driver, inprocess = the sim:// URL
   sim_time_scale: 4.0  # sim.time_scale of a run in the simulated world

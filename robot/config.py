@@ -442,10 +442,11 @@ class SupervisorConfig:
                          lo=0, hi=1000000)
     reconnect_wait_s: float = _f(5.0, "CONNECTING: wait this long for the driver's link to come up before "
                                       "counting a fault", lo=0.1, hi=600.0)
-    record: bool = _f(False, "save each cycle's raw frame, obstacles, label and moves under the data folder "
-                             "(make run: on)")
-    record_max_mb: float = _f(500.0, "recordings are rotated under this cap: the oldest frames and cycle logs "
-                                     "are deleted once the record folder holds more, MB", lo=0.1, hi=1e6)
+    record: bool = _f(False, "record each cycle's raw frame, odometry, segments, decision and executed moves "
+                             "as MCAP under the data folder, record/rec-NNNNNN.mcap (make run: on)")
+    record_max_mb: float = _f(500.0, "recordings are rotated under this cap: a new file at a tenth of it (at most "
+                                     "100 MB), the oldest whole files deleted once the record folder would hold "
+                                     "more, MB", lo=0.1, hi=1e6)
     data_dir: str = _f("runs", "data folder when run has no --out and systemd gives no $STATE_DIRECTORY "
                                "(relative to the working directory)")
     sim_link: str = _f("pty", "how run reaches a sim:// robot: pty = the simulated Pioneer on a real "

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 import yaml
 
+from tests.helpers.recorded import recorded_decisions
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -67,8 +69,9 @@ class CorridorRun:
         return json.loads(self.stdout.strip().splitlines()[-1])
 
     def records(self) -> list[dict]:
-        """record/cycles.jsonl: one line per cycle, its label and the moves so far."""
-        return [json.loads(line) for line in (self.out / "record/cycles.jsonl").read_text().splitlines()]
+        """The recording's decisions (record/rec-*.mcap, read by the mcap package alone): one per cycle,
+        its label and its executed moves."""
+        return recorded_decisions(self.out)
 
 
 @pytest.fixture(scope="session")

@@ -49,8 +49,9 @@ def test_run_drives_the_simulated_pioneer_with_the_supervisor(corridor_run):
     # tests/conftest.py, until through), its first 3 cycles judged by the world
     assert corridor_run.returncode == 0, corridor_run.stderr[-2000:]
     s = corridor_run.summary
-    third = corridor_run.records()[2]
-    assert third["cycle"] == 3 and len(third["moves"]) == 15 and s["moves"].startswith(third["moves"])
+    recs = corridor_run.records()
+    so_far = "".join(r["executed"] for r in recs[:3])             # the moves of the first 3 cycles
+    assert recs[2]["cycle"] == 3 and len(so_far) == 15 and s["moves"].startswith(so_far)
     assert s["labels"][:3] == ["corridor"] * 3 and s["collided"] is False
     # the true pose moved 0.77 of the odometry: 15 steps of 100 mm -> about 1.16 m ahead
     assert s["true_path"][15][1] == pytest.approx(15 * 0.077, abs=0.1)

@@ -85,5 +85,5 @@ def test_run_writes_nothing_into_a_read_only_project_tree(open_tmp):
     assert f"robot from {tree}/robot/__init__.py" in p.stderr      # the read-only copy ran, not the checkout
     assert "affordances: {'corridor': 1}" in p.stdout
     assert _listing(tree) == before                          # nothing written, nothing touched
-    assert (out / "record/frame-000001.png").is_file()       # what it writes goes to --out
+    assert (out / "record/rec-000001.mcap").is_file()        # what it writes goes to --out
     assert any((cache / "numba").rglob("*.nbi"))             # numba's cache went to NUMBA_CACHE_DIR

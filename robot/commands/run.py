@@ -71,6 +71,15 @@ def data_folder(args, cfg) -> Path:
     return out
 
 
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("pta-robot")
+    except PackageNotFoundError:
+        return "(not installed)"
+
+
 def _logging() -> None:
     root = logging.getLogger()
     if not root.handlers:
@@ -113,7 +122,14 @@ def run(args, cfg) -> int:
             connect = lambda: open_robot(cfg)      # noqa: E731
             camera = lambda: open_camera(cfg)      # noqa: E731
         simulation = supervisor_simulation(cfg)
-        recorder = Recorder(out, cfg.supervisor.record_max_mb) if cfg.supervisor.record else None
+        recorder = None
+        if cfg.supervisor.record:
+            meta = {"software": f"pta-robot {_version()}", "robot_port": cfg.robot.port,
+                    "step_mm": cfg.robot.step_mm, "turn_deg": cfg.robot.turn_deg,
+                    "frame_size": f"{cfg.camera.width}x{cfg.camera.height}", "pan_w": cfg.perception.pan_w}
+            if simulated:
+                meta["arrangement"] = link.world.arrangement.name
+            recorder = Recorder(out, cfg.supervisor.record_max_mb, meta=meta)
         sup = Supervisor(cfg, connect, camera, simulation, Perception(cfg), np.random.default_rng(args.seed),
                          cycles=cycles, referee=link, signals=signals, recorder=recorder)
         signals.on_request = sup.interrupt
@@ -124,6 +140,9 @@ def run(args, cfg) -> int:
             print(f"live view: {live.url}  (open it in a browser)", flush=True)
         record = sup.run()
         summ = summary(record, link)
+        summ["recording"] = None if recorder is None else {
+            "files": [str(f) for f in recorder.files], "frames": recorder.frames,
+            "frames_skipped": recorder.skipped, "files_deleted": recorder.deleted}
         if link is not None:
             from robot.supervisor.birdseye import save_run_picture
 
@@ -148,6 +167,11 @@ def run(args, cfg) -> int:
     if summ["collided"] is not None:
         print(f"collided: {summ['collided']}; through: {summ['through']} (the simulated world's ground truth)")
         print(f"bird's-eye picture: {summ['birdseye']}")
+    if summ["recording"] is not None:
+        r = summ["recording"]
+        print(f"recording: {', '.join(r['files']) or 'nothing written'} ({r['frames']} frame(s)"
+              + (f", {r['frames_skipped']} left out" if r["frames_skipped"] else "")
+              + (f"; stopped: {summ['recording_stopped']}" if summ["recording_stopped"] else "") + ")")
     print(f"peak memory (RSS): {summ['peak_rss_mb']:.0f} MB")
     if args.json:
         print(json.dumps(summ), flush=True)

@@ -55,20 +55,26 @@ def read_image(path: str | Path) -> np.ndarray:
         data = path.read_bytes()
     except OSError as err:
         raise BadInputError(f"{path}: cannot read the image ({err.strerror or err})") from err
+    return decode_image(data, str(path))
+
+
+def decode_image(data: bytes, where: str) -> np.ndarray:
+    """Encoded image bytes (a file's, a recorded frame's) as an (H, W, 3) uint8 BGR array;
+    BadInputError naming ``where`` if they are not an 8-bit colour image."""
     problem = (png_problem(data) if data.startswith(PNG_SIGNATURE) else
                jpeg_problem(data) if data.startswith(JPEG_START) else None)
     if problem:
-        raise BadInputError(f"{path}: {problem}")
+        raise BadInputError(f"{where}: {problem}")
     try:
         img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED) if data else None
     except cv2.error as err:
-        raise BadInputError(f"{path}: not a readable image (PNG, JPEG, BMP, ...)") from err
+        raise BadInputError(f"{where}: not a readable image (PNG, JPEG, BMP, ...)") from err
     if img is None:
-        raise BadInputError(f"{path}: not a readable image (PNG, JPEG, BMP, ...)")
+        raise BadInputError(f"{where}: not a readable image (PNG, JPEG, BMP, ...)")
     if img.dtype != np.uint8:
-        raise BadInputError(f"{path}: {img.dtype} pixels; a camera frame has 8 bits per channel")
+        raise BadInputError(f"{where}: {img.dtype} pixels; a camera frame has 8 bits per channel")
     if img.ndim == 2 or img.shape[2] == 1:
-        raise BadInputError(f"{path}: a grey-scale image (one channel); a camera frame is colour")
+        raise BadInputError(f"{where}: a grey-scale image (one channel); a camera frame is colour")
     if img.shape[2] == 4:
         img = cv2.cvtColor(img, cv2.COLOR_BGRA2BGR)
     return img

@@ -52,6 +52,7 @@ from robot.sdnotify import notify as sd_notify
 from robot.snapshot import CycleSnapshot
 from robot.supervisor.frames import fresh_frame
 from robot.supervisor.policy import DrivePolicy
+from robot.supervisor.recorder import Item, RecordingError, pose_of, segments_of
 from robot.supervisor.states import Machine, State
 
 log = logging.getLogger("robot.supervisor")
@@ -153,6 +154,11 @@ class Supervisor:
         self._result = None
         self._plan = None
         self._label = None
+        self._frame_t_ns = 0                          # the frame's wall-clock time, ns (recordings)
+        self._frame_pose = None                       # the odometry when it was taken (recordings)
+        self._frame_true = None                       # the simulated world's true pose then, or None
+        self._cycle_moves: list = []                  # this cycle's executed moves, for the recording
+        self._sim_stats: dict = {}                    # this cycle's runs, trials, FM invocations (recording)
         crit = simulation.criterion
         fmp = getattr(getattr(simulation, "fm", None), "params", None)
         radius = float(getattr(fmp, "radius_m", cfg.world.obstacle_diameter_m / 2.0))
@@ -273,6 +279,9 @@ class Supervisor:
                               f"makes every frame differ)")
         self._last_frame_key = key
         self._frame = frame
+        if self.recorder is not None:
+            self._frame_t_ns, self._frame_pose, self._frame_true = time.time_ns(), self._odometry(), self._true_pose()
+        self._cycle_moves = []
         self._timings["capture"] = (time.monotonic() - t0) * 1000
         return "frame", f"frame at {ts:.3f}, {dropped} stale dropped"
 
@@ -346,6 +355,7 @@ class Supervisor:
         self._timings["simulate"] = (time.monotonic() - t0) * 1000
         trials = sum(r.trials for r in runs)
         fm = sum(r.fm_invocations for r in runs)
+        self._sim_stats = {"runs": len(runs), "trials": int(trials), "fm_invocations": int(fm)}
         shown = self._result                                   # the run the plan (and the live view) draws on
         return "simulated", (f"{plan.label}: {plan.ways_on} of {len(runs)} run(s) found a way on "
                              f"({trials} trial(s), {fm} FM invocations in all); plan {plan.kind} "
@@ -372,6 +382,8 @@ class Supervisor:
                          len(done) * float(self.simulation.criterion.turn_deg))
             if done or not plan:
                 self._publish()
+            elif self._cycle_moves:                   # the first move broke off: recorded all the same
+                self._record(False)
         self.record.cycles = self._cycle
         self._in_a_row = 0
         self._backoff = self.sup.fault_backoff_initial_s
@@ -383,13 +395,20 @@ class Supervisor:
     def _execute(self, m: str) -> None:
         robot = self.conn.robot
         rc = self.cfg.robot
+        commanded = rc.step_mm if m == "F" else rc.turn_deg if m == "L" else -rc.turn_deg
+        st = None
         try:
             if m == "F":
                 st = robot.move(rc.step_mm)
             else:
-                st = robot.turn(rc.turn_deg if m == "L" else -rc.turn_deg)
+                st = robot.turn(commanded)
         finally:
             self._motion_end = time.monotonic()
+            if self.recorder is not None:             # also a move broken off: the robot moved some way
+                bumped = st is not None and bool(st.bumpers_front or st.bumpers_rear)
+                self._cycle_moves.append({"move": m, "commanded": float(commanded), "ok": st is not None and not bumped,
+                                          "odometry": pose_of(st) if st is not None else self._odometry(),
+                                          "true_pose": self._true_pose(), "t_ns": time.time_ns()})
         if st.bumpers_front or st.bumpers_rear:
             robot.stop()
             raise RobotMotionError(f"bumper pressed after {m} (front 0x{st.bumpers_front:02X}, "
@@ -471,8 +490,10 @@ class Supervisor:
     def _shutdown(self) -> None:
         self.notify("STOPPING=1")
         self._halt_motors()
+        pose = self._odometry() if self.recorder is not None else None
         try:
             self._close_conn()
+            self._closing_frame(pose)
         finally:
             if self.camera is not None:
                 self.camera.close()
@@ -480,28 +501,83 @@ class Supervisor:
             for w in self.watchers:
                 w.close()
             if self.recorder is not None:
-                self.recorder.close()
+                self._recorder_call(self.recorder.close)
+                self.recorder = None
+
+    def _segments_of(self) -> tuple:
+        return () if self._segs is None else tuple(
+            {"w": float(s["w"]), "h": float(s["h"]), "x": float(s["x"]), "y": float(s["y"]), "color": str(s["color"]),
+             "merged": int(s["merged"])} for s in self._segs)
+
+    # ------------------------------------------------------------------ the recording
+    def _odometry(self) -> dict | None:
+        with self._conn_lock:
+            conn = self.conn
+        return pose_of(conn.robot.state) if conn is not None else None
+
+    def _true_pose(self) -> list | None:
+        return [round(float(v), 5) for v in self.referee.true_pose()] if self.referee is not None else None
+
+    def _record(self, clear: bool) -> None:
+        """Hand the cycle to the recorder: the frame, the odometry then, the segments, the decision,
+        the moves executed.  A failing recording (a full disk) stops with one warning, never the robot."""
+        if self.recorder is None or self._frame is None:
+            return
+        plan = None if clear else self._plan
+        stats = {} if clear else self._sim_stats
+        decision = {"state": self.state.value, "label": None if clear else self._label,
+                    "plan": plan.kind if plan is not None else None,
+                    "plan_moves": plan.moves if plan is not None else "",
+                    "executed": "".join(m["move"] for m in self._cycle_moves),
+                    "turn_away": bool(plan is not None and plan.turn_away), "clear": bool(clear),
+                    "ways_on": int(plan.ways_on) if plan is not None else 0, "runs": stats.get("runs", 0),
+                    "trials": stats.get("trials", 0), "fm_invocations": stats.get("fm_invocations", 0),
+                    "frame_skipped": None}
+        item = Item(self._cycle, self._frame_t_ns, self._frame, self._frame_pose, self._frame_true,
+                    segments_of(self._segs), np.asarray(self._s0 if self._s0 is not None else np.empty((0, 3)),
+                                                        float).round(3).tolist(),
+                    decision, list(self._cycle_moves))
+        self._cycle_moves = []
+        self._recorder_call(self.recorder.cycle, item)
+
+    def _recorder_call(self, fn, *args) -> None:
+        try:
+            fn(*args)
+        except (OSError, PtaError) as err:           # a full disk: the recording stops, never the robot
+            self._recording_stopped(err)
+
+    def _recording_stopped(self, err: Exception) -> None:
+        cycle = getattr(err, "cycle", self._cycle)
+        why = str(err) if isinstance(err, RecordingError) else f"cycle {cycle}: {err}"
+        log.warning('{"event": "recording_stopped", "cycle": %d, "why": %s}', cycle,
+                    json.dumps(f"{err}{'' if isinstance(err, RecordingError) else cause_chain(err)}"))
+        self.record.recording_stopped = why
+        rec, self.recorder = self.recorder, None
+        try:
+            rec.close()
+        except (OSError, PtaError):
+            pass
+
+    def _closing_frame(self, pose: dict | None) -> None:
+        """At the end of a run: the frame after the last moves, perceived, for the recording (``pose``:
+        the odometry at the end, read before the link was closed)."""
+        if self.recorder is None or not self.recorder.needs_closing_frame or self.camera is None:
+            return
+        try:
+            frame, _, _ = fresh_frame(self.camera, self._motion_end, self.sup.fresh_frame_tries,
+                                      self.sup.drop_after_move)
+            segs, s0 = self.perception.perceive(frame, "camera frame")
+            item = Item(self._cycle + 1, time.time_ns(), frame, pose, self._true_pose(),
+                        segments_of(segs), np.asarray(s0, float).round(3).tolist(), None)
+        except Exception as err:      # noqa: BLE001 - the end of a run: a camera gone is no fault now
+            log.warning('{"event": "recording_no_closing_frame", "why": %s}', json.dumps(f"{type(err).__name__}: {err}"))
+            return
+        self._recorder_call(self.recorder.closing, item)
 
     def _publish(self, clear: bool = False) -> None:
         r = self._result if not clear else None
-        segs = () if self._segs is None else tuple(
-            {"w": float(s["w"]), "h": float(s["h"]), "x": float(s["x"]), "y": float(s["y"]), "color": str(s["color"]),
-             "merged": int(s["merged"])} for s in self._segs)
-        frame_name = None
-        if self.recorder is not None and self._frame is not None:
-            try:
-                frame_name = self.recorder.frame(self._cycle, self._frame)
-                self.recorder.cycle(self._cycle, frame_name, segs, self._s0 if self._s0 is not None else [],
-                                    r.label if r else None, self.record.moves)
-            except (OSError, PtaError) as err:           # a full disk: the recording stops, never the robot
-                log.warning('{"event": "recording_stopped", "cycle": %d, "why": %s}', self._cycle,
-                            json.dumps(f"{err}{cause_chain(err)}"))
-                self.record.recording_stopped = f"cycle {self._cycle}: {err}"
-                try:
-                    self.recorder.close()
-                except OSError:
-                    pass
-                self.recorder = None
+        segs = self._segments_of()
+        self._record(clear)
         if not self.watchers:
             return
         st = self.conn.robot.state if self.conn is not None else None

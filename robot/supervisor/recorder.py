@@ -1,193 +1,283 @@
-"""Recording: each cycle's raw frame, perceived obstacles, label and executed moves under the data folder.
+"""Recording (``supervisor.record``): what a forward-model training example needs, as MCAP files
+under the data folder (the format: robot/files/recording.py; docs/design.md "Recordings").
 
-    <data>/record/frame-000001.png     the raw camera frame (replay: classify --image FILE); numbered
-                                       by the recorder, on from the highest number already there (a
-                                       restarted service never overwrites what it recorded before)
-    <data>/record/cycles.jsonl         one line per cycle: {"cycle", "frame", "segments",
-                                       "obstacles" (corrected (w, x, y) px), "label", "moves"}
-    <data>/record/cycles-000001.jsonl  older cycle logs, rotated out of cycles.jsonl
+    <data>/record/rec-000001.mcap   one file per run, and a new one each time a file reaches its
+    <data>/record/rec-000002.mcap   size (a tenth of ``supervisor.record_max_mb``, at most 100 MB);
+                                    numbered on from the highest already there
 
-Each frame is written to a temporary name (``.frame-*.tmp.png``) and renamed, each JSON line written
-whole and flushed: a kill (even SIGKILL) loses at most the cycle in progress, and what it leaves is
-detectably incomplete -- a temporary frame (deleted by the next recorder) or a last line without its
-newline (cut off by the next recorder; :func:`read_recording` never returns it as a record).
+Each cycle the supervisor hands :meth:`Recorder.cycle` its frame, the odometry when the frame was
+taken, the perceived segments, its decision and the moves it executed (each with the pose after
+it); the next cycle's frame is the view after those moves, and at the end of a run (and of a file)
+one more frame, a *closing* frame, is recorded after the last moves (:meth:`Recorder.closing`).
 
-Rotation (``supervisor.record_max_mb``): before a frame is written, when the folder with one more
-frame (the size of the last) would hold more than the cap, the oldest frames and rotated logs are
-deleted until it holds at most 90 % of it; cycles.jsonl itself is
-rotated when it passes a tenth of the cap.  A write that fails (a full disk) stops the recording,
-never the robot: the supervisor logs one warning and goes on without it (``run --json``:
-``recording_stopped``).
+The PNG encoding (~25 ms a frame) and the writing run in a thread of their own, so a cycle does
+not wait for them.  Frames queue up to ``max_frames_queued``; when the queue is full the loop
+waits for room -- a frame before or after a move is never dropped.  Only a frame with no move on
+either side of it (the robot standing since the last frame kept: ``--act none``, a wait) may be
+left out while the writer is behind; its cycle's segments and decision are still written, with
+``frame`` null and ``frame_skipped`` saying why, and the count is logged.
+
+Rotation: before a cycle is written, the oldest whole files are deleted while the folder with the
+cycle would hold more than the cap (down to 90 % of it); files of the recorder before MCAP
+(frame-NNNNNN.png, cycles*.jsonl) count too and go first.  A write that fails (a full disk) stops
+the recording, never the robot: the next :meth:`cycle` (or :meth:`close`) raises
+:class:`RecordingError` naming the cycle, the supervisor logs one warning and goes on without it
+(``run --json``: ``recording_stopped``).
 """
 from __future__ import annotations
 
-import json
-import os
+import logging
+import queue
 import re
+import threading
+import time
 from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from robot.files.imagefile import write_image
+from robot.errors import PtaError, cause_chain
+from robot.files.recording import DECISION, MOVE, ODOMETRY, SEGMENTS, RecordingWriter
 
-FRAME_RE = re.compile(r"frame-(\d+)\.png$")
-LOG_RE = re.compile(r"cycles-(\d+)\.jsonl$")
-RECORD_KEYS = {"cycle", "frame", "segments", "obstacles", "label", "moves"}
+log = logging.getLogger("robot.supervisor")
 
-
-class Recorder:
-    """Writes the recording under ``data_dir/record``, kept under ``max_mb`` (None: no cap)."""
-
-    def __init__(self, data_dir: Path, max_mb: float | None = None):
-        self.dir = Path(data_dir) / "record"
-        self.dir.mkdir(parents=True, exist_ok=True)
-        self.cap = None if max_mb is None else int(float(max_mb) * 1024 * 1024)
-        for stale in self.dir.glob(".frame-*.tmp.png"):      # a write a kill cut short
-            stale.unlink(missing_ok=True)
-        self.log_path = self.dir / "cycles.jsonl"
-        self.repaired = _cut_partial_line(self.log_path)      # bytes of a last line a kill cut short
-        frames = sorted((int(m.group(1)), p) for p in self.dir.iterdir() if (m := FRAME_RE.match(p.name)))
-        logs = sorted((int(m.group(1)), p) for p in self.dir.iterdir() if (m := LOG_RE.match(p.name)))
-        self._next = frames[-1][0] + 1 if frames else 1
-        self._next_log = logs[-1][0] + 1 if logs else 1
-        # oldest first: rotated logs before frames of the same age (mtime)
-        old = sorted(((p.stat().st_mtime, p) for _, p in logs + frames), key=lambda t: t[0])
-        self._files: deque[tuple[Path, int]] = deque((p, p.stat().st_size) for _, p in old)
-        self._total = sum(n for _, n in self._files)
-        self._log = open(self.log_path, "a", encoding="utf-8")
-        self.deleted = 0
-        self._last_size = self._files[-1][1] if self._files else 0
-
-    @property
-    def total_bytes(self) -> int:
-        """What the record folder holds: frames, rotated logs and cycles.jsonl."""
-        return self._total + self._log.tell()
-
-    def frame(self, cycle: int, raw: np.ndarray) -> str:
-        self._rotate(room=self._last_size)           # room first: the folder never holds more than the cap
-        name = f"frame-{self._next:06d}.png"
-        tmp = self.dir / f".{name}.tmp.png"
-        write_image(tmp, raw)
-        os.replace(tmp, self.dir / name)
-        self._next += 1
-        size = (self.dir / name).stat().st_size
-        self._last_size = size
-        self._files.append((self.dir / name, size))
-        self._total += size
-        self._rotate()
-        return name
-
-    def cycle(self, cycle: int, frame: str | None, segments, obstacles, label, moves: str) -> None:
-        rec = {"cycle": cycle, "frame": frame, "segments": [dict(s) for s in segments],
-               "obstacles": np.asarray(obstacles, float).round(2).tolist(), "label": label, "moves": moves}
-        self._log.write(json.dumps(rec) + "\n")     # one write of the whole line
-        self._log.flush()
-        self._rotate()
-
-    def _rotate(self, room: int = 0) -> None:
-        """Rotate cycles.jsonl past a tenth of the cap; delete the oldest files while the folder,
-        with ``room`` bytes more, would hold more than the cap (down to 90 % of it)."""
-        if self.cap is None:
-            return
-        if self._log.tell() > self.cap // 10:
-            self._log.close()
-            old = self.dir / f"cycles-{self._next_log:06d}.jsonl"
-            self._next_log += 1
-            os.replace(self.log_path, old)
-            size = old.stat().st_size
-            self._files.append((old, size))
-            self._total += size
-            self._log = open(self.log_path, "a", encoding="utf-8")
-        if self.total_bytes + room > self.cap:
-            while self._files and self.total_bytes + room > 0.9 * self.cap:
-                path, size = self._files.popleft()
-                path.unlink(missing_ok=True)
-                self._total -= size
-                self.deleted += 1
-
-    def close(self) -> None:
-        self._log.close()
+FILE_RE = re.compile(r"rec-(\d{6})\.mcap$")
+LEGACY_RE = re.compile(r"(frame-\d+\.png|cycles(-\d+)?\.jsonl)$")
+FILE_MAX = 100 << 20           # a file is closed at a tenth of the cap, at most this
+SUMMARY_ROOM = 64 << 10        # what a file's summary (its index, written at close) may add
+PNG_PARAMS = None              # set at first use: cv2's PNG, Huffman only (smaller and faster here)
 
 
-def _cut_partial_line(path: Path) -> int:
-    """Cut a last line without its newline off ``path`` (a write a kill cut short); its length."""
-    try:
-        with open(path, "rb+") as fh:
-            size = fh.seek(0, os.SEEK_END)
-            if size == 0:
-                return 0
-            fh.seek(max(0, size - 1))
-            if fh.read(1) == b"\n":
-                return 0
-            step, pos = 65536, size
-            while pos > 0:
-                pos = max(0, pos - step)
-                fh.seek(pos)
-                chunk = fh.read(size - pos)
-                nl = chunk.rfind(b"\n")
-                if nl >= 0:
-                    keep = pos + nl + 1
-                    break
-            else:
-                keep = 0
-            fh.truncate(keep)
-            return size - keep
-    except FileNotFoundError:
-        return 0
+class RecordingError(PtaError):
+    """The recording failed at ``cycle`` (a full disk, a frame that would not encode)."""
+
+    def __init__(self, cycle: int, err: BaseException):
+        super().__init__(f"cycle {cycle}: {err}{cause_chain(err)}")
+        self.cycle = cycle
 
 
 @dataclass
-class Recording:
-    """What :func:`read_recording` found: the good records (oldest first), the problems of the rest."""
+class Item:
+    """One cycle for the writer: everything is already plain data but the frame."""
 
-    records: list = field(default_factory=list)
-    problems: list = field(default_factory=list)     # "FILE:LINE: why" of each line that is not a good record
-    frames_missing: int = 0                          # records whose frame was rotated away
+    cycle: int
+    t_ns: int
+    frame: np.ndarray | None
+    odometry: dict | None
+    true_pose: list | None
+    segments: list
+    obstacles: list
+    decision: dict | None                      # None: a closing frame
+    moves: list = field(default_factory=list)  # {"move", "commanded", "ok", "odometry", "true_pose", "t_ns"}
 
 
-def read_recording(data_dir: Path, check_frames: bool = True) -> Recording:
-    """Every good record of ``data_dir/record`` (rotated logs, then cycles.jsonl), never a cut one:
-    a line must end in a newline and be a JSON object with the recorder's keys, and (``check_frames``)
-    the frame it names must decode as an 8-bit colour image, if it is still there."""
-    from robot.errors import BadInputError
-    from robot.files.imagefile import read_image
+def encode_png(frame: np.ndarray) -> bytes:
+    global PNG_PARAMS
+    import cv2
 
-    folder = Path(data_dir) / "record"
-    out = Recording()
-    logs = sorted((int(m.group(1)), p) for p in folder.glob("cycles-*.jsonl") if (m := LOG_RE.match(p.name)))
-    for path in [p for _, p in logs] + [folder / "cycles.jsonl"]:
-        if not path.is_file():
-            continue
-        data = path.read_bytes()
-        lines = data.split(b"\n")
-        for i, line in enumerate(lines, 1):
-            last = i == len(lines)
-            if last and not line:
-                break
-            where = f"{path.name}:{i}"
-            if last:
-                out.problems.append(f"{where}: no newline at the end (a write cut short)")
-                break
+    if PNG_PARAMS is None:
+        PNG_PARAMS = [cv2.IMWRITE_PNG_COMPRESSION, 1, cv2.IMWRITE_PNG_STRATEGY, cv2.IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY]
+    ok, buf = cv2.imencode(".png", np.ascontiguousarray(frame), PNG_PARAMS)
+    if not ok:
+        raise PtaError(f"a frame of shape {frame.shape} would not encode as PNG")
+    return buf.tobytes()
+
+
+class Recorder:
+    """Writes the recording under ``data_dir/record``, kept under ``max_mb`` (None: no cap).
+    ``meta``: strings for each file's version record (robot/files/recording.py)."""
+
+    def __init__(self, data_dir: Path, max_mb: float | None = None, meta: dict | None = None,
+                 max_frames_queued: int = 4):
+        self.dir = Path(data_dir) / "record"
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.cap = None if max_mb is None else int(float(max_mb) * 1024 * 1024)
+        self.file_bytes = FILE_MAX if self.cap is None else max(1, min(FILE_MAX, self.cap // 10))
+        self.meta = dict(meta or {})
+        for stale in self.dir.glob(".rec-*.mcap.tmp"):        # a file a kill cut short before its header
+            stale.unlink(missing_ok=True)
+        recs = sorted((int(m.group(1)), p) for p in self.dir.iterdir() if (m := FILE_RE.match(p.name)))
+        legacy = sorted((p.stat().st_mtime, p) for p in self.dir.iterdir() if LEGACY_RE.match(p.name))
+        self._next = recs[-1][0] + 1 if recs else 1
+        self._files: deque[tuple[Path, int]] = deque((p, p.stat().st_size) for _, p in legacy + recs)
+        self._closed_bytes = sum(n for _, n in self._files)
+        self._writer: RecordingWriter | None = None
+        self.deleted = 0                       # files deleted under the cap
+        self.frames = 0                        # frames written, all files
+        self.skipped = 0                       # frames left out (no move either side, writer behind)
+        self.files: list[Path] = []            # files this recorder wrote
+        self.max_frames_queued = max(1, int(max_frames_queued))
+        self._queued = 0                       # frames handed over, not yet written
+        self._cond = threading.Condition()
+        self._queue: queue.Queue = queue.Queue()
+        self._error: RecordingError | None = None
+        self._last_cycle = 0
+        self._moved = True                     # moves since the last frame kept (the first frame: kept)
+        self._closed = False
+        self._thread = threading.Thread(target=self._work, name="recorder", daemon=True)
+        self._thread.start()
+
+    # ------------------------------------------------------------------ the loop's side
+    @property
+    def total_bytes(self) -> int:
+        """What the record folder holds: the closed files and the open one."""
+        return self._closed_bytes + (self._writer.size if self._writer is not None else 0)
+
+    @property
+    def needs_closing_frame(self) -> bool:
+        """Moves were executed since the last frame kept: the view after them is still to come."""
+        return self._moved and self.frames + self._queued > 0
+
+    def cycle(self, item: Item) -> None:
+        """Hand one cycle to the writer (it waits only while ``max_frames_queued`` frames are queued);
+        RecordingError if the writer failed on an earlier cycle."""
+        self._raise_failed()
+        with self._cond:
+            if item.frame is not None and not self._moved and not item.moves \
+                    and self._queued >= self.max_frames_queued:
+                item.frame = None
+                self.skipped += 1
+                if item.decision is not None:
+                    item.decision["frame_skipped"] = "the writer was behind, the robot standing since the last frame kept"
+                if self.skipped == 1:
+                    log.warning('{"event": "recording_frame_skipped", "cycle": %d, "why": "writer behind, '
+                                'no move since the last frame kept"}', item.cycle)
+            while item.frame is not None and self._queued >= self.max_frames_queued and self._error is None:
+                self._cond.wait(0.5)
+            if item.frame is not None:
+                self._queued += 1
+                self._moved = bool(item.moves)
+            elif item.moves:
+                self._moved = True
+        self._raise_failed()
+        self._queue.put(item)
+
+    def closing(self, item: Item) -> None:
+        """The frame after the last moves (the end of a run); nothing if no move awaits one."""
+        if self.needs_closing_frame and item.frame is not None:
+            item.decision, item.moves = None, []
+            self.cycle(item)
+
+    def close(self) -> None:
+        """Write what is queued, close the file (its summary), stop the thread; RecordingError if
+        the writer failed."""
+        if not self._closed:
+            self._closed = True
+            self._queue.put(None)
+            self._thread.join()
+            if self.skipped:
+                log.warning('{"event": "recording_closed", "frames": %d, "frames_skipped": %d}', self.frames,
+                            self.skipped)
+        self._raise_failed()
+
+    def _raise_failed(self) -> None:
+        if self._error is not None:
+            raise self._error
+
+    # ------------------------------------------------------------------ the writer's thread
+    def _work(self) -> None:
+        try:
+            while True:
+                item = self._queue.get()
+                if item is None:
+                    break
+                self._last_cycle = item.cycle
+                try:
+                    if self._error is None:
+                        self._write(item)
+                except Exception as err:     # noqa: BLE001 - a full disk, anything: the recording stops
+                    self._error = RecordingError(item.cycle, err)
+                finally:
+                    if item.frame is not None:
+                        with self._cond:
+                            self._queued -= 1
+                            self._cond.notify_all()
+        finally:
             try:
-                rec = json.loads(line)
-            except (ValueError, UnicodeDecodeError):
-                out.problems.append(f"{where}: not JSON")
-                continue
-            if not isinstance(rec, dict) or not RECORD_KEYS <= set(rec):
-                out.problems.append(f"{where}: not a cycle record")
-                continue
-            frame = rec.get("frame")
-            if frame:
-                fp = folder / frame
-                if not fp.is_file():
-                    out.frames_missing += 1
-                elif check_frames:
-                    try:
-                        read_image(fp)
-                    except BadInputError as err:
-                        out.problems.append(f"{where}: frame {frame}: {err}")
-                        continue
-            out.records.append(rec)
+                self._finish_file()
+            except Exception as err:         # noqa: BLE001 - a full disk at the summary: the cycles stay
+                if self._error is None:
+                    self._error = RecordingError(self._last_cycle, err)
+
+    def _write(self, item: Item) -> None:
+        png = encode_png(item.frame) if item.frame is not None else None
+        need = (len(png) * 4 // 3 if png else 0) + 8192 + 2048 * len(item.moves)
+        w = self._writer
+        if w is not None and w.cycles and w.size + need > self.file_bytes:
+            if w.last_moves and png is not None:             # the view after the file's last moves
+                self._emit(w, Item(item.cycle, item.t_ns, None, item.odometry, item.true_pose, item.segments,
+                                   item.obstacles, None), png)
+            self._finish_file()
+        self._make_room(need)
+        if self._writer is None:
+            self._open_file()
+        self._emit(self._writer, item, png)
+
+    def _emit(self, w: RecordingWriter, item: Item, png: bytes | None) -> None:
+        frame = w.frame(item.t_ns, png) if png is not None else None
+        if png is not None:
+            self.frames += 1
+        base = {"cycle": item.cycle, "frame": frame}
+        if frame is not None:
+            w.message(ODOMETRY, item.t_ns, {**base, "odometry": item.odometry, "true_pose": item.true_pose})
+        w.message(SEGMENTS, item.t_ns, {**base, "segments": item.segments, "obstacles": item.obstacles})
+        if item.decision is not None:
+            w.message(DECISION, item.t_ns, {**base, **item.decision})
+        for i, m in enumerate(item.moves):
+            t = m.get("t_ns", item.t_ns)
+            w.message(MOVE, t, {**base, "index": i, **{k: v for k, v in m.items() if k != "t_ns"}})
+        w.end_cycle(moves=bool(item.moves))
+
+    def _open_file(self) -> None:
+        path = self.dir / f"rec-{self._next:06d}.mcap"
+        self._next += 1
+        meta = {"started": time.strftime("%Y-%m-%dT%H:%M:%S%z"), **self.meta}
+        self._writer = RecordingWriter(path, meta)
+        self.files.append(path)
+
+    def _finish_file(self) -> None:
+        w, self._writer = self._writer, None
+        if w is None:
+            return
+        try:
+            w.close()
+        finally:
+            size = w.path.stat().st_size if w.path.exists() else 0
+            self._files.append((w.path, size))
+            self._closed_bytes += size
+
+    def _make_room(self, need: int) -> None:
+        """Delete the oldest closed files while the folder with ``need`` bytes more (and the open
+        file's summary) would hold more than the cap, down to 90 % of it."""
+        if self.cap is None:
+            return
+        room = need + SUMMARY_ROOM
+        if self.total_bytes + room <= self.cap:
+            return
+        while self._files and self.total_bytes + room > 0.9 * self.cap:
+            path, size = self._files.popleft()
+            path.unlink(missing_ok=True)
+            self._closed_bytes -= size
+            self.deleted += 1
+
+
+def pose_of(state) -> dict | None:
+    """The odometry of a robot.p2os.state.RobotState as a recording holds it."""
+    if state is None:
+        return None
+    return {"x_mm": round(float(state.x_mm), 2), "y_mm": round(float(state.y_mm), 2),
+            "theta_deg": round(float(state.theta_deg), 3),
+            "sip_time_s": None if state.sip_time is None else round(float(state.sip_time), 4),
+            "sip_count": int(state.sip_count)}
+
+
+def segments_of(segs) -> list[dict]:
+    """Perceived segments (SEGMENT_DTYPE rows, or dicts) as plain JSON objects."""
+    out = []
+    for s in segs if segs is not None else ():
+        names = s.dtype.names if hasattr(s, "dtype") else tuple(s)
+        out.append({k: (str(s[k]) if k == "color" else int(s[k]) if k in ("area", "left", "merged")
+                        else round(float(s[k]), 3)) for k in names})
     return out
+

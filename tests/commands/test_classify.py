@@ -160,3 +160,63 @@ def test_the_same_seed_gives_the_same_output(capsys, cfg_file):
     a, b, c = once(5), once(5), once(6)
     assert a == b
     assert (a["sequence"], a["fm_invocations"], a["obstacles"]) != (c["sequence"], c["fm_invocations"], c["obstacles"])
+
+
+def _recorded(cfg_file, folder, names):
+    """A recording (the recorder itself) of the start frames of ``names`` (rendered, seed k)."""
+    from robot.config import load_config
+    from robot.sim.arrangement import load_arrangement
+    from robot.sim.omnicam import OmniCamera
+    from robot.supervisor.recorder import Item, Recorder
+
+    cfg = load_config(cfg_file)
+    cam = OmniCamera.from_config(cfg)
+    rec = Recorder(folder)
+    for k, n in enumerate(names, 1):
+        arr = load_arrangement(ARR / n, cfg.world)
+        frame = cam.render(arr.obstacles, arr.robot, np.random.default_rng(k))
+        rec.cycle(Item(k, k, frame, None, None, [], [], {"state": "ACTING", "label": None, "executed": ""}, []))
+    rec.close()
+    return folder / "record" / "rec-000001.mcap"
+
+
+def test_classify_on_a_recordings_frames_is_classify_on_those_frames_saved_as_png(capsys, cfg_file, tmp_path):
+    """--image REC.mcap --frame N gives what --image on frame N gives, taken from the file by the mcap
+    package alone and written as PNG; the whole recording and its folder give one line per frame."""
+    import base64
+
+    from mcap.reader import make_reader
+
+    rec = _recorded(cfg_file, tmp_path, ["dead_end-02.yaml", "corridor-05.yaml", "dead_end-04.yaml"])
+    with open(rec, "rb") as fh:
+        images = [json.loads(m.data) for _, ch, m in make_reader(fh).iter_messages() if ch.topic == "/camera/image"]
+    png = tmp_path / "frame-2.png"
+    png.write_bytes(base64.b64decode(images[1]["data"]))
+    code, out, err = classify(capsys, "--config", cfg_file, "--image", rec, "--frame", 2, "--json")
+    assert code == 0 and len(out) == 1, err
+    got = json.loads(out[0])
+    code, out, err = classify(capsys, "--config", cfg_file, "--image", png, "--json")
+    want = json.loads(out[0])
+    assert got["input"] == str(rec) and got["frame"] == 2 and want["frame"] is None
+    for k in ("label", "obstacles", "sequence", "trials", "fm_invocations"):
+        assert got[k] == want[k], k
+    assert got["label"] == "corridor" and len(got["obstacles"]) >= 4
+    code, out, err = classify(capsys, "--config", cfg_file, "--image", tmp_path / "record", "--json")
+    assert code == 0 and [(json.loads(x)["input"], json.loads(x)["frame"]) for x in out] == \
+        [(str(rec), 1), (str(rec), 2), (str(rec), 3)]
+    code, out, err = classify(capsys, "--config", cfg_file, "--image", rec)
+    assert code == 0 and [x.split(": ")[0] for x in out] == [f"{rec} frame {k}" for k in (1, 2, 3)]
+    one_line_error(*classify(capsys, "--config", cfg_file, "--image", rec, "--frame", 4), str(rec),
+                   "no frame 4", "frames 1-3")
+    one_line_error(*classify(capsys, "--config", cfg_file, "--image", png, "--frame", 1), "--frame 1",
+                   "recordings")
+
+
+def test_classify_on_a_recording_cut_short_classifies_its_whole_frames_and_says_it_was_cut(capsys, cfg_file,
+                                                                                          tmp_path):
+    rec = _recorded(cfg_file, tmp_path, ["corridor-05.yaml", "dead_end-02.yaml"])
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(rec.read_bytes()[:rec.stat().st_size - 20_000])       # into the last frame's chunk
+    code, out, err = classify(capsys, "--config", cfg_file, "--image", cut, "--json")
+    assert code == 0 and [json.loads(x)["frame"] for x in out] == [1]
+    assert len(err) == 1 and err[0].startswith(f"{cut}: cut short at byte") and "1 complete frame" in err[0]

@@ -94,11 +94,12 @@ def test_run_json_over_the_pty_prints_the_summary_last_and_never_imports_sklearn
     assert s["collided"] is False and s["through"] is True
     assert len(s["true_path"]) == len(s["moves"]) + 1 and s["true_path"][0] == [0.0, 0.0, 90.0]
     assert Path(s["birdseye"]).is_file() and Path(s["birdseye"]).parent == out
-    # recording: one frame per cycle, and a line per cycle with the label and the moves so far
-    rec = [json.loads(line) for line in (out / "record/cycles.jsonl").read_text().splitlines()]
+    # recording: a frame and a decision per cycle, with its label and the moves it executed
+    rec = p.records()
     assert [r["label"] for r in rec if r["label"]] == s["labels"]
-    assert all((out / "record" / r["frame"]).is_file() for r in rec)
-    assert rec[-1]["moves"] == s["moves"]
+    assert all(r["frame"] for r in rec) and "".join(r["executed"] for r in rec) == s["moves"]
+    assert s["recording"]["files"] == [str(out / "record" / "rec-000001.mcap")]
+    assert s["recording"]["frames"] >= len(rec) and s["recording"]["frames_skipped"] == 0
 
 
 @pytest.mark.parametrize("argv, what", [(["--cycles", "-1"], "--cycles -1"),

@@ -4,7 +4,7 @@
 Pioneer on its pty, 2 cycles in corridor-01, recording on, ``--keep-serving`` so the page stays
 up after the run).  The page is opened as soon as the address is printed and judged against
 what the supervisor itself reports -- its JSON transition log (with times), its recording
-(record/cycles.jsonl and each cycle's frame) and its ``--json`` summary -- never against
+(the recording's decisions, record/rec-*.mcap) and its ``--json`` summary -- never against
 hard-coded values:
 
 * while the robot runs, every state the page shows is one the log says the robot was in at
@@ -38,9 +38,9 @@ import pytest
 
 from pta.blob import draw
 from robot.modelfiles.im import blob_mapping_from_config
-from robot.files.imagefile import read_image
 from robot.config import load_config
 from robot.perception import Perception
+from tests.helpers.recorded import recorded_decisions
 
 ROOT = Path(__file__).resolve().parents[2]
 WORLD = ROOT / "data/arrangements/experiment/corridor-01.yaml"
@@ -179,7 +179,7 @@ def test_the_page_shows_the_runs_state_label_and_pictures(tmp_path):
         assert checked_access
         summ = run.summary()
         log = run.transitions()
-        records = {r["cycle"]: r for r in map(json.loads, (tmp_path / "record/cycles.jsonl").read_text().splitlines())}
+        records = {r["cycle"]: r for r in recorded_decisions(tmp_path, images=True)}
         for t0, t1, s in samples:
             if s["state"] != "-":
                 assert s["state"] in state_at(log, t0, t1), (s["state"], t0, t1, state_at(log, t0, t1))
@@ -218,7 +218,7 @@ def test_the_page_shows_the_runs_state_label_and_pictures(tmp_path):
             assert time.monotonic() < end, {k: p and p["src"] for k, p in s["pictures"].items()}
             time.sleep(0.2)
         pics = s["pictures"]
-        frames = {c: read_image(tmp_path / "record" / records[c]["frame"]) for c in (last, last - 1)}
+        frames = {c: records[c]["image"] for c in (last, last - 1)}
         assert pics["raw"]["size"] == [frames[last].shape[1], frames[last].shape[0]]
         perception = Perception(cfg)
         for name, of in (("raw", lambda f: f), ("panorama", perception.panorama)):

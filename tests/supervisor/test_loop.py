@@ -603,15 +603,16 @@ def test_a_full_disk_stops_the_recording_with_one_warning_and_the_robot_works_on
     import errno
     import logging
 
+    from robot.files.recording import read_recording
     from robot.supervisor.recorder import Recorder
 
     class FillsUp(Recorder):
-        """The disk fills while writing the second frame."""
+        """The disk fills while writing the second cycle."""
 
-        def frame(self, cycle, raw):
-            if cycle >= 2:
+        def _emit(self, w, item, png):
+            if item.cycle >= 2:
                 raise OSError(errno.ENOSPC, "No space left on device")
-            return super().frame(cycle, raw)
+            return super()._emit(w, item, png)
 
     sup, link = rig(fast_config(), CORRIDOR, cycles=3, recorder=FillsUp(tmp_path))
     try:
@@ -623,8 +624,8 @@ def test_a_full_disk_stops_the_recording_with_one_warning_and_the_robot_works_on
     assert len(warnings) == 1 and "No space left on device" in warnings[0]
     assert rec.cycles == 3 and len(rec.moves) >= 3 * 3 and link.world.collided is False   # it worked on
     assert rec.recording_stopped.startswith("cycle 2: [Errno 28]")
-    assert sorted(p.name for p in (tmp_path / "record").glob("frame-*.png")) == ["frame-000001.png"]
-    assert len((tmp_path / "record" / "cycles.jsonl").read_text().splitlines()) == 1   # what was saved stays
+    back = read_recording(tmp_path / "record" / "rec-000001.mcap")       # what was saved stays, readable
+    assert [f.decision["cycle"] for f in back.frames] == [1] and back.cut_short is None
 
 
 class _Frozen(_FramesStop):

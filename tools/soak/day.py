@@ -256,6 +256,7 @@ class Day:
         self.kill_checks = {"checked": 0, "mid_write": 0, "detected_incomplete": 0, "bad_as_good": 0,
                             "corrupt_inside": 0}
         self.recording_stops = []
+        self._rec_checked = 0                # recording files read back after an exit, up to this number
         self.max_record_bytes = 0
         self.cap_bytes = int(args.record_max_mb * 1024 * 1024)
         self._stdout_log = open(self.out / "child-stdout.log", "w")
@@ -363,22 +364,35 @@ class Day:
         return rc
 
     def after_exit(self) -> None:
-        """The recording as a dead service left it: never a cut record read back as good."""
-        from robot.supervisor.recorder import read_recording
-
-        rec = read_recording(self.data)
-        self.kill_checks["checked"] += 1
-        cut = [p for p in rec.problems if "no newline at the end" in p]
-        self.kill_checks["detected_incomplete"] += len(cut)
-        self.kill_checks["corrupt_inside"] += len(rec.problems) - len(cut)
+        """The recording as a dead service left it: every file it wrote reads back, its complete
+        frames decoded (cv2, apart from the reader) to the camera's size; a file cut short (a kill) is
+        detected, never taken for a whole one."""
         import cv2
 
-        for r in rec.records[-20:]:                  # independent of the reader: cv2 itself, the keys
-            bad = not {"cycle", "frame", "label", "moves"} <= set(r)
-            if r.get("frame") and (self.data / "record" / r["frame"]).is_file():
-                img = cv2.imread(str(self.data / "record" / r["frame"]), cv2.IMREAD_COLOR)
-                bad = bad or img is None or img.shape[:2] != (self.cfg.camera.height, self.cfg.camera.width)
-            self.kill_checks["bad_as_good"] += int(bad)
+        from robot.errors import BadInputError
+        from robot.files.recording import read_recording
+        from robot.supervisor.recorder import FILE_RE
+
+        self.kill_checks["checked"] += 1
+        folder = self.data / "record"
+        files = sorted((int(m.group(1)), p) for p in folder.glob("rec-*.mcap") if (m := FILE_RE.match(p.name))) \
+            if folder.is_dir() else []
+        for num, path in files:
+            if num <= self._rec_checked:
+                continue
+            try:
+                rec = read_recording(path)
+            except BadInputError:
+                self.kill_checks["corrupt_inside"] += 1
+                continue
+            self.kill_checks["detected_incomplete"] += int(rec.cut_short is not None)
+            for f in rec.frames[-20:]:                 # independent of the reader: cv2 itself, the keys
+                img = cv2.imdecode(np.frombuffer(f.data, np.uint8), cv2.IMREAD_COLOR)
+                bad = img is None or img.shape[:2] != (self.cfg.camera.height, self.cfg.camera.width)
+                bad = bad or (f.decision is not None and not {"cycle", "label", "executed"} <= set(f.decision))
+                self.kill_checks["bad_as_good"] += int(bad)
+        if files:
+            self._rec_checked = max(self._rec_checked, files[-1][0])
 
     # ------------------------------------------------------------------ the lab, every few ms
     def tick(self, check_exit: bool = True) -> None:
@@ -451,6 +465,15 @@ class Day:
             self.tick()
             time.sleep(0.002)
         return False
+
+    def _recording_grows(self) -> bool:
+        """Whether the newest recording file grew since the last look (a cycle's chunk being written)."""
+        files = sorted((self.data / "record").glob("rec-*.mcap")) if (self.data / "record").is_dir() else []
+        now = (files[-1], files[-1].stat().st_size) if files else None
+        grew = now is not None and self._grow_seen is not None and now[0] == self._grow_seen[0] \
+            and now[1] > self._grow_seen[1]
+        self._grow_seen = now
+        return grew
 
     def _perceived_since(self, t: float) -> float | None:
         with self._ev_lock:
@@ -607,14 +630,15 @@ class Day:
             f.detail = f"in {state} (aimed at {target}{'' if reached else ', not reached'}); exit {rc}"
             f.t_end = self.now()
         elif kind == "sigkill_write":
-            tmp = self.data / "record"
-            mid = self.wait_for(lambda: any(tmp.glob(".frame-*.tmp.png")), 300.0)
+            self._grow_seen = None
+            mid = self.wait_for(self._recording_grows, 300.0)
             f.t_inject = self.now()
             f.moving_at_inject = bool(self._moving)
             self.active = f
             self.kill_checks["mid_write"] += int(mid)
             self.stop_child(signal.SIGKILL, self.unit["RestartSec"])
-            f.detail = "mid-write of a frame" if mid else "no write seen in 300 s: killed anyway"
+            f.detail = ("as the recording grew (a cycle's chunk written)" if mid
+                        else "no write seen in 300 s: killed anyway")
             f.t_end = self.now()
         elif kind == "sigkill_moving":
             reached = self.wait_for(lambda: self.state == "ACTING" and self._moving, 300.0)

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
+from robot.errors import BadInputError
+from robot.files.recording import read_recording
 from tools.soak.day import BLIND_OR_DEAF, KINDS, SIGTERM_STATES
 
 
@@ -103,8 +105,14 @@ def build_report(day) -> dict:
     fds = [r["open_files"] for r in res if r["life_s"] >= 600]
     ths = [r["threads"] for r in res if r["life_s"] >= 600]
     rec_dir = day.data / "record"
-    frames_now = sorted(rec_dir.glob("frame-*.png")) if rec_dir.is_dir() else []
-    written = int(frames_now[-1].name[6:12]) if frames_now else 0
+    files_now = sorted(rec_dir.glob("rec-*.mcap")) if rec_dir.is_dir() else []
+    written = int(files_now[-1].name[4:10]) if files_now else 0      # numbered on: the files written
+    frames_kept = 0
+    for f in files_now:
+        try:
+            frames_kept += len(read_recording(f).frames)
+        except BadInputError:
+            pass
     size_now = sum(p.stat().st_size for p in rec_dir.glob("*") if p.is_file()) if rec_dir.is_dir() else 0
     rep = {
         "robot_hours": round(day.robot_s / 3600.0, 3), "wall_minutes": round(day.wall_s / 60.0, 1),
@@ -124,7 +132,8 @@ def build_report(day) -> dict:
         "sigterm_states": dict(day.sigterm_states), "cycles_per_state": dict(day.transitions),
         "rss_growth": growth, "open_files_range": [min(fds), max(fds)] if fds else None,
         "threads_range": [min(ths), max(ths)] if ths else None,
-        "recordings": {"frames_written": written, "folder_mb_end": round(size_now / 1048576, 2),
+        "recordings": {"files_written": written, "files_kept": len(files_now), "frames_kept": frames_kept,
+                       "folder_mb_end": round(size_now / 1048576, 2),
                        "folder_mb_max": round(day.max_record_bytes / 1048576, 2),
                        "cap_mb": day.args.record_max_mb, "stops": len(day.recording_stops),
                        **day.kill_checks},
@@ -159,10 +168,10 @@ def table(rep: dict) -> str:
          "; ".join(f"life {g['life']}: {g['mb_per_h']:+.2f} MB/h over {g['span_h']} h "
                    f"({g['rss_first_mb']}->{g['rss_last_mb']} MB)" for g in growth) or "no life long enough"),
         ("open files / threads (after 10 min)", f"{rep['open_files_range']} / {rep['threads_range']}"),
-        ("recordings", f"{r['frames_written']} frames written; folder {r['folder_mb_end']} MB at the end, "
+        ("recordings", f"{r['files_written']} files written, {r['files_kept']} kept ({r['frames_kept']} frames); folder {r['folder_mb_end']} MB at the end, "
                        f"max {r['folder_mb_max']} MB (cap {r['cap_mb']:g} MB); recording stopped {r['stops']} time(s)"),
         ("after each exit (kills included)",
-         f"{r['checked']} checks; {r['mid_write']} kills mid-write; cut lines detected {r['detected_incomplete']}; "
+         f"{r['checked']} checks; {r['mid_write']} kills mid-write; files cut short detected {r['detected_incomplete']}; "
          f"read back as good but bad {r['bad_as_good']}; corrupt inside {r['corrupt_inside']}"),
     ]
     lines = ["| measure | result |", "| --- | --- |"] + [f"| {k} | {v} |" for k, v in rows]

@@ -1,6 +1,7 @@
 """The short soak (tools/soak): a dozen arrangements and one fault of each kind, the service a child
 process over the simulated Pioneer's pty as systemd runs it; the report's figures are checked
 against what the soak left behind (the arrangement files, the recording folder), not only read."""
+import base64
 import csv
 import json
 import subprocess
@@ -8,8 +9,10 @@ import sys
 from pathlib import Path
 
 import cv2
+import numpy as np
 import pytest
 import yaml
+from mcap.reader import make_reader
 
 from tools.soak.day import BLIND_OR_DEAF, KINDS
 
@@ -65,11 +68,16 @@ def test_the_short_soak_recordings_stay_under_their_cap_and_read_back_whole(soak
     folder = out / "data/record"
     size = sum(f.stat().st_size for f in folder.iterdir())
     assert size <= CAP_MB * 1024 * 1024 and rep["recordings"]["folder_mb_max"] <= CAP_MB
-    frames = sorted(folder.glob("frame-*.png"))
-    assert rep["recordings"]["frames_written"] == int(frames[-1].name[6:12]) > len(frames)   # rotated
+    files = sorted(folder.glob("rec-*.mcap"))
+    assert rep["recordings"]["files_written"] == int(files[-1].name[4:10]) > len(files)   # rotated
     assert rep["recordings"]["bad_as_good"] == 0 and rep["recordings"]["corrupt_inside"] == 0
-    assert rep["recordings"]["mid_write"] == 1 and not list(folder.glob(".frame-*"))
-    assert cv2.imread(str(frames[-1])).shape == (576, 720, 3)
+    assert rep["recordings"]["mid_write"] == 1 and rep["recordings"]["detected_incomplete"] >= 1
+    assert not list(folder.glob(".rec-*"))
+    with open(files[-1], "rb") as fh:                     # the newest frame, by the mcap package and cv2 alone
+        images = [m for _, ch, m in make_reader(fh).iter_messages() if ch.topic == "/camera/image"]
+    img = cv2.imdecode(np.frombuffer(base64.b64decode(json.loads(images[-1].data)["data"]), np.uint8),
+                       cv2.IMREAD_COLOR)
+    assert img.shape == (576, 720, 3)
     res = list(csv.DictReader(open(out / "resources.csv")))
     assert len(res) >= 10 and {"rss_mb", "open_files", "threads"} <= set(res[0])
     assert cv2.imread(str(out / "resources.png")) is not None
