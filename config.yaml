@@ -199,6 +199,7 @@ supervisor:  # the supervisor (run)
   reconnect_wait_s: 5.0  # CONNECTING: wait this long for the driver's link to come up before counting a fault
   record: false  # record each cycle's raw frame, odometry, segments, decision and executed moves as MCAP under the data folder, record/rec-NNNNNN.mcap (make run: on)
   record_max_mb: 500.0  # recordings are rotated under this cap: a new file at a tenth of it (at most 100 MB), the oldest whole files deleted once the record folder would hold more, MB
+  record_still_s: 10.0  # a frame with no move before or after it (the robot standing: a wait, act none) is recorded at most this often, s; its cycle's segments and decision always are; frames before and after a move always are (0: every standing frame the writer keeps up with)
   data_dir: runs  # data folder when run has no --out and systemd gives no $STATE_DIRECTORY (relative to the working directory)
   sim_link: pty  # how run reaches a sim:// robot: pty = the simulated Pioneer on a real pseudo-terminal through pyserial and the driver, inprocess = the sim:// URL
   sim_time_scale: 4.0  # sim.time_scale of a run in the simulated world

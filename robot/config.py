@@ -447,6 +447,10 @@ class SupervisorConfig:
     record_max_mb: float = _f(500.0, "recordings are rotated under this cap: a new file at a tenth of it (at most "
                                      "100 MB), the oldest whole files deleted once the record folder would hold "
                                      "more, MB", lo=0.1, hi=1e6)
+    record_still_s: float = _f(10.0, "a frame with no move before or after it (the robot standing: a wait, "
+                                     "act none) is recorded at most this often, s; its cycle's segments and "
+                                     "decision always are; frames before and after a move always are "
+                                     "(0: every standing frame the writer keeps up with)", lo=0.0, hi=1e6)
     data_dir: str = _f("runs", "data folder when run has no --out and systemd gives no $STATE_DIRECTORY "
                                "(relative to the working directory)")
     sim_link: str = _f("pty", "how run reaches a sim:// robot: pty = the simulated Pioneer on a real "

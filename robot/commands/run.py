@@ -129,7 +129,7 @@ def run(args, cfg) -> int:
                     "frame_size": f"{cfg.camera.width}x{cfg.camera.height}", "pan_w": cfg.perception.pan_w}
             if simulated:
                 meta["arrangement"] = link.world.arrangement.name
-            recorder = Recorder(out, cfg.supervisor.record_max_mb, meta=meta)
+            recorder = Recorder(out, cfg.supervisor.record_max_mb, meta=meta, still_s=cfg.supervisor.record_still_s)
         sup = Supervisor(cfg, connect, camera, simulation, Perception(cfg), np.random.default_rng(args.seed),
                          cycles=cycles, referee=link, signals=signals, recorder=recorder)
         signals.on_request = sup.interrupt

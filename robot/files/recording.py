@@ -23,8 +23,8 @@ One file, ``record/rec-NNNNNN.mcap`` (docs/design.md "Recordings"), holds:
   view after the last moves (written at the end of a run and at the end of a file, so that every
   file holds the frame after each of its moves).
 
-Each cycle's messages are one chunk (zstd), flushed to the file and fsynced: a kill (even
-SIGKILL) loses at most the cycle in progress, and :func:`read_recording` reads a file cut short
+Each cycle's messages are one chunk (zstd), written to the file at the cycle's end (and fsynced
+when the cycle has a frame): a kill (even SIGKILL) loses at most the cycle in progress, and :func:`read_recording` reads a file cut short
 up to its last complete chunk and says so (``cut_short``).  A file that is not MCAP, not a
 pta-robot recording, of another version, or corrupt inside (a record whose bytes are all there
 but do not decode: a bad CRC, bad JSON) is refused with one line naming it (BadInputError).
@@ -159,10 +159,12 @@ class RecordingWriter:
     def message(self, topic: str, t_ns: int, obj: dict) -> None:
         self._w.add_message(self._channels[topic], t_ns, json.dumps({"timestamp": stamp(t_ns), **obj}).encode(), t_ns)
 
-    def end_cycle(self, moves: bool) -> None:
-        """Close the cycle's chunk, write it and fsync the file."""
+    def end_cycle(self, moves: bool, fsync: bool = True) -> None:
+        """Close the cycle's chunk and write it (a kill cannot lose it now); ``fsync``: and fsync the
+        file (a power cut cannot either)."""
         self._w.flush()
-        os.fsync(self._fh.fileno())
+        if fsync:
+            os.fsync(self._fh.fileno())
         self.cycles += 1
         self.last_moves = moves
 

@@ -12,10 +12,12 @@ one more frame, a *closing* frame, is recorded after the last moves (:meth:`Reco
 
 The PNG encoding (~25 ms a frame) and the writing run in a thread of their own, so a cycle does
 not wait for them.  Frames queue up to ``max_frames_queued``; when the queue is full the loop
-waits for room -- a frame before or after a move is never dropped.  Only a frame with no move on
-either side of it (the robot standing since the last frame kept: ``--act none``, a wait) may be
-left out while the writer is behind; its cycle's segments and decision are still written, with
-``frame`` null and ``frame_skipped`` saying why, and the count is logged.
+waits for room -- a frame before or after a move is never dropped.  A *standing* frame (no move
+on either side of it: the robot standing since the last frame kept, a wait, ``act: none``) carries
+nothing a forward model learns from; it is recorded at most every ``still_s`` seconds
+(``supervisor.record_still_s``) and only while the writer keeps up.  A cycle whose frame is left
+out still has its segments and decision written, with ``frame`` null and ``frame_skipped`` saying
+why, and the count is logged at the end.
 
 Rotation: before a cycle is written, the oldest whole files are deleted while the folder with the
 cycle would hold more than the cap (down to 90 % of it); files of the recorder before MCAP
@@ -89,7 +91,7 @@ class Recorder:
     ``meta``: strings for each file's version record (robot/files/recording.py)."""
 
     def __init__(self, data_dir: Path, max_mb: float | None = None, meta: dict | None = None,
-                 max_frames_queued: int = 4):
+                 max_frames_queued: int = 4, still_s: float = 0.0):
         self.dir = Path(data_dir) / "record"
         self.dir.mkdir(parents=True, exist_ok=True)
         self.cap = None if max_mb is None else int(float(max_mb) * 1024 * 1024)
@@ -108,6 +110,8 @@ class Recorder:
         self.skipped = 0                       # frames left out (no move either side, writer behind)
         self.files: list[Path] = []            # files this recorder wrote
         self.max_frames_queued = max(1, int(max_frames_queued))
+        self.still_ns = int(float(still_s) * 1e9)
+        self._kept_ns: int | None = None       # the last frame kept: its time
         self._queued = 0                       # frames handed over, not yet written
         self._cond = threading.Condition()
         self._queue: queue.Queue = queue.Queue()
@@ -134,20 +138,23 @@ class Recorder:
         RecordingError if the writer failed on an earlier cycle."""
         self._raise_failed()
         with self._cond:
-            if item.frame is not None and not self._moved and not item.moves \
-                    and self._queued >= self.max_frames_queued:
+            why = None
+            if item.frame is not None and not self._moved and not item.moves:
+                if self._queued >= self.max_frames_queued:
+                    why = "standing, and the writer was behind"
+                elif self._kept_ns is not None and item.t_ns - self._kept_ns < self.still_ns:
+                    why = f"standing: one standing frame every {self.still_ns / 1e9:g} s (supervisor.record_still_s)"
+            if why is not None:
                 item.frame = None
                 self.skipped += 1
                 if item.decision is not None:
-                    item.decision["frame_skipped"] = "the writer was behind, the robot standing since the last frame kept"
-                if self.skipped == 1:
-                    log.warning('{"event": "recording_frame_skipped", "cycle": %d, "why": "writer behind, '
-                                'no move since the last frame kept"}', item.cycle)
+                    item.decision["frame_skipped"] = why
             while item.frame is not None and self._queued >= self.max_frames_queued and self._error is None:
                 self._cond.wait(0.5)
             if item.frame is not None:
                 self._queued += 1
                 self._moved = bool(item.moves)
+                self._kept_ns = item.t_ns
             elif item.moves:
                 self._moved = True
         self._raise_failed()
@@ -167,8 +174,8 @@ class Recorder:
             self._queue.put(None)
             self._thread.join()
             if self.skipped:
-                log.warning('{"event": "recording_closed", "frames": %d, "frames_skipped": %d}', self.frames,
-                            self.skipped)
+                log.info('{"event": "recording_closed", "frames": %d, "frames_skipped": %d, "why": '
+                         '"standing frames (no move on either side) thinned"}', self.frames, self.skipped)
         self._raise_failed()
 
     def _raise_failed(self) -> None:
@@ -227,7 +234,7 @@ class Recorder:
         for i, m in enumerate(item.moves):
             t = m.get("t_ns", item.t_ns)
             w.message(MOVE, t, {**base, "index": i, **{k: v for k, v in m.items() if k != "t_ns"}})
-        w.end_cycle(moves=bool(item.moves))
+        w.end_cycle(moves=bool(item.moves), fsync=png is not None)     # a frameless cycle: fsynced with the next frame
 
     def _open_file(self) -> None:
         path = self.dir / f"rec-{self._next:06d}.mcap"

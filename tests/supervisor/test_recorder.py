@@ -329,3 +329,16 @@ def test_a_frame_is_left_out_only_with_no_move_on_either_side_and_the_recording_
     assert left and sorted(left + kept) == list(range(1, 17)) and rec.skipped == len(left)
     assert all(d["frame"] is None and "standing" in d["frame_skipped"] for d in r.skipped)
     assert max(left) < 11
+
+
+def test_standing_frames_are_thinned_to_one_every_record_still_s_and_frames_by_a_move_never_are(tmp_path):
+    rec = Recorder(tmp_path, still_s=0.0045, max_frames_queued=100)   # items 1 ms apart; the writer never behind
+    for i in range(1, 21):
+        rec.cycle(_item(i, moves="F" if i in (12, 13) else ""))
+    rec.close()
+    r = read_recording(tmp_path / "record" / "rec-000001.mcap")
+    kept = [f.decision["cycle"] for f in r.frames]
+    # 1, then every 5th standing one after the last kept; 12 and 13 drive, 14 is the view after them
+    assert kept == [1, 6, 11, 12, 13, 14, 19]
+    assert [d["cycle"] for d in r.skipped] == [c for c in range(1, 21) if c not in kept]
+    assert all("record_still_s" in d["frame_skipped"] and d["frame"] is None for d in r.skipped)

@@ -91,7 +91,7 @@ def child_overrides(k: float, port: str, camera: str, record_max_mb: float) -> d
     return {"robot": {"port": port, "time_scale": k},
             "camera": {"source": camera, "read_timeout_s": max(0.05, cam.read_timeout_s / k)},
             "supervisor": {"cycles": 0, "record": True, "record_max_mb": record_max_mb,
-                           "idle_s": sup.idle_s / k, "fault_backoff_initial_s": sup.fault_backoff_initial_s / k,
+                           "idle_s": sup.idle_s / k, "record_still_s": sup.record_still_s / k, "fault_backoff_initial_s": sup.fault_backoff_initial_s / k,
                            "fault_backoff_max_s": sup.fault_backoff_max_s / k,
                            "reconnect_wait_s": max(0.1, sup.reconnect_wait_s / k)}}
 

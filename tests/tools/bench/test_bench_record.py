@@ -1,0 +1,20 @@
+"""tools/bench/bench_record.py's arithmetic: paired costs per round, the size an hour of driving."""
+import pytest
+
+from tools.bench import bench_record as b
+
+
+def test_each_round_on_against_its_own_off():
+    per = {"off": {"cycle": [100.0, 200.0]}, "on": {"cycle": [103.0, 190.0]}}
+    assert b.costs(per) == pytest.approx([3.0, -5.0])
+
+
+def test_the_size_an_hour_is_bytes_a_frame_times_frames_an_hour_at_the_real_rate():
+    # a drive at time scale 1: 6 frames in 3.6 MB, cycles of 6, 6 and 8 s (7.2 s each... mean of all intervals)
+    real = {"bytes": 3_600_000, "frames": 6, "all_ms": [6000.0, 6000.0, 9000.0]}
+    per_drive = {"on": {"bytes": [1_000_000, 3_000_000], "frames": [2, 6]}}
+    fig = b.size_figures(real, per_drive)
+    assert fig["bytes_per_frame"] == pytest.approx(500_000)          # 4 MB over 8 frames
+    assert fig["bytes_per_frame_real"] == pytest.approx(600_000)
+    assert fig["cycle_s"] == pytest.approx(7.0) and fig["frames_per_h"] == pytest.approx(3600 / 7)
+    assert fig["mb_per_h"] == pytest.approx(0.6 * 3600 / 7)            # by hand: 308.6 MB an hour
