@@ -258,21 +258,21 @@ def read_recording(path: str | Path) -> Recording:
     channels: dict[int, str] = {}
     frames: dict[int, Frame] = {}
     at = len(_MAGIC)
-    complete = False
     with open(path, "rb") as fh:
         records = StreamReader(fh, validate_crcs=True, record_size_limit=RECORD_LIMIT).records
         while True:
             try:
                 r = next(records)
-            except StopIteration:
-                complete = True
+            except StopIteration:                # the footer and the closing magic: a whole file
                 break
             except Exception as err:         # noqa: BLE001 - whatever the decoders raise (zstd, struct, mcap)
                 if _cut_or_corrupt(path, at, size):
                     if rec is None:
                         raise BadInputError(f"{path}: cut short before its {FORMAT} version record") from err
                     rec.cut_short = (f"cut short at byte {at} of {size} (a write a kill interrupted): "
-                                     f"its {len(frames)} complete frame(s) read")
+                                     f"its {len(frames)} complete frame(s) read") if at < size else (
+                        f"ends after its last complete chunk, never closed (a kill, a full disk): "
+                        f"its {len(frames)} frame(s) read")
                     break
                 raise BadInputError(f"{path}: corrupt recording at byte {at} ({type(err).__name__}: "
                                     f"{str(err).splitlines()[0] if str(err) else 'undecodable'})") from err
@@ -298,8 +298,6 @@ def read_recording(path: str | Path) -> Recording:
                 pass
     if rec is None:
         raise BadInputError(f"{path}: not a {FORMAT} (no '{FORMAT}' metadata record)")
-    if not complete and rec.cut_short is None:
-        rec.cut_short = f"no summary at its end: its {len(frames)} complete frame(s) read"
     rec.frames = [frames[k] for k in sorted(frames)]
     return rec
 

@@ -223,8 +223,6 @@ class Recorder:
 
     def _emit(self, w: RecordingWriter, item: Item, png: bytes | None) -> None:
         frame = w.frame(item.t_ns, png) if png is not None else None
-        if png is not None:
-            self.frames += 1
         base = {"cycle": item.cycle, "frame": frame}
         if frame is not None:
             w.message(ODOMETRY, item.t_ns, {**base, "odometry": item.odometry, "true_pose": item.true_pose})
@@ -235,6 +233,7 @@ class Recorder:
             t = m.get("t_ns", item.t_ns)
             w.message(MOVE, t, {**base, "index": i, **{k: v for k, v in m.items() if k != "t_ns"}})
         w.end_cycle(moves=bool(item.moves), fsync=png is not None)     # a frameless cycle: fsynced with the next frame
+        self.frames += png is not None
 
     def _open_file(self) -> None:
         path = self.dir / f"rec-{self._next:06d}.mcap"

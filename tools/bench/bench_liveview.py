@@ -56,13 +56,10 @@ from robot.config import DEFAULT_CONFIG, project_path
 from robot.errors import ConfigError
 from robot.files.yamlfile import read_yaml
 from tools.bench.core import Bench
+from tools.bench.runlog import WORKLOADS, cycle_times, im_flags, load_line, trimmed_mean
 
 GOAL_PCT = 5.0
 MODES = ("none", "idle", "watched")
-# workload -> (world, cycles, extra run flags, first cycles left out: the simulation's first call
-# compiles, the camera opens)
-WORKLOADS = {"stand": ("data/supervisor/corridor-straight.yaml", 200, ["--act", "none"], 3),
-             "drive": ("data/supervisor/corridor-straight.yaml", 12, [], 1)}
 ROUNDS = {"stand": 4, "drive": 2}
 PHASE_CYCLES, PHASE_S = 3000, 2.5        # the in-run alternation: ~35 s of stand cycles, 2.5 s phases
 
@@ -103,11 +100,6 @@ except Exception:
 """
 
 
-def _im_flags() -> list[str]:
-    """As make run: the trained IM when there is one, else the hand-set one."""
-    return [] if project_path("models/im.npz").exists() else ["--im", str(project_path("models/im-hand.npz"))]
-
-
 def _run_watched(cmd: list[str], poller_args) -> tuple[int, list[str], str]:
     """Run ``cmd`` (a ``run``), start the watcher ``poller_args(url)`` (argv after the interpreter, or
     None for no watcher) once the live view's address is printed; (exit code, stdout lines, what the
@@ -146,7 +138,7 @@ def run_cycles(workload: str, mode: str) -> dict:
     world, cycles, extra, skip = WORKLOADS[workload]
     with tempfile.TemporaryDirectory(prefix="bench-liveview-") as out:
         cmd = [sys.executable, "-m", "robot", "run", "--world", str(project_path(world)), "--cycles", str(cycles),
-               "--out", out, *_im_flags(), *extra]
+               "--out", out, *im_flags(), *extra]
         if mode != "none":
             cmd += ["--liveview", "--liveview-port", "0"]
         rc, lines, seen = _run_watched(cmd, lambda url: [POLLER, url] if mode == "watched" else None)
@@ -155,19 +147,6 @@ def run_cycles(workload: str, mode: str) -> dict:
         raise RuntimeError(f"bench run ({' '.join(cmd)}) exit {rc}:\n{''.join(lines[-20:])}")
     cycle_ms, compute = cycle_times(lines, skip)
     return {"cycle_ms": cycle_ms, "compute_ms": compute, "renders": renders}
-
-
-def cycle_times(lines: list[str], skip: int) -> tuple[list[float], list[float]]:
-    """From ``run``'s stdout lines: each cycle's wall time, ms (one CAPTURING transition to the next:
-    the last cycle, which has no next, is not counted), and capture + perceive + simulate, ms, of each
-    cycle that simulated (the ``timings_ms`` of its "simulated" transition); the first ``skip`` cycles
-    left out of both."""
-    recs = [json.loads(x) for x in lines if x.startswith('{"state": ')]
-    starts = [r["t"] for r in recs if r["state"] == "CAPTURING"]
-    cycle_ms = (np.diff(starts) * 1e3)[skip:]                 # [i]: cycle i + 1, start to next start
-    compute = [sum(r["timings_ms"].get(k, 0.0) for k in ("capture", "perceive", "simulate"))
-               for r in recs if r["event"] == "simulated"][skip:]
-    return cycle_ms.tolist(), compute
 
 
 def phases_run(cycles: int = PHASE_CYCLES, period_s: float = PHASE_S) -> dict:
@@ -186,7 +165,7 @@ def phases_run(cycles: int = PHASE_CYCLES, period_s: float = PHASE_S) -> dict:
         data.setdefault("liveview", {})["idle_s"] = 0.5
         conf.write_text(yaml.safe_dump(data), encoding="utf-8")
         cmd = [sys.executable, "-m", "robot", "run", "--config", str(conf), "--world", str(project_path(world)),
-               "--cycles", str(cycles), "--out", out, *_im_flags(), *extra, "--liveview", "--liveview-port", "0"]
+               "--cycles", str(cycles), "--out", out, *im_flags(), *extra, "--liveview", "--liveview-port", "0"]
         rc, lines, seen = _run_watched(cmd, lambda url: [PHASE_POLLER, url, str(period_s)])
     if rc != 0:
         raise RuntimeError(f"bench run ({' '.join(cmd)}) exit {rc}:\n{''.join(lines[-20:])}")
@@ -222,13 +201,6 @@ def phase_costs(ph: dict) -> list[float]:
         if ref and not np.isnan(wk):
             out.append(100.0 * (wk / float(np.mean(ref)) - 1.0))
     return out
-
-
-def trimmed_mean(x, cut: float = 0.25) -> float:
-    """The mean of ``x`` without its lowest and highest ``cut`` fraction."""
-    x = np.sort(np.asarray(x, float))
-    k = int(len(x) * cut)
-    return float(x[k:len(x) - k].mean()) if len(x) > 2 * k else float("nan")
 
 
 def interleaved(workload: str, rounds: int) -> dict:
@@ -286,11 +258,6 @@ def _snapshot(cfg):
                          sequences=("FFFFLLFFFRRR", "FFFFFFFLFFFFFFRFFFFF", "F" * 30), success=True, obstacles=s0,
                          raw=raw, panorama=perception.panorama(raw), segments=segments,
                          blob=draw(s0, blob_mapping_from_config(cfg)))
-
-
-def _load() -> str:
-    a, b, c = os.getloadavg()
-    return f"load average {a:.2f} {b:.2f} {c:.2f} on {os.cpu_count()} cores"
 
 
 def benchmarks(cfg) -> list[Bench]:
@@ -351,7 +318,7 @@ def report(rounds: dict | None = None, workloads=None) -> tuple[list[str], str]:
     """Every measurement: the stand loop watched / unwatched within one run (the finest interleave),
     then each workload's three modes across runs.  (printable lines, a one-line summary)."""
     rounds = {**ROUNDS, **(rounds or {})}
-    lines = [f"machine: {os.cpu_count()} cores; {_load()}"]
+    lines = [f"machine: {os.cpu_count()} cores; {load_line()}"]
     ph = phases_run()
     lines += describe_phases(ph)
     c = phase_costs(ph)
@@ -367,8 +334,8 @@ def report(rounds: dict | None = None, workloads=None) -> tuple[list[str], str]:
         summary.append(f"{w} {np.median(per['none']['cycle']):.0f} ms: watched {np.median(cw):+.1f} % "
                        f"({min(cw):+.1f}..{max(cw):+.1f}), idle {np.median(ci):+.1f} % ({min(ci):+.1f}..{max(ci):+.1f})"
                        f" across runs")
-    lines.append(f"({_load()})")
-    return lines, f"{'; '.join(summary)}; goal < {GOAL_PCT:g} %; {lines[0].split('; ')[1]} -> {_load()}"
+    lines.append(f"({load_line()})")
+    return lines, f"{'; '.join(summary)}; goal < {GOAL_PCT:g} %; {lines[0].split('; ')[1]} -> {load_line()}"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,8 +1,8 @@
 """Benchmark of the recording's cost to the control loop (issue 24: under 5 % of a cycle) and its
 size per hour of driving.
 
-What is timed is the real loop, as for the live view (tools/bench/bench_liveview.py, whose
-helpers this uses): ``python -m robot run`` in its own process over the simulated Pioneer's pty,
+What is timed is the real loop, as for the live view (tools/bench/bench_liveview.py; the shared
+parts: tools/bench/runlog.py): ``python -m robot run`` in its own process over the simulated Pioneer's pty,
 the rendered camera, the configured simulation, with ``--record`` (``on``) and without (``off``),
 the two modes' runs interleaved, their order rotating from round to round.  A cycle's time is the
 wall time between two transitions into CAPTURING in the run's JSON log; a run's figure the
@@ -39,7 +39,7 @@ import yaml
 from robot.config import DEFAULT_CONFIG, project_path
 from robot.errors import ConfigError
 from robot.files.yamlfile import read_yaml
-from tools.bench.bench_liveview import WORKLOADS, _im_flags, _load, cycle_times, trimmed_mean
+from tools.bench.runlog import WORKLOADS, cycle_times, im_flags, load_line, trimmed_mean
 from tools.bench.core import Bench
 
 GOAL_PCT = 5.0
@@ -52,7 +52,7 @@ def run_once(workload: str, record: bool, time_scale: float | None = None) -> di
     world, cycles, extra, skip = WORKLOADS[workload]
     with tempfile.TemporaryDirectory(prefix="bench-record-") as out:
         cmd = [sys.executable, "-m", "robot", "run", "--world", str(project_path(world)), "--cycles", str(cycles),
-               "--out", out, "--json", *_im_flags(), *extra] + (["--record"] if record else [])
+               "--out", out, "--json", *im_flags(), *extra] + (["--record"] if record else [])
         if time_scale is not None:
             conf = Path(out) / "config.yaml"
             data = read_yaml(DEFAULT_CONFIG, "config file", ConfigError)
@@ -150,7 +150,7 @@ def _cycle_item(cfg):
 
 def report(rounds: dict | None = None) -> tuple[list[str], str]:
     rounds = {**ROUNDS, **(rounds or {})}
-    lines = [f"machine: {os.cpu_count()} cores; {_load()}"]
+    lines = [f"machine: {os.cpu_count()} cores; {load_line()}"]
     summary = []
     drive = None
     for w in ("drive", "stand"):
@@ -164,10 +164,10 @@ def report(rounds: dict | None = None) -> tuple[list[str], str]:
         drive = per if w == "drive" else drive
     size_lines, fig = size_per_hour(drive)
     lines += size_lines
-    lines.append(f"({_load()})")
+    lines.append(f"({load_line()})")
     return lines, (f"{'; '.join(summary)}; goal < {GOAL_PCT:g} %; {fig['bytes_per_frame_real'] / 1e3:.0f} kB a frame, "
                    f"{fig['frames_per_h']:.0f} frames/h driving at time scale 1: {fig['mb_per_h']:.0f} MB/h; "
-                   f"{lines[0].split('; ')[1]} -> {_load()}")
+                   f"{lines[0].split('; ')[1]} -> {load_line()}")
 
 
 def benchmarks(cfg) -> list[Bench]:

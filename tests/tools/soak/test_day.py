@@ -12,7 +12,7 @@ import cv2
 import numpy as np
 import pytest
 import yaml
-from mcap.reader import make_reader
+from mcap.reader import NonSeekingReader
 
 from tools.soak.day import BLIND_OR_DEAF, KINDS
 
@@ -73,8 +73,13 @@ def test_the_short_soak_recordings_stay_under_their_cap_and_read_back_whole(soak
     assert rep["recordings"]["bad_as_good"] == 0 and rep["recordings"]["corrupt_inside"] == 0
     assert rep["recordings"]["mid_write"] == 1 and rep["recordings"]["detected_incomplete"] >= 1
     assert not list(folder.glob(".rec-*"))
-    with open(files[-1], "rb") as fh:                     # the newest frame, by the mcap package and cv2 alone
-        images = [m for _, ch, m in make_reader(fh).iter_messages() if ch.topic == "/camera/image"]
+    images = []                                           # the newest frame, by the mcap package and cv2 alone
+    with open(files[-1], "rb") as fh:                     # streamed: a file a kill or a full disk cut short too
+        try:
+            for _, ch, m in NonSeekingReader(fh).iter_messages(log_time_order=False):
+                images += [m] if ch.topic == "/camera/image" else []
+        except Exception:                      # noqa: BLE001 - the cut: the complete chunks were read
+            pass
     img = cv2.imdecode(np.frombuffer(base64.b64decode(json.loads(images[-1].data)["data"]), np.uint8),
                        cv2.IMREAD_COLOR)
     assert img.shape == (576, 720, 3)
