@@ -7,6 +7,7 @@ do not check the trained IM).  Outcomes are judged from the world's truth (true 
 contact), not from the supervisor's own view.
 """
 import dataclasses
+import json
 import math
 import os
 import socket
@@ -622,6 +623,7 @@ def test_a_full_disk_stops_the_recording_with_one_warning_and_the_robot_works_on
         link.close()
     warnings = [r.getMessage() for r in caplog.records if "recording_stopped" in r.getMessage()]
     assert len(warnings) == 1 and "No space left on device" in warnings[0]
+    assert json.loads(warnings[0])["cycle"] == 2                     # the cycle whose write failed
     assert rec.cycles == 3 and len(rec.moves) >= 3 * 3 and link.world.collided is False   # it worked on
     assert rec.recording_stopped.startswith("cycle 2: [Errno 28]")
     back = read_recording(tmp_path / "record" / "rec-000001.mcap")       # what was saved stays, readable

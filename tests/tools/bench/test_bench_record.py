@@ -5,12 +5,12 @@ from tools.bench import bench_record as b
 
 
 def test_each_round_on_against_its_own_off():
-    per = {"off": {"cycle": [100.0, 200.0]}, "on": {"cycle": [103.0, 190.0]}}
-    assert b.costs(per) == pytest.approx([3.0, -5.0])
+    per = {"off": {"cycle": [200.0, 100.0]}, "on": {"cycle": [190.0, 103.0]}}
+    assert b.costs(per) == pytest.approx([-5.0, 3.0])                 # round by round, in order
 
 
 def test_the_size_an_hour_is_bytes_a_frame_times_frames_an_hour_at_the_real_rate():
-    # a drive at time scale 1: 6 frames in 3.6 MB, cycles of 6, 6 and 8 s (7.2 s each... mean of all intervals)
+    # a drive at time scale 1: 6 frames in 3.6 MB, cycles of 6, 6 and 9 s (a mean of 7 s)
     real = {"bytes": 3_600_000, "frames": 6, "all_ms": [6000.0, 6000.0, 9000.0]}
     per_drive = {"on": {"bytes": [1_000_000, 3_000_000], "frames": [2, 6]}}
     fig = b.size_figures(real, per_drive)
