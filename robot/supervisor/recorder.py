@@ -17,7 +17,9 @@ on either side of it: the robot standing since the last frame kept, a wait, ``ac
 nothing a forward model learns from; it is recorded at most every ``still_s`` seconds
 (``supervisor.record_still_s``) and only while the writer keeps up.  A cycle whose frame is left
 out still has its segments and decision written, with ``frame`` null and ``frame_skipped`` saying
-why, and the count is logged at the end.
+why, and the count is logged at the end; such cycles are handed over together, every
+:data:`BATCH_S` or with the next frame (waking the writer each cycle would cost a loaded machine
+a thread switch a cycle), so a kill may lose the last second of them too.
 
 Rotation: before a cycle is written, the oldest whole files are deleted while the folder with the
 cycle would hold more than the cap (down to 90 % of it); files of the recorder before MCAP
@@ -48,6 +50,7 @@ FILE_RE = re.compile(r"rec-(\d{6})\.mcap$")
 LEGACY_RE = re.compile(r"(frame-\d+\.png|cycles(-\d+)?\.jsonl)$")
 FILE_MAX = 100 << 20           # a file is closed at a tenth of the cap, at most this
 SUMMARY_ROOM = 64 << 10        # what a file's summary (its index, written at close) may add
+BATCH_S = 1.0                  # standing cycles without a frame are handed to the writer together, this often
 PNG_PARAMS = None              # set at first use: cv2's PNG, Huffman only (smaller and faster here)
 
 
@@ -119,6 +122,8 @@ class Recorder:
         self._last_cycle = 0
         self._moved = True                     # moves since the last frame kept (the first frame: kept)
         self._closed = False
+        self._batch: list[Item] = []           # standing cycles without a frame, handed over together
+        self._batch_t = 0.0
         self._thread = threading.Thread(target=self._work, name="recorder", daemon=True)
         self._thread.start()
 
@@ -158,7 +163,20 @@ class Recorder:
             elif item.moves:
                 self._moved = True
         self._raise_failed()
+        if item.frame is None and not item.moves:         # a standing cycle without its frame: batched
+            if not self._batch:
+                self._batch_t = time.monotonic()
+            self._batch.append(item)
+            if time.monotonic() - self._batch_t >= BATCH_S:
+                self._hand_batch()
+            return
+        self._hand_batch()
         self._queue.put(item)
+
+    def _hand_batch(self) -> None:
+        if self._batch:
+            batch, self._batch = self._batch, []
+            self._queue.put(batch)
 
     def closing(self, item: Item) -> None:
         """The frame after the last moves (the end of a run); nothing if no move awaits one."""
@@ -171,6 +189,7 @@ class Recorder:
         the writer failed."""
         if not self._closed:
             self._closed = True
+            self._hand_batch()
             self._queue.put(None)
             self._thread.join()
             if self.skipped:
@@ -189,14 +208,15 @@ class Recorder:
                 item = self._queue.get()
                 if item is None:
                     break
-                self._last_cycle = item.cycle
                 try:
-                    if self._error is None:
-                        self._write(item)
+                    for k, one in enumerate(item if isinstance(item, list) else [item]):
+                        self._last_cycle = one.cycle
+                        if self._error is None:
+                            self._write(one, end=not isinstance(item, list) or k == len(item) - 1)
                 except Exception as err:     # noqa: BLE001 - a full disk, anything: the recording stops
-                    self._error = RecordingError(item.cycle, err)
+                    self._error = RecordingError(self._last_cycle, err)
                 finally:
-                    if item.frame is not None:
+                    if not isinstance(item, list) and item.frame is not None:
                         with self._cond:
                             self._queued -= 1
                             self._cond.notify_all()
@@ -207,7 +227,7 @@ class Recorder:
                 if self._error is None:
                     self._error = RecordingError(self._last_cycle, err)
 
-    def _write(self, item: Item) -> None:
+    def _write(self, item: Item, end: bool = True) -> None:
         png = encode_png(item.frame) if item.frame is not None else None
         need = (len(png) * 4 // 3 if png else 0) + 8192 + 2048 * len(item.moves)
         w = self._writer
@@ -219,9 +239,11 @@ class Recorder:
         self._make_room(need)
         if self._writer is None:
             self._open_file()
-        self._emit(self._writer, item, png)
+        self._emit(self._writer, item, png, end)
 
-    def _emit(self, w: RecordingWriter, item: Item, png: bytes | None) -> None:
+    def _emit(self, w: RecordingWriter, item: Item, png: bytes | None, end: bool = True) -> None:
+        """Write one cycle's messages into ``w``; ``end``: and close the chunk (a batch of standing
+        cycles closes one chunk after its last)."""
         frame = w.frame(item.t_ns, png) if png is not None else None
         base = {"cycle": item.cycle, "frame": frame}
         if frame is not None:
@@ -232,7 +254,8 @@ class Recorder:
         for i, m in enumerate(item.moves):
             t = m.get("t_ns", item.t_ns)
             w.message(MOVE, t, {**base, "index": i, **{k: v for k, v in m.items() if k != "t_ns"}})
-        w.end_cycle(moves=bool(item.moves), fsync=png is not None)     # a frameless cycle: fsynced with the next frame
+        if end:
+            w.end_cycle(moves=bool(item.moves), fsync=png is not None)    # frameless cycles: fsynced with the next frame
         self.frames += png is not None
 
     def _open_file(self) -> None:

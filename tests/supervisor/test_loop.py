@@ -610,10 +610,10 @@ def test_a_full_disk_stops_the_recording_with_one_warning_and_the_robot_works_on
     class FillsUp(Recorder):
         """The disk fills while writing the second cycle."""
 
-        def _emit(self, w, item, png):
+        def _emit(self, w, item, png, end=True):
             if item.cycle >= 2:
                 raise OSError(errno.ENOSPC, "No space left on device")
-            return super()._emit(w, item, png)
+            return super()._emit(w, item, png, end)
 
     sup, link = rig(fast_config(), CORRIDOR, cycles=3, recorder=FillsUp(tmp_path))
     try:

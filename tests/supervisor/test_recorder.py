@@ -281,8 +281,8 @@ def test_recordings_rotate_under_the_cap_in_whole_files_oldest_first(tmp_path):
     peak = [0]
 
     class Watched(Recorder):
-        def _emit(self, w, item, png):                     # the folder after every chunk written
-            super()._emit(w, item, png)
+        def _emit(self, w, item, png, end=True):           # the folder after every chunk written
+            super()._emit(w, item, png, end)
             peak[0] = max(peak[0], sum(p.stat().st_size for p in folder.iterdir()))
 
     cap = int(1.5 * 1024 * 1024)
@@ -311,9 +311,9 @@ def test_recordings_rotate_under_the_cap_in_whole_files_oldest_first(tmp_path):
 # ---------------------------------------------------------------------------------------- frames left out
 def test_a_frame_is_left_out_only_with_no_move_on_either_side_and_the_recording_says_so(tmp_path):
     class Slow(Recorder):
-        def _write(self, item):
+        def _write(self, item, end=True):
             time.sleep(0.05)
-            super()._write(item)
+            super()._write(item, end)
 
     rec = Slow(tmp_path, max_frames_queued=1)
     for i in range(1, 11):                                 # standing: no moves, the writer behind
@@ -342,3 +342,28 @@ def test_standing_frames_are_thinned_to_one_every_record_still_s_and_frames_by_a
     assert kept == [1, 6, 11, 12, 13, 14, 19]
     assert [d["cycle"] for d in r.skipped] == [c for c in range(1, 21) if c not in kept]
     assert all("record_still_s" in d["frame_skipped"] and d["frame"] is None for d in r.skipped)
+
+
+def test_standing_cycles_without_a_frame_reach_the_file_within_a_second_before_any_close(tmp_path):
+    """Handed over together (one wake of the writer, not one a cycle), but at most BATCH_S late: a
+    kill loses at most the last second of them."""
+    from robot.supervisor import recorder as mod
+
+    rec = Recorder(tmp_path, still_s=3600)                 # every standing frame but the first left out
+    rec.cycle(_item(1, moves=""))
+    for i in range(2, 6):
+        rec.cycle(_item(i, moves=""))
+    time.sleep(mod.BATCH_S + 0.1)
+    rec.cycle(_item(6, moves=""))                          # a second on: the batch goes, this one with it
+    end = time.monotonic() + 10
+    while time.monotonic() < end:                          # the file as a kill now would leave it
+        r = read_recording(tmp_path / "record" / "rec-000001.mcap")
+        if len(r.skipped) == 5:
+            break
+        time.sleep(0.05)
+    assert [d["cycle"] for d in r.skipped] == [2, 3, 4, 5, 6] and r.cut_short
+    rec.cycle(_item(7, moves=""))                          # within the second: still with the loop
+    time.sleep(0.3)
+    assert len(read_recording(tmp_path / "record" / "rec-000001.mcap").skipped) == 5
+    rec.close()                                            # ... and written at the close
+    assert [d["cycle"] for d in read_recording(tmp_path / "record" / "rec-000001.mcap").skipped] == [2, 3, 4, 5, 6, 7]

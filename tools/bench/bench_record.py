@@ -7,7 +7,9 @@ the rendered camera, the configured simulation, with ``--record`` (``on``) and w
 the two modes' runs interleaved, their order rotating from round to round.  A cycle's time is the
 wall time between two transitions into CAPTURING in the run's JSON log; a run's figure the
 interquartile mean of its cycles; the cost 100 * (on / off - 1) % per round, its summary the
-median over rounds.  Two workloads (:data:`WORKLOADS`, as bench_liveview's): ``drive`` (make run's:
+median over rounds.  On a shared machine the wall time swings with the others' load, so the
+recording's CPU a cycle is given too: the run processes' CPU time (user + system) with recording
+on minus off, over the cycles.  Two workloads (:data:`WORKLOADS`, as bench_liveview's): ``drive`` (make run's:
 the straight corridor, 5 moves a cycle at ``supervisor.sim_time_scale``) and ``stand`` (``--act
 none``: nothing moves, a cycle is a dozen ms of capture, perception and simulation, the worst case
 for a relative cost; its standing frames may be left out while the writer is behind, which the
@@ -27,6 +29,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -59,7 +62,9 @@ def run_once(workload: str, record: bool, time_scale: float | None = None) -> di
             data.setdefault("supervisor", {})["sim_time_scale"] = time_scale
             conf.write_text(yaml.safe_dump(data), encoding="utf-8")
             cmd += ["--config", str(conf)]
+        ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         p = subprocess.run(cmd, cwd=project_path("."), capture_output=True, text=True, timeout=600)
+        ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
         if p.returncode != 0:
             raise RuntimeError(f"bench run ({' '.join(cmd)}) exit {p.returncode}:\n{p.stderr[-2000:]}")
         lines = p.stdout.splitlines()
@@ -68,18 +73,20 @@ def run_once(workload: str, record: bool, time_scale: float | None = None) -> di
         size = sum(f.stat().st_size for f in files)
     cycle_ms, _ = cycle_times(lines, skip)
     rec = summ.get("recording") or {}
+    cpu_s = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     return {"cycle_ms": cycle_ms, "all_ms": cycle_times(lines, 0)[0], "bytes": size, "frames": rec.get("frames", 0),
-            "skipped": rec.get("frames_skipped", 0), "cycles": summ["cycles"]}
+            "skipped": rec.get("frames_skipped", 0), "cycles": summ["cycles"], "cpu_s": cpu_s}
 
 
 def interleaved(workload: str, rounds: int) -> dict:
-    per = {m: {"cycle": [], "pooled": [], "bytes": [], "frames": [], "skipped": [], "cycles": []} for m in ("off", "on")}
+    per = {m: {"cycle": [], "pooled": [], "bytes": [], "frames": [], "skipped": [], "cycles": [], "cpu_s": []}
+           for m in ("off", "on")}
     for r in range(rounds):
         for mode in (("off", "on") if r % 2 == 0 else ("on", "off")):
             got = run_once(workload, mode == "on")
             per[mode]["cycle"].append(trimmed_mean(got["cycle_ms"]))
             per[mode]["pooled"] += got["cycle_ms"]
-            for k in ("bytes", "frames", "skipped", "cycles"):
+            for k in ("bytes", "frames", "skipped", "cycles", "cpu_s"):
                 per[mode][k].append(got[k])
     return per
 
@@ -87,6 +94,16 @@ def interleaved(workload: str, rounds: int) -> dict:
 def costs(per: dict) -> list[float]:
     """Per round: 100 * (on's interquartile mean / off's - 1), %."""
     return [100.0 * (a / b - 1.0) for a, b in zip(per["on"]["cycle"], per["off"]["cycle"])]
+
+
+def cpu_cost(per: dict) -> tuple[float, float]:
+    """The recording's CPU a cycle, ms (the run processes' CPU time, user + system, on minus off, over
+    the cycles: the machine's load does not change it as it does wall time), and that as % of off's
+    cycle (its interquartile mean, the rounds' median)."""
+    a = np.sum(per["on"]["cpu_s"]) / max(1, np.sum(per["on"]["cycles"]))
+    b = np.sum(per["off"]["cpu_s"]) / max(1, np.sum(per["off"]["cycles"]))
+    ms = 1e3 * (a - b)
+    return ms, 100.0 * ms / float(np.median(per["off"]["cycle"]))
 
 
 def describe(workload: str, per: dict) -> list[str]:
@@ -98,9 +115,11 @@ def describe(workload: str, per: dict) -> list[str]:
                 f"{', '.join(f'{v:.2f}' for v in per[m]['cycle'])} ms")
         if m == "on":
             c = costs(per)
+            cpu_ms, cpu_pct = cpu_cost(per)
             line += (f"; frames {sum(per[m]['frames'])} of {sum(per[m]['cycles'])} cycles, left out "
                      f"{sum(per[m]['skipped'])}; cost {np.median(c):+.1f} % (rounds {min(c):+.1f} .. {max(c):+.1f} %), "
-                     f"goal < {GOAL_PCT:g} %: {'met' if np.median(c) < GOAL_PCT else 'NOT met'}")
+                     f"goal < {GOAL_PCT:g} %: {'met' if np.median(c) < GOAL_PCT else 'NOT met'}; its CPU "
+                     f"{cpu_ms:+.2f} ms a cycle ({cpu_pct:+.1f} % of a cycle)")
         out.append(line)
     return out
 
@@ -160,7 +179,8 @@ def report(rounds: dict | None = None) -> tuple[list[str], str]:
         per = interleaved(w, rounds[w])
         lines += describe(w, per)
         c = costs(per)
-        summary.append(f"{w} {np.median(per['off']['cycle']):.0f} ms: {np.median(c):+.1f} % ({min(c):+.1f}..{max(c):+.1f})")
+        summary.append(f"{w} {np.median(per['off']['cycle']):.0f} ms: {np.median(c):+.1f} % ({min(c):+.1f}..{max(c):+.1f}), "
+                       f"CPU {cpu_cost(per)[0]:+.2f} ms a cycle")
         drive = per if w == "drive" else drive
     size_lines, fig = size_per_hour(drive)
     lines += size_lines

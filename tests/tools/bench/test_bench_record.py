@@ -18,3 +18,10 @@ def test_the_size_an_hour_is_bytes_a_frame_times_frames_an_hour_at_the_real_rate
     assert fig["bytes_per_frame_real"] == pytest.approx(600_000)
     assert fig["cycle_s"] == pytest.approx(7.0) and fig["frames_per_h"] == pytest.approx(3600 / 7)
     assert fig["mb_per_h"] == pytest.approx(0.6 * 3600 / 7)            # by hand: 308.6 MB an hour
+
+
+def test_the_cpu_a_cycle_is_on_minus_off_over_the_cycles():
+    per = {"off": {"cpu_s": [2.0, 2.2], "cycles": [200, 200], "cycle": [12.0, 14.0, 13.0]},
+           "on": {"cpu_s": [2.1, 2.3], "cycles": [200, 200]}}
+    ms, pct = b.cpu_cost(per)
+    assert ms == pytest.approx(0.5) and pct == pytest.approx(100 * 0.5 / 13.0)     # 0.2 s more over 400 cycles
