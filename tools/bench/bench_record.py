@@ -13,7 +13,8 @@ on minus off, over the cycles.  Two workloads (:data:`WORKLOADS`, as bench_livev
 the straight corridor, 5 moves a cycle at ``supervisor.sim_time_scale``) and ``stand`` (``--act
 none``: nothing moves, a cycle is a dozen ms of capture, perception and simulation, the worst case
 for a relative cost; its standing frames may be left out while the writer is behind, which the
-line says).
+line says); ``stand`` is also measured in this process, the recorder handed to the supervisor
+and taken away every 100 cycles (:func:`phases_stand`), at nearly the same load on and off.
 
 The size: bytes per frame of the files (frames, messages and index) times frames per hour at the
 supervisor's real cycle rate (one frame a driving cycle) -- a drive of the same corridor at
@@ -47,6 +48,7 @@ from tools.bench.core import Bench
 
 GOAL_PCT = 5.0
 ROUNDS = {"drive": 3, "stand": 3}
+PHASE_CYCLES, PHASE_K, PHASE_SETTLE = 3000, 100, 10   # the in-process stand: 30 phases of 100 cycles
 
 
 def run_once(workload: str, record: bool, time_scale: float | None = None) -> dict:
@@ -124,6 +126,64 @@ def describe(workload: str, per: dict) -> list[str]:
     return out
 
 
+def phases_stand(cycles: int = PHASE_CYCLES, k: int = PHASE_K) -> list[tuple[bool, list[float]]]:
+    """The stand loop in this process (``act: none``, run's parts as run wires them), its recorder
+    handed to the supervisor for ``k`` cycles and taken away for the next ``k``, and so on: the
+    finest interleave, each phase against the ones beside it at nearly the same load.  Returns
+    [(recording on, [cycle ms, ...]) per phase], each phase's first :data:`PHASE_SETTLE` cycles
+    left out."""
+    from robot.camera import open_camera
+    from robot.config import load_config, with_overrides
+    from robot.perception import Perception
+    from robot.supervisor.loop import Supervisor, supervisor_simulation
+    from robot.supervisor.recorder import Recorder
+    from robot.supervisor.simlink import SimLink, simulated_world
+
+    over: dict = {"supervisor": {"act": "none", "stop_when_clear": False}}
+    if im_flags():
+        over["im"] = {"model": str(project_path("models/im-hand.npz"))}
+    cfg = with_overrides(load_config(), over)
+    world = simulated_world(cfg, project_path(WORKLOADS["stand"][0]), 0)
+    link = SimLink(cfg, world)
+    marks: list[tuple[float, bool]] = []
+    with tempfile.TemporaryDirectory(prefix="bench-record-") as out:
+        rec = Recorder(Path(out), cfg.supervisor.record_max_mb, still_s=cfg.supervisor.record_still_s)
+        sup = Supervisor(cfg, link.open, lambda: open_camera(cfg, world=world), supervisor_simulation(cfg),
+                         Perception(cfg), np.random.default_rng(0), cycles=cycles, referee=link)
+
+        def flip(r):                                   # in the loop's thread, as each cycle begins
+            if r["state"] == "CAPTURING":
+                on = (len(marks) // k) % 2 == 1
+                sup.recorder = rec if on else None
+                marks.append((time.perf_counter(), on))
+        sup.machine.listeners.append(flip)
+        try:
+            sup.run()
+        finally:
+            link.close()
+            rec.close()
+    phases: list[tuple[bool, list[float]]] = []
+    for i, ((t0, on), (t1, _)) in enumerate(zip(marks, marks[1:])):
+        if i % k == 0:
+            phases.append((on, []))
+        if i % k >= PHASE_SETTLE:
+            phases[-1][1].append((t1 - t0) * 1e3)
+    return phases
+
+
+def phase_costs(phases: list[tuple[bool, list[float]]]) -> list[float]:
+    """Per phase with recording on: 100 * (its interquartile mean / the mean of the phases without
+    before and after it - 1), %; phases of fewer than 20 cycles left out."""
+    means = [(on, trimmed_mean(c) if len(c) >= 20 else float("nan")) for on, c in phases]
+    out = []
+    for j, (on, m) in enumerate(means):
+        ref = [means[i][1] for i in (j - 1, j + 1) if 0 <= i < len(means) and not means[i][0]
+               and not np.isnan(means[i][1])]
+        if on and ref and not np.isnan(m):
+            out.append(100.0 * (m / float(np.mean(ref)) - 1.0))
+    return out
+
+
 def size_figures(real: dict, per_drive: dict) -> dict:
     """Bytes a frame (all bytes of the files over the frames in them: messages and index included) of
     the time-scale-1 drive ``real`` and of the drive runs ``per_drive`` with recording on; a driving
@@ -182,6 +242,16 @@ def report(rounds: dict | None = None) -> tuple[list[str], str]:
         summary.append(f"{w} {np.median(per['off']['cycle']):.0f} ms: {np.median(c):+.1f} % ({min(c):+.1f}..{max(c):+.1f}), "
                        f"CPU {cpu_cost(per)[0]:+.2f} ms a cycle")
         drive = per if w == "drive" else drive
+    ph = phases_stand()
+    pc = phase_costs(ph)
+    on = [x for o, c in ph if o for x in c]
+    off = [x for o, c in ph if not o for x in c]
+    lines.append(f"stand in one process, the recorder handed over and taken away every {PHASE_K} cycles "
+                 f"({PHASE_CYCLES} cycles): on {trimmed_mean(on):.2f} ms, off {trimmed_mean(off):.2f} ms "
+                 f"(interquartile means); cost per phase {', '.join(f'{v:+.1f}' for v in pc)} %; median "
+                 f"{np.median(pc):+.1f} % (range {min(pc):+.1f} .. {max(pc):+.1f}), goal < {GOAL_PCT:g} %: "
+                 f"{'met' if np.median(pc) < GOAL_PCT else 'NOT met'}")
+    summary.append(f"stand in one process {trimmed_mean(off):.0f} ms: {np.median(pc):+.1f} % ({min(pc):+.1f}..{max(pc):+.1f})")
     size_lines, fig = size_per_hour(drive)
     lines += size_lines
     lines.append(f"({load_line()})")

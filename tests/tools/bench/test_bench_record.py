@@ -25,3 +25,9 @@ def test_the_cpu_a_cycle_is_on_minus_off_over_the_cycles():
            "on": {"cpu_s": [2.1, 2.3], "cycles": [200, 200]}}
     ms, pct = b.cpu_cost(per)
     assert ms == pytest.approx(0.5) and pct == pytest.approx(100 * 0.5 / 13.0)     # 0.2 s more over 400 cycles
+
+
+def test_each_phase_with_recording_against_the_phases_without_beside_it():
+    ph = [(False, [10.0] * 30), (True, [11.0] * 30), (False, [12.0] * 30), (True, [13.0] * 30), (False, [5.0] * 5)]
+    # on 1: between 10 and 12 (11) -> 0 %; on 3: after 12, before a phase too short -> +8.33 %
+    assert b.phase_costs(ph) == pytest.approx([0.0, 100 * (13 / 12 - 1)])
