@@ -65,7 +65,7 @@ class SplitParams:
     min_cols: int = 5
     width_ratio: float = 1.2
     level_rows: float = 0.5
-    max_parts: int = 3
+    max_parts: int = 4
 
 
 def _percentile(a: np.ndarray, q: float) -> float:

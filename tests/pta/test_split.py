@@ -109,7 +109,7 @@ def test_a_slightly_wide_single_box_is_not_split():
     assert len(split_columns(t, b, lambda top, h: 31.0, P)) == 1
 
 
-def test_a_segment_that_would_make_more_than_three_parts_is_kept_whole():
+def test_a_segment_that_would_make_more_than_four_parts_is_kept_whole():
     t, b = column_profile(mask_of([(0, 199, 10, 29)], 200))  # a painted band 10 obstacles wide
     assert split_columns(t, b, lambda top, h: 20.0, P) == [(0, 200, 10.0, 20.0)]
     assert len(split_columns(t, b, lambda top, h: 20.0, SplitParams(max_parts=20))) == 10

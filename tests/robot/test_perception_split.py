@@ -124,6 +124,22 @@ def test_three_obstacles_in_one_segment_as_a_staircase(rig):
     assert len(perceive(rig, obs, split=False)[0]) == 1
 
 
+def test_four_obstacles_of_a_wall_seen_along_its_length_make_four_parts(rig):
+    # a side wall of one colour from 1.0 to 3.1 m: each obstacle shows 16-22 columns beyond the one before it
+    cfg, cam, per, pose = rig
+    pan_w = cfg.perception.pan_w
+    ds, beyond = (1.0, 1.6, 2.3, 3.1), (22, 18, 16)
+    bs = [40.0]
+    for i, extra in enumerate(beyond):
+        bs.append(behind(ds[i], ds[i + 1], bs[-1], -1, extra, pan_w))
+    obs = [place(pose, d, b, "red") for d, b in zip(ds, bs)]
+    segs, s0 = perceive(rig, obs)
+    assert len(segs) == 4 and len(set(segs["merged"])) == 1
+    order = np.argsort([x_of(b, pan_w) for b in bs])
+    np.testing.assert_allclose(geometry.distance_at(s0[:, 0], R, pan_w), np.asarray(ds)[order], rtol=0.10)
+    assert len(perceive(rig, obs, split=False)[0]) == 1
+
+
 @pytest.mark.parametrize("far_side", [1, -1], ids=["far-left", "far-right"])
 def test_a_merged_pair_across_the_seam_behind_the_robot(rig, far_side):
     cfg, cam, per, pose = rig
