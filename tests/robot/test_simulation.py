@@ -21,7 +21,7 @@ def test_defaults_are_the_papers_plus_progress_and_through(tmp_path):
     assert (c.max_turns, c.max_turn_imbalance, c.trials_to_agree) == (20, 10, 1)
     assert (c.max_w_px, c.min_progress_m, c.max_net_rotation_deg, c.clear_ahead_deg) == (None, 0.3, None, 75.0)
     assert c.max_retreat_m == 0.1
-    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (90, 30, 300)
+    assert (lim.max_steps, lim.max_trials, lim.max_im_invocations) == (90, 13, 300)   # 13 trials: docs/method.md
     assert (lim.partial_from.value, lim.partial_turns.value, lim.partial_rotations) == ("first", "alternate", (3, 7))
     assert lim.partial_schedule == ((0.4, 6), (0.9, 6), (0.1, 6), (0.65, 6))
     fm_file = yaml.safe_load((Path(__file__).resolve().parents[2] / "models" / "fm.yaml").read_text())
