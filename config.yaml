@@ -79,6 +79,11 @@ camera:  # the camera
     room_center_m: [0.0, 1.5]  # centre of the rendered lab in the world frame (x, y)
     wall_height_m: 2.5  # height of the lab's walls (the ceiling above is plain)
     texture_seed: 1  # seed of the floor and wall textures (the lab's look, not per-frame noise)
+    mirror:  # where the rendered camera's mirror really is (camera.calibration is the robot's belief)
+      cx: 360.0  # the mirror centre in the rendered frame, x (px, continuous coordinates); camera.sim.effects.mirror_offset_px moves it
+      cy: 288.0  # the mirror centre in the rendered frame, y (px)
+      r_in: 36.0  # inner radius of the rendered mirror annulus (px)
+      r_out: 250.0  # outer radius of the rendered mirror annulus (px)
     profile: clean  # clean: exact geometry; lab: as rough as the paper's lab camera (camera.sim.effects, docs/simulated-world.md Sect. 12)
     effects:  # the lab effects, each null = the profile's value
       interlace_px: null  # PAL interlacing: s.d. of the odd field's horizontal offset per frame, px
@@ -94,7 +99,7 @@ camera:  # the camera
       size_sd: null  # per-obstacle relative s.d. of the drawn radius (drawing only: contact uses world.obstacle_diameter_m)
       height_sd: null  # per-obstacle relative s.d. of the drawn height
       tilt_deg: null  # the camera's tilt off vertical, degrees (its direction from the seed)
-      mirror_offset_px: null  # the mirror centre's offset in the frame from camera.calibration, px (its direction from the seed)
+      mirror_offset_px: null  # the mirror centre's offset in the frame from camera.sim.mirror's (and so from the default camera.calibration), px (its direction from the seed)
       distractors: null  # floor patches and low wall posters in the obstacles' hues
       day_frames: 3000  # frames in one simulated day: the period of light_drift
       seed: 0  # seed of the effects' draws: directions, phases, paint, distractors, per-frame jitter
@@ -106,6 +111,9 @@ perception:  # unfolding and segmentation
   saturation_min: 110  # minimum HSV saturation of an obstacle pixel (0-255)
   value_min: 50  # minimum HSV value of an obstacle pixel (0-255)
   colors: {red: [[0, 8], [172, 180]], yellow: [[20, 35]], green: [[45, 85]]}  # obstacle colours: name -> list of OpenCV hue ranges [lo, hi] (0-180)
+  hue_margin: 4  # every colour's hue ranges widened by this many hue units at both ends (paint that varies from obstacle to obstacle)
+  saturation_gap_min: 80  # a pixel of an obstacle colour's hue with saturation from this up to saturation_min joins where it fills a row gap of at most gap_fill_cols between that colour's pixels (a highlight washing the paint out); 0: off
+  gap_fill_cols: 15  # the widest row gap washed-out pixels fill (saturation_gap_min), columns
   morph_ksize: 3  # light morphological clean-up kernel (1 = off)
   horizon_row: 85  # a segment's top row must be at or below this row (below the horizon)
   min_fill: 0.4  # minimum fill ratio, coloured pixels / bounding box (paper: 0.4)
@@ -116,6 +124,15 @@ perception:  # unfolding and segmentation
   split_min_cols: 5  # split: no part narrower than this many columns is split off
   split_width_ratio: 1.2  # split: a part wider than this times the width w-hat its rows imply holds another obstacle
   split_level_rows: 0.5  # split: a column is at a part's top or bottom level within this many rows
+  shape_max_range_m: 5.0  # place: a segment's bottom row must reach the floor contact of an obstacle this far away, m (a poster on a wall and what lies beyond do not; pta/shape.py); null: no limit
+  shape_flat_ratio: 0.4  # flat: a segment must be at least this fraction as high as an obstacle whose top row is its own (a rug is not; pta/shape.py); 0: off
+  merge_pieces_gap: 0.15  # pieces of one colour at most this fraction of one obstacle's width apart (2 columns at least) are joined when their edges run on across the gap and together they are one obstacle wide (a highlight cut them; pta/shape.py); 0: never
+  shape_tall_ratio: 1.35  # tall: a segment (as the split leaves it) must not be more than this times as high as an obstacle whose foot is its bottom row (a poster is; pta/shape.py); 0: off
+  split_bottom_width: true  # split: one obstacle's width is the larger of w-hat and the width its bottom row implies (pta/shape.py), so a tall obstacle is not cut by the width sign
+  mirror_find: track  # the mirror centre the panorama is unfolded about: off = camera.calibration's; start = found in the first frame (robot calibrate's finder); track = found there, then the mirror's rim refitted every mirror_track_frames frames, smoothed
+  mirror_track_frames: 10  # mirror_find track: refit the mirror's rim every this many frames
+  mirror_warn_px: 2.0  # mirror_find: warn (one line) when the centre found is this far from camera.calibration's, px
+  mirror_max_px: 15.0  # mirror_find: a centre found farther than this from camera.calibration's is not used (a warning says so; run robot calibrate), px
 correction:  # correction of sensory states
   model: models/correction.yaml  # correction-model file (relative to the project root; robot/modelfiles/correction.py): correction.yaml is what make models fitted on our camera, correction-paper.yaml the paper's (fitted on its camera)
   occlusion_touch_px: 3.0  # partly hidden segments: one whose side a nearer segment (larger top row) on that side ends within this many columns of, or reaches into, and that is narrower than w-hat(y, h) is cut by it: its width is w-hat alone and its free side stays (null: the paper's average w~ = (w + w-hat) / 2 for every segment)

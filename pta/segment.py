@@ -27,6 +27,7 @@ from typing import Callable
 import cv2
 import numpy as np
 
+from pta.shape import merge_pieces
 from pta.split import SplitParams, column_profile, split_columns
 
 SEGMENT_DTYPE = np.dtype([("w", "f8"), ("h", "f8"), ("x", "f8"), ("y", "f8"), ("area", "i8"),
@@ -43,6 +44,8 @@ class SegmentParams:
     horizon_row : a segment's top row must be >= this row.
     min_fill : fill ratio (area / bbox) must exceed this.
     min_area : area must reach this, px.
+    gap_cols : washed-out pixels (``k | LOOSE`` labels, :func:`color_labels`) fill gaps of at most this
+        many columns in a row of colour k's mask; 0 = off.
     """
 
     colors: dict
@@ -52,29 +55,80 @@ class SegmentParams:
     horizon_row: int = 85
     min_fill: float = 0.4
     min_area: int = 150
+    gap_cols: int = 0
 
 
-def hue_lut(colors: dict) -> tuple[np.ndarray, list[str]]:
+LOOSE = 0x80          # flag of a label: the pixel has colour k's hue and a saturation below the minimum
+
+
+def hue_lut(colors: dict, margin: int = 0) -> tuple[np.ndarray, list[str]]:
     """A 256-entry table hue -> colour index (1..n, 0 = no obstacle colour), and the names.
 
-    Colours listed later win where ranges overlap.
+    Colours listed later win where ranges overlap.  ``margin`` widens every range by that many hue
+    units at both ends (within 0..180): paint that varies from obstacle to obstacle (issue 23).
     """
     names = list(colors)
     lut = np.zeros(256, np.uint8)
     for k, name in enumerate(names, start=1):
         for lo, hi in colors[name]:
-            lut[int(lo):int(hi) + 1] = k
+            lut[max(int(lo) - margin, 0):min(int(hi) + margin, 180) + 1] = k
     return lut, names
 
 
-def color_labels(pan: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int) -> np.ndarray:
+def color_labels(pan: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int,
+                 saturation_gap: int | None = None) -> np.ndarray:
     """(rows, pan_w) uint8 colour index per pixel (0 = background) of a BGR panorama.
 
     A pixel has colour k when lut[hue] == k, saturation >= saturation_min and value >= value_min.
+    With ``saturation_gap`` (below saturation_min) a pixel of colour k's hue whose saturation is at
+    least that, but below the minimum, is labelled ``k | LOOSE``: :func:`segment_labels` lets such
+    pixels fill a gap in a row between colour k's own (a highlight, where the light washes the paint
+    out), nowhere else.
     """
-    hsv = cv2.cvtColor(pan, cv2.COLOR_BGR2HSV)
-    sv = cv2.inRange(hsv, (0, int(saturation_min), int(value_min)), (255, 255, 255))
-    return cv2.bitwise_and(cv2.LUT(cv2.extractChannel(hsv, 0), lut), sv)
+    return hsv_labels(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), lut, saturation_min, value_min, saturation_gap)
+
+
+def hsv_labels(hsv: np.ndarray, lut: np.ndarray, saturation_min: int, value_min: int,
+               saturation_gap: int | None = None) -> np.ndarray:
+    """:func:`color_labels` of an image already converted to HSV (OpenCV's 8-bit HSV)."""
+    hue = cv2.LUT(cv2.extractChannel(hsv, 0), lut)
+    if saturation_gap is None or saturation_gap >= saturation_min:
+        return cv2.bitwise_and(hue, cv2.inRange(hsv, (0, int(saturation_min), int(value_min)), (255, 255, 255)))
+    # one pass: the saturation's flag (LOOSE from saturation_gap up to the minimum) or'ed into the hue's
+    # colour, kept where saturation and value reach their lower floors (a washed pixel of no obstacle hue
+    # is LOOSE alone, which segment_labels drops with the rest)
+    flag = np.zeros(256, np.uint8)
+    flag[int(saturation_gap):int(saturation_min)] = LOOSE
+    sv = cv2.inRange(hsv, (0, int(saturation_gap), int(value_min)), (255, 255, 255))
+    return cv2.bitwise_and(cv2.bitwise_or(hue, cv2.LUT(cv2.extractChannel(hsv, 1), flag)), sv)
+
+
+GAP_ROWS = 5          # a row gap is filled only where the filling runs this many rows down (a highlight's stripe)
+
+
+def _fill_row_gaps(mask: np.ndarray, washed: np.ndarray, cols: int) -> np.ndarray:
+    """A segment's box ``mask`` (uint8) with the ``washed`` pixels that lie in a gap of fewer than ``cols``
+    columns (``cols`` odd, or one more) between two of its own pixels in the same row (a horizontal
+    closing, kept to ``washed``), in pieces of the filling at least :data:`GAP_ROWS` rows high: a
+    highlight's stripe fills, down to its ends; the blurred rim along the box's top and bottom, a row or
+    two of washed pixels between its own, does not.  Only the split reads the filled box (its column
+    profile), and only for a segment it would cut: a stripe's shorter columns are no step of the bottom
+    edge."""
+    if cv2.countNonZero(washed) == 0:
+        return mask
+    k = 2 * (cols // 2) + 1                                   # odd: a centred kernel closes symmetrically
+    ext = cv2.copyMakeBorder(mask, 0, 0, k, k, cv2.BORDER_CONSTANT, value=0)
+    closed = cv2.morphologyEx(ext, cv2.MORPH_CLOSE, cv2.getStructuringElement(cv2.MORPH_RECT, (k, 1)))
+    fill = cv2.bitwise_and(closed[:, k:-k], washed)
+    if cv2.countNonZero(fill) == 0:
+        return mask
+    n, lab, stats, _ = cv2.connectedComponentsWithStats(fill, connectivity=8, ltype=cv2.CV_32S)
+    tall = np.flatnonzero(stats[1:, cv2.CC_STAT_HEIGHT] >= GAP_ROWS) + 1
+    if tall.size == 0:
+        return mask
+    keep = np.zeros(n, np.uint8)
+    keep[tall] = 255
+    return cv2.bitwise_or(mask, keep[lab])
 
 
 def _open_wrapped(mask: np.ndarray, ksize: int) -> np.ndarray:
@@ -214,12 +268,20 @@ def crop_row(horizon_row: int, denoise_ksize: int, morph_ksize: int) -> int:
 def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row0: int = 0,
                    split: SplitParams | None = None,
                    expected_w: Callable[[float, float], float] | None = None,
-                   top_of_w: Callable[[float], float] | None = None) -> np.ndarray:
-    """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`."""
+                   top_of_w: Callable[[float], float] | None = None,
+                   shape=None) -> np.ndarray:
+    """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`.
+
+    shape : None, or a :class:`pta.shape.ObstacleShape` whose rules (place, flat) reject components that
+        cannot be an obstacle, before the split, and whose width from the bottom row the split reads."""
     pan_w = lab.shape[1]
     fwd = pan_w // 2
     rows = []
     n_merged = 0
+    loose = None
+    if params.gap_cols > 0:                                       # washed-out pixels (color_labels' saturation_gap)
+        loose = lab
+        lab = cv2.threshold(lab, LOOSE - 1, 0, cv2.THRESH_TOZERO_INV)[1]   # every other use sees background
 
     def row(lft, wd, tp, ht, ar, name, merged):
         centre = lft + (wd - 1) / 2.0                                 # bbox centre column
@@ -232,6 +294,8 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
         comps = components(mask)
         if len(comps) == 0:
             continue
+        if shape is not None and shape.merge_gap > 0:
+            comps = merge_pieces(comps, mask, shape, row0)     # pieces of one obstacle a highlight cut apart
         comps[:, 1] += row0
         left, top, wid, hei, area = comps.T.astype(np.float64)
         keep = ((top >= params.horizon_row)                           # below the horizon
@@ -239,24 +303,57 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                 & (area >= params.min_area))                          # minimum area
         for c in comps[keep]:
             lft, tp, wd, ht, ar = (int(v) for v in c)
+            # the segment's columns: a slice, or gathered across the seam
+            cols = slice(lft, lft + wd) if lft + wd <= pan_w else np.arange(lft, lft + wd) % pan_w
+            if shape is not None and shape.rejects(tp, ht, False) is not None:
+                if shape.rejects(tp, ht, _feet_hidden(lab, mask, k, tp - row0, ht, cols)) is not None:
+                    continue
             parts = []
             if split is not None and wd >= 2 * split.min_cols:
-                # the segment's columns: a slice, or gathered across the seam
-                cols = slice(lft, lft + wd) if lft + wd <= pan_w else np.arange(lft, lft + wd) % pan_w
                 box = mask[tp - row0:tp - row0 + ht][:, cols] > 0
                 near = lab[tp - row0:tp - row0 + ht + ht // 2 + 2][:, cols]     # and a cap's rows below
-                t, b = column_profile(box, (near != 0) & (near != k))
-                parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w)
+                other = (near != 0) & (near != k)
+                bottom_w = (lambda r: shape.w_of_bottom(r + 1.0)) if shape is not None and shape.split_bottom else None
+                t, b = column_profile(box, other)
+                parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w, bottom_w)
+                if len(parts) >= 2 and loose is not None:     # cut: maybe where a highlight washed a stripe out
+                    filled = _fill_row_gaps(box.view(np.uint8) * np.uint8(255), cv2.compare(
+                        np.ascontiguousarray(loose[tp - row0:tp - row0 + ht][:, cols]), k | LOOSE, cv2.CMP_EQ),
+                        params.gap_cols) > 0
+                    if not np.array_equal(filled, box):
+                        box = filled
+                        t, b = column_profile(box, other)
+                        parts = split_columns(t + tp, b + tp, expected_w, split, top_of_w, bottom_w)
             if len(parts) < 2:
-                row(lft, wd, tp, ht, ar, name, -1)
+                # the tall rule reads a segment as the split leaves it, one obstacle wide: merged obstacles the
+                # split does not part (more than max_parts, or with it off) are tall
+                if (shape is None or split is None or wd > shape.width_ratio * shape.one_width(tp, ht)
+                        or not shape.too_tall(tp, ht)):
+                    row(lft, wd, tp, ht, ar, name, -1)
                 continue
+            kept = 0
             for c0, c1, y, h in parts:
+                if shape is not None and (shape.rejects(y, h, 2 * int(np.isnan(b[c0:c1]).sum()) >= c1 - c0)
+                                          or shape.too_tall(y, h)):
+                    continue                                  # a rug's or a poster's part
                 sub = box[:, c0:c1]
                 y, h = int(round(y)), int(round(h))
                 row(lft + c0, c1 - c0, y, h, int(np.count_nonzero(sub[max(y - tp, 0):y - tp + h])), name, n_merged)
-            n_merged += 1
+                kept += 1
+            n_merged += int(kept > 0)
     out = np.array(rows, SEGMENT_DTYPE) if rows else np.zeros(0, SEGMENT_DTYPE)
     return np.sort(out, order="x")
+
+
+def _feet_hidden(lab: np.ndarray, mask: np.ndarray, k: int, r0: int, ht: int, cols) -> bool:
+    """Whether another obstacle colour lies right below the bottom of at least half of a component's columns
+    (rows of ``lab`` from its box's top r0, ``ht`` high; within half its height, and a cap's rows, below):
+    a nearer obstacle hides its feet, so it may be short for its top."""
+    box = mask[r0:r0 + ht][:, cols] > 0
+    last = ht - 1 - box[::-1].argmax(axis=0)                  # each column's bottom row in the box
+    below = lab[r0:r0 + ht + ht // 2 + 2][:, cols]
+    other = (below != 0) & (below != k) & (np.arange(below.shape[0])[:, None] > last[None, :])
+    return 2 * int(np.count_nonzero(other.any(axis=0))) >= box.shape[1]
 
 
 def edge_rows(sat: np.ndarray, segs: np.ndarray, saturation_min: float, row0: int = 0) -> np.ndarray:

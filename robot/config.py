@@ -159,11 +159,24 @@ class SimCameraEffectsConfig:
     height_sd: float | None = _f(None, "per-obstacle relative s.d. of the drawn height", lo=0.0, hi=0.3)
     tilt_deg: float | None = _f(None, "the camera's tilt off vertical, degrees (its direction from the seed)",
                                 lo=0.0, hi=10.0)
-    mirror_offset_px: float | None = _f(None, "the mirror centre's offset in the frame from camera.calibration, px "
-                                              "(its direction from the seed)", lo=0.0, hi=50.0)
+    mirror_offset_px: float | None = _f(None, "the mirror centre's offset in the frame from camera.sim.mirror's "
+                                              "(and so from the default camera.calibration), px (its direction from "
+                                              "the seed)", lo=0.0, hi=50.0)
     distractors: int | None = _f(None, "floor patches and low wall posters in the obstacles' hues", lo=0, hi=100)
     day_frames: int = _f(3000, "frames in one simulated day: the period of light_drift", lo=1, hi=10 ** 9)
     seed: int = _f(0, "seed of the effects' draws: directions, phases, paint, distractors, per-frame jitter", lo=0)
+
+
+@dataclass(frozen=True)
+class SimMirrorConfig:
+    """Where the rendered camera's mirror really is in its frames (the simulated camera's own truth;
+    camera.calibration is what the robot believes, and calibrate or perception.mirror may correct it)."""
+
+    cx: float = _f(360.0, "the mirror centre in the rendered frame, x (px, continuous coordinates); "
+                          "camera.sim.effects.mirror_offset_px moves it", lo=0.0, hi=4096.0)
+    cy: float = _f(288.0, "the mirror centre in the rendered frame, y (px)", lo=0.0, hi=4096.0)
+    r_in: float = _f(36.0, "inner radius of the rendered mirror annulus (px)", lo=0.0, hi=2048.0)
+    r_out: float = _f(250.0, "outer radius of the rendered mirror annulus (px)", lo=1.0, hi=2048.0)
 
 
 @dataclass(frozen=True)
@@ -183,6 +196,8 @@ class SimCameraConfig:
     room_center_m: tuple[float, float] = _f((0.0, 1.5), "centre of the rendered lab in the world frame (x, y)")
     wall_height_m: float = _f(2.5, "height of the lab's walls (the ceiling above is plain)", lo=0.5, hi=10.0)
     texture_seed: int = _f(1, "seed of the floor and wall textures (the lab's look, not per-frame noise)", lo=0)
+    mirror: SimMirrorConfig = _fd(SimMirrorConfig, "where the rendered camera's mirror really is (camera.calibration "
+                                                   "is the robot's belief)")
     profile: str = _f("clean", "clean: exact geometry; lab: as rough as the paper's lab camera (camera.sim.effects, "
                                "docs/simulated-world.md Sect. 12)", choices=("clean", "lab"))
     effects: SimCameraEffectsConfig = _fd(SimCameraEffectsConfig, "the lab effects, each null = the profile's value")
@@ -216,6 +231,14 @@ class PerceptionConfig:
     saturation_min: int = _f(110, "minimum HSV saturation of an obstacle pixel (0-255)", lo=0, hi=255)
     value_min: int = _f(50, "minimum HSV value of an obstacle pixel (0-255)", lo=0, hi=255)
     colors: dict = _fd(_default_colors, "obstacle colours: name -> list of OpenCV hue ranges [lo, hi] (0-180)")
+    hue_margin: int = _f(4, "every colour's hue ranges widened by this many hue units at both ends (paint that "
+                            "varies from obstacle to obstacle)", lo=0, hi=30)
+    saturation_gap_min: int = _f(80, "a pixel of an obstacle colour's hue with saturation from this up to "
+                                     "saturation_min joins where it fills a row gap of at most gap_fill_cols between "
+                                     "that colour's pixels (a highlight washing the paint out); 0: off", lo=0,
+                                 hi=255)
+    gap_fill_cols: int = _f(15, "the widest row gap washed-out pixels fill (saturation_gap_min), columns", lo=0,
+                            hi=200)
     morph_ksize: int = _f(3, "light morphological clean-up kernel (1 = off)", lo=1, hi=15)
     horizon_row: int = _f(85, "a segment's top row must be at or below this row (below the horizon)", lo=0,
                           hi=2048)
@@ -233,6 +256,30 @@ class PerceptionConfig:
                                        "another obstacle", lo=1.0, hi=10.0)
     split_level_rows: float = _f(0.5, "split: a column is at a part's top or bottom level within this many rows",
                                  lo=0.0, hi=20.0)
+    shape_max_range_m: float | None = _f(5.0, "place: a segment's bottom row must reach the floor contact of an "
+                                              "obstacle this far away, m (a poster on a wall and what lies beyond "
+                                              "do not; pta/shape.py); null: no limit", lo=0.5, hi=100.0)
+    shape_flat_ratio: float = _f(0.4, "flat: a segment must be at least this fraction as high as an obstacle whose "
+                                      "top row is its own (a rug is not; pta/shape.py); 0: off", lo=0.0, hi=1.0)
+    merge_pieces_gap: float = _f(0.15, "pieces of one colour at most this fraction of one obstacle's width apart "
+                                       "(2 columns at least) are joined when their edges run on across the gap and "
+                                       "together they are one obstacle wide (a highlight cut them; pta/shape.py); "
+                                       "0: never", lo=0.0, hi=1.0)
+    shape_tall_ratio: float = _f(1.35, "tall: a segment (as the split leaves it) must not be more than this times as "
+                                       "high as an obstacle whose foot is its bottom row (a poster is; pta/shape.py); "
+                                       "0: off", lo=0.0, hi=10.0)
+    split_bottom_width: bool = _f(True, "split: one obstacle's width is the larger of w-hat and the width its bottom "
+                                        "row implies (pta/shape.py), so a tall obstacle is not cut by the width sign")
+    mirror_find: str = _f("track", "the mirror centre the panorama is unfolded about: off = camera.calibration's; "
+                                   "start = found in the first frame (robot calibrate's finder); track = found "
+                                   "there, then the mirror's rim refitted every mirror_track_frames frames, smoothed",
+                          choices=("off", "start", "track"))
+    mirror_track_frames: int = _f(10, "mirror_find track: refit the mirror's rim every this many frames", lo=1,
+                                  hi=100000)
+    mirror_warn_px: float = _f(2.0, "mirror_find: warn (one line) when the centre found is this far from "
+                                    "camera.calibration's, px", lo=0.0, hi=1000.0)
+    mirror_max_px: float = _f(15.0, "mirror_find: a centre found farther than this from camera.calibration's is not "
+                                    "used (a warning says so; run robot calibrate), px", lo=0.0, hi=1000.0)
 
 
 @dataclass(frozen=True)
@@ -647,9 +694,9 @@ def _cross_check(cfg: Config, source: str) -> None:
                               f"in [0, 1] and at least 1 rotation") from err
     if cfg.simulate.jobs == 0:
         raise ConfigError(f"{source}: simulate.jobs: 0 is not a number of jobs (-1: all cores, n > 0: n)")
-    cal = cfg.camera.calibration
-    if cal.r_in >= cal.r_out:
-        raise ConfigError(f"{source}: camera.calibration.r_in: {cal.r_in} must be below r_out {cal.r_out}")
+    for key, cal in (("camera.calibration", cfg.camera.calibration), ("camera.sim.mirror", cfg.camera.sim.mirror)):
+        if cal.r_in >= cal.r_out:
+            raise ConfigError(f"{source}: {key}.r_in: {cal.r_in} must be below r_out {cal.r_out}")
     if cfg.robot.reconnect_initial_s > cfg.robot.reconnect_max_s:
         raise ConfigError(f"{source}: robot.reconnect_initial_s: {cfg.robot.reconnect_initial_s} "
                           f"is above reconnect_max_s {cfg.robot.reconnect_max_s}")

@@ -10,9 +10,9 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hue_lut, segment_labels
+from pta.segment import SegmentParams, color_labels, crop_row, edge_rows, hsv_labels, hue_lut, segment_labels
 from pta.split import SplitParams
-from pta.unfold import crop_maps, denoise, unfold, unfold_labels, unfold_maps
+from pta.unfold import crop_maps, denoise, unfold, unfold_maps
 from robot.config import Config
 from robot.modelfiles.correction import CorrectionModel, correction_from_config
 from robot.errors import BadInputError
@@ -40,23 +40,66 @@ class Perception:
         self.pan_w, self.pan_h = p.pan_w, p.pan_h
         self.nearest = p.interpolation == "nearest"
         self.denoise_ksize = p.denoise_ksize
-        self.maps = unfold_maps(cal.cx, cal.cy, cal.r_in, cal.r_out, cal.forward_deg, cal.left_on_right,
-                                p.pan_w, p.pan_h, nearest=self.nearest)
         self.frame_shape = (cfg.camera.height, cfg.camera.width)
         self.row0 = crop_row(p.horizon_row, p.denoise_ksize, p.morph_ksize)
-        self._box_maps, self.box = crop_maps(self.maps, self.row0, self.frame_shape, margin=p.denoise_ksize)
-        # nearest sampling reads whole pixels: the same maps in OpenCV's fixed-point form (exact for
-        # integer-valued maps, as unfold_maps(nearest=True) gives) save cv2.remap its conversion
-        self._box_maps_nn = (cv2.convertMaps(*self._box_maps, cv2.CV_16SC2, nninterpolation=True)[0], None) \
-            if self.nearest and _whole(self._box_maps) else self._box_maps
+        self._cal = cal
+        self._unfold_about(cal.cx, cal.cy)
+        self.mirror = MirrorTrack(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px)
         self.params = SegmentParams(colors=dict(p.colors), saturation_min=p.saturation_min,
                                     value_min=p.value_min, morph_ksize=p.morph_ksize,
-                                    horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area)
-        self._lut, self._names = hue_lut(self.params.colors)
+                                    horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area,
+                                    gap_cols=p.gap_fill_cols if p.saturation_gap_min > 0 else 0)
+        self._lut, self._names = hue_lut(self.params.colors, p.hue_margin)
+        self._sat_gap = p.saturation_gap_min if p.saturation_gap_min > 0 and p.gap_fill_cols > 0 else None
         self._correction, self._cfg = correction, cfg
         self.split = (SplitParams(step_rows=p.split_step_rows, step_frac=p.split_step_frac,
                                   min_cols=p.split_min_cols, width_ratio=p.split_width_ratio,
                                   level_rows=p.split_level_rows) if p.split_merged else None)
+        self._shape_on = (p.shape_max_range_m is not None or p.shape_flat_ratio > 0 or p.split_bottom_width
+                          or p.merge_pieces_gap > 0 or p.shape_tall_ratio > 0)
+        self._shape = None
+
+    @property
+    def shape(self):
+        """The rules of pta/shape.py from ``perception.shape_*`` and the camera's calibrations (the correction
+        model's y_from_w, ``im.blob_h_of_w``), built on first use; None when every rule is off.  Setting it
+        to None switches them off (as fitting the correction model they read must)."""
+        if self._shape is None and self._shape_on:
+            from pta.geometry import width_at
+            from pta.shape import ObstacleShape
+
+            p, w = self._cfg.perception, self._cfg.world
+            base = ObstacleShape(tuple(self.correction.y_from_w), tuple(self._cfg.im.blob_h_of_w))
+            min_bottom = None if p.shape_max_range_m is None else float(
+                base.bottom(width_at(p.shape_max_range_m, w.obstacle_diameter_m / 2, self.pan_w)))
+            self._shape = ObstacleShape(base.y_from_w, base.h_of_w, min_bottom, p.shape_flat_ratio,
+                                        p.split_bottom_width, p.merge_pieces_gap, p.split_width_ratio,
+                                        p.shape_tall_ratio)
+        return self._shape
+
+    @shape.setter
+    def shape(self, value) -> None:
+        self._shape, self._shape_on = value, value is not None
+
+    def _unfold_about(self, cx: float, cy: float) -> None:
+        """The unfolding maps about the mirror centre (cx, cy), camera.calibration's radii and orientation."""
+        cal = self._cal
+        self.centre = (float(cx), float(cy))
+        self.maps = unfold_maps(cx, cy, cal.r_in, cal.r_out, cal.forward_deg, cal.left_on_right,
+                                self.pan_w, self.pan_h, nearest=self.nearest)
+        self._box_maps, self.box = crop_maps(self.maps, self.row0, self.frame_shape, margin=self.denoise_ksize)
+        # nearest sampling reads whole pixels: the same maps in OpenCV's fixed-point form (exact for
+        # integer-valued maps, as unfold_maps(nearest=True) gives) save cv2.remap its conversion
+        self._box_maps_nn = (cv2.convertMaps(*self._box_maps, cv2.CV_16SC2, nninterpolation=True)[0], None) \
+            if self.nearest and _whole(self._box_maps) else self._box_maps
+
+    def follow_mirror(self, raw: np.ndarray) -> None:
+        """Let the mirror tracker (``perception.mirror_find``) see this frame, and unfold about the centre it
+        holds once that is more than :data:`MIRROR_DEADBAND_PX` from the present maps' (:meth:`segments`
+        calls it: once per frame)."""
+        c = self.mirror.observe(raw)
+        if c is not None and np.hypot(c[0] - self.centre[0], c[1] - self.centre[1]) > MIRROR_DEADBAND_PX:
+            self._unfold_about(*c)
 
     def expected_w(self, top: float, height: float) -> float:
         """One obstacle's width in columns for a box whose top row is ``top`` and that is ``height`` rows
@@ -94,15 +137,27 @@ class Perception:
         return unfold(self._check(raw, source), self.maps, self.denoise_ksize, self.nearest)
 
     def segments(self, raw: np.ndarray, source: str = "frame") -> np.ndarray:
-        """Obstacle segments of a raw frame: (n,) :data:`pta.segment.SEGMENT_DTYPE`."""
+        """Obstacle segments of a raw frame: (n,) :data:`pta.segment.SEGMENT_DTYPE`.  Each call is one frame
+        to the mirror tracker (:meth:`follow_mirror`), which may move the unfolding's centre first."""
+        return self._segments(raw, source)[0]
+
+    def _segments(self, raw: np.ndarray, source: str) -> tuple[np.ndarray, np.ndarray | None]:
+        """(segments, the box's denoised saturation for :meth:`edges`, or None with linear unfolding)."""
+        self.follow_mirror(self._check(raw, source))
         x0, y0, x1, y1 = self.box
-        crop = self._check(raw, source)[y0:y1, x0:x1]
+        crop = raw[y0:y1, x0:x1]
         sat, val = self.params.saturation_min, self.params.value_min
-        if self.nearest:
-            lab = unfold_labels(crop, self._box_maps_nn, self.denoise_ksize, self._lut, sat, val)
+        box_sat = None
+        if self.nearest:        # pta.unfold.unfold_labels, keeping the box's HSV for the edges
+            hsv = cv2.cvtColor(denoise(crop, self.denoise_ksize), cv2.COLOR_BGR2HSV)
+            box_sat = cv2.extractChannel(hsv, 1)
+            lab = cv2.remap(hsv_labels(hsv, self._lut, sat, val, self._sat_gap), *self._box_maps_nn,
+                            cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
         else:
-            lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val)
-        return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w, self.top_of_w)
+            lab = color_labels(unfold(crop, self._box_maps, self.denoise_ksize, nearest=False), self._lut, sat, val,
+                               self._sat_gap)
+        return segment_labels(lab, self._names, self.params, self.row0, self.split, self.expected_w, self.top_of_w,
+                              self.shape), box_sat
 
     def edges(self, raw: np.ndarray, segs: np.ndarray, source: str = "frame") -> np.ndarray:
         """Sub-pixel (top, height) of segments of this raw frame, (n, 2) px (:func:`pta.segment.edge_rows`),
@@ -112,12 +167,17 @@ class Perception:
         x0, y0, x1, y1 = self.box
         crop = self._check(raw, source)[y0:y1, x0:x1]
         if self.nearest:        # nearest sampling commutes with the colour conversion: convert the box only
-            sat = unfold(cv2.extractChannel(cv2.cvtColor(denoise(crop, self.denoise_ksize), cv2.COLOR_BGR2HSV), 1),
-                         self._box_maps_nn, 1, nearest=True)
+            return self._edges_of(cv2.extractChannel(cv2.cvtColor(denoise(crop, self.denoise_ksize),
+                                                                  cv2.COLOR_BGR2HSV), 1), segs)
         else:
             pan = unfold(crop, self._box_maps, self.denoise_ksize, nearest=False)
             sat = cv2.extractChannel(cv2.cvtColor(pan, cv2.COLOR_BGR2HSV), 1)
         return edge_rows(sat, segs, self.params.saturation_min, self.row0)
+
+    def _edges_of(self, box_sat: np.ndarray, segs: np.ndarray) -> np.ndarray:
+        """:meth:`edges` from the box's denoised saturation (nearest unfolding)."""
+        return edge_rows(unfold(box_sat, self._box_maps_nn, 1, nearest=True), segs, self.params.saturation_min,
+                         self.row0)
 
     def correct(self, segs: np.ndarray, edges: np.ndarray | None = None) -> np.ndarray:
         """Corrected initial state (w~, x, y~) of segments, (n, 3) px (paper Sect. 2.2.2); ``edges``
@@ -137,9 +197,88 @@ class Perception:
     def measure(self, raw: np.ndarray, source: str = "frame") -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
         """As :meth:`perceive`, with the sub-pixel edges it measured for the correction between:
         (segments, edges (n, 2) or None when the model reads the bbox, corrected (n, 3))."""
-        segs = self.segments(raw, source)
-        edges = self.edges(raw, segs, source) if self.correction.needs_edges else None
+        segs, box_sat = self._segments(raw, source)   # the segmentation's own denoised box serves the edges
+        if not self.correction.needs_edges:
+            edges = None
+        elif box_sat is not None:
+            edges = self._edges_of(box_sat, segs)
+        else:
+            edges = self.edges(raw, segs, source)
         return segs, edges, self.correct(segs, edges)
+
+
+MIRROR_DEADBAND_PX = 0.25   # the maps move to the tracked centre only when it is this far from theirs
+MIRROR_GAIN = 0.25          # weight of a new rim fit in the tracked centre (exponential smoothing)
+MIRROR_RADIUS_PX = 3.0      # a rim fit whose radius is this far from the first frame's is not the rim
+
+
+class MirrorTrack:
+    """Where the mirror's centre is in the frames (``perception.mirror_find``; issue 23, item 4).
+
+    ``off``: camera.calibration's centre, always.  ``start``: the first frame's mirror, as
+    ``robot calibrate`` finds it (:func:`pta.mirror.find_mirror`, ~40 ms once).  ``track``: that, then
+    every ``every`` frames the rim is refitted cheaply about the present centre
+    (:func:`pta.mirror.rim_circle`, ~0.3 ms) and the centre moved a quarter of the way to the fit
+    (:data:`MIRROR_GAIN`; a PAL frame's field offset moves one fit by ~0.25 px, the smoothing averages it
+    out).  A centre found farther than ``max_px`` from the calibration's is not used; one found farther
+    than ``warn_px`` is used and said in one line (logging, once, and again only when it moves another
+    ``warn_px``).  :meth:`observe` returns the centre to unfold about, or None for no change.
+    """
+
+    def __init__(self, cal, mode: str = "track", every: int = 10, warn_px: float = 2.0, max_px: float = 15.0):
+        self.cal, self.mode, self.every = cal, mode, max(int(every), 1)
+        self.warn_px, self.max_px = float(warn_px), float(max_px)
+        self.centre = (float(cal.cx), float(cal.cy))
+        self.r_out = float(cal.r_out)
+        self.frames = 0
+        self._warned_at = self.centre
+
+    def _off(self, c) -> float:
+        return float(np.hypot(c[0] - self.cal.cx, c[1] - self.cal.cy))
+
+    def _say(self, text: str) -> None:
+        import logging
+
+        logging.getLogger("robot.perception").warning("perception: %s", text)
+
+    def observe(self, raw: np.ndarray):
+        from pta.mirror import find_mirror, rim_circle
+
+        if self.mode == "off":
+            return None
+        n, self.frames = self.frames, self.frames + 1
+        if n == 0:
+            m = find_mirror(raw)
+            if m is None:
+                self._say(f"no mirror found in the first frame: unfolding about camera.calibration's centre "
+                          f"({self.cal.cx:.1f}, {self.cal.cy:.1f})")
+                return None
+            if abs(m.r_out - self.cal.r_out) > self.warn_px:
+                self._say(f"the mirror's outer radius in the frame is {m.r_out:.1f} px, camera.calibration.r_out "
+                          f"says {self.cal.r_out:.1f}: run python -m robot calibrate")
+            found = (m.cx, m.cy)
+            self.r_out = m.r_out
+        elif self.mode == "track" and n % self.every == 0:
+            rim = rim_circle(raw, *self.centre, self.r_out)
+            if rim is None or abs(rim.r - self.r_out) > MIRROR_RADIUS_PX:
+                return None
+            found = (self.centre[0] + MIRROR_GAIN * (rim.cx - self.centre[0]),
+                     self.centre[1] + MIRROR_GAIN * (rim.cy - self.centre[1]))
+        else:
+            return None
+        off = self._off(found)
+        if off > self.max_px:
+            self._say(f"the mirror centre found in the frame, ({found[0]:.1f}, {found[1]:.1f}), is {off:.1f} px from "
+                      f"camera.calibration's, beyond perception.mirror_max_px {self.max_px:g}: not used (run python "
+                      f"-m robot calibrate)")
+            return None
+        self.centre = (float(found[0]), float(found[1]))
+        if off > self.warn_px and np.hypot(found[0] - self._warned_at[0], found[1] - self._warned_at[1]) > self.warn_px:
+            self._warned_at = self.centre
+            self._say(f"the mirror centre is at ({found[0]:.1f}, {found[1]:.1f}) in the frame, {off:.1f} px from "
+                      f"camera.calibration's ({self.cal.cx:.1f}, {self.cal.cy:.1f}): unfolding about it "
+                      f"(python -m robot calibrate prints the config lines)")
+        return self.centre
 
 
 def _whole(maps) -> bool:
