@@ -254,10 +254,10 @@ def test_on_clean_frames_the_washed_fill_and_the_shape_rules_change_nothing():
 
 
 def test_merged_obstacles_the_split_keeps_whole_are_not_dropped_as_tall():
-    """Five red obstacles in a staircase, each showing some 25 columns beyond the one before: more parts than
-    the split's max_parts, so it keeps the segment whole; its top is the rear one's and its foot the front
+    """Seven red obstacles in a staircase, each showing some 25 columns beyond the one before: more parts than
+    the split's max_parts (4), so it keeps the segment whole; its top is the rear one's and its foot the front
     one's, too tall for one obstacle, but it is wider than one: the tall rule leaves it (one obstacle found,
-    as without the rule) instead of losing all five."""
+    as without the rule) instead of losing all seven."""
     from pta import geometry
 
     cam, per = rig({})
@@ -265,7 +265,7 @@ def test_merged_obstacles_the_split_keeps_whole_are_not_dropped_as_tall():
     pose = Pose(0.0, 1.5, 90.0)
     width = lambda d: float(geometry.width_at(d, 0.2, 1571))  # noqa: E731
     obs, b, prev = [], -20.0, None
-    for d in (1.0, 1.4, 1.8, 2.2, 2.6):
+    for d in (1.0, 1.4, 1.8, 2.2, 2.6, 3.0, 3.4):
         if prev is not None:
             b += (width(prev) / 2 + width(d) / 2 - width(d) + 25) * 360.0 / 1571
         a = math.radians(pose.theta_deg + b)
