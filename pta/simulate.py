@@ -624,10 +624,12 @@ def aim_restarts(moves, n_moves, s0, geom, out):
     the midpoint), rounded, 1 .. AIM_MAX_ROT, and the IM goes on from there (no forward steps,
     no second rotations).  Rows left after one per opening take the openings again, in the same
     order, through a gate: the point AIM_GATE_M inside the opening's midpoint along its normal.
-    From the branch step whose line to the gate passes no obstacle centre within AIM_CLEAR_M,
-    the nearest (else the nearest of any), the robot turns toward the gate (0 .. AIM_MAX_ROT
-    rotations), drives there (rounded steps, at least one) and turns onto the opening's outward
-    normal (0 .. AIM_MAX_ROT); then the IM goes on with the opening ahead.  That is how a side
+    The robot turns toward the gate (0 .. AIM_MAX_ROT rotations), drives there (rounded steps,
+    at least one) and turns toward the target from where those whole rotations and steps end
+    (0 .. AIM_MAX_ROT); then the IM goes on with the opening ahead.  It branches from the
+    nearest step whose drive, as made, passes every obstacle centre AIM_GATE_CLEAR_M beyond the
+    tactile contact distance (the distance at which w reaches the threshold), else from the
+    nearest of any.  That is how a side
     exit is reached, which a straight line from the first trial's path meets at a slant, close
     by one of its obstacles.  In both passes a branch step is not taken where its rotations,
     with the turns of moves[:k], would break the criterion's turn limits (max_turns,
