@@ -233,6 +233,7 @@ class Recorder:
         w = self._writer
         if w is not None and w.cycles and w.size + need > self.file_bytes:
             if w.last_moves and png is not None:             # the view after the file's last moves
+                self._make_room(2 * need)                      # ... and this cycle's, both under the cap
                 self._emit(w, Item(item.cycle, item.t_ns, None, item.odometry, item.true_pose, item.segments,
                                    item.obstacles, None), png)
             self._finish_file()
