@@ -214,15 +214,16 @@ supervisor:  # the supervisor (run)
   fault_backoff_max_s: 10.0  # longest wait between retries (the back-off doubles up to it)
   max_faults: 0  # give up (exit 1, systemd restarts) after this many faults in a row (0 = never)
   reconnect_wait_s: 5.0  # CONNECTING: wait this long for the driver's link to come up before counting a fault
-  record: false  # save each cycle's raw frame, obstacles, label and moves under the data folder (make run: on)
-  record_max_mb: 500.0  # recordings are rotated under this cap: the oldest frames and cycle logs are deleted once the record folder holds more, MB
+  record: false  # record each cycle's raw frame, odometry, segments, decision and executed moves as MCAP under the data folder, record/rec-NNNNNN.mcap (make run: on)
+  record_max_mb: 500.0  # recordings are rotated under this cap: a new file at a tenth of it (at most 100 MB), the oldest whole files deleted once the record folder would hold more, MB
+  record_still_s: 10.0  # a frame with no move before or after it (the robot standing: a wait, act none) is recorded at most this often, s; its cycle's segments and decision always are; frames before and after a move always are (0: every standing frame the writer keeps up with)
   data_dir: runs  # data folder when run has no --out and systemd gives no $STATE_DIRECTORY (relative to the working directory)
   sim_link: pty  # how run reaches a sim:// robot: pty = the simulated Pioneer on a real pseudo-terminal through pyserial and the driver, inprocess = the sim:// URL
   sim_time_scale: 4.0  # sim.time_scale of a run in the simulated world
   birdseye_px_per_m: 120.0  # scale of the run's bird's-eye picture
 simulate:  # internal simulation and the experiment
   condition: DET/FORWARD-CONTINUE/PARTIAL  # task condition IM/ANTI-OSCILLATION/RESTART (paper Sect. 4.1): IM DET, PROB, RANDOM; NONE, CONTINUE, FORWARD, FORWARD-CONTINUE; FULL, PARTIAL
-  max_trials: 30  # simulation trials per run (paper Sect. 3.4: 30)
+  max_trials: 13  # simulation trials per run (paper Sect. 3.4: 30; 13: the first trial, up to 4 aimed restarts and the schedule's 8, after which drawn restarts found a passage in 0.2-0.5 % of corridors; docs/method.md)
   max_steps: 90  # moves a trial may take (paper Sect. 3.4: 60, the paper's criterion: surviving them is a corridor; with the through criterion the room to get past a deep arrangement)
   max_im_invocations: 300  # IM invocations after which a trial stops (paper Sect. 4.1.2: 300)
   collision_veto: true  # a forward move the FMs predict to collide is replaced by a turn (the last turn's direction, else the one the IM prefers) instead of ending the trial (false: the paper); pta/simulate.py, docs/method.md 'Collision veto'
