@@ -45,6 +45,10 @@ entrance.
   no exit is open.  An exit closes when a perceived obstacle stands on it (``exit_closed_m``),
   when ``exit_stall_cycles`` blind cycles in a row find nothing that gets closer, or after
   ``exit_max_blind_cycles`` blind cycles headed for it; it is done when reached (``exit_reached_m``).
+  A way toward an exit is judged by where it brings the robot (as far as it comes closest to the
+  exit), not by its first cycle's moves.  The ways on of the cycle before an approach are exits
+  seen too, carried into the mouth's frame; at the mouth a dead-end cycle with one of them open
+  enters heading for it (plan 'exit', the first dead-end cycle inside) instead of turning away.
 
 With the DET IM a run's first trial is a function of the perceived state alone, so the runs of
 a cycle differ only once their first trial failed (the restarts draw from the generator): more
@@ -211,11 +215,15 @@ class DrivePolicy:
             return False
         mid, n, half = m
         e_l = np.array([-n[1], n[0]])
+        seen = [(e, self._from_frame(e.xy), None if e.via is None else self._from_frame(e.via)) for e in self.exits]
         self.xy = np.array([-float(np.dot(mid, n)), -float(np.dot(mid, e_l))])
         self.h0 = math.atan2(-float(n[1]), float(n[0]))
         self.k = 0
         self.mouth_half = half
         self.framed = True
+        for e, xy, via in seen:                        # exits seen before an approach, in the new frame
+            e.xy = self.to_frame(xy)[0]
+            e.via = None if via is None else self.to_frame(via)[0]
         return True
 
     def heading(self) -> float:
@@ -257,6 +265,12 @@ class DrivePolicy:
     def path_of(self, moves: str) -> np.ndarray:
         """(len(moves) + 1, 2) the dead-reckoned path of ``moves`` from the present pose, entrance frame, m."""
         return self.xy + self._rot(dead_reckon(moves, self.step_m, self.turn_deg))
+
+    def _from_frame(self, pts: np.ndarray) -> np.ndarray:
+        """Points of the entrance frame (n, 2) m -> the robot frame (:meth:`to_frame` inverted)."""
+        h = self.heading()
+        c, s = math.cos(h), math.sin(h)
+        return (np.asarray(pts, float).reshape(-1, 2) - self.xy) @ np.array([[c, -s], [s, c]])
 
     def to_frame(self, pts_robot: np.ndarray) -> np.ndarray:
         """Points of the robot frame (n, 2) m -> the entrance frame."""
@@ -399,10 +413,16 @@ class DrivePolicy:
         if not self.committed and self.framed and not self.approached and before is not None \
                 and self.xy[0] < -before:
             self.approached, self._reframe = True, True
+            if getattr(self.sup, "remember_exits", False):
+                self._remember(ways)                   # carried to the mouth's frame (set_frame)
             return Plan(label, self.approach_moves(), "approach", ways_on=len(ways))
         remember = getattr(self.sup, "remember_exits", False)
         if not self.committed:
             if label == DEAD_END:
+                if remember and self.exits:
+                    plan = self._enter_toward_seen(label, runs, s0)
+                    if plan is not None:
+                        return plan
                 return self._turn_away(label, ways)
             h, i, seq = max(ways, key=lambda w: w[0])
             self.committed, self.dead_ends = True, 0
@@ -442,12 +462,33 @@ class DrivePolicy:
             return Plan(label, best[:n], "prefix", reach_m=best_r, run=best_i)
         return Plan(label, "", "wait")
 
+    def _enter_toward_seen(self, label: str, runs: list[RunResult], s0=None) -> Plan | None:
+        """At the mouth after an approach, a dead-end cycle while an exit seen from before the approach
+        is open: the robot enters heading for it (plan 'exit', committed, the cycle counted as the
+        first dead-end cycle and a blind one headed for the exit) rather than turning away on one
+        cycle's verdict against another's; None when no exit is open or nothing gets closer to it."""
+        self._close_exits(s0)
+        target = self._target()
+        if target is None:
+            return None
+        plan = self._toward(label, runs, target, s0)
+        if plan.kind != "exit":
+            return None
+        self.committed, self.dead_ends = True, 1
+        self._stalled(target, plan)
+        return plan
+
     def _toward(self, label: str, runs: list[RunResult], target: SeenExit, s0=None) -> Plan:
         """A blind cycle with an open exit remembered: of the collision-free prefixes of the runs' trials
-        (not leading back) and the straight way to the exit (turn to face it, then steps, cut before the
-        first move the FM and the tactile threshold predict a collision for, from ``s0``), the one whose
-        path comes closest to the exit; its first ``steps_per_cycle`` moves, if it comes
-        ``EXIT_PROGRESS_M`` closer than the robot is; else stand and look again."""
+        and the straight way to the exit (turn to face it, then steps, cut before the first move the FM
+        and the tactile threshold predict a collision for, from ``s0``), each as far as it comes
+        closest to the exit and not leading back that far (:meth:`leads_back`), the one that comes
+        closest; its first ``steps_per_cycle`` moves, if it comes ``EXIT_PROGRESS_M`` closer than the
+        robot is; else stand and look again.  A way is judged to where it brings the robot, not by
+        its first moves: from behind the mouth line the first cycle's moves of a way in still end
+        behind it (wide 511 corridor-15: 0.29 m behind, 62 deg off the axis, three cycles stood
+        still and the robot turned away), and a trial that goes in and then turns back to face the
+        mouth (met there, every obstacle aside) still goes in first."""
         n = self.sup.steps_per_cycle
         now = float(np.hypot(*(target.xy - self.xy)))
         cands = [(collision_free_prefix(t), i) for i, r in enumerate(runs) for t in r.trial_results]
@@ -456,11 +497,14 @@ class DrivePolicy:
             cands.append((direct, -1))
         best, best_d, best_i = "", now - EXIT_PROGRESS_M, -1
         for pre, i in cands:
-            if not pre or self.leads_back(pre[:n]):
+            if not pre:
                 continue
-            d = float(np.min(np.hypot(*(self.path_of(pre) - target.xy).T)))
-            if d < best_d:
-                best, best_d, best_i = pre, d, i
+            dist = np.hypot(*(self.path_of(pre) - target.xy).T)
+            j = int(np.argmin(dist))                   # the way as far as it comes closest to the exit
+            if j == 0 or self.leads_back(pre[:j]):
+                continue
+            if float(dist[j]) < best_d:
+                best, best_d, best_i = pre[:j], float(dist[j]), i
         reach = float(np.hypot(*target.xy))
         if best:
             return Plan(label, best[:n], "exit", reach_m=reach, run=best_i)

@@ -374,3 +374,43 @@ def test_blind_the_robot_heads_for_the_exit_of_the_way_on_it_drove_not_a_nearer_
     plan = p.decide(blind(), None)                  # 1 m in now: the left exit is 0.94 m away, the far one 3.5 m
     assert plan.kind == "exit" and plan.moves == "FFFFF"
     assert p.heading_for is p.exits[0]
+
+
+def test_blind_from_behind_the_mouth_line_a_way_in_counts_by_where_it_brings_the_robot_not_its_first_moves():
+    # 0.8 m before the mouth, an exit seen 2.7 m on (the way on was not driven: the robot still stands there)
+    p = framed(0.0, -0.8, 90.0, remember_exits=True)
+    assert p.decide([met("F" * 30)], seen_from(0.0, -0.8, 90.0)).kind == "enter"
+    p.executed("")
+    assert p.exits[0].xy == pytest.approx([2.7, 0.0])
+    # the only trial goes 1.2 m in (to 0.4 m inside), turns about and comes back 0.3 m: met facing the
+    # mouth from inside, a way back; its first 5 moves still end 0.3 m behind the line
+    back = "F" * 12 + "L" * 12 + "FFF"
+    assert p.leads_back(back) and p.leads_back(back[:5])
+    plan = p.decide([met(back)], None)
+    assert plan.ways_on == 0
+    # it comes closest to the exit 0.4 m inside (2.3 m from it; the robot is 3.5 m from it): that far it goes in
+    assert (plan.kind, plan.moves, plan.run) == ("exit", "FFFFF", 0)
+    assert not p.leads_back("F" * 12)
+
+
+def test_at_the_mouth_after_an_approach_an_exit_seen_before_it_is_carried_over_and_entered_for():
+    kinds = {}
+    for remember in (True, False):
+        p = framed(0.0, -1.0, 90.0, approach_mouth_m=0.2, remember_exits=remember)
+        plan = p.decide([met("F" * 40)], seen_from(0.0, -1.0, 90.0))      # the way on ends 3 m inside
+        assert plan.kind == "approach" and plan.moves == "F" * 10         # straight to the midpoint
+        p.executed(plan.moves)
+        if remember:
+            assert p.exits[0].xy == pytest.approx([3.5, 0.0])             # 0.5 m on from the way on's end
+        # the robot in fact stands 0.1 m right of the midpoint, 0.05 m in, 5 deg left of the axis; it
+        # perceives the mouth from there, and this cycle finds no way on
+        plan = p.decide(blind(), seen_from(0.1, 0.05, 95.0))
+        kinds[remember] = plan.kind
+        if remember:
+            # the exit in the new frame: where the robot stands plus the exit as it was seen, turned by
+            # the 5 deg the dead reckoning did not know of
+            a = math.radians(5.0)
+            assert p.xy == pytest.approx([0.05, -0.1], abs=1e-6)
+            assert p.exits[0].xy == pytest.approx([0.05 + 3.5 * math.cos(a), -0.1 + 3.5 * math.sin(a)], abs=1e-6)
+            assert p.committed and p.dead_ends == 1 and plan.moves == "FFFFF"
+    assert kinds == {True: "exit", False: "turn_away"}
