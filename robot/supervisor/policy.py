@@ -46,7 +46,10 @@ entrance.
   when ``exit_stall_cycles`` blind cycles in a row find nothing that gets closer, or after
   ``exit_max_blind_cycles`` blind cycles headed for it; it is done when reached (``exit_reached_m``).
   A way toward an exit is judged by where it brings the robot (as far as it comes closest to the
-  exit), not by its first cycle's moves.  The ways on of the cycle before an approach are exits
+  exit), not by its first cycle's moves; besides the trials' prefixes and the straight way, ways in
+  two legs (a turn and up to 1.2 m, then straight at the exit) are imagined with the FM, and of
+  those that come nearly as close the shortest is taken.  An obstacle the robot already perceives
+  past the tactile threshold blocks only the moves that would bring it closer.  The ways on of the cycle before an approach are exits
   seen too, carried into the mouth's frame; at the mouth a dead-end cycle with one of them open
   enters heading for it (plan 'exit', the first dead-end cycle inside) instead of turning away.
 
@@ -133,6 +136,16 @@ def _to_segment(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 EXIT_BEYOND_M = 0.5      # an exit is this far on from where a way on met the criterion, along its last heading
 EXIT_PROGRESS_M = 0.05   # a way towards an exit must come this much closer to it than the robot is
+DOGLEG_TURNS = 12        # a way to an exit in two legs turns up to this many times either way first (164 deg at 13.7)
+DOGLEG_M = 1.2           # ... and its first leg is up to this long, m, in whole steps
+
+
+def _moves_to(xy: np.ndarray, heading: float, target: np.ndarray, step_m: float, turn_deg: float) -> str:
+    """From ``xy`` heading ``heading`` rad: the turns to face ``target``, then the steps to it (each
+    count rounded to the nearest move)."""
+    v = target - xy
+    k = int(round(math.remainder(math.atan2(v[1], v[0]) - heading, 2.0 * math.pi) / math.radians(turn_deg)))
+    return ("L" * k if k > 0 else "R" * -k) + "F" * int(round(float(np.hypot(*v)) / step_m))
 
 
 def perceived_xy(s0, radius_m: float, pan_w: int, w_offset: float) -> np.ndarray:
@@ -479,12 +492,14 @@ class DrivePolicy:
         return plan
 
     def _toward(self, label: str, runs: list[RunResult], target: SeenExit, s0=None) -> Plan:
-        """A blind cycle with an open exit remembered: of the collision-free prefixes of the runs' trials
-        and the straight way to the exit (turn to face it, then steps, cut before the first move the FM
-        and the tactile threshold predict a collision for, from ``s0``), each as far as it comes
-        closest to the exit and not leading back that far (:meth:`leads_back`), the one that comes
-        closest; its first ``steps_per_cycle`` moves, if it comes ``EXIT_PROGRESS_M`` closer than the
-        robot is; else stand and look again.  A way is judged to where it brings the robot, not by
+        """A blind cycle with an open exit remembered: of the collision-free prefixes of the runs' trials,
+        the straight way to the exit (turn to face it, then steps) and the ways to it in two legs
+        (:meth:`doglegs`), the last two cut before the first move the FM and the tactile threshold
+        predict a collision for from ``s0`` (:meth:`imagined_prefixes`), each as far as it comes
+        closest to the exit and not leading back that far (:meth:`leads_back`): of those that come
+        ``EXIT_PROGRESS_M`` closer than the robot is, the shortest of the ones within
+        ``EXIT_PROGRESS_M`` of the closest, its first ``steps_per_cycle`` moves; else stand and
+        look again.  A way is judged to where it brings the robot, not by
         its first moves: from behind the mouth line the first cycle's moves of a way in still end
         behind it (wide 511 corridor-15: 0.29 m behind, 62 deg off the axis, three cycles stood
         still and the robot turned away), and a trial that goes in and then turns back to face the
@@ -492,42 +507,76 @@ class DrivePolicy:
         n = self.sup.steps_per_cycle
         now = float(np.hypot(*(target.xy - self.xy)))
         cands = [(collision_free_prefix(t), i) for i, r in enumerate(runs) for t in r.trial_results]
-        direct = self.imagined_prefix(s0, self.moves_to(target.xy))
-        if direct:
-            cands.append((direct, -1))
-        best, best_d, best_i = "", now - EXIT_PROGRESS_M, -1
+        ways = [self.moves_to(target.xy)] + self.doglegs(target.xy)
+        cands += [(pre, -1) for pre in self.imagined_prefixes(s0, ways) if pre]
+        found = []                                     # (distance, moves, run) of the ways that get closer
         for pre, i in cands:
             if not pre:
                 continue
             dist = np.hypot(*(self.path_of(pre) - target.xy).T)
             j = int(np.argmin(dist))                   # the way as far as it comes closest to the exit
-            if j == 0 or self.leads_back(pre[:j]):
+            if j == 0 or float(dist[j]) >= now - EXIT_PROGRESS_M or self.leads_back(pre[:j]):
                 continue
-            if float(dist[j]) < best_d:
-                best, best_d, best_i = pre[:j], float(dist[j]), i
+            found.append((float(dist[j]), pre[:j], i))
         reach = float(np.hypot(*target.xy))
-        if best:
+        if found:
+            # the shortest of the ways that come within EXIT_PROGRESS_M of the closest (the first found of equals)
+            best_d = min(f[0] for f in found)
+            d, best, best_i = min((f for f in found if f[0] <= best_d + EXIT_PROGRESS_M), key=lambda f: len(f[1]))
             return Plan(label, best[:n], "exit", reach_m=reach, run=best_i)
         return Plan(label, "", "wait", reach_m=reach)
 
+    def doglegs(self, xy) -> list[str]:
+        """Ways to ``xy`` (entrance frame) in two legs: up to ``DOGLEG_TURNS`` turns either way and 1 to
+        ``DOGLEG_M`` of steps, then turns to face it and the steps to it (:meth:`moves_to` from there).
+        Where the straight way passes too close to the wall beside an exit, the way in two legs goes
+        in front of the gap first and then through it (wide 611 corridor-12: the robot had passed its
+        side exit; the straight way back to it grazed the gap's far obstacle)."""
+        out = []
+        h0 = self.heading()
+        target = np.asarray(xy, float)
+        for k in range(-DOGLEG_TURNS, DOGLEG_TURNS + 1):
+            h = h0 + math.radians(k * self.turn_deg)
+            first = ("L" * k if k > 0 else "R" * -k)
+            for m in range(1, max(1, int(round(DOGLEG_M / self.step_m))) + 1):
+                p = self.xy + m * self.step_m * np.array([math.cos(h), math.sin(h)])
+                out.append(first + "F" * m + _moves_to(p, h, target, self.step_m, self.turn_deg))
+        return out
+
     def moves_to(self, xy) -> str:
         """Turns to face ``xy`` (entrance frame) from the present pose, then the steps to it."""
-        v = np.asarray(xy, float) - self.xy
-        k = int(round(math.remainder(math.atan2(v[1], v[0]) - self.heading(), 2.0 * math.pi)
-                      / math.radians(self.turn_deg)))
-        return ("L" * k if k > 0 else "R" * -k) + "F" * int(round(float(np.hypot(*v)) / self.step_m))
+        return _moves_to(self.xy, self.heading(), np.asarray(xy, float), self.step_m, self.turn_deg)
 
     def imagined_prefix(self, s0, moves: str) -> str:
         """``moves`` up to the first one the FM (with the tactile threshold) predicts a collision for,
-        from the perceived state ``s0``; '' without an FM or a state."""
-        if self.fm is None or s0 is None or not moves:
-            return ""
+        from the perceived state ``s0``; '' without an FM or a state (:meth:`imagined_prefixes`)."""
+        return self.imagined_prefixes(s0, [moves])[0]
+
+    def imagined_prefixes(self, s0, ways: list[str]) -> list[str]:
+        """Each of ``ways`` up to the first move the FM predicts a collision for from the perceived
+        state ``s0``, all in one batched rollout; '' each without an FM or a state.
+
+        A collision: an obstacle's predicted w above the tactile threshold and above its w in ``s0``.
+        The robot stands where it stands without touching anything, so an obstacle perceived already
+        past the threshold (the threshold keeps 0.35 m from an obstacle's surface; a way on may end
+        at it) blocks only the moves that bring it closer (wide 613 corridor-11: the robot stood in
+        its exit gap with the near obstacle at the threshold, and every way on was a collision)."""
+        if self.fm is None or s0 is None or not ways:
+            return [""] * len(ways)
         s = np.asarray(s0, float).reshape(-1, 3)
         if not len(s):
-            return moves
-        states = self.fm.rollout(s, parse_moves(moves)[:, None].reshape(-1))
-        hit = np.any(states[1:, :, 0] > self.w_max, axis=-1)
-        return moves[:int(np.argmax(hit))] if hit.any() else moves
+            return list(ways)
+        lengths = [len(w) for w in ways]
+        if max(lengths) == 0:
+            return [""] * len(ways)
+        padded = np.array([parse_moves(w.ljust(max(lengths), "L")) for w in ways]).T      # (T, B)
+        states = self.fm.rollout(np.broadcast_to(s, (len(ways),) + s.shape), padded)   # (T + 1, B, n, 3)
+        hit = np.any(states[1:, :, :, 0] > np.maximum(self.w_max, s[:, 0]), axis=-1)   # (T, B)
+        out = []
+        for b, w in enumerate(ways):
+            h = hit[:lengths[b], b]
+            out.append(w[:int(np.argmax(h))] if h.any() else w)
+        return out
 
     def _turn_away(self, label: str, ways: list) -> Plan:
         """Turn away; once it is executed the pose starts anew (:meth:`executed`).  At the entrance the

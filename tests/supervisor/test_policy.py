@@ -337,13 +337,14 @@ def test_blind_the_robot_takes_the_straight_way_to_its_exit_as_far_as_the_fm_pre
 
     fm = ForwardModel(GeometricFM(radius_m=RADIUS, step_m=STEP))
     turning = [dead(("LLLLLLF", TrialEnd.COLLISION), ("RRRRRRF", TrialEnd.COLLISION))]  # prefixes: turns only
+    open_back = [o for o in U_WORLD if o[1] < 2.0]     # the U without its back wall: the exit beyond it is free
     plans = {}
     for with_fm in (True, False):
         p = DrivePolicy(sup(entrance_frame="mouth", remember_exits=True), STEP, TURN, radius_m=RADIUS,
                         fm=fm if with_fm else None, w_max=float(width_at(0.55, RADIUS)))
         p.set_frame(seen_from(0.0, 0.5, 90.0))
         p.executed(p.decide([met("F" * 25)], seen_from(0.0, 0.5, 90.0)).moves)       # exit 2.5 m on, 1 m in now
-        plans[with_fm] = p.decide(turning, seen_from(0.0, 1.0, 90.0))
+        plans[with_fm] = p.decide(turning, seen_from(0.0, 1.0, 90.0, open_back))
     assert (plans[True].kind, plans[True].moves, plans[True].run) == ("exit", "FFFFF", -1)
     assert plans[False].kind == "wait"
     # an obstacle perceived 0.9 m ahead: the FM predicts the tactile threshold crossed after 3-4 steps
@@ -414,3 +415,62 @@ def test_at_the_mouth_after_an_approach_an_exit_seen_before_it_is_carried_over_a
             assert p.exits[0].xy == pytest.approx([0.05 + 3.5 * math.cos(a), -0.1 + 3.5 * math.sin(a)], abs=1e-6)
             assert p.committed and p.dead_ends == 1 and plan.moves == "FFFFF"
     assert kinds == {True: "exit", False: "turn_away"}
+
+
+# a box with a side gap: the left wall open between y = 0.6 and 2.0 (1.4 m between centres: 0.7 m from
+# each at its middle, past the 0.55 m threshold), the right wall and the back wall closed
+GAP_WORLD = [(-0.8, 0.0), (-0.8, 0.6), (-0.8, 2.0), (-0.8, 2.6), (-0.8, 3.2), (0.0, 3.2), (0.8, 3.2), (0.8, 2.6),
+             (0.8, 2.0), (0.8, 1.4), (0.8, 0.8), (0.8, 0.0)]
+
+
+def _clearance(x, y):
+    return min(math.hypot(ox - x, oy - y) for ox, oy in GAP_WORLD)
+
+
+def test_blind_past_a_side_exit_the_robot_goes_back_to_it_in_two_legs_where_the_straight_way_grazes_the_wall():
+    from pta.forward import ForwardModel, GeometricFM
+    from robot.supervisor.policy import SeenExit
+
+    k = 1571 / (2.0 * math.pi)                          # the FM turns as the dead reckoning does: 15 deg
+    fm = ForwardModel(GeometricFM(radius_m=RADIUS, step_m=STEP, left=(0.0, k * math.radians(TURN), 0.0),
+                                  right=(0.0, -k * math.radians(TURN), 0.0)))
+    p = DrivePolicy(sup(entrance_frame="mouth", remember_exits=True, exit_stall_cycles=3, exit_max_blind_cycles=30,
+                        dead_end_cycles=99), STEP, TURN, radius_m=RADIUS, fm=fm, w_max=float(width_at(0.55, RADIUS)))
+    # the mouth's frame ([0] = world y, [1] = -world x); the robot entered and stands at world (0.2, 2.2)
+    # heading along the axis: it has passed the gap; its exit 0.7 m beyond the wall, world (-1.5, 1.3)
+    p.committed, p.framed, p.mouth_half = True, True, 0.8
+    p.xy = np.array([2.2, -0.2])
+    exit_xy = np.array([1.3, 1.5])
+    p.exits = [SeenExit(exit_xy, exit_xy - [0.0, 0.5])]
+
+    def world_pose():
+        return -p.xy[1], p.xy[0], 90.0 + math.degrees(p.heading())
+
+    # the straight way grazes the gap's far obstacle (-0.8, 2.0): the FM cuts it short of the gap
+    straight = p.imagined_prefix(seen_from(*world_pose(), GAP_WORLD), p.moves_to(exit_xy))
+    assert np.min(np.hypot(*(p.path_of(straight) - exit_xy).T)) > 1.0
+    nowhere = [dead(("L", TrialEnd.COLLISION))]          # the runs' trials: nothing to drive
+    kinds, closest = [], []
+    for _ in range(12):
+        plan = p.decide(nowhere, seen_from(*world_pose(), GAP_WORLD))
+        if p.exits[0].reached:
+            break
+        kinds.append(plan.kind)
+        for k in range(1, len(plan.moves) + 1):         # the ground truth along the driven path
+            x, y = p.path_of(plan.moves[:k])[-1]
+            closest.append(_clearance(-y, x))
+        p.executed(plan.moves)
+    assert p.exits[0].reached and set(kinds) == {"exit"}
+    assert min(closest) > 0.55 - 1e-9                  # it never came within the threshold of an obstacle
+    assert world_pose()[0] < -0.8                      # through the gap: outside the left wall
+
+
+def test_an_obstacle_perceived_already_past_the_threshold_blocks_only_the_moves_that_bring_it_closer():
+    from pta.forward import ForwardModel, GeometricFM
+
+    fm = ForwardModel(GeometricFM(radius_m=RADIUS, step_m=STEP))
+    p = DrivePolicy(sup(), STEP, TURN, radius_m=RADIUS, fm=fm, w_max=float(width_at(0.55, RADIUS)))
+    s = seen_from(0.0, 0.0, 90.0, [(-0.5, 0.0), (0.0, 3.0)])   # 0.5 m to the left, abeam; one far ahead
+    assert p.imagined_prefix(s, "FFFF") == "FFFF"       # straight on: it only falls behind
+    assert p.imagined_prefix(s, "LLLLLLF") == "LLLLLL"  # facing it, the step toward it is a collision
+    assert p.imagined_prefix(s, "RRRRRRFF") == "RRRRRRFF"
