@@ -29,6 +29,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "calibrate": ("calibrate", "find the mirror's centre and radii and the camera's tilt in raw frames"),
     "collect-fm": ("collect_fm", "forward-model training collection (random walks)"),
     "collect-im": ("collect_im", "inverse-model training collection (short-term search labels)"),
+    "refit": ("refit", "the models again from the supervisor's recordings; install only when better"),
 }
 
 

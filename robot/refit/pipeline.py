@@ -1,0 +1,285 @@
+"""One refit: recordings -> new FM, tactile threshold, correction, IM -> held-out scores -> files.
+
+:func:`refit` is ``python -m robot refit --from DIR...`` without the install (robot/commands/refit.py).
+The output folder holds a whole model set -- fm.yaml, correction.yaml, im.npz, im.yaml; a model
+that could not be refitted (too few examples of it) is the current one copied -- and
+``refit.yaml``, the provenance (docs/design.md "Refit": the recordings' sha256, the counts, the
+held-out scores and the decision).
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from robot.errors import BadInputError
+
+FORMAT = "pta-refit/1"
+HORIZONS = (1, 5)
+
+
+@dataclass
+class Current:
+    """The installed models as the config names them."""
+
+    params: object            # GeometricFM
+    meta: dict
+    fm: object                # ForwardModel as long-term simulation uses it (its correction step)
+    tactile_w: float
+    correction: object        # CorrectionModel
+    im: object | None         # InverseModel, None when the file is missing
+    paths: dict = field(default_factory=dict)
+
+
+def load_current(cfg) -> Current:
+    from robot.config import project_path
+    from robot.modelfiles.correction import correction_from_config
+    from robot.modelfiles.fm import forward_model_from_config, load_model, tactile_w_from_config
+    from robot.modelfiles.im import inverse_model_from_config
+    from robot.refit.install import model_targets
+
+    path = project_path(cfg.forward.model)
+    params, meta = load_model(path)
+    if params.kind != "geometric":
+        raise BadInputError(f"refit: {path}: kind {params.kind}: refit refits the geometric FM (the form make "
+                            f"models chooses); point forward.model at a geometric one")
+    fm = forward_model_from_config(cfg)
+    im = None
+    if project_path(cfg.im.model).is_file():
+        im = inverse_model_from_config(cfg)[0]
+    return Current(params, meta, fm, tactile_w_from_config(cfg), correction_from_config(cfg), im,
+                   model_targets(cfg))
+
+
+def _with_params(current_fm, params):
+    from pta.forward import ForwardModel
+
+    return ForwardModel(params, current_fm.correction)
+
+
+def _frames_by_time(loaded, cut_ns: int):
+    train = [f for f in loaded.frames if f[2] < cut_ns]
+    held = [f for f in loaded.frames if f[2] >= cut_ns]
+    return train, held
+
+
+def _chain_of_frames(chains) -> dict:
+    out = {}
+    for ci, c in enumerate(chains):
+        for n in c.frames:
+            out[(c.source, int(n))] = ci
+    return out
+
+
+def _clusters(frames, chains) -> np.ndarray:
+    """A cluster id per frame: its chain's, else one of its own."""
+    of = _chain_of_frames(chains)
+    return np.array([of.get((f[0], f[1]), len(chains) + i) for i, f in enumerate(frames)], int)
+
+
+def _evenly(items: list, n: int) -> list:
+    if n <= 0 or len(items) <= n:
+        return list(items)
+    idx = np.unique(np.linspace(0, len(items) - 1, n).round().astype(int))
+    return [items[i] for i in idx]
+
+
+def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: bool = True, warn=print,
+          correction_frames: int = 400, log=print, fit_fm_fn=None) -> dict:
+    """Refit from the recordings ``sources`` into ``out_dir``; returns the provenance record (refit.yaml).
+
+    fit_fm_fn : the FM fitter (default robot.refit.fitting.fit_fm; tests hand in a worse one).
+    BadInputError when nothing usable is left (exit 2)."""
+    from pta.forward import ForwardModel
+    from robot.collect.im import search_costs
+    from robot.datasets.im import NO_LABEL
+    from robot.files.yamlfile import write_yaml
+    from robot.modelfiles.correction import save_correction
+    from robot.modelfiles.fm import save_model
+    from robot.modelfiles.im import blob_mapping_from_config, save_im
+    from robot.refit import fitting, scores as sc
+    from robot.refit.recordings import load_recordings, recording_paths, sha256_of, split_by_time, time_cut, \
+        transitions
+    from tools.fm.tactile import tactile_record
+    from tools.im.examples import Examples
+
+    if not 0.0 < holdout < 1.0:
+        raise BadInputError(f"--holdout: {holdout} is outside (0, 1)")
+    fit_fm_fn = fit_fm_fn or fitting.fit_fm
+    paths = recording_paths(sources)
+    if not paths:
+        raise BadInputError(f"--from: {', '.join(map(str, sources))}: no recordings (*.mcap) there")
+    cur = load_current(cfg)
+    loaded = load_recordings(paths, list(cfg.perception.colors), ForwardModel(cur.params), warn)
+    if not loaded.chains:
+        why = f"{len(loaded.refused)} refused, " if loaded.refused else ""
+        raise BadInputError(f"refit: nothing usable in {len(paths)} recording(s) ({why}no two frames with the "
+                            f"moves between them)")
+    cut = time_cut(loaded, holdout)
+    train, held = split_by_time(loaded.chains, cut)
+    train_frames, held_frames = _frames_by_time(loaded, cut)
+    log(f"refit: {len(loaded.files)} recording(s), {len(loaded.frames)} frames, "
+        f"{sum(c.n_steps for c in loaded.chains)} transitions; held out from "
+        f"{_iso(cut)}: {len(held_frames)} frames, {sum(c.n_steps for c in held)} transitions")
+
+    # ---- FM and tactile threshold
+    s0, mv, se, _ = transitions(train, 1)
+    wy = np.concatenate([f[3][:, [0, 3]] for f in train_frames] + [np.empty((0, 2))])
+    try:
+        params, fstats = fit_fm_fn(cur.params, s0, mv, se, wy)
+    except ValueError as err:
+        raise BadInputError(f"refit: nothing usable: {err}") from err
+    new_fm = _with_params(cur.fm, params)
+    tactile = tactile_record(cfg, params.w_offset, params.pan_w)
+    new_tw = float(cfg.forward.tactile_w) if cfg.forward.tactile_w is not None else tactile["w"]
+    log(f"refit: FM step_m {cur.params.step_m:.5f} -> {params.step_m:.5f} m, w_offset {cur.params.w_offset:+.3f} "
+        f"-> {params.w_offset:+.3f} px, turns dx {cur.params.left[1]:+.2f}/{cur.params.right[1]:+.2f} -> "
+        f"{params.left[1]:+.2f}/{params.right[1]:+.2f} px; tactile {cur.tactile_w:.2f} -> {new_tw:.2f} px "
+        f"({fstats['n_transitions']} transitions)")
+
+    scores: dict = {}
+    for h in HORIZONS:
+        a0, amv, aend, cl = transitions(held, h)
+        e_cur = sc.relative_errors(fitting.predict_through(cur.fm, a0, amv), aend, params.pan_w)
+        e_new = sc.relative_errors(fitting.predict_through(new_fm, a0, amv), aend, params.pan_w)
+        scores[f"fm_{h}"] = sc.compare(e_cur, e_new, cl, True, seed)
+
+    # ---- correction
+    notes = {}
+    corr_frames = [(f[0], f[1]) for f in _evenly(train_frames, correction_frames)]
+    held_corr = _evenly(held_frames, max(1, correction_frames // 4))
+    new_corr, corr_fit = cur.correction, None
+    try:
+        collected, _ = fitting.fully_visible(cfg, loaded.recordings, corr_frames, cur.correction, progress)
+        new_corr, corr_fit = fitting.fit_correction(collected, cur.correction)
+        n_corr = int(len(collected.w))
+    except ValueError as err:
+        notes["correction"] = f"not refitted: {err}"
+        n_corr = 0
+    hc, which = fitting.fully_visible(cfg, loaded.recordings, [(f[0], f[1]) for f in held_corr], cur.correction,
+                                      progress)
+    cl = _clusters(held_corr, held)[which] if len(which) else np.empty(0, int)
+    scores["correction"] = sc.compare(fitting.w_hat_errors(cur.correction, hc), fitting.w_hat_errors(new_corr, hc),
+                                      cl, True, seed)
+
+    # ---- IM: labels by the search with the new FM, then training
+    costs = search_costs(cfg)
+    states = [f[3][:, [0, 2, 3]] for f in train_frames]
+    labels, optimal = fitting.label_states(states, new_fm, new_tw, costs, progress, "labels (train)")
+    keep = labels != NO_LABEL
+    groups = _clusters(train_frames, train)
+    ex = Examples(fitting.padded(states)[keep], labels[keep], groups[keep], groups[keep],
+                  {"tactile_w": new_tw, "source": "robot refit"}, int((~keep).sum()), optimal[keep])
+    new_im, im_scores = cur.im, None
+    try:
+        from tools.im.train_im import train as train_im
+
+        new_im, im_scores = train_im(ex, blob_mapping_from_config(cfg), new_tw, cfg.im.max_components, cfg.im.cv_folds,
+                                  0.0, np.random.default_rng(seed), cfg.im.targets, cfg.im.components, None)
+    except ValueError as err:
+        notes["im"] = f"not retrained: {err}"
+    hstates = [f[3][:, [0, 2, 3]] for f in held_frames]
+    hcl = _clusters(held_frames, held)
+    lab_new, _ = fitting.label_states(hstates, new_fm, new_tw, costs, progress, "labels (held out, new FM)")
+    lab_cur, _ = fitting.label_states(hstates, cur.fm, cur.tactile_w, costs, progress, "labels (held out, current)")
+    hs = fitting.padded(hstates)
+
+    def agree(im, lab):
+        if im is None or not len(lab):
+            return np.full(len(lab), np.nan)
+        from pta.inverse import decide_det
+
+        out = (decide_det(im.qhat(hs)) == lab).astype(float)
+        out[lab == NO_LABEL] = np.nan
+        return out
+
+    scores["im"] = sc.compare(agree(cur.im, lab_cur), agree(new_im, lab_new), hcl, False, seed)
+    install_ok, why = sc.decide(scores)
+
+    # ---- files
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    date = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    counts = {"recordings": len(loaded.files), "refused": len(loaded.refused), "frames": len(loaded.frames),
+              "frames_train": len(train_frames), "frames_heldout": len(held_frames),
+              "transitions": sum(c.n_steps for c in loaded.chains), "transitions_train": sum(c.n_steps for c in train),
+              "transitions_heldout": sum(c.n_steps for c in held), "fm_examples": int(len(s0)),
+              "correction_segments": n_corr, "im_examples": int(keep.sum()), "im_unlabelled": int((~keep).sum()),
+              "im_label_counts": np.bincount(labels[keep], minlength=3).tolist()}
+    current = {name: {"file": str(p), "sha256": sha256_of(p) if p.is_file() else None}
+               for name, p in cur.paths.items()}
+    base = {"source": "robot refit", "date": date, "recordings": [{"path": f["path"], "sha256": f["sha256"]}
+                                                                   for f in loaded.files], "counts": counts}
+    corr_step = cur.meta.get("correction_step")
+    fm_fit = dict(fstats) | {"heldout": {k: v for k, v in scores.items() if k.startswith("fm_")}}
+    save_model(out_dir / "fm.yaml", params, fm_fit, base | {"model": "geometric", "refitted_from": current["fm.yaml"]},
+               header="Visual FM (geometric) refitted by python -m robot refit from the supervisor's recordings\n"
+                      "(robot/refit/); provenance.recordings: the files and their sha256.",
+               correction_step=corr_step, tactile=tactile)
+    if corr_fit is not None:
+        save_correction(out_dir / "correction.yaml", new_corr, corr_fit,
+                        base | {"data": "fully visible recorded segments (robot/refit/fitting.py)",
+                                "features": new_corr.features},
+                        header="Correction (paper Sect. 2.2.2) refitted by python -m robot refit from the "
+                               "supervisor's recordings.")
+    else:
+        shutil.copyfile(cur.paths["correction.yaml"], out_dir / "correction.yaml")
+    if "im" not in notes:
+        save_im(out_dir / "im.npz", new_im, {"fm_model": str(cfg.forward.model), "scores": im_scores,
+                                             "provenance": base | {"examples": int(keep.sum())}})
+    elif cur.im is not None:
+        for n in ("im.npz", "im.yaml"):
+            shutil.copyfile(cur.paths[n], out_dir / n)
+    record = {"format": FORMAT, "date": date, "config": str(getattr(cfg, "source", "") or ""),
+              "holdout": {"fraction": holdout, "from": _iso(cut), "from_ns": cut, "seed": seed,
+                          "bootstrap": sc.B, "level": sc.LEVEL},
+              "recordings": loaded.files, "refused": loaded.refused, "counts": counts,
+              "current": current, "fm": {"before": _fm_numbers(cur.params, cur.tactile_w),
+                                         "after": _fm_numbers(params, new_tw)},
+              "notes": notes, "scores": scores, "decision": {"install": install_ok, "why": why},
+              "files": {n: sha256_of(out_dir / n) for n in ("fm.yaml", "correction.yaml", "im.npz", "im.yaml")
+                        if (out_dir / n).is_file()}}
+    write_yaml(out_dir / "refit.yaml", _plain(record), "python -m robot refit: provenance of this model set "
+                                                       "(docs/design.md \"Refit\").")
+    return record
+
+
+def _fm_numbers(p, tw) -> dict:
+    return {"step_m": p.step_m, "w_offset": p.w_offset, "left_dx": p.left[1], "right_dx": p.right[1],
+            "y_of_w": list(p.y_of_w), "tactile_w": tw}
+
+
+def _iso(t_ns: int) -> str:
+    return _dt.datetime.fromtimestamp(t_ns / 1e9, _dt.timezone.utc).isoformat(timespec="seconds")
+
+
+def _plain(v):
+    from robot.files.yamlfile import plain
+
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: _plain(a) for k, a in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(a) for a in v]
+    return plain(v)
+
+
+def print_report(record: dict, out=print) -> None:
+    """The held-out scores, current beside new, and the decision."""
+    out(f"{'held-out score':22s} {'current':>9s} {'new':>9s}  {'95 % interval of the gain':>27s}  verdict")
+    names = {"fm_1": "FM error, 1 step", "fm_5": "FM error, 5 steps", "im": "IM agreement", "correction":
+             "correction |w-w^| px"}
+    for k, s in record["scores"].items():
+        iv = s.get("interval")
+        ivs = f"[{iv[0]:+.4f}, {iv[1]:+.4f}]" if iv else "-"
+        f = (lambda v: f"{v:9.4f}" if isinstance(v, (int, float)) else f"{'-':>9s}")
+        out(f"{names.get(k, k):22s} {f(s.get('current'))} {f(s.get('new'))}  {ivs:>27s}  {s['verdict']} "
+            f"({s['n']} ex., {s['clusters']} clusters)")
+    for k, v in record.get("notes", {}).items():
+        out(f"refit: {k}: {v}")
+    out(f"refit: {record['decision']['why']}")
