@@ -67,13 +67,21 @@ def run(args, cfg) -> int:
     else:
         raise BadInputError("refit: give --from DIR... (recordings), --install or --rollback")
     if args.install:
-        decision = record["decision"]
-        if decision.get("install") or args.force:
-            prev = inst.install(cfg, out, {"refit": str(out / "refit.yaml"), "why": decision.get("why")})
-            print(f"installed {out}/ into {inst.models_folder(cfg)}/ (the previous set in {prev}/; "
-                  f"python -m robot refit --rollback brings it back)")
-        else:
-            print(f"refit: nothing installed ({decision.get('why')})")
+        maybe_install(cfg, out, record, args.force)
     if args.json:
         print(json.dumps(record))
     return 0
+
+
+def maybe_install(cfg, out: Path, record: dict, force: bool = False) -> bool:
+    """Install the set in ``out`` when its record's decision says so (or ``force``); whether it did."""
+    from robot.refit import install as inst
+
+    decision = record["decision"]
+    if not (decision.get("install") or force):
+        print(f"refit: nothing installed ({decision.get('why')})")
+        return False
+    prev = inst.install(cfg, out, {"refit": str(out / "refit.yaml"), "why": decision.get("why")})
+    print(f"installed {out}/ into {inst.models_folder(cfg)}/ (the previous set in {prev}/; "
+          f"python -m robot refit --rollback brings it back)")
+    return True

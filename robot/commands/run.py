@@ -16,7 +16,9 @@ Transitions are logged to stdout as one JSON line each (stderr carries only an e
 line); a robot that does not answer at start-up is exit 1 (systemd restarts the service with
 its rate limit), a fault later is retried with back-off.  Anything written at run time goes
 under the data folder: ``--out DIR``, else systemd's ``$STATE_DIRECTORY``, else
-``supervisor.data_dir``.
+``supervisor.data_dir``.  The models (FM, tactile threshold, IM, correction) are all read at start,
+under the shared lock that ``refit --install`` waits for (robot/refit/install.py), so a start never
+mixes two installs' files; an install takes effect at the next start.
 """
 from __future__ import annotations
 
@@ -97,6 +99,7 @@ def run(args, cfg) -> int:
     from robot.supervisor.recorder import Recorder
     from robot.supervisor.signals import SignalQueue
     from robot.supervisor.loop import supervisor_simulation
+    from robot.refit.install import reading_models
 
     cycles = cfg.supervisor.cycles if args.cycles is None else args.cycles
     if cycles < 0:
@@ -121,7 +124,10 @@ def run(args, cfg) -> int:
                 raise BadInputError(f"--world: {cfg.robot.port!r} is a real robot; a simulated world needs sim://")
             connect = lambda: open_robot(cfg)      # noqa: E731
             camera = lambda: open_camera(cfg)      # noqa: E731
-        simulation = supervisor_simulation(cfg)
+        with reading_models(cfg):         # one install's whole set: refit --install waits for this
+            simulation = supervisor_simulation(cfg)
+            perception = Perception(cfg)
+            perception.correction            # read now, not at the first frame
         recorder = None
         if cfg.supervisor.record:
             meta = {"software": f"pta-robot {_version()}", "robot_port": cfg.robot.port,
@@ -130,7 +136,7 @@ def run(args, cfg) -> int:
             if simulated:
                 meta["arrangement"] = link.world.arrangement.name
             recorder = Recorder(out, cfg.supervisor.record_max_mb, meta=meta, still_s=cfg.supervisor.record_still_s)
-        sup = Supervisor(cfg, connect, camera, simulation, Perception(cfg), np.random.default_rng(args.seed),
+        sup = Supervisor(cfg, connect, camera, simulation, perception, np.random.default_rng(args.seed),
                          cycles=cycles, referee=link, signals=signals, recorder=recorder)
         signals.on_request = sup.interrupt
         if cfg.liveview.enabled:

@@ -2,7 +2,10 @@
 
 * **Visual FM** (the geometric form, the one ``make models`` chooses for models/fm.yaml):
   Y(w) by :func:`pta.forward_fit.fit_y_of_w` on every recorded segment of the training part; then
-  the executed step ``step_m``, the width offset ``w_offset`` and, when the recordings hold at least
+  the executed step ``step_m``, the width offset ``w_offset`` (only from :data:`MIN_W_OFFSET` transitions
+  with a forward move on: step and offset trade off along a narrow valley -- make models starts its
+  fit from a grid for it -- and a few hundred transitions do not pin the offset, which is the
+  camera's, so it stays as it was) and, when the recordings hold at least
   :data:`MIN_TURNS` transitions with a turn of that side, the x shift of a left and a right turn,
   minimise the squared w and x errors of the FM's own rollout (:meth:`pta.forward.ForwardModel.rollout`,
   no correction step) through each transition's moves -- a cycle's several moves, where make models
@@ -30,6 +33,7 @@ from pta.forward import ForwardModel, GeometricFM
 from pta.forward_fit import _levenberg_marquardt, fit_y_of_w
 
 MIN_TURNS = 3            # transitions with a turn of one side before its x shift is refitted
+MIN_W_OFFSET = 300       # transitions with a forward move before the width offset is refitted too
 FULLY_VISIBLE_PX = 4.0   # a nearer segment within this many columns of a side hides it
 W_HAT_TOLERANCE = 0.25   # |w - w-hat| / w-hat beyond this: not one fully visible obstacle
 
@@ -59,7 +63,7 @@ def fit_fm(current: GeometricFM, s0, moves, s_end, wy) -> tuple[GeometricFM, dic
         raise ValueError(f"{len(s0)} associated transitions, {sum(0 in m for m in moves)} with a forward move: "
                          f"too few to fit the FM")
     y_of_w, ystats = fit_y_of_w(wy)
-    free = ["step_m", "w_offset"]
+    free = ["step_m"] + (["w_offset"] if sum(0 in m for m in moves) >= MIN_W_OFFSET else [])
     if _turns(moves, 1) >= MIN_TURNS:
         free.append("left_dx")
     if _turns(moves, 2) >= MIN_TURNS:
@@ -70,7 +74,7 @@ def fit_fm(current: GeometricFM, s0, moves, s_end, wy) -> tuple[GeometricFM, dic
         v = dict(zip(free, p))
         left, right = list(base.left), list(base.right)
         left[1], right[1] = v.get("left_dx", left[1]), v.get("right_dx", right[1])
-        return dataclasses.replace(base, step_m=float(v["step_m"]), w_offset=float(v["w_offset"]),
+        return dataclasses.replace(base, step_m=float(v["step_m"]), w_offset=float(v.get("w_offset", base.w_offset)),
                                    left=tuple(left), right=tuple(right))
 
     def residuals(p) -> np.ndarray:

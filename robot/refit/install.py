@@ -68,6 +68,16 @@ def models_lock(folder: str | Path, shared: bool):
         os.close(fd)         # closing releases the lock
 
 
+@contextlib.contextmanager
+def reading_models(cfg):
+    """The shared lock a reader of the whole set holds while it loads it (the service at start,
+    robot/commands/run.py): on the folder of ``forward.model``, where an install takes the exclusive one."""
+    from robot.config import project_path
+
+    with models_lock(project_path(cfg.forward.model).parent, shared=True):
+        yield
+
+
 def _sha(path: Path) -> str:
     from robot.refit.recordings import sha256_of
 

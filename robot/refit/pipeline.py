@@ -162,7 +162,7 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
         n_corr = 0
     hc, which = fitting.fully_visible(cfg, loaded.recordings, [(f[0], f[1]) for f in held_corr], cur.correction,
                                       progress)
-    cl = _clusters(held_corr, held)[which] if len(which) else np.empty(0, int)
+    cl = which                                  # the segments of one frame share its image
     scores["correction"] = sc.compare(fitting.w_hat_errors(cur.correction, hc), fitting.w_hat_errors(new_corr, hc),
                                       cl, True, seed)
 
@@ -183,7 +183,7 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     except ValueError as err:
         notes["im"] = f"not retrained: {err}"
     hstates = [f[3][:, [0, 2, 3]] for f in held_frames]
-    hcl = _clusters(held_frames, held)
+    hcl = np.arange(len(held_frames))           # one state a frame
     lab_new, _ = fitting.label_states(hstates, new_fm, new_tw, costs, progress, "labels (held out, new FM)")
     lab_cur, _ = fitting.label_states(hstates, cur.fm, cur.tactile_w, costs, progress, "labels (held out, current)")
     hs = fitting.padded(hstates)
@@ -234,7 +234,7 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     elif cur.im is not None:
         for n in ("im.npz", "im.yaml"):
             shutil.copyfile(cur.paths[n], out_dir / n)
-    record = {"format": FORMAT, "date": date, "config": str(getattr(cfg, "source", "") or ""),
+    record = {"format": FORMAT, "date": date,
               "holdout": {"fraction": holdout, "from": _iso(cut), "from_ns": cut, "seed": seed,
                           "bootstrap": sc.B, "level": sc.LEVEL},
               "recordings": loaded.files, "refused": loaded.refused, "counts": counts,

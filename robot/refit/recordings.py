@@ -235,9 +235,15 @@ def split_by_time(chains, cut_ns: int) -> tuple[list, list]:
     return [c for c in train if c.n_steps], [c for c in held if c.n_steps]
 
 
+def block_length(horizon: int) -> int:
+    """Start frames per bootstrap block at ``horizon``: 1 (transitions share no move) at 1, else 2 x horizon
+    (windows of neighbouring start frames share moves; robot/refit/scores.py)."""
+    return 1 if horizon <= 1 else 2 * horizon
+
+
 def transitions(chains, horizon: int = 1):
     """Every track seen at frame t and t + ``horizon`` of a chain: (s0 (P, 3), moves [P tuples], s_end
-    (P, 3), cluster (P,) chain index)."""
+    (P, 3), cluster (P,)): the cluster is the block of :func:`block_length` start frames of one chain."""
     s0, mv, se, cl = [], [], [], []
     for ci, c in enumerate(chains):
         st = c.states()
@@ -250,5 +256,5 @@ def transitions(chains, horizon: int = 1):
                 s0.append(st[t, k])
                 se.append(st[t + horizon, k])
                 mv.append(moves)
-                cl.append(ci)
+                cl.append(ci * 100000 + t // block_length(horizon))
     return (np.array(s0, float).reshape(-1, 3), mv, np.array(se, float).reshape(-1, 3), np.array(cl, int))

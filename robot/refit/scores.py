@@ -13,13 +13,17 @@ current and the new models on the same examples:
 * ``correction``: |w - w-hat| px of the correction model on the held-out fully visible segments;
   lower is better.
 
-**Beyond noise** (docs/method.md "Refit: better beyond noise"): examples of one chain of frames are
-not independent, so the noise is measured by a paired cluster bootstrap over the held-out chains
-(frames of one chain for the IM and the correction): the chains are drawn with replacement
-(``B`` = 2000 times, a seeded Generator), and the improvement (current minus new for errors, new
-minus current for the agreement), the mean over the drawn examples, is computed each time.  A score
-is *better* when the 2.5 % quantile of the improvement is above 0, *worse* when the 97.5 %
-quantile is below 0, else *within noise*; fewer than :data:`MIN_CLUSTERS` chains: *unknown*.
+**Beyond noise** (docs/method.md "Refit: better beyond noise"): the noise is measured by a paired
+cluster bootstrap.  Examples that share a cause of error are drawn together: for the FM one step
+ahead, the obstacles of one transition (they share its executed moves' noise; different
+transitions' moves are drawn independently); five steps ahead, blocks of 10 consecutive start
+frames of one chain (overlapping windows share moves: a moving-block bootstrap,
+robot/refit/recordings.block_length); for the IM and the correction, one frame.  The clusters
+are drawn with replacement (``B`` = 2000 times, a seeded Generator) and the improvement (current
+minus new for errors, new minus current for the agreement), the mean over the drawn examples,
+computed each time.  A score is *better* when the 2.5 % quantile of the improvement is above 0,
+*worse* when the 97.5 % quantile is below 0, else *within noise*; fewer than
+:data:`MIN_CLUSTERS` clusters: *unknown*.
 The new set is installed when at least one score is better and none is worse; an unknown score
 (too little held out for it) does not block, and does not count as better either.
 """

@@ -1,0 +1,1 @@
+"""Tools around ``python -m robot refit`` (robot/refit/)."""
