@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 CONFIG ?= config.yaml
 ARGS   ?=
 
-.PHONY: venv run test browser bench soak sim-robot collect-fm collect-im models experiment clean install-service
+.PHONY: venv run test browser bench soak sim-robot collect-fm collect-im models refit experiment clean install-service
 
 venv: $(STAMP)
 
@@ -74,6 +74,16 @@ collect-im: $(STAMP)
 
 models: $(STAMP)
 	$(PY) -m tools.make_models --config $(CONFIG) $(ARGS)
+
+# make refit: the models again from the supervisor's recordings (python -m robot refit, tools/refit/):
+# by default what `make run` recorded (its data folder's record/; REFIT_FROM='DIR...' for others),
+# written with refit.yaml (provenance, held-out scores, decision) to REFIT_OUT; ARGS='--install'
+# installs them into models/ when better beyond noise (models/previous/ kept: ARGS='--rollback' alone
+# with `python -m robot refit --rollback` brings it back)
+REFIT_FROM ?= $(RUN_OUT)
+REFIT_OUT  ?= models-new
+refit: $(STAMP)
+	$(PY) -m robot refit --config $(CONFIG) --from $(REFIT_FROM) --out $(REFIT_OUT) $(ARGS)
 
 experiment: $(STAMP)
 	$(PY) -m tools.experiment --config $(CONFIG) $(ARGS)

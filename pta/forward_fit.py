@@ -119,7 +119,7 @@ def _geo_residuals(p: np.ndarray, s: np.ndarray, ds: np.ndarray, radius_m: float
     return np.concatenate([pred[:, 0] - ds[:, 0], pred[:, 1] - ds[:, 1]])
 
 
-def _levenberg_marquardt(fun, p0: np.ndarray, lo: np.ndarray, hi: np.ndarray, iters: int = 100,
+def levenberg_marquardt(fun, p0: np.ndarray, lo: np.ndarray, hi: np.ndarray, iters: int = 100,
                          rel_step: float = 1e-6) -> tuple[np.ndarray, float]:
     """Minimise sum(fun(p)^2) within the box [lo, hi] (numeric Jacobian by central differences)."""
     p = np.clip(np.asarray(p0, np.float64), lo, hi)
@@ -176,7 +176,7 @@ def fit_geometric(s, m, ds, wy, radius_m: float = 0.20, pan_w: int = PAN_W,
     lo, hi = np.array([step_range[0], w0_range[0]]), np.array([step_range[1], w0_range[1]])
     grid = [(a, b) for a in np.linspace(lo[0], hi[0], 11)[1:] for b in np.linspace(lo[1], hi[1], 6)]
     p0 = min(grid, key=lambda p: float(np.sum(fun(np.array(p)) ** 2)))
-    p, cost = _levenberg_marquardt(fun, np.array(p0), lo, hi)
+    p, cost = levenberg_marquardt(fun, np.array(p0), lo, hi)
     best = (float(p[0]), float(p[1]), cost)
     rot = rotation_means(m, ds)
     params = GeometricFM(radius_m=radius_m, step_m=best[0], w_offset=best[1], y_of_w=y_of_w,

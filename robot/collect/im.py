@@ -23,7 +23,6 @@ seeded by (seed, i), so a resumed collection records what an uninterrupted one w
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import threading
 import time
 from pathlib import Path
@@ -78,7 +77,9 @@ def starts(set_ups: list, cfg: Config) -> list:
 
 def file_sha256(path: Path) -> str:
     """The sha256 of a file's bytes, hex (the manifest's fm_sha256)."""
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    from robot.files.atomic import sha256_file
+
+    return sha256_file(path)
 
 
 def collection_meta(cfg: Config, fm, seed: int, set_up_dir, n_set_ups: int, params: ImWalkParams) -> dict:

@@ -1,21 +1,27 @@
-"""`refit --from DIR... [--out DIR] [--install] | --install [--out DIR] | --rollback`: the models again
-from the supervisor's own recordings (robot/refit/, docs/design.md "Refit").
+"""`refit --from DIR... [--out DIR] [--install [--force]] | --install [--out DIR] | --rollback`: the models
+again from the supervisor's own recordings (docs/design.md "Refit").
 
 ``--from`` takes recording files (``*.mcap``) and folders of them (a data folder: its ``record/``).
 From those alone (no ground truth) it refits the visual FM and the tactile threshold, the
 correction and the IM, scores the new set against the current one on the newest ``--holdout`` of
 the recordings (by time), and writes the set with its provenance (``refit.yaml``) into ``--out``
-(default ``models-new``).  A recording that cannot be read is refused with one line naming it and
-the rest go on; nothing usable left is exit 2.  ``--install``: and install the set into the models
-folder when it is better beyond noise (robot/refit/scores.py), the current set kept in
-``previous/``; without ``--from``, install the set already in ``--out`` by its refit.yaml's
-decision.  ``--force`` installs whatever the decision.  ``--rollback``: bring the previous set back,
-byte for byte.  Progress (tqdm) goes to stderr; ``--json``: the provenance record as one JSON
-object on the last line.
+(default ``models-new``, relative to the current folder).  The fitting is the lab tools'
+(tools/refit/, which reuses tools/fm, tools/perception and tools/im); the robot package imports
+nothing from tools, so this command runs it as ``python -m tools.refit`` and passes its exit code
+on.  A recording that cannot be read is refused with one line naming it and the rest go on;
+nothing usable left is exit 2.
+
+``--install``: and install the set into the models folder when it is better beyond noise
+(tools/refit/scores.py), the current set kept in ``previous/`` (robot/modelfiles/installed.py);
+without ``--from``, install the set already in ``--out`` by its refit.yaml's decision.
+``--force`` installs whatever the decision.  ``--rollback``: bring the previous set back, byte for
+byte.  Progress (tqdm) goes to stderr; ``--json``: the provenance record as one JSON object on the
+last line.
 """
 from __future__ import annotations
 
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -39,33 +45,33 @@ def add_arguments(p) -> None:
 
 
 def run(args, cfg) -> int:
-    from robot.config import project_path
-    from robot.refit import install as inst
-    from robot.refit.pipeline import print_report, refit
+    from robot.config import DEFAULT_CONFIG
+    from robot.files.yamlfile import read_yaml
+    from robot.modelfiles import installed
 
     if args.rollback:
         if args.sources or args.install:
             raise BadInputError("--rollback: given with --from or --install")
-        for p in inst.rollback(cfg):
+        for p in installed.rollback(cfg):
             print(f"restored {p}")
         return 0
     if args.force and not args.install:
         raise BadInputError("--force: only with --install")
-    out = project_path(args.out)
-    if args.sources:
-        record = refit(cfg, args.sources, out, args.holdout, args.seed, progress=not args.no_progress,
-                       warn=lambda line: print(line, file=sys.stderr, flush=True),
-                       correction_frames=args.correction_frames)
-        print_report(record)
-        print(f"wrote {out}/ (fm.yaml, correction.yaml, im.npz, im.yaml, refit.yaml)")
-    elif args.install:
-        from robot.files.yamlfile import read_yaml
-
-        record = read_yaml(out / "refit.yaml", "refit provenance (is --out a refit output folder?)")
-        if not isinstance(record, dict) or not isinstance(record.get("decision"), dict):
-            raise BadInputError(f"{out / 'refit.yaml'}: decision: missing (not a refit output folder)")
-    else:
+    if not args.sources and not args.install:
         raise BadInputError("refit: give --from DIR... (recordings), --install or --rollback")
+    out = Path(args.out).resolve()
+    if args.sources:
+        cmd = [sys.executable, "-m", "tools.refit", "--from", *[str(Path(s).resolve()) for s in args.sources],
+               "--out", str(out), "--holdout", str(args.holdout), "--seed", str(args.seed),
+               "--correction-frames", str(args.correction_frames)]
+        cmd += (["--config", str(Path(args.config).resolve())] if args.config else []) + \
+            (["--no-progress"] if args.no_progress else [])
+        rc = subprocess.run(cmd, cwd=DEFAULT_CONFIG.parent).returncode
+        if rc != 0:
+            return rc
+    record = read_yaml(out / "refit.yaml", "refit provenance (is --out a refit output folder?)")
+    if not isinstance(record, dict) or not isinstance(record.get("decision"), dict):
+        raise BadInputError(f"{out / 'refit.yaml'}: decision: missing (not a refit output folder)")
     if args.install:
         maybe_install(cfg, out, record, args.force)
     if args.json:
@@ -75,13 +81,13 @@ def run(args, cfg) -> int:
 
 def maybe_install(cfg, out: Path, record: dict, force: bool = False) -> bool:
     """Install the set in ``out`` when its record's decision says so (or ``force``); whether it did."""
-    from robot.refit import install as inst
+    from robot.modelfiles import installed
 
     decision = record["decision"]
     if not (decision.get("install") or force):
         print(f"refit: nothing installed ({decision.get('why')})")
         return False
-    prev = inst.install(cfg, out, {"refit": str(out / "refit.yaml"), "why": decision.get("why")})
-    print(f"installed {out}/ into {inst.models_folder(cfg)}/ (the previous set in {prev}/; "
+    prev = installed.install(cfg, out, {"refit": str(out / "refit.yaml"), "why": decision.get("why")})
+    print(f"installed {out}/ into {installed.models_folder(cfg)}/ (the previous set in {prev}/; "
           f"python -m robot refit --rollback brings it back)")
     return True

@@ -17,7 +17,7 @@ line); a robot that does not answer at start-up is exit 1 (systemd restarts the 
 its rate limit), a fault later is retried with back-off.  Anything written at run time goes
 under the data folder: ``--out DIR``, else systemd's ``$STATE_DIRECTORY``, else
 ``supervisor.data_dir``.  The models (FM, tactile threshold, IM, correction) are all read at start,
-under the shared lock that ``refit --install`` waits for (robot/refit/install.py), so a start never
+under the shared lock that ``refit --install`` waits for (robot/modelfiles/installed.py), so a start never
 mixes two installs' files; an install takes effect at the next start.
 """
 from __future__ import annotations
@@ -99,7 +99,7 @@ def run(args, cfg) -> int:
     from robot.supervisor.recorder import Recorder
     from robot.supervisor.signals import SignalQueue
     from robot.supervisor.loop import supervisor_simulation
-    from robot.refit.install import reading_models
+    from robot.modelfiles.installed import reading_models
 
     cycles = cfg.supervisor.cycles if args.cycles is None else args.cycles
     if cycles < 0:

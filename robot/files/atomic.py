@@ -24,6 +24,17 @@ def _fsync_dir(path: Path) -> None:
         os.close(fd)
 
 
+def sha256_file(path: str | Path) -> str:
+    """The sha256 of a file's bytes, hex, read a megabyte at a time."""
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
 def write_atomic(path: str | Path, write: Callable[[BinaryIO], object]) -> Path:
     """Call ``write(fh)`` on ``NAME.tmp`` opened for binary writing, fsync it, rename it to ``path``
     (atomic) and fsync the folder, so that the rename survives a crash.  Returns ``path``."""

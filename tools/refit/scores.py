@@ -18,7 +18,7 @@ cluster bootstrap.  Examples that share a cause of error are drawn together: for
 ahead, the obstacles of one transition (they share its executed moves' noise; different
 transitions' moves are drawn independently); five steps ahead, blocks of 10 consecutive start
 frames of one chain (overlapping windows share moves: a moving-block bootstrap,
-robot/refit/recordings.block_length); for the IM and the correction, one frame.  The clusters
+tools/refit/recordings.block_length); for the IM and the correction, one frame.  The clusters
 are drawn with replacement (``B`` = 2000 times, a seeded Generator) and the improvement (current
 minus new for errors, new minus current for the agreement), the mean over the drawn examples,
 computed each time.  A score is *better* when the 2.5 % quantile of the improvement is above 0,

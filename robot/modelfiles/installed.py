@@ -1,4 +1,5 @@
-"""Installing a refitted model set into models/, keeping the previous one, and rolling back.
+"""The installed model set: installing a refitted one (``refit --install``) into models/, keeping the
+previous one, rolling back, and the lock under which a reader (the service at start) loads the set.
 
 The set is the files the config names: ``forward.model`` (fm.yaml), ``correction.model``
 (correction.yaml), ``im.model`` (im.npz) and its sidecar (im.yaml); they must share one folder
@@ -79,9 +80,9 @@ def reading_models(cfg):
 
 
 def _sha(path: Path) -> str:
-    from robot.refit.recordings import sha256_of
+    from robot.files.atomic import sha256_file
 
-    return sha256_of(path)
+    return sha256_file(path)
 
 
 def _copy_synced(src: Path, dst: Path) -> None:
@@ -139,7 +140,7 @@ def install(cfg, new_dir: str | Path, note: dict | None = None, between=None) ->
                     _copy_synced(target, keep / name)
                     manifest["files"][name] = {"target": target.name, "sha256": _sha(target)}
             write_yaml(keep / MANIFEST, manifest, "The model set refit --install replaced; refit --rollback "
-                                                  "restores it byte for byte (robot/refit/install.py).")
+                                                  "restores it byte for byte (robot/modelfiles/installed.py).")
             _fsync_dir(keep)
             prev, old = folder / PREVIOUS, None
             if prev.exists():

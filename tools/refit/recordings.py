@@ -19,7 +19,6 @@ the cut is split there (the transition across it is in neither part).
 """
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -73,11 +72,9 @@ class Loaded:
 
 
 def sha256_of(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
+    from robot.files.atomic import sha256_file
+
+    return sha256_file(path)
 
 
 def recording_paths(sources) -> list[Path]:
@@ -237,7 +234,7 @@ def split_by_time(chains, cut_ns: int) -> tuple[list, list]:
 
 def block_length(horizon: int) -> int:
     """Start frames per bootstrap block at ``horizon``: 1 (transitions share no move) at 1, else 2 x horizon
-    (windows of neighbouring start frames share moves; robot/refit/scores.py)."""
+    (windows of neighbouring start frames share moves; tools/refit/scores.py)."""
     return 1 if horizon <= 1 else 2 * horizon
 
 

@@ -1,4 +1,4 @@
-"""The fits of ``refit`` on recorded transitions (robot/refit/recordings.py), no ground truth.
+"""The fits of ``refit`` on recorded transitions (tools/refit/recordings.py), no ground truth.
 
 * **Visual FM** (the geometric form, the one ``make models`` chooses for models/fm.yaml):
   Y(w) by :func:`pta.forward_fit.fit_y_of_w` on every recorded segment of the training part; then
@@ -30,7 +30,7 @@ import dataclasses
 import numpy as np
 
 from pta.forward import ForwardModel, GeometricFM
-from pta.forward_fit import _levenberg_marquardt, fit_y_of_w
+from pta.forward_fit import levenberg_marquardt, fit_y_of_w
 
 MIN_TURNS = 3            # transitions with a turn of one side before its x shift is refitted
 MIN_W_OFFSET = 300       # transitions with a forward move before the width offset is refitted too
@@ -87,7 +87,7 @@ def fit_fm(current: GeometricFM, s0, moves, s_end, wy) -> tuple[GeometricFM, dic
     start = {"step_m": current.step_m, "w_offset": current.w_offset, "left_dx": current.left[1],
              "right_dx": current.right[1]}
     p0 = np.array([np.clip(start[k], lo[k], hi[k]) for k in free])
-    p, cost = _levenberg_marquardt(residuals, p0, np.array([lo[k] for k in free]), np.array([hi[k] for k in free]))
+    p, cost = levenberg_marquardt(residuals, p0, np.array([lo[k] for k in free]), np.array([hi[k] for k in free]))
     params = params_of(p)
     stats = {"n_transitions": int(len(s0)), "n_moves": int(sum(len(m) for m in moves)),
              "n_with_forward": int(sum(0 in m for m in moves)), "n_with_left": _turns(moves, 1),

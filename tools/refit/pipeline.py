@@ -1,6 +1,7 @@
 """One refit: recordings -> new FM, tactile threshold, correction, IM -> held-out scores -> files.
 
-:func:`refit` is ``python -m robot refit --from DIR...`` without the install (robot/commands/refit.py).
+:func:`refit` is ``python -m robot refit --from DIR...`` without the install (robot/commands/refit.py
+runs it as ``python -m tools.refit``, tools/refit/__main__.py).
 The output folder holds a whole model set -- fm.yaml, correction.yaml, im.npz, im.yaml; a model
 that could not be refitted (too few examples of it) is the current one copied -- and
 ``refit.yaml``, the provenance (docs/design.md "Refit": the recordings' sha256, the counts, the
@@ -11,6 +12,7 @@ from __future__ import annotations
 import datetime as _dt
 import math
 import shutil
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -40,12 +42,12 @@ def load_current(cfg) -> Current:
     from robot.modelfiles.correction import correction_from_config
     from robot.modelfiles.fm import forward_model_from_config, load_model, tactile_w_from_config
     from robot.modelfiles.im import inverse_model_from_config
-    from robot.refit.install import model_targets
+    from robot.modelfiles.installed import model_targets
 
     path = project_path(cfg.forward.model)
     params, meta = load_model(path)
     if params.kind != "geometric":
-        raise BadInputError(f"refit: {path}: kind {params.kind}: refit refits the geometric FM (the form make "
+        raise BadInputError(f"{path}: kind {params.kind}: refit refits the geometric FM (the form make "
                             f"models chooses); point forward.model at a geometric one")
     fm = forward_model_from_config(cfg)
     im = None
@@ -89,10 +91,12 @@ def _evenly(items: list, n: int) -> list:
 
 
 def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: bool = True, warn=print,
-          correction_frames: int = 400, log=print, fit_fm_fn=None) -> dict:
+          correction_frames: int = 400, log=print, fit_fm_fn=None, examples: dict | None = None) -> dict:
     """Refit from the recordings ``sources`` into ``out_dir``; returns the provenance record (refit.yaml).
 
-    fit_fm_fn : the FM fitter (default robot.refit.fitting.fit_fm; tests hand in a worse one).
+    fit_fm_fn : the FM fitter (default tools.refit.fitting.fit_fm; tests hand in a worse one).
+    examples : if given, filled with each score's per-example values {name: (current, new, clusters)}
+        (tools/refit/noise.py compares bootstrap rules on them).
     BadInputError when nothing usable is left (exit 2)."""
     from pta.forward import ForwardModel
     from robot.collect.im import search_costs
@@ -101,8 +105,8 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     from robot.modelfiles.correction import save_correction
     from robot.modelfiles.fm import save_model
     from robot.modelfiles.im import blob_mapping_from_config, save_im
-    from robot.refit import fitting, scores as sc
-    from robot.refit.recordings import load_recordings, recording_paths, sha256_of, split_by_time, time_cut, \
+    from tools.refit import fitting, scores as sc
+    from tools.refit.recordings import load_recordings, recording_paths, sha256_of, split_by_time, time_cut, \
         transitions
     from tools.fm.tactile import tactile_record
     from tools.im.examples import Examples
@@ -117,7 +121,7 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     loaded = load_recordings(paths, list(cfg.perception.colors), ForwardModel(cur.params), warn)
     if not loaded.chains:
         why = f"{len(loaded.refused)} refused, " if loaded.refused else ""
-        raise BadInputError(f"refit: nothing usable in {len(paths)} recording(s) ({why}no two frames with the "
+        raise BadInputError(f"nothing usable in {len(paths)} recording(s) ({why}no two frames with the "
                             f"moves between them)")
     cut = time_cut(loaded, holdout)
     train, held = split_by_time(loaded.chains, cut)
@@ -132,7 +136,7 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     try:
         params, fstats = fit_fm_fn(cur.params, s0, mv, se, wy)
     except ValueError as err:
-        raise BadInputError(f"refit: nothing usable: {err}") from err
+        raise BadInputError(f"nothing usable: {err}") from err
     new_fm = _with_params(cur.fm, params)
     tactile = tactile_record(cfg, params.w_offset, params.pan_w)
     new_tw = float(cfg.forward.tactile_w) if cfg.forward.tactile_w is not None else tactile["w"]
@@ -147,6 +151,8 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
         e_cur = sc.relative_errors(fitting.predict_through(cur.fm, a0, amv), aend, params.pan_w)
         e_new = sc.relative_errors(fitting.predict_through(new_fm, a0, amv), aend, params.pan_w)
         scores[f"fm_{h}"] = sc.compare(e_cur, e_new, cl, True, seed)
+        if examples is not None:
+            examples[f"fm_{h}"] = (e_cur, e_new, cl)
 
     # ---- correction
     notes = {}
@@ -163,8 +169,8 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     hc, which = fitting.fully_visible(cfg, loaded.recordings, [(f[0], f[1]) for f in held_corr], cur.correction,
                                       progress)
     cl = which                                  # the segments of one frame share its image
-    scores["correction"] = sc.compare(fitting.w_hat_errors(cur.correction, hc), fitting.w_hat_errors(new_corr, hc),
-                                      cl, True, seed)
+    c_cur, c_new = fitting.w_hat_errors(cur.correction, hc), fitting.w_hat_errors(new_corr, hc)
+    scores["correction"] = sc.compare(c_cur, c_new, cl, True, seed)
 
     # ---- IM: labels by the search with the new FM, then training
     costs = search_costs(cfg)
@@ -178,8 +184,11 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     try:
         from tools.im.train_im import train as train_im
 
-        new_im, im_scores = train_im(ex, blob_mapping_from_config(cfg), new_tw, cfg.im.max_components, cfg.im.cv_folds,
-                                  0.0, np.random.default_rng(seed), cfg.im.targets, cfg.im.components, None)
+        with warnings.catch_warnings():     # a CV fold whose targets are all one move: PLS says so, harmless
+            warnings.filterwarnings("ignore", message="y residual is constant", category=UserWarning)
+            new_im, im_scores = train_im(ex, blob_mapping_from_config(cfg), new_tw, cfg.im.max_components,
+                                         cfg.im.cv_folds, 0.0, np.random.default_rng(seed), cfg.im.targets,
+                                         cfg.im.components, None)
     except ValueError as err:
         notes["im"] = f"not retrained: {err}"
     hstates = [f[3][:, [0, 2, 3]] for f in held_frames]
@@ -197,7 +206,10 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
         out[lab == NO_LABEL] = np.nan
         return out
 
-    scores["im"] = sc.compare(agree(cur.im, lab_cur), agree(new_im, lab_new), hcl, False, seed)
+    a_cur, a_new = agree(cur.im, lab_cur), agree(new_im, lab_new)
+    scores["im"] = sc.compare(a_cur, a_new, hcl, False, seed)
+    if examples is not None:
+        examples.update(correction=(c_cur, c_new, cl), im=(a_cur, a_new, hcl))
     install_ok, why = sc.decide(scores)
 
     # ---- files
@@ -218,11 +230,11 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     fm_fit = dict(fstats) | {"heldout": {k: v for k, v in scores.items() if k.startswith("fm_")}}
     save_model(out_dir / "fm.yaml", params, fm_fit, base | {"model": "geometric", "refitted_from": current["fm.yaml"]},
                header="Visual FM (geometric) refitted by python -m robot refit from the supervisor's recordings\n"
-                      "(robot/refit/); provenance.recordings: the files and their sha256.",
+                      "(tools/refit/); provenance.recordings: the files and their sha256.",
                correction_step=corr_step, tactile=tactile)
     if corr_fit is not None:
         save_correction(out_dir / "correction.yaml", new_corr, corr_fit,
-                        base | {"data": "fully visible recorded segments (robot/refit/fitting.py)",
+                        base | {"data": "fully visible recorded segments (tools/refit/fitting.py)",
                                 "features": new_corr.features},
                         header="Correction (paper Sect. 2.2.2) refitted by python -m robot refit from the "
                                "supervisor's recordings.")
