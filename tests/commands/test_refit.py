@@ -64,7 +64,7 @@ def test_from_with_install_installs_a_better_set_and_rollback_brings_the_old_one
     """A walk of a robot whose step is 15 % longer: the refit is better held out, --install puts it in
     place, --rollback restores the shipped files byte for byte."""
     from robot.config import load_config, with_overrides
-    from tools.refit.synth import record_walk
+    from tools.refit.walk import record_walk
 
     cfg_file, models = models_config
     record_walk(with_overrides(load_config(None), {"sim": {"forward_fraction": 0.77 * 1.15}}), tmp_path / "rec",

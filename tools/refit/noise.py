@@ -23,7 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     from robot.config import load_config, with_overrides
     from tools.refit import scores as sc
     from tools.refit.pipeline import refit
-    from tools.refit.synth import record_walk
+    from tools.refit.walk import record_walk
 
     ap = argparse.ArgumentParser(prog="python -m tools.refit.noise", description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=6)

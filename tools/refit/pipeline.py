@@ -90,6 +90,28 @@ def _evenly(items: list, n: int) -> list:
     return [items[i] for i in idx]
 
 
+@dataclass
+class _Run:
+    """What one refit has so far (the steps below fill it in order)."""
+
+    cfg: object
+    out: Path
+    seed: int
+    progress: bool
+    log: object
+    cur: Current
+    loaded: object
+    train: list
+    held: list
+    train_frames: list
+    held_frames: list
+    cut: int
+    scores: dict = field(default_factory=dict)
+    notes: dict = field(default_factory=dict)
+    counts: dict = field(default_factory=dict)
+    examples: dict | None = None
+
+
 def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: bool = True, warn=print,
           correction_frames: int = 400, log=print, fit_fm_fn=None, examples: dict | None = None) -> dict:
     """Refit from the recordings ``sources`` into ``out_dir``; returns the provenance record (refit.yaml).
@@ -99,21 +121,12 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
         (tools/refit/noise.py compares bootstrap rules on them).
     BadInputError when nothing usable is left (exit 2)."""
     from pta.forward import ForwardModel
-    from robot.collect.im import search_costs
-    from robot.datasets.im import NO_LABEL
-    from robot.files.yamlfile import write_yaml
-    from robot.modelfiles.correction import save_correction
-    from robot.modelfiles.fm import save_model
-    from robot.modelfiles.im import blob_mapping_from_config, save_im
-    from tools.refit import fitting, scores as sc
-    from tools.refit.recordings import load_recordings, recording_paths, sha256_of, split_by_time, time_cut, \
-        transitions
-    from tools.fm.tactile import tactile_record
-    from tools.im.examples import Examples
+    from tools.refit import fitting
+    from tools.refit import scores as sc
+    from tools.refit.recordings import load_recordings, recording_paths, split_by_time, time_cut
 
     if not 0.0 < holdout < 1.0:
         raise BadInputError(f"--holdout: {holdout} is outside (0, 1)")
-    fit_fm_fn = fit_fm_fn or fitting.fit_fm
     paths = recording_paths(sources)
     if not paths:
         raise BadInputError(f"--from: {', '.join(map(str, sources))}: no recordings (*.mcap) there")
@@ -129,134 +142,176 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     log(f"refit: {len(loaded.files)} recording(s), {len(loaded.frames)} frames, "
         f"{sum(c.n_steps for c in loaded.chains)} transitions; held out from "
         f"{_iso(cut)}: {len(held_frames)} frames, {sum(c.n_steps for c in held)} transitions")
+    run = _Run(cfg, Path(out_dir), seed, progress, log, cur, loaded, train, held, train_frames, held_frames, cut,
+               examples=examples)
+    run.out.mkdir(parents=True, exist_ok=True)
+    params, fstats, new_fm, new_tw, tactile = _fm_step(run, fit_fm_fn or fitting.fit_fm)
+    new_corr, corr_fit = _correction_step(run, correction_frames)
+    new_im, im_scores = _im_step(run, new_fm, new_tw)
+    install_ok, why = sc.decide(run.scores)
+    return _write(run, params, fstats, new_tw, tactile, new_corr, corr_fit, new_im, im_scores, holdout,
+                  {"install": install_ok, "why": why})
 
-    # ---- FM and tactile threshold
-    s0, mv, se, _ = transitions(train, 1)
-    wy = np.concatenate([f[3][:, [0, 3]] for f in train_frames] + [np.empty((0, 2))])
+
+def _fm_step(run: _Run, fit_fm_fn):
+    """The FM refitted, its tactile threshold (read back from the FM file written, as every reader reads
+    it), and the held-out FM scores."""
+    from robot.modelfiles.fm import save_model, tactile_w_from_config
+    from tools.fm.tactile import tactile_record
+    from tools.refit import fitting
+    from tools.refit import scores as sc
+    from tools.refit.recordings import transitions
+
+    cur = run.cur
+    s0, mv, se, _ = transitions(run.train, 1)
+    wy = np.concatenate([f[3][:, [0, 3]] for f in run.train_frames] + [np.empty((0, 2))])
     try:
         params, fstats = fit_fm_fn(cur.params, s0, mv, se, wy)
     except ValueError as err:
         raise BadInputError(f"nothing usable: {err}") from err
+    run.counts["fm_examples"] = int(len(s0))
+    tactile = tactile_record(run.cfg, params.w_offset, params.pan_w)
+    save_model(run.out / "fm.yaml", params, fstats, correction_step=cur.meta.get("correction_step"), tactile=tactile)
+    new_tw = tactile_w_from_config(run.cfg, run.out / "fm.yaml")
     new_fm = _with_params(cur.fm, params)
-    tactile = tactile_record(cfg, params.w_offset, params.pan_w)
-    new_tw = float(cfg.forward.tactile_w) if cfg.forward.tactile_w is not None else tactile["w"]
-    log(f"refit: FM step_m {cur.params.step_m:.5f} -> {params.step_m:.5f} m, w_offset {cur.params.w_offset:+.3f} "
-        f"-> {params.w_offset:+.3f} px, turns dx {cur.params.left[1]:+.2f}/{cur.params.right[1]:+.2f} -> "
-        f"{params.left[1]:+.2f}/{params.right[1]:+.2f} px; tactile {cur.tactile_w:.2f} -> {new_tw:.2f} px "
-        f"({fstats['n_transitions']} transitions)")
-
-    scores: dict = {}
+    run.log(f"refit: FM step_m {cur.params.step_m:.5f} -> {params.step_m:.5f} m, w_offset "
+            f"{cur.params.w_offset:+.3f} -> {params.w_offset:+.3f} px, turns dx {cur.params.left[1]:+.2f}/"
+            f"{cur.params.right[1]:+.2f} -> {params.left[1]:+.2f}/{params.right[1]:+.2f} px; tactile "
+            f"{cur.tactile_w:.2f} -> {new_tw:.2f} px ({fstats['n_transitions']} transitions)")
     for h in HORIZONS:
-        a0, amv, aend, cl = transitions(held, h)
+        a0, amv, aend, cl = transitions(run.held, h)
         e_cur = sc.relative_errors(fitting.predict_through(cur.fm, a0, amv), aend, params.pan_w)
         e_new = sc.relative_errors(fitting.predict_through(new_fm, a0, amv), aend, params.pan_w)
-        scores[f"fm_{h}"] = sc.compare(e_cur, e_new, cl, True, seed)
-        if examples is not None:
-            examples[f"fm_{h}"] = (e_cur, e_new, cl)
+        run.scores[f"fm_{h}"] = sc.compare(e_cur, e_new, cl, True, run.seed)
+        if run.examples is not None:
+            run.examples[f"fm_{h}"] = (e_cur, e_new, cl)
+    return params, fstats, new_fm, new_tw, tactile
 
-    # ---- correction
-    notes = {}
-    corr_frames = [(f[0], f[1]) for f in _evenly(train_frames, correction_frames)]
-    held_corr = _evenly(held_frames, max(1, correction_frames // 4))
+
+def _correction_step(run: _Run, n_frames: int):
+    """The correction refitted on the training frames' fully visible segments, and its held-out score."""
+    from tools.refit import fitting
+    from tools.refit import scores as sc
+
+    cur = run.cur
+    frames = [(f[0], f[1]) for f in _evenly(run.train_frames, n_frames)]
     new_corr, corr_fit = cur.correction, None
     try:
-        collected, _ = fitting.fully_visible(cfg, loaded.recordings, corr_frames, cur.correction, progress)
+        collected, _ = fitting.fully_visible(run.cfg, run.loaded.recordings, frames, cur.correction, run.progress)
+        run.counts["correction_segments"] = int(len(collected.w))
         new_corr, corr_fit = fitting.fit_correction(collected, cur.correction)
-        n_corr = int(len(collected.w))
     except ValueError as err:
-        notes["correction"] = f"not refitted: {err}"
-        n_corr = 0
-    hc, which = fitting.fully_visible(cfg, loaded.recordings, [(f[0], f[1]) for f in held_corr], cur.correction,
-                                      progress)
-    cl = which                                  # the segments of one frame share its image
+        run.notes["correction"] = f"not refitted: {err}"
+    held = [(f[0], f[1]) for f in _evenly(run.held_frames, max(1, n_frames // 4))]
+    hc, which = fitting.fully_visible(run.cfg, run.loaded.recordings, held, cur.correction, run.progress)
     c_cur, c_new = fitting.w_hat_errors(cur.correction, hc), fitting.w_hat_errors(new_corr, hc)
-    scores["correction"] = sc.compare(c_cur, c_new, cl, True, seed)
+    run.scores["correction"] = sc.compare(c_cur, c_new, which, True, run.seed)   # a frame's segments: one cluster
+    if run.examples is not None:
+        run.examples["correction"] = (c_cur, c_new, which)
+    return new_corr, corr_fit
 
-    # ---- IM: labels by the search with the new FM, then training
+
+def _im_step(run: _Run, new_fm, new_tw: float):
+    """Training frames labelled by the search with the new FM, the IM trained, and the held-out agreement
+    of each set's IM with the search under its own set's FM."""
+    from pta.inverse import decide_det
+    from robot.collect.im import search_costs
+    from robot.datasets.im import NO_LABEL
+    from robot.modelfiles.im import blob_mapping_from_config
+    from tools.im.examples import Examples
+    from tools.im.pls import train
+    from tools.refit import fitting
+    from tools.refit import scores as sc
+
+    cfg, cur = run.cfg, run.cur
     costs = search_costs(cfg)
-    states = [f[3][:, [0, 2, 3]] for f in train_frames]
-    labels, optimal = fitting.label_states(states, new_fm, new_tw, costs, progress, "labels (train)")
+    states = [f[3][:, [0, 2, 3]] for f in run.train_frames]
+    labels, optimal = fitting.label_states(states, new_fm, new_tw, costs, run.progress, "labels (train)")
     keep = labels != NO_LABEL
-    groups = _clusters(train_frames, train)
+    groups = _clusters(run.train_frames, run.train)
     ex = Examples(fitting.padded(states)[keep], labels[keep], groups[keep], groups[keep],
-                  {"tactile_w": new_tw, "source": "robot refit"}, int((~keep).sum()), optimal[keep])
+                  {"tactile_w": new_tw, "source": "python -m robot refit"}, int((~keep).sum()), optimal[keep])
+    run.counts |= {"im_examples": int(keep.sum()), "im_unlabelled": int((~keep).sum()),
+                   "im_label_counts": np.bincount(labels[keep], minlength=3).tolist()}
     new_im, im_scores = cur.im, None
     try:
-        from tools.im.train_im import train as train_im
-
         with warnings.catch_warnings():     # a CV fold whose targets are all one move: PLS says so, harmless
             warnings.filterwarnings("ignore", message="y residual is constant", category=UserWarning)
-            new_im, im_scores = train_im(ex, blob_mapping_from_config(cfg), new_tw, cfg.im.max_components,
-                                         cfg.im.cv_folds, 0.0, np.random.default_rng(seed), cfg.im.targets,
-                                         cfg.im.components, None)
+            new_im, im_scores = train(ex, blob_mapping_from_config(cfg), new_tw, cfg.im.max_components,
+                                      cfg.im.cv_folds, 0.0, np.random.default_rng(run.seed), cfg.im.targets,
+                                      cfg.im.components, None)
     except ValueError as err:
-        notes["im"] = f"not retrained: {err}"
-    hstates = [f[3][:, [0, 2, 3]] for f in held_frames]
-    hcl = np.arange(len(held_frames))           # one state a frame
-    lab_new, _ = fitting.label_states(hstates, new_fm, new_tw, costs, progress, "labels (held out, new FM)")
-    lab_cur, _ = fitting.label_states(hstates, cur.fm, cur.tactile_w, costs, progress, "labels (held out, current)")
+        run.notes["im"] = f"not retrained: {err}"
+    hstates = [f[3][:, [0, 2, 3]] for f in run.held_frames]
     hs = fitting.padded(hstates)
 
-    def agree(im, lab):
+    def agree(im, fm, tw, desc):
+        lab, _ = fitting.label_states(hstates, fm, tw, costs, run.progress, desc)
         if im is None or not len(lab):
             return np.full(len(lab), np.nan)
-        from pta.inverse import decide_det
-
         out = (decide_det(im.qhat(hs)) == lab).astype(float)
         out[lab == NO_LABEL] = np.nan
         return out
 
-    a_cur, a_new = agree(cur.im, lab_cur), agree(new_im, lab_new)
-    scores["im"] = sc.compare(a_cur, a_new, hcl, False, seed)
-    if examples is not None:
-        examples.update(correction=(c_cur, c_new, cl), im=(a_cur, a_new, hcl))
-    install_ok, why = sc.decide(scores)
+    a_cur = agree(cur.im, cur.fm, cur.tactile_w, "labels (held out, current)")
+    a_new = agree(new_im, new_fm, new_tw, "labels (held out, new FM)")
+    frames = np.arange(len(hstates))                      # one state a frame
+    run.scores["im"] = sc.compare(a_cur, a_new, frames, False, run.seed)
+    if run.examples is not None:
+        run.examples["im"] = (a_cur, a_new, frames)
+    return new_im, im_scores
 
-    # ---- files
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+
+def _write(run: _Run, params, fstats, new_tw, tactile, new_corr, corr_fit, new_im, im_scores, holdout,
+           decision) -> dict:
+    """The model set and refit.yaml into the output folder; returns the record."""
+    from robot.files.yamlfile import write_yaml
+    from robot.modelfiles.correction import save_correction
+    from robot.modelfiles.fm import save_model
+    from robot.modelfiles.im import save_im
+    from tools.refit import scores as sc
+    from tools.refit.recordings import sha256_of
+
+    cur, loaded, out = run.cur, run.loaded, run.out
     date = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-    counts = {"recordings": len(loaded.files), "refused": len(loaded.refused), "frames": len(loaded.frames),
-              "frames_train": len(train_frames), "frames_heldout": len(held_frames),
-              "transitions": sum(c.n_steps for c in loaded.chains), "transitions_train": sum(c.n_steps for c in train),
-              "transitions_heldout": sum(c.n_steps for c in held), "fm_examples": int(len(s0)),
-              "correction_segments": n_corr, "im_examples": int(keep.sum()), "im_unlabelled": int((~keep).sum()),
-              "im_label_counts": np.bincount(labels[keep], minlength=3).tolist()}
+    run.counts = {"recordings": len(loaded.files), "refused": len(loaded.refused), "frames": len(loaded.frames),
+                  "frames_train": len(run.train_frames), "frames_heldout": len(run.held_frames),
+                  "transitions": sum(c.n_steps for c in loaded.chains),
+                  "transitions_train": sum(c.n_steps for c in run.train),
+                  "transitions_heldout": sum(c.n_steps for c in run.held), "correction_segments": 0} | run.counts
     current = {name: {"file": str(p), "sha256": sha256_of(p) if p.is_file() else None}
                for name, p in cur.paths.items()}
-    base = {"source": "robot refit", "date": date, "recordings": [{"path": f["path"], "sha256": f["sha256"]}
-                                                                   for f in loaded.files], "counts": counts}
-    corr_step = cur.meta.get("correction_step")
-    fm_fit = dict(fstats) | {"heldout": {k: v for k, v in scores.items() if k.startswith("fm_")}}
-    save_model(out_dir / "fm.yaml", params, fm_fit, base | {"model": "geometric", "refitted_from": current["fm.yaml"]},
+    base = {"source": "python -m robot refit", "date": date,
+            "recordings": [{"path": f["path"], "sha256": f["sha256"]} for f in loaded.files], "counts": run.counts}
+    fm_fit = dict(fstats) | {"heldout": {k: v for k, v in run.scores.items() if k.startswith("fm_")}}
+    save_model(out / "fm.yaml", params, fm_fit, base | {"model": "geometric", "refitted_from": current["fm.yaml"]},
                header="Visual FM (geometric) refitted by python -m robot refit from the supervisor's recordings\n"
                       "(tools/refit/); provenance.recordings: the files and their sha256.",
-               correction_step=corr_step, tactile=tactile)
+               correction_step=cur.meta.get("correction_step"), tactile=tactile)
     if corr_fit is not None:
-        save_correction(out_dir / "correction.yaml", new_corr, corr_fit,
+        save_correction(out / "correction.yaml", new_corr, corr_fit,
                         base | {"data": "fully visible recorded segments (tools/refit/fitting.py)",
                                 "features": new_corr.features},
                         header="Correction (paper Sect. 2.2.2) refitted by python -m robot refit from the "
                                "supervisor's recordings.")
     else:
-        shutil.copyfile(cur.paths["correction.yaml"], out_dir / "correction.yaml")
-    if "im" not in notes:
-        save_im(out_dir / "im.npz", new_im, {"fm_model": str(cfg.forward.model), "scores": im_scores,
-                                             "provenance": base | {"examples": int(keep.sum())}})
+        shutil.copyfile(cur.paths["correction.yaml"], out / "correction.yaml")
+    if "im" not in run.notes:
+        save_im(out / "im.npz", new_im, {"fm_model": str(run.cfg.forward.model), "scores": im_scores,
+                                         "provenance": base | {"examples": run.counts["im_examples"]}})
     elif cur.im is not None:
         for n in ("im.npz", "im.yaml"):
-            shutil.copyfile(cur.paths[n], out_dir / n)
+            shutil.copyfile(cur.paths[n], out / n)
     record = {"format": FORMAT, "date": date,
-              "holdout": {"fraction": holdout, "from": _iso(cut), "from_ns": cut, "seed": seed,
+              "holdout": {"fraction": holdout, "from": _iso(run.cut), "from_ns": run.cut, "seed": run.seed,
                           "bootstrap": sc.B, "level": sc.LEVEL},
-              "recordings": loaded.files, "refused": loaded.refused, "counts": counts,
-              "current": current, "fm": {"before": _fm_numbers(cur.params, cur.tactile_w),
-                                         "after": _fm_numbers(params, new_tw)},
-              "notes": notes, "scores": scores, "decision": {"install": install_ok, "why": why},
-              "files": {n: sha256_of(out_dir / n) for n in ("fm.yaml", "correction.yaml", "im.npz", "im.yaml")
-                        if (out_dir / n).is_file()}}
-    write_yaml(out_dir / "refit.yaml", _plain(record), "python -m robot refit: provenance of this model set "
-                                                       "(docs/design.md \"Refit\").")
+              "recordings": loaded.files, "refused": loaded.refused, "counts": run.counts, "current": current,
+              "fm": {"before": _fm_numbers(cur.params, cur.tactile_w), "after": _fm_numbers(params, new_tw)},
+              "notes": run.notes, "scores": run.scores, "decision": decision,
+              "files": {n: sha256_of(out / n) for n in ("fm.yaml", "correction.yaml", "im.npz", "im.yaml")
+                        if (out / n).is_file()}}
+    write_yaml(out / "refit.yaml", _plain(record), "python -m robot refit: provenance of this model set "
+                                                   "(docs/design.md \"Refit\").")
     return record
 
 

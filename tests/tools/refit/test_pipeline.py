@@ -40,7 +40,7 @@ def _quiet(cfg, sources, out, **kw):
 @pytest.fixture(scope="module")
 def recordings(tmp_path_factory):
     """{name: data folder}: the unchanged robot and the one whose step is 15 % longer, the same walk seed."""
-    from tools.refit.synth import record_walk
+    from tools.refit.walk import record_walk
 
     out = {}
     for name, ff in (("same", FF), ("longer", FF * LONGER)):
