@@ -150,3 +150,22 @@ def test_an_install_waits_for_a_reader(models, new_set):
         assert _bytes(models) == _bytes(ROOT / "models")
     t.join(10)
     assert done.is_set() and _bytes(models) == _bytes(new_set)
+
+
+def test_a_file_a_running_reader_has_open_stays_whole(models, new_set):
+    """Each file is renamed into place, never rewritten in place: a reader that opened the old file
+    (a running service, part way through reading it) reads the whole old file to its end."""
+    from robot.modelfiles.installed import install
+
+    old = _bytes(models)
+    handles = {n: open(models / n, "rb") for n in MODEL_FILES}
+    try:
+        for n, fh in handles.items():
+            fh.read(10)
+        install(_cfg(models), new_set)
+        for n, fh in handles.items():
+            assert old[n][:10] + fh.read() == old[n], n
+    finally:
+        for fh in handles.values():
+            fh.close()
+    assert _bytes(models) == _bytes(new_set)
