@@ -78,8 +78,8 @@ models: $(STAMP)
 # make refit: the models again from the supervisor's recordings (python -m robot refit, tools/refit/):
 # by default what `make run` recorded (its data folder's record/; REFIT_FROM='DIR...' for others),
 # written with refit.yaml (provenance, held-out scores, decision) to REFIT_OUT; ARGS='--install'
-# installs them into models/ when better beyond noise (models/previous/ kept: ARGS='--rollback' alone
-# with `python -m robot refit --rollback` brings it back)
+# installs them into models/ when better beyond noise, the set they replace kept in models/previous/
+# (`python -m robot refit --rollback` brings it back)
 REFIT_FROM ?= $(RUN_OUT)
 REFIT_OUT  ?= models-new
 refit: $(STAMP)

@@ -5,7 +5,7 @@
   the executed step ``step_m``, the width offset ``w_offset`` (only from :data:`MIN_W_OFFSET` transitions
   with a forward move on: step and offset trade off along a narrow valley -- make models starts its
   fit from a grid for it -- and a few hundred transitions do not pin the offset, which is the
-  camera's, so it stays as it was) and, when the recordings hold at least
+  camera's, so it stays as it was; docs/method.md "Refit") and, when the recordings hold at least
   :data:`MIN_TURNS` transitions with a turn of that side, the x shift of a left and a right turn,
   minimise the squared w and x errors of the FM's own rollout (:meth:`pta.forward.ForwardModel.rollout`,
   no correction step) through each transition's moves -- a cycle's several moves, where make models
@@ -20,8 +20,10 @@
   (a merged pair is far wider) -- and the far, near and y(w) models fitted as make models fits
   them (tools/perception/matching.fit_all).
 * **IM**: every training frame's raw state labelled by the short-term search with the new FM and
-  threshold (pta.search, the costs of collect_im), the IM trained by tools.im.train_im.train
-  (the held-out part is the newest frames, so its own split is off; no augmentation).
+  threshold (pta.search, the costs of collect_im), the IM trained as make models trains it
+  (tools/im/pls.py ``train``, with the config's augmentation, tools/im/augment.py: mirror images and
+  turned copies labelled by the same search); the held-out part is the newest frames, so its own
+  split of arrangements is off.
 """
 from __future__ import annotations
 
@@ -33,7 +35,7 @@ from pta.forward import ForwardModel, GeometricFM
 from pta.forward_fit import levenberg_marquardt, fit_y_of_w
 
 MIN_TURNS = 3            # transitions with a turn of one side before its x shift is refitted
-MIN_W_OFFSET = 300       # transitions with a forward move before the width offset is refitted too
+MIN_W_OFFSET = 2000      # transitions with a forward move before the width offset is refitted too
 FULLY_VISIBLE_PX = 4.0   # a nearer segment within this many columns of a side hides it
 W_HAT_TOLERANCE = 0.25   # |w - w-hat| / w-hat beyond this: not one fully visible obstacle
 
@@ -118,7 +120,7 @@ def fully_visible(cfg, recordings, frames_of, current, progress: bool = False):
         rec = recordings[src]
         try:
             raw = rec.image(number)
-        except Exception:       # noqa: BLE001 - a frame that does not decode is left out (counted by the caller)
+        except Exception:       # noqa: BLE001 - a frame that does not decode is left out of this fit
             continue
         segs = perception.segments(raw, f"{rec.path} frame {number}")
         if not len(segs):

@@ -218,6 +218,7 @@ def _im_step(run: _Run, new_fm, new_tw: float):
     from robot.collect.im import search_costs
     from robot.datasets.im import NO_LABEL
     from robot.modelfiles.im import blob_mapping_from_config
+    from tools.im.augment import Augmentation, augment
     from tools.im.examples import Examples
     from tools.im.pls import train
     from tools.refit import fitting
@@ -234,12 +235,20 @@ def _im_step(run: _Run, new_fm, new_tw: float):
     run.counts |= {"im_examples": int(keep.sum()), "im_unlabelled": int((~keep).sum()),
                    "im_label_counts": np.bincount(labels[keep], minlength=3).tolist()}
     new_im, im_scores = cur.im, None
+    aug = Augmentation.from_config(cfg)
+
+    def label(batch):                       # the augmentation's copies, labelled by the same search
+        lab, opt = fitting.label_states([b[~np.isnan(b).any(axis=1)] for b in batch], new_fm, new_tw, costs)
+        return lab.astype(np.uint8), opt
+
+    rng = np.random.default_rng([run.seed, 1])
+    augment_fn = (lambda e: augment(e, label, aug, cfg.perception.pan_w, rng, run.progress)) if aug.active else None
     try:
         with warnings.catch_warnings():     # a CV fold whose targets are all one move: PLS says so, harmless
             warnings.filterwarnings("ignore", message="y residual is constant", category=UserWarning)
             new_im, im_scores = train(ex, blob_mapping_from_config(cfg), new_tw, cfg.im.max_components,
                                       cfg.im.cv_folds, 0.0, np.random.default_rng(run.seed), cfg.im.targets,
-                                      cfg.im.components, None)
+                                      cfg.im.components, augment_fn)
     except ValueError as err:
         run.notes["im"] = f"not retrained: {err}"
     hstates = [f[3][:, [0, 2, 3]] for f in run.held_frames]
