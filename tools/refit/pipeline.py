@@ -131,7 +131,7 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     if not paths:
         raise BadInputError(f"--from: {', '.join(map(str, sources))}: no recordings (*.mcap) there")
     cur = load_current(cfg)
-    loaded = load_recordings(paths, list(cfg.perception.colors), ForwardModel(cur.params), warn)
+    loaded = load_recordings(paths, list(cfg.perception.colors), ForwardModel(cur.params), warn, progress)
     if not loaded.chains:
         why = f"{len(loaded.refused)} refused, " if loaded.refused else ""
         raise BadInputError(f"nothing usable in {len(paths)} recording(s) ({why}no two frames with the "

@@ -178,14 +178,16 @@ def _build(run, source: int, fm) -> Chain:
                  np.array([r[0].number for r in run]), source)
 
 
-def load_recordings(paths, colors, fm, warn=print) -> Loaded:
+def load_recordings(paths, colors, fm, warn=print, progress: bool = False) -> Loaded:
     """Read every recording; one that cannot be read is refused with one line (``warn``) naming it
     and why, and the rest go on.  Chains and frames of the readable ones (module docstring)."""
+    from tqdm import tqdm
+
     from robot.files.recording import read_recording
 
     color_index = {c: i for i, c in enumerate(colors)}
     out = Loaded()
-    for p in paths:
+    for p in tqdm(paths, desc="refit: recordings", unit="file", disable=not progress, leave=False):
         try:
             rec = read_recording(p)
         except BadInputError as err:
