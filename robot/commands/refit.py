@@ -58,7 +58,7 @@ def run(args, cfg) -> int:
     if args.force and not args.install:
         raise BadInputError("--force: only with --install")
     if not args.sources and not args.install:
-        raise BadInputError("refit: give --from DIR... (recordings), --install or --rollback")
+        raise BadInputError("give --from DIR... (recordings), --install or --rollback")
     out = Path(args.out).resolve()
     if args.sources:
         cmd = [sys.executable, "-m", "tools.refit", "--from", *[str(Path(s).resolve()) for s in args.sources],

@@ -45,7 +45,7 @@ def model_targets(cfg) -> dict[str, Path]:
                "im.npz": im, "im.yaml": sidecar(im)}
     folders = {p.parent.resolve() for p in targets.values()}
     if len(folders) != 1:
-        raise BadInputError(f"refit: forward.model, correction.model and im.model must share one folder to be "
+        raise BadInputError(f"forward.model, correction.model and im.model must share one folder to be "
                             f"installed as a set; they are in {', '.join(sorted(map(str, folders)))}")
     return targets
 
@@ -127,7 +127,7 @@ def install(cfg, new_dir: str | Path, note: dict | None = None, between=None) ->
     targets = model_targets(cfg)
     missing = [n for n in targets if not (new_dir / n).is_file()]
     if missing:
-        raise BadInputError(f"refit --install: {new_dir}: {', '.join(missing)} missing (not a refit output folder)")
+        raise BadInputError(f"--install: {new_dir}: {', '.join(missing)} missing (not a refit output folder)")
     folder = models_folder(cfg)
     with models_lock(folder, shared=False):
         keep = Path(tempfile.mkdtemp(prefix=".previous.tmp-", dir=folder))
@@ -166,16 +166,16 @@ def rollback(cfg, between=None) -> list[Path]:
     prev = folder / PREVIOUS
     with models_lock(folder, shared=False):
         if not (prev / MANIFEST).is_file():
-            raise BadInputError(f"refit --rollback: {prev}: no previous model set to bring back")
+            raise BadInputError(f"--rollback: {prev}: no previous model set to bring back")
         manifest = read_yaml(prev / MANIFEST, "previous models' manifest")
         files = (manifest or {}).get("files") if isinstance(manifest, dict) else None
         if not isinstance(files, dict) or not files:
-            raise BadInputError(f"refit --rollback: {prev / MANIFEST}: files: no files listed")
+            raise BadInputError(f"--rollback: {prev / MANIFEST}: files: no files listed")
         todo = {}
         for name, entry in files.items():
             src = prev / str(name)
             if name not in targets or not src.is_file() or _sha(src) != (entry or {}).get("sha256"):
-                raise BadInputError(f"refit --rollback: {src}: missing or not the file its manifest lists "
+                raise BadInputError(f"--rollback: {src}: missing or not the file its manifest lists "
                                     f"(sha256 differs); nothing restored")
             todo[targets[name]] = src
         _replace_all(todo, folder, between)
