@@ -124,10 +124,12 @@ perception:  # unfolding and segmentation
   split_min_cols: 5  # split: no part narrower than this many columns is split off
   split_width_ratio: 1.2  # split: a part wider than this times the width w-hat its rows imply holds another obstacle
   split_level_rows: 0.5  # split: a column is at a part's top or bottom level within this many rows
+  split_rear_top_rows: 2.5  # split: a part whose bottom steps up from its neighbour's but whose top is level with the neighbour's and more than this many rows below the top its own bottom implies is the neighbour's edge and joins it (pta/split.py, join_edges); null: off
   shape_max_range_m: 5.0  # place: a segment's bottom row must reach the floor contact of an obstacle this far away, m (a poster on a wall and what lies beyond do not; pta/shape.py); null: no limit
   shape_flat_ratio: 0.4  # flat: a segment must be at least this fraction as high as an obstacle whose top row is its own (a rug is not; pta/shape.py); 0: off
   merge_pieces_gap: 0.15  # pieces of one colour at most this fraction of one obstacle's width apart (2 columns at least) are joined when their edges run on across the gap and together they are one obstacle wide (a highlight cut them; pta/shape.py); 0: never
   shape_tall_ratio: 1.35  # tall: a segment (as the split leaves it) must not be more than this times as high as an obstacle whose foot is its bottom row (a poster is; pta/shape.py); 0: off
+  shape_near_ratio: 0.6  # near: a segment whose top row is that of an obstacle too near the robot for another to stand in front of it (world.robot_radius_m + 1.5 world.obstacle_diameter_m) must be at least this fraction as wide as an obstacle whose top row is its own (a rug is not; pta/shape.py); 0: off
   split_bottom_width: true  # split: one obstacle's width is the larger of w-hat and the width its bottom row implies (pta/shape.py), so a tall obstacle is not cut by the width sign
   mirror_find: track  # the mirror centre the panorama is unfolded about: off = camera.calibration's; start = found in the first frame (robot calibrate's finder); track = found there, then the mirror's rim refitted every mirror_track_frames frames, smoothed
   mirror_track_frames: 10  # mirror_find track: refit the mirror's rim every this many frames

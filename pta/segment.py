@@ -299,8 +299,8 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
             lft, tp, wd, ht, ar = (int(v) for v in c)
             # the segment's columns: a slice, or gathered across the seam
             cols = slice(lft, lft + wd) if lft + wd <= pan_w else np.arange(lft, lft + wd) % pan_w
-            if shape is not None and shape.rejects(tp, ht, False) is not None:
-                if shape.rejects(tp, ht, _feet_hidden(lab, mask, k, tp - row0, ht, cols)) is not None:
+            if shape is not None and shape.rejects(tp, ht, False, wd) is not None:
+                if shape.rejects(tp, ht, _feet_hidden(lab, mask, k, tp - row0, ht, cols), wd) is not None:
                     continue
             parts = []
             if split is not None and wd >= 2 * split.min_cols:

@@ -29,6 +29,10 @@ Rules, each its own switch (robot/perception.py builds them from ``perception``)
 * **tall** (:meth:`ObstacleShape.too_tall`): a segment, as the split leaves it, must not be more than
   ``tall_ratio`` times as high as an obstacle whose foot is its bottom row: a poster's lower edge is
   above the floor, so its foot looks far and its top is too high for that;
+* **near** (:meth:`ObstacleShape.rejects`): an obstacle standing so near the robot that no other can stand
+  in front of it (its top row at or below ``near_top``) shows its whole width, so a segment with that top
+  must be at least ``near_ratio`` times as wide as one obstacle whose top row is its own (y~ inverted): a
+  rug near the robot, whose far edge is its top, is far narrower;
 * the split of merged segments (pta/split.py) takes one obstacle's width as the larger of w-hat and
   :meth:`ObstacleShape.w_of_bottom` (``bottom_w``), so that a tall obstacle, whose top row makes w-hat
   too small, is not cut in two by the width sign.
@@ -65,6 +69,9 @@ class ObstacleShape:
         they make one obstacle (:func:`merge_pieces`); 0 = never.
     width_ratio : what "one obstacle" allows over its width.
     tall_ratio : the tall rule's fraction (:meth:`too_tall`), 0 = no tall rule.
+    near_top, near_ratio : the near rule (:meth:`rejects`): a segment whose top row is at or below
+        ``near_top`` (the top of an obstacle too near the robot for another to stand in front of it) must be
+        at least ``near_ratio`` times as wide as one obstacle whose top is its own; 0 = no near rule.
     """
 
     y_from_w: tuple[float, float]
@@ -75,6 +82,8 @@ class ObstacleShape:
     merge_gap: float = 0.0
     width_ratio: float = 1.2
     tall_ratio: float = 0.0
+    near_top: float = math.inf
+    near_ratio: float = 0.0
     _grid: tuple = field(init=False, repr=False, compare=False)
     _wb: list = field(init=False, repr=False, compare=False)
     _hb: list = field(init=False, repr=False, compare=False)
@@ -176,10 +185,17 @@ class ObstacleShape:
             return False
         return height > self.tall_ratio * self.height_of_bottom(top + height)
 
-    def rejects(self, top: float, height: float, feet_hidden: bool) -> str | None:
-        """Why a segment of rows top..top + height cannot be an obstacle ("place", "flat"), or None.  With its
-        feet hidden (a nearer obstacle right below it) its bottom row is the nearer one's top, not its foot:
-        the flat rule does not apply, and the place rule reads its top instead (:attr:`min_top`)."""
+    def rejects(self, top: float, height: float, feet_hidden: bool, width: float | None = None) -> str | None:
+        """Why a segment of rows top..top + height cannot be an obstacle ("place", "flat", "near"), or None.
+        With its feet hidden (a nearer obstacle right below it) its bottom row is the nearer one's top, not its
+        foot: the flat rule does not apply, and the place rule reads its top instead (:attr:`min_top`).  The
+        near rule reads ``width`` (a component's, not the split's parts': a rear part is narrow by right):
+        an obstacle whose top is at or below ``near_top`` stands too near the robot for any other to hide a
+        part of it (one in front would stand inside the robot), so it shows its whole width; a rug near the
+        robot, whose far edge is its top, is far narrower than an obstacle with that top."""
+        if (self.near_ratio > 0 and width is not None and top >= self.near_top
+                and width < self.near_ratio * self._w_of_top(top)):
+            return "near"
         if self.min_bottom is not None and not feet_hidden and top + height < self.min_bottom:
             return "place"
         if self.min_bottom is not None and feet_hidden and top < self.min_top:

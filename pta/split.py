@@ -58,6 +58,9 @@ class SplitParams:
     level_rows : a column is at a part's bottom level when its bottom row is within this many rows.
     max_parts : a segment that would make more parts than this is no row of obstacles (a poster, a
         painted wall in an obstacle's hue): it is kept whole.
+    rear_top_rows : None, or the edge rule (:func:`join_edges`): a part whose bottom steps up from its
+        neighbour's, whose top is level with the neighbour's and more than this many rows below the top its
+        own bottom implies, is the neighbour's own edge and joins it.
     """
 
     step_rows: float = 3.0
@@ -66,6 +69,7 @@ class SplitParams:
     width_ratio: float = 1.2
     level_rows: float = 0.5
     max_parts: int = 4
+    rear_top_rows: float | None = None
 
 
 def _percentile(a: np.ndarray, q: float) -> float:
@@ -277,6 +281,11 @@ def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[flo
     if len(out) > params.max_parts:
         return [(0, n, *_rows(top, bottom, 0, n, False, False, params.level_rows))]
     out.sort()
+    if params.rear_top_rows is not None and top_of_w is not None and bottom_w is not None and len(out) >= 2:
+        out = join_edges(out, top, bottom, params, max(params.step_rows, params.step_frac * height), top_of_w,
+                         bottom_w)
+        if len(out) < 2:
+            return [(0, n, *_rows(top, bottom, 0, n, False, False, params.level_rows))]
     if top_of_w is None or len(out) < 2:
         return out
     need = max(params.step_rows, params.step_frac * height)
@@ -293,4 +302,47 @@ def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[flo
     return fixed
 
 
-__all__ = ["SplitParams", "column_profile", "bottom_cuts", "split_columns"]
+def join_edges(parts: list[tuple[int, int, float, float]], top: np.ndarray, bottom: np.ndarray, params: SplitParams,
+               need: float, top_of_w: Callable[[float], float],
+               bottom_w: Callable[[float], float]) -> list[tuple[int, int, float, float]]:
+    """The edge rule: parts that are an obstacle's own edge, cut off by a step of its bottom, joined back.
+
+    A rear obstacle beside a nearer one (a part whose bottom row lies at least ``need`` rows above its
+    neighbour's) shows its top in its own columns: no nearer obstacle, lower in the panorama, can hide it.
+    So its top row is where its bottom says, ``top_of_w(bottom_w(bottom))`` (the camera's y~ of the width of
+    one obstacle with that foot), and above the nearer one's, which stands lower.  A part whose bottom steps
+    up but whose top is level with the neighbour's (within one row, or lower) and more than
+    ``params.rear_top_rows`` rows below the top its bottom implies is no rear obstacle: it is the
+    neighbour's edge, where the lab's shading, a shadow or the chroma's blur took the lower rows (their
+    bottoms rise over a few columns into a step).  It joins that neighbour, whose rows are taken anew.
+
+    parts : split_columns' parts in column order (c0, c1, top, height); top, bottom : the column profile.
+    Returns the parts, joined ones as one.
+    """
+    out = list(parts)
+    changed = True
+    while changed and len(out) >= 2:
+        changed = False
+        for i, (c0, c1, y, h) in enumerate(out):
+            b = y + h - 1.0
+            w_b = bottom_w(b) if np.isfinite(bottom[c0:c1]).any() else math.nan
+            if not math.isfinite(w_b):
+                continue                                      # its foot unseen (occluded) or at the chassis
+            own = top_of_w(w_b)
+            for j in (i - 1, i + 1):
+                if not 0 <= j < len(out):
+                    continue
+                d0, d1, yj, hj = out[j]
+                if b <= yj + hj - 1.0 - need and y >= yj - 1.0 and y - own > params.rear_top_rows:
+                    a0, a1 = min(c0, d0), max(c1, d1)
+                    k = min(i, j)
+                    cl, cr = k > 0, k + 2 < len(out)
+                    out[k:k + 2] = [(a0, a1, *_rows(top, bottom, a0, a1, cl, cr, params.level_rows))]
+                    changed = True
+                    break
+            if changed:
+                break
+    return out
+
+
+__all__ = ["SplitParams", "column_profile", "bottom_cuts", "split_columns", "join_edges"]

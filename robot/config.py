@@ -256,6 +256,10 @@ class PerceptionConfig:
                                        "another obstacle", lo=1.0, hi=10.0)
     split_level_rows: float = _f(0.5, "split: a column is at a part's top or bottom level within this many rows",
                                  lo=0.0, hi=20.0)
+    split_rear_top_rows: float | None = _f(2.5, "split: a part whose bottom steps up from its neighbour's but whose "
+                                                 "top is level with the neighbour's and more than this many rows below "
+                                                 "the top its own bottom implies is the neighbour's edge and joins it "
+                                                 "(pta/split.py, join_edges); null: off", lo=0.0, hi=100.0)
     shape_max_range_m: float | None = _f(5.0, "place: a segment's bottom row must reach the floor contact of an "
                                               "obstacle this far away, m (a poster on a wall and what lies beyond "
                                               "do not; pta/shape.py); null: no limit", lo=0.5, hi=100.0)
@@ -268,6 +272,11 @@ class PerceptionConfig:
     shape_tall_ratio: float = _f(1.35, "tall: a segment (as the split leaves it) must not be more than this times as "
                                        "high as an obstacle whose foot is its bottom row (a poster is; pta/shape.py); "
                                        "0: off", lo=0.0, hi=10.0)
+    shape_near_ratio: float = _f(0.6, "near: a segment whose top row is that of an obstacle too near the robot for "
+                                      "another to stand in front of it (world.robot_radius_m + 1.5 "
+                                      "world.obstacle_diameter_m) must be at least this fraction as wide as an "
+                                      "obstacle whose top row is its own (a rug is not; pta/shape.py); 0: off",
+                                 lo=0.0, hi=1.0)
     split_bottom_width: bool = _f(True, "split: one obstacle's width is the larger of w-hat and the width its bottom "
                                         "row implies (pta/shape.py), so a tall obstacle is not cut by the width sign")
     mirror_find: str = _f("track", "the mirror centre the panorama is unfolded about: off = camera.calibration's; "

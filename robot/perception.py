@@ -55,9 +55,11 @@ class Perception:
         self._correction, self._cfg = correction, cfg
         self.split = (SplitParams(step_rows=p.split_step_rows, step_frac=p.split_step_frac,
                                   min_cols=p.split_min_cols, width_ratio=p.split_width_ratio,
-                                  level_rows=p.split_level_rows) if p.split_merged else None)
+                                  level_rows=p.split_level_rows,
+                                  rear_top_rows=p.split_rear_top_rows if p.split_bottom_width else None)
+                      if p.split_merged else None)
         self._shape_on = (p.shape_max_range_m is not None or p.shape_flat_ratio > 0 or p.split_bottom_width
-                          or p.merge_pieces_gap > 0 or p.shape_tall_ratio > 0)
+                          or p.merge_pieces_gap > 0 or p.shape_tall_ratio > 0 or p.shape_near_ratio > 0)
         self._shape = None
 
     @property
@@ -73,9 +75,14 @@ class Perception:
             base = ObstacleShape(tuple(self.correction.y_from_w), tuple(self._cfg.im.blob_h_of_w))
             min_bottom = None if p.shape_max_range_m is None else float(
                 base.bottom(width_at(p.shape_max_range_m, w.obstacle_diameter_m / 2, self.pan_w)))
+            # the near rule's row: the top of an obstacle whose centre is 1.5 diameters beyond the robot's body,
+            # the nearest one that another (touching the body) could stand in front of
+            near_m = w.robot_radius_m + 1.5 * w.obstacle_diameter_m
+            near_top = base.y_from_w[0] * float(width_at(near_m, w.obstacle_diameter_m / 2, self.pan_w)) \
+                + base.y_from_w[1]
             self._shape = ObstacleShape(base.y_from_w, base.h_of_w, min_bottom, p.shape_flat_ratio,
                                         p.split_bottom_width, p.merge_pieces_gap, p.split_width_ratio,
-                                        p.shape_tall_ratio)
+                                        p.shape_tall_ratio, near_top, p.shape_near_ratio)
         return self._shape
 
     @shape.setter
