@@ -333,7 +333,11 @@ def join_edges(parts: list[tuple[int, int, float, float]], top: np.ndarray, bott
                 if not 0 <= j < len(out):
                     continue
                 d0, d1, yj, hj = out[j]
-                if b <= yj + hj - 1.0 - need and y >= yj - 1.0 and y - own > params.rear_top_rows:
+                if not (b <= yj + hj - 1.0 - need and y >= yj - 1.0 and y - own > params.rear_top_rows):
+                    continue
+                w_j = bottom_w(yj + hj - 1.0) if np.isfinite(bottom[d0:d1]).any() else math.nan
+                rise = top_of_w(w_j) - own if math.isfinite(w_j) else math.inf
+                if rise > params.rear_top_rows:                  # the step's rise of the top can be seen
                     a0, a1 = min(c0, d0), max(c1, d1)
                     k = min(i, j)
                     cl, cr = k > 0, k + 2 < len(out)
