@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from pta.shape import ObstacleShape, merge_pieces
+from pta.split import SplitParams
 from robot.config import load_config, with_overrides
 from robot.perception import Perception
 from robot.sim.arrangement import Obstacle, Pose
@@ -122,14 +123,22 @@ def distractors_on():
 def test_rugs_and_posters_in_the_obstacles_hues_are_mostly_rejected(distractors_on):
     """24 distractors a room (four times the lab's), 24 frames, no obstacle: every segment is false.  With the
     rules a few far posters that look like an obstacle within 5 m stay; without them some 45 segments."""
-    off = distractor_segments({"shape_max_range_m": None, "shape_flat_ratio": 0, "shape_tall_ratio": 0})
+    off = distractor_segments({"shape_max_range_m": None, "shape_flat_ratio": 0, "shape_tall_ratio": 0,
+                               "shape_near_ratio": 0})
     assert sum(distractors_on.values()) <= 10
     assert sum(off.values()) >= 35
 
 
-def test_the_flat_rule_rejects_the_rugs(distractors_on):
-    off = distractor_segments({"shape_flat_ratio": 0})
-    assert distractors_on["floor"] <= 3 and off["floor"] >= distractors_on["floor"] + 10
+def test_the_flat_and_near_rules_reject_the_rugs(distractors_on):
+    """Every floor patch within some 1.8 m has its top as low as a near obstacle's, so the near rule and the flat
+    rule overlap: each alone leaves a few rugs (the flat rule those within a metre, the near rule those wide
+    for their top), both off many."""
+    near_off = distractor_segments({"shape_near_ratio": 0})
+    flat_off = distractor_segments({"shape_flat_ratio": 0})
+    both_off = distractor_segments({"shape_flat_ratio": 0, "shape_near_ratio": 0})
+    assert distractors_on["floor"] == 0
+    assert near_off["floor"] > distractors_on["floor"] and flat_off["floor"] <= near_off["floor"]
+    assert both_off["floor"] >= near_off["floor"] + 10
 
 
 def test_the_place_rule_rejects_posters_above_the_floor_beyond_the_range(distractors_on):
@@ -238,8 +247,8 @@ def test_feet_hidden_when_another_colour_lies_below_half_the_columns():
 
 
 def test_on_clean_frames_the_washed_fill_and_the_shape_rules_change_nothing():
-    """The clean camera has no highlight, rug or poster: filling washed stripes and the place, flat and tall
-    rules must leave its segments as they were, bit for bit (hue_margin, merge_pieces_gap and
+    """The clean camera has no highlight, rug or poster: filling washed stripes and the place, flat, tall, near
+    and edge rules must leave its segments as they were, bit for bit (hue_margin, merge_pieces_gap and
     split_bottom_width do change a few clean segments by a column; docs/results.md measures them)."""
     import glob
 
@@ -249,7 +258,8 @@ def test_on_clean_frames_the_washed_fill_and_the_shape_rules_change_nothing():
     cam = OmniCamera.from_config(BASE)
     on = Perception(BASE)
     off = Perception(with_overrides(BASE, {"perception": {"saturation_gap_min": 0, "shape_max_range_m": None,
-                                                          "shape_flat_ratio": 0, "shape_tall_ratio": 0}}))
+                                                          "shape_flat_ratio": 0, "shape_tall_ratio": 0,
+                                                          "shape_near_ratio": 0, "split_rear_top_rows": None}}))
     rng = np.random.default_rng(5)
     n = 0
     for p in sorted(glob.glob(str(project_path("data/arrangements/experiment") / "*.yaml")))[::4]:
@@ -300,3 +310,130 @@ def test_a_far_obstacles_top_above_a_nearer_one_is_kept(near_color, d_near, d_fa
     pairs, missed, extra = match(segs, truth, 1571)
     assert missed == [] and extra == [] and len(segs) == 2
     assert any(s["color"] == "red" and s["h"] <= 6 and s["w"] >= 50 for s in segs)     # the far one's strip
+
+
+# ----------------------------------------------------------------------------- the near rule and the edge rule
+def paint_rug(cam, x, y, ax, ay, angle=0.0, bgr=(35.0, 30.0, 205.0)):
+    """Paint an elliptic rug (semi-axes ax, ay m) centred at (x, y) m on the floor (room.py: the floor atlas'
+    column 0 at x0, row 0 at y1)."""
+    from robot.sim.room import FLOOR_PPM
+
+    room = cam.room
+    atlas = room.atlas.copy()
+    centre = (int((x - room.x0) * FLOOR_PPM), int(room.floor_row0 + (room.y1 - y) * FLOOR_PPM))
+    cv2.ellipse(atlas, centre, (int(ax * FLOOR_PPM), int(ay * FLOOR_PPM)), angle, 0, 360, bgr, -1)
+    cam.room = dataclasses.replace(room, atlas=atlas)
+
+
+@pytest.mark.parametrize("d", [0.6, 0.75, 0.9])
+def test_a_rug_near_the_robot_is_narrower_than_an_obstacle_with_its_top(d):
+    """A red rug 0.3 m across and 0.4 m deep, its centre d m ahead of the robot: its far edge is its top, lower
+    in the panorama than the top of an obstacle 0.6 m away (nearer than any obstacle another could stand in
+    front of: it would stand inside the robot), and it is narrower than such an obstacle.  It is high enough
+    for the flat rule (0.4): off (shape_near_ratio 0) it is an obstacle, on it is not."""
+    from pta import geometry
+
+    pose = Pose(0.0, 1.5, 90.0)
+    on_cam, on = rig({})
+    off_cam, off = rig({}, {"shape_near_ratio": 0})
+    for cam in (on_cam, off_cam):
+        paint_rug(cam, 0.0, 1.5 + d, 0.15, 0.2)
+    raw = on_cam.render([], pose, np.random.default_rng(0))
+    ahead = lambda segs: [s for s in segs if abs(s["x"]) < 60]   # noqa: E731
+    found = ahead(off.segments(raw))
+    w06 = float(geometry.width_at(0.6, 0.2, 1571))
+    a, b = on.correction.y_from_w
+    assert len(found) == 1 and found[0]["color"] == "red"
+    assert found[0]["y"] > a * w06 + b and found[0]["w"] < 0.8 * w06
+    assert ahead(on.segments(raw)) == []
+
+
+@pytest.mark.parametrize("d", [0.5, 0.6, 0.75, 0.9])
+def test_an_obstacle_near_the_robot_keeps_its_width_under_the_near_rule(d):
+    """On the lab profile (its light, paint, size and tilt; no distractors), an obstacle 0.5-0.9 m away at eight
+    bearings is found whole, as with the near rule off."""
+    cfg = with_overrides(BASE, {"camera": {"sim": {"profile": "lab", "effects": {"distractors": 0}}}})
+    cam, per = OmniCamera.from_config(cfg), Perception(cfg)
+    rng = np.random.default_rng(int(d * 100))
+    for k in range(8):
+        pose = Pose(0.0, 1.5, 45.0 * k)
+        b = math.radians(pose.theta_deg + rng.uniform(-180, 180))
+        obs = [Obstacle(pose.x + d * math.cos(b), pose.y + d * math.sin(b), COLORS[k % 3])]
+        segs = per.segments(cam.render(obs, pose, rng))
+        truth = [truth_of(o.x - pose.x, o.y - pose.y, pose.theta_deg, o.color, 0.2, 1571) for o in obs]
+        _, missed, extra = match(segs, truth, 1571)
+        assert missed == [] and extra == [], (d, k)
+
+
+def test_the_near_rule_on_hand_worked_numbers():
+    """y~(w) = 0.25 w + 90: a top at row 130 is an obstacle 160 columns wide; near_top 120, ratio 0.6: 96."""
+    shape = dataclasses.replace(SHAPE, near_top=120.0, near_ratio=0.6)
+    assert shape.rejects(130.0, 60.0, False, 95.0) == "near"
+    assert shape.rejects(130.0, 60.0, False, 97.0) is None
+    assert shape.rejects(130.0, 60.0, False) is None               # a split's part: no width, no near rule
+    assert shape.rejects(119.0, 60.0, False, 40.0) is None         # a top above near_top: another may hide it
+    assert SHAPE.rejects(130.0, 60.0, False, 10.0) is None         # near_ratio 0: off
+
+
+# lab scenes (tests/robot/test_perception_lab.py's edge_scene) where an obstacle's edge lost its lower rows:
+# found by rendering scenes 0-599 and keeping those where the edge rule changed the segments
+EDGE_SCENES = (73, 218, 435)
+
+
+def edge_scene(i):
+    """Four obstacles 0.9-2 m away, one in each quarter, on a lab camera of effects seed i (no distractors)."""
+    rng = np.random.default_rng(i)
+    pose = Pose(0.0, 1.5, float(rng.uniform(-180, 180)))
+    obs = []
+    for j in range(4):
+        d, b = rng.uniform(0.9, 2.0), math.radians(pose.theta_deg + j * 90 + rng.uniform(-20, 20))
+        obs.append(Obstacle(pose.x + d * math.cos(b), pose.y + d * math.sin(b), COLORS[(i + j) % 3]))
+    return pose, obs
+
+
+@pytest.mark.parametrize("i", EDGE_SCENES)
+def test_an_obstacles_edge_cut_off_by_a_step_of_its_bottom_joins_it(i):
+    """The lab's shading, shadows and chroma take the lower rows of a few edge columns of an obstacle, and the
+    bottom edge steps up there: the split cuts a sliver of 5-10 columns off.  Its top is level with the
+    obstacle's and far below where its own foot says a rear obstacle's top is: the edge rule joins it back
+    (one segment per obstacle, as wide as the obstacle within 12 %); off (split_rear_top_rows null), a piece
+    is left."""
+    from pta import geometry
+
+    pose, obs = edge_scene(i)
+    truth = [truth_of(o.x - pose.x, o.y - pose.y, pose.theta_deg, o.color, 0.2, 1571) for o in obs]
+    got = {}
+    for name, perc in (("on", {}), ("off", {"split_rear_top_rows": None})):
+        cfg = with_overrides(BASE, {"camera": {"sim": {"profile": "lab", "effects": {"distractors": 0, "seed": i}}},
+                                    "perception": perc})
+        cam, per = OmniCamera.from_config(cfg), Perception(cfg)
+        segs = per.segments(cam.render(obs, pose, np.random.default_rng(i)))
+        got[name] = (segs, *match(segs, truth, 1571))
+    segs, pairs, missed, extra = got["on"]
+    assert missed == [] and extra == []
+    for t, s in pairs:
+        d = math.hypot(obs[t].x - pose.x, obs[t].y - pose.y)
+        assert abs(segs[s]["w"] - float(geometry.width_at(d, 0.2, 1571))) <= 0.12 * float(geometry.width_at(d, 0.2, 1571))
+    assert len(got["off"][3]) == 1
+
+
+def test_the_edge_rule_on_a_worked_profile():
+    """A profile worked by hand: columns 0-4 an edge whose bottom rose to row 118 (the obstacle's is 131) with
+    the top level at 102; the camera y~(w) = 0.25 w + 90 and one obstacle's width from its bottom row
+    b: w = (b - 90) / 0.75 (B~ = 0.75 w + 90).  The sliver's foot says a top at 0.25 x 37.3 + 90 = 99.3, its
+    top is 2.7 rows lower, the rise from the obstacle's foot (w 54.7, top 103.7) 4.4 rows: joined (slack 2.5).
+    A rear part whose top is where its foot says (99) is not, nor is the sliver with slack 3."""
+    from pta.split import join_edges
+
+    top = np.full(40, 102.0)
+    bottom = np.r_[np.full(5, 118.0), np.full(35, 131.0)]
+    parts = [(0, 5, 102.0, 17.0), (5, 40, 102.0, 30.0)]
+    bw, tw = (lambda b: (b - 90.0) / 0.75), (lambda w: 0.25 * w + 90.0)
+    P = SplitParams(rear_top_rows=2.5)
+    joined = join_edges(parts, top, bottom, P, 3.0, tw, bw)
+    assert joined == [(0, 40, 102.0, 30.0)]
+    rear = top.copy()
+    rear[:5] = 99.0
+    assert join_edges([(0, 5, 99.0, 20.0), (5, 40, 102.0, 30.0)], rear, bottom, P, 3.0, tw, bw) == \
+        [(0, 5, 99.0, 20.0), (5, 40, 102.0, 30.0)]
+    assert len(join_edges(parts, top, bottom, SplitParams(rear_top_rows=3.0), 3.0, tw, bw)) == 2
