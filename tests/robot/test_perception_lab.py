@@ -437,3 +437,15 @@ def test_the_edge_rule_on_a_worked_profile():
     assert join_edges([(0, 5, 99.0, 20.0), (5, 40, 102.0, 30.0)], rear, bottom, P, 3.0, tw, bw) == \
         [(0, 5, 99.0, 20.0), (5, 40, 102.0, 30.0)]
     assert len(join_edges(parts, top, bottom, SplitParams(rear_top_rows=3.0), 3.0, tw, bw)) == 2
+    # a rear part whose top (100) is 3.3 rows below its foot's (row 110: w 26.7, top 96.7), the rise from the
+    # obstacle's foot (row 130: top 103.3) 6.7 rows, but 2 rows above the obstacle's top: a rear one, kept
+    above, above_b = top.copy(), np.r_[np.full(5, 110.0), np.full(35, 130.0)]
+    above[:5] = 100.0
+    assert len(join_edges([(0, 5, 100.0, 11.0), (5, 40, 102.0, 29.0)], above, above_b, P, 3.0, tw, bw)) == 2
+    above[:5] = 101.0                                              # level within a row: joined
+    assert len(join_edges([(0, 5, 101.0, 10.0), (5, 40, 102.0, 29.0)], above, above_b, P, 3.0, tw, bw)) == 1
+    # far away: feet at rows 108 and 112 (widths 24 and 29.3, tops 96 and 97.3): the rear part's top, level at 99,
+    # is 3 rows below its foot's, but the rise of 1.3 rows is less than the slack: no join
+    far_b = np.r_[np.full(5, 108.0), np.full(35, 112.0)]
+    far = [(0, 5, 99.0, 10.0), (5, 40, 99.0, 14.0)]
+    assert join_edges(far, np.full(40, 99.0), far_b, P, 3.0, tw, bw) == far
