@@ -27,6 +27,12 @@ A step also shows where an obstacle of ANOTHER colour stands in front of the low
 segment: its bottom rises to the occluder's top.  Such columns (another colour right below the
 segment's bottom) are no obstacle's bottom: they are left out of both signs (``occluded``).
 
+A step also shows where the lab's shading, a shadow or the chroma's blur took the lower rows of a few
+columns at an obstacle's edge: their bottoms rise into a step, and a sliver of the obstacle is cut off.  A
+rear obstacle's top is never hidden in its own columns (a nearer one stands lower), so a part whose bottom
+steps up but whose top stays level with its neighbour's, below where its own foot puts a rear obstacle's
+top, is that neighbour's edge and joins it again (``rear_top_rows``, :func:`join_edges`).
+
 A part narrower than ``min_cols`` is never split off.  A part keeps its own columns (``left``,
 ``w``, ``x``) and takes its rows from them: its bottom is the lowest row of its columns away from
 the cuts, its top the highest row of the columns that show its own top level (a rear obstacle's
@@ -283,7 +289,7 @@ def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[flo
     out.sort()
     if params.rear_top_rows is not None and top_of_w is not None and bottom_w is not None and len(out) >= 2:
         out = join_edges(out, top, bottom, params, max(params.step_rows, params.step_frac * height), top_of_w,
-                         bottom_w)
+                         bottom_w, expected_w)
         if len(out) < 2:
             return [(0, n, *_rows(top, bottom, 0, n, False, False, params.level_rows))]
     if top_of_w is None or len(out) < 2:
@@ -303,8 +309,8 @@ def split_columns(top: np.ndarray, bottom: np.ndarray, expected_w: Callable[[flo
 
 
 def join_edges(parts: list[tuple[int, int, float, float]], top: np.ndarray, bottom: np.ndarray, params: SplitParams,
-               need: float, top_of_w: Callable[[float], float],
-               bottom_w: Callable[[float], float]) -> list[tuple[int, int, float, float]]:
+               need: float, top_of_w: Callable[[float], float], bottom_w: Callable[[float], float],
+               expected_w: Callable[[float, float], float] | None = None) -> list[tuple[int, int, float, float]]:
     """The edge rule: parts that are an obstacle's own edge, cut off by a step of its bottom, joined back.
 
     A rear obstacle beside a nearer one (a part whose bottom row lies at least ``need`` rows above its
@@ -314,7 +320,11 @@ def join_edges(parts: list[tuple[int, int, float, float]], top: np.ndarray, bott
     up but whose top is level with the neighbour's (within one row, or lower) and more than
     ``params.rear_top_rows`` rows below the top its bottom implies is no rear obstacle: it is the
     neighbour's edge, where the lab's shading, a shadow or the chroma's blur took the lower rows (their
-    bottoms rise over a few columns into a step).  It joins that neighbour, whose rows are taken anew.
+    bottoms rise over a few columns into a step).  It joins that neighbour, whose rows are taken anew, when
+    the rise of the top the two feet imply is more than ``rear_top_rows`` (less drowns in the spread of a
+    top row) and the two together are no wider than one obstacle at the neighbour's foot (``width_ratio``
+    times the larger of bottom_w and expected_w of its rows, as the split's width sign reads it): a whole
+    obstacle beside it whose lower rows the light took is as wide as an obstacle itself.
 
     parts : split_columns' parts in column order (c0, c1, top, height); top, bottom : the column profile.
     Returns the parts, joined ones as one.
@@ -337,7 +347,8 @@ def join_edges(parts: list[tuple[int, int, float, float]], top: np.ndarray, bott
                     continue
                 w_j = bottom_w(yj + hj - 1.0) if np.isfinite(bottom[d0:d1]).any() else math.nan
                 rise = top_of_w(w_j) - own if math.isfinite(w_j) else math.inf
-                if rise > params.rear_top_rows:                  # the step's rise of the top can be seen
+                one = max(w_j if math.isfinite(w_j) else 0.0, float(expected_w(yj, hj)) if expected_w else 0.0)
+                if rise > params.rear_top_rows and max(c1, d1) - min(c0, d0) <= params.width_ratio * one:
                     a0, a1 = min(c0, d0), max(c1, d1)
                     k = min(i, j)
                     cl, cr = k > 0, k + 2 < len(out)

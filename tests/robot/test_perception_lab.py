@@ -418,7 +418,8 @@ def test_an_obstacles_edge_cut_off_by_a_step_of_its_bottom_joins_it(i):
 
 
 def test_the_edge_rule_on_a_worked_profile():
-    """A profile worked by hand: columns 0-4 an edge whose bottom rose to row 118 (the obstacle's is 131) with
+    """A profile worked by hand (no w-hat: one obstacle's width is the foot's): columns 0-4 an edge whose bottom
+    rose to row 118 (the obstacle's is 131) with
     the top level at 102; the camera y~(w) = 0.25 w + 90 and one obstacle's width from its bottom row
     b: w = (b - 90) / 0.75 (B~ = 0.75 w + 90).  The sliver's foot says a top at 0.25 x 37.3 + 90 = 99.3, its
     top is 2.7 rows lower, the rise from the obstacle's foot (w 54.7, top 103.7) 4.4 rows: joined (slack 2.5).
@@ -446,6 +447,40 @@ def test_the_edge_rule_on_a_worked_profile():
     assert len(join_edges([(0, 5, 101.0, 10.0), (5, 40, 102.0, 29.0)], above, above_b, P, 3.0, tw, bw)) == 1
     # far away: feet at rows 108 and 112 (widths 24 and 29.3, tops 96 and 97.3): the rear part's top, level at 99,
     # is 3 rows below its foot's, but the rise of 1.3 rows is less than the slack: no join
+    # a whole obstacle beside it whose lower rows the light took (40 columns, bottom row 118): together 80
+    # columns, wider than 1.2 x one obstacle at the foot of row 130 (w 53.3): no join
+    whole_b = np.r_[np.full(40, 118.0), np.full(40, 131.0)]
+    whole = [(0, 40, 102.0, 17.0), (40, 80, 102.0, 30.0)]
+    assert join_edges(whole, np.full(80, 102.0), whole_b, P, 3.0, tw, bw) == whole
     far_b = np.r_[np.full(5, 108.0), np.full(35, 112.0)]
     far = [(0, 5, 99.0, 10.0), (5, 40, 99.0, 14.0)]
     assert join_edges(far, np.full(40, 99.0), far_b, P, 3.0, tw, bw) == far
+
+
+def test_the_edge_rule_loses_no_obstacle_on_the_lab_starts():
+    """The 60 experiment start frames on the lab profile (a camera of their own each, effects seed 7000 + k):
+    with the edge rule no obstacle is missed that is found without it, and no more segments match none.  (A
+    whole obstacle whose lower rows the light took beside one of its colour looks like an edge cut off, but
+    together they are wider than one obstacle: without that condition dead_end-01 loses one.)"""
+    import glob
+
+    from robot.config import project_path
+    from robot.sim.arrangement import load_arrangement
+
+    paths = sorted(glob.glob(str(project_path("data/arrangements/experiment") / "*.yaml")))
+    assert len(paths) == 60
+    extra = {"on": 0, "off": 0}
+    for k, p in enumerate(paths):
+        arr = load_arrangement(p, BASE.world)
+        truth = [truth_of(o.x - arr.robot.x, o.y - arr.robot.y, arr.robot.theta_deg, o.color, 0.2, 1571)
+                 for o in arr.obstacles]
+        missed = {}
+        cfg = with_overrides(BASE, {"camera": {"sim": {"profile": "lab", "effects": {"seed": 7000 + k}}}})
+        raw = OmniCamera.from_config(cfg).render(arr.obstacles, arr.robot, np.random.default_rng(k))
+        for name, perc in (("on", {}), ("off", {"split_rear_top_rows": None})):
+            segs = Perception(with_overrides(cfg, {"perception": perc})).segments(raw)
+            _, miss, ext = match(segs, truth, 1571)
+            missed[name] = set(miss)
+            extra[name] += len(ext)
+        assert missed["on"] <= missed["off"], arr.name
+    assert extra["on"] <= extra["off"]
