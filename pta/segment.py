@@ -266,7 +266,7 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                    washed: Callable[[int, int, int, object], np.ndarray] | None = None) -> np.ndarray:
     """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`.
 
-    shape : None, or a :class:`pta.shape.ObstacleShape` whose rules (place, flat) reject components that
+    shape : None, or a :class:`pta.shape.ObstacleShape` whose rules (place, flat, near) reject components that
         cannot be an obstacle, before the split, and whose width from the bottom row the split reads.
     washed : None, or ``washed(k, r0, r1, cols)``: the (r1 - r0, len(cols)) uint8 mask of colour k's
         washed-out pixels (:func:`washed_mask`) in rows r0..r1 - 1 of ``lab`` and those columns.  Asked
