@@ -266,7 +266,7 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
                    washed: Callable[[int, int, int, object], np.ndarray] | None = None) -> np.ndarray:
     """Segments of a colour-index image (0 = background, k = names[k - 1]); see :func:`segment`.
 
-    shape : None, or a :class:`pta.shape.ObstacleShape` whose rules (place, flat) reject components that
+    shape : None, or a :class:`pta.shape.ObstacleShape` whose rules (place, flat, near) reject components that
         cannot be an obstacle, before the split, and whose width from the bottom row the split reads.
     washed : None, or ``washed(k, r0, r1, cols)``: the (r1 - r0, len(cols)) uint8 mask of colour k's
         washed-out pixels (:func:`washed_mask`) in rows r0..r1 - 1 of ``lab`` and those columns.  Asked
@@ -299,8 +299,8 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
             lft, tp, wd, ht, ar = (int(v) for v in c)
             # the segment's columns: a slice, or gathered across the seam
             cols = slice(lft, lft + wd) if lft + wd <= pan_w else np.arange(lft, lft + wd) % pan_w
-            if shape is not None and shape.rejects(tp, ht, False) is not None:
-                if shape.rejects(tp, ht, _feet_hidden(lab, mask, k, tp - row0, ht, cols)) is not None:
+            if shape is not None and shape.rejects(tp, ht, False, wd) is not None:
+                if shape.rejects(tp, ht, _feet_hidden(lab, mask, k, tp - row0, ht, cols), wd) is not None:
                     continue
             parts = []
             if split is not None and wd >= 2 * split.min_cols:
