@@ -49,9 +49,10 @@ entrance.
   exit), not by its first cycle's moves; besides the trials' prefixes and the straight way, ways in
   two legs (a turn and up to 1.2 m, then straight at the exit) are imagined with the FM, and of
   those that come nearly as close the shortest is taken.  An obstacle the robot already perceives
-  past the tactile threshold blocks only the moves that would bring it closer.  The ways on of the cycle before an approach are exits
-  seen too, carried into the mouth's frame; at the mouth a dead-end cycle with one of them open
-  enters heading for it (plan 'exit', the first dead-end cycle inside) instead of turning away.
+  past the tactile threshold blocks only the moves that would bring it closer.  The ways on of the
+  cycle before an approach are exits seen too, carried into the mouth's frame; at the mouth a
+  dead-end cycle with one of them open enters heading for it (plan 'exit', the first dead-end
+  cycle inside) instead of turning away.
 
 With the DET IM a run's first trial is a function of the perceived state alone, so the runs of
 a cycle differ only once their first trial failed (the restarts draw from the generator): more
@@ -522,7 +523,7 @@ class DrivePolicy:
         if found:
             # the shortest of the ways that come within EXIT_PROGRESS_M of the closest (the first found of equals)
             best_d = min(f[0] for f in found)
-            d, best, best_i = min((f for f in found if f[0] <= best_d + EXIT_PROGRESS_M), key=lambda f: len(f[1]))
+            _, best, best_i = min((f for f in found if f[0] <= best_d + EXIT_PROGRESS_M), key=lambda f: len(f[1]))
             return Plan(label, best[:n], "exit", reach_m=reach, run=best_i)
         return Plan(label, "", "wait", reach_m=reach)
 
