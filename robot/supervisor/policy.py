@@ -568,9 +568,10 @@ class DrivePolicy:
         if not len(s):
             return list(ways)
         lengths = [len(w) for w in ways]
-        if max(lengths) == 0:
+        longest = max(lengths)
+        if longest == 0:
             return [""] * len(ways)
-        padded = np.array([parse_moves(w.ljust(max(lengths), "L")) for w in ways]).T      # (T, B)
+        padded = np.array([parse_moves(w.ljust(longest, "L")) for w in ways]).T      # (T, B)
         states = self.fm.rollout(np.broadcast_to(s, (len(ways),) + s.shape), padded)   # (T + 1, B, n, 3)
         hit = np.any(states[1:, :, :, 0] > np.maximum(self.w_max, s[:, 0]), axis=-1)   # (T, B)
         out = []

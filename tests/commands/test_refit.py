@@ -1,6 +1,5 @@
 """robot/commands/refit.py: the command line -- --from runs tools.refit and --install follows the
 scores, --install of a refit folder follows its refit.yaml, --rollback; bad input is exit 2."""
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -8,8 +7,9 @@ from pathlib import Path
 import pytest
 import yaml
 
+from tests.helpers.model_set import copy_models, model_bytes
+
 ROOT = Path(__file__).resolve().parents[2]
-MODEL_FILES = ("fm.yaml", "correction.yaml", "im.npz", "im.yaml")
 
 pytestmark = pytest.mark.xdist_group("refit")
 
@@ -19,17 +19,10 @@ def _robot(*args, cwd=ROOT):
                           text=True, timeout=600)
 
 
-def _bytes(folder: Path) -> dict:
-    return {n: (folder / n).read_bytes() for n in MODEL_FILES}
-
-
 @pytest.fixture
 def models_config(tmp_path):
     """(config file, models folder): the project's config with its models in a folder of their own."""
-    m = tmp_path / "models"
-    m.mkdir()
-    for n in MODEL_FILES:
-        shutil.copyfile(ROOT / "models" / n, m / n)
+    m = copy_models(tmp_path / "models")
     text = (ROOT / "config.yaml").read_text()
     for key, name in (("model: models/fm.yaml", "fm.yaml"), ("model: models/correction.yaml", "correction.yaml"),
                       ("model: models/im.npz", "im.npz")):
@@ -69,31 +62,30 @@ def test_from_with_install_installs_a_better_set_and_rollback_brings_the_old_one
     cfg_file, models = models_config
     record_walk(with_overrides(load_config(None), {"sim": {"forward_fraction": 0.77 * 1.15}}), tmp_path / "rec",
                 5, 6, seed=3)
-    before = _bytes(models)
+    before = model_bytes(models)
     p = _robot("--config", cfg_file, "--from", tmp_path / "rec", "--out", tmp_path / "new", "--install",
                "--no-progress")
     assert p.returncode == 0, p.stderr
     assert "installed" in p.stdout and "better" in p.stdout
-    assert _bytes(models) == _bytes(tmp_path / "new") != before
+    assert model_bytes(models) == model_bytes(tmp_path / "new") != before
     p = _robot("--config", cfg_file, "--rollback")
     assert p.returncode == 0, p.stderr
-    assert _bytes(models) == before
+    assert model_bytes(models) == before
 
 
 def test_install_of_a_refit_folder_follows_its_decision(models_config, tmp_path):
     cfg_file, models = models_config
     out = tmp_path / "out"
     out.mkdir()
-    for n in MODEL_FILES:
-        shutil.copyfile(ROOT / "models" / n, out / n)
+    copy_models(out)
     with open(out / "fm.yaml", "a") as fh:
         fh.write("# another set\n")
     (out / "refit.yaml").write_text(yaml.safe_dump({"format": "pta-refit/1", "decision": {
         "install": False, "why": "not installed: no held-out score better beyond noise"}}))
-    before = _bytes(models)
+    before = model_bytes(models)
     p = _robot("--config", cfg_file, "--install", "--out", out)
     assert p.returncode == 0, p.stderr
-    assert "nothing installed" in p.stdout and _bytes(models) == before
+    assert "nothing installed" in p.stdout and model_bytes(models) == before
     p = _robot("--config", cfg_file, "--install", "--force", "--out", out)
     assert p.returncode == 0, p.stderr
-    assert _bytes(models) == _bytes(out)
+    assert model_bytes(models) == model_bytes(out)

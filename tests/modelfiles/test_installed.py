@@ -8,11 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.helpers.model_set import MODEL_FILES, copy_models, model_bytes
+
 from robot.config import load_config, with_overrides
 from robot.errors import BadInputError
 
 ROOT = Path(__file__).resolve().parents[2]
-MODEL_FILES = ("fm.yaml", "correction.yaml", "im.npz", "im.yaml")
 
 
 def _cfg(models: Path):
@@ -21,18 +22,10 @@ def _cfg(models: Path):
         "im": {"model": str(models / "im.npz")}})
 
 
-def _bytes(folder: Path) -> dict:
-    return {n: (folder / n).read_bytes() for n in MODEL_FILES}
-
-
 @pytest.fixture
 def models(tmp_path):
     """A copy of the shipped model set in a folder of its own."""
-    m = tmp_path / "models"
-    m.mkdir()
-    for n in MODEL_FILES:
-        shutil.copyfile(ROOT / "models" / n, m / n)
-    return m
+    return copy_models(tmp_path / "models")
 
 
 @pytest.fixture
@@ -51,8 +44,8 @@ def new_set(tmp_path):
     save_correction(out / "correction.yaml", dataclasses.replace(c, far=(c.far[0] * 1.01, *c.far[1:])))
     im, _ = load_im(ROOT / "models" / "im.npz")
     save_im(out / "im.npz", dataclasses.replace(im, betas=np.asarray(im.betas) * 1.01), {"fm_model": "models/fm.yaml"})
-    shipped = _bytes(ROOT / "models")
-    assert all(_bytes(out)[n] != shipped[n] for n in MODEL_FILES)
+    shipped = model_bytes(ROOT / "models")
+    assert all(model_bytes(out)[n] != shipped[n] for n in MODEL_FILES)
     return out
 
 
@@ -60,13 +53,13 @@ def test_install_keeps_the_previous_set_and_rollback_restores_it_byte_for_byte(m
     from robot.modelfiles.installed import install, rollback
 
     cfg = _cfg(models)
-    before = _bytes(models)
+    before = model_bytes(models)
     prev = install(cfg, new_set, {"why": "test"})
     assert prev == models / "previous"
-    assert _bytes(models) == _bytes(new_set)
-    assert _bytes(prev) == before
+    assert model_bytes(models) == model_bytes(new_set)
+    assert model_bytes(prev) == before
     assert sorted(rollback(cfg)) == sorted(models / n for n in MODEL_FILES)
-    assert _bytes(models) == before
+    assert model_bytes(models) == before
     assert sorted(p.name for p in models.iterdir()) == sorted(MODEL_FILES)       # no previous/, no staging left
     with pytest.raises(BadInputError, match="no previous model set"):
         rollback(cfg)
@@ -82,7 +75,7 @@ def test_a_second_install_keeps_the_set_it_replaced(models, new_set, tmp_path):
         fh.write("# third\n")
     install(cfg, tmp_path / "third")
     rollback(cfg)
-    assert _bytes(models) == _bytes(new_set)
+    assert model_bytes(models) == model_bytes(new_set)
 
 
 def test_rollback_refuses_a_previous_set_whose_files_changed(models, new_set):
@@ -94,17 +87,17 @@ def test_rollback_refuses_a_previous_set_whose_files_changed(models, new_set):
         fh.write(b"# edited\n")
     with pytest.raises(BadInputError, match="sha256"):
         rollback(cfg)
-    assert _bytes(models) == _bytes(new_set)
+    assert model_bytes(models) == model_bytes(new_set)
 
 
 def test_install_refuses_a_folder_without_the_whole_set(models, new_set):
     from robot.modelfiles.installed import install
 
     (new_set / "im.yaml").unlink()
-    before = _bytes(models)
+    before = model_bytes(models)
     with pytest.raises(BadInputError, match="im.yaml missing"):
         install(_cfg(models), new_set)
-    assert _bytes(models) == before and not (models / "previous").exists()
+    assert model_bytes(models) == before and not (models / "previous").exists()
 
 
 def test_a_reader_never_sees_half_an_install(models, new_set):
@@ -114,15 +107,15 @@ def test_a_reader_never_sees_half_an_install(models, new_set):
     from robot.modelfiles.installed import install, reading_models
 
     cfg = _cfg(models)
-    new, old = _bytes(new_set), _bytes(models)
+    new, old = model_bytes(new_set), model_bytes(models)
     seen, reader = {}, []
 
     def read():
         with reading_models(cfg):
-            seen.update(_bytes(models))
+            seen.update(model_bytes(models))
 
     def between(k):
-        now = _bytes(models)
+        now = model_bytes(models)
         assert all(now[n] in (old[n], new[n]) for n in now)
         if k == 2:                                        # two files renamed, two to go
             assert sum(now[n] == new[n] for n in now) == 2
@@ -147,9 +140,9 @@ def test_an_install_waits_for_a_reader(models, new_set):
         t = threading.Thread(target=lambda: (install(cfg, new_set), done.set()))
         t.start()
         assert not done.wait(0.5)
-        assert _bytes(models) == _bytes(ROOT / "models")
+        assert model_bytes(models) == model_bytes(ROOT / "models")
     t.join(10)
-    assert done.is_set() and _bytes(models) == _bytes(new_set)
+    assert done.is_set() and model_bytes(models) == model_bytes(new_set)
 
 
 def test_a_file_a_running_reader_has_open_stays_whole(models, new_set):
@@ -157,7 +150,7 @@ def test_a_file_a_running_reader_has_open_stays_whole(models, new_set):
     (a running service, part way through reading it) reads the whole old file to its end."""
     from robot.modelfiles.installed import install
 
-    old = _bytes(models)
+    old = model_bytes(models)
     handles = {n: open(models / n, "rb") for n in MODEL_FILES}
     try:
         for n, fh in handles.items():
@@ -168,4 +161,4 @@ def test_a_file_a_running_reader_has_open_stays_whole(models, new_set):
     finally:
         for fh in handles.values():
             fh.close()
-    assert _bytes(models) == _bytes(new_set)
+    assert model_bytes(models) == model_bytes(new_set)
