@@ -41,7 +41,7 @@ sim:  # the simulated Pioneer
   faults: ""  # fault injection spec, e.g. 'garbage=0.01,checksum=0.01,drop=0.05' (see robot/sim/faults.py)
   seed: 0  # seed of the simulator's noise and faults
   time_scale: 1.0  # simulated seconds per wall-clock second; > 1 runs the in-process simulated robot faster than real time (robot/sim/clock.py)
-  profile: clean  # clean: today's motion noise; lab: wheel slip and bias too (sim.effects)
+  profile: lab  # lab: wheel slip and bias as well as forward_noise and turn_noise (sim.effects); clean: forward_noise and turn_noise alone (data/config-clean.yaml)
   effects:  # the motion effects, each null = the profile's value
     slip_prob: null  # wheel slip: probability that a motion slips
     slip_sd: null  # wheel slip: relative s.d. of a slip's extra error
@@ -59,8 +59,8 @@ camera:  # the camera
   height: 576  # frame height (PAL)
   read_timeout_s: 2.0  # a source that gives no new frame for this long is an error
   calibration:  # mirror position in the raw frame
-    cx: 360.0  # raw image centre, x (px, continuous coordinates)
-    cy: 288.0  # raw image centre, y (px)
+    cx: 361.3  # raw image centre, x (px, continuous coordinates): python -m robot calibrate's on the default (lab) camera, 3 px off the mirror's nominal 360.0
+    cy: 285.3  # raw image centre, y (px): calibrate's (nominal 288.0)
     r_in: 36.0  # inner radius of the mirror annulus (px)
     r_out: 250.0  # outer radius of the mirror annulus (px)
     forward_deg: 0.0  # direction of the robot's forward in the raw image, clockwise from up
@@ -84,7 +84,7 @@ camera:  # the camera
       cy: 288.0  # the mirror centre in the rendered frame, y (px)
       r_in: 36.0  # inner radius of the rendered mirror annulus (px)
       r_out: 250.0  # outer radius of the rendered mirror annulus (px)
-    profile: clean  # clean: exact geometry; lab: as rough as the paper's lab camera (camera.sim.effects, docs/simulated-world.md Sect. 12)
+    profile: lab  # lab: as rough as the paper's lab camera (camera.sim.effects, docs/simulated-world.md Sect. 12); clean: exact geometry (data/config-clean.yaml)
     effects:  # the lab effects, each null = the profile's value
       interlace_px: null  # PAL interlacing: s.d. of the odd field's horizontal offset per frame, px
       chroma: null  # chroma subsampling of the capture (through YCrCb)
@@ -136,11 +136,11 @@ perception:  # unfolding and segmentation
   mirror_warn_px: 2.0  # mirror_find: warn (one line) when the centre found is this far from camera.calibration's, px
   mirror_max_px: 15.0  # mirror_find: a centre found farther than this from camera.calibration's is not used (a warning says so; run robot calibrate), px
 correction:  # correction of sensory states
-  model: models/correction.yaml  # correction-model file (relative to the project root; robot/modelfiles/correction.py): correction.yaml is what make models fitted on our camera, correction-paper.yaml the paper's (fitted on its camera)
+  model: models/correction.yaml  # correction-model file (relative to the project root; robot/modelfiles/correction.py): correction.yaml is what make models fitted on our (lab) camera, clean/correction.yaml on the clean one, correction-paper.yaml the paper's (fitted on its camera)
   occlusion_touch_px: 3.0  # partly hidden segments: one whose side a nearer segment (larger top row) on that side ends within this many columns of, or reaches into, and that is narrower than w-hat(y, h) is cut by it: its width is w-hat alone and its free side stays (null: the paper's average w~ = (w + w-hat) / 2 for every segment)
   merged_ratio: 1.25  # merged segments: one wider than this times w-hat(y, h) is two obstacles of one colour overlapping in view: its width is w-hat alone (null: the paper's average)
 forward:  # forward models
-  model: models/fm.yaml  # visual FM model file (relative to the project root): fm.yaml is what make models chose by the 50-step and range tests, fm-paper.yaml the paper's
+  model: models/fm.yaml  # visual FM model file (relative to the project root): fm.yaml is what make models chose by the 50-step and range tests (clean/fm.yaml on the clean camera and robot), fm-paper.yaml the paper's
   correction_step: null  # correction step in long-term simulation (paper Sect. 3.2): null = as the model file says (make models measured it: off for fm.yaml, where it raised the 50-step errors; on in fm-paper.yaml), true/false overrides
   w_from_y: [3.68, -318.2]  # w-hat' = a y-hat + b in the correction step
   y_from_w: [0.265, 87.0]  # y-hat_corr = a w-hat_corr + b in the correction step (paper Eq. 1)
@@ -174,7 +174,7 @@ collect_im:  # inverse-model training collection
   tie_break: clearance  # short-term search: of equally cheap sequences take the one farthest from the obstacles (clearance: least sum of the nearest obstacle's w over its states) or the first in letter order F < L < R (prefix); pta/search.py
   time_scale: 20.0  # sim.time_scale of a collection in the simulated world (collect-im --time-scale)
 im:  # inverse model
-  model: models/im.npz  # IM file (relative to the project root), with its YAML sidecar models/im.yaml
+  model: models/im.npz  # IM file (relative to the project root), with its YAML sidecar models/im.yaml (clean/im.npz: the clean camera's)
   strict_tactile: false  # refuse an IM trained for another forward.tactile_w (false: warn)
   blob_h_of_w: [-2.239, 0.6501, -0.001803]  # blob circle centre row: h-hat(w) = a + b w + c w^2 px, a camera calibration (pta/blob.py: 2000 obstacles rendered by robot/sim/omnicam.py, d 0.42-4 m, seed 0, rms 0.98 px)
   blob_radius_scale: 1.0  # blob circle diameter / segment width scaled to the blob image

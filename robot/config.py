@@ -104,7 +104,8 @@ class SimRobotConfig:
     seed: int = _f(0, "seed of the simulator's noise and faults", lo=0)
     time_scale: float = _f(1.0, "simulated seconds per wall-clock second; > 1 runs the in-process simulated robot "
                                 "faster than real time (robot/sim/clock.py)", lo=0.1, hi=100.0)
-    profile: str = _f("clean", "clean: today's motion noise; lab: wheel slip and bias too (sim.effects)",
+    profile: str = _f("lab", "lab: wheel slip and bias as well as forward_noise and turn_noise (sim.effects); "
+                             "clean: forward_noise and turn_noise alone (data/config-clean.yaml)",
                       choices=("clean", "lab"))
     effects: SimMotionEffectsConfig = _fd(SimMotionEffectsConfig, "the motion effects, each null = the profile's "
                                                                    "value")
@@ -126,8 +127,9 @@ class WorldConfig:
 class CalibrationConfig:
     """Where the mirror sits in the raw frame (robot calibrate prints these)."""
 
-    cx: float = _f(360.0, "raw image centre, x (px, continuous coordinates)", lo=0.0, hi=4096.0)
-    cy: float = _f(288.0, "raw image centre, y (px)", lo=0.0, hi=4096.0)
+    cx: float = _f(361.3, "raw image centre, x (px, continuous coordinates): python -m robot calibrate's on the "
+                          "default (lab) camera, 3 px off the mirror's nominal 360.0", lo=0.0, hi=4096.0)
+    cy: float = _f(285.3, "raw image centre, y (px): calibrate's (nominal 288.0)", lo=0.0, hi=4096.0)
     r_in: float = _f(36.0, "inner radius of the mirror annulus (px)", lo=0.0, hi=2048.0)
     r_out: float = _f(250.0, "outer radius of the mirror annulus (px)", lo=1.0, hi=2048.0)
     forward_deg: float = _f(0.0, "direction of the robot's forward in the raw image, clockwise from up", lo=-360.0,
@@ -198,8 +200,8 @@ class SimCameraConfig:
     texture_seed: int = _f(1, "seed of the floor and wall textures (the lab's look, not per-frame noise)", lo=0)
     mirror: SimMirrorConfig = _fd(SimMirrorConfig, "where the rendered camera's mirror really is (camera.calibration "
                                                    "is the robot's belief)")
-    profile: str = _f("clean", "clean: exact geometry; lab: as rough as the paper's lab camera (camera.sim.effects, "
-                               "docs/simulated-world.md Sect. 12)", choices=("clean", "lab"))
+    profile: str = _f("lab", "lab: as rough as the paper's lab camera (camera.sim.effects, docs/simulated-world.md "
+                             "Sect. 12); clean: exact geometry (data/config-clean.yaml)", choices=("clean", "lab"))
     effects: SimCameraEffectsConfig = _fd(SimCameraEffectsConfig, "the lab effects, each null = the profile's value")
 
 
@@ -297,7 +299,8 @@ class CorrectionConfig:
 
     model: str = _f("models/correction.yaml", "correction-model file (relative to the project root; robot/"
                                               "modelfiles/correction.py): correction.yaml is what make models fitted "
-                                              "on our camera, correction-paper.yaml the paper's (fitted on its camera)")
+                                              "on our (lab) camera, clean/correction.yaml on the clean one, "
+                                              "correction-paper.yaml the paper's (fitted on its camera)")
     occlusion_touch_px: float | None = _f(3.0, "partly hidden segments: one whose side a nearer segment (larger top "
                                                "row) on that side ends within this many columns of, or reaches "
                                                "into, and that is narrower than "
@@ -314,7 +317,8 @@ class ForwardConfig:
     """Visual and tactile forward models (paper Sect. 3.2)."""
 
     model: str = _f("models/fm.yaml", "visual FM model file (relative to the project root): fm.yaml is what "
-                                      "make models chose by the 50-step and range tests, fm-paper.yaml the paper's")
+                                      "make models chose by the 50-step and range tests (clean/fm.yaml on the clean "
+                                      "camera and robot), fm-paper.yaml the paper's")
     correction_step: bool | None = _f(None, "correction step in long-term simulation (paper Sect. 3.2): null = as "
                                             "the model file says (make models measured it: off for fm.yaml, where it "
                                             "raised the 50-step errors; on in fm-paper.yaml), true/false overrides")
@@ -396,7 +400,8 @@ class CollectImConfig:
 class InverseConfig:
     """The inverse model (paper Sect. 3.3): its file, its blob image, its training (tools/im/train_im.py)."""
 
-    model: str = _f("models/im.npz", "IM file (relative to the project root), with its YAML sidecar models/im.yaml")
+    model: str = _f("models/im.npz", "IM file (relative to the project root), with its YAML sidecar models/im.yaml "
+                                     "(clean/im.npz: the clean camera's)")
     strict_tactile: bool = _f(False, "refuse an IM trained for another forward.tactile_w (false: warn)")
     blob_h_of_w: tuple[float, float, float] = _f(
         (-2.239, 0.6501, -0.001803), "blob circle centre row: h-hat(w) = a + b w + c w^2 px, a camera calibration "

@@ -101,6 +101,15 @@ class Perception:
         self._box_maps_nn = (cv2.convertMaps(*self._box_maps, cv2.CV_16SC2, nninterpolation=True)[0], None) \
             if self.nearest and _whole(self._box_maps) else self._box_maps
 
+    def restart(self) -> None:
+        """Forget the frames seen so far: the mirror tracker finds the mirror afresh in the next frame and the
+        unfolding starts from camera.calibration's centre, as a new Perception's would.  Each collection
+        sequence starts so, so that a resumed collection perceives what an uninterrupted one did."""
+        p, cal = self._cfg.perception, self._cal
+        self.mirror = MirrorTrack(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px)
+        if self.centre != (float(cal.cx), float(cal.cy)):
+            self._unfold_about(cal.cx, cal.cy)
+
     def follow_mirror(self, raw: np.ndarray) -> None:
         """Let the mirror tracker (``perception.mirror_find``) see this frame, and unfold about the centre it
         holds once that is more than :data:`MIRROR_DEADBAND_PX` from the present maps' (:meth:`segments`

@@ -165,13 +165,19 @@ class StartFrame:
 
 
 def perceive_start(path: str | Path, cfg, rng: np.random.Generator, perception=None) -> StartFrame:
-    """Render an arrangement's start frame (camera noise from ``rng``), perceive and correct it."""
+    """Render an arrangement's start frame (camera noise from ``rng``), perceive and correct it.
+
+    The frame is its camera's first and ``perception`` (one kept across starts, or a new one) perceives it as its
+    first (:meth:`robot.perception.Perception.restart`): a start depends on nothing perceived before it."""
     from robot.perception import Perception
     from robot.sim.arrangement import load_arrangement
     from robot.sim.omnicam import OmniCamera
 
     arr = load_arrangement(path, cfg.world)
     raw = OmniCamera.from_config(cfg).render(arr.obstacles, arr.robot, rng)
-    perception = perception if perception is not None else Perception(cfg)
+    if perception is None:
+        perception = Perception(cfg)
+    else:
+        perception.restart()
     segs, s0 = perception.perceive(raw, str(path))
     return StartFrame(arr, segs, np.asarray(s0, np.float64).reshape(-1, 3))

@@ -104,7 +104,8 @@ def record_sequence(index, seed, path, arr, stage, perception, color_index, para
     """One FM movement sequence in set-up ``arr`` (a robot.datasets.fm.Sequence), or None when ``stop`` was set."""
     move_rng, world_rng, camera_rng = sequence_rngs(seed, index)
     plan = draw_plan(move_rng, params)
-    stage.place(arr, index, world_rng, camera_rng)
+    stage.place(arr, index, world_rng, camera_rng, first_frame=index * (params.steps_max + 1))
+    perception.restart()                       # each sequence perceives as if the first
     robot = stage.robot
     info = {"set_up": arr.name, "set_up_file": path.name, "seed": str(seed), "index": str(index),
             "planned": format_moves(plan)}

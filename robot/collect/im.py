@@ -159,7 +159,8 @@ def record_start(index, seed, start, stage, perception, color_index, fm, costs, 
     """The ``collect_im.steps`` steps of one start (an :class:`ImSequence`), or None when ``stop`` was set."""
     a, k, path, arr = start
     move_rng, world_rng, camera_rng = sequence_rngs(seed, index)
-    stage.place(arr, index, world_rng, camera_rng)
+    stage.place(arr, index, world_rng, camera_rng, first_frame=index * (cfg.collect_im.steps + 1))
+    perception.restart()                       # each sequence perceives as if the first
     robot, tactile_w = stage.robot, tactile_w_from_config(cfg)
     rows = []
     end = "length"

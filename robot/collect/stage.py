@@ -101,8 +101,14 @@ class SimStage(_Stage):
         super().__init__(conn, camera)
         self.world, self.reseed = world, reseed
 
-    def place(self, arr, index: int, world_rng: np.random.Generator, camera_rng: np.random.Generator) -> None:
-        """Put set-up ``arr`` in the world, the robot at its start; the sequence's noise from the Generators."""
+    def place(self, arr, index: int, world_rng: np.random.Generator, camera_rng: np.random.Generator,
+              first_frame: int = 0) -> None:
+        """Put set-up ``arr`` in the world, the robot at its start; the sequence's noise from the Generators.
+
+        first_frame : the rendered camera's frame number at the sequence's first frame.  The lab camera's light
+        drifts and its capture jitters by frame number, so a sequence's frames depend on it; set from the
+        sequence's index, a resumed collection renders what an uninterrupted one would.
+        """
         server = self.conn.sim
         with server.lock:           # the robot thread must not move the body meanwhile
             self.world.set_arrangement(arr)
@@ -110,6 +116,9 @@ class SimStage(_Stage):
             if self.reseed:
                 self.world.reseed(world_rng)           # this sequence's execution noise
         self.camera.rng = camera_rng
+        omnicam = getattr(self.camera, "omnicam", None)        # None: camera.source is not the rendered camera
+        if omnicam is not None:
+            omnicam.frame_index = int(first_frame)
 
     def true_pose(self) -> tuple[float, float, float]:
         """The world's true pose (x m, y m, theta deg)."""
@@ -127,7 +136,7 @@ class RealStage(_Stage):
         super().__init__(conn, camera)
         self.operator = operator
 
-    def place(self, arr, index: int, world_rng, camera_rng) -> None:
+    def place(self, arr, index: int, world_rng, camera_rng, first_frame: int = 0) -> None:
         """Tell the operator where the obstacles of ``arr`` go; returns once they are in place."""
         self.operator(operator_instructions(arr, index))
 

@@ -27,6 +27,7 @@ from robot.datasets.fm import load_dataset
 from robot.sim.arrangement import load_arrangement
 from robot.sim.world import World
 from tests.helpers.kill_resume import assert_untouched, kill_when_written, sequence_files
+from tests.helpers.clean import CLEAN_YAML, clean_config
 
 ROOT = Path(__file__).resolve().parents[2]
 FM = ROOT / "data" / "arrangements" / "fm"
@@ -34,7 +35,7 @@ PAN_W = 1571
 SET_UPS = ("fm-002.yaml", "fm-040.yaml", "fm-077.yaml", "fm-100.yaml")   # sorted, as collect_fm cycles them
 N_SEQ, STEPS = 4, (6, 8)
 SEED = 5
-CFG = load_config()
+CFG = clean_config()        # the clean robot: its true step 0.077 m, turn 15 x 0.9133 deg
 
 
 def _wrap(x):
@@ -42,7 +43,7 @@ def _wrap(x):
 
 
 def _cfg(port="sim://collect-test", **collect):
-    cfg = load_config()
+    cfg = clean_config()
     c = dataclasses.replace(cfg.collect_fm, steps_min=STEPS[0], steps_max=STEPS[1], **collect)
     return dataclasses.replace(cfg, robot=dataclasses.replace(cfg.robot, port=port), collect_fm=c)
 
@@ -180,7 +181,8 @@ def test_summary_counts_examples_per_command_from_the_files(collection):
 # ---------------------------------------------------------------------------- resume
 def test_killed_halfway_and_rerun_it_resumes_and_loses_at_most_one_sequence(collection, set_up_dir, tmp_path):
     out = tmp_path / "ds"
-    cmd = [sys.executable, "-m", "robot", "collect-fm", "--out", str(out), "--sequences", str(N_SEQ),
+    cmd = [sys.executable, "-m", "robot", "collect-fm", "--config", str(CLEAN_YAML), "--out", str(out),
+           "--sequences", str(N_SEQ),
            "--seed", str(SEED), "--world-set", str(set_up_dir), "--steps-min", str(STEPS[0]),
            "--steps-max", str(STEPS[1]), "--no-progress"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
@@ -217,8 +219,8 @@ def test_a_stop_request_abandons_the_sequence_in_progress_and_keeps_the_complete
     stop = threading.Event()
     place = stage_mod.SimStage.place
 
-    def place_then_stop(self, arr, index, world_rng, camera_rng):
-        place(self, arr, index, world_rng, camera_rng)
+    def place_then_stop(self, arr, index, world_rng, camera_rng, first_frame=0):
+        place(self, arr, index, world_rng, camera_rng, first_frame)
         if index == 1:
             stop.set()
 
@@ -407,7 +409,7 @@ def test_real_robot_path_asks_the_operator_before_each_sequence(tmp_path, set_up
     from robot.sim.omnicam import OmniCamera
     from robot.sim.transports import serve_tcp
 
-    cfg0 = load_config()
+    cfg0 = clean_config()
     arr = load_arrangement(FM / "fm-002.yaml", cfg0.world)
     cam = OmniCamera.from_config(cfg0)
     image = tmp_path / "frame.png"

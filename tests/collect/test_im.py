@@ -148,11 +148,14 @@ def test_stored_states_are_the_raw_segments_of_the_frames_the_camera_saw(collect
 
     _, _, ds = collection
     cfg = load_config()
-    cam, perception = OmniCamera.from_config(cfg), Perception(cfg)
+    # perception follows the mirror from frame to frame: the corrected state comes from a Perception of its own
+    cam, perception, corrector = OmniCamera.from_config(cfg), Perception(cfg), Perception(cfg)
     corrected_differs = 0
     for index, seq in ds.sequences:
         arr = load_arrangement(IM / seq.info["set_up_file"], cfg.world)
         rng = sequence_rngs(SEED, index)[2]
+        cam.frame_index = index * (STEPS + 1)     # each start's first frame number (the lab light's time of day)
+        perception.restart(), corrector.restart()  # and each start's first frame perceived as a first frame
         for t in range(seq.n_steps):
             raw = cam.render(arr.obstacles, Pose(*seq.true_pose[t]), rng)
             segs = perception.segments(raw)
@@ -161,7 +164,7 @@ def test_stored_states_are_the_raw_segments_of_the_frames_the_camera_saw(collect
             np.testing.assert_array_equal(seq.states[t, :n], want)
             np.testing.assert_array_equal(seq.heights[t, :n], segs["h"].astype(float))
             assert np.isnan(seq.states[t, n:]).all()
-            corrected_differs += int(not np.allclose(perception.perceive(raw)[1], want))
+            corrected_differs += int(not np.allclose(corrector.perceive(raw)[1], want))
     assert corrected_differs > 0
 
 

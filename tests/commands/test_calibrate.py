@@ -48,8 +48,8 @@ def test_calibrate_recovers_the_mirror_offset_radii_and_tilt(capsys, tmp_path, t
     assert code == 0, err
     assert number(out, "cx") == pytest.approx(cam.mirror_cx, abs=1.0)
     assert number(out, "cy") == pytest.approx(cam.mirror_cy, abs=1.0)
-    assert math.hypot(number(out, "cx") - CFG.camera.calibration.cx,
-                      number(out, "cy") - CFG.camera.calibration.cy) == pytest.approx(offset, abs=1.0)
+    mirror = CFG.camera.sim.mirror              # where the mirror was built to be, before the offset
+    assert math.hypot(number(out, "cx") - mirror.cx, number(out, "cy") - mirror.cy) == pytest.approx(offset, abs=1.0)
     assert number(out, "r_in") == pytest.approx(CFG.camera.calibration.r_in, abs=1.0)
     assert number(out, "r_out") == pytest.approx(CFG.camera.calibration.r_out, abs=1.0)
     m = re.search(r"camera tilt: ([\d.]+) deg off vertical, leaning towards bearing (-?\d+) deg", out)

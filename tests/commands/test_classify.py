@@ -132,7 +132,7 @@ def test_json_one_line_per_input_of_a_folder_equal_to_perception_and_the_referen
     recs = [json.loads(line) for line in out]
     assert [r["input"] for r in recs] == [str(folder / n) for n in sorted(names)]
     cfg = load_config(cfg_file)
-    cam, perception = OmniCamera.from_config(cfg), Perception(cfg)
+    perception = Perception(cfg)
     from robot.modelfiles.fm import forward_model_from_config
     fm = forward_model_from_config(cfg)
     for r, n in zip(recs, sorted(names)):
@@ -140,7 +140,11 @@ def test_json_one_line_per_input_of_a_folder_equal_to_perception_and_the_referen
                 "condition", "seconds"} <= set(r)
         assert r["condition"] == "DET/FORWARD-CONTINUE/PARTIAL" and r["truth"] == n.split("-")[0]
         arr = load_arrangement(folder / n, cfg.world)
-        _, s0 = perception.perceive(cam.render(arr.obstacles, arr.robot, np.random.default_rng(11)))
+        # each start frame is its camera's first (the lab camera's light drifts from frame to frame), perceived
+        # as a first frame (the mirror found afresh)
+        perception.restart()
+        _, s0 = perception.perceive(OmniCamera.from_config(cfg).render(arr.obstacles, arr.robot,
+                                                                       np.random.default_rng(11)))
         np.testing.assert_allclose(np.array(r["obstacles"]), s0, atol=1e-3)
         ref = simulate_run(s0, fm, hand_im(), Condition(), np.random.default_rng(7), criterion_from_config(cfg, fm),
                            limits_from_config(cfg))

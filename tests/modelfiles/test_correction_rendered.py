@@ -4,6 +4,7 @@ import glob
 import numpy as np
 
 from pta.correct import corrected_state
+from tests.helpers.clean import clean_config
 
 PAN_W = 1571
 
@@ -12,13 +13,12 @@ def test_on_rendered_frames_partly_hidden_obstacles_are_placed_nearer_the_truth(
     """Against the simulated world's truth: the p90 distance error of partly hidden obstacles
     falls, that of fully visible ones stays (the experiment arrangements' start frames)."""
     from pta import geometry
-    from robot.config import load_config
     from robot.perception import Perception
     from robot.sim.arrangement import load_arrangement
     from robot.sim.omnicam import OmniCamera
     from tools.perception.matching import match, truth_of
 
-    cfg = load_config()
+    cfg = clean_config()
     assert cfg.correction.occlusion_touch_px == 3.0
     cam, per = OmniCamera.from_config(cfg), Perception(cfg)
     model = per.correction
@@ -62,10 +62,9 @@ def test_sub_pixel_edges_estimate_the_width_at_range_better_than_the_box():
     rms error is well under that from the bbox's whole rows (0.6 against 1.5 px when measured);
     whole rows are too coarse for one line to hold over the range."""
     from pta import geometry
-    from robot.config import load_config
     from tools.perception.matching import collect, linfit
 
-    cfg = load_config()
+    cfg = clean_config()
     c = collect(cfg, 1200, np.random.default_rng(8))
     true_w = geometry.width_at(c.d, cfg.world.obstacle_diameter_m / 2, PAN_W)
     half = np.arange(len(c.d)) % 2 == 0
@@ -82,12 +81,11 @@ def test_sub_pixel_edges_estimate_the_width_at_range_better_than_the_box():
 
 def test_perceive_corrects_with_the_edges_the_model_asks_for():
     """The default model reads sub-pixel edges: perceive measures them on the frame it segments."""
-    from robot.config import load_config
     from robot.perception import Perception
     from robot.sim.arrangement import load_arrangement
     from robot.sim.omnicam import OmniCamera
 
-    cfg = load_config()
+    cfg = clean_config()
     cam, per = OmniCamera.from_config(cfg), Perception(cfg)
     assert per.correction.needs_edges
     arr = load_arrangement("data/arrangements/experiment/dead_end-03.yaml", cfg.world)
@@ -105,12 +103,11 @@ def _corridor_05_inside(split: bool, folder):
     perceived with the split on or off."""
     import math
 
-    from robot.config import load_config
     from robot.perception import Perception
     from robot.sim.arrangement import Pose, load_arrangement
     from robot.sim.omnicam import OmniCamera
 
-    cfg = load_config()
+    cfg = clean_config()
     cam, per = OmniCamera.from_config(cfg), Perception(cfg)
     if not split:
         per.split = None

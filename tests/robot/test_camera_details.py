@@ -14,16 +14,15 @@ from robot.sim.omnicam import OmniCamera
 
 
 def test_sim_source_draws_from_its_generator():
-    cfg = Config()
-    cam = OmniCamera.from_config(cfg)
+    cfg = Config()           # the lab camera: its light drifts frame by frame, so each source has its own
     world = NS(obstacles=(NS(x=0.3, y=1.2, color="red"),), true_pose=NS(x=0.0, y=0.0, theta_deg=90.0))
-    a = SimCameraSource(world, cam, np.random.default_rng(11))
-    b = SimCameraSource(world, cam, np.random.default_rng(11))
+    a = SimCameraSource(world, OmniCamera.from_config(cfg), np.random.default_rng(11))
+    b = SimCameraSource(world, OmniCamera.from_config(cfg), np.random.default_rng(11))
     fa = [a.read()[0] for _ in range(2)]
     fb = [b.read()[0] for _ in range(2)]
     assert all(np.array_equal(x, y) for x, y in zip(fa, fb))      # same seed, same frames
     assert not np.array_equal(fa[0], fa[1])                      # fresh noise every frame
-    c = SimCameraSource(world, cam, np.random.default_rng(12))
+    c = SimCameraSource(world, OmniCamera.from_config(cfg), np.random.default_rng(12))
     assert not np.array_equal(c.read()[0], fa[0])
 
 

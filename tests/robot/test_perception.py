@@ -17,6 +17,7 @@ from pta.mirror import find_mirror
 from pta.segment import SEGMENT_DTYPE, SegmentParams, components, segment
 from pta.unfold import unfold, unfold_maps
 from robot.config import DEFAULT_CONFIG, load_config
+from tests.helpers.clean import CLEAN_YAML, clean_config
 
 PAN_W, PAN_H = 1571, 214
 COLORS = {"red": ((0, 8), (172, 180)), "yellow": ((20, 35),), "green": ((45, 85),)}
@@ -218,7 +219,7 @@ def test_corrected_state_keeps_x():
 # ------------------------------------------------- rendered frames (simulated camera)
 @pytest.fixture(scope="module")
 def cfg():
-    return load_config()
+    return clean_config()
 
 
 def _render(cfg, obstacles, pose=(0.0, 1.5, 90.0), calibration=None, seed=3):
@@ -258,7 +259,8 @@ def test_perceive_json_contract(cfg, tmp_path, capsys):
     world.write_text("name: t\nrobot: {x: 0.0, y: 0.0, theta_deg: 90.0}\n"
                      "obstacles:\n  - {x: 0.0, y: 1.5, color: yellow}\n", encoding="utf-8")
     png = tmp_path / "p.png"
-    assert main(["perceive", "--world", str(world), "--json", "--png", str(png), "--seed", "1"]) == 0
+    assert main(["perceive", "--config", str(CLEAN_YAML), "--world", str(world), "--json", "--png", str(png),
+                 "--seed", "1"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == {"obstacles", "corrected"}
     assert len(out["obstacles"]) == 1 and set(out["obstacles"][0]) == {"w", "h", "x", "y", "color", "merged", "y_edge",

@@ -15,15 +15,16 @@ import pytest
 
 from pta.shape import ObstacleShape, merge_pieces
 from pta.split import SplitParams
-from robot.config import load_config, with_overrides
+from robot.config import with_overrides
 from robot.perception import Perception
 from robot.sim.arrangement import Obstacle, Pose
 from robot.sim.room import LABEL_FLOOR, LABEL_WALL, WALL_PPM
 from robot.sim.omnicam import OmniCamera
 from pta.unfold import unfold
 from tools.perception.matching import match, truth_of
+from tests.helpers.clean import clean_config
 
-BASE = load_config()
+BASE = clean_config()       # the clean camera's models; each test sets the effects it renders
 COLORS = ("red", "green", "yellow")
 
 

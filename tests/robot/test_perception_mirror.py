@@ -13,13 +13,14 @@ import re
 import numpy as np
 import pytest
 
-from robot.config import load_config, with_overrides
+from robot.config import with_overrides
 from robot.perception import Perception
 from robot.sim.arrangement import Obstacle, Pose
 from robot.sim.omnicam import OmniCamera
 from tools.perception.matching import match, truth_of
+from tests.helpers.clean import clean_config
 
-BASE = load_config()
+BASE = clean_config()       # the clean camera's models; each test sets the effects it renders
 POSE = Pose(0.0, 1.5, 90.0)
 SCENE = [(1.2, 30, "red"), (2.0, 100, "green"), (1.6, -60, "yellow"), (2.6, 170, "red"), (0.9, -140, "green"),
          (3.0, -100, "yellow")]

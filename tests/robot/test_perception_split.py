@@ -12,17 +12,17 @@ import numpy as np
 import pytest
 
 from pta import geometry
-from robot.config import load_config
 from robot.perception import Perception
 from robot.sim.arrangement import Obstacle, Pose
 from robot.sim.omnicam import OmniCamera
+from tests.helpers.clean import clean_config
 
 R = 0.2
 
 
 @pytest.fixture(scope="module")
 def rig():
-    cfg = load_config()
+    cfg = clean_config()
     cam, per = OmniCamera.from_config(cfg), Perception(cfg)
     cx, cy = cfg.camera.sim.room_center_m
     return cfg, cam, per, Pose(cx, cy, 90.0)

@@ -26,10 +26,13 @@ def test_defaults_are_the_papers_plus_progress_and_through(tmp_path):
     assert lim.partial_schedule == ((0.4, 6), (0.9, 6), (0.1, 6), (0.65, 6))
     fm_file = yaml.safe_load((Path(__file__).resolve().parents[2] / "models" / "fm.yaml").read_text())
     assert lim.w_max == fm_file["tactile"]["w"]            # forward.tactile_w: null -> the FM file's
-    # dead reckoning from models/fm.yaml: step 0.07667 m; left rotation dx 59.789 px = 59.789 / (1571 / 2 pi) rad
-    assert c.step_m == pytest.approx(0.0766730776113531)
-    assert c.turn_deg == pytest.approx(math.degrees(59.78876898481215 * 2 * math.pi / 1571))
-    assert 13.6 < c.turn_deg < 13.8
+    # dead reckoning from models/fm.yaml: its step, and its left rotation's dx in px of the 1571-px panorama
+    assert c.step_m == pytest.approx(fm_file["forward"]["step_m"])
+    assert c.turn_deg == pytest.approx(math.degrees(fm_file["rotation"]["left"][1] * 2 * math.pi / 1571))
+    # ... which is the default (lab) robot's true turn: 15 deg x sim.turn_fraction x (1 + the lab's turn bias)
+    from robot.sim.profiles import LAB_MOTION
+    cfg = load_config()
+    assert c.turn_deg == pytest.approx(15 * cfg.sim.turn_fraction * (1 + LAB_MOTION.turn_bias), abs=0.15)
 
 
 def test_the_papers_criterion_as_printed_stays_available_by_name():

@@ -1,7 +1,8 @@
 """The default rules on rendered worlds: the perceived mouth and the restarts aimed at openings.
 
 Two arrangements drawn by tools.gen_arrangements (wide profile seed 101, paper profile seed 101;
-tuning seeds of docs/method.md), rendered, perceived and run with the committed models.
+tuning seeds of docs/method.md), rendered by the clean camera, perceived and run with its committed models
+(models/clean/): the step counts below are the clean robot's.
 """
 from dataclasses import replace
 
@@ -10,7 +11,7 @@ import pytest
 
 from pta.moves import format_moves
 from pta.simulate import approach_of
-from robot.config import load_config
+from tests.helpers.clean import clean_config
 
 # wide, seed 101, dead_end-05: placed 0.79 m before the mouth, turned 12.9 deg right.  The first trial drives in
 # 0.4 m, turns right and leaves in front of the right mouth obstacle: 0.4 m from the start, never into the mouth.
@@ -77,7 +78,7 @@ def default():
     from robot.perception import Perception
     from robot.simulation import simulation_from_config
 
-    cfg = load_config()
+    cfg = clean_config()
     return cfg, simulation_from_config(cfg), Perception(cfg)
 
 

@@ -16,11 +16,11 @@ import numpy as np
 import pytest
 
 from robot.camera import SimCameraSource
-from robot.config import Config
 from robot.sim.omnicam import OmniCamera
 from robot.sim.room import LABEL_CUPBOARD, LABEL_DOOR
+from tests.helpers.clean import CLEAN_YAML, clean_config
 
-CFG = Config()
+CFG = clean_config()
 SIM, CAL, PER = CFG.camera.sim, CFG.camera.calibration, CFG.perception
 XI, F, H = SIM.xi, SIM.f_px, SIM.viewpoint_m
 R_OB, H_OB = 0.20, 0.30
@@ -336,7 +336,8 @@ def test_render_command_writes_the_frame_of_the_pose_and_seed(tmp_path, capsys):
     world.write_text("name: t\nrobot: {x: 0.0, y: 0.0, theta_deg: 90.0}\n"
                      "obstacles:\n  - {x: 0.3, y: 1.2, color: green}\n  - {x: -0.6, y: 0.9, color: red}\n")
     out = tmp_path / "f.png"
-    assert main(["render", "--world", str(world), "--pose", "0.1,0.2,80", "--seed", "3", "-o", str(out)]) == 0
+    assert main(["render", "--config", str(CLEAN_YAML), "--world", str(world), "--pose", "0.1,0.2,80", "--seed",
+                 "3", "-o", str(out)]) == 0
     want = OmniCamera(SIM, CAL).render([NS(x=0.3, y=1.2, color="green"), NS(x=-0.6, y=0.9, color="red")],
                                        NS(x=0.1, y=0.2, theta_deg=80.0), np.random.default_rng(3))
     assert np.array_equal(cv2.imread(str(out)), want)

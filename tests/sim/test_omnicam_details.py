@@ -7,11 +7,11 @@ from types import SimpleNamespace as NS
 import cv2
 import numpy as np
 
-from robot.config import Config
 from robot.sim.omnicam import OmniCamera
 from robot.sim.room import LABEL_CAP, LABEL_OUTSIDE, LABEL_SIDE
+from tests.helpers.clean import clean_config
 
-CFG = Config()
+CFG = clean_config()
 SIM, CAL = CFG.camera.sim, CFG.camera.calibration
 
 

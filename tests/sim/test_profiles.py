@@ -14,14 +14,15 @@ import numpy as np
 import pytest
 
 from pta.mirror import find_mirror
-from robot.config import Config, with_overrides
+from robot.config import with_overrides
 from robot.sim.arrangement import Arrangement, Pose
 from robot.sim.omnicam import OmniCamera
 from robot.sim.profiles import LAB_CAMERA, LAB_MOTION, camera_effects
 from robot.sim.room import LABEL_CAP, LABEL_CHASSIS, LABEL_FLOOR, LABEL_SIDE
 from robot.sim.world import World
+from tests.helpers.clean import clean_config
 
-CFG = Config()
+CFG = clean_config()
 CAL, SIM = CFG.camera.calibration, CFG.camera.sim
 QUIET = {"noise_sd": 0.0, "blur_sigma": 0.0, "light_jitter": 0.0}
 POSE = NS(x=0.0, y=1.5, theta_deg=0.0)

@@ -5,12 +5,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from robot.config import Config
 from robot.sim.body import Body, FreeBody
 from robot.sim.arrangement import Arrangement, Obstacle, Pose
 from robot.sim.world import World
+from tests.helpers.clean import clean_config
 
-CFG = Config()
+CFG = clean_config()
 
 
 def empty(robot=(0.0, 0.0, 90.0)):

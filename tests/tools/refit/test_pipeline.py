@@ -12,10 +12,12 @@ from pathlib import Path
 
 import pytest
 
-from robot.config import load_config, with_overrides
+from robot.config import with_overrides
+from tests.helpers.clean import clean_config
 
 ROOT = Path(__file__).resolve().parents[3]
-FF = 0.77                  # sim.forward_fraction of the configured (unchanged) robot
+FF = 0.77                  # sim.forward_fraction of the unchanged robot: the clean one, whose executed step is
+                           # 0.1 m x FF (the lab's wheels slip and lose 3 %), with its models (models/clean/)
 LONGER = 1.15              # the changed robot's step: 15 % longer
 SET_UPS, CYCLES = 5, 6
 MODEL_FILES = ("fm.yaml", "correction.yaml", "im.npz", "im.yaml")
@@ -28,7 +30,7 @@ def _cfg(forward_fraction=FF, models: Path | None = None):
     if models is not None:
         over |= {"forward": {"model": str(models / "fm.yaml")}, "correction": {"model": str(models / "correction.yaml")},
                  "im": {"model": str(models / "im.npz")}}
-    return with_overrides(load_config(None), over)
+    return with_overrides(clean_config(), over)
 
 
 def _quiet(cfg, sources, out, **kw):
@@ -161,7 +163,7 @@ def test_a_worse_model_is_not_installed(recordings, tmp_path):
     models = tmp_path / "models"
     models.mkdir()
     for n in MODEL_FILES:
-        shutil.copyfile(ROOT / "models" / n, models / n)
+        shutil.copyfile(ROOT / "models" / "clean" / n, models / n)
     cfg = _cfg(models=models)
     before = _bytes(models)
     rec = _quiet(cfg, [recordings["same"]], tmp_path / "out", fit_fm_fn=worse)
