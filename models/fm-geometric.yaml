@@ -4,32 +4,32 @@ kind: geometric
 pan_w: 1571
 forward:
   radius_m: 0.2
-  step_m: 0.07325895676579768
-  w_offset: -0.8618016837262674
-  y_of_w: [89.10160315414429, 0.21716657095904338, 0.0002760112649415891]
+  step_m: 0.07325023436586121
+  w_offset: -0.8061036103248309
+  y_of_w: [88.67800413589332, 0.22907381540255106, 0.00021599991873641478]
 rotation:
-  left: [0.004024144869215292, 60.95774647887324, -0.011267605633802818]
-  right: [0.0, -61.047955974842765, 0.025943396226415096]
+  left: [0.0028328611898017, 60.93140428976123, -0.014973694860380412]
+  right: [-0.005108055009823182, -61.03516699410609, -0.0137524557956778]
 correction_step: false
 fit:
-  n_forward: 4682
-  n_left: 2485
-  n_right: 2544
-  r2_dw: 0.8947268484909093
-  rms_dw: 1.303734191613324
-  r2_dx: 0.9842141488308567
-  rms_dx: 1.1409506413008752
-  r2_dy: 0.6184575974575157
-  rms_dy: 0.7435945837543961
-  r2_y_of_w: 0.8378294533940062
-  rms_y_of_w: 5.269792989133292
-  n_segments: 9979
-  left_sd: [1.3031396475692567, 3.851653771141573, 1.0488442440642607]
-  right_sd: [1.3204963808446804, 3.717106753163534, 1.2451616638505691]
-  rms_dw_dx: 1.2250492251878136
+  n_forward: 4683
+  n_left: 2471
+  n_right: 2545
+  r2_dw: 0.9107467625354211
+  rms_dw: 1.189062016027793
+  r2_dx: 0.9881598560438629
+  rms_dx: 0.9909870389505502
+  r2_dy: 0.6742152677401293
+  rms_dy: 0.6936371513849996
+  r2_y_of_w: 0.8548195374483616
+  rms_y_of_w: 4.937170599475005
+  n_segments: 9971
+  left_sd: [1.221515629458587, 3.750414682433427, 0.9777877004995076]
+  right_sd: [1.2625688092723044, 3.7384584698057846, 1.1179054692291388]
+  rms_dw_dx: 1.0945144561238236
   fifty_step_mae_px:
-    without_correction: {x: 13.7692, y: 2.3349, w: 2.6502, n: 120}
-    with_correction: {x: 26.2035, y: 4.5993, w: 16.6362, n: 120}
+    without_correction: {x: 14.0128, y: 1.9755, w: 2.3711, n: 118}
+    with_correction: {x: 25.4313, y: 4.4186, w: 15.7184, n: 118}
   range_test:
     without_correction:
       2 m: {steps: 21, steps_real: 20, monotone: true, first_bad_step: null}
@@ -47,9 +47,9 @@ provenance:
     steps_min: 45, steps_max: 65, p_forward: 0.5, near_w: 185.0, ahead_px: 392.75, empty_steps: 3, step_mm: 100,
     turn_deg: 15, segments: 'raw (w, h, x, y), no correction (paper Sect. 2.2.2)'}
   sequences: 120
-  date: '2026-12-25T02:53:19+00:00'
-  n_examples: 9711
+  date: '2026-12-25T04:24:24+00:00'
+  n_examples: 9699
   model: geometric
-tactile: {w: 185.2466, clearance_m: 0.35, radius_m: 0.2, distance_m: 0.55, w_offset: -0.8618016837262674,
+tactile: {w: 185.3023, clearance_m: 0.35, radius_m: 0.2, distance_m: 0.55, w_offset: -0.8061036103248309,
   pan_w: 1571, rule: 'w = w_offset + 2K asin(R / d), d = clearance_m + radius_m, K = pan_w / 2 pi (pta.geometry.width_at)',
   paper: '215 px: its camera at its 0.30 m bumper ring (Sect. 3.2.3); config forward.tactile_w: 215'}
