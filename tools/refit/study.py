@@ -249,65 +249,91 @@ def make_sets(work: Path, seed: int) -> None:
                  "--out", d], work / f"gen-{prof}{s}.log")
 
 
-def record(work: Path, config: Path, seed: int, time_scale: float) -> list[Path]:
+def record(work: Path, config: Path, seed: int, time_scale: float, sub: str = "rec", n: int | None = None) -> list[Path]:
+    """The supervisor through the first ``n`` (default all) arrangements of :func:`plan` with recording on,
+    ``python -m robot run --record``, one data folder each under work/``sub``."""
     import yaml
 
-    rec_cfg = work / "cfg" / "record.yaml"
+    rec_cfg = work / "cfg" / f"{sub}.yaml"
     data = yaml.safe_load(Path(config).read_text(encoding="utf-8")) or {}
     data.setdefault("supervisor", {})["sim_time_scale"] = float(time_scale)
     rec_cfg.parent.mkdir(parents=True, exist_ok=True)
     rec_cfg.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
     dirs = []
-    for i, (set_name, stem) in enumerate(plan(seed)):
-        d = work / "rec" / f"{i:02d}-{set_name}-{stem}"
+    for i, (set_name, stem) in enumerate(plan(seed)[:n]):
+        d = work / sub / f"{i:02d}-{set_name}-{stem}"
         if not (d / "summary.json").is_file():
             text = _py(["-m", "robot", "run", "--config", rec_cfg, "--world",
                         work / "sets" / set_name / "experiment" / f"{stem}.yaml", "--out", d, "--record",
-                        "--seed", i, "--json"], work / "rec" / f"{d.name}.log")
+                        "--seed", i, "--json"], work / sub / f"{d.name}.log")
             (d / "summary.json").write_text(text.strip().splitlines()[-1] + "\n")
         dirs.append(d)
     return dirs
 
 
-def refit_part(work: Path, config: Path, dirs: list[Path], part: int) -> tuple[Path, dict]:
+def refit_part(work: Path, config: Path, dirs: list[Path], part: int, name: str | None = None) -> tuple[Path, dict]:
     """``python -m robot refit --install`` from the first 1/part of the recordings, into a copy of the
-    config's model set (work/installed-<part>); returns (the refit's output folder, its record)."""
+    config's model set (work/installed-<name>); returns (the refit's output folder, its record)."""
     import yaml
 
     from robot.config import load_config
     from robot.modelfiles.installed import model_targets
 
-    out, inst = work / f"refit-{part}", work / f"installed-{part}"
+    name = name or str(part)
+    out, inst = work / f"refit-{name}", work / f"installed-{name}"
     if not (out / "refit.yaml").is_file():
         inst.mkdir(parents=True, exist_ok=True)
-        for name, p in model_targets(load_config(config)).items():
-            shutil.copyfile(p, inst / name)
-        icfg = model_config(config, inst, work / "cfg" / f"installed-{part}.yaml")
+        for fname, p in model_targets(load_config(config)).items():
+            shutil.copyfile(p, inst / fname)
+        icfg = model_config(config, inst, work / "cfg" / f"installed-{name}.yaml")
         first = dirs[:max(1, round(len(dirs) / part))]
         _py(["-m", "robot", "refit", "--from", *first, "--config", icfg, "--out", out, "--install",
-             "--no-progress"], work / f"refit-{part}.log")
+             "--no-progress"], work / f"refit-{name}.log")
     return out, yaml.safe_load((out / "refit.yaml").read_text(encoding="utf-8"))
 
 
+def unchanged(work: Path, config: Path, seed: int, time_scale: float, n: int) -> dict:
+    """The never-worse check on the robot the models were made for: the supervisor's recordings of the first
+    ``n`` arrangements of the plan on ``config``'s robot, a refit with --install into a copy; the verdicts."""
+    dirs = record(work, config, seed, time_scale, "rec-unchanged", n)
+    out, rec = refit_part(work, config, dirs, 1, "unchanged")
+    hours, size = robot_hours(dirs, time_scale)
+    installed = all((out / f).read_bytes() == (work / "installed-unchanged" / f).read_bytes()
+                    for f in ("fm.yaml", "correction.yaml", "im.npz"))
+    return {"hours": hours, "bytes": size, "runs": len(dirs), "decision": rec["decision"], "scores": rec["scores"],
+            "counts": rec["counts"], "installed": installed}
+
+
 def fresh(work: Path, config: Path, collect_seed: int) -> Path:
-    from robot.config import load_config, project_path
+    """The upper bound, ``make models`` on the changed robot into work/models-fresh: the FM part
+    (tools.fm.make_models: collect-fm, fit, choose; the correction) with a config naming that folder (seeded
+    with the config's set: make models reads the correction file named before it writes), then collect-im
+    with the new FM and train_im on every set-up (im.test_fraction 0, as make models' --train-all; its
+    extra held-out IM collection is not made)."""
+    import yaml
+
+    from robot.config import load_config
+    from robot.modelfiles.installed import model_targets
 
     out = work / "models-fresh"
-    cfg = load_config(config)
-    if not (out / "fm.yaml").is_file() or "make_models" not in (out / "fm.yaml").read_text():
-        out.mkdir(parents=True, exist_ok=True)
-        for name, p in (("fm.yaml", cfg.forward.model), ("correction.yaml", cfg.correction.model),
-                        ("im.npz", cfg.im.model)):     # make_models reads the config's models before it writes
-            shutil.copyfile(project_path(p), out / name)
-        shutil.copyfile(project_path(cfg.im.model).with_suffix(".yaml"), out / "im.yaml")
-        _py(["-m", "tools.make_models", "--config", config, "--seed", collect_seed, "--out", work / "fresh-fm",
-             "--out-models", out, "--no-plots"], work / "make_models.log")
     fcfg = model_config(config, out, work / "cfg" / "fresh.yaml")
-    if "tools.im.train_im" not in (out / "im.yaml").read_text():
+    if not (work / "make_models.done").is_file():
+        out.mkdir(parents=True, exist_ok=True)
+        for name, p in model_targets(load_config(config)).items():
+            shutil.copyfile(p, out / name)
+        _py(["-m", "tools.fm.make_models", "--config", fcfg, "--seed", collect_seed, "--out", work / "fresh-fm",
+             "--out-models", out], work / "make_models.log")
+        (work / "make_models.done").write_text("")
+    if not (work / "train_im.done").is_file():
         _py(["-m", "robot", "collect-im", "--config", fcfg, "--out", work / "fresh-im", "--seed", collect_seed,
              "--no-progress"], work / "collect-im.log")
-        _py(["-m", "tools.im.train_im", work / "fresh-im", "--out", out / "im.npz", "--config", fcfg,
-             "--seed", collect_seed], work / "train-im.log")
+        tcfg = work / "cfg" / "fresh-train-all.yaml"
+        data = yaml.safe_load(fcfg.read_text(encoding="utf-8"))
+        data.setdefault("im", {})["test_fraction"] = 0.0
+        tcfg.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+        _py(["-m", "tools.im.train_im", work / "fresh-im", "--out", out / "im.npz", "--config", tcfg,
+             "--seed", collect_seed, "--no-progress"], work / "train-im.log")
+        (work / "train_im.done").write_text("")
     return out
 
 
@@ -486,6 +512,12 @@ def main(argv: list[str] | None = None) -> int:
     h = sub.add_parser("hours", help="the robot's own time and the size of recordings")
     h.add_argument("dirs", nargs="+")
     h.add_argument("--time-scale", type=float, default=10.0)
+    u = sub.add_parser("unchanged", help="never worse: a refit from recordings of the robot the models were made for")
+    u.add_argument("--work", required=True)
+    u.add_argument("--config", default="data/config-lab.yaml")
+    u.add_argument("--seed", type=int, default=661)
+    u.add_argument("--runs", type=int, default=8, help="arrangements of the plan recorded")
+    u.add_argument("--time-scale", type=float, default=10.0)
     p = sub.add_parser("plot", help="the figures against the hours of recording")
     p.add_argument("--work", required=True)
     p.add_argument("--out", default="docs/refit-study.png")
@@ -500,6 +532,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.cmd == "hours":
         hours, size = robot_hours(args.dirs, args.time_scale)
         print(f"{hours:.3f} h of the robot's own time, {size / 1e6:.1f} MB")
+        return 0
+    if args.cmd == "unchanged":
+        work = Path(args.work).resolve()
+        make_sets(work, args.seed)
+        r = unchanged(work, Path(args.config), args.seed, args.time_scale, args.runs)
+        (work / "unchanged.json").write_text(json.dumps(r, indent=1))
+        print(f"{r['runs']} runs, {r['hours']:.3f} h, {r['bytes'] / 1e6:.1f} MB; installed: {r['installed']}; "
+              f"{r['decision']['why']}")
+        for k, v in r["scores"].items():
+            print(f"  {k}: current {v.get('current')}, new {v.get('new')}, interval {v.get('interval')}: {v['verdict']}")
         return 0
     if args.cmd == "plot":
         print(f"wrote {plot(json.loads((Path(args.work) / 'study.json').read_text()), Path(args.out))}")
