@@ -171,7 +171,7 @@ def fifty_step(cfg, dataset: Path) -> dict:
     from tools.fm.evaluation import PAPER_50, fifty_step_error, fifty_step_pairs
 
     ds = load_dataset(dataset)
-    s0, mv, se = fifty_step_pairs(ds.sequences())
+    s0, mv, se = fifty_step_pairs([seq for _, seq in ds.sequences])
     e = fifty_step_error(forward_model_from_config(cfg), s0, mv, se)
     e["relative"] = sum(e[k] / PAPER_50[False][k] for k in ("x", "y", "w"))
     return e
@@ -259,6 +259,7 @@ def record(work: Path, config: Path, seed: int, time_scale: float, sub: str = "r
     data.setdefault("supervisor", {})["sim_time_scale"] = float(time_scale)
     rec_cfg.parent.mkdir(parents=True, exist_ok=True)
     rec_cfg.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    (work / sub).mkdir(parents=True, exist_ok=True)
     dirs = []
     for i, (set_name, stem) in enumerate(plan(seed)[:n]):
         d = work / sub / f"{i:02d}-{set_name}-{stem}"
@@ -382,9 +383,9 @@ def table(study: dict) -> str:
 
 def plot(study: dict, out: Path, width: int = 1200, height: int = 420) -> Path:
     """Each figure against the hours of recording (OpenCV; matplotlib is not a dependency): three panels,
-    the FM's relative 50-step error, the experiment's corridor share and the supervisor's drive-through
-    share, the refits as points joined by a line from the shipped models (0 h), the fresh collection a
-    dashed level."""
+    the FM's relative 50-step error, the experiment's corridor and dead-end shares and the supervisor's
+    (both measuring sets pooled), the refits as points joined by a line from the shipped models (0 h),
+    the fresh collection a dashed level, the goals red lines."""
     import cv2
 
     seed = study["seed"]
@@ -395,27 +396,34 @@ def plot(study: dict, out: Path, width: int = 1200, height: int = 420) -> Path:
     def fm(m):
         return (m.get("fm") or {}).get("relative")
 
-    def exp(s):
-        return lambda m: (m.get(f"exp_{s}") or {}).get("corridor_pct")
-
-    def drive(s):
+    def exp(kind):                           # both measuring sets pooled (each holds 40 corridors, 20 dead ends)
         def f(m):
-            c = (m.get(f"drive_{s}") or {}).get("corridor")
-            return None if not c else 100.0 * c[0] / c[1]
+            v = [(m.get(f"exp_{s}") or {}).get(f"{kind}_pct") for s in sets]
+            return None if None in v else float(np.mean(v))
         return f
 
-    panels = [("FM 50-step error, x/35.5+y/4.75+w/17", [("", fm)], None),
-              ("experiment: corridors classified, %", [(s, exp(s)) for s in sets], 97.0),
-              ("supervisor: corridors driven through, %", [(s, drive(s)) for s in sets], 95.0)]
+    def drive(kind):
+        def f(m):
+            v = [(m.get(f"drive_{s}") or {}).get(kind) for s in sets]
+            return None if None in v else 100.0 * sum(a for a, _ in v) / sum(n for _, n in v)
+        return f
+
+    fresh_fm = fm(fresh_row["measure"]) if fresh_row else None
+    panels = [("FM 50-step error, x/35.5+y/4.75+w/17", [("", fm)],
+               [(1.2 * fresh_fm, "1.2 x fresh")] if fresh_fm else []),
+              ("experiment: classified right, %", [("corridors", exp("corridor")), ("dead ends", exp("dead_end"))],
+               [(97.0, "goal 97"), (100.0, "goal 100")]),
+              ("supervisor: driven through / turned away, %",
+               [("corridors", drive("corridor")), ("dead ends", drive("dead_end"))], [(95.0, "goal 95")])]
     img = np.full((height, width, 3), 255, np.uint8)
     colors = [(200, 90, 30), (40, 140, 40)]
     font = cv2.FONT_HERSHEY_SIMPLEX
     hmax = max([r["hours"] or 0.0 for r in refits] + [0.1]) * 1.1
     pw = width // len(panels)
-    for i, (title, series, goal) in enumerate(panels):
+    for i, (title, series, goals) in enumerate(panels):
         x0, x1, y0, y1 = i * pw + 60, (i + 1) * pw - 20, 40, height - 60
         vals = [f(r["measure"]) for _, f in series for r in refits + ([fresh_row] if fresh_row else [])]
-        vals = [v for v in vals if v is not None] + ([goal] if goal is not None else [])
+        vals = [v for v in vals if v is not None] + [g for g, _ in goals]
         if not vals:
             continue
         lo, hi = min(vals), max(vals)
@@ -431,9 +439,9 @@ def plot(study: dict, out: Path, width: int = 1200, height: int = 420) -> Path:
             cv2.putText(img, f"{t:.2f}", (sx(t) - 12, y1 + 15), font, 0.35, (0, 0, 0), 1, cv2.LINE_AA)
         cv2.putText(img, "hours of recording", (x0 + (x1 - x0) // 2 - 60, y1 + 35), font, 0.4, (0, 0, 0), 1,
                     cv2.LINE_AA)
-        if goal is not None:
-            cv2.line(img, (x0, sy(goal)), (x1, sy(goal)), (0, 0, 220), 1, cv2.LINE_AA)
-            cv2.putText(img, f"goal {goal:g}", (x1 - 70, sy(goal) - 4), font, 0.35, (0, 0, 220), 1, cv2.LINE_AA)
+        for g, text in goals:
+            cv2.line(img, (x0, sy(g)), (x1, sy(g)), (0, 0, 220), 1, cv2.LINE_AA)
+            cv2.putText(img, text, (x1 - 75, sy(g) - 4), font, 0.35, (0, 0, 220), 1, cv2.LINE_AA)
         for j, (label, f) in enumerate(series):
             c = colors[j % len(colors)]
             pts = [(sx(r["hours"] or 0.0), sy(v)) for r in refits if (v := f(r["measure"])) is not None]
