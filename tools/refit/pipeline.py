@@ -22,6 +22,8 @@ from robot.errors import BadInputError
 
 FORMAT = "pta-refit/1"
 HORIZONS = (1, 5)
+ASSOCIATION_ROUNDS = 8      # fits at most, the obstacles associated again with each (fit_reassociated)
+MAX_TURNS = 3               # transitions with more turns than this are not fitted on (None: all are; docs/method.md "Refit")
 
 
 @dataclass
@@ -153,6 +155,38 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
                   {"install": install_ok, "why": why})
 
 
+def fit_reassociated(loaded, cut_ns: int, current, colors: list, wy, fit_fm_fn, rounds: int = ASSOCIATION_ROUNDS,
+                     max_turns: int | None = MAX_TURNS):
+    """The FM fitted on the training transitions (before ``cut_ns``), their obstacles associated again with
+    each fit's FM and the FM fitted again, until a fit leaves the parameters as they were (at most
+    ``rounds`` fits; docs/method.md "Refit": the association is the current FM's prediction, and a
+    cycle of many turns that the current FM turns too far matches the wrong neighbours, which pulls the
+    fit back to the current turn).  Each fit starts from ``current``.  Returns (params, stats, training
+    chains, examples of the last fit); ValueError from the fitter."""
+    from pta.forward import ForwardModel
+    from tools.refit.recordings import chains_of, split_by_time, transitions
+
+    index = {c: i for i, c in enumerate(colors)}
+    train, _ = split_by_time(loaded.chains, cut_ns)          # load_recordings associated them with the current FM
+    seen = []
+    while True:
+        s0, mv, se, _ = transitions(train, 1)
+        if max_turns is not None:
+            keep = np.array([sum(m != 0 for m in moves) <= max_turns for moves in mv], bool)
+            s0, se, mv = s0[keep], se[keep], [m for m, k in zip(mv, keep) if k]
+        params, stats = fit_fm_fn(current, s0, mv, se, wy)
+        key = np.array([params.step_m, params.w_offset, params.left[1], params.right[1]], float)
+        done = len(seen) + 1 >= rounds or (len(seen) > 0 and bool(np.allclose(key, seen[-1], rtol=0.0, atol=1e-9)))
+        seen.append(key)
+        if done:
+            break
+        fm = ForwardModel(params)
+        chains = [c for src, rec in enumerate(loaded.recordings) for c in chains_of(rec, src, index, fm)[0]]
+        train, _ = split_by_time(chains, cut_ns)
+    stats = dict(stats) | {"association_rounds": len(seen)}
+    return params, stats, train, int(len(s0))
+
+
 def _fm_step(run: _Run, fit_fm_fn):
     """The FM refitted, its tactile threshold (read back from the FM file written, as every reader reads
     it), and the held-out FM scores."""
@@ -163,13 +197,13 @@ def _fm_step(run: _Run, fit_fm_fn):
     from tools.refit.recordings import transitions
 
     cur = run.cur
-    s0, mv, se, _ = transitions(run.train, 1)
     wy = np.concatenate([f[3][:, [0, 3]] for f in run.train_frames] + [np.empty((0, 2))])
     try:
-        params, fstats = fit_fm_fn(cur.params, s0, mv, se, wy)
+        params, fstats, run.train, n_examples = fit_reassociated(
+            run.loaded, run.cut, cur.params, list(run.cfg.perception.colors), wy, fit_fm_fn)
     except ValueError as err:
         raise BadInputError(f"nothing usable: {err}") from err
-    run.counts["fm_examples"] = int(len(s0))
+    run.counts["fm_examples"] = n_examples
     tactile = tactile_record(run.cfg, params.w_offset, params.pan_w)
     save_model(run.out / "fm.yaml", params, fstats, correction_step=cur.meta.get("correction_step"), tactile=tactile)
     new_tw = tactile_w_from_config(run.cfg, run.out / "fm.yaml")
