@@ -360,14 +360,16 @@ def _pct(share) -> str:
 def table(study: dict) -> str:
     seed = study["seed"]
     sets = (f"wide{seed}", f"paper{seed + 1}")
-    head = ["models", "recording, h", "FM 50-step x / y / w px", "x/35.5+y/4.75+w/17"]
+    head = ["models", "recording, h", "refit's decision", "FM 50-step x / y / w px", "x/35.5+y/4.75+w/17"]
     head += [f"experiment {s}: corridors / dead ends %, trials" for s in sets]
     head += [f"supervisor {s}: corridors / dead ends, collisions" for s in sets]
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for r in study["rows"]:
         m = r["measure"]
         fm = m.get("fm") or {}
+        dec = r.get("decision")
         cells = [r["name"], "-" if r["hours"] is None else f"{r['hours']:.2f}",
+                 "-" if not dec else ("installed" if dec["install"] else "not installed"),
                  f"{fm['x']:.1f} / {fm['y']:.2f} / {fm['w']:.2f}" if fm else "-",
                  f"{fm['relative']:.3f}" if fm else "-"]
         for s in sets:
