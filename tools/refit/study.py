@@ -4,6 +4,7 @@ own work (from the first quarter, half and all of them), and with models from a 
 
     python -m tools.refit.study check [--config data/config-changed.yaml]
     python -m tools.refit.study all --work DIR [--seed 661] [--config data/config-changed.yaml] [--jobs 2]
+    python -m tools.refit.study unchanged --work DIR [--config data/config-lab.yaml] [--runs 8]
     python -m tools.refit.study hours DATA...
     python -m tools.refit.study plot --work DIR [--out docs/refit-study.png]
 
@@ -25,7 +26,11 @@ skipped when its output is there (rerun to resume):
    errors of tools.fm.fm_eval, correction step as the FM file says), the experiment's default
    condition on both measuring sets (``tools.experiment --reps 10 --frames once``) and the
    supervisor's drive-through share (``tools.drive_share`` on :data:`DRIVE_ONLY`);
-7. ``study.json`` and ``study.md`` (the table) in ``--work``.
+7. ``study.json`` and ``study.txt`` (the table, Markdown) in ``--work``.
+
+``unchanged`` is the never-worse check on the robot the models were made for: the first ``--runs``
+arrangements of the plan recorded on ``--config``'s robot, a refit with --install into a copy, the
+verdicts (work/unchanged.json).
 
 The robot's own time of a recording (:func:`robot_hours`) is its wall-clock span with the motions
 put back to the robot's speed: the supervisor drives the simulated Pioneer ``time_scale`` times
@@ -495,7 +500,7 @@ def run_all(args) -> int:
         study["rows"].append({"name": "fresh collection", "kind": "fresh", "hours": None, "bytes": 0,
                               "measure": measure(fcfg, work, "fresh", args.seed, args.jobs)})
     (work / "study.json").write_text(json.dumps(study, indent=1))
-    (work / "study.md").write_text(table(study))
+    (work / "study.txt").write_text(table(study))
     print(table(study))
     return 0
 
