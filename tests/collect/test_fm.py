@@ -439,3 +439,42 @@ def test_a_missing_set_up_folder_names_where_it_came_from(tmp_path):
     with pytest.raises(BadInputError, match=r"/other: set-up folder not found \(--world-set\)$"):
         collect_fm(cfg, tmp_path / "ds", 1, progress=False, set_ups=tmp_path / "other")
     assert not (tmp_path / "ds").exists()                 # nothing written before the set-ups were checked
+
+
+def test_on_the_lab_camera_a_resumed_collection_records_what_an_uninterrupted_one_did(set_up_dir, tmp_path,
+                                                                                     monkeypatch):
+    """The lab camera's light drifts and its capture jitters by frame number, and perception follows the mirror
+    from frame to frame: a sequence recorded by a fresh process (a resume) must see the frames, and perceive
+    them, as the same sequence of an uninterrupted run did (its camera's frame number and the mirror tracker
+    start from its index).  The resume here: the first two files of an uninterrupted run copied, the third
+    recorded again by a new in-process collection."""
+    from robot.config import with_overrides
+
+    # the lab camera knocked further off its calibration, so that where the tracker has got to matters
+    lab = with_overrides(load_config(), {"camera": {"sim": {"effects": {"mirror_offset_px": 6.0, "seed": 3}}}})
+    assert lab.camera.sim.profile == "lab"
+    cfg = dataclasses.replace(lab, robot=dataclasses.replace(lab.robot, port="sim://collect-lab"),
+                              collect_fm=dataclasses.replace(lab.collect_fm, steps_min=9, steps_max=11))
+    whole, resumed = tmp_path / "whole", tmp_path / "resumed"
+    import robot.collect.stage as stage_mod
+
+    starts, place = [], stage_mod.SimStage.place
+
+    def place_and_note(self, *args, **kw):
+        place(self, *args, **kw)
+        starts.append(self.camera.omnicam.frame_index)
+
+    monkeypatch.setattr(stage_mod.SimStage, "place", place_and_note)
+    collect_fm(cfg, whole, 3, seed=SEED, progress=False, set_ups=set_up_dir)
+    # the light goes on drifting through the collection: sequence i starts at frame i x (steps_max + 1)
+    assert starts == [0, 12, 24]
+    resumed.mkdir()
+    for name in ("manifest.yaml", "seq-00000.npz", "seq-00001.npz"):
+        shutil.copy(whole / name, resumed / name)
+    summary = collect_fm(cfg, resumed, 3, seed=SEED, progress=False, set_ups=set_up_dir)
+    assert summary.collected == 1
+    a, b = load_dataset(whole), load_dataset(resumed)
+    (i, seq_a), (j, seq_b) = a.sequences[2], b.sequences[2]
+    assert i == j == 2
+    np.testing.assert_array_equal(seq_a.moves, seq_b.moves)
+    np.testing.assert_array_equal(seq_a.tracks, seq_b.tracks)
