@@ -45,7 +45,7 @@ class Perception:
         self.row0 = crop_row(p.horizon_row, p.denoise_ksize, p.morph_ksize)
         self._cal = cal
         self._unfold_about(cal.cx, cal.cy)
-        self.mirror = MirrorTrack(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px)
+        self.mirror = MirrorTrack.of(cal, p)
         self.params = SegmentParams(colors=dict(p.colors), saturation_min=p.saturation_min,
                                     value_min=p.value_min, morph_ksize=p.morph_ksize,
                                     horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area,
@@ -105,8 +105,8 @@ class Perception:
         """Forget the frames seen so far: the mirror tracker finds the mirror afresh in the next frame and the
         unfolding starts from camera.calibration's centre, as a new Perception's would.  Each collection
         sequence starts so, so that a resumed collection perceives what an uninterrupted one did."""
-        p, cal = self._cfg.perception, self._cal
-        self.mirror = MirrorTrack(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px)
+        cal = self._cal
+        self.mirror = MirrorTrack.of(cal, self._cfg.perception)
         if self.centre != (float(cal.cx), float(cal.cy)):
             self._unfold_about(cal.cx, cal.cy)
 
@@ -261,6 +261,11 @@ class MirrorTrack:
         self.r_out = float(cal.r_out)
         self.frames = 0
         self._warned_at = self.centre
+
+    @classmethod
+    def of(cls, cal, p) -> "MirrorTrack":
+        """A fresh tracker with camera.calibration ``cal`` and the config's ``perception`` section ``p``."""
+        return cls(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px)
 
     def _off(self, c) -> float:
         return float(np.hypot(c[0] - self.cal.cx, c[1] - self.cal.cy))
