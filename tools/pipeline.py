@@ -28,6 +28,29 @@ import subprocess
 import sys
 
 
+def _im_elsewhere(config: str | None, fm_args: list[str]) -> str | None:
+    """Why the IM step would not follow ``--out-models DIR`` (None when it would): the FM step writes into DIR,
+    but the IM step collects with the config's forward.model and correction.model and writes its im.model, so a
+    config that names other files would train the IM against the old FM and overwrite those models."""
+    out = next((a.split("=", 1)[1] for a in fm_args if a.startswith("--out-models=")), None)
+    if "--out-models" in fm_args and fm_args.index("--out-models") + 1 < len(fm_args):
+        out = fm_args[fm_args.index("--out-models") + 1]
+    if out is None:
+        return None
+    from pathlib import Path
+
+    from robot.config import load_config, project_path
+
+    cfg = load_config(config)
+    other = [f"{key}.model {getattr(cfg, key).model}" for key in ("forward", "correction", "im")
+             if project_path(getattr(cfg, key).model).parent != project_path(out)]
+    if not other:
+        return None
+    return (f"--out-models {out}: the IM step collects with and writes the config's models, and "
+            f"{config or 'config.yaml'} names {', '.join(other)}: give a config naming {Path(out)}/ for all three, "
+            f"or --skip-im")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m tools.make_models", description=__doc__.splitlines()[0],
                                  epilog="other options go to python -m tools.fm.make_models (see its --help)")
@@ -44,6 +67,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="write the paper's Fig. 5 (FM) and Fig. 6 (IM) PNGs into DIR (default docs)")
     ap.add_argument("--no-plots", action="store_true", help="draw no figures")
     args, fm_args = ap.parse_known_args(argv)
+    if not args.skip_im and (why := _im_elsewhere(args.config, fm_args)):
+        print(f"make_models: {why}", file=sys.stderr)
+        return 2
     common = ["--seed", str(args.seed)] + (["--config", args.config] if args.config else [])
     plots = [] if args.no_plots else ["--plots", args.plots]
     if not args.skip_fm:
