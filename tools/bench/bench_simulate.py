@@ -81,11 +81,13 @@ def _states(cfg) -> tuple[np.ndarray, ...]:
 
 
 _STATES_14: dict[int, tuple] = {}
+SEED_14, MIN_14 = 301, 8       # the 14-obstacle bench's first generator seed, and how many arrangements it runs
 
 
 def _states_14(cfg) -> tuple[np.ndarray, ...]:
-    """Perceived start states of 14 obstacles: the wide profile's arrangements of 14 (free colours,
-    seed 301, made in memory by tools.gen_arrangements), frame seed 0; at least 8 of them."""
+    """Perceived start states of 14 obstacles: the wide profile's arrangements of 14 (free colours, made in memory
+    by tools.gen_arrangements from seed 301 on, seed by seed, until there are at least :data:`MIN_14`), frame
+    seed 0."""
     if id(cfg) in _STATES_14:
         return _STATES_14[id(cfg)][1]
     from robot.perception import Perception
@@ -95,13 +97,16 @@ def _states_14(cfg) -> tuple[np.ndarray, ...]:
     perception = Perception(cfg)
     states = []
     with tempfile.TemporaryDirectory(prefix="pta-bench-") as tmp:
-        files, _ = generate_all(301, profile="wide", colors="free", sets=("experiment",))
-        for rel, text in sorted(files.items()):
-            if text.count("color:") != 14:
-                continue
-            path = Path(tmp) / Path(rel).name
-            path.write_text(text, encoding="utf-8")
-            states.append(perceive_start(path, cfg, np.random.default_rng(0), perception).s0)
+        seed = SEED_14
+        while len(states) < MIN_14:
+            files, _ = generate_all(seed, profile="wide", colors="free", sets=("experiment",))
+            for rel, text in sorted(files.items()):
+                if text.count("color:") != 14:
+                    continue
+                path = Path(tmp) / f"{seed}-{Path(rel).name}"
+                path.write_text(text, encoding="utf-8")
+                states.append(perceive_start(path, cfg, np.random.default_rng(0), perception).s0)
+            seed += 1
     _STATES_14[id(cfg)] = (cfg, tuple(states))
     return tuple(states)
 
@@ -191,7 +196,7 @@ def benchmarks(cfg) -> list:
     one = Bench(f"simulate one run {BEST}", _one_run(sim, cfg), n=300, warmup=5, budget_ms=2.0,
                 note=f"perceived states, {which}; target p90 <= 10 ms", setup=lambda: _states(cfg))
     one_14 = Bench(f"simulate one run {BEST}, 14 obstacles", _one_run(sim, cfg, _states_14), n=300, warmup=5,
-                   budget_ms=2.0, note=f"wide arrangements of 14 (seed 301), {which}; target p90 <= 10 ms",
+                   budget_ms=2.0, note=f"wide arrangements of 14 (seeds {SEED_14} on, at least {MIN_14}), {which}; target p90 <= 10 ms",
                    setup=lambda: _states_14(cfg))
     grid = Bench("simulate experiment 24 x 600, all cores", None, n=1, warmup=0, budget_ms=60000.0,
                  skip="" if trained is not None else "models/im.npz not found: run make models (needs the trained IM)")
