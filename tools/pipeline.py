@@ -28,13 +28,10 @@ import subprocess
 import sys
 
 
-def _im_elsewhere(config: str | None, fm_args: list[str]) -> str | None:
+def _im_elsewhere(config: str | None, out: str | None) -> str | None:
     """Why the IM step would not follow ``--out-models DIR`` (None when it would): the FM step writes into DIR,
     but the IM step collects with the config's forward.model and correction.model and writes its im.model, so a
     config that names other files would train the IM against the old FM and overwrite those models."""
-    out = next((a.split("=", 1)[1] for a in fm_args if a.startswith("--out-models=")), None)
-    if "--out-models" in fm_args and fm_args.index("--out-models") + 1 < len(fm_args):
-        out = fm_args[fm_args.index("--out-models") + 1]
     if out is None:
         return None
     from pathlib import Path
@@ -66,8 +63,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--plots", default="docs", metavar="DIR",
                     help="write the paper's Fig. 5 (FM) and Fig. 6 (IM) PNGs into DIR (default docs)")
     ap.add_argument("--no-plots", action="store_true", help="draw no figures")
+    ap.add_argument("--out-models", default=None, metavar="DIR",
+                    help="the FM step's folder for fm.yaml, its siblings and correction.yaml (default models); the "
+                         "config must name DIR's files for the IM step to follow")
     args, fm_args = ap.parse_known_args(argv)
-    if not args.skip_im and (why := _im_elsewhere(args.config, fm_args)):
+    if args.out_models is not None:
+        fm_args = ["--out-models", args.out_models, *fm_args]
+    if not args.skip_im and (why := _im_elsewhere(args.config, args.out_models)):
         print(f"make_models: {why}", file=sys.stderr)
         return 2
     common = ["--seed", str(args.seed)] + (["--config", args.config] if args.config else [])

@@ -59,6 +59,8 @@ def test_out_models_elsewhere_than_the_config_s_models_is_refused_before_anythin
     cfg.write_text(f"forward: {{model: {out}/fm.yaml}}\ncorrection: {{model: {out}/correction.yaml}}\n"
                    f"im: {{model: {out}/im.npz}}\n")
     assert pipeline.main(["--config", str(cfg), "--out-models", str(out), "--no-heldout"]) == 0 and len(calls) == 3
+    fm = calls[1]
+    assert fm[fm.index("--out-models") + 1] == str(out)          # the FM step writes where the check looked
     cfg.write_text(f"forward: {{model: {out}/fm.yaml}}\ncorrection: {{model: {out}/correction.yaml}}\n")
     assert pipeline.main(["--config", str(cfg), "--out-models", str(out), "--no-heldout"]) == 2 and len(calls) == 3
 

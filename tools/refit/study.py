@@ -40,7 +40,6 @@ kind) is counted ``time_scale`` times; perceiving and simulating count as they r
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
 import shutil
@@ -183,14 +182,12 @@ def fifty_step(cfg, dataset: Path) -> dict:
 
 
 def experiment_figures(runs_csv: Path) -> dict:
-    rows = [r for r in csv.DictReader(line for line in open(runs_csv, encoding="utf-8") if not line.startswith("#"))
-            if r["condition"] == CONDITION]
-    cor = [r for r in rows if r["truth"] == "corridor"]
-    dead = [r for r in rows if r["truth"] == "dead_end"]
-    ok = [int(r["trials"]) for r in cor if r["label"] == "corridor"]
-    return {"corridor_pct": 100.0 * len(ok) / max(len(cor), 1),
-            "dead_end_pct": 100.0 * sum(r["label"] == "dead_end" for r in dead) / max(len(dead), 1),
-            "trials": float(np.mean(ok)) if ok else math.nan, "runs": len(rows)}
+    """The default condition's figures of an experiment's runs.csv, as its tables count them."""
+    from tools.experiment.tables import aggregate, read_csv
+
+    a = aggregate(read_csv(runs_csv))[CONDITION]
+    return {"corridor_pct": a["corridor_pct"], "dead_end_pct": a["dead_end_pct"], "trials": a["trials"][0],
+            "runs": a["n"]}
 
 
 def drive_figures(text: str) -> dict:

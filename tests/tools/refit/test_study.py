@@ -105,10 +105,14 @@ def test_figures_read_from_the_tools_outputs(tmp_path):
             "dead_end: 4/4 = 100 % turned away from without a collision (4 at the entrance, 0 after entering)\n"
             "collisions: 1 of 24 run(s); 24 arrangement(s) in 300 s\n")
     assert drive_figures(text) == {"corridor": [19, 20], "dead_end": [4, 4], "collisions": 1}
-    rows = ["# Command: x", "arrangement,truth,condition,label,trials",
-            f"corridor-01,corridor,{CONDITION},corridor,1", f"corridor-02,corridor,{CONDITION},corridor,3",
-            f"corridor-03,corridor,{CONDITION},dead_end,13", "corridor-03,corridor,DET/NONE/FULL,corridor,1",
-            f"dead_end-01,dead_end,{CONDITION},dead_end,13", f"dead_end-02,dead_end,{CONDITION},corridor,2"]
+    rows = ["# Command: x", "arrangement,truth,condition,label,trials"] + [
+        f"{a},{t},{c},{lab},{n}" for a, t, c, lab, n in (
+            ("corridor-01", "corridor", CONDITION, "corridor", 1), ("corridor-02", "corridor", CONDITION, "corridor", 3),
+            ("corridor-03", "corridor", CONDITION, "dead_end", 13), ("corridor-03", "corridor", "DET/NONE/FULL", "corridor", 1),
+            ("dead_end-01", "dead_end", CONDITION, "dead_end", 13), ("dead_end-02", "dead_end", CONDITION, "corridor", 2))]
+    # the columns runs.csv has besides (tools.experiment.tables.write_csv), their values not read here
+    rows = [rows[0], rows[1] + ",repetition,seed,frame_seed,fm_invocations,im_invocations,n_obstacles,seconds"] + \
+        [r + ",0,0,0,100,50,12,0.01" for r in rows[2:]]
     (tmp_path / "runs.csv").write_text("\n".join(rows) + "\n")
     e = experiment_figures(tmp_path / "runs.csv")
     assert e["corridor_pct"] == pytest.approx(200 / 3) and e["dead_end_pct"] == 50.0
