@@ -65,6 +65,8 @@ camera:  # the camera
     r_out: 250.0  # outer radius of the mirror annulus (px)
     forward_deg: 0.0  # direction of the robot's forward in the raw image, clockwise from up
     left_on_right: true  # mirror orientation: the robot's left appears on the raw image's right
+    tilt_deg: 0.44  # the camera's tilt off vertical, degrees: python -m robot calibrate's on the default (lab) camera; the panorama is unfolded as an upright camera's, through camera.sim's projection (xi, f_px); 0 = upright
+    tilt_toward_deg: 7.0  # the image direction the camera leans towards, degrees clockwise from up (calibrate's)
   sim:  # the rendered camera
     xi: 0.86  # unified projection mirror parameter
     f_px: 142.0  # unified projection focal parameter (px)
@@ -132,6 +134,7 @@ perception:  # unfolding and segmentation
   shape_near_ratio: 0.6  # near: a segment whose top row is that of an obstacle too near the robot for another to stand in front of it (world.robot_radius_m + 1.5 world.obstacle_diameter_m) must be at least this fraction as wide as an obstacle whose top row is its own (a rug is not; pta/shape.py); 0: off
   split_bottom_width: true  # split: one obstacle's width is the larger of w-hat and the width its bottom row implies (pta/shape.py), so a tall obstacle is not cut by the width sign
   mirror_find: track  # the mirror centre the panorama is unfolded about: off = camera.calibration's; start = found in the first frame (robot calibrate's finder); track = found there, then the mirror's rim refitted every mirror_track_frames frames, smoothed
+  tilt_find: start  # the camera tilt the panorama is corrected for: off = camera.calibration's tilt_deg / tilt_toward_deg; start = found in the first frame from the chassis edge (robot calibrate's measure; calibration's where no edge is found)
   mirror_track_frames: 10  # mirror_find track: refit the mirror's rim every this many frames
   mirror_warn_px: 2.0  # mirror_find: warn (one line) when the centre found is this far from camera.calibration's, px
   mirror_max_px: 15.0  # mirror_find: a centre found farther than this from camera.calibration's is not used (a warning says so; run robot calibrate), px

@@ -10,6 +10,7 @@ camera:
   calibration:  # the clean camera's mirror is where it was built to be (camera.sim.mirror)
     cx: 360.0
     cy: 288.0
+    tilt_deg: 0.0  # and the camera upright
   sim:
     profile: clean
 correction:

@@ -160,6 +160,17 @@ class Tilt:
     n_dirs: int             # directions the edge was found in
 
 
+def chassis_edge(xi: float, f_px: float, viewpoint_m: float, chassis_r_m: float, chassis_z_m: float
+                 ) -> tuple[float, float]:
+    """(radius px, |dr/d delta| px per rad) of the chassis edge in the raw frame of an upright camera with the
+    unified projection (xi, f_px) at viewpoint_m, over a chassis disc of radius chassis_r_m at height
+    chassis_z_m: the edge's depression delta gives r = f cos(delta) / (xi + sin(delta))."""
+    dep = math.atan2(viewpoint_m - chassis_z_m, chassis_r_m)
+    r = f_px * math.cos(dep) / (xi + math.sin(dep))
+    slope = f_px * (1 + xi * math.sin(dep)) / (xi + math.sin(dep)) ** 2
+    return r, slope
+
+
 def chassis_tilt(raw: np.ndarray, cx: float, cy: float, r_expect: float, px_per_rad: float,
                  search_px: float = 12.0, n_angles: int = 360) -> Tilt | None:
     """The camera's tilt from the edge between the dark chassis and the floor around it.

@@ -9,6 +9,13 @@ row i samples the raw radius ``r = r_out - (i + 0.5) (r_out - r_in) / pan_h`` (o
 the top, row 0).  Column ``pan_w // 2`` (785) looks straight ahead; azimuth
 ``alpha = -2 pi (j - 785) / pan_w`` is positive to the robot's LEFT, so panorama x is
 positive to the robot's right (docs/design.md).
+
+A camera that leans off vertical (``camera.calibration.tilt_deg``, as ``robot calibrate`` measures it)
+is unfolded as if it stood upright: each panorama pixel is the ray an upright camera would see at
+that row and column, turned by the tilt into the leaning camera's frame and projected with the
+unified projection (xi, f_px) into the raw frame (docs/simulated-world.md Sect. 3).  Without that an
+obstacle's bottom row, and so its distance, is off by up to tilt x the projection's slope (about
+1.1 px at 2 m for 0.44 deg) in the direction the camera leans and the other way opposite.
 """
 from __future__ import annotations
 
@@ -18,7 +25,8 @@ import numpy as np
 
 def unfold_maps(cx: float, cy: float, r_in: float, r_out: float, forward_deg: float,
                 left_on_right: bool, pan_w: int = 1571, pan_h: int = 214,
-                nearest: bool = False) -> tuple[np.ndarray, np.ndarray]:
+                nearest: bool = False, tilt: tuple[float, float, float, float] | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
     """Raw sampling positions of every panorama pixel, in ``cv2.remap`` convention.
 
     Parameters
@@ -34,6 +42,10 @@ def unfold_maps(cx: float, cy: float, r_in: float, r_out: float, forward_deg: fl
         sampling point (``raw[floor(v), floor(u)]``, docs/simulated-world.md Sect. 4); False gives
         the continuous point for bilinear sampling (``(u - 0.5, v - 0.5)`` in remap's
         pixel-centre convention).
+    tilt : (tilt_deg, toward_deg, xi, f_px) or None: the camera leans tilt_deg off vertical towards
+        image direction toward_deg (clockwise from up, as :func:`pta.mirror.chassis_tilt` reports it),
+        and the mirror's unified projection is (xi, f_px); the maps then sample what an upright
+        camera would see.  None or a tilt of 0 gives the upright maps exactly.
 
     Returns
     -------
@@ -46,11 +58,33 @@ def unfold_maps(cx: float, cy: float, r_in: float, r_out: float, forward_deg: fl
     # direction in the raw image, clockwise from up: the robot's left is clockwise of
     # forward when it appears on the raw image's right
     theta = np.radians(forward_deg) + (alpha if left_on_right else -alpha)
-    u = cx + r[:, None] * np.sin(theta)[None, :]
-    v = cy - r[:, None] * np.cos(theta)[None, :]
+    if tilt is not None and tilt[0] > 0:
+        du, dv = _tilted(r, theta, *tilt)
+    else:
+        du, dv = r[:, None] * np.sin(theta)[None, :], -r[:, None] * np.cos(theta)[None, :]
+    u, v = cx + du, cy + dv
     if nearest:
         return np.floor(u).astype(np.float32), np.floor(v).astype(np.float32)
     return (u - 0.5).astype(np.float32), (v - 0.5).astype(np.float32)
+
+
+def _tilted(r: np.ndarray, theta: np.ndarray, tilt_deg: float, toward_deg: float, xi: float,
+            f_px: float) -> tuple[np.ndarray, np.ndarray]:
+    """(du, dv) from the mirror centre of the raw pixel a camera leaning tilt_deg towards image direction
+    toward_deg shows for the ray an upright one shows at radius r (pan_h,) and image direction theta
+    (pan_w,).  Rays in image axes (u right, v down, up): the upright ray at radius r has horizontal part
+    hz = lam m and vertical part dz = xi - lam (m = r / f_px; the renderer's equations); the lean turns it
+    about the horizontal axis across toward_deg so that rays towards toward_deg come out higher, and it
+    is projected back through r' = f_px hz' / (xi - dz')."""
+    m = r / f_px
+    lam = (xi + np.sqrt(1.0 + (1.0 - xi ** 2) * m ** 2)) / (1.0 + m ** 2)
+    hz, dz = (lam * m)[:, None], (xi - lam)[:, None]
+    ray = (hz * np.sin(theta)[None, :], -hz * np.cos(theta)[None, :], np.broadcast_to(dz, (len(r), len(theta))))
+    phi = np.radians(toward_deg)
+    rot, _ = cv2.Rodrigues(np.array([-np.cos(phi), -np.sin(phi), 0.0]) * np.radians(tilt_deg))
+    x, y, z = (rot[i, 0] * ray[0] + rot[i, 1] * ray[1] + rot[i, 2] * ray[2] for i in range(3))
+    scale = f_px / (xi - z)                   # r' / hz': the projected radius per unit of horizontal part
+    return x * scale, y * scale
 
 
 def denoise(raw: np.ndarray, ksize: int) -> np.ndarray:

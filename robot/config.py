@@ -135,6 +135,11 @@ class CalibrationConfig:
     forward_deg: float = _f(0.0, "direction of the robot's forward in the raw image, clockwise from up", lo=-360.0,
                             hi=360.0)
     left_on_right: bool = _f(True, "mirror orientation: the robot's left appears on the raw image's right")
+    tilt_deg: float = _f(0.44, "the camera's tilt off vertical, degrees: python -m robot calibrate's on the default "
+                               "(lab) camera; the panorama is unfolded as an upright camera's, through camera.sim's "
+                               "projection (xi, f_px); 0 = upright", lo=0.0, hi=10.0)
+    tilt_toward_deg: float = _f(7.0, "the image direction the camera leans towards, degrees clockwise from up "
+                                     "(calibrate's)", lo=-360.0, hi=360.0)
 
 
 @dataclass(frozen=True)
@@ -285,6 +290,10 @@ class PerceptionConfig:
                                    "start = found in the first frame (robot calibrate's finder); track = found "
                                    "there, then the mirror's rim refitted every mirror_track_frames frames, smoothed",
                           choices=("off", "start", "track"))
+    tilt_find: str = _f("start", "the camera tilt the panorama is corrected for: off = camera.calibration's "
+                                 "tilt_deg / tilt_toward_deg; start = found in the first frame from the chassis "
+                                 "edge (robot calibrate's measure; calibration's where no edge is found)",
+                        choices=("off", "start"))
     mirror_track_frames: int = _f(10, "mirror_find track: refit the mirror's rim every this many frames", lo=1,
                                   hi=100000)
     mirror_warn_px: float = _f(2.0, "mirror_find: warn (one line) when the centre found is this far from "

@@ -43,9 +43,10 @@ class Perception:
         self.denoise_ksize = p.denoise_ksize
         self.frame_shape = (cfg.camera.height, cfg.camera.width)
         self.row0 = crop_row(p.horizon_row, p.denoise_ksize, p.morph_ksize)
-        self._cal = cal
+        self._cal, self._cfg = cal, cfg
+        self.tilt = (float(cal.tilt_deg), float(cal.tilt_toward_deg))
         self._unfold_about(cal.cx, cal.cy)
-        self.mirror = MirrorTrack.of(cal, p)
+        self.mirror = MirrorTrack.of(cfg)
         self.params = SegmentParams(colors=dict(p.colors), saturation_min=p.saturation_min,
                                     value_min=p.value_min, morph_ksize=p.morph_ksize,
                                     horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area,
@@ -89,12 +90,16 @@ class Perception:
     def shape(self, value) -> None:
         self._shape, self._shape_on = value, value is not None
 
-    def _unfold_about(self, cx: float, cy: float) -> None:
-        """The unfolding maps about the mirror centre (cx, cy), camera.calibration's radii and orientation."""
+    def _unfold_about(self, cx: float, cy: float, tilt: tuple[float, float] | None = None) -> None:
+        """The unfolding maps about the mirror centre (cx, cy), camera.calibration's radii, orientation and tilt."""
         cal = self._cal
         self.centre = (float(cx), float(cy))
+        if tilt is not None:
+            self.tilt = (float(tilt[0]), float(tilt[1]))
+        sim = self._cfg.camera.sim
         self.maps = unfold_maps(cx, cy, cal.r_in, cal.r_out, cal.forward_deg, cal.left_on_right,
-                                self.pan_w, self.pan_h, nearest=self.nearest)
+                                self.pan_w, self.pan_h, nearest=self.nearest,
+                                tilt=(*self.tilt, sim.xi, sim.f_px))
         self._box_maps, self.box = crop_maps(self.maps, self.row0, self.frame_shape, margin=self.denoise_ksize)
         # nearest sampling reads whole pixels: the same maps in OpenCV's fixed-point form (exact for
         # integer-valued maps, as unfold_maps(nearest=True) gives) save cv2.remap its conversion
@@ -106,17 +111,19 @@ class Perception:
         unfolding starts from camera.calibration's centre, as a new Perception's would.  Each collection
         sequence starts so, so that a resumed collection perceives what an uninterrupted one did."""
         cal = self._cal
-        self.mirror = MirrorTrack.of(cal, self._cfg.perception)
-        if self.centre != (float(cal.cx), float(cal.cy)):
-            self._unfold_about(cal.cx, cal.cy)
+        self.mirror = MirrorTrack.of(self._cfg)
+        tilt = (float(cal.tilt_deg), float(cal.tilt_toward_deg))
+        if self.centre != (float(cal.cx), float(cal.cy)) or self.tilt != tilt:
+            self._unfold_about(cal.cx, cal.cy, tilt)
 
     def follow_mirror(self, raw: np.ndarray) -> None:
-        """Let the mirror tracker (``perception.mirror_find``) see this frame, and unfold about the centre it
-        holds once that is more than :data:`MIRROR_DEADBAND_PX` from the present maps' (:meth:`segments`
-        calls it: once per frame)."""
+        """Let the mirror tracker (``perception.mirror_find``, ``tilt_find``) see this frame, and unfold about the
+        centre it holds once that is more than :data:`MIRROR_DEADBAND_PX` from the present maps', and for the
+        tilt it holds (:meth:`segments` calls it: once per frame)."""
         c = self.mirror.observe(raw)
-        if c is not None and np.hypot(c[0] - self.centre[0], c[1] - self.centre[1]) > MIRROR_DEADBAND_PX:
-            self._unfold_about(*c)
+        moved = c is not None and np.hypot(c[0] - self.centre[0], c[1] - self.centre[1]) > MIRROR_DEADBAND_PX
+        if moved or self.mirror.tilt != self.tilt:
+            self._unfold_about(*(c if moved else self.centre), self.mirror.tilt)
 
     def expected_w(self, top: float, height: float) -> float:
         """One obstacle's width in columns for a box whose top row is ``top`` and that is ``height`` rows
@@ -239,6 +246,7 @@ class Perception:
 MIRROR_DEADBAND_PX = 0.25   # the maps move to the tracked centre only when it is this far from theirs
 MIRROR_GAIN = 0.25          # weight of a new rim fit in the tracked centre (exponential smoothing)
 MIRROR_RADIUS_PX = 3.0      # a rim fit whose radius is this far from the first frame's is not the rim
+TILT_DEADBAND_DEG = 0.1     # a tilt found under this is an upright camera (one frame's estimate scatters ~0.05 deg)
 
 
 class MirrorTrack:
@@ -252,9 +260,17 @@ class MirrorTrack:
     out).  A centre found farther than ``max_px`` from the calibration's is not used; one found farther
     than ``warn_px`` is used and said in one line (logging, once, and again only when it moves another
     ``warn_px``).  :meth:`observe` returns the centre to unfold about, or None for no change.
+
+    ``tilt`` (``perception.tilt_find``): ``off`` keeps camera.calibration's tilt; ``start`` measures it in
+    the first frame from the chassis edge about the centre found there (:func:`pta.mirror.chassis_tilt`,
+    ~11 ms once, as ``robot calibrate`` does; ``edge`` is the edge's radius and projection slope), a tilt
+    under :data:`TILT_DEADBAND_DEG` counting as upright.  :attr:`tilt` is (tilt_deg, toward_deg) to correct.
     """
 
-    def __init__(self, cal, mode: str = "track", every: int = 10, warn_px: float = 2.0, max_px: float = 15.0):
+    def __init__(self, cal, mode: str = "track", every: int = 10, warn_px: float = 2.0, max_px: float = 15.0,
+                 tilt: str = "off", edge: tuple[float, float] | None = None):
+        self.tilt_mode, self.edge = tilt, edge
+        self.tilt = (float(cal.tilt_deg), float(cal.tilt_toward_deg))
         self.cal, self.mode, self.every = cal, mode, max(int(every), 1)
         self.warn_px, self.max_px = float(warn_px), float(max_px)
         self.centre = (float(cal.cx), float(cal.cy))
@@ -263,9 +279,13 @@ class MirrorTrack:
         self._warned_at = self.centre
 
     @classmethod
-    def of(cls, cal, p) -> "MirrorTrack":
-        """A fresh tracker with camera.calibration ``cal`` and the config's ``perception`` section ``p``."""
-        return cls(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px)
+    def of(cls, cfg) -> "MirrorTrack":
+        """A fresh tracker with a config's camera.calibration, perception section and chassis edge (camera.sim)."""
+        from pta.mirror import chassis_edge
+
+        cal, p, sim = cfg.camera.calibration, cfg.perception, cfg.camera.sim
+        edge = chassis_edge(sim.xi, sim.f_px, sim.viewpoint_m, sim.chassis_r_m, sim.chassis_z_m)
+        return cls(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px, p.tilt_find, edge)
 
     def _off(self, c) -> float:
         return float(np.hypot(c[0] - self.cal.cx, c[1] - self.cal.cy))
@@ -278,15 +298,18 @@ class MirrorTrack:
     def observe(self, raw: np.ndarray):
         from pta.mirror import find_mirror, rim_circle
 
-        if self.mode == "off":
-            return None
         n, self.frames = self.frames, self.frames + 1
         if n == 0:
-            m = find_mirror(raw)
-            if m is None:
-                self._say(f"no mirror found in the first frame: unfolding about camera.calibration's centre "
-                          f"({self.cal.cx:.1f}, {self.cal.cy:.1f})")
+            m = find_mirror(raw) if self.mode != "off" else None
+            if self.mode == "off" or m is None:
+                if m is None and self.mode != "off":      # one line for the frame; the tilt stays calibration's
+                    self._say(f"no mirror found in the first frame: unfolding about camera.calibration's centre "
+                              f"({self.cal.cx:.1f}, {self.cal.cy:.1f})")
+                elif self.tilt_mode == "start":
+                    self._find_tilt(raw, None)
                 return None
+            if self.tilt_mode == "start":
+                self._find_tilt(raw, m)
             if abs(m.r_out - self.cal.r_out) > self.warn_px:
                 self._say(f"the mirror's outer radius in the frame is {m.r_out:.1f} px, camera.calibration.r_out "
                           f"says {self.cal.r_out:.1f}: run python -m robot calibrate")
@@ -313,6 +336,21 @@ class MirrorTrack:
                       f"camera.calibration's ({self.cal.cx:.1f}, {self.cal.cy:.1f}): unfolding about it "
                       f"(python -m robot calibrate prints the config lines)")
         return self.centre
+
+    def _find_tilt(self, raw: np.ndarray, m) -> None:
+        """:attr:`tilt` from the first frame's chassis edge about its mirror ``m`` (a pta.mirror.Mirror, or None:
+        camera.calibration's centre); camera.calibration's tilt, said in one line, where no edge is found."""
+        from pta.mirror import chassis_tilt
+
+        cx, cy = (m.cx, m.cy) if m is not None else self.centre
+        r_in, r_out = (m.r_in, m.r_out) if m is not None else (float(self.cal.r_in), self.r_out)
+        r_edge, slope = self.edge
+        t = chassis_tilt(raw, cx, cy, r_edge, slope) if r_in < r_edge < r_out else None
+        if t is None:
+            self._say(f"no chassis edge found near radius {r_edge:.0f} px in the first frame: correcting for "
+                      f"camera.calibration's tilt ({self.cal.tilt_deg:g} deg; perception.tilt_find)")
+            return
+        self.tilt = (t.tilt_deg, t.toward_phi_deg) if t.tilt_deg >= TILT_DEADBAND_DEG else (0.0, 0.0)
 
 
 def _whole(maps) -> bool:

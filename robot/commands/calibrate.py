@@ -5,7 +5,8 @@ The centre (cx, cy) and the radii of the mirror annulus come from each frame
 (:func:`pta.mirror.find_mirror`) and are averaged over the frames; the camera's tilt off vertical
 comes from the edge of the dark chassis around the mirror's centre (:func:`pta.mirror.chassis_tilt`;
 its expected radius and the projection's slope there from ``camera.sim``: xi, f_px, viewpoint_m,
-chassis_r_m, chassis_z_m).  The tilt is printed as a comment: no config key corrects it.
+chassis_r_m, chassis_z_m), and is printed as camera.calibration.tilt_deg and tilt_toward_deg, with which
+perception unfolds the panorama as an upright camera's (pta/unfold.py).
 forward_deg and left_on_right cannot be seen in one frame and are printed as configured (check
 them with `perceive --png`: an obstacle placed straight ahead must come out at x ~ 0, one on the
 robot's right at x > 0).
@@ -20,7 +21,7 @@ import sys
 
 import numpy as np
 
-from pta.mirror import chassis_tilt, find_mirror
+from pta.mirror import chassis_edge as edge_of, chassis_tilt, find_mirror
 from robot.errors import BadInputError
 from robot.camera import read_frame_file
 
@@ -33,12 +34,8 @@ def add_arguments(parser) -> None:
 
 def chassis_edge(sim) -> tuple[float, float]:
     """(radius px, |dr/d delta| px per rad) of the chassis edge under the configured projection
-    (docs/simulated-world.md Sects. 3 and 5)."""
-    dep = math.atan2(sim.viewpoint_m - sim.chassis_z_m, sim.chassis_r_m)
-    xi, f = sim.xi, sim.f_px
-    r = f * math.cos(dep) / (xi + math.sin(dep))
-    slope = f * (1 + xi * math.sin(dep)) / (xi + math.sin(dep)) ** 2
-    return r, slope
+    (docs/simulated-world.md Sects. 3 and 5; :func:`pta.mirror.chassis_edge`)."""
+    return edge_of(sim.xi, sim.f_px, sim.viewpoint_m, sim.chassis_r_m, sim.chassis_z_m)
 
 
 def measure(path: str, cfg):
@@ -99,4 +96,6 @@ def run(args, cfg) -> int:
     print(f"    r_out: {r_out:.1f}")
     print(f"    forward_deg: {cal.forward_deg}  # as configured: not visible in one frame")
     print(f"    left_on_right: {'true' if cal.left_on_right else 'false'}  # as configured")
+    print(f"    tilt_deg: {math.hypot(bx, by):.2f}")
+    print(f"    tilt_toward_deg: {phi % 360:.0f}")
     return 0

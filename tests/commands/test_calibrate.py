@@ -57,6 +57,12 @@ def test_calibrate_recovers_the_mirror_offset_radii_and_tilt(capsys, tmp_path, t
     if tilt > 0:      # the bearing the camera leans towards (robot frame, + = left)
         got = math.radians(float(m.group(2)))
         assert abs((got - cam.tilt_dir + math.pi) % (2 * math.pi) - math.pi) < math.radians(10)
+    # the config lines: the tilt and the image direction it leans to (forward_deg 0, left on the right:
+    # image direction = the robot-frame bearing)
+    assert number(out, "tilt_deg") == pytest.approx(tilt, abs=0.3)
+    if tilt > 0:
+        got = math.radians(number(out, "tilt_toward_deg"))
+        assert abs((got - cam.tilt_dir + math.pi) % (2 * math.pi) - math.pi) < math.radians(10)
 
 
 def test_a_dark_frame_and_a_frame_without_mirror_are_one_line_each_and_exit_2(capsys, tmp_path):

@@ -398,7 +398,8 @@ def test_an_obstacles_edge_cut_off_by_a_step_of_its_bottom_joins_it(i):
     bottom edge steps up there: the split cuts a sliver of 5-10 columns off.  Its top is level with the
     obstacle's and far below where its own foot says a rear obstacle's top is: the edge rule joins it back
     (one segment per obstacle, as wide as the obstacle within 12 %); off (split_rear_top_rows null), a piece
-    is left."""
+    is left.  The scenes were found with the lab camera's tilt left uncorrected (tilt_find off, the clean
+    calibration upright), which moves the bottom edges by a row or so; they are judged so."""
     from pta import geometry
 
     pose, obs = edge_scene(i)
@@ -406,7 +407,7 @@ def test_an_obstacles_edge_cut_off_by_a_step_of_its_bottom_joins_it(i):
     got = {}
     for name, perc in (("on", {}), ("off", {"split_rear_top_rows": None})):
         cfg = with_overrides(BASE, {"camera": {"sim": {"profile": "lab", "effects": {"distractors": 0, "seed": i}}},
-                                    "perception": perc})
+                                    "perception": {"tilt_find": "off", **perc}})
         cam, per = OmniCamera.from_config(cfg), Perception(cfg)
         segs = per.segments(cam.render(obs, pose, np.random.default_rng(i)))
         got[name] = (segs, *match(segs, truth, 1571))
