@@ -120,6 +120,7 @@ perception:  # unfolding and segmentation
   horizon_row: 85  # a segment's top row must be at or below this row (below the horizon)
   min_fill: 0.4  # minimum fill ratio, coloured pixels / bounding box (paper: 0.4)
   min_area: 150  # minimum segment area in px (paper: 150)
+  min_area_hidden: 60  # a smaller segment of at least this many px is kept when a nearer obstacle of another colour stands beside it, hiding the rest (pta/segment.py); 0 = off (the paper's filter)
   split_merged: true  # separate obstacles of one colour merged in one segment (pta/split.py), by steps of its bottom edge and by a width beyond what its rows allow (false: the paper's segments)
   split_step_rows: 3.0  # split: a jump of the bottom edge of at least this many rows between adjacent columns cuts a segment
   split_step_frac: 0.08  # split: ... and of at least this fraction of the segment's height

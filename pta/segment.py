@@ -5,7 +5,9 @@ ranges and its saturation and value reach the minimums; a light morphological op
 colour; connected components of each colour with the panorama closed horizontally (the
 left and right borders are neighbours, so a segment straddling the seam behind the robot
 is ONE segment); the paper's filters: below the horizon (top row >= horizon_row), fill
-ratio > min_fill, area >= min_area.
+ratio > min_fill, area >= min_area; a smaller component of at least min_area_hidden px is kept when it
+stands beside a nearer obstacle (:func:`_beside_nearer`): the sliver of a far obstacle the nearer one
+hides (off, 0, in the paper).
 
 A segment (one row of the structured array :data:`SEGMENT_DTYPE`), in docs/design.md's
 conventions, all in panorama px:
@@ -44,6 +46,8 @@ class SegmentParams:
     horizon_row : a segment's top row must be >= this row.
     min_fill : fill ratio (area / bbox) must exceed this.
     min_area : area must reach this, px.
+    min_area_hidden : a component of at least this many px, under min_area, is kept when a nearer obstacle
+        of another colour hides its one side (:func:`_beside_nearer`); 0 = off (the paper's filter).
     gap_cols : washed-out pixels (``washed`` of :func:`segment_labels`) fill gaps of fewer than this many
         columns in a row of colour k's mask; 0 = off.
     """
@@ -56,6 +60,7 @@ class SegmentParams:
     min_fill: float = 0.4
     min_area: int = 150
     gap_cols: int = 0
+    min_area_hidden: int = 0
 
 
 def hue_lut(colors: dict, margin: int = 0) -> tuple[np.ndarray, list[str]]:
@@ -293,8 +298,11 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
         comps[:, 1] += row0
         left, top, wid, hei, area = comps.T.astype(np.float64)
         keep = ((top >= params.horizon_row)                           # below the horizon
-                & (area / (wid * hei) > params.min_fill)              # fill ratio
-                & (area >= params.min_area))                          # minimum area
+                & (area / (wid * hei) > params.min_fill))             # fill ratio
+        small = keep & (area < params.min_area)                       # minimum area, unless a sliver beside
+        for i in np.flatnonzero(small):                               # a nearer obstacle that hides the rest
+            keep[i] = (0 < params.min_area_hidden <= area[i]
+                       and _beside_nearer(lab, k, int(top[i]) - row0, int(hei[i]), int(left[i]), int(wid[i])))
         for c in comps[keep]:
             lft, tp, wd, ht, ar = (int(v) for v in c)
             # the segment's columns: a slice, or gathered across the seam
@@ -336,6 +344,31 @@ def segment_labels(lab: np.ndarray, names: list[str], params: SegmentParams, row
             n_merged += int(kept > 0)
     out = np.array(rows, SEGMENT_DTYPE) if rows else np.zeros(0, SEGMENT_DTYPE)
     return np.sort(out, order="x")
+
+
+BESIDE_COLS = 3       # a nearer obstacle within this many columns of a sliver's side stands beside it (the blurred
+                      # boundary of two colours and the opening leave up to two columns unlabelled between them)
+BELOW_ROWS = 3        # ... and shows its colour within this many rows under the sliver's bottom
+
+
+def _beside_nearer(lab: np.ndarray, k: int, r0: int, ht: int, lft: int, wd: int) -> bool:
+    """Whether a component of colour k (rows r0.. of ``lab``, ``ht`` high; columns lft.. , ``wd`` wide, seam-aware)
+    has a nearer obstacle beside one of its sides: within :data:`BESIDE_COLS` columns, another colour in at least
+    half the component's rows, which goes on below the component's bottom (within :data:`BELOW_ROWS` rows).  A
+    nearer obstacle stands lower in the panorama; what it hides of a farther one leaves a narrow sliver beside it,
+    under the paper's minimum area, whose bottom is the farther obstacle's foot (issue 23, item 4)."""
+    pan_w = lab.shape[1]
+    bottom = r0 + ht
+    for side in (np.arange(lft - BESIDE_COLS, lft), np.arange(lft + wd, lft + wd + BESIDE_COLS)):
+        cols = side % pan_w
+        beside = lab[r0:bottom][:, cols]
+        other = (beside != 0) & (beside != k)
+        if 2 * int(other.any(axis=1).sum()) < ht:
+            continue
+        under = lab[bottom:bottom + BELOW_ROWS][:, cols]
+        if ((under != 0) & (under != k)).any():
+            return True
+    return False
 
 
 FEET_ROWS = 12        # rows below a segment where a nearer obstacle's side, past its grey cap, hides its feet

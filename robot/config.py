@@ -251,6 +251,9 @@ class PerceptionConfig:
                           hi=2048)
     min_fill: float = _f(0.4, "minimum fill ratio, coloured pixels / bounding box (paper: 0.4)", lo=0.0, hi=1.0)
     min_area: int = _f(150, "minimum segment area in px (paper: 150)", lo=1, hi=100000)
+    min_area_hidden: int = _f(60, "a smaller segment of at least this many px is kept when a nearer obstacle of "
+                                  "another colour stands beside it, hiding the rest (pta/segment.py); 0 = off "
+                                  "(the paper's filter)", lo=0, hi=100000)
     split_merged: bool = _f(True, "separate obstacles of one colour merged in one segment (pta/split.py), by steps "
                                   "of its bottom edge and by a width beyond what its rows allow (false: the paper's "
                                   "segments)")

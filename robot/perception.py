@@ -50,6 +50,7 @@ class Perception:
         self.params = SegmentParams(colors=dict(p.colors), saturation_min=p.saturation_min,
                                     value_min=p.value_min, morph_ksize=p.morph_ksize,
                                     horizon_row=p.horizon_row, min_fill=p.min_fill, min_area=p.min_area,
+                                    min_area_hidden=p.min_area_hidden,
                                     gap_cols=p.gap_fill_cols if p.saturation_gap_min > 0 else 0)
         self._lut, self._names = hue_lut(self.params.colors, p.hue_margin)
         self._sat_gap = p.saturation_gap_min if p.saturation_gap_min > 0 and p.gap_fill_cols > 0 else None
