@@ -360,13 +360,9 @@ def _beside_nearer(lab: np.ndarray, k: int, r0: int, ht: int, lft: int, wd: int)
     pan_w = lab.shape[1]
     bottom = r0 + ht
     for side in (np.arange(lft - BESIDE_COLS, lft), np.arange(lft + wd, lft + wd + BESIDE_COLS)):
-        cols = side % pan_w
-        beside = lab[r0:bottom][:, cols]
-        other = (beside != 0) & (beside != k)
-        if 2 * int(other.any(axis=1).sum()) < ht:
-            continue
-        under = lab[bottom:bottom + BELOW_ROWS][:, cols]
-        if ((under != 0) & (under != k)).any():
+        block = lab[r0:bottom + BELOW_ROWS][:, side % pan_w]          # its rows and BELOW_ROWS more, there
+        other = (block != 0) & (block != k)
+        if 2 * int(other[:ht].any(axis=1).sum()) >= ht and other[ht:].any():
             return True
     return False
 

@@ -46,6 +46,8 @@ def test_a_sliver_beside_an_obstacle_that_is_not_nearer_or_not_beside_is_dropped
     assert reds(painted(near_rows=(98, 112))) == []              # its neighbour ends where it does: not nearer
     assert reds(painted(near_rows=(98, 113))) == [(10, 12, 120)]  # one row lower
     assert reds(painted(near_cols=(313, 340))) == []             # three free columns between: not beside
+    assert reds(painted(near_rows=(107, 121))) == []             # beside it in 5 of its 12 rows only, ...
+    assert reds(painted(near_rows=(106, 121))) == [(10, 12, 120)]  # ... in 6, half
     pan = painted(near_cols=(312, 340), near=RED)                # its own colour: one obstacle's pieces, not a
     assert (10, 12, 120) not in reds(pan)                        # nearer one (split and shape rules' business)
 
