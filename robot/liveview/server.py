@@ -62,10 +62,12 @@ class LiveView(Watcher):
 
     @classmethod
     def from_config(cls, cfg, w_offset: float = 0.0, on_estop: Callable[[], None] | None = None,
-                    blob_mapping=None) -> "LiveView":
+                    blob_mapping=None, unfold: Callable | None = None) -> "LiveView":
         """From the whole Config: liveview section, world.obstacle_diameter_m, perception (pan_w, the
         unfolding of snapshots that carry no panorama) and the blob image of those that carry none
-        (``blob_mapping``: the IM's pta.blob.BlobMapping; default: the one ``im`` configures)."""
+        (``blob_mapping``: the IM's pta.blob.BlobMapping; default: the one ``im`` configures).
+        ``unfold``: the supervisor's own Perception.panorama, so that the page unfolds about the mirror
+        centre and for the tilt its perception found; default a Perception of cfg's (the calibration's)."""
         from pta.blob import draw
         from robot.modelfiles.im import blob_mapping_from_config
         from robot.perception import Perception
@@ -73,7 +75,7 @@ class LiveView(Watcher):
         if blob_mapping is None:
             blob_mapping = blob_mapping_from_config(cfg)
         return cls(cfg.liveview, cfg.world.obstacle_diameter_m / 2.0, cfg.perception.pan_w, w_offset, on_estop,
-                   unfold=Perception(cfg).panorama, blob_of=partial(draw, mapping=blob_mapping))
+                   unfold=unfold or Perception(cfg).panorama, blob_of=partial(draw, mapping=blob_mapping))
 
     # ----------------------------------------------------------------- Watcher
     def publish(self, snap) -> None:

@@ -30,7 +30,8 @@ class RunView:
     """The live view of one ``run``.
 
     cfg : the whole robot.config.Config (its ``liveview`` section says where and how long).
-    sup : the Supervisor; its ``e_stop`` is the page's e-stop (which needs liveview.token).
+    sup : the Supervisor; its ``e_stop`` is the page's e-stop (which needs liveview.token), its
+        ``perception`` unfolds the raw frames of snapshots that carry no panorama.
     The constructor binds (ConfigError naming liveview.token or liveview.port when it cannot).
     """
 
@@ -38,7 +39,8 @@ class RunView:
         from robot.liveview.server import LiveView
 
         self.keep_s = float(cfg.liveview.keep_serving_s)
-        self.view = LiveView.from_config(cfg, on_estop=sup.e_stop)
+        # the supervisor's perception unfolds the page's panoramas: its maps follow the mirror and the tilt
+        self.view = LiveView.from_config(cfg, on_estop=sup.e_stop, unfold=sup.perception.panorama)
         self.url = self.view.start()
         sup.watchers.append(_Feed(self.view))
         sup.machine.listeners.append(self.view.transition)

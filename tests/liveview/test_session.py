@@ -10,10 +10,14 @@ from robot.liveview.session import RunView
 
 
 class FakeSupervisor:
-    """What RunView needs of robot.supervisor.loop.Supervisor: watchers, the machine's listeners, e_stop;
-    ``shutdown`` closes the watchers as Supervisor._shutdown does."""
+    """What RunView needs of robot.supervisor.loop.Supervisor: watchers, the machine's listeners, e_stop, its
+    perception; ``shutdown`` closes the watchers as Supervisor._shutdown does."""
 
-    def __init__(self):
+    def __init__(self, perception=None):
+        from robot.config import load_config
+        from robot.perception import Perception
+
+        self.perception = perception or Perception(load_config())
         self.watchers = []
         self.machine = type("M", (), {"listeners": []})()
         self.estops = 0
@@ -72,3 +76,30 @@ def test_no_linger_by_default_and_stop_ends_it_early(cfg, lv_cfg):
     t0 = time.monotonic()
     live.serve_on()
     assert time.monotonic() - t0 < 5.0
+
+
+def test_the_page_unfolds_about_the_mirror_the_supervisors_perception_found(cfg, lv_cfg):
+    """A lab frame whose mirror is 6 px off camera.calibration: the supervisor's perception has found it in
+    its first frame and unfolds about it; the page's panoramas (of snapshots that carry a raw frame only)
+    must be that unfolding, not one about the calibration's centre."""
+    import numpy as np
+
+    from robot.config import with_overrides
+    from robot.perception import Perception
+    from robot.sim.arrangement import Obstacle, Pose
+    from robot.sim.omnicam import OmniCamera
+
+    lab = with_overrides(cfg, {"camera": {"sim": {"effects": {"mirror_offset_px": 9.0}}}})   # 6 px off the default
+    raw = OmniCamera.from_config(lab).render([Obstacle(0.0, 2.0, "red"), Obstacle(1.0, 0.5, "green")],
+                                             Pose(0.0, 0.0, 90.0), np.random.default_rng(0))
+    per = Perception(lab)
+    per.segments(raw)
+    assert np.hypot(per.centre[0] - cfg.camera.calibration.cx, per.centre[1] - cfg.camera.calibration.cy) > 4
+    live = RunView(dataclasses.replace(lab, liveview=dataclasses.replace(lv_cfg, keep_serving_s=0.0)),
+                   FakeSupervisor(per))
+    try:
+        shown = live.view.unfold(raw)
+        assert np.array_equal(shown, per.panorama(raw))
+        assert not np.array_equal(shown, Perception(lab).panorama(raw))
+    finally:
+        live.close()
