@@ -6,6 +6,13 @@ The output folder holds a whole model set -- fm.yaml, correction.yaml, im.npz, i
 that could not be refitted (too few examples of it) is the current one copied -- and
 ``refit.yaml``, the provenance (docs/design.md "Refit": the recordings' sha256, the counts, the
 held-out scores and the decision).
+
+The correction is a calibration of the camera, fitted apart from the FM and the IM (the IM reads the raw
+segments, the FM its own transitions): the refitted one enters the set only when its own held-out score is
+better beyond noise.  Otherwise the set holds the current one, the refitted one lies beside it as
+``correction-refitted.yaml``, and the correction's score does not take part in the set's decision (a
+correction that is only within noise rode in with a better FM before, and on the changed robot of
+docs/results.md it cost dead ends).
 """
 from __future__ import annotations
 
@@ -114,11 +121,16 @@ class _Run:
     examples: dict | None = None
 
 
+REFITTED_CORRECTION = "correction-refitted.yaml"   # a refitted correction not better than the current one
+
+
 def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: bool = True, warn=print,
-          correction_frames: int = 400, log=print, fit_fm_fn=None, examples: dict | None = None) -> dict:
+          correction_frames: int = 400, log=print, fit_fm_fn=None, examples: dict | None = None,
+          fit_correction_fn=None) -> dict:
     """Refit from the recordings ``sources`` into ``out_dir``; returns the provenance record (refit.yaml).
 
     fit_fm_fn : the FM fitter (default tools.refit.fitting.fit_fm; tests hand in a worse one).
+    fit_correction_fn : the correction fitter (default tools.refit.fitting.fit_correction), likewise.
     examples : if given, filled with each score's per-example values {name: (current, new, clusters)}
         (tools/refit/noise.py compares bootstrap rules on them).
     BadInputError when nothing usable is left (exit 2)."""
@@ -148,9 +160,15 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
                examples=examples)
     run.out.mkdir(parents=True, exist_ok=True)
     params, fstats, new_fm, new_tw, tactile = _fm_step(run, fit_fm_fn or fitting.fit_fm)
-    new_corr, corr_fit = _correction_step(run, correction_frames)
+    new_corr, corr_fit = _correction_step(run, correction_frames, fit_correction_fn or fitting.fit_correction)
     new_im, im_scores = _im_step(run, new_fm, new_tw)
-    install_ok, why = sc.decide(run.scores)
+    verdict = run.scores["correction"]["verdict"]
+    if corr_fit is not None and verdict != "better":   # a calibration of the camera: replaced only when shown better
+        run.notes["correction"] = (f"the current one kept: the refitted one's held-out score is {verdict}, and the "
+                                   f"camera's correction is replaced only when better beyond noise (it is "
+                                   f"{REFITTED_CORRECTION}, not part of the set)")
+    kept = corr_fit is None or verdict != "better"
+    install_ok, why = sc.decide({k: v for k, v in run.scores.items() if not (k == "correction" and kept)})
     return _write(run, params, fstats, new_tw, tactile, new_corr, corr_fit, new_im, im_scores, holdout,
                   {"install": install_ok, "why": why})
 
@@ -222,7 +240,7 @@ def _fm_step(run: _Run, fit_fm_fn):
     return params, fstats, new_fm, new_tw, tactile
 
 
-def _correction_step(run: _Run, n_frames: int):
+def _correction_step(run: _Run, n_frames: int, fit_correction_fn):
     """The correction refitted on the training frames' fully visible segments, and its held-out score."""
     from tools.refit import fitting
     from tools.refit import scores as sc
@@ -233,7 +251,7 @@ def _correction_step(run: _Run, n_frames: int):
     try:
         collected, _ = fitting.fully_visible(run.cfg, run.loaded.recordings, frames, cur.correction, run.progress)
         run.counts["correction_segments"] = int(len(collected.w))
-        new_corr, corr_fit = fitting.fit_correction(collected, cur.correction)
+        new_corr, corr_fit = fit_correction_fn(collected, cur.correction)
     except ValueError as err:
         run.notes["correction"] = f"not refitted: {err}"
     held = [(f[0], f[1]) for f in _evenly(run.held_frames, max(1, n_frames // 4))]
@@ -332,11 +350,14 @@ def _write(run: _Run, params, fstats, new_tw, tactile, new_corr, corr_fit, new_i
                       "(tools/refit/); provenance.recordings: the files and their sha256.",
                correction_step=cur.meta.get("correction_step"), tactile=tactile)
     if corr_fit is not None:
-        save_correction(out / "correction.yaml", new_corr, corr_fit,
+        kept = run.scores["correction"]["verdict"] != "better"
+        save_correction(out / (REFITTED_CORRECTION if kept else "correction.yaml"), new_corr, corr_fit,
                         base | {"data": "fully visible recorded segments (tools/refit/fitting.py)",
                                 "features": new_corr.features},
                         header="Correction (paper Sect. 2.2.2) refitted by python -m robot refit from the "
                                "supervisor's recordings.")
+        if kept:
+            shutil.copyfile(cur.paths["correction.yaml"], out / "correction.yaml")
     else:
         shutil.copyfile(cur.paths["correction.yaml"], out / "correction.yaml")
     if "im" not in run.notes:

@@ -25,7 +25,8 @@ computed each time.  A score is *better* when the 2.5 % quantile of the improvem
 *worse* when the 97.5 % quantile is below 0, else *within noise*; fewer than
 :data:`MIN_CLUSTERS` clusters: *unknown*.
 The new set is installed when at least one score is better and none is worse; an unknown score
-(too little held out for it) does not block, and does not count as better either.
+(too little held out for it) does not block, and does not count as better either.  The correction takes
+part only when it is better: otherwise the set keeps the current correction (tools/refit/pipeline.py).
 """
 from __future__ import annotations
 

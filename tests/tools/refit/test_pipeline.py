@@ -171,3 +171,28 @@ def test_a_worse_model_is_not_installed(recordings, tmp_path):
     assert rec["decision"]["install"] is False and "worse" in rec["decision"]["why"]
     assert maybe_install(cfg, tmp_path / "out", rec) is False
     assert _bytes(models) == before and sorted(p.name for p in models.iterdir()) == sorted(MODEL_FILES)
+
+
+def test_a_correction_not_better_stays_the_current_one_and_does_not_hold_back_a_better_fm(recordings, tmp_path):
+    """The camera's correction is replaced only when its own held-out score is better beyond noise: a fitter
+    whose far w-hat is 6 px too wide scores worse, and the set the changed robot's refit writes keeps the
+    current correction byte for byte (the refitted one beside it, outside the set) while its better FM
+    is still installed."""
+    from robot.files.atomic import sha256_file
+    from robot.modelfiles.correction import load_correction
+    from tools.refit.fitting import fit_correction
+
+    def wide(collected, current):
+        m, fit = fit_correction(collected, current)
+        return dataclasses.replace(m, far=(m.far[0], m.far[1], m.far[2] + 6.0)), fit
+
+    out = tmp_path / "out"
+    rec = _quiet(_cfg(), [recordings["longer"]], out, fit_correction_fn=wide)
+    assert rec["scores"]["correction"]["verdict"] == "worse" and rec["scores"]["fm_1"]["verdict"] == "better"
+    assert rec["decision"]["install"] is True
+    shipped = ROOT / "models" / "clean" / "correction.yaml"
+    assert (out / "correction.yaml").read_bytes() == shipped.read_bytes()
+    assert rec["files"]["correction.yaml"] == sha256_file(shipped)
+    refitted, _ = load_correction(out / "correction-refitted.yaml")
+    assert refitted.far[2] == pytest.approx(load_correction(shipped)[0].far[2] + 6.0, abs=3.0)
+    assert "current one kept" in rec["notes"]["correction"]
