@@ -8,11 +8,11 @@ that could not be refitted (too few examples of it) is the current one copied --
 held-out scores and the decision).
 
 The correction is a calibration of the camera, fitted apart from the FM and the IM (the IM reads the raw
-segments, the FM its own transitions): the refitted one enters the set only when its own held-out score is
-better beyond noise.  Otherwise the set holds the current one, the refitted one lies beside it as
-``correction-refitted.yaml``, and the correction's score does not take part in the set's decision (a
-correction that is only within noise rode in with a better FM before, and on the changed robot of
-docs/results.md it cost dead ends).
+segments, the FM its own transitions): the refitted one enters the set only when its held-out error is
+better beyond noise in every band of range (tools/refit/scores.py ``take_correction``).  Otherwise the set
+holds the current one, the refitted one lies beside it as ``correction-refitted.yaml``, and the
+correction's scores take no part in the set's decision (on the changed robot of docs/results.md refitted
+corrections rode in with a better FM and cost dead ends).
 """
 from __future__ import annotations
 
@@ -119,6 +119,7 @@ class _Run:
     notes: dict = field(default_factory=dict)
     counts: dict = field(default_factory=dict)
     examples: dict | None = None
+    correction_taken: bool = False
 
 
 REFITTED_CORRECTION = "correction-refitted.yaml"   # a refitted correction not better than the current one
@@ -162,13 +163,13 @@ def refit(cfg, sources, out_dir, holdout: float = 0.2, seed: int = 0, progress: 
     params, fstats, new_fm, new_tw, tactile = _fm_step(run, fit_fm_fn or fitting.fit_fm)
     new_corr, corr_fit = _correction_step(run, correction_frames, fit_correction_fn or fitting.fit_correction)
     new_im, im_scores = _im_step(run, new_fm, new_tw)
-    verdict = run.scores["correction"]["verdict"]
-    if corr_fit is not None and verdict != "better":   # a calibration of the camera: replaced only when shown better
-        run.notes["correction"] = (f"the current one kept: the refitted one's held-out score is {verdict}, and the "
-                                   f"camera's correction is replaced only when better beyond noise (it is "
-                                   f"{REFITTED_CORRECTION}, not part of the set)")
-    kept = corr_fit is None or verdict != "better"
-    install_ok, why = sc.decide({k: v for k, v in run.scores.items() if not (k == "correction" and kept)})
+    take, why_c = sc.take_correction(run.scores)        # a calibration of the camera: replaced only when shown better
+    run.correction_taken = corr_fit is not None and take
+    if corr_fit is not None and not take:
+        run.notes["correction"] = (f"the current one kept, the refitted one {why_c} (it is {REFITTED_CORRECTION}, "
+                                   f"not part of the set)")
+    install_ok, why = sc.decide({k: v for k, v in run.scores.items()
+                                 if run.correction_taken or k not in sc.CORRECTION_SCORES})
     return _write(run, params, fstats, new_tw, tactile, new_corr, corr_fit, new_im, im_scores, holdout,
                   {"install": install_ok, "why": why})
 
@@ -256,10 +257,12 @@ def _correction_step(run: _Run, n_frames: int, fit_correction_fn):
         run.notes["correction"] = f"not refitted: {err}"
     held = [(f[0], f[1]) for f in _evenly(run.held_frames, max(1, n_frames // 4))]
     hc, which = fitting.fully_visible(run.cfg, run.loaded.recordings, held, cur.correction, run.progress)
-    c_cur, c_new = fitting.w_hat_errors(cur.correction, hc), fitting.w_hat_errors(new_corr, hc)
-    run.scores["correction"] = sc.compare(c_cur, c_new, which, True, run.seed)   # a frame's segments: one cluster
-    if run.examples is not None:
-        run.examples["correction"] = (c_cur, c_new, which)
+    w = np.asarray(hc.w, float)
+    c_cur, c_new = fitting.w_hat_errors(cur.correction, hc) / w, fitting.w_hat_errors(new_corr, hc) / w
+    for name, band in sc.range_bands(w, run.cfg.world.obstacle_diameter_m / 2, run.cfg.perception.pan_w).items():
+        run.scores[name] = sc.compare(c_cur[band], c_new[band], which[band], True, run.seed)   # a frame: a cluster
+        if run.examples is not None:
+            run.examples[name] = (c_cur[band], c_new[band], which[band])
     return new_corr, corr_fit
 
 
@@ -350,7 +353,7 @@ def _write(run: _Run, params, fstats, new_tw, tactile, new_corr, corr_fit, new_i
                       "(tools/refit/); provenance.recordings: the files and their sha256.",
                correction_step=cur.meta.get("correction_step"), tactile=tactile)
     if corr_fit is not None:
-        kept = run.scores["correction"]["verdict"] != "better"
+        kept = not run.correction_taken
         save_correction(out / (REFITTED_CORRECTION if kept else "correction.yaml"), new_corr, corr_fit,
                         base | {"data": "fully visible recorded segments (tools/refit/fitting.py)",
                                 "features": new_corr.features},
@@ -402,14 +405,16 @@ def _plain(v):
 
 def print_report(record: dict, out=print) -> None:
     """The held-out scores, current beside new, and the decision."""
-    out(f"{'held-out score':22s} {'current':>9s} {'new':>9s}  {'95 % interval of the gain':>27s}  verdict")
-    names = {"fm_1": "FM error, 1 step", "fm_5": "FM error, 5 steps", "im": "IM agreement", "correction":
-             "correction |w-w^| px"}
+    from tools.refit import scores as sc
+
+    out(f"{'held-out score':28s} {'current':>9s} {'new':>9s}  {'95 % interval of the gain':>27s}  verdict")
+    names = {"fm_1": "FM error, 1 step", "fm_5": "FM error, 5 steps", "im": "IM agreement"} | {
+        k: f"correction {k.split('_')[1]} |w-w^|/w" for k in sc.CORRECTION_SCORES}
     for k, s in record["scores"].items():
         iv = s.get("interval")
         ivs = f"[{iv[0]:+.4f}, {iv[1]:+.4f}]" if iv else "-"
         f = (lambda v: f"{v:9.4f}" if isinstance(v, (int, float)) else f"{'-':>9s}")
-        out(f"{names.get(k, k):22s} {f(s.get('current'))} {f(s.get('new'))}  {ivs:>27s}  {s['verdict']} "
+        out(f"{names.get(k, k):28s} {f(s.get('current'))} {f(s.get('new'))}  {ivs:>27s}  {s['verdict']} "
             f"({s['n']} ex., {s['clusters']} clusters)")
     for k, v in record.get("notes", {}).items():
         out(f"refit: {k}: {v}")

@@ -10,8 +10,11 @@ current and the new models on the same examples:
 * ``im``: the IM's agreement with the short-term search (IM-DET's move is the search's label)
   on each held-out frame with a label, each IM against the search with its own set's FM and
   tactile threshold; higher is better.
-* ``correction``: |w - w-hat| px of the correction model on the held-out fully visible segments;
-  lower is better.
+* ``correction_0-1m`` ... ``correction_3m+``: |w - w-hat| / w of the correction model on the held-out
+  fully visible segments, in four bands of range (by the width an obstacle has at 1, 2 and 3 m): the
+  relative error of w-hat is that of the distance it gives; lower is better.  A band, not one mean:
+  the supervisor's recordings are mostly of obstacles within 2 m, and a correction fitted on them
+  can be better on average and worse at 2-3 m, where dead ends' gaps are judged (docs/method.md).
 
 **Beyond noise** (docs/method.md "Refit: better beyond noise"): the noise is measured by a paired
 cluster bootstrap.  Examples that share a cause of error are drawn together: for the FM one step
@@ -25,8 +28,10 @@ computed each time.  A score is *better* when the 2.5 % quantile of the improvem
 *worse* when the 97.5 % quantile is below 0, else *within noise*; fewer than
 :data:`MIN_CLUSTERS` clusters: *unknown*.
 The new set is installed when at least one score is better and none is worse; an unknown score
-(too little held out for it) does not block, and does not count as better either.  The correction takes
-part only when it is better: otherwise the set keeps the current correction (tools/refit/pipeline.py).
+(too little held out for it) does not block, and does not count as better either.  The refitted
+correction is taken only when it is better in every band (:func:`take_correction`); when it is not,
+the set keeps the current correction (tools/refit/pipeline.py) and its bands take no part in the set's
+decision.
 """
 from __future__ import annotations
 
@@ -35,7 +40,32 @@ import numpy as np
 B = 2000
 LEVEL = 0.95
 MIN_CLUSTERS = 3
-LOWER_IS_BETTER = {"fm_1": True, "fm_5": True, "im": False, "correction": True}
+CORRECTION_BANDS_M = ((0.0, 1.0), (1.0, 2.0), (2.0, 3.0), (3.0, None))   # range bands of the correction's score
+
+
+def band_name(lo: float, hi: float | None) -> str:
+    return f"correction_{lo:g}-{hi:g}m" if hi is not None else f"correction_{lo:g}m+"
+
+
+CORRECTION_SCORES = tuple(band_name(lo, hi) for lo, hi in CORRECTION_BANDS_M)
+
+
+def range_bands(w: np.ndarray, radius_m: float, pan_w: int) -> dict:
+    """{score name: mask} of segments w px wide by the band of range their width puts them in: an obstacle of
+    radius ``radius_m`` is wider than it would be at the band's far end, and no wider than at its near end."""
+    from pta.geometry import width_at
+
+    w = np.asarray(w, float)
+    out = {}
+    for lo, hi in CORRECTION_BANDS_M:
+        band = np.ones(len(w), bool)
+        if lo > 0:
+            band &= w <= float(width_at(lo, radius_m, pan_w))
+        if hi is not None:
+            band &= w > float(width_at(hi, radius_m, pan_w))
+        out[band_name(lo, hi)] = band
+    return out
+LOWER_IS_BETTER = {"fm_1": True, "fm_5": True, "im": False} | {k: True for k in CORRECTION_SCORES}
 
 
 def relative_errors(pred: np.ndarray, truth: np.ndarray, pan_w: int) -> np.ndarray:
@@ -70,6 +100,20 @@ def compare(current: np.ndarray, new: np.ndarray, clusters: np.ndarray, lower_is
     lo, hi = np.quantile(boot, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
     verdict = "better" if lo > 0 else "worse" if hi < 0 else "within noise"
     return out | {"improvement": float(gain.mean()), "interval": [float(lo), float(hi)], "verdict": verdict}
+
+
+def take_correction(scores: dict) -> tuple[bool, str]:
+    """Take the refitted correction?  (yes/no, one line why): only when it is better beyond noise in every
+    range band.  A calibration of the camera is replaced when the recordings show the camera changed, and
+    then the current one is worse at every range; a band within noise, or with too little held out
+    (unknown), keeps the current one: the recordings hold few obstacles beyond 2 m, and a correction
+    fitted on them was better within 2 m and within noise beyond, where it cost dead ends
+    (docs/method.md "Refit")."""
+    v = {k: scores[k]["verdict"] for k in CORRECTION_SCORES if k in scores}
+    if len(v) == len(CORRECTION_SCORES) and all(x == "better" for x in v.values()):
+        return True, "better beyond noise in every range band"
+    short = [f"{k.split('_')[1]} {x}" for k, x in v.items() if x != "better"] or ["no held-out score"]
+    return False, f"not better beyond noise at every range ({', '.join(short)})"
 
 
 def decide(scores: dict) -> tuple[bool, str]:

@@ -174,8 +174,9 @@ def test_a_worse_model_is_not_installed(recordings, tmp_path):
 
 
 def test_a_correction_not_better_stays_the_current_one_and_does_not_hold_back_a_better_fm(recordings, tmp_path):
-    """The camera's correction is replaced only when its own held-out score is better beyond noise: a fitter
-    whose far w-hat is 6 px too wide scores worse, and the set the changed robot's refit writes keeps the
+    """The camera's correction is replaced only when its own held-out scores are better beyond noise and worse in
+    no range band: a fitter whose far w-hat is 6 px too wide scores worse, and the set the changed robot's
+    refit writes keeps the
     current correction byte for byte (the refitted one beside it, outside the set) while its better FM
     is still installed."""
     from robot.files.atomic import sha256_file
@@ -188,7 +189,12 @@ def test_a_correction_not_better_stays_the_current_one_and_does_not_hold_back_a_
 
     out = tmp_path / "out"
     rec = _quiet(_cfg(), [recordings["longer"]], out, fit_correction_fn=wide)
-    assert rec["scores"]["correction"]["verdict"] == "worse" and rec["scores"]["fm_1"]["verdict"] == "better"
+    from tools.refit.scores import CORRECTION_SCORES
+
+    assert any(rec["scores"][k]["verdict"] == "worse" for k in CORRECTION_SCORES)
+    # relative errors, that of the distance: the shipped correction's are a few percent in every band with data
+    assert all(0 < rec["scores"][k]["current"] < 0.15 for k in CORRECTION_SCORES if rec["scores"][k]["n"])
+    assert rec["scores"]["fm_1"]["verdict"] == "better"
     assert rec["decision"]["install"] is True
     shipped = ROOT / "models" / "clean" / "correction.yaml"
     assert (out / "correction.yaml").read_bytes() == shipped.read_bytes()
