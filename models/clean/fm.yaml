@@ -4,32 +4,32 @@ kind: geometric
 pan_w: 1571
 forward:
   radius_m: 0.2
-  step_m: 0.0766443820229974
-  w_offset: 0.15126959215632668
-  y_of_w: [84.60629870626569, 0.32703247888367837, -0.00021374130746371067]
+  step_m: 0.0766730776113531
+  w_offset: 0.16718775692276827
+  y_of_w: [84.57252313197277, 0.3281184473130702, -0.00021961785838964012]
 rotation:
-  left: [-0.00282258064516129, 59.79173387096774, 0.0]
-  right: [0.0027711797307996833, -59.80344418052257, 0.00870942201108472]
+  left: [-0.002797761790567546, 59.78876898481215, -0.002797761790567546]
+  right: [-0.0011741682974559687, -59.80254403131116, 0.010567514677103719]
 correction_step: false
 fit:
-  n_forward: 4665
-  n_left: 2480
-  n_right: 2526
-  r2_dw: 0.9660761733454597
-  rms_dw: 0.7291901060443133
-  r2_dx: 0.9975957816104998
-  rms_dx: 0.45490947835949547
-  r2_dy: 0.8247738144260872
-  rms_dy: 0.47461933978787907
-  r2_y_of_w: 0.9964959645908188
-  rms_y_of_w: 0.7315038559449775
-  n_segments: 9859
-  left_sd: [0.8587735633090309, 1.8159997406959059, 0.4885792437459402]
-  right_sd: [0.8729643443651243, 1.850687321298538, 0.49133762868977815]
-  rms_dw_dx: 0.6077256141772475
+  n_forward: 4723
+  n_left: 2502
+  n_right: 2555
+  r2_dw: 0.9660674805996519
+  rms_dw: 0.7262587678353606
+  r2_dx: 0.997586010773736
+  rms_dx: 0.4538351761907101
+  r2_dy: 0.8249869244189527
+  rms_dy: 0.4716899279524762
+  r2_y_of_w: 0.9987064490543017
+  rms_y_of_w: 0.4438488920218517
+  n_segments: 9965
+  left_sd: [0.8568575158245685, 1.815051028263719, 0.48682909138178265]
+  right_sd: [0.8693512612620766, 1.847739769526277, 0.4905026285475187]
+  rms_dw_dx: 0.6055650935307405
   fifty_step_mae_px:
-    without_correction: {x: 6.4694, y: 0.6449, w: 1.4083, n: 122}
-    with_correction: {x: 22.582, y: 4.9, w: 16.4816, n: 122}
+    without_correction: {x: 6.3706, y: 0.6329, w: 1.3928, n: 127}
+    with_correction: {x: 22.8027, y: 4.9084, w: 16.4143, n: 127}
   range_test:
     without_correction:
       2 m: {steps: 20, steps_real: 20, monotone: true, first_bad_step: null}
@@ -47,8 +47,8 @@ provenance:
     steps_min: 45, steps_max: 65, p_forward: 0.5, near_w: 185.0, ahead_px: 392.75, empty_steps: 3, step_mm: 100,
     turn_deg: 15, segments: 'raw (w, h, x, y), no correction (paper Sect. 2.2.2)'}
   sequences: 120
-  date: '2026-12-25T06:45:26+00:00'
-  n_examples: 9671
+  date: '2026-12-13T09:18:37+00:00'
+  n_examples: 9780
   model: geometric
   choice:
     model: geometric
@@ -61,10 +61,10 @@ provenance:
     range_tolerance: 0.15
     range_min_steps: 2
     candidates:
-      paperfit, correction off: {range_test_passed: false, relative_error: 1.1076}
-      paperfit, correction on: {range_test_passed: false, relative_error: 2.6624}
-      geometric, correction off: {range_test_passed: true, relative_error: 0.4008}
-      geometric, correction on: {range_test_passed: false, relative_error: 2.6372}
-tactile: {w: 186.2597, clearance_m: 0.35, radius_m: 0.2, distance_m: 0.55, w_offset: 0.15126959215632668,
+      paperfit, correction off: {range_test_passed: false, relative_error: 1.122}
+      paperfit, correction on: {range_test_passed: false, relative_error: 2.6738}
+      geometric, correction off: {range_test_passed: true, relative_error: 0.3946}
+      geometric, correction on: {range_test_passed: false, relative_error: 2.6412}
+tactile: {w: 186.2756, clearance_m: 0.35, radius_m: 0.2, distance_m: 0.55, w_offset: 0.16718775692276827,
   pan_w: 1571, rule: 'w = w_offset + 2K asin(R / d), d = clearance_m + radius_m, K = pan_w / 2 pi (pta.geometry.width_at)',
   paper: '215 px: its camera at its 0.30 m bumper ring (Sect. 3.2.3); config forward.tactile_w: 215'}
