@@ -54,7 +54,7 @@ class Perception:
                                     gap_cols=p.gap_fill_cols if p.saturation_gap_min > 0 else 0)
         self._lut, self._names = hue_lut(self.params.colors, p.hue_margin)
         self._sat_gap = p.saturation_gap_min if p.saturation_gap_min > 0 and p.gap_fill_cols > 0 else None
-        self._correction, self._cfg = correction, cfg
+        self._correction = correction
         self.split = (SplitParams(step_rows=p.split_step_rows, step_frac=p.split_step_frac,
                                   min_cols=p.split_min_cols, width_ratio=p.split_width_ratio,
                                   level_rows=p.split_level_rows,
