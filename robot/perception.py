@@ -282,11 +282,9 @@ class MirrorTrack:
     @classmethod
     def of(cls, cfg) -> "MirrorTrack":
         """A fresh tracker with a config's camera.calibration, perception section and chassis edge (camera.sim)."""
-        from pta.mirror import chassis_edge
-
-        cal, p, sim = cfg.camera.calibration, cfg.perception, cfg.camera.sim
-        edge = chassis_edge(sim.xi, sim.f_px, sim.viewpoint_m, sim.chassis_r_m, sim.chassis_z_m)
-        return cls(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px, p.tilt_find, edge)
+        cal, p = cfg.camera.calibration, cfg.perception
+        return cls(cal, p.mirror_find, p.mirror_track_frames, p.mirror_warn_px, p.mirror_max_px, p.tilt_find,
+                   chassis_edge_of(cfg.camera.sim))
 
     def _off(self, c) -> float:
         return float(np.hypot(c[0] - self.cal.cx, c[1] - self.cal.cy))
@@ -352,6 +350,15 @@ class MirrorTrack:
                       f"camera.calibration's tilt ({self.cal.tilt_deg:g} deg; perception.tilt_find)")
             return
         self.tilt = (t.tilt_deg, t.toward_phi_deg) if t.tilt_deg >= TILT_DEADBAND_DEG else (0.0, 0.0)
+
+
+def chassis_edge_of(sim) -> tuple[float, float]:
+    """(radius px, |dr/d delta| px per rad) of the chassis edge under camera.sim's projection and chassis
+    (docs/simulated-world.md Sects. 3 and 5; :func:`pta.mirror.chassis_edge`): where the first frame's tilt
+    is read, here and in ``robot calibrate``."""
+    from pta.mirror import chassis_edge
+
+    return chassis_edge(sim.xi, sim.f_px, sim.viewpoint_m, sim.chassis_r_m, sim.chassis_z_m)
 
 
 def _whole(maps) -> bool:

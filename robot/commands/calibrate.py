@@ -21,8 +21,9 @@ import sys
 
 import numpy as np
 
-from pta.mirror import chassis_edge as edge_of, chassis_tilt, find_mirror
+from pta.mirror import chassis_tilt, find_mirror
 from robot.errors import BadInputError
+from robot.perception import chassis_edge_of
 from robot.camera import read_frame_file
 
 DARK_LEVEL = 40          # a frame whose brightest 1 % of pixels stay below this grey level is too dark
@@ -30,12 +31,6 @@ DARK_LEVEL = 40          # a frame whose brightest 1 % of pixels stay below this
 
 def add_arguments(parser) -> None:
     parser.add_argument("--image", required=True, nargs="+", help="raw camera frames (PNG, JPEG, ...): one or a few")
-
-
-def chassis_edge(sim) -> tuple[float, float]:
-    """(radius px, |dr/d delta| px per rad) of the chassis edge under the configured projection
-    (docs/simulated-world.md Sects. 3 and 5; :func:`pta.mirror.chassis_edge`)."""
-    return edge_of(sim.xi, sim.f_px, sim.viewpoint_m, sim.chassis_r_m, sim.chassis_z_m)
 
 
 def measure(path: str, cfg):
@@ -50,7 +45,7 @@ def measure(path: str, cfg):
     h, w = grey.shape
     if m is None or m.r_out < 20 or not (0 < m.cx < w and 0 < m.cy < h):
         raise BadInputError(f"{path}: no mirror found (no bright annulus on a dark background)")
-    r_edge, slope = chassis_edge(cfg.camera.sim)
+    r_edge, slope = chassis_edge_of(cfg.camera.sim)
     t = chassis_tilt(raw, m.cx, m.cy, r_edge, slope) if m.r_in < r_edge < m.r_out else None
     if t is None:
         raise BadInputError(f"{path}: no chassis edge found near radius {r_edge:.0f} px around the mirror's "
