@@ -31,8 +31,9 @@ Rules, each its own switch (robot/perception.py builds them from ``perception``)
   above the floor, so its foot looks far and its top is too high for that;
 * **near** (:meth:`ObstacleShape.rejects`): an obstacle standing so near the robot that no other can stand
   in front of it (its top row at or below ``near_top``) shows its whole width, so a segment with that top
-  must be at least ``near_ratio`` times as wide as one obstacle whose top row is its own (y~ inverted): a
-  rug near the robot, whose far edge is its top, is far narrower;
+  must be at least ``near_ratio`` times as wide as one obstacle whose top row is its own (y~ inverted, past
+  w_peak too: the chassis hides an obstacle's feet, not its top): a rug near the robot, whose far edge is
+  its top, is far narrower;
 * the split of merged segments (pta/split.py) takes one obstacle's width as the larger of w-hat and
   :meth:`ObstacleShape.w_of_bottom` (``bottom_w``), so that a tall obstacle, whose top row makes w-hat
   too small, is not cut in two by the width sign.
@@ -140,9 +141,14 @@ class ObstacleShape:
             return math.nan
         return self._w_at(bottom)
 
-    def _w_of_top(self, top: float) -> float:
+    def _w_of_top(self, top: float, cap: bool = True) -> float:
+        """y~ inverted, within [1, w_peak] (``cap``: for the height below that top, which the chassis cuts
+        at w_peak), or from 1 up (the width itself: the chassis hides feet, not tops)."""
         a, b = self.y_from_w
-        return min(max((top - b) / a, 1.0), self.w_peak) if a > 0 else self.w_peak
+        if a <= 0:
+            return self.w_peak
+        w = max((top - b) / a, 1.0)
+        return min(w, self.w_peak) if cap else w
 
     def height_of_top(self, top: float) -> float:
         """h of one obstacle whose top row is ``top``: B~(w) - top, w = (top - b) / a within [1, w_peak]."""
@@ -194,7 +200,7 @@ class ObstacleShape:
         part of it (one in front would stand inside the robot), so it shows its whole width; a rug near the
         robot, whose far edge is its top, is far narrower than an obstacle with that top."""
         if (self.near_ratio > 0 and width is not None and top >= self.near_top
-                and width < self.near_ratio * self._w_of_top(top)):
+                and width < self.near_ratio * self._w_of_top(top, cap=False)):
             return "near"
         if self.min_bottom is not None and not feet_hidden and top + height < self.min_bottom:
             return "place"

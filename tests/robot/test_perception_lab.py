@@ -376,6 +376,19 @@ def test_the_near_rule_on_hand_worked_numbers():
     assert SHAPE.rejects(130.0, 60.0, False, 10.0) is None         # near_ratio 0: off
 
 
+def test_the_near_rule_reads_the_top_past_the_width_where_the_chassis_hides_feet():
+    """B~(w) = 0.75 w + 90 - 0.002 w^2 peaks at w 187.5 (top row 136.9): nearer, the chassis cuts an obstacle's
+    foot but not its top, which goes on down as y~ = 0.25 w + 90.  A top at row 150 is an obstacle 240 columns
+    wide (not 187.5): a rug 130 wide with that top (wide 653 corridor-03: a red rug 0.5 m ahead, 163 columns,
+    top row 167) is no obstacle, one 150 wide may be."""
+    shape = ObstacleShape((0.25, 90.0), (0.0, 0.5, -0.002), min_bottom=110.0, flat_ratio=0.4, tall_ratio=1.35,
+                          merge_gap=0.15, near_top=120.0, near_ratio=0.6)
+    assert shape.w_peak == pytest.approx(187.5, abs=1.0)
+    assert shape.rejects(150.0, 40.0, False, 130.0) == "near"      # 130 < 0.6 x 240 (the peak's 112.5: kept)
+    assert shape.rejects(150.0, 40.0, False, 150.0) is None
+    assert shape.height_of_top(150.0) == pytest.approx(float(shape.bottom(shape.w_peak)) - 150.0)   # heights: cut
+
+
 # lab scenes (tests/robot/test_perception_lab.py's edge_scene) where an obstacle's edge lost its lower rows:
 # found by rendering scenes 0-599 and keeping those where the edge rule changed the segments
 EDGE_SCENES = (73, 218, 435)
