@@ -50,19 +50,25 @@ def correct(w: np.ndarray, h: np.ndarray, y: np.ndarray, far: tuple[float, float
     return w_t, a * w_t + b
 
 
-def occluded_sides(segments: np.ndarray, pan_w: int, touch_px: float) -> tuple[np.ndarray, np.ndarray]:
+def occluded_sides(segments: np.ndarray, pan_w: int, touch_px: float,
+                   nearness: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Which side of each segment a nearer segment may hide: (left side, right side), (n,) bool each.
 
-    A side is taken as hidden when the bounding box of a nearer segment (a larger top row y:
-    nearer obstacles reach lower in the panorama) lying on that side (its centre column beyond
-    the segment's) ends at most ``touch_px`` columns short of it or reaches into it, across the
-    seam too.  segments : (n,) with fields w, y, left (columns left .. left + w - 1,
-    pta.segment.SEGMENT_DTYPE).
+    A side is taken as hidden when the bounding box of a nearer segment lying on that side (its
+    centre column beyond the segment's) ends at most ``touch_px`` columns short of it or reaches
+    into it, across the seam too.  segments : (n,) with fields w, y, left (columns left .. left +
+    w - 1, pta.segment.SEGMENT_DTYPE).
+    nearness : (n,), larger for a nearer segment: w-hat of its rows (:func:`w_hat`, what
+        :func:`corrected_state` passes), which its width, the part a neighbour hides, does not
+        enter.  None: the top row y (nearer obstacles reach lower in the panorama).  Beyond some
+        3 m the top rows of obstacles 0.6 m apart differ by a row or less and the paint's height
+        varies by as much, so the top alone takes the farther one for the nearer there; w-hat
+        also reads the bottom, which moves three times as fast with distance.
     """
     w = np.asarray(segments["w"], np.float64)
     left = np.asarray(segments["left"], np.float64)
     right = left + w - 1.0
-    y = np.asarray(segments["y"], np.float64)
+    y = np.asarray(segments["y"] if nearness is None else nearness, np.float64).reshape(-1)
     nearer = y[None, :] > y[:, None]                        # [i, j]: j is nearer than i
     centre = left + (w - 1.0) / 2.0
     side = wrap_x(centre[None, :] - centre[:, None], pan_w)  # [i, j] > 0: j's centre right of i's
@@ -77,7 +83,7 @@ def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
                     near: tuple[float, float, float], y_from_w: tuple[float, float],
                     split_y: float = 135.0, touch_px: float | None = None,
                     pan_w: int = 1571, edges: np.ndarray | None = None,
-                    merged_ratio: float | None = None) -> np.ndarray:
+                    merged_ratio: float | None = None, scale: np.ndarray | None = None) -> np.ndarray:
     """The corrected initial sensory state s~_0 = (w~, x, y~) of each segment.
 
     segments : (n,) structured array with fields w, h, x, y, left (pta.segment.SEGMENT_DTYPE).
@@ -93,6 +99,11 @@ def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
     edges : None for w-hat from the bounding box's y and h (the paper).  Else (n, 2) (top,
         height) of each segment's sub-pixel edges (:func:`pta.segment.edge_rows`), which w-hat
         reads instead (with models fitted on them); y-tilde stays on the bbox's scale.
+    scale : None for none.  Else (n,) factors w~ is multiplied by before y~ is taken from it:
+        its colour's apparent size on this camera against the others' (a paint of lower
+        saturation loses more of its blurred rim to the threshold and looks narrower, so
+        farther), which :meth:`robot.modelfiles.correction.CorrectionModel.corrected_state`
+        looks up by each segment's colour.
     Returns (n, 3) float array (w_tilde, x, y_tilde), px.
     """
     w = np.asarray(segments["w"], np.float64)
@@ -108,7 +119,7 @@ def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
     if (touch_px is not None or merged_ratio is not None) and w.size:
         wh = w_hat(y_m, h_m, far, near, split_y)
         if touch_px is not None:
-            hid_l, hid_r = occluded_sides(segments, pan_w, touch_px)
+            hid_l, hid_r = occluded_sides(segments, pan_w, touch_px, wh)
             cut = (hid_l | hid_r) & (wh > w)
             w_t = np.where(cut, wh, w_t)
             grow = (wh - w) / 2.0                           # the hidden part's half width
@@ -116,6 +127,8 @@ def corrected_state(segments: np.ndarray, far: tuple[float, float, float],
             x = wrap_x(x, pan_w)
         if merged_ratio is not None:                        # two obstacles of one colour: no obstacle's width
             w_t = np.where(w > merged_ratio * wh, wh, w_t)
-        a, b = y_from_w
-        y_t = a * w_t + b
+    if scale is not None and w.size:
+        w_t = w_t * np.asarray(scale, np.float64).reshape(-1)
+    a, b = y_from_w
+    y_t = a * w_t + b
     return np.stack([w_t, x, y_t], axis=-1).reshape(-1, 3)

@@ -11,6 +11,7 @@ the default) beside the paper's own (models/correction-paper.yaml).  Format::
     near: [3.53, -0.039, -291.4]     # w-hat = a y + b h + c, y > split_y
     y_from_w: [0.265, 87.0]          # y-tilde = a w-tilde + b (paper Eq. 1)
     features: bbox                   # optional, default bbox: the y and h w-hat reads (below)
+    color_scale: {red: 1.0, ...}     # optional: w~ times its colour's factor (below); a colour not named: 1
     fit: {...}                       # optional: R^2, n, rms per model
     provenance: {...}                # optional: command, seed, n, ...
 
@@ -18,6 +19,11 @@ the default) beside the paper's own (models/correction-paper.yaml).  Format::
 ``bbox`` the segment's bounding box, whole rows (the paper); ``edges`` the sub-pixel top and
 bottom edges that :func:`pta.segment.edge_rows` finds in the saturation, which
 :meth:`robot.perception.Perception.perceive` measures when the model asks for them.
+
+``color_scale`` is how much wider each colour's obstacles are, at one distance, than this camera
+shows them against the colours together (``make models`` fits it on the same obstacles, against
+their true widths: a paint of lower saturation loses more of its blurred rim to the segmentation's
+threshold and looks narrower, so farther).  The paper has none: a file without it scales nothing.
 
 Every error is a :class:`robot.modelfiles.fm.ModelFileError` whose one line names the file, the key
 and the bad value.
@@ -30,11 +36,12 @@ from typing import Any
 
 import numpy as np
 
-from robot.modelfiles.fields import ModelFileError, keyed_numbers, mapping, plain_stats
+from robot.modelfiles.fields import ModelFileError, keyed_numbers, mapping, num, plain_stats
 from robot.files.yamlfile import read_yaml, write_yaml
 
 _KEYS = {"split_y": None, "far": 3, "near": 3, "y_from_w": 2}
-_TOP_KEYS = set(_KEYS) | {"features", "fit", "provenance"}
+_TOP_KEYS = set(_KEYS) | {"features", "color_scale", "fit", "provenance"}
+SCALE_RANGE = (0.5, 2.0)   # a colour factor outside this is no calibration of a paint but a broken file
 FEATURES = ("bbox", "edges")
 
 
@@ -46,6 +53,7 @@ class CorrectionModel:
     y_from_w : (a, b) of y-tilde = a w-tilde + b (paper Eq. 1).
     features : "bbox" (w-hat from the bounding box's y and h) or "edges" (from the sub-pixel
         edges, :func:`pta.segment.edge_rows`).
+    color_scale : ((colour, factor), ...), w~ of a segment of that colour times the factor.
     """
 
     far: tuple[float, float, float]
@@ -56,6 +64,15 @@ class CorrectionModel:
     touch_px: float | None = None
     merged_ratio: float | None = None
     pan_w: int = 1571
+    color_scale: tuple[tuple[str, float], ...] = ()
+
+    def scale_of(self, colors) -> np.ndarray | None:
+        """(n,) factors of segments of these colours (1 for a colour not in ``color_scale``), or None
+        when the model has no scale."""
+        if not self.color_scale:
+            return None
+        k = dict(self.color_scale)
+        return np.array([k.get(str(c), 1.0) for c in colors], np.float64)
 
     @property
     def needs_edges(self) -> bool:
@@ -75,7 +92,8 @@ class CorrectionModel:
             raise ValueError("this correction model reads sub-pixel edges (features: edges): pass the "
                              "segments' edges (robot.perception.Perception.perceive measures them)")
         return corrected_state(segments, self.far, self.near, self.y_from_w, self.split_y, self.touch_px,
-                               self.pan_w, edges if self.needs_edges else None, self.merged_ratio)
+                               self.pan_w, edges if self.needs_edges else None, self.merged_ratio,
+                               self.scale_of(segments["color"]))
 
 
 def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[CorrectionModel, dict]:
@@ -90,6 +108,8 @@ def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[Corre
     if features not in FEATURES:
         raise ModelFileError(f"{source}: features: {features!r} is not one of {', '.join(FEATURES)}")
     kwargs["features"] = features
+    if data.get("color_scale") is not None:
+        kwargs["color_scale"] = _color_scale(data["color_scale"], f"{source}: color_scale")
     meta = {k: plain_stats(mapping(data.get(k) or {}, f"{source}: {k}"), f"{source}: {k}")
             for k in ("fit", "provenance")}
     return CorrectionModel(**kwargs), meta
@@ -100,11 +120,23 @@ def correction_to_dict(model: CorrectionModel, fit: dict | None = None, provenan
     out: dict[str, Any] = {"split_y": float(model.split_y), "far": [float(v) for v in model.far],
                            "near": [float(v) for v in model.near], "y_from_w": [float(v) for v in model.y_from_w],
                            "features": model.features}
+    if model.color_scale:
+        out["color_scale"] = {c: float(k) for c, k in model.color_scale}
     if fit:
         out["fit"] = plain_stats(fit, "fit")
     if provenance:
         out["provenance"] = plain_stats(provenance, "provenance")
     return out
+
+
+def _color_scale(v: Any, where: str) -> tuple[tuple[str, float], ...]:
+    out = []
+    for c, k in mapping(v, where).items():
+        k = num(k, f"{where}: {c}")
+        if not SCALE_RANGE[0] <= k <= SCALE_RANGE[1]:
+            raise ModelFileError(f"{where}: {c}: {k:g} is outside {SCALE_RANGE[0]:g}..{SCALE_RANGE[1]:g}")
+        out.append((str(c), k))
+    return tuple(out)
 
 
 def load_correction(path: str | Path) -> tuple[CorrectionModel, dict]:

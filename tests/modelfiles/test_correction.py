@@ -20,7 +20,7 @@ from robot.modelfiles.correction import (CorrectionModel, correction_from_config
 from robot.modelfiles.fm import ModelFileError, load_model, tactile_w_from_config
 from robot.perception import Perception
 from tools.fm.tactile import tactile_record
-from tools.perception.correction_fit import fitted_model
+from tools.perception.correction_fit import color_scale, fitted_model
 from tools.perception.matching import Collected, fit_all
 
 ROOT = DEFAULT_CONFIG.parent
@@ -51,6 +51,9 @@ def test_correction_file_round_trips(tmp_path):
     assert load_correction(save_correction(tmp_path / "e.yaml", e))[0] == e
     (tmp_path / "old.yaml").write_text(yaml.safe_dump(GOOD))   # a file without the key: the paper's bbox
     assert load_correction(tmp_path / "old.yaml")[0].features == "bbox"
+    assert load_correction(tmp_path / "old.yaml")[0].color_scale == ()   # ... and no colour's factor
+    k = dataclasses.replace(m, color_scale=(("green", 1.0223), ("red", 0.9932)))
+    assert load_correction(save_correction(tmp_path / "k.yaml", k))[0] == k
 
 
 def test_both_committed_correction_files_load_and_the_paper_one_is_the_papers():
@@ -74,7 +77,11 @@ def test_both_committed_correction_files_load_and_the_paper_one_is_the_papers():
     (lambda d: d.update(far=[1.0, 2.0]), r"far: expected a list of 3 numbers, got \[1.0, 2.0\]$"),
     (lambda d: d.update(y_from_w=[0.5, "x"]), r"y_from_w\[1\]: expected a finite number, got 'x'$"),
     (lambda d: d.update(split_y=float("nan")), r"split_y: expected a finite number, got nan$"),
-    (lambda d: d.update(bogus=1), r"bogus: unknown key \(known: far, features, fit, near, provenance, split_y, y_from_w\)$"),
+    (lambda d: d.update(bogus=1),
+     r"bogus: unknown key \(known: color_scale, far, features, fit, near, provenance, split_y, y_from_w\)$"),
+    (lambda d: d.update(color_scale=[1.0]), r"color_scale: expected a mapping, got \[1.0\]$"),
+    (lambda d: d.update(color_scale={"green": "wide"}), r"color_scale: green: expected a finite number, got 'wide'$"),
+    (lambda d: d.update(color_scale={"green": 0.0}), r"color_scale: green: 0 is outside 0.5..2$"),
     (lambda d: d.update(fit=[1]), r"fit: expected a mapping, got \[1\]$"),
     (lambda d: d.update(features="sobel"), r"features: 'sobel' is not one of bbox, edges$"),
 ])
@@ -152,6 +159,39 @@ def test_an_edges_model_reads_the_sub_pixel_edges_and_refuses_to_go_without():
     np.testing.assert_allclose(got[0], [144.5, 62.25, 0.5 * 144.5 + 10])
 
 
+def test_a_colours_factor_scales_its_w_tilde_and_y_tilde_follows():
+    m = CorrectionModel(far=(2.12, 1.35, -197.6), near=(3.53, -0.039, -291.4), y_from_w=(0.265, 87.0),
+                        color_scale=(("green", 1.05), ("red", 0.98)))
+    segs = _segments([(30, 20, -100.0, 100), (30, 20, 0.0, 100), (30, 20, 100.0, 100)])
+    segs["color"] = ["green", "red", "yellow"]
+    w_t = (30 + 2.12 * 100 + 1.35 * 20 - 197.6) / 2            # the paper's average: 35.7 px
+    got = m.corrected_state(segs)
+    np.testing.assert_allclose(got[:, 0], [1.05 * w_t, 0.98 * w_t, w_t])    # yellow named by none: 1
+    np.testing.assert_allclose(got[:, 2], 0.265 * got[:, 0] + 87.0)
+    np.testing.assert_allclose(got[:, 1], segs["x"])
+    plain = dataclasses.replace(m, color_scale=()).corrected_state(segs)
+    np.testing.assert_allclose(plain[:, 0], w_t)
+
+
+def test_the_colour_factors_are_each_colours_width_against_the_others():
+    # w-hat gives the true width (y holds it, a bbox model a = 1), green's segments are 6 % too narrow:
+    # its w~ = (0.94 + 1) / 2 of the truth, red's and yellow's the truth, which the pooled median is
+    n = 600
+    rng = np.random.default_rng(7)
+    w_true = rng.uniform(20, 80, n)
+    color = np.array(["red", "green", "yellow"] * (n // 3))
+    w = np.where(color == "green", 0.94 * w_true, w_true)
+    c = Collected(d=np.ones(n), x_true=np.zeros(n), w=w, h=np.ones(n), x=np.zeros(n), y=w_true, n_placed=n,
+                  n_missed=0, n_extra=0, color=color, w_true=w_true)
+    m = CorrectionModel(far=(1.0, 0.0, 0.0), near=(1.0, 0.0, 0.0), y_from_w=(0.3, 86.0), split_y=1000.0)
+    k = dict(color_scale(c, m))
+    assert k["green"] == pytest.approx(1 / 0.97, abs=1e-4)
+    assert k["red"] == pytest.approx(1.0) and k["yellow"] == pytest.approx(1.0)
+    few = Collected(d=c.d[:120], x_true=c.x_true[:120], w=w[:120], h=c.h[:120], x=c.x[:120], y=c.y[:120],
+                    n_placed=120, n_missed=0, n_extra=0, color=color[:120], w_true=w_true[:120])
+    assert color_scale(few, m) == ()                          # 40 a colour: too few to calibrate a paint
+
+
 # --------------------------------------------------------------------------- the fit
 def test_the_fit_recovers_known_coefficients_on_synthetic_segments():
     rng = np.random.default_rng(4)
@@ -171,6 +211,36 @@ def test_the_fit_recovers_known_coefficients_on_synthetic_segments():
                     y=np.full(50, 100.0), n_placed=50, n_missed=0, n_extra=0)
     with pytest.raises(ValueError, match="near: only 0 segments"):
         fitted_model(fit_all(few, 135.0), 135.0)
+
+
+def test_the_relative_weighting_minimises_the_distances_error_and_px_the_pixels():
+    # far segments whose width falls as 1 / distance, which no line in (y, h) follows exactly: the px fit
+    # leaves the narrow (far) ones relatively worse, the relative one the wide ones in px
+    rng = np.random.default_rng(8)
+    n = 3000
+    d = rng.uniform(1.0, 4.0, n)
+    y = 86.0 + 30.0 / d
+    h = 5.0 + 60.0 / d ** 1.2 + rng.normal(0, 0.5, n)
+    w = 1571 / math.pi * np.arcsin(0.2 / d)
+    c = Collected(d=d, x_true=np.zeros(n), w=w, h=h, x=np.zeros(n), y=y, n_placed=n, n_missed=0, n_extra=0)
+    errs = {}
+    for kind in ("px", "relative"):
+        a, b, k = fit_all(c, 135.0, "bbox", kind)["far"][0]
+        r = w - (a * y + b * h + k)
+        errs[kind] = (float(np.sum(r ** 2)), float(np.sum((r / w) ** 2)))
+    assert errs["relative"][1] < 0.9 * errs["px"][1]          # the distance's error: the relative fit's smaller
+    assert errs["px"][0] < errs["relative"][0]                 # the px error: the px fit's smaller
+    A = np.column_stack([y, h, np.ones(n)])                    # the weighted normal equations, W = 1 / w^2
+    W = 1.0 / w ** 2
+    np.testing.assert_allclose(fit_all(c, 135.0, "bbox", "relative")["far"][0],
+                               np.linalg.solve(A.T @ (W[:, None] * A), A.T @ (W * w)), rtol=1e-6)
+    exact = Collected(d=d, x_true=c.x_true, w=2.0 * y + 0.5 * h - 150.0, h=h, x=c.x, y=y, n_placed=n, n_missed=0,
+                      n_extra=0)
+    far = fit_all(exact, 135.0, "bbox", "relative")["far"]
+    np.testing.assert_allclose(far[0], (2.0, 0.5, -150.0), atol=1e-6)   # a relation it can follow: found either way
+    assert far[1] == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="weighting: 'squared' is not one of px, relative"):
+        fit_all(c, 135.0, "bbox", "squared")
 
 
 def test_the_fit_on_edges_reads_the_edges_and_splits_by_them():

@@ -55,6 +55,24 @@ def test_which_sides_count_as_hidden():
         assert (bool(left[0]), bool(right[0])) == want, s
 
 
+def test_the_nearer_neighbour_is_the_one_its_rows_place_nearer_not_the_one_with_the_lower_top():
+    # at range the tops of obstacles some 0.6 m apart lie within a row: the farther one here (top 97,
+    # bottom 111, w-hat 26.94) has its top a row *below* its nearer neighbour's (top 96, bottom 116,
+    # w-hat 32.92), whose right end touches its left side
+    s = segs((20, 14, 97, 613), (25, 20, 96, 587))
+    wh = 2.12 * 97 + 1.35 * 14 - 197.6
+    got = corrected_state(s, FAR, NEAR, YW, touch_px=3.0, pan_w=PAN_W)
+    assert got[0, 0] == pytest.approx(wh)                               # cut on the left: w-hat alone
+    assert got[0, 1] == pytest.approx(613 + 19 / 2 - 785 - (wh - 20) / 2)   # ... grown to the left
+    w_hat_near = 2.12 * 96 + 1.35 * 20 - 197.6
+    assert got[1, 0] == pytest.approx((25 + w_hat_near) / 2)             # the nearer one: the paper's average
+    assert got[1, 1] == pytest.approx(s["x"][1])
+    left, right = occluded_sides(s, PAN_W, 3.0, nearness=np.array([wh, w_hat_near]))
+    assert left.tolist() == [True, False] and right.tolist() == [False, False]
+    left, right = occluded_sides(s, PAN_W, 3.0)                          # by the top row alone: the other way
+    assert left.tolist() == [False, False] and right.tolist() == [False, True]
+
+
 def test_hidden_on_both_sides_keeps_x_and_a_wide_segment_keeps_the_papers_average():
     s = segs((30, 20, 100, 500), (60, 40, 120, 440), (60, 40, 120, 530))
     got = corrected_state(s, FAR, NEAR, YW, touch_px=3.0, pan_w=PAN_W)

@@ -276,7 +276,7 @@ def test_perceive_json_contract(cfg, tmp_path, capsys):
     w, h, y = ob["w"], ob["h_edge"], ob["y_edge"]
     assert abs(y - ob["y"]) <= 1.5 and abs(h - ob["h"]) <= 3 and (y, h) != (ob["y"], ob["h"])
     a, b, k = c["far"] if y <= c["split_y"] else c["near"]
-    w_t = (w + a * y + b * h + k) / 2
+    w_t = (w + a * y + b * h + k) / 2 * c.get("color_scale", {}).get(ob["color"], 1.0)   # times its colour's factor
     assert out["corrected"][0] == pytest.approx([w_t, ob["x"], c["y_from_w"][0] * w_t + c["y_from_w"][1]], abs=1e-3)
     assert cv2.imread(str(png)) is not None
 

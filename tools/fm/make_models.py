@@ -264,6 +264,8 @@ def make_correction(cfg, out_dir: Path, seed: int, n: int, command: str) -> Path
         on = f", on {model.features}" if key != "y_from_w" else ""
         print(f"correction {key:8s}: {', '.join(f'{v:.4g}' for v in coef)}  R2 {rec[key]['r2']:.3f} "
               f"(paper {rec[key]['paper_r2']:.2f}), n {rec[key]['n']}{on}")
+    if model.color_scale:
+        print("correction colour factors on w~: " + ", ".join(f"{c} {k:.4f}" for c, k in model.color_scale))
     return path
 
 

@@ -4,7 +4,9 @@
 
 The data are the paper's kind: fully visible obstacles, distance uniform in [0.42, 4.0] m, bearing
 uniform, rendered by the simulated camera and segmented by the robot's own perception
-(tools/perception/matching.py ``collect``).  The far and near models of w-hat are fitted on the
+(tools/perception/matching.py ``collect``).  The far and near models are fitted for the distance's
+relative error (``WEIGHTING``, :func:`tools.perception.matching.fit_all`), and each colour's factor
+(``color_scale``, :func:`color_scale`) on the same segments against their true widths.  The far and near models of w-hat are fitted on the
 segments' sub-pixel edges by default (``features: edges``, pta/segment.py ``edge_rows``): at range
 a bounding box's whole rows cost w-hat 1.5-2 px rms, the edges 0.6 px.  Deterministic: one
 Generator from ``seed``, and no date in the file, so the same seed and n give the same file byte
@@ -12,15 +14,36 @@ for byte.
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
+from pta.correct import w_hat
 from robot.modelfiles.correction import CorrectionModel, save_correction
 from tools.perception.matching import PAPER, collect, fit_all, paper_rms
 
 SPLIT_Y = 135.0   # px: the paper's split between far (fully visible) and near (partly hidden by the chassis)
 FEATURES = "edges"  # what make models fits w-hat on (robot/modelfiles/correction.py: bbox | edges)
+WEIGHTING = "relative"  # what make models' least squares minimise: the relative error of w-hat (the distance's), not px
+SCALE_MIN_N = 50    # segments of a colour needed for its factor (fewer: none, a factor 1)
+
+
+def color_scale(c, model: CorrectionModel) -> tuple[tuple[str, float], ...]:
+    """Each colour's factor on w~: the median of true width / w~ over its segments, over that median
+    of every segment (so the colours together keep the paper's scale, the fit on measured w).
+
+    c : :class:`tools.perception.matching.Collected` with ``color`` and ``w_true`` (fully visible
+    obstacles, so w~ is the paper's average of w and w-hat).  A colour with fewer than SCALE_MIN_N
+    segments gets none."""
+    if c.color is None or c.w_true is None or not len(c.w):
+        return ()
+    y, h = c.features(model.features)
+    w_t = (c.w + w_hat(y, h, model.far, model.near, model.split_y)) / 2.0
+    ratio = c.w_true / w_t
+    pooled = float(np.median(ratio))
+    return tuple((str(col), round(float(np.median(ratio[c.color == col])) / pooled, 4))
+                 for col in sorted(set(c.color.tolist())) if np.count_nonzero(c.color == col) >= SCALE_MIN_N)
 
 
 def fitted_model(fits: dict, split_y: float = SPLIT_Y, features: str = "bbox") -> CorrectionModel:
@@ -47,9 +70,10 @@ def fit_record(fits: dict, rms_paper: dict) -> dict:
 
 
 def fit_correction_file(cfg, path: str | Path, n: int, seed: int, per_frame: int = 4, split_y: float = SPLIT_Y,
-                        command: str = "", collected=None,
-                        features: str = FEATURES) -> tuple[Path, CorrectionModel, dict]:
-    """Render n obstacles (a Generator from ``seed``), fit the correction models, write ``path``.
+                        command: str = "", collected=None, features: str = FEATURES,
+                        weighting: str = WEIGHTING) -> tuple[Path, CorrectionModel, dict]:
+    """Render n obstacles (a Generator from ``seed``), fit the correction models (``weighting``:
+    :func:`tools.perception.matching.fit_all`) and each colour's factor, write ``path``.
 
     collected : the :class:`tools.perception.matching.Collected` of exactly that rendering, when the
     caller has it already (fit_correction prints and plots the same data).
@@ -57,13 +81,17 @@ def fit_correction_file(cfg, path: str | Path, n: int, seed: int, per_frame: int
     Returns (path written, model, fit record).  ValueError when a model cannot be fitted.
     """
     c = collected if collected is not None else collect(cfg, n, np.random.default_rng(seed), per_frame)
-    fits = fit_all(c, split_y, features)
+    fits = fit_all(c, split_y, features, weighting)
     model = fitted_model(fits, split_y, features)
+    model = replace(model, color_scale=color_scale(c, model))
     fit = fit_record(fits, paper_rms(c, split_y))
     prov = {"source": "tools.perception.correction_fit", "command": command, "seed": int(seed), "n": int(n),
             "per_frame": int(per_frame), "segments_matched": int(len(c.w)), "obstacles_missed": int(c.n_missed),
             "camera": "robot/sim/omnicam.py (config camera.sim), segmented by robot/perception.py",
             "data": "fully visible obstacles, d uniform in [0.42, 4.0] m, bearing uniform (paper Sect. 2.2.2)",
+            "weighting": {"px": "least squares in px (the paper)",
+                          "relative": "least squares of the relative error (weights 1 / w^2)"}[weighting],
+            "color_scale": "median true width / w~ of each colour over that of all",
             "features": {"bbox": "bounding-box y and h (the paper)",
                          "edges": "sub-pixel top and bottom edges (pta/segment.py edge_rows)"}[features]}
     header = ("Correction of the initial sensory state (paper Sect. 2.2.2) fitted on OUR camera (provenance.command:\n"

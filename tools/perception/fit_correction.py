@@ -1,7 +1,8 @@
 """Refit the correction models of paper Sect. 2.2.2 on segments of the simulated camera.
 
     python -m tools.perception.fit_correction [--n 13000] [--seed 0] [--out out/fig4] [--config F]
-                                              [--features edges|bbox] [--write models/correction.yaml]
+                                              [--features edges|bbox] [--weighting relative|px]
+                                              [--write models/correction.yaml]
 
 Collects segments of fully visible obstacles as the paper did (13,000 obstacles, distance
 d uniform in [0.42, 4.0] m, bearing uniform), rendered by the simulated camera and put
@@ -28,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from robot.config import load_config, project_path
-from tools.perception.correction_fit import FEATURES, SPLIT_Y, fit_correction_file
+from tools.perception.correction_fit import FEATURES, SPLIT_Y, WEIGHTING, fit_correction_file
 from tools.perception.matching import PAPER, collect, figures, fit_all, paper_rms
 from tools.plot import hstack, save_png
 
@@ -42,6 +43,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--split-y", type=float, default=SPLIT_Y, help="far/near split, px (paper: 135)")
     ap.add_argument("--features", choices=("edges", "bbox"), default=FEATURES,
                     help="y and h of w-hat's models: sub-pixel edges (default) or the bbox (the paper)")
+    ap.add_argument("--weighting", choices=("relative", "px"), default=WEIGHTING,
+                    help="least squares of w-hat's relative error (default: the distance's) or in px (the paper)")
     ap.add_argument("--write", default=None, metavar="FILE",
                     help="write the fitted correction-model file (e.g. models/correction.yaml)")
     args = ap.parse_args(argv)
@@ -51,10 +54,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.write:
         cmd = "python -m tools.perception.fit_correction " + " ".join(sys.argv[1:] if argv is None else argv)
         path, _, _ = fit_correction_file(cfg, project_path(args.write), args.n, args.seed, args.per_frame,
-                                         args.split_y, command=cmd, collected=c, features=args.features)
+                                         args.split_y, command=cmd, collected=c, features=args.features,
+                                         weighting=args.weighting)
         print(f"wrote {path}")
     split = args.split_y
-    fits, rms = fit_all(c, split, args.features), paper_rms(c, split)
+    fits, rms = fit_all(c, split, args.features, args.weighting), paper_rms(c, split)
     print(f"obstacles rendered {c.n_placed}, segments matched {len(c.w)}, missed {c.n_missed}, "
           f"unmatched segments {c.n_extra} (seed {args.seed})")
     print(f"{'relation':30s} | {'paper':32s} | {'this camera':40s} | n     | paper formula rms")

@@ -42,6 +42,8 @@ class Collected:
     n_extra: int           # segments matching no obstacle
     y_edge: np.ndarray | None = None   # sub-pixel top edge [px] (pta.segment.edge_rows)
     h_edge: np.ndarray | None = None   # height between the sub-pixel edges [px]
+    color: np.ndarray | None = None    # the obstacle's colour name
+    w_true: np.ndarray | None = None   # the width its true distance gives, K asin(R / d) [px]
 
     def features(self, kind: str = "bbox") -> tuple[np.ndarray, np.ndarray]:
         """(y, h) that the w-hat models read: the bbox's (``bbox``) or the sub-pixel edges' (``edges``)."""
@@ -115,7 +117,7 @@ def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(
     radius = cfg.world.obstacle_diameter_m / 2
     pan_w = cfg.perception.pan_w
     cxr, cyr = cfg.camera.sim.room_center_m
-    rows = []
+    rows, colors = [], []
     placed = missed = extra = 0
     while placed < n:
         # robot near the room's centre, random heading: every obstacle stays inside the lab
@@ -138,31 +140,47 @@ def collect(cfg, n: int, rng: np.random.Generator, per_frame: int = 4, d_range=(
         extra += len(ext)
         for t, s in pairs:
             sg = segs[s]
-            rows.append((dist[t], truth[t][1], sg["w"], sg["h"], sg["x"], sg["y"], *edges[s]))
-    a = np.array(rows, float).reshape(-1, 8)
-    return Collected(*a.T[:6], n_placed=placed, n_missed=missed, n_extra=extra, y_edge=a[:, 6], h_edge=a[:, 7])
+            rows.append((dist[t], truth[t][1], sg["w"], sg["h"], sg["x"], sg["y"], *edges[s], 2 * truth[t][2]))
+            colors.append(truth[t][0])
+    a = np.array(rows, float).reshape(-1, 9)
+    return Collected(*a.T[:6], n_placed=placed, n_missed=missed, n_extra=extra, y_edge=a[:, 6], h_edge=a[:, 7],
+                     color=np.array(colors, dtype=str), w_true=a[:, 8])
 
 
-def linfit(cols: list[np.ndarray], target: np.ndarray) -> tuple[np.ndarray, float]:
-    """Least squares target = sum(coef_i col_i) + const; returns (coef with const last, R^2)."""
+def linfit(cols: list[np.ndarray], target: np.ndarray, weights: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+    """Least squares target = sum(coef_i col_i) + const, each squared residual times ``weights`` (None:
+    all 1); returns (coef with const last, R^2 of the unweighted residuals)."""
     A = np.column_stack(list(cols) + [np.ones(len(target))])
-    coef, *_ = np.linalg.lstsq(A, target, rcond=None)
+    if weights is None:
+        coef, *_ = np.linalg.lstsq(A, target, rcond=None)
+    else:
+        sw = np.sqrt(np.asarray(weights, np.float64))
+        coef, *_ = np.linalg.lstsq(A * sw[:, None], target * sw, rcond=None)
     ss_res = float(np.sum((target - A @ coef) ** 2))
     ss_tot = float(np.sum((target - target.mean()) ** 2))
     return coef, (1.0 - ss_res / ss_tot) if ss_tot > 0 else float("nan")
 
 
-def fit_all(c: Collected, split_y: float = 135.0, features: str = "bbox") -> dict:
+WEIGHTINGS = ("px", "relative")
+
+
+def fit_all(c: Collected, split_y: float = 135.0, features: str = "bbox", weighting: str = "px") -> dict:
     """The paper's four relations on collected segments: name -> (coef, R^2, n).
 
     features : the (y, h) that the far and near w-hat models are fitted on and split by
     (:meth:`Collected.features`); y = a w + b and w = a y + b stay on the bbox's y.
+    weighting : what the far and near models' least squares minimise: ``px``, w - w-hat (the paper),
+        or ``relative``, (w - w-hat) / w, the relative error of the distance w-hat gives (d ~ 1 / w): a
+        px fit is ruled by the near obstacles' wide segments and leaves the far ones' 2-3 % off.
     """
+    if weighting not in WEIGHTINGS:
+        raise ValueError(f"weighting: {weighting!r} is not one of {', '.join(WEIGHTINGS)}")
     y, h = c.features(features)
     far = y <= split_y
     out = {}
     for name, m in (("far", far), ("near", ~far)):
-        out[name] = (*linfit([y[m], h[m]], c.w[m]), int(m.sum())) if m.sum() >= 4 else \
+        wgt = None if weighting == "px" else 1.0 / np.maximum(c.w[m], 1.0) ** 2
+        out[name] = (*linfit([y[m], h[m]], c.w[m], wgt), int(m.sum())) if m.sum() >= 4 else \
             (np.full(3, np.nan), float("nan"), int(m.sum()))
     out["y_from_w"] = (*linfit([c.w], c.y), len(c.y))
     out["w_from_y"] = (*linfit([c.y], c.w), len(c.y))

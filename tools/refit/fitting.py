@@ -126,9 +126,9 @@ def fully_visible(cfg, recordings, frames_of, current, progress: bool = False):
         if not len(segs):
             continue
         edges = perception.edges(raw, segs)
-        hid_l, hid_r = occluded_sides(segs, pan_w, FULLY_VISIBLE_PX)
         wh = w_hat(edges[:, 0], edges[:, 1], current.far, current.near, current.split_y) \
             if current.needs_edges else w_hat(segs["y"], segs["h"], current.far, current.near, current.split_y)
+        hid_l, hid_r = occluded_sides(segs, pan_w, FULLY_VISIBLE_PX, wh)
         ok = ~hid_l & ~hid_r & np.isfinite(edges).all(1) & (np.abs(segs["w"] - wh) <= W_HAT_TOLERANCE * wh)
         for k in np.flatnonzero(ok):
             s = segs[k]
@@ -143,12 +143,13 @@ def fully_visible(cfg, recordings, frames_of, current, progress: bool = False):
 
 def fit_correction(collected, current):
     """The correction refitted on fully visible segments (tools.perception.correction_fit / matching);
-    returns (CorrectionModel, fit record); ValueError when a model has too few segments."""
-    from tools.perception.correction_fit import fit_record, fitted_model
+    returns (CorrectionModel, fit record); ValueError when a model has too few segments.  The colour
+    factors stay the current model's: recordings hold no true widths to fit them against."""
+    from tools.perception.correction_fit import WEIGHTING, fit_record, fitted_model
     from tools.perception.matching import fit_all, paper_rms
 
-    fits = fit_all(collected, current.split_y, current.features)
-    model = fitted_model(fits, current.split_y, current.features)
+    fits = fit_all(collected, current.split_y, current.features, WEIGHTING)
+    model = dataclasses.replace(fitted_model(fits, current.split_y, current.features), color_scale=current.color_scale)
     return model, fit_record(fits, paper_rms(collected, current.split_y))
 
 

@@ -183,8 +183,11 @@ def test_a_correction_not_better_stays_the_current_one_and_does_not_hold_back_a_
     from robot.modelfiles.correction import load_correction
     from tools.refit.fitting import fit_correction
 
+    fitted = []
+
     def wide(collected, current):
         m, fit = fit_correction(collected, current)
+        fitted.append(m)
         return dataclasses.replace(m, far=(m.far[0], m.far[1], m.far[2] + 6.0)), fit
 
     out = tmp_path / "out"
@@ -200,5 +203,8 @@ def test_a_correction_not_better_stays_the_current_one_and_does_not_hold_back_a_
     assert (out / "correction.yaml").read_bytes() == shipped.read_bytes()
     assert rec["files"]["correction.yaml"] == sha256_file(shipped)
     refitted, _ = load_correction(out / "correction-refitted.yaml")
-    assert refitted.far[2] == pytest.approx(load_correction(shipped)[0].far[2] + 6.0, abs=3.0)
+    assert len(fitted) == 1 and refitted.far == pytest.approx((*fitted[0].far[:2], fitted[0].far[2] + 6.0))
+    # the refit's own fit is the camera's: near the shipped one (fitted in px, the refit for relative errors)
+    assert fitted[0].far[2] == pytest.approx(load_correction(shipped)[0].far[2], abs=20.0)
+    assert fitted[0].color_scale == load_correction(shipped)[0].color_scale     # kept: no truth to fit them on
     assert "current one kept" in rec["notes"]["correction"]

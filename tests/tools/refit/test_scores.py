@@ -50,3 +50,27 @@ def test_a_refitted_correction_is_taken_only_when_better_in_every_range_band(v, 
 
 def test_without_its_bands_the_correction_is_not_taken():
     assert sc.take_correction({"fm_1": {"verdict": "better"}})[0] is False
+
+
+def test_the_refitted_correction_fits_relative_errors_and_keeps_the_colour_factors():
+    """Recordings hold no true widths: the colour factors stay the current model's; the far and near models are
+    fitted as make models fits them, for the distance's relative error (tools.perception.correction_fit)."""
+    import numpy as np
+
+    from robot.modelfiles.correction import CorrectionModel
+    from tools.perception.matching import Collected, fit_all
+    from tools.refit.fitting import fit_correction
+
+    rng = np.random.default_rng(2)
+    n = 800
+    y = np.concatenate([rng.uniform(90, 135, n // 2), rng.uniform(136, 170, n // 2)])
+    h = rng.uniform(8, 60, n)
+    w = np.where(y <= 135, 1.5 * y + 1.3 * h - 130.0, 3.6 * y + 1.9 * h - 440.0) * (1 + rng.normal(0, 0.03, n))
+    c = Collected(d=np.full(n, np.nan), x_true=np.full(n, np.nan), w=w, h=h, x=np.zeros(n), y=y, n_placed=0,
+                  n_missed=0, n_extra=0)
+    current = CorrectionModel(far=(1.0, 1.0, -100.0), near=(3.0, 1.0, -400.0), y_from_w=(0.28, 86.0),
+                              color_scale=(("green", 1.02), ("red", 0.99)))
+    m, _ = fit_correction(c, current)
+    assert m.color_scale == current.color_scale
+    np.testing.assert_allclose(m.far, fit_all(c, 135.0, "bbox", "relative")["far"][0], rtol=1e-5)
+    assert not np.allclose(m.far, fit_all(c, 135.0, "bbox", "px")["far"][0], rtol=1e-5)
