@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 
-PLAN_LETTERS = {"enter": "e", "way_on": "w", "prefix": "p", "wait": "-", "turn_away": "t", "none": "n", "exit": "x", "approach": "a"}
+PLAN_LETTERS = {"enter": "e", "way_on": "w", "prefix": "p", "wait": "-", "turn_away": "t", "none": "n", "exit": "x", "approach": "a", "clear": "c"}
 
 
 def judge(truth: str, s: dict) -> tuple[bool, str]:

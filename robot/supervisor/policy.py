@@ -35,7 +35,10 @@ entrance.
   predicted a collision for) of any trial that ends furthest from it, not behind the
   entrance, if that is further than the robot is now (else it stands and looks again).  "Far
   from the entrance point", not "far ahead": in a bend the way on goes sideways.  It turns
-  away only after ``supervisor.dead_end_cycles`` dead-end cycles in a row.  After a turn away
+  away only after ``supervisor.dead_end_cycles`` dead-end cycles in a row.  A cycle without a way on that
+  perceives an obstacle past the tactile threshold (a way on ended nearer than the FM predicted) judges
+  nothing: it steps clear first (plan 'clear', :meth:`DrivePolicy.clear_moves`), up to CLEAR_CYCLES in
+  a row, and is no dead-end cycle.  After a turn away
   the pose starts anew where the robot stands (its own frame); after one at the entrance the next
   cycle is an entrance again, after one inside the robot stays committed to the way it came;
 * remembered exits (``supervisor.remember_exits``): every way on's end is an exit seen
@@ -78,7 +81,7 @@ class Plan:
 
     label : the cycle's affordance, 'corridor' or 'dead_end'.
     moves : the moves to execute now ('FFL...'), at most steps_per_cycle unless turning away.
-    kind : 'approach' (from before the mouth to it, deciding nothing yet), 'enter' (entrance, corridor), 'way_on' (committed: a met trial), 'exit' (committed, blind: toward a
+    kind : 'approach' (from before the mouth to it, deciding nothing yet), 'enter' (entrance, corridor), 'way_on' (committed: a met trial), 'clear' (committed, no way on, an obstacle perceived past the tactile threshold: :meth:`DrivePolicy.clear_moves`), 'exit' (committed, blind: toward a
         remembered exit), 'prefix' (committed:
         no way on, the best collision-free prefix), 'wait' (committed, no way on, nothing makes
         headway: stand and look again), 'turn_away' (a dead end), 'none' (act: none).
@@ -139,6 +142,9 @@ EXIT_BEYOND_M = 0.5      # an exit is this far on from where a way on met the cr
 EXIT_PROGRESS_M = 0.05   # a way towards an exit must come this much closer to it than the robot is
 DOGLEG_TURNS = 12        # a way to an exit in two legs turns up to this many times either way first (164 deg at 13.7)
 DOGLEG_M = 1.2           # ... and its first leg is up to this long, m, in whole steps
+CLEAR_STEPS = 2          # a clearing plan's forward steps after its turns (clear_moves)
+CLEAR_CYCLES = 2         # clearing cycles in a row at most; then the cycle counts as a dead-end one again
+CLEAR_TOL_PX = 0.5       # an obstacle past the threshold may look this much wider on a clearing way (a turn: +0.02 px)
 
 
 def _moves_to(xy: np.ndarray, heading: float, target: np.ndarray, step_m: float, turn_deg: float) -> str:
@@ -212,6 +218,7 @@ class DrivePolicy:
         self.exits: list[SeenExit] = []
         self.heading_for: SeenExit | None = None   # the exit a blind cycle heads for (:meth:`_target`)
         self.dead_ends = 0             # dead-end cycles in a row while committed
+        self.clears = 0                # clearing cycles in a row (:meth:`clear_moves`)
         self._reset_after = None       # a turn away was planned: its moves end the frame (value: committed after)
         self.approached = False        # the robot drove to the mouth from before it (approach_mouth_m)
         self.leaving = False           # it turned away: the frame stays its own pose
@@ -443,6 +450,12 @@ class DrivePolicy:
             if remember:
                 self._remember(ways)
             return Plan(label, seq[:n], "enter", reach_m=h, ways_on=len(ways), run=i)
+        if not ways and self.clears < CLEAR_CYCLES:
+            clear = self.clear_moves(s0)
+            if clear:                                  # too near to judge: step clear first, no dead-end cycle
+                self.clears += 1
+                return Plan(label, clear, "clear")
+        self.clears = 0
         self.dead_ends = 0 if label == CORRIDOR else self.dead_ends + 1
         target = None
         if remember:
@@ -526,6 +539,42 @@ class DrivePolicy:
             _, best, best_i = min((f for f in found if f[0] <= best_d + EXIT_PROGRESS_M), key=lambda f: len(f[1]))
             return Plan(label, best[:n], "exit", reach_m=reach, run=best_i)
         return Plan(label, "", "wait", reach_m=reach)
+
+    def clear_moves(self, s0) -> str:
+        """Moves that take the robot clear of obstacles it perceives past the tactile threshold, or '' when
+        none is (or no FM, no state, nothing gains clearance).
+
+        A cycle that starts past the threshold cannot judge anything: every trial of the simulation
+        collides at its first move, turns included (the obstacle stays past it), and three such cycles
+        turn the robot about inside a corridor (wide 653 corridor-03, paper 671 corridor-03: a way on
+        ended 0.55 m from a red beside the bend, at 187 px against 185.4).  The ways: up to a half
+        turn either way, then 1 to CLEAR_STEPS steps; imagined with the FM from ``s0``, each must bring
+        none of the others past the threshold nor any of the near ones closer (by CLEAR_TOL_PX) at any move,
+        and the one
+        leaving the widest obstacle narrowest at its end is taken (the fewest moves among equals, to
+        0.5 px).  The robot looks again from there."""
+        if self.fm is None or s0 is None:
+            return ""
+        s = np.asarray(s0, float).reshape(-1, 3)
+        near = s[:, 0] > self.w_max
+        if not len(s) or not near.any():
+            return ""
+        half = max(1, int(round(180.0 / self.turn_deg)))
+        ways = [t * k + "F" * m for t in "LR" for k in range(0 if t == "L" else 1, half + 1)
+                for m in range(1, CLEAR_STEPS + 1)]
+        longest = max(len(w) for w in ways)
+        padded = np.array([parse_moves(w.ljust(longest, "L")) for w in ways]).T      # (T, B)
+        states = self.fm.rollout(np.broadcast_to(s, (len(ways),) + s.shape), padded)   # (T + 1, B, n, 3)
+        limit = np.where(near, s[:, 0] + CLEAR_TOL_PX, self.w_max)                     # (n,)
+        best, best_w = "", float(np.max(s[:, 0]))
+        for b, w in enumerate(ways):
+            path = states[1:len(w) + 1, b, :, 0]                                        # (len, n)
+            if np.any(path > limit + 1e-9):
+                continue
+            end = float(np.max(path[-1]))
+            if end < best_w - 0.5 or (end < best_w + 0.5 and best and len(w) < len(best)):
+                best, best_w = w, min(best_w, end)
+        return best
 
     def doglegs(self, xy) -> list[str]:
         """Ways to ``xy`` (entrance frame) in two legs: up to ``DOGLEG_TURNS`` turns either way and 1 to

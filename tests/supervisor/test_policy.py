@@ -474,3 +474,68 @@ def test_an_obstacle_perceived_already_past_the_threshold_blocks_only_the_moves_
     assert p.imagined_prefix(s, "FFFF") == "FFFF"       # straight on: it only falls behind
     assert p.imagined_prefix(s, "LLLLLLF") == "LLLLLL"  # facing it, the step toward it is a collision
     assert p.imagined_prefix(s, "RRRRRRFF") == "RRRRRRFF"
+
+
+def test_past_the_threshold_the_robot_steps_clear_before_it_judges_and_that_is_no_dead_end_cycle():
+    """An obstacle 0.5 m away at 30 deg to the right (past the threshold, 0.55 m): every trial collides at once,
+    which says nothing of the arrangement.  The way that leaves it farthest: 10 left turns (150 deg: it
+    stands straight behind) and two steps, 0.5 + 0.2 = 0.70 m (9 or 11 turns: 0.695 m, 12 right: 0.68 m).
+    Such cycles are no dead-end cycles, two in a row at most; an obstacle within the threshold: none."""
+    from pta.forward import ForwardModel, GeometricFM
+    from robot.supervisor.policy import CLEAR_CYCLES
+
+    k = 1571 / 360 * TURN                                      # the FM turns as the robot reckons: 15 deg
+    fm = ForwardModel(GeometricFM(radius_m=RADIUS, step_m=STEP, left=(0.0, k, 0.0), right=(0.0, -k, 0.0)))
+    p = DrivePolicy(sup(dead_end_cycles=3), STEP, TURN, radius_m=RADIUS, fm=fm, w_max=float(width_at(0.55, RADIUS)))
+    p.executed(p.decide([met("F" * 60)]).moves)
+    near = (0.5 * math.sin(math.radians(30)), 0.5 * math.cos(math.radians(30)))   # robot at 0, 0 facing +y
+    s = seen_from(0.0, 0.0, 90.0, [near, (-1.5, 2.0)])
+    stuck = [dead(("F", TrialEnd.COLLISION), ("L", TrialEnd.COLLISION))]
+    assert p.clear_moves(s) == "L" * 10 + "FF"
+    kinds = []
+    for _ in range(CLEAR_CYCLES + 1):
+        plan = p.decide(stuck, s)
+        kinds.append((plan.kind, plan.moves))
+    assert kinds[:CLEAR_CYCLES] == [("clear", "L" * 10 + "FF")] * CLEAR_CYCLES
+    assert kinds[-1][0] != "clear" and p.dead_ends == 1        # the cycles before it not counted
+    # within the threshold (0.6 m), or without an FM: no clearing way
+    assert p.clear_moves(seen_from(0.0, 0.0, 90.0, [(0.3, 0.52), (-1.5, 2.0)])) == ""
+    assert DrivePolicy(sup(), STEP, TURN, radius_m=RADIUS, w_max=float(width_at(0.55, RADIUS))).clear_moves(s) == ""
+    # a way that would bring another obstacle past the threshold is not taken: one where the step back goes
+    behind = seen_from(0.0, 0.0, 90.0, [near, (-0.35, -0.61)])    # 0.70 m off on the 240 deg heading: 0.50 at its end
+    way = p.clear_moves(behind)
+    assert way and way != "L" * 10 + "FF"
+    # a way on between resets the count: past the threshold again, the robot steps clear again
+    p.executed(p.decide([met("F" * 60)], s).moves)
+    assert p.decide(stuck, s).kind == "clear"
+
+
+def test_a_clearing_way_never_brings_another_obstacle_past_the_threshold_nor_the_near_one_closer():
+    """Random crowded scenes (seeded): one obstacle 0.45-0.54 m away, four more 0.56-0.9 m away; the FM's own
+    rollout of the way taken keeps every other obstacle within the threshold and the near one no wider at
+    any move, and ends with the widest obstacle narrower than it began."""
+    import numpy as np
+
+    from pta.forward import ForwardModel, GeometricFM
+    from pta.moves import parse_moves
+
+    k = 1571 / 360 * TURN
+    fm = ForwardModel(GeometricFM(radius_m=RADIUS, step_m=STEP, left=(0.0, k, 0.0), right=(0.0, -k, 0.0)))
+    w_max = float(width_at(0.55, RADIUS))
+    p = DrivePolicy(sup(), STEP, TURN, radius_m=RADIUS, fm=fm, w_max=w_max)
+    rng = np.random.default_rng(5)
+    taken = 0
+    for _ in range(40):
+        pts = [(d * math.cos(a), d * math.sin(a)) for d, a in
+               [(rng.uniform(0.45, 0.54), rng.uniform(0, 2 * math.pi))] +
+               [(rng.uniform(0.56, 0.9), rng.uniform(0, 2 * math.pi)) for _ in range(4)]]
+        s = np.array(seen_from(0.0, 0.0, 90.0, pts))
+        way = p.clear_moves(s)
+        if not way:
+            continue
+        taken += 1
+        path = fm.rollout(s[None], np.array([parse_moves(way)]).T)[1:, 0, :, 0]     # (moves, n)
+        assert np.all(path[:, 1:] <= w_max + 1e-9), way
+        assert np.all(path[:, 0] <= s[0, 0] + 0.5 + 1e-9), way
+        assert path[-1].max() < s[:, 0].max()
+    assert taken >= 20
