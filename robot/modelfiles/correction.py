@@ -93,7 +93,7 @@ class CorrectionModel:
                              "segments' edges (robot.perception.Perception.perceive measures them)")
         return corrected_state(segments, self.far, self.near, self.y_from_w, self.split_y, self.touch_px,
                                self.pan_w, edges if self.needs_edges else None, self.merged_ratio,
-                               self.scale_of(segments["color"]))
+                               self.scale_of(segments["color"]) if self.color_scale else None)
 
 
 def correction_from_dict(data: Any, source: str = "<correction>") -> tuple[CorrectionModel, dict]:

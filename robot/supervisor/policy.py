@@ -549,10 +549,9 @@ class DrivePolicy:
         turn the robot about inside a corridor (wide 653 corridor-03, paper 671 corridor-03: a way on
         ended 0.55 m from a red beside the bend, at 187 px against 185.4).  The ways: up to a half
         turn either way, then 1 to CLEAR_STEPS steps; imagined with the FM from ``s0``, each must bring
-        none of the others past the threshold nor any of the near ones closer (by CLEAR_TOL_PX) at any move,
-        and the one
-        leaving the widest obstacle narrowest at its end is taken (the fewest moves among equals, to
-        0.5 px).  The robot looks again from there."""
+        none of the others past the threshold nor any of the near ones closer (by CLEAR_TOL_PX) at any
+        move, and the one leaving the widest obstacle narrowest at its end is taken (the fewest moves
+        among equals, to 0.5 px).  The robot looks again from there."""
         if self.fm is None or s0 is None:
             return ""
         s = np.asarray(s0, float).reshape(-1, 3)

@@ -4,11 +4,11 @@
 
 The data are the paper's kind: fully visible obstacles, distance uniform in [0.42, 4.0] m, bearing
 uniform, rendered by the simulated camera and segmented by the robot's own perception
-(tools/perception/matching.py ``collect``).  The far and near models are fitted for the distance's
-relative error (``WEIGHTING``, :func:`tools.perception.matching.fit_all`), and each colour's factor
-(``color_scale``, :func:`color_scale`) on the same segments against their true widths.  The far and near models of w-hat are fitted on the
+(tools/perception/matching.py ``collect``).  The far and near models of w-hat are fitted on the
 segments' sub-pixel edges by default (``features: edges``, pta/segment.py ``edge_rows``): at range
-a bounding box's whole rows cost w-hat 1.5-2 px rms, the edges 0.6 px.  Deterministic: one
+a bounding box's whole rows cost w-hat 1.5-2 px rms, the edges 0.6 px.  They are fitted for the
+distance's relative error (``WEIGHTING``, :func:`tools.perception.matching.fit_all`), and each
+colour's factor (``color_scale``, :func:`color_scale`) on the same segments against their true widths.  Deterministic: one
 Generator from ``seed``, and no date in the file, so the same seed and n give the same file byte
 for byte.
 """
