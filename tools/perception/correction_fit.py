@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pta.correct import w_hat
+from pta.correct import correct
 from robot.modelfiles.correction import CorrectionModel, save_correction
 from tools.perception.matching import PAPER, collect, fit_all, paper_rms
 
@@ -39,7 +39,7 @@ def color_scale(c, model: CorrectionModel) -> tuple[tuple[str, float], ...]:
     if c.color is None or c.w_true is None or not len(c.w):
         return ()
     y, h = c.features(model.features)
-    w_t = (c.w + w_hat(y, h, model.far, model.near, model.split_y)) / 2.0
+    w_t, _ = correct(c.w, h, y, model.far, model.near, model.y_from_w, model.split_y)
     ratio = c.w_true / w_t
     pooled = float(np.median(ratio))
     return tuple((str(col), round(float(np.median(ratio[c.color == col])) / pooled, 4))
