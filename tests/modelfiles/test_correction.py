@@ -174,18 +174,19 @@ def test_a_colours_factor_scales_its_w_tilde_and_y_tilde_follows():
 
 
 def test_the_colour_factors_are_each_colours_width_against_the_others():
-    # w-hat gives the true width (y holds it, a bbox model a = 1), green's segments are 6 % too narrow:
-    # its w~ = (0.94 + 1) / 2 of the truth, red's and yellow's the truth, which the pooled median is
+    # w-hat gives the true width (y holds it, a bbox model a = 1); every segment is 5 % too narrow and
+    # green's 6 % more: w~ = (0.95 + 1) / 2 of the truth for red and yellow, which the pooled median is,
+    # (0.89 + 1) / 2 for green, whose factor is the one against the others: 0.975 / 0.945
     n = 600
     rng = np.random.default_rng(7)
     w_true = rng.uniform(20, 80, n)
     color = np.array(["red", "green", "yellow"] * (n // 3))
-    w = np.where(color == "green", 0.94 * w_true, w_true)
+    w = np.where(color == "green", 0.89 * w_true, 0.95 * w_true)
     c = Collected(d=np.ones(n), x_true=np.zeros(n), w=w, h=np.ones(n), x=np.zeros(n), y=w_true, n_placed=n,
                   n_missed=0, n_extra=0, color=color, w_true=w_true)
     m = CorrectionModel(far=(1.0, 0.0, 0.0), near=(1.0, 0.0, 0.0), y_from_w=(0.3, 86.0), split_y=1000.0)
     k = dict(color_scale(c, m))
-    assert k["green"] == pytest.approx(1 / 0.97, abs=1e-4)
+    assert k["green"] == pytest.approx(0.975 / 0.945, abs=1e-4)
     assert k["red"] == pytest.approx(1.0) and k["yellow"] == pytest.approx(1.0)
     few = Collected(d=c.d[:120], x_true=c.x_true[:120], w=w[:120], h=c.h[:120], x=c.x[:120], y=c.y[:120],
                     n_placed=120, n_missed=0, n_extra=0, color=color[:120], w_true=w_true[:120])
