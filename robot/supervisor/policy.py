@@ -540,6 +540,13 @@ class DrivePolicy:
             return Plan(label, best[:n], "exit", reach_m=reach, run=best_i)
         return Plan(label, "", "wait", reach_m=reach)
 
+    def _imagine(self, s: np.ndarray, ways: list[str]) -> np.ndarray:
+        """The FM's states along each of ``ways`` from the perceived state ``s`` (n, 3), in one batched
+        rollout: (T + 1, B, n, 3), T the longest way (the shorter padded with turns, read no further)."""
+        longest = max(len(w) for w in ways)
+        padded = np.array([parse_moves(w.ljust(longest, "L")) for w in ways]).T      # (T, B)
+        return self.fm.rollout(np.broadcast_to(s, (len(ways),) + s.shape), padded)
+
     def clear_moves(self, s0) -> str:
         """Moves that take the robot clear of obstacles it perceives past the tactile threshold, or '' when
         none is (or no FM, no state, nothing gains clearance).
@@ -561,9 +568,7 @@ class DrivePolicy:
         half = max(1, int(round(180.0 / self.turn_deg)))
         ways = [t * k + "F" * m for t in "LR" for k in range(0 if t == "L" else 1, half + 1)
                 for m in range(1, CLEAR_STEPS + 1)]
-        longest = max(len(w) for w in ways)
-        padded = np.array([parse_moves(w.ljust(longest, "L")) for w in ways]).T      # (T, B)
-        states = self.fm.rollout(np.broadcast_to(s, (len(ways),) + s.shape), padded)   # (T + 1, B, n, 3)
+        states = self._imagine(s, ways)
         limit = np.where(near, s[:, 0] + CLEAR_TOL_PX, self.w_max)                     # (n,)
         best, best_w = "", float(np.max(s[:, 0]))
         for b, w in enumerate(ways):
@@ -616,11 +621,9 @@ class DrivePolicy:
         if not len(s):
             return list(ways)
         lengths = [len(w) for w in ways]
-        longest = max(lengths)
-        if longest == 0:
+        if max(lengths) == 0:
             return [""] * len(ways)
-        padded = np.array([parse_moves(w.ljust(longest, "L")) for w in ways]).T      # (T, B)
-        states = self.fm.rollout(np.broadcast_to(s, (len(ways),) + s.shape), padded)   # (T + 1, B, n, 3)
+        states = self._imagine(s, ways)
         hit = np.any(states[1:, :, :, 0] > np.maximum(self.w_max, s[:, 0]), axis=-1)   # (T, B)
         out = []
         for b, w in enumerate(ways):
